@@ -1,0 +1,184 @@
+//! The validated task: what `spec` produces and `factory` consumes.
+//!
+//! Every name here is fully qualified (`<owner>/<name>`), every reference has been checked
+//! against the models, every quaternion is unit. Orders are declaration orders of the task
+//! file and are significant: state names list grippers in this order, and the handle index
+//! in abbreviated state names (`"0-1:1-0"`) is the position in [`TaskIr::handles`].
+//!
+//! Conventions: SI units, quaternions (x, y, z, w), placements `X_LF` = frame F in link L.
+
+use agimus_runtime::math::Pose;
+use agimus_runtime::model::SystemDescription;
+
+/// The validated task. Only [`crate::spec::validate`] builds one (see [`Validated`]).
+#[derive(Clone, Debug, PartialEq)]
+pub struct TaskIr {
+    /// Task name (from the file, or its stem).
+    pub name: String,
+    /// The bodies to compose into the system model (URDF files resolved).
+    pub system: SystemDescription,
+    /// All grippers, robots in declaration order, each robot's grippers in order.
+    pub grippers: Vec<GripperIr>,
+    /// All objects, in declaration order.
+    pub objects: Vec<ObjectIr>,
+    /// All handles, objects in declaration order, each object's handles in order.
+    pub handles: Vec<HandleIr>,
+    /// Contact surfaces of the environment bodies (where objects may be placed).
+    pub environment_contacts: Vec<ContactIr>,
+    /// Grasp rules; `None` = no rules = every grasp vector allowed.
+    pub rules: Option<Vec<RuleIr>>,
+    /// Balance constraints of humanoid robots.
+    pub balance: Vec<BalanceIr>,
+    /// Numeric settings of the graph.
+    pub settings: GraphSettings,
+    /// Initial configuration and goal.
+    pub problem: ProblemIr,
+}
+
+/// A gripper: a frame on a robot link whose x axis is the approach direction.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GripperIr {
+    /// `<robot>/<gripper>`.
+    pub name: String,
+    /// Robot name.
+    pub robot: String,
+    /// `<robot>/<link>`.
+    pub link: String,
+    /// `X_LG`.
+    pub placement: Pose,
+    /// Clearance (m): distance kept along the approach axis at pregrasp.
+    pub clearance: f64,
+    /// Finger joints (`<robot>/<joint>`), opened/closed by the gripper task.
+    pub joints: Vec<String>,
+    /// Handles this gripper may hold (`<object>/<handle>`), from `possible_grasps`;
+    /// `None` = any handle (subject to the rules).
+    pub possible_handles: Option<Vec<String>>,
+}
+
+/// A handle: a frame on an object link; a grasp superposes a gripper frame on it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HandleIr {
+    /// `<object>/<handle>`.
+    pub name: String,
+    /// Object name.
+    pub object: String,
+    /// `<object>/<link>`.
+    pub link: String,
+    /// `X_LH`.
+    pub placement: Pose,
+    /// Clearance (m).
+    pub clearance: f64,
+    /// Which of (x, y, z, rx, ry, rz) the grasp constrains; the others are its complement.
+    pub mask: [bool; 6],
+}
+
+/// A convex planar contact polygon on a body link.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContactIr {
+    /// `<owner>/<contact>`.
+    pub name: String,
+    /// Body (object or environment) name.
+    pub owner: String,
+    /// `<owner>/<link>`.
+    pub link: String,
+    /// Vertices in the link frame (m), counter-clockwise seen from outside, so that the
+    /// outward normal is (p1 - p0) x (p2 - p1).
+    pub points: Vec<[f64; 3]>,
+}
+
+/// An object: a free body with handles and contact surfaces.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ObjectIr {
+    /// Object name.
+    pub name: String,
+    /// Indices into [`TaskIr::handles`].
+    pub handles: Vec<usize>,
+    /// Contact surfaces of the object, by which it may rest on an environment contact.
+    pub contacts: Vec<ContactIr>,
+}
+
+/// A grasp rule: patterns are full-match regular expressions; `""` = holds nothing.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RuleIr {
+    /// (gripper pattern, handle pattern) pairs.
+    pub grasps: Vec<(String, String)>,
+    /// Verdict when the rule applies.
+    pub allow: bool,
+}
+
+/// Static balance of a humanoid: both feet fixed, centre of mass over the support polygon.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BalanceIr {
+    /// Robot name.
+    pub robot: String,
+    /// Foot frames (`<robot>/<link>`).
+    pub feet: Vec<String>,
+}
+
+/// Numeric settings of the graph constraints.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GraphSettings {
+    /// Lift of the preplacement waypoint along the contact normal (m); HPP's default 0.05.
+    pub preplacement_distance: f64,
+    /// Gap kept between an object placed and its support (m); HPP's default 1e-4.
+    pub placement_margin: f64,
+}
+
+impl Default for GraphSettings {
+    fn default() -> Self {
+        GraphSettings {
+            preplacement_distance: 0.05,
+            placement_margin: 1e-4,
+        }
+    }
+}
+
+/// Joint values and body poses, by name.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ConfigurationIr {
+    /// `<robot>/<joint>` -> value (rad or m), for 1-dof joints.
+    pub joints: Vec<(String, f64)>,
+    /// Body name -> pose of its free-flyer root in the world.
+    pub poses: Vec<(String, Pose)>,
+}
+
+/// The problem: where it starts, where it must end.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct ProblemIr {
+    /// Initial configuration (joints not given take their neutral value).
+    pub initial: ConfigurationIr,
+    /// Goal configuration values (a partial configuration: what is given must be reached).
+    pub goal: ConfigurationIr,
+    /// Goal grasp state: gripper name -> handle name; grippers not listed hold nothing.
+    /// `None` = the goal state is the one its configuration implies (usually `free`).
+    pub goal_grasps: Option<Vec<(String, String)>>,
+}
+
+/// A task that passed validation. Only [`crate::spec`] constructs it, so the later stages
+/// (`factory`, `controllers`, `emit`) can rely on every invariant stated above.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Validated<T>(T);
+
+impl<T> Validated<T> {
+    /// Wraps a value that validation has checked. Crate-private by design.
+    pub(crate) fn new_unchecked(value: T) -> Self {
+        Validated(value)
+    }
+
+    /// The validated value.
+    pub fn get(&self) -> &T {
+        &self.0
+    }
+
+    /// Unwraps the value.
+    pub fn into_inner(self) -> T {
+        self.0
+    }
+}
+
+impl<T> std::ops::Deref for Validated<T> {
+    type Target = T;
+    fn deref(&self) -> &T {
+        &self.0
+    }
+}

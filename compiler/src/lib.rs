@@ -1,0 +1,10 @@
+//! # agimus-compiler
+//!
+//! Turns a task file (YAML) into a compiled artifact: `spec` (task-file types, parsing with
+//! source spans, validation) -> `factory` (graph enumeration, rules, waypoints, constraint
+//! sets) -> `controllers` (task stacks per transition) -> `emit` (artifact writer, DOT, SVG).
+
+#![warn(missing_docs)]
+
+pub mod ir;
+pub mod spec;

@@ -1,0 +1,1 @@
+//! Task-file types, parsing with source spans, and validation.

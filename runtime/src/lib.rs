@@ -1,0 +1,18 @@
+//! # agimus-runtime
+//!
+//! The runtime side of agimus: it defines the compiled-artifact format it loads, builds the
+//! system's robot model, and does the numerics (Lie groups, kinematics, constraints,
+//! projection), the planning, the hierarchical control and the execution.
+//!
+//! Layers, bottom to top (each only uses the ones before it):
+//! `math` -> `model` -> `geometry` -> `constraints` -> `solver` -> `artifact` / `graph` ->
+//! `planner` -> `control` -> `exec`.
+//!
+//! Conventions, stated once for the whole crate: SI units (m, rad, s, kg, N), angles in
+//! radians, quaternions stored as (x, y, z, w), frames named `<owner>/<name>`, placements
+//! written `X_AB` (pose of frame B in frame A, mapping B coordinates to A coordinates).
+
+#![warn(missing_docs)]
+
+pub mod math;
+pub mod model;
