@@ -67,6 +67,11 @@ pub struct BodyDescription {
     /// Extra frames (grippers, handles, contact surfaces).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub extra_frames: Vec<ExtraFrame>,
+    /// Bounds of a free-flyer or planar root's translation, `[[x_min, x_max], [y_min, y_max],
+    /// [z_min, z_max]]` (m), used for sampling; `None` = unbounded (sampling then needs
+    /// bounds from elsewhere).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub translation_bounds: Option<[[f64; 2]; 3]>,
 }
 
 /// The whole system: bodies in declaration order (robots, then objects, then environment).
