@@ -1,0 +1,99 @@
+//! [`TriangleMesh`]: vertices and triangles read from a mesh file, and [`load_mesh`], which
+//! picks the reader from the file extension (`stl`, `obj`, `dae`, case-insensitive).
+//!
+//! Conventions: coordinates are in the mesh file's frame, multiplied component-wise by the
+//! URDF `scale` (and, for COLLADA, by the document's `<unit meter>`), so that they are in
+//! metres in the geometry frame `G`. Triangles index `vertices` counter-clockwise as written
+//! in the file (orientation is kept, not checked).
+
+use std::path::Path;
+
+use super::error::MeshError;
+
+/// A triangle soup with shared vertices, in metres in the geometry frame.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct TriangleMesh {
+    /// Vertex positions (m).
+    pub vertices: Vec<[f64; 3]>,
+    /// Triangles, as indices into `vertices`.
+    pub triangles: Vec<[u32; 3]>,
+}
+
+impl TriangleMesh {
+    /// The largest distance from the geometry-frame origin to a vertex (m); 0 for no vertex.
+    pub fn max_vertex_norm(&self) -> f64 {
+        self.vertices
+            .iter()
+            .map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
+            .fold(0.0, f64::max)
+    }
+
+    /// Checks that indices are in range, coordinates finite, and that there is a triangle.
+    pub(crate) fn validate(&self, path: &Path) -> Result<(), MeshError> {
+        if self.triangles.is_empty() {
+            return Err(MeshError::Empty {
+                path: path.to_path_buf(),
+            });
+        }
+        if let Some(index) = self
+            .vertices
+            .iter()
+            .position(|v| v.iter().any(|c| !c.is_finite()))
+        {
+            return Err(MeshError::NonFiniteVertex {
+                path: path.to_path_buf(),
+                index,
+            });
+        }
+        let vertex_count = self.vertices.len();
+        if let Some(&index) = self
+            .triangles
+            .iter()
+            .flatten()
+            .find(|&&i| i as usize >= vertex_count)
+        {
+            return Err(MeshError::IndexOutOfRange {
+                path: path.to_path_buf(),
+                index: index as usize,
+                vertex_count,
+            });
+        }
+        Ok(())
+    }
+
+    /// Multiplies every vertex component-wise by `scale`.
+    pub(crate) fn scale(&mut self, scale: [f64; 3]) {
+        for v in &mut self.vertices {
+            for k in 0..3 {
+                v[k] *= scale[k];
+            }
+        }
+    }
+}
+
+/// Reads a mesh file (STL binary or ASCII, Wavefront OBJ, COLLADA DAE) and scales it
+/// component-wise by `scale` (the URDF `<mesh scale>`, unitless).
+///
+/// All objects of an OBJ file and all geometry instances of a COLLADA scene are merged into
+/// one mesh (COLLADA node transforms and `<unit meter>` are applied).
+pub fn load_mesh(path: &Path, scale: [f64; 3]) -> Result<TriangleMesh, MeshError> {
+    let extension = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase();
+    let mut mesh = match extension.as_str() {
+        "stl" => super::mesh_stl::read_stl_file(path)?,
+        "obj" => super::mesh_obj::read_obj_file(path)?,
+        "dae" => super::mesh_dae::read_dae_file(path)?,
+        _ => {
+            return Err(MeshError::UnsupportedFormat {
+                path: path.to_path_buf(),
+                extension,
+            })
+        }
+    };
+    mesh.scale(scale);
+    mesh.validate(path)?;
+    Ok(mesh)
+}
