@@ -17,3 +17,6 @@
 pub mod math;
 pub mod model;
 pub mod geometry;
+pub mod control;
+pub mod artifact;
+pub mod graph;

@@ -1,0 +1,65 @@
+//! [`Artifact`]: the root of the compiled-artifact document.
+
+use serde::{Deserialize, Serialize};
+
+use super::{
+    ConstraintDef, ContactDef, ControllerDef, GripperDef, HandleDef, ObjectDef, ProblemDef,
+    RuleStatistics, StateDef, TransitionDef,
+};
+use crate::model::SystemDescription;
+
+/// Version of the artifact format written by this crate's compiler and read by this runtime.
+pub const FORMAT_VERSION: u32 = 1;
+
+/// The sha256 of one embedded model text (URDF or SRDF), checked by
+/// [`super::load_artifact`].
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ModelHash {
+    /// Body name.
+    pub body: String,
+    /// `"urdf"` or `"srdf"`.
+    pub file: String,
+    /// Lower-case hex sha256 of the embedded text (UTF-8 bytes).
+    pub sha256: String,
+}
+
+/// A compiled task: system, constraints, constraint graph, controllers and problem.
+///
+/// Lists are in a deterministic order (declaration order of the task file for the scene,
+/// creation order of the factory for the graph), so that the same input gives a
+/// byte-identical document.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct Artifact {
+    /// Must equal [`FORMAT_VERSION`].
+    pub format_version: u32,
+    /// Task name.
+    pub name: String,
+    /// The bodies, with their URDF embedded as [`crate::model::UrdfSource::Text`] and their
+    /// SRDF text, so the artifact is self-contained (mesh files the URDFs reference are not
+    /// embedded: they resolve as in the URDF).
+    pub system: SystemDescription,
+    /// sha256 of every embedded model text, in body order (URDF then SRDF).
+    pub model_hashes: Vec<ModelHash>,
+    /// Grippers, in task declaration order (the order of grasp vectors).
+    pub grippers: Vec<GripperDef>,
+    /// Handles, objects in declaration order, each object's handles in order.
+    pub handles: Vec<HandleDef>,
+    /// Objects.
+    pub objects: Vec<ObjectDef>,
+    /// Contact surfaces of objects and of the environment.
+    pub contacts: Vec<ContactDef>,
+    /// Named numerical constraints (states and transitions refer to them by name).
+    pub constraints: Vec<ConstraintDef>,
+    /// States of the constraint graph (grasp states, then waypoint states as created).
+    pub states: Vec<StateDef>,
+    /// Transitions of the constraint graph.
+    pub transitions: Vec<TransitionDef>,
+    /// Controllers, named after the transitions they execute.
+    pub controllers: Vec<ControllerDef>,
+    /// Initial configuration and goal.
+    pub problem: ProblemDef,
+    /// What the rules removed.
+    pub rule_statistics: RuleStatistics,
+}

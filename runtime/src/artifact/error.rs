@@ -1,0 +1,51 @@
+//! [`ArtifactError`]: why an artifact could not be read.
+
+use std::path::PathBuf;
+
+/// Errors of reading an artifact.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum ArtifactError {
+    /// The file could not be read.
+    #[error("cannot read artifact {path}: {source}")]
+    Io {
+        /// File.
+        path: PathBuf,
+        /// Cause.
+        source: std::io::Error,
+    },
+    /// The document is not valid JSON of the artifact format.
+    #[error("artifact is not a valid document: {source}")]
+    Json {
+        /// Cause.
+        source: serde_json::Error,
+    },
+    /// The format version is not the one this runtime reads.
+    #[error("artifact format version {found} is not supported (this runtime reads version {expected}); recompile the task")]
+    UnsupportedVersion {
+        /// Version in the document.
+        found: u32,
+        /// Version this runtime reads.
+        expected: u32,
+    },
+    /// An embedded model text does not match its recorded sha256.
+    #[error("embedded {file} of body `{body}` does not match its sha256 (expected {expected}, found {found})")]
+    HashMismatch {
+        /// Body.
+        body: String,
+        /// `"urdf"` or `"srdf"`.
+        file: String,
+        /// Recorded hash.
+        expected: String,
+        /// Hash of the text.
+        found: String,
+    },
+    /// An embedded model text has no recorded hash, or a hash names no embedded text.
+    #[error("model hashes do not match the embedded models: {body} {file} is missing on one side")]
+    HashListMismatch {
+        /// Body.
+        body: String,
+        /// `"urdf"` or `"srdf"`.
+        file: String,
+    },
+}
