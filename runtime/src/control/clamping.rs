@@ -1,0 +1,102 @@
+//! [`BoundClamping`]: velocity bounds as inequalities on top of an equality hierarchy, by an
+//! active-set clamping loop.
+//!
+//! Method: solve the hierarchy with the set `C` of clamped coordinates fixed at their bound
+//! (they form an implicit top level `q̇_C = bound_C`, and the hierarchy acts only on the free
+//! coordinates, i.e. its first null-space basis `K_0` selects them). If a free coordinate
+//! violates its bound, clamp the worst one at the bound it crossed and solve again. At most
+//! `nv` coordinates can be clamped, so the loop ends after at most `nv + 1` passes, and its
+//! result always satisfies every bound (clamped coordinates are on their bound, free ones
+//! inside). The active set only grows within a tick (a coordinate is never released), so the
+//! solution is the one of the saturation-in-null-space family, not the exact hierarchical QP
+//! optimum; when no bound is active it is the plain equality hierarchy, which is the case
+//! away from the limits.
+//!
+//! Conventions: bounds and velocities in the units of `q̇` (m/s, rad/s).
+
+use super::{SolverSettings, VelocityBounds};
+
+/// The active set and clamped values of the loop; preallocated for `nv` coordinates.
+#[derive(Clone, Debug)]
+pub(crate) struct BoundClamping {
+    clamped: Vec<bool>,
+    /// Velocity of every coordinate before the hierarchy acts: the bound for clamped
+    /// coordinates, zero for free ones.
+    base: Vec<f64>,
+    free: Vec<usize>,
+    n_clamped: usize,
+}
+
+/// What the clamping loop did during one solve.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct SolveReport {
+    /// Number of velocity coordinates held on a bound.
+    pub clamped: usize,
+    /// Number of passes through the hierarchy (1 when no bound is active).
+    pub passes: usize,
+}
+
+impl BoundClamping {
+    pub(crate) fn new(nv: usize) -> Self {
+        BoundClamping {
+            clamped: vec![false; nv],
+            base: vec![0.0; nv],
+            free: Vec::with_capacity(nv),
+            n_clamped: 0,
+        }
+    }
+
+    /// Runs the loop: `pass(free, base, qdot)` must write into `qdot` the hierarchy's solution
+    /// with the coordinates not in `free` fixed to `base`.
+    pub(crate) fn run<F>(
+        &mut self,
+        bounds: &VelocityBounds,
+        settings: &SolverSettings,
+        qdot: &mut [f64],
+        mut pass: F,
+    ) -> SolveReport
+    where
+        F: FnMut(&[usize], &[f64], &mut [f64]),
+    {
+        let nv = self.clamped.len();
+        self.clamped.fill(false);
+        self.base.fill(0.0);
+        self.n_clamped = 0;
+        let mut passes = 0;
+        loop {
+            self.free.clear();
+            self.free.extend((0..nv).filter(|&j| !self.clamped[j]));
+            pass(&self.free, &self.base, qdot);
+            passes += 1;
+            if self.n_clamped == nv {
+                break;
+            }
+            let mut worst = None;
+            let mut worst_violation = settings.bound_tolerance;
+            for &j in &self.free {
+                let over = qdot[j] - bounds.upper[j];
+                let under = bounds.lower[j] - qdot[j];
+                if over > worst_violation {
+                    worst_violation = over;
+                    worst = Some((j, bounds.upper[j]));
+                }
+                if under > worst_violation {
+                    worst_violation = under;
+                    worst = Some((j, bounds.lower[j]));
+                }
+            }
+            match worst {
+                None => break,
+                Some((j, value)) => {
+                    self.clamped[j] = true;
+                    self.base[j] = value;
+                    self.n_clamped += 1;
+                }
+            }
+        }
+        SolveReport {
+            clamped: self.n_clamped,
+            passes,
+        }
+    }
+}

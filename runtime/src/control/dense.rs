@@ -1,0 +1,139 @@
+//! Small dense kernels on column-major slices, used by the control layer's hot loop.
+//!
+//! Conventions: every matrix is a contiguous column-major slice whose leading dimension is its
+//! number of rows (element `(i, j)` of an `m × n` matrix is at `i + j * m`). The kernels never
+//! allocate: nalgebra's dynamic `gemm` calls into `matrixmultiply`, which allocates a packing
+//! buffer on every call, so the tick of a controller uses these instead.
+
+/// Dot product of two slices of equal length.
+#[inline]
+pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
+    debug_assert_eq!(a.len(), b.len());
+    // Four accumulators let the compiler vectorise the loop.
+    let mut acc = [0.0; 4];
+    let chunks = a.len() / 4;
+    for c in 0..chunks {
+        let i = 4 * c;
+        acc[0] += a[i] * b[i];
+        acc[1] += a[i + 1] * b[i + 1];
+        acc[2] += a[i + 2] * b[i + 2];
+        acc[3] += a[i + 3] * b[i + 3];
+    }
+    let mut sum = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    for i in 4 * chunks..a.len() {
+        sum += a[i] * b[i];
+    }
+    sum
+}
+
+/// `y += alpha * x`.
+#[inline]
+pub(crate) fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
+    debug_assert_eq!(x.len(), y.len());
+    for (yi, xi) in y.iter_mut().zip(x) {
+        *yi += alpha * xi;
+    }
+}
+
+/// `c (m × n) = a (m × k) * b (k × n)`.
+pub(crate) fn gemm_nn(c: &mut [f64], a: &[f64], b: &[f64], m: usize, k: usize, n: usize) {
+    debug_assert!(c.len() >= m * n && a.len() >= m * k && b.len() >= k * n);
+    for j in 0..n {
+        let cj = &mut c[j * m..(j + 1) * m];
+        cj.fill(0.0);
+        for p in 0..k {
+            let bpj = b[p + j * k];
+            if bpj != 0.0 {
+                axpy(bpj, &a[p * m..(p + 1) * m], cj);
+            }
+        }
+    }
+}
+
+/// `c (m × n) = aᵀ b` with `a` of size `k × m` and `b` of size `k × n`.
+pub(crate) fn gemm_tn(c: &mut [f64], a: &[f64], b: &[f64], m: usize, k: usize, n: usize) {
+    debug_assert!(c.len() >= m * n && a.len() >= k * m && b.len() >= k * n);
+    for j in 0..n {
+        let bj = &b[j * k..(j + 1) * k];
+        for i in 0..m {
+            c[i + j * m] = dot(&a[i * k..(i + 1) * k], bj);
+        }
+    }
+}
+
+/// `y (m) = a (m × n) * x (n)`.
+pub(crate) fn gemv_n(y: &mut [f64], a: &[f64], x: &[f64], m: usize, n: usize) {
+    let y = &mut y[..m];
+    y.fill(0.0);
+    for (j, &xj) in x[..n].iter().enumerate() {
+        if xj != 0.0 {
+            axpy(xj, &a[j * m..(j + 1) * m], y);
+        }
+    }
+}
+
+/// `y += a (m × n) * x (n)`.
+pub(crate) fn gemv_n_acc(y: &mut [f64], a: &[f64], x: &[f64], m: usize, n: usize) {
+    let y = &mut y[..m];
+    for (j, &xj) in x[..n].iter().enumerate() {
+        if xj != 0.0 {
+            axpy(xj, &a[j * m..(j + 1) * m], y);
+        }
+    }
+}
+
+/// `y (n) = aᵀ x` with `a` of size `m × n` and `x` of length `m`.
+pub(crate) fn gemv_t(y: &mut [f64], a: &[f64], x: &[f64], m: usize, n: usize) {
+    for (j, yj) in y[..n].iter_mut().enumerate() {
+        *yj = dot(&a[j * m..(j + 1) * m], &x[..m]);
+    }
+}
+
+/// Transposes `a` (m × n) into `t` (n × m).
+pub(crate) fn transpose(t: &mut [f64], a: &[f64], m: usize, n: usize) {
+    for j in 0..n {
+        for i in 0..m {
+            t[j + i * n] = a[i + j * m];
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn products_match_nalgebra() {
+        let a = nalgebra::DMatrix::from_fn(3, 5, |i, j| (i * 7 + j * 3) as f64 * 0.1 - 0.4);
+        let b = nalgebra::DMatrix::from_fn(5, 2, |i, j| (i + 2 * j) as f64 * 0.3 - 0.5);
+        let mut c = vec![0.0; 6];
+        gemm_nn(&mut c, a.as_slice(), b.as_slice(), 3, 5, 2);
+        let expected = &a * &b;
+        for (x, y) in c.iter().zip(expected.as_slice()) {
+            assert!((x - y).abs() < 1e-14);
+        }
+        let at = a.transpose();
+        let mut c2 = vec![0.0; 6];
+        gemm_tn(&mut c2, at.as_slice(), b.as_slice(), 3, 5, 2);
+        for (x, y) in c2.iter().zip(expected.as_slice()) {
+            assert!((x - y).abs() < 1e-14);
+        }
+        let mut t = vec![0.0; 15];
+        transpose(&mut t, a.as_slice(), 3, 5);
+        assert_eq!(&t[..], at.as_slice());
+        let x = nalgebra::DVector::from_fn(5, |i, _| i as f64 - 1.5);
+        let mut y = vec![0.0; 3];
+        gemv_n(&mut y, a.as_slice(), x.as_slice(), 3, 5);
+        let ey = &a * &x;
+        for (p, q) in y.iter().zip(ey.as_slice()) {
+            assert!((p - q).abs() < 1e-14);
+        }
+        let z = nalgebra::DVector::from_fn(3, |i, _| 0.5 * i as f64 + 0.25);
+        let mut w = vec![0.0; 5];
+        gemv_t(&mut w, a.as_slice(), z.as_slice(), 3, 5);
+        let ew = a.transpose() * &z;
+        for (p, q) in w.iter().zip(ew.as_slice()) {
+            assert!((p - q).abs() < 1e-14);
+        }
+    }
+}

@@ -1,0 +1,27 @@
+//! Hierarchical task-space control: stacks of tasks solved with strict priorities at 1 kHz.
+//!
+//! - [`HierarchicalSolver`]: eq. (5) of the Agimus paper, least squares in nested orthonormal
+//!   null-space bases, with damping near singularities and velocity bounds as inequalities;
+//!   [`ProjectorSolver`]: the classic projector formulation, eq. (2a)/(2b), as a baseline.
+//! - [`StackProblem`]: the Jacobians and desired velocities of one tick.
+//!
+//! Conventions: velocities live in the tangent space of the configuration space (`nv`
+//! coordinates, free-flyer first as the model orders them), SI units (m, rad, s); level 0 has
+//! the highest priority. Nothing here allocates once set up: every workspace is sized at
+//! construction.
+
+mod clamping;
+mod decomposition;
+mod dense;
+mod error;
+mod hierarchical;
+mod projector;
+mod settings;
+mod stack_problem;
+
+pub use clamping::SolveReport;
+pub use error::ControlError;
+pub use hierarchical::HierarchicalSolver;
+pub use projector::ProjectorSolver;
+pub use settings::SolverSettings;
+pub use stack_problem::{StackProblem, TaskLevel, VelocityBounds};

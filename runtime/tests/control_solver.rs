@@ -1,0 +1,333 @@
+//! Hierarchical solvers against independent references: strict priority, equality of the
+//! null-space-basis (eq. 5) and projector (eq. 2) formulations, rank deficiency, damping near
+//! singularities and velocity bounds.
+
+use agimus_runtime::control::{
+    ControlError, HierarchicalSolver, ProjectorSolver, SolverSettings, StackProblem,
+};
+use nalgebra::{DMatrix, DVector};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn random_problem(rng: &mut ChaCha8Rng, dims: &[usize], nv: usize) -> StackProblem {
+    let mut p = StackProblem::new(dims, nv);
+    for level in &mut p.levels {
+        level.jacobian = DMatrix::from_fn(level.dim(), nv, |_, _| rng.random_range(-1.0..1.0));
+        level.desired = DVector::from_fn(level.dim(), |_, _| rng.random_range(-1.0..1.0));
+    }
+    p
+}
+
+/// Orthonormal basis of the null space of `a` (nalgebra SVD, independent of the solver).
+fn null_basis(a: &DMatrix<f64>) -> DMatrix<f64> {
+    let n = a.ncols();
+    let svd = a.clone().svd(false, true);
+    let vt = svd.v_t.unwrap();
+    let s = &svd.singular_values;
+    let rank = s.iter().filter(|&&x| x > 1e-10).count();
+    // Complete Vᵀ's rows to a basis of Rⁿ when a is wide: full SVD of aᵀ a.
+    if vt.nrows() == n {
+        let mut ns = DMatrix::zeros(n, n - rank);
+        for (c, r) in (rank..n).enumerate() {
+            ns.set_column(c, &vt.row(r).transpose());
+        }
+        ns
+    } else {
+        let g = a.transpose() * a;
+        let eig = g.symmetric_eigen();
+        let mut idx: Vec<usize> = (0..n).collect();
+        idx.sort_by(|&i, &j| eig.eigenvalues[i].partial_cmp(&eig.eigenvalues[j]).unwrap());
+        let mut ns = DMatrix::zeros(n, n - rank);
+        for (c, &i) in idx.iter().take(n - rank).enumerate() {
+            ns.set_column(c, &eig.eigenvectors.column(i));
+        }
+        ns
+    }
+}
+
+/// Reference hierarchy by stacking: q̇ = Σ N_{i} (J_i N_i)⁺ (ė_i − J_i q̇), N_i = null of the
+/// stacked Jacobians above, all with nalgebra's SVD.
+fn reference_solution(p: &StackProblem, nv: usize) -> DVector<f64> {
+    let mut qdot = DVector::zeros(nv);
+    let mut stacked = DMatrix::<f64>::zeros(0, nv);
+    for level in &p.levels {
+        let n = if stacked.nrows() == 0 {
+            DMatrix::identity(nv, nv)
+        } else {
+            null_basis(&stacked)
+        };
+        if n.ncols() == 0 {
+            break;
+        }
+        let jn = &level.jacobian * &n;
+        let u = jn.pseudo_inverse(1e-10).unwrap() * (&level.desired - &level.jacobian * &qdot);
+        qdot += &n * u;
+        stacked = DMatrix::from_fn(stacked.nrows() + level.dim(), nv, |i, j| {
+            if i < stacked.nrows() {
+                stacked[(i, j)]
+            } else {
+                level.jacobian[(i - stacked.nrows(), j)]
+            }
+        });
+    }
+    qdot
+}
+
+#[test]
+fn strict_priority_with_conflicting_random_tasks() {
+    let mut rng = ChaCha8Rng::seed_from_u64(2020);
+    let nv = 12;
+    let dims = [4, 5, 6]; // 15 rows > 12: the last level cannot be met.
+    for _ in 0..20 {
+        let p = random_problem(&mut rng, &dims, nv);
+        let mut solver = HierarchicalSolver::new(&dims, nv, SolverSettings::undamped());
+        let mut qdot = DVector::zeros(nv);
+        let report = solver.solve(&p, &mut qdot).unwrap();
+        assert_eq!(report.passes, 1);
+        assert_eq!(report.clamped, 0);
+        let (j1, e1) = (&p.levels[0].jacobian, &p.levels[0].desired);
+        let (j2, e2) = (&p.levels[1].jacobian, &p.levels[1].desired);
+        let (j3, e3) = (&p.levels[2].jacobian, &p.levels[2].desired);
+        // Level 1 and 2 achieved exactly (4 + 5 ≤ 12 rows).
+        assert!((j1 * &qdot - e1).amax() < 1e-9);
+        assert!((j2 * &qdot - e2).amax() < 1e-9);
+        // Level 3 is a least-squares solution in what remains: its residual is orthogonal to
+        // the null space of the stacked levels above.
+        let mut j12 = DMatrix::zeros(9, nv);
+        j12.rows_mut(0, 4).copy_from(j1);
+        j12.rows_mut(4, 5).copy_from(j2);
+        let n12 = null_basis(&j12);
+        assert_eq!(n12.ncols(), 3);
+        let grad = n12.transpose() * j3.transpose() * (j3 * &qdot - e3);
+        assert!(grad.amax() < 1e-9, "gradient {}", grad.amax());
+        assert!((j3 * &qdot - e3).norm() > 1e-3, "the conflict is real");
+        // Minimum norm in the last null space: q̇ has no component left there… the last level
+        // has rank 3 = dim of what remains, so the null space after it is empty.
+        assert_eq!(solver.null_space_dim_after(2), 0);
+        assert_eq!(solver.level_rank(0), 4);
+        assert_eq!(solver.level_rank(1), 5);
+        assert_eq!(solver.level_rank(2), 3);
+        // And the whole velocity equals the independent reference.
+        let reference = reference_solution(&p, nv);
+        assert!((&qdot - reference).amax() < 1e-9);
+    }
+}
+
+#[test]
+fn lower_level_is_least_squares_when_the_top_level_is_overdetermined() {
+    // Level 1 has more rows than nv: it is itself a least-squares problem, and the levels
+    // below get nothing.
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let nv = 6;
+    let dims = [8, 3];
+    let p = random_problem(&mut rng, &dims, nv);
+    let mut solver = HierarchicalSolver::new(&dims, nv, SolverSettings::undamped());
+    let mut qdot = DVector::zeros(nv);
+    let _ = solver.solve(&p, &mut qdot).unwrap();
+    let j = &p.levels[0].jacobian;
+    let expected = j.clone().pseudo_inverse(1e-12).unwrap() * &p.levels[0].desired;
+    assert!((&qdot - expected).amax() < 1e-9);
+    assert_eq!(solver.null_space_dim_after(0), 0);
+    assert_eq!(solver.level_rank(1), 0);
+}
+
+#[test]
+fn null_space_basis_equals_projector_formulation() {
+    let mut rng = ChaCha8Rng::seed_from_u64(42);
+    for case in 0..30 {
+        let nv = rng.random_range(6..40);
+        let n_levels = rng.random_range(1..5);
+        let dims: Vec<usize> = (0..n_levels).map(|_| rng.random_range(1..8)).collect();
+        let p = random_problem(&mut rng, &dims, nv);
+        for settings in [SolverSettings::undamped(), SolverSettings::default()] {
+            let mut a = HierarchicalSolver::new(&dims, nv, settings);
+            let mut b = ProjectorSolver::new(&dims, nv, settings);
+            let mut qa = DVector::zeros(nv);
+            let mut qb = DVector::zeros(nv);
+            let _ = a.solve(&p, &mut qa).unwrap();
+            let _ = b.solve(&p, &mut qb).unwrap();
+            assert!(
+                (&qa - &qb).amax() < 1e-9,
+                "case {case}: nv {nv} dims {dims:?}: {}",
+                (&qa - &qb).amax()
+            );
+        }
+        let reference = reference_solution(&p, nv);
+        let mut a = HierarchicalSolver::new(&dims, nv, SolverSettings::undamped());
+        let mut qa = DVector::zeros(nv);
+        let _ = a.solve(&p, &mut qa).unwrap();
+        assert!((&qa - reference).amax() < 1e-8, "case {case}");
+    }
+}
+
+#[test]
+fn rank_deficient_level_passes_its_null_directions_down() {
+    let mut rng = ChaCha8Rng::seed_from_u64(9);
+    let nv = 10;
+    let dims = [6, 4];
+    let mut p = random_problem(&mut rng, &dims, nv);
+    // Level 0 has rank 3: its last 3 rows repeat the first 3; a consistent desired velocity.
+    for r in 3..6 {
+        let row = p.levels[0].jacobian.row(r - 3).into_owned();
+        p.levels[0].jacobian.set_row(r, &row);
+        p.levels[0].desired[r] = p.levels[0].desired[r - 3];
+    }
+    let mut a = HierarchicalSolver::new(&dims, nv, SolverSettings::undamped());
+    let mut qa = DVector::zeros(nv);
+    let _ = a.solve(&p, &mut qa).unwrap();
+    assert_eq!(a.level_rank(0), 3);
+    assert_eq!(a.null_space_dim_after(0), 7);
+    assert!((&p.levels[0].jacobian * &qa - &p.levels[0].desired).amax() < 1e-9);
+    assert!((&p.levels[1].jacobian * &qa - &p.levels[1].desired).amax() < 1e-9);
+    let mut b = ProjectorSolver::new(&dims, nv, SolverSettings::undamped());
+    let mut qb = DVector::zeros(nv);
+    let _ = b.solve(&p, &mut qb).unwrap();
+    assert!((&qa - &qb).amax() < 1e-9);
+}
+
+#[test]
+fn near_singular_level_stays_bounded() {
+    // A 2-row level whose second row is almost parallel to the first (σ_min ≈ 1e-7): the
+    // undamped inverse would ask for a velocity of order 1e7; the damped one stays near
+    // |ė| / μ_max.
+    let nv = 3;
+    let dims = [2];
+    let mut p = StackProblem::new(&dims, nv);
+    p.levels[0].jacobian = DMatrix::from_row_slice(2, 3, &[1.0, 0.0, 0.0, 1.0, 1e-7, 0.0]);
+    p.levels[0].desired = DVector::from_vec(vec![0.0, 1.0]);
+    let settings = SolverSettings::default();
+    let mut s = HierarchicalSolver::new(&dims, nv, settings);
+    let mut q = DVector::zeros(nv);
+    let _ = s.solve(&p, &mut q).unwrap();
+    assert!(q.norm() < 2.0 / settings.max_damping, "{}", q.norm());
+    let mut u = HierarchicalSolver::new(&dims, nv, SolverSettings::undamped());
+    let _ = u.solve(&p, &mut q).unwrap();
+    assert!(q.norm() > 1e6);
+    // Continuity: as the rows become parallel the damped velocity goes to the solution of the
+    // regular direction only (bounded, no jump).
+    let mut previous: Option<f64> = None;
+    for k in 0..60 {
+        let eps = 10f64.powf(-1.0 - k as f64 * 0.1);
+        p.levels[0].jacobian[(1, 1)] = eps;
+        let _ = s.solve(&p, &mut q).unwrap();
+        let norm = q.norm();
+        assert!(norm < 2.0 / settings.max_damping);
+        if let Some(prev) = previous {
+            assert!(
+                (norm - prev).abs() < 0.35 * prev.max(1.0),
+                "jump at eps {eps}: {prev} -> {norm}"
+            );
+        }
+        previous = Some(norm);
+    }
+}
+
+#[test]
+fn velocity_bounds_are_never_crossed() {
+    let mut rng = ChaCha8Rng::seed_from_u64(77);
+    let nv = 14;
+    let dims = [6, 3, 14];
+    for case in 0..40 {
+        let mut p = random_problem(&mut rng, &dims, nv);
+        for level in &mut p.levels {
+            level.desired *= 3.0;
+        }
+        let mut unbounded = HierarchicalSolver::new(&dims, nv, SolverSettings::default());
+        let mut q_free = DVector::zeros(nv);
+        let _ = unbounded.solve(&p, &mut q_free).unwrap();
+        for j in 0..nv {
+            let lo = -rng.random_range(0.05..1.5);
+            let hi = rng.random_range(0.05..1.5);
+            p.bounds.lower[j] = lo;
+            p.bounds.upper[j] = hi;
+        }
+        let mut qa = DVector::zeros(nv);
+        let mut a = HierarchicalSolver::new(&dims, nv, SolverSettings::default());
+        let ra = a.solve(&p, &mut qa).unwrap();
+        let mut qb = DVector::zeros(nv);
+        let mut b = ProjectorSolver::new(&dims, nv, SolverSettings::default());
+        let rb = b.solve(&p, &mut qb).unwrap();
+        for q in [&qa, &qb] {
+            for j in 0..nv {
+                assert!(
+                    q[j] >= p.bounds.lower[j] - 1e-12 && q[j] <= p.bounds.upper[j] + 1e-12,
+                    "case {case}: coordinate {j}: {} not in [{}, {}]",
+                    q[j],
+                    p.bounds.lower[j],
+                    p.bounds.upper[j]
+                );
+            }
+        }
+        // Both formulations clamp the same coordinates and agree.
+        assert!(
+            (&qa - &qb).amax() < 1e-9,
+            "case {case}: {} {ra:?} {rb:?}",
+            (&qa - &qb).amax()
+        );
+        // Bounds that are not active change nothing.
+        p.bounds.lower.fill(-1e3);
+        p.bounds.upper.fill(1e3);
+        let mut bounded = HierarchicalSolver::new(&dims, nv, SolverSettings::default());
+        let mut q = DVector::zeros(nv);
+        let report = bounded.solve(&p, &mut q).unwrap();
+        assert_eq!(report.clamped, 0);
+        assert!((&q - &q_free).amax() < 1e-12);
+    }
+}
+
+#[test]
+fn clamped_solution_keeps_priorities_in_the_free_coordinates() {
+    // With one coordinate clamped, level 0 is still met when it has enough free coordinates.
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let nv = 8;
+    let dims = [3, 8];
+    let mut p = random_problem(&mut rng, &dims, nv);
+    p.levels[1].desired *= 10.0;
+    p.bounds.lower[2] = -0.01;
+    p.bounds.upper[2] = 0.01;
+    let mut s = HierarchicalSolver::new(&dims, nv, SolverSettings::undamped());
+    let mut q = DVector::zeros(nv);
+    let report = s.solve(&p, &mut q).unwrap();
+    assert!(report.clamped >= 1);
+    assert!(q[2].abs() <= 0.01 + 1e-12);
+    assert!((&p.levels[0].jacobian * &q - &p.levels[0].desired).amax() < 1e-9);
+}
+
+#[test]
+fn bad_sizes_are_errors() {
+    let nv = 5;
+    let mut s = HierarchicalSolver::new(&[2, 3], nv, SolverSettings::default());
+    let mut q = DVector::zeros(nv);
+    let p = StackProblem::new(&[2, 4], nv);
+    assert!(matches!(
+        s.solve(&p, &mut q),
+        Err(ControlError::JacobianSize { level: 1, .. })
+    ));
+    let p = StackProblem::new(&[2], nv);
+    assert!(matches!(
+        s.solve(&p, &mut q),
+        Err(ControlError::LevelCount {
+            found: 1,
+            expected: 2
+        })
+    ));
+    let mut p = StackProblem::new(&[2, 3], nv);
+    p.levels[0].desired[1] = f64::NAN;
+    assert!(matches!(
+        s.solve(&p, &mut q),
+        Err(ControlError::NonFinite { level: 0 })
+    ));
+    let mut p = StackProblem::new(&[2, 3], nv);
+    p.bounds.lower[3] = 1.0;
+    p.bounds.upper[3] = -1.0;
+    assert!(matches!(
+        s.solve(&p, &mut q),
+        Err(ControlError::InvalidBounds { index: 3, .. })
+    ));
+    let p = StackProblem::new(&[2, 3], nv);
+    let mut short = DVector::zeros(4);
+    assert!(matches!(
+        s.solve(&p, &mut short),
+        Err(ControlError::VectorSize { what: "qdot", .. })
+    ));
+}
