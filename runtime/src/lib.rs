@@ -20,3 +20,4 @@ pub mod geometry;
 pub mod control;
 pub mod artifact;
 pub mod graph;
+pub mod solver;

@@ -1,0 +1,505 @@
+//! [`HierarchicalLeastSquares`]: the Newton step of a prioritised set of linearised
+//! constraints, by nested rank-revealing QR decompositions (allocation-free once built).
+//!
+//! Problem: given levels `l = 0, 1, ..` (0 = highest priority) with Jacobians `J_l`
+//! (`m_l × nv`) and targets `b_l` (`m_l`), find `v ∈ ℝ^nv` that solves `J_0 v = b_0` in the
+//! least-squares sense, then `J_1 v = b_1` in the least-squares sense among the solutions of
+//! level 0 (i.e. in its null space), and so on; the remaining freedom is used to make `|v|`
+//! minimal.
+//!
+//! Method (a hierarchical complete orthogonal decomposition): level 0's transposed Jacobian
+//! `J_0ᵀ` is factored by Householder QR with column pivoting, `J_0ᵀ P_0 = Q_0 [R_0; 0]`,
+//! stopping at its numerical rank `r_0` (a pivot `|R_kk| ≤ rank_tolerance · max(1, |R_00|)`
+//! ends the factorisation). In the coordinates `z = Q_0ᵀ v`, the first `r_0` coordinates span
+//! the row space of `J_0`, found by a forward substitution with `R_0ᵀ`, and the other
+//! `nv - r_0` coordinates span its null space. The lower levels' transposed Jacobians are
+//! transformed by the same reflections, their targets are reduced by what the higher levels
+//! already produce, and level 1 is factored on the null-space rows only, and so on. At the
+//! end the unused coordinates are zero and `v` is rebuilt by applying the reflections in
+//! reverse order. A level with more rows than its rank (redundant or conflicting rows) is
+//! solved in the least-squares sense from the normal equations of its triangular factor.
+//!
+//! Optional damping `λ ≥ 0` gives the damped least-squares solution
+//! `min |R_lᵀ y - c|² + λ |y|²` of every level, which bounds the step near singularities.
+//!
+//! A set of *frozen* velocity coordinates (joint-limit saturation) may be given: their
+//! columns are removed from every Jacobian, so the step leaves them at zero.
+//!
+//! Cost: `O(nv · m²)` flops for `m` constraint rows in total; no heap allocation in
+//! [`HierarchicalLeastSquares::solve`].
+
+use nalgebra::{DMatrix, DVector};
+
+/// Settings of the rank decision and damping of [`HierarchicalLeastSquares`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RankSettings {
+    /// Relative pivot threshold: a pivot `|R_kk| ≤ rank_tolerance · max(1, |R_00|)` ends the
+    /// factorisation of a level (unitless).
+    pub rank_tolerance: f64,
+    /// Damping `λ` of the triangular solves (in squared units of the Jacobian); 0 disables it.
+    pub damping: f64,
+}
+
+impl Default for RankSettings {
+    fn default() -> Self {
+        RankSettings {
+            rank_tolerance: 1e-10,
+            damping: 0.0,
+        }
+    }
+}
+
+/// Preallocated workspace of the hierarchical least-squares step; see the module doc.
+#[derive(Clone, Debug)]
+pub struct HierarchicalLeastSquares {
+    nv: usize,
+    /// Column offset of every level in `bt`, plus the total at the end.
+    offsets: Vec<usize>,
+    /// Transposed Jacobians of all levels, side by side (`nv × m`); overwritten by the
+    /// factorisation (Householder vectors below the diagonal of each level's block).
+    bt: DMatrix<f64>,
+    /// Targets of all levels (`m`); overwritten.
+    b: DVector<f64>,
+    /// Householder coefficients, one per column of `bt`.
+    tau: Vec<f64>,
+    /// Column permutation of every level (indices local to the level).
+    perm: Vec<usize>,
+    /// Squared norms of the trailing parts of the columns (pivoting).
+    norms: Vec<f64>,
+    /// Numerical rank of every level.
+    ranks: Vec<usize>,
+    /// First free coordinate of every level.
+    starts: Vec<usize>,
+    /// Transformed unknowns `z`.
+    z: DVector<f64>,
+    /// Damped solve scratch (`m_max × m_max`) and right-hand side.
+    gram: DMatrix<f64>,
+    rhs: DVector<f64>,
+}
+
+impl HierarchicalLeastSquares {
+    /// A workspace for `nv` unknowns and levels of `level_sizes[l]` rows each.
+    pub fn new(nv: usize, level_sizes: &[usize]) -> Self {
+        let mut offsets = Vec::with_capacity(level_sizes.len() + 1);
+        let mut total = 0;
+        for &m in level_sizes {
+            offsets.push(total);
+            total += m;
+        }
+        offsets.push(total);
+        let m_max = level_sizes.iter().copied().max().unwrap_or(0);
+        HierarchicalLeastSquares {
+            nv,
+            offsets,
+            bt: DMatrix::zeros(nv, total),
+            b: DVector::zeros(total),
+            tau: vec![0.0; total],
+            perm: vec![0; total],
+            norms: vec![0.0; total],
+            ranks: vec![0; level_sizes.len()],
+            starts: vec![0; level_sizes.len()],
+            z: DVector::zeros(nv),
+            gram: DMatrix::zeros(m_max, m_max),
+            rhs: DVector::zeros(m_max),
+        }
+    }
+
+    /// Number of unknowns.
+    pub fn nv(&self) -> usize {
+        self.nv
+    }
+
+    /// Total number of rows of all levels.
+    pub fn rows(&self) -> usize {
+        self.offsets[self.offsets.len() - 1]
+    }
+
+    /// Number of levels.
+    pub fn levels(&self) -> usize {
+        self.ranks.len()
+    }
+
+    /// Numerical rank of every level found by the last [`Self::solve`] (rank within the null
+    /// space of the levels above).
+    pub fn ranks(&self) -> &[usize] {
+        &self.ranks
+    }
+
+    /// Solves the hierarchy for the stacked Jacobian `jacobian` (`m × nv`, the levels' rows in
+    /// order) and stacked target `target` (`m`), with the velocity coordinates `k` where
+    /// `frozen[k]` is true kept at zero. Writes `v` (`nv`).
+    ///
+    /// Dimensions must match the workspace (checked with debug assertions only: this is the
+    /// inner loop of the projector, whose constructor checks them).
+    pub fn solve(
+        &mut self,
+        jacobian: &DMatrix<f64>,
+        target: &[f64],
+        frozen: &[bool],
+        settings: &RankSettings,
+        v: &mut [f64],
+    ) {
+        let nv = self.nv;
+        let m = self.rows();
+        debug_assert_eq!(jacobian.nrows(), m);
+        debug_assert_eq!(jacobian.ncols(), nv);
+        debug_assert_eq!(target.len(), m);
+        debug_assert_eq!(v.len(), nv);
+        for j in 0..m {
+            for k in 0..nv {
+                self.bt[(k, j)] = if frozen.get(k).copied().unwrap_or(false) {
+                    0.0
+                } else {
+                    jacobian[(j, k)]
+                };
+            }
+            self.b[j] = target[j];
+        }
+        self.z.fill(0.0);
+        let mut start = 0;
+        for level in 0..self.levels() {
+            let (c0, c1) = (self.offsets[level], self.offsets[level + 1]);
+            self.starts[level] = start;
+            // Reduce the targets by what the levels above already produce: b -= Bᵀ[0..start] z.
+            for j in c0..c1 {
+                let mut s = 0.0;
+                for k in 0..start {
+                    s += self.bt[(k, j)] * self.z[k];
+                }
+                self.b[j] -= s;
+            }
+            let rank = self.factor_level(level, start, settings.rank_tolerance);
+            self.ranks[level] = rank;
+            self.solve_level(level, start, rank, settings.damping);
+            // Transform the lower levels by this level's reflections.
+            for k in 0..rank {
+                let col = c0 + k;
+                let tau = self.tau[col];
+                if tau == 0.0 {
+                    continue;
+                }
+                for j in c1..m {
+                    apply_reflection(&mut self.bt, col, j, start + k, tau);
+                }
+            }
+            start += rank;
+        }
+        // Rebuild v = Q_0 (Q_1 (...) z): reflections in reverse order.
+        for level in (0..self.levels()).rev() {
+            let c0 = self.offsets[level];
+            let s0 = self.starts[level];
+            for k in (0..self.ranks[level]).rev() {
+                let col = c0 + k;
+                let tau = self.tau[col];
+                if tau == 0.0 {
+                    continue;
+                }
+                let row0 = s0 + k;
+                let mut dot = self.z[row0];
+                for i in row0 + 1..nv {
+                    dot += self.bt[(i, col)] * self.z[i];
+                }
+                let f = tau * dot;
+                self.z[row0] -= f;
+                for i in row0 + 1..nv {
+                    self.z[i] -= f * self.bt[(i, col)];
+                }
+            }
+        }
+        v.copy_from_slice(self.z.as_slice());
+    }
+
+    /// Householder QR with column pivoting of the level's block on rows `start..nv`; returns
+    /// its numerical rank. Columns of the block (and their targets) are permuted in place.
+    fn factor_level(&mut self, level: usize, start: usize, tolerance: f64) -> usize {
+        let nv = self.nv;
+        let (c0, c1) = (self.offsets[level], self.offsets[level + 1]);
+        let width = c1 - c0;
+        let height = nv - start;
+        for j in 0..width {
+            self.perm[c0 + j] = j;
+            self.norms[c0 + j] = (start..nv).map(|i| self.bt[(i, c0 + j)].powi(2)).sum();
+        }
+        let steps = width.min(height);
+        let mut first_pivot: f64 = 0.0;
+        let mut rank = 0;
+        for k in 0..steps {
+            // Pivot: the trailing column of largest norm.
+            let mut best = k;
+            for j in k + 1..width {
+                if self.norms[c0 + j] > self.norms[c0 + best] {
+                    best = j;
+                }
+            }
+            let pivot_norm = self.norms[c0 + best].sqrt();
+            let threshold = if k == 0 {
+                tolerance
+            } else {
+                tolerance * first_pivot.max(1.0)
+            };
+            if pivot_norm <= threshold {
+                break;
+            }
+            if best != k {
+                self.bt.swap_columns(c0 + k, c0 + best);
+                self.b.swap_rows(c0 + k, c0 + best);
+                self.perm.swap(c0 + k, c0 + best);
+                self.norms.swap(c0 + k, c0 + best);
+            }
+            let col = c0 + k;
+            let row0 = start + k;
+            let alpha = self.bt[(row0, col)];
+            let tail: f64 = (row0 + 1..nv).map(|i| self.bt[(i, col)].powi(2)).sum();
+            let tau = if tail == 0.0 {
+                0.0
+            } else {
+                let beta = -alpha.signum() * (alpha * alpha + tail).sqrt();
+                let beta = if alpha == 0.0 { -beta.abs() } else { beta };
+                let scale = 1.0 / (alpha - beta);
+                for i in row0 + 1..nv {
+                    self.bt[(i, col)] *= scale;
+                }
+                self.bt[(row0, col)] = beta;
+                (beta - alpha) / beta
+            };
+            self.tau[col] = tau;
+            if k == 0 {
+                first_pivot = self.bt[(row0, col)].abs();
+            }
+            // Apply to the remaining columns of the level and update their norms.
+            if tau != 0.0 {
+                for j in col + 1..c1 {
+                    apply_reflection(&mut self.bt, col, j, row0, tau);
+                }
+            }
+            for j in col + 1..c1 {
+                self.norms[j] = (row0 + 1..nv).map(|i| self.bt[(i, j)].powi(2)).sum();
+            }
+            rank = k + 1;
+        }
+        height.min(rank)
+    }
+
+    /// Solves for the level's `rank` coordinates `y = z[start..start+rank]`: with `R_r` the
+    /// first `rank` rows of the level's triangular factor (`rank × m_l`, upper trapezoidal),
+    /// `min |R_rᵀ y - c|² + λ |y|²`. Square and undamped: forward substitution; otherwise the
+    /// normal equations `(R_r R_rᵀ + λ I) y = R_r c` by Cholesky.
+    fn solve_level(&mut self, level: usize, start: usize, rank: usize, damping: f64) {
+        let (c0, c1) = (self.offsets[level], self.offsets[level + 1]);
+        let width = c1 - c0;
+        if rank == 0 {
+            return;
+        }
+        // R[i][j] = bt[(start + i, c0 + j)] for j ≥ i.
+        if damping <= 0.0 && rank == width {
+            // Forward substitution with the lower-triangular R_11ᵀ: R_11ᵀ[i][k] = R_11[k][i].
+            for i in 0..rank {
+                let mut s = self.b[c0 + i];
+                for k in 0..i {
+                    s -= self.bt[(start + k, c0 + i)] * self.z[start + k];
+                }
+                self.z[start + i] = s / self.bt[(start + i, c0 + i)];
+            }
+            return;
+        }
+        for i in 0..rank {
+            for j in 0..=i {
+                let mut s = 0.0;
+                for col in i..width {
+                    s += self.bt[(start + i, c0 + col)] * self.bt[(start + j, c0 + col)];
+                }
+                if i == j {
+                    s += damping.max(0.0);
+                }
+                self.gram[(i, j)] = s;
+            }
+            let mut r = 0.0;
+            for col in i..width {
+                r += self.bt[(start + i, c0 + col)] * self.b[c0 + col];
+            }
+            self.rhs[i] = r;
+        }
+        // In-place Cholesky (lower) and two triangular solves.
+        for j in 0..rank {
+            let mut d = self.gram[(j, j)];
+            for k in 0..j {
+                d -= self.gram[(j, k)].powi(2);
+            }
+            let d = d.max(f64::MIN_POSITIVE).sqrt();
+            self.gram[(j, j)] = d;
+            for i in j + 1..rank {
+                let mut s = self.gram[(i, j)];
+                for k in 0..j {
+                    s -= self.gram[(i, k)] * self.gram[(j, k)];
+                }
+                self.gram[(i, j)] = s / d;
+            }
+        }
+        for i in 0..rank {
+            let mut s = self.rhs[i];
+            for k in 0..i {
+                s -= self.gram[(i, k)] * self.rhs[k];
+            }
+            self.rhs[i] = s / self.gram[(i, i)];
+        }
+        for i in (0..rank).rev() {
+            let mut s = self.rhs[i];
+            for k in i + 1..rank {
+                s -= self.gram[(k, i)] * self.rhs[k];
+            }
+            self.rhs[i] = s / self.gram[(i, i)];
+        }
+        for i in 0..rank {
+            self.z[start + i] = self.rhs[i];
+        }
+    }
+}
+
+/// Applies `I - τ u uᵀ` (u stored in column `col` below row `row0`, `u[row0] = 1`) to the rows
+/// `row0..` of column `j` of `m`.
+#[inline]
+fn apply_reflection(m: &mut DMatrix<f64>, col: usize, j: usize, row0: usize, tau: f64) {
+    let n = m.nrows();
+    let mut dot = m[(row0, j)];
+    for i in row0 + 1..n {
+        dot += m[(i, col)] * m[(i, j)];
+    }
+    let f = tau * dot;
+    m[(row0, j)] -= f;
+    for i in row0 + 1..n {
+        let u = m[(i, col)];
+        m[(i, j)] -= f * u;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    fn random_matrix(rng: &mut ChaCha8Rng, rows: usize, cols: usize) -> DMatrix<f64> {
+        DMatrix::from_fn(rows, cols, |_, _| rng.random_range(-1.0..1.0))
+    }
+
+    #[test]
+    fn single_full_rank_level_is_the_minimum_norm_solution() {
+        let mut rng = ChaCha8Rng::seed_from_u64(1);
+        let (m, nv) = (4, 7);
+        let j = random_matrix(&mut rng, m, nv);
+        let b: Vec<f64> = (0..m).map(|_| rng.random_range(-1.0..1.0)).collect();
+        let mut hls = HierarchicalLeastSquares::new(nv, &[m]);
+        let mut v = vec![0.0; nv];
+        hls.solve(&j, &b, &[false; 7], &RankSettings::default(), &mut v);
+        let v = DVector::from_vec(v);
+        let b = DVector::from_vec(b);
+        assert!((&j * &v - &b).norm() < 1e-12);
+        // Minimum norm: v = Jᵀ (J Jᵀ)⁻¹ b.
+        let expected = j.transpose() * (&j * j.transpose()).try_inverse().unwrap() * &b;
+        assert!((v - expected).norm() < 1e-12);
+        assert_eq!(hls.ranks(), &[4]);
+    }
+
+    #[test]
+    fn lower_level_acts_in_the_null_space_of_the_higher_one() {
+        let mut rng = ChaCha8Rng::seed_from_u64(2);
+        let nv = 6;
+        let j0 = random_matrix(&mut rng, 3, nv);
+        let j1 = random_matrix(&mut rng, 5, nv); // over-determined in the remaining 3 dims
+        let b0 = DVector::from_fn(3, |_, _| rng.random_range(-1.0..1.0));
+        let b1 = DVector::from_fn(5, |_, _| rng.random_range(-1.0..1.0));
+        let mut j = DMatrix::zeros(8, nv);
+        j.rows_mut(0, 3).copy_from(&j0);
+        j.rows_mut(3, 5).copy_from(&j1);
+        let mut b = DVector::zeros(8);
+        b.rows_mut(0, 3).copy_from(&b0);
+        b.rows_mut(3, 5).copy_from(&b1);
+        let mut hls = HierarchicalLeastSquares::new(nv, &[3, 5]);
+        let mut v = vec![0.0; nv];
+        hls.solve(
+            &j,
+            b.as_slice(),
+            &[false; 6],
+            &RankSettings::default(),
+            &mut v,
+        );
+        let v = DVector::from_vec(v);
+        assert!((&j0 * &v - &b0).norm() < 1e-12, "level 0 exact");
+        // Reference: null-space basis of J0 from its SVD; least squares of J1 in it.
+        let svd = j0.clone().svd(true, true);
+        let vt = svd.v_t.unwrap();
+        let v0 = j0.transpose() * (&j0 * j0.transpose()).try_inverse().unwrap() * &b0;
+        // Projector onto the null space of J0.
+        let p = DMatrix::identity(nv, nv) - vt.transpose() * &vt;
+        let a = &j1 * &p;
+        let rhs = &b1 - &j1 * &v0;
+        let w = a.clone().svd(true, true).solve(&rhs, 1e-12).unwrap();
+        let expected = &v0 + &p * &w;
+        assert!((&v - &expected).norm() < 1e-10, "{v} vs {expected}");
+    }
+
+    #[test]
+    fn rank_deficient_level_drops_redundant_rows() {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let nv = 5;
+        let a = random_matrix(&mut rng, 2, nv);
+        // Rows: a0, a1, a0 + a1 (redundant), consistent targets.
+        let mut j = DMatrix::zeros(3, nv);
+        j.row_mut(0).copy_from(&a.row(0));
+        j.row_mut(1).copy_from(&a.row(1));
+        let sum = a.row(0) + a.row(1);
+        j.row_mut(2).copy_from(&sum);
+        let b = [0.3, -0.2, 0.1];
+        let mut hls = HierarchicalLeastSquares::new(nv, &[3]);
+        let mut v = vec![0.0; nv];
+        hls.solve(&j, &b, &[false; 5], &RankSettings::default(), &mut v);
+        assert_eq!(hls.ranks(), &[2]);
+        let r = &j * DVector::from_vec(v) - DVector::from_row_slice(&b);
+        assert!(r.norm() < 1e-12);
+    }
+
+    #[test]
+    fn frozen_coordinates_stay_at_zero() {
+        let mut rng = ChaCha8Rng::seed_from_u64(4);
+        let nv = 6;
+        let j = random_matrix(&mut rng, 3, nv);
+        let b = [1.0, 2.0, -1.0];
+        let frozen = [false, true, false, false, true, false];
+        let mut hls = HierarchicalLeastSquares::new(nv, &[3]);
+        let mut v = vec![0.0; nv];
+        hls.solve(&j, &b, &frozen, &RankSettings::default(), &mut v);
+        assert_eq!(v[1], 0.0);
+        assert_eq!(v[4], 0.0);
+        let r = &j * DVector::from_vec(v) - DVector::from_row_slice(&b);
+        assert!(r.norm() < 1e-12);
+    }
+
+    #[test]
+    fn damping_shrinks_the_step_toward_the_exact_one() {
+        let j = DMatrix::from_row_slice(1, 2, &[1e-3, 0.0]);
+        let b = [1.0];
+        let mut hls = HierarchicalLeastSquares::new(2, &[1]);
+        let mut v = vec![0.0; 2];
+        let exact = RankSettings::default();
+        hls.solve(&j, &b, &[false; 2], &exact, &mut v);
+        assert!((v[0] - 1e3).abs() < 1e-9);
+        let damped = RankSettings {
+            damping: 1e-6,
+            ..exact
+        };
+        hls.solve(&j, &b, &[false; 2], &damped, &mut v);
+        // v = a b / (a² + λ) = 1e-3 / 2e-6 = 500.
+        assert!((v[0] - 500.0).abs() < 1e-6, "{}", v[0]);
+    }
+
+    #[test]
+    fn empty_and_zero_levels_are_skipped() {
+        let j = DMatrix::from_row_slice(3, 2, &[0.0, 0.0, 0.0, 0.0, 2.0, 0.0]);
+        let b = [1.0, 1.0, 4.0];
+        let mut hls = HierarchicalLeastSquares::new(2, &[0, 2, 1]);
+        let mut v = vec![0.0; 2];
+        hls.solve(&j, &b, &[false; 2], &RankSettings::default(), &mut v);
+        assert_eq!(hls.ranks(), &[0, 0, 1]);
+        assert!((v[0] - 2.0).abs() < 1e-15 && v[1] == 0.0);
+    }
+}
