@@ -1,0 +1,157 @@
+//! [`enumerate_grasps`]: the grasp vectors reachable from `free`, one grasp at a time.
+//!
+//! Breadth-first from `free`: from every kept vector, for every gripper holding nothing
+//! (in gripper order) and every handle nobody holds (in handle order), the vector with that
+//! grasp added is judged by the [`RuleSet`]; allowed vectors are kept (once) and the grasp
+//! edge recorded, refused ones are recorded with their verdict and not expanded. A handle is
+//! therefore never held by two grippers, and every kept vector is reachable from `free`
+//! through kept vectors.
+
+use std::collections::HashMap;
+
+use super::{FactoryError, RuleSet, Verdict, NO_HANDLE};
+
+/// A grasp edge: vector `to` is vector `from` plus `gripper` holding `handle`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct GraspEdge {
+    /// Index of the smaller vector in [`GraspEnumeration`].
+    pub from: u32,
+    /// Index of the larger vector.
+    pub to: u32,
+    /// The gripper that grasps.
+    pub gripper: u16,
+    /// The handle it grasps.
+    pub handle: u16,
+}
+
+/// The kept grasp vectors, the grasp edges between them and the refused vectors.
+#[derive(Clone, Debug)]
+pub struct GraspEnumeration {
+    grippers: usize,
+    vectors: Vec<u16>,
+    verdicts: Vec<Verdict>,
+    /// Grasp edges, in discovery order.
+    pub edges: Vec<GraspEdge>,
+    refused_vectors: Vec<u16>,
+    refused_verdicts: Vec<Verdict>,
+}
+
+impl GraspEnumeration {
+    /// Number of kept vectors (index 0 is `free`).
+    pub fn len(&self) -> usize {
+        self.verdicts.len()
+    }
+
+    /// Whether no vector is kept (never: `free` is always kept).
+    pub fn is_empty(&self) -> bool {
+        self.verdicts.is_empty()
+    }
+
+    /// Number of grippers (the length of a vector).
+    pub fn gripper_count(&self) -> usize {
+        self.grippers
+    }
+
+    /// Kept vector `i`.
+    #[inline]
+    pub fn vector(&self, i: usize) -> &[u16] {
+        &self.vectors[i * self.grippers..(i + 1) * self.grippers]
+    }
+
+    /// The verdict that kept vector `i`.
+    pub fn verdict(&self, i: usize) -> Verdict {
+        self.verdicts[i]
+    }
+
+    /// Refused vectors with their verdicts, in discovery order.
+    pub fn refused(&self) -> impl Iterator<Item = (&[u16], Verdict)> {
+        self.refused_verdicts.iter().enumerate().map(|(i, v)| {
+            (
+                &self.refused_vectors[i * self.grippers..(i + 1) * self.grippers],
+                *v,
+            )
+        })
+    }
+
+    /// Number of refused vectors.
+    pub fn refused_count(&self) -> usize {
+        self.refused_verdicts.len()
+    }
+}
+
+/// Enumerates the grasp vectors of `handles` handles and `grippers` grippers allowed by
+/// `rules` and reachable from `free`.
+pub fn enumerate_grasps(
+    grippers: usize,
+    handles: usize,
+    rules: &RuleSet,
+) -> Result<GraspEnumeration, FactoryError> {
+    let free = vec![NO_HANDLE; grippers];
+    let free_verdict = rules.judge(&free);
+    if !free_verdict.allowed() {
+        return Err(FactoryError::FreeRefused);
+    }
+    let mut out = GraspEnumeration {
+        grippers,
+        vectors: free.clone(),
+        verdicts: vec![free_verdict],
+        edges: Vec::new(),
+        refused_vectors: Vec::new(),
+        refused_verdicts: Vec::new(),
+    };
+    // Vector -> Some(kept index) / None (refused).
+    let mut seen: HashMap<Box<[u16]>, Option<u32>> = HashMap::new();
+    let _ = seen.insert(free.into_boxed_slice(), Some(0));
+    let mut held = vec![false; handles];
+    let mut next = vec![NO_HANDLE; grippers];
+    let mut cursor = 0usize;
+    while cursor < out.verdicts.len() {
+        next.copy_from_slice(out.vector(cursor));
+        held.fill(false);
+        for &h in &next {
+            if h != NO_HANDLE {
+                held[h as usize] = true;
+            }
+        }
+        for g in 0..grippers {
+            if next[g] != NO_HANDLE {
+                continue;
+            }
+            for h in 0..handles {
+                if held[h] {
+                    continue;
+                }
+                next[g] = h as u16;
+                let to = match seen.get(next.as_slice()) {
+                    Some(known) => *known,
+                    None => {
+                        let verdict = rules.judge(&next);
+                        let index = if verdict.allowed() {
+                            let index = out.verdicts.len() as u32;
+                            out.vectors.extend_from_slice(&next);
+                            out.verdicts.push(verdict);
+                            Some(index)
+                        } else {
+                            out.refused_vectors.extend_from_slice(&next);
+                            out.refused_verdicts.push(verdict);
+                            None
+                        };
+                        let _ = seen.insert(next.clone().into_boxed_slice(), index);
+                        index
+                    }
+                };
+                if let Some(to) = to {
+                    out.edges.push(GraspEdge {
+                        from: cursor as u32,
+                        to,
+                        gripper: g as u16,
+                        handle: h as u16,
+                    });
+                }
+            }
+            next[g] = NO_HANDLE;
+        }
+        cursor += 1;
+    }
+    Ok(out)
+}
