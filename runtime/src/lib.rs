@@ -20,4 +20,7 @@ pub mod geometry;
 pub mod control;
 pub mod artifact;
 pub mod graph;
+pub mod constraints;
 pub mod solver;
+pub mod planner;
+pub mod exec;

@@ -1,0 +1,100 @@
+//! [`ExecError`]: what can go wrong while setting up or running an execution.
+//!
+//! Conventions: lengths in metres, angles in radians, times in seconds; every variant names
+//! the item concerned so the message stands on its own.
+
+use std::path::PathBuf;
+
+/// Errors of the execution layer (simulation set-up, fault parsing, supervision, outputs).
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum ExecError {
+    /// An `--inject` fault string could not be parsed.
+    #[error("cannot parse fault `{text}`: {reason} (expected one of calibration:<m>, noise:<m>, bias:<m>, slip:<segment>, miss-grasp:<segment>)")]
+    FaultSyntax {
+        /// The string given.
+        text: String,
+        /// What is wrong with it.
+        reason: &'static str,
+    },
+    /// A frame the scene needs is not in the kinematic model.
+    #[error("frame `{frame}` (needed by {needed_by}) is not in the kinematic model")]
+    UnknownFrame {
+        /// The qualified frame name.
+        frame: String,
+        /// Which scene item needs it.
+        needed_by: String,
+    },
+    /// A body of the scene is not a free-flyer where one is required.
+    #[error("body `{body}` must have a free-flyer root joint to be {role}")]
+    NotFreeFlyer {
+        /// The body name.
+        body: String,
+        /// `"an object"`, `"an estimated environment"`.
+        role: &'static str,
+    },
+    /// A configuration has the wrong number of coordinates.
+    #[error("{what} has {got} coordinates, expected {expected}")]
+    DimensionMismatch {
+        /// What was given.
+        what: &'static str,
+        /// Its length.
+        got: usize,
+        /// The expected length.
+        expected: usize,
+    },
+    /// A contact polygon is degenerate (fewer than 3 points or zero normal).
+    #[error("contact polygon `{contact}` is degenerate: {reason}")]
+    DegeneratePolygon {
+        /// The contact name.
+        contact: String,
+        /// Why.
+        reason: &'static str,
+    },
+    /// A controller named by a plan segment does not exist.
+    #[error("no controller `{controller}` for segment {segment}")]
+    UnknownController {
+        /// Controller name.
+        controller: String,
+        /// Segment index in the plan.
+        segment: usize,
+    },
+    /// A state named by a plan or estimate does not exist.
+    #[error("no state `{state}` in the constraint graph")]
+    UnknownState {
+        /// State name.
+        state: String,
+    },
+    /// The estimator found no state of the graph matching the measured world.
+    #[error("no state of the graph matches the measured world: {reason}")]
+    NoMatchingState {
+        /// Why (which object is neither held nor resting).
+        reason: String,
+    },
+    /// An output file could not be written.
+    #[error("cannot write `{path}`: {source}")]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The cause.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The MCAP writer failed.
+    #[error("cannot write MCAP log `{path}`: {message}")]
+    Mcap {
+        /// The file.
+        path: PathBuf,
+        /// The mcap crate's message.
+        message: String,
+    },
+    /// JSON serialisation failed.
+    #[error("cannot serialise {what} to JSON: {source}")]
+    Json {
+        /// What was serialised.
+        what: &'static str,
+        /// The cause.
+        #[source]
+        source: serde_json::Error,
+    },
+}

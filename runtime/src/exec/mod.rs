@@ -1,0 +1,33 @@
+//! Execution: the simulated world, state estimation, the supervisor that maps a plan to a
+//! sequence of controllers, and the run's output writers.
+//!
+//! The layers below are reached through small traits ([`KinematicsPort`], planner,
+//! controller and projector ports) so this layer can be tested with hand-written mechanisms
+//! and wired to the real model, planner and controllers by adapters.
+//!
+//! Conventions: SI units (m, rad, s, N), quaternions (x, y, z, w), placements `X_AB`
+//! (frame B in frame A), frames named `<owner>/<name>`, simulated time in seconds from the
+//! start of the run, the control period 1 ms unless configured otherwise.
+
+mod config_layout;
+mod contact_polygon;
+mod error;
+mod fault;
+mod kinematics_port;
+mod scene;
+mod sim_world;
+
+pub use config_layout::{ConfigLayout, JointSlot};
+pub use contact_polygon::{rotation_between, settle, ContactPolygon, SettleTolerances, Settlement};
+pub use error::ExecError;
+pub use fault::{Fault, FaultSet};
+pub use kinematics_port::{
+    free_flyer_pose, set_free_flyer_pose, BodyRoot, KinematicsPort, ScalarJoint,
+};
+pub use scene::{
+    grasp_error, FrameRef, Scene, SceneFixture, SceneGripper, SceneHandle, SceneObject,
+    SceneSupport,
+};
+pub use sim_world::{
+    GripperCommand, ObjectStatus, SimWorld, WorldEvent, WorldEventKind, WorldSettings,
+};

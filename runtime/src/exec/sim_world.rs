@@ -1,0 +1,621 @@
+//! [`SimWorld`]: the kinematic simulation the supervisor executes in.
+//!
+//! The robot follows the commanded joint velocities exactly (kinematic simulation,
+//! integrated on the configuration manifold, free-flyers included, at `dt`, 1 kHz by
+//! default). Objects are not actuated: an object is attached to a gripper when the gripper
+//! closes on one of its handles with the gripper frame within tolerance of the handle frame
+//! (that is the contact event a gripper-close task waits for), follows it rigidly while held,
+//! and when released settles onto the support polygon below it (snapped flat within
+//! [`SettleTolerances`]) or falls to the floor.
+//!
+//! A gripper's closure is a number in [0, 1] (0 open, 1 closed) moved by a
+//! [`GripperCommand`]; finger joints, when the gripper has some, follow it linearly from
+//! their lower (open) to their upper (closed) limit. Closing on a handle stops the fingers
+//! at `contact_closure`; further closing squeezes, and the grip force grows with the squeeze
+//! up to `max_force_n`.
+//!
+//! Faults ([`FaultSet`]): a calibration offset makes every gripper's true frame
+//! `X_WG_true = X_WG_model(q) · C_g` with `C_g` a seeded translation of the given norm;
+//! `slip:<k>` drops whatever is held halfway through executed segment k; `miss-grasp:<k>`
+//! makes the fingers close on nothing during segment k.
+//!
+//! Conventions: SI units; poses `X_WF`; quaternions (x, y, z, w); time in seconds.
+
+use nalgebra::{DVector, Vector3};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::{
+    grasp_error, set_free_flyer_pose, settle, ContactPolygon, ExecError, FaultSet, KinematicsPort,
+    Scene, SettleTolerances,
+};
+use crate::math::Se3;
+
+/// What a gripper's fingers are told to do.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum GripperCommand {
+    /// Keep the closure.
+    Hold,
+    /// Close at `speed` (closure units per second).
+    Close {
+        /// Closure rate (1/s).
+        speed: f64,
+    },
+    /// Open at `speed` (closure units per second).
+    Open {
+        /// Opening rate (1/s).
+        speed: f64,
+    },
+}
+
+/// Parameters of the simulation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WorldSettings {
+    /// Integration step (s).
+    pub dt_s: f64,
+    /// Largest gripper-handle position error for a grasp to take (m).
+    pub grasp_position_tolerance_m: f64,
+    /// Largest gripper-handle rotation error for a grasp to take (rad).
+    pub grasp_rotation_tolerance_rad: f64,
+    /// Closure at which the fingers touch a handle.
+    pub contact_closure: f64,
+    /// Grip force per unit of squeeze (N).
+    pub stiffness_n: f64,
+    /// Largest grip force (N).
+    pub max_force_n: f64,
+    /// Settling tolerances of released objects.
+    pub settle: SettleTolerances,
+    /// Height of the floor a falling object ends on (m).
+    pub floor_z_m: f64,
+}
+
+impl Default for WorldSettings {
+    fn default() -> Self {
+        WorldSettings {
+            dt_s: 1e-3,
+            grasp_position_tolerance_m: 0.01,
+            grasp_rotation_tolerance_rad: 0.1,
+            contact_closure: 0.6,
+            stiffness_n: 400.0,
+            max_force_n: 40.0,
+            settle: SettleTolerances::default(),
+            floor_z_m: 0.0,
+        }
+    }
+}
+
+/// Where an object is.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum ObjectStatus {
+    /// Resting on support `support` with face `face`.
+    Resting {
+        /// Support index in [`Scene::supports`].
+        support: usize,
+        /// Face index in the object's faces.
+        face: usize,
+    },
+    /// Held by gripper `gripper` (index in [`Scene::grippers`]), following it.
+    Held {
+        /// Gripper index.
+        gripper: usize,
+    },
+    /// Fell to the floor.
+    Fallen,
+    /// Neither held nor on a support, and not falling (an object with no face).
+    Floating,
+}
+
+/// Something that happened in the world.
+#[derive(Clone, Debug, PartialEq)]
+pub enum WorldEventKind {
+    /// A gripper closed on a handle.
+    Grasped {
+        /// Gripper name.
+        gripper: String,
+        /// Handle name.
+        handle: String,
+    },
+    /// A gripper opened and let go of a handle.
+    Released {
+        /// Gripper name.
+        gripper: String,
+        /// Handle name.
+        handle: String,
+    },
+    /// An object slipped out of a hand (fault).
+    Slipped {
+        /// Object name.
+        object: String,
+        /// Gripper name.
+        gripper: String,
+    },
+    /// A gripper closed completely on nothing.
+    ClosedOnNothing {
+        /// Gripper name.
+        gripper: String,
+    },
+    /// A released object settled on a support.
+    Settled {
+        /// Object name.
+        object: String,
+        /// Support name.
+        support: String,
+        /// Drop (m).
+        drop_m: f64,
+    },
+    /// A released object fell to the floor.
+    Fell {
+        /// Object name.
+        object: String,
+    },
+}
+
+/// A timestamped world event.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WorldEvent {
+    /// Simulated time (s).
+    pub t_s: f64,
+    /// What happened.
+    pub kind: WorldEventKind,
+}
+
+#[derive(Clone, Debug)]
+struct GripperSim {
+    closure: f64,
+    squeeze: f64,
+    holding: Option<usize>,
+    closed_on_nothing: bool,
+}
+
+#[derive(Clone, Debug)]
+struct ObjectSim {
+    status: ObjectStatus,
+    /// Pose of the object in the true frame of the gripper holding it.
+    x_go: Se3,
+}
+
+/// The simulated world: the true configuration and contact state.
+pub struct SimWorld {
+    kin: Box<dyn KinematicsPort>,
+    scene: Scene,
+    settings: WorldSettings,
+    faults: FaultSet,
+    q: DVector<f64>,
+    q_next: DVector<f64>,
+    dv: DVector<f64>,
+    passive_v: Vec<usize>,
+    t: f64,
+    calibration: Vec<Se3>,
+    grippers: Vec<GripperSim>,
+    objects: Vec<ObjectSim>,
+    supports: Vec<ContactPolygon>,
+    segment: Option<(usize, f64, f64)>,
+    slipped: bool,
+    events: Vec<WorldEvent>,
+}
+
+impl SimWorld {
+    /// A world at configuration `q0`; objects are settled onto the support under them (or
+    /// fall). `seed` draws the calibration offsets.
+    pub fn new(
+        kin: Box<dyn KinematicsPort>,
+        scene: Scene,
+        q0: &[f64],
+        settings: WorldSettings,
+        faults: FaultSet,
+        seed: u64,
+    ) -> Result<SimWorld, ExecError> {
+        let nq = kin.layout().nq();
+        let nv = kin.layout().nv();
+        if q0.len() != nq {
+            return Err(ExecError::DimensionMismatch {
+                what: "initial configuration",
+                got: q0.len(),
+                expected: nq,
+            });
+        }
+        let mut rng = ChaCha8Rng::seed_from_u64(seed ^ 0xca11_b2a7);
+        let offset = faults.calibration_m();
+        let calibration = scene
+            .grippers
+            .iter()
+            .map(|_| Se3::from_translation(random_unit(&mut rng) * offset))
+            .collect();
+        let mut passive_v = Vec::new();
+        for idx_q in scene
+            .objects
+            .iter()
+            .map(|o| o.idx_q)
+            .chain(scene.fixtures.iter().map(|f| f.idx_q))
+        {
+            if let Some(slot) = kin.layout().slot_at_q(idx_q) {
+                passive_v.extend(slot.idx_v..slot.idx_v + slot.space.nv());
+            }
+        }
+        let grippers = scene
+            .grippers
+            .iter()
+            .map(|_| GripperSim {
+                closure: 0.0,
+                squeeze: 0.0,
+                holding: None,
+                closed_on_nothing: false,
+            })
+            .collect();
+        let objects = scene
+            .objects
+            .iter()
+            .map(|_| ObjectSim {
+                status: ObjectStatus::Floating,
+                x_go: Se3::identity(),
+            })
+            .collect();
+        let mut world = SimWorld {
+            kin,
+            scene,
+            settings,
+            faults,
+            q: DVector::from_column_slice(q0),
+            q_next: DVector::zeros(nq),
+            dv: DVector::zeros(nv),
+            passive_v,
+            t: 0.0,
+            calibration,
+            grippers,
+            objects,
+            supports: Vec::new(),
+            segment: None,
+            slipped: false,
+            events: Vec::new(),
+        };
+        world.write_fingers();
+        for oi in 0..world.objects.len() {
+            world.settle_object(oi);
+        }
+        world.events.clear();
+        Ok(world)
+    }
+
+    /// The scene.
+    pub fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
+    /// The settings.
+    pub fn settings(&self) -> &WorldSettings {
+        &self.settings
+    }
+
+    /// The faults.
+    pub fn faults(&self) -> &FaultSet {
+        &self.faults
+    }
+
+    /// Simulated time (s).
+    pub fn time(&self) -> f64 {
+        self.t
+    }
+
+    /// The true configuration.
+    pub fn q(&self) -> &DVector<f64> {
+        &self.q
+    }
+
+    /// The kinematics the world runs on (the true robot).
+    pub fn kinematics(&mut self) -> &mut dyn KinematicsPort {
+        self.kin.as_mut()
+    }
+
+    /// The events so far.
+    pub fn events(&self) -> &[WorldEvent] {
+        &self.events
+    }
+
+    /// The status of object `oi`.
+    pub fn object_status(&self, oi: usize) -> ObjectStatus {
+        self.objects[oi].status
+    }
+
+    /// The true pose of object `oi`, `X_WO`.
+    pub fn object_pose(&self, oi: usize) -> Se3 {
+        self.scene.objects[oi].pose(self.q.as_slice())
+    }
+
+    /// The true pose of fixture `fi` (an environment free-flyer).
+    pub fn fixture_pose(&self, fi: usize) -> Se3 {
+        let f = &self.scene.fixtures[fi];
+        super::free_flyer_pose(self.q.as_slice(), f.idx_q, &f.base)
+    }
+
+    /// The calibration offset of gripper `gi`: `X_WG_true = X_WG_model · C_g`.
+    pub fn calibration_offset(&self, gi: usize) -> Se3 {
+        self.calibration[gi]
+    }
+
+    /// The true pose of gripper `gi`'s frame.
+    pub fn gripper_pose(&mut self, gi: usize) -> Se3 {
+        let g = &self.scene.grippers[gi];
+        g.frame.placement(self.kin.as_mut(), self.q.as_slice()) * self.calibration[gi]
+    }
+
+    /// Gripper `gi`'s closure in [0, 1].
+    pub fn gripper_closure(&self, gi: usize) -> f64 {
+        self.grippers[gi].closure
+    }
+
+    /// Gripper `gi`'s grip force (N): what its force sensor reads.
+    pub fn gripper_force(&self, gi: usize) -> f64 {
+        let g = &self.grippers[gi];
+        if g.holding.is_some() {
+            (self.settings.stiffness_n * g.squeeze).min(self.settings.max_force_n)
+        } else {
+            0.0
+        }
+    }
+
+    /// The handle gripper `gi` holds, if any.
+    pub fn held_handle(&self, gi: usize) -> Option<usize> {
+        self.grippers[gi].holding
+    }
+
+    /// Tells the world that executed segment `index` starts now and lasts about
+    /// `duration_s` (used to time segment faults).
+    pub fn begin_segment(&mut self, index: usize, duration_s: f64) {
+        self.segment = Some((index, self.t, duration_s.max(2.0 * self.settings.dt_s)));
+        self.slipped = false;
+    }
+
+    /// Advances by one step: robot velocity `v` (length nv, tangent coordinates; the
+    /// objects' and fixtures' entries are ignored) and one command per gripper.
+    pub fn step(&mut self, v: &[f64], commands: &[GripperCommand]) {
+        let dt = self.settings.dt_s;
+        for (d, x) in self.dv.iter_mut().zip(v) {
+            *d = x * dt;
+        }
+        for &i in &self.passive_v {
+            self.dv[i] = 0.0;
+        }
+        self.kin.layout().integrate(
+            self.q.as_slice(),
+            self.dv.as_slice(),
+            self.q_next.as_mut_slice(),
+        );
+        std::mem::swap(&mut self.q, &mut self.q_next);
+        self.t += dt;
+        for gi in 0..self.grippers.len() {
+            let command = commands.get(gi).copied().unwrap_or(GripperCommand::Hold);
+            self.step_gripper(gi, command);
+        }
+        self.maybe_slip();
+        self.write_fingers();
+        self.follow_grippers();
+    }
+
+    fn segment_index(&self) -> Option<usize> {
+        self.segment.map(|s| s.0)
+    }
+
+    fn step_gripper(&mut self, gi: usize, command: GripperCommand) {
+        let dt = self.settings.dt_s;
+        let contact = self.settings.contact_closure;
+        match command {
+            GripperCommand::Hold => {}
+            GripperCommand::Close { speed } => {
+                let step = speed.abs() * dt;
+                if self.grippers[gi].holding.is_some() {
+                    self.grippers[gi].squeeze = (self.grippers[gi].squeeze + step).min(1.0);
+                    return;
+                }
+                let before = self.grippers[gi].closure;
+                let after = (before + step).min(1.0);
+                if before < contact && after >= contact {
+                    if let Some(hi) = self.handle_in_reach(gi) {
+                        self.grasp(gi, hi);
+                        self.grippers[gi].closure = contact;
+                        return;
+                    }
+                }
+                self.grippers[gi].closure = after;
+                if after >= 1.0 && !self.grippers[gi].closed_on_nothing {
+                    self.grippers[gi].closed_on_nothing = true;
+                    self.push(WorldEventKind::ClosedOnNothing {
+                        gripper: self.scene.grippers[gi].name.clone(),
+                    });
+                }
+            }
+            GripperCommand::Open { speed } => {
+                let mut step = speed.abs() * dt;
+                let g = &mut self.grippers[gi];
+                g.closed_on_nothing = false;
+                if g.holding.is_some() {
+                    let used = step.min(g.squeeze);
+                    g.squeeze -= used;
+                    step -= used;
+                    if step <= 0.0 {
+                        return;
+                    }
+                    g.closure -= step;
+                    self.release(gi, false);
+                } else {
+                    g.closure = (g.closure - step).max(0.0);
+                }
+            }
+        }
+    }
+
+    /// The handle (not already held by this gripper) whose frame is within tolerance of
+    /// gripper `gi`'s true frame.
+    fn handle_in_reach(&mut self, gi: usize) -> Option<usize> {
+        if self
+            .segment_index()
+            .is_some_and(|k| self.faults.misses_grasp_at(k))
+        {
+            return None;
+        }
+        let x_wg = self.gripper_pose(gi);
+        let mut best: Option<(usize, f64)> = None;
+        for (hi, h) in self.scene.handles.iter().enumerate() {
+            if self.objects[h.object].status == ObjectStatus::Fallen {
+                continue;
+            }
+            if self.grippers.iter().any(|g| g.holding == Some(hi)) {
+                continue;
+            }
+            let x_wh = self.scene.objects[h.object].pose(self.q.as_slice()) * h.x_oh;
+            let (p, r) = grasp_error(&x_wg, &x_wh, &h.mask);
+            if p <= self.settings.grasp_position_tolerance_m
+                && r <= self.settings.grasp_rotation_tolerance_rad
+                && best.is_none_or(|(_, e)| p < e)
+            {
+                best = Some((hi, p));
+            }
+        }
+        best.map(|b| b.0)
+    }
+
+    fn grasp(&mut self, gi: usize, hi: usize) {
+        let oi = self.scene.handles[hi].object;
+        self.grippers[gi].holding = Some(hi);
+        self.grippers[gi].squeeze = 0.0;
+        if !matches!(self.objects[oi].status, ObjectStatus::Held { .. }) {
+            let x_wg = self.gripper_pose(gi);
+            let x_wo = self.object_pose(oi);
+            self.objects[oi].status = ObjectStatus::Held { gripper: gi };
+            self.objects[oi].x_go = x_wg.inverse_mul(&x_wo);
+        }
+        self.push(WorldEventKind::Grasped {
+            gripper: self.scene.grippers[gi].name.clone(),
+            handle: self.scene.handles[hi].name.clone(),
+        });
+    }
+
+    /// Lets go of what gripper `gi` holds (`slipped`: without opening).
+    fn release(&mut self, gi: usize, slipped: bool) {
+        let Some(hi) = self.grippers[gi].holding.take() else {
+            return;
+        };
+        self.grippers[gi].squeeze = 0.0;
+        let oi = self.scene.handles[hi].object;
+        let kind = if slipped {
+            WorldEventKind::Slipped {
+                object: self.scene.objects[oi].name.clone(),
+                gripper: self.scene.grippers[gi].name.clone(),
+            }
+        } else {
+            WorldEventKind::Released {
+                gripper: self.scene.grippers[gi].name.clone(),
+                handle: self.scene.handles[hi].name.clone(),
+            }
+        };
+        self.push(kind);
+        if self.objects[oi].status != (ObjectStatus::Held { gripper: gi }) {
+            return;
+        }
+        // Another gripper still holding the object takes it over.
+        let other = (0..self.grippers.len()).find(|&g| {
+            self.grippers[g]
+                .holding
+                .is_some_and(|h| self.scene.handles[h].object == oi)
+        });
+        match other {
+            Some(g2) => {
+                let x_wg = self.gripper_pose(g2);
+                let x_wo = self.object_pose(oi);
+                self.objects[oi].status = ObjectStatus::Held { gripper: g2 };
+                self.objects[oi].x_go = x_wg.inverse_mul(&x_wo);
+            }
+            None => self.settle_object(oi),
+        }
+    }
+
+    fn maybe_slip(&mut self) {
+        let Some((k, start, duration)) = self.segment else {
+            return;
+        };
+        if self.slipped || !self.faults.slips_at(k) || self.t - start < 0.5 * duration {
+            return;
+        }
+        self.slipped = true;
+        for gi in 0..self.grippers.len() {
+            if self.grippers[gi].holding.is_some() {
+                self.release(gi, true);
+            }
+        }
+    }
+
+    fn settle_object(&mut self, oi: usize) {
+        let x_wo = self.object_pose(oi);
+        let mut supports = std::mem::take(&mut self.supports);
+        self.scene
+            .world_supports(self.kin.as_mut(), self.q.as_slice(), &mut supports);
+        let faces = &self.scene.objects[oi].faces;
+        let result = settle(&x_wo, faces, &supports, &self.settings.settle);
+        self.supports = supports;
+        let obj = &self.scene.objects[oi];
+        match result {
+            Some(s) => {
+                set_free_flyer_pose(self.q.as_mut_slice(), obj.idx_q, &obj.base, &s.pose);
+                self.objects[oi].status = ObjectStatus::Resting {
+                    support: s.support,
+                    face: s.face,
+                };
+                let kind = WorldEventKind::Settled {
+                    object: obj.name.clone(),
+                    support: self.scene.supports[s.support].name.clone(),
+                    drop_m: s.drop_m,
+                };
+                self.push(kind);
+            }
+            None if obj.faces.is_empty() => {
+                self.objects[oi].status = ObjectStatus::Floating;
+            }
+            None => {
+                let mut fallen = x_wo;
+                fallen.translation.z = self.settings.floor_z_m;
+                set_free_flyer_pose(self.q.as_mut_slice(), obj.idx_q, &obj.base, &fallen);
+                self.objects[oi].status = ObjectStatus::Fallen;
+                let kind = WorldEventKind::Fell {
+                    object: obj.name.clone(),
+                };
+                self.push(kind);
+            }
+        }
+    }
+
+    fn follow_grippers(&mut self) {
+        for oi in 0..self.objects.len() {
+            if let ObjectStatus::Held { gripper } = self.objects[oi].status {
+                let x_wo = self.gripper_pose(gripper) * self.objects[oi].x_go;
+                let obj = &self.scene.objects[oi];
+                set_free_flyer_pose(self.q.as_mut_slice(), obj.idx_q, &obj.base, &x_wo);
+            }
+        }
+    }
+
+    fn write_fingers(&mut self) {
+        for (g, sim) in self.scene.grippers.iter().zip(&self.grippers) {
+            for f in &g.fingers {
+                self.q[f.idx_q] = f.lower + sim.closure * (f.upper - f.lower);
+            }
+        }
+    }
+
+    fn push(&mut self, kind: WorldEventKind) {
+        self.events.push(WorldEvent { t_s: self.t, kind });
+    }
+}
+
+/// A uniformly distributed unit vector.
+pub(crate) fn random_unit(rng: &mut ChaCha8Rng) -> Vector3<f64> {
+    loop {
+        let v = Vector3::new(
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+        );
+        let n = v.norm();
+        if n > 1e-3 && n <= 1.0 {
+            return v / n;
+        }
+    }
+}
