@@ -1,0 +1,57 @@
+//! [`PlanFailure`]: why [`super::plan`] returned no plan.
+
+use super::Diagnostics;
+
+/// Errors of planning.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum PlanFailure {
+    /// The search ended without a path; the diagnostics say what was tried.
+    #[error("no plan found ({reason}); {failing} transitions never succeeded", reason = diagnostics.stop_reason.map_or_else(|| "stopped".to_owned(), |r| r.to_string()), failing = diagnostics.failing_transitions().count())]
+    NotFound {
+        /// The planner's report.
+        diagnostics: Box<Diagnostics>,
+    },
+    /// A configuration has the wrong size.
+    #[error("the {what} configuration has {found} coordinates, the model has nq = {expected}")]
+    ConfigurationLength {
+        /// `"initial"` or `"goal"`.
+        what: &'static str,
+        /// The model's nq.
+        expected: usize,
+        /// The given size.
+        found: usize,
+    },
+    /// A configuration lies in no state of the graph.
+    #[error("the {what} configuration satisfies the constraints of no state of the graph")]
+    NoState {
+        /// `"initial"` or `"goal"`.
+        what: &'static str,
+    },
+    /// A configuration is in collision.
+    #[error("the {what} configuration is in collision{}", pair.as_ref().map(|(a, b)| format!(" ({a} / {b})")).unwrap_or_default())]
+    InCollision {
+        /// `"initial"` or `"goal"`.
+        what: &'static str,
+        /// The colliding geometries, when known.
+        pair: Option<(String, String)>,
+    },
+    /// The goal names an unknown state.
+    #[error("the goal state `{name}` is not in the graph")]
+    UnknownState {
+        /// The name.
+        name: String,
+    },
+    /// The problem names an unknown joint or body.
+    #[error("the problem names `{name}`, which is no joint or free-flyer body of the model")]
+    UnknownJoint {
+        /// The name.
+        name: String,
+    },
+    /// The constraints of the artifact could not be built.
+    #[error("cannot build the constraints of the graph: {message}")]
+    Constraints {
+        /// The underlying error, rendered.
+        message: String,
+    },
+}

@@ -1,0 +1,443 @@
+//! [`manipulation_rrt`]: the Manipulation-RRT of the constraint graph (HPP's
+//! `ManipulationPlanner`, paper §IV).
+//!
+//! One iteration draws `q_rand` within the sampling bounds, then for each connected
+//! component: takes its node nearest to `q_rand` (linear scan with the configuration-space
+//! distance), draws one of the transitions leaving that node's state with probability
+//! proportional to its weight (weights `<= 0` are never drawn), projects `q_rand` onto the
+//! transition's target set through `q_near` (for a waypoint transition, each waypoint
+//! configuration in turn through the previous one), projects the straight path onto each
+//! (sub-)edge's leaf, validates it for collisions and keeps the valid prefix when it ends in
+//! the transition's target state. A new node is then connected to the nearest nodes of the
+//! other components through the transitions between their states (weight-0 loops
+//! included) when it lies on their leaf. The search stops when the initial configuration
+//! and a goal configuration are in one component, or when a budget is spent.
+//!
+//! Everything random comes from the caller's seeded [`ChaCha8Rng`]; the order of every
+//! loop is fixed, so one seed gives one roadmap.
+
+use std::time::Instant;
+
+use rand::Rng;
+use rand_chacha::ChaCha8Rng;
+
+use crate::graph::{StateId, TransitionId};
+
+use super::diagnostics::{DiagnosticsRecorder, Event};
+use super::roadmap::{Edge, Roadmap};
+use super::{
+    ConfigurationSpace, Diagnostics, Goal, LeafProjector, ManipulationPath, PathPiece, PlanGraph,
+    PlannerSettings, PlanningProblem, Polyline, SegmentValidator, SegmentValidity, StopReason,
+};
+
+/// Everything the planner needs of the system: configuration space, constraints and
+/// collision checking.
+pub trait PlanningContext: ConfigurationSpace + LeafProjector + SegmentValidator {}
+
+impl<T: ConfigurationSpace + LeafProjector + SegmentValidator> PlanningContext for T {}
+
+/// The result of a successful search.
+#[derive(Clone, Debug)]
+pub struct SearchResult {
+    /// The path found (not yet optimised).
+    pub path: ManipulationPath,
+    /// The report of the search.
+    pub diagnostics: Diagnostics,
+}
+
+/// Runs the Manipulation-RRT. On failure, returns the diagnostics (with their stop reason).
+pub fn manipulation_rrt<C: PlanningContext>(
+    ctx: &mut C,
+    graph: &PlanGraph,
+    problem: &PlanningProblem,
+    settings: &PlannerSettings,
+    rng: &mut ChaCha8Rng,
+) -> Result<SearchResult, Box<Diagnostics>> {
+    let start = Instant::now();
+    let mut search = Search {
+        ctx,
+        graph,
+        settings,
+        roadmap: Roadmap::default(),
+        recorder: DiagnosticsRecorder::default(),
+        goals: Vec::new(),
+        scratch: Polyline::new(problem.q_init.len()),
+    };
+    let init = search
+        .roadmap
+        .add_node(problem.q_init.clone(), problem.init_state);
+    search.add_goals(&problem.goal, rng);
+    let mut iterations = 0;
+    let mut reason = if search.goals.is_empty() {
+        StopReason::NoGoalConfiguration
+    } else {
+        StopReason::IterationBudget
+    };
+    if !search.goals.is_empty() {
+        for g in search.goals.clone() {
+            let _ = search.try_connect_nodes(init, g);
+        }
+        let nq = problem.q_init.len();
+        let mut q_rand = vec![0.0; nq];
+        'search: loop {
+            if search.solved(init).is_some() {
+                reason = StopReason::Solved;
+                break;
+            }
+            if iterations >= settings.max_iterations {
+                reason = StopReason::IterationBudget;
+                break;
+            }
+            if start.elapsed() >= settings.time_budget {
+                reason = StopReason::TimeBudget;
+                break;
+            }
+            iterations += 1;
+            search.ctx.random_configuration(rng, &mut q_rand);
+            for root in search.roadmap.component_roots() {
+                if search.roadmap.component(root) != root {
+                    continue; // merged during this iteration
+                }
+                let Some(near) = search.nearest_in_component(root, &q_rand) else {
+                    continue;
+                };
+                if let Some(new) = search.extend(near, &q_rand, rng) {
+                    search.connect_to_other_components(new);
+                    if search.solved(init).is_some() {
+                        reason = StopReason::Solved;
+                        break 'search;
+                    }
+                }
+            }
+        }
+    }
+    let path = match reason {
+        StopReason::Solved => search
+            .solved(init)
+            .and_then(|g| search.roadmap.extract_path(graph, init, g)),
+        _ => None,
+    };
+    let diagnostics = search.diagnostics(reason, iterations, start);
+    match path {
+        Some(path) => Ok(SearchResult { path, diagnostics }),
+        None => Err(Box::new(diagnostics)),
+    }
+}
+
+struct Search<'a, C> {
+    ctx: &'a mut C,
+    graph: &'a PlanGraph,
+    settings: &'a PlannerSettings,
+    roadmap: Roadmap,
+    recorder: DiagnosticsRecorder,
+    goals: Vec<usize>,
+    scratch: Polyline,
+}
+
+/// What an extension through one (sub-)edge gave.
+enum PieceOutcome {
+    /// The whole piece, ending at the target.
+    Complete(Polyline),
+    /// A valid prefix only.
+    Prefix(Polyline),
+    /// Nothing usable.
+    Failed,
+}
+
+impl<C: PlanningContext> Search<'_, C> {
+    fn record(&mut self, t: TransitionId, event: Event) {
+        let name = &self.graph.transition(t).name;
+        self.recorder.record(t.index(), name, event);
+    }
+
+    fn add_goals(&mut self, goal: &Goal, rng: &mut ChaCha8Rng) {
+        match goal {
+            Goal::Configuration { q, state } => {
+                if self.ctx.validate_configuration(q).is_ok() {
+                    let n = self.roadmap.add_node(q.clone(), *state);
+                    self.goals.push(n);
+                }
+            }
+            Goal::Partial { state, values } => {
+                let nq = self.ctx.nq();
+                let locked: Vec<usize> = values.iter().map(|&(i, _)| i).collect();
+                let mut q = vec![0.0; nq];
+                for _ in 0..self.settings.goal_sample_attempts {
+                    if self.goals.len() >= self.settings.goal_samples {
+                        break;
+                    }
+                    self.ctx.random_configuration(rng, &mut q);
+                    for &(i, v) in values {
+                        q[i] = v;
+                    }
+                    if !self.ctx.project_state(*state, &locked, &mut q) {
+                        continue;
+                    }
+                    if self.ctx.validate_configuration(&q).is_err() {
+                        continue;
+                    }
+                    let n = self.roadmap.add_node(q.clone(), *state);
+                    self.goals.push(n);
+                }
+            }
+        }
+    }
+
+    /// A goal node in the component of `init`.
+    fn solved(&self, init: usize) -> Option<usize> {
+        let c = self.roadmap.component(init);
+        self.goals
+            .iter()
+            .copied()
+            .find(|&g| self.roadmap.component(g) == c)
+    }
+
+    fn nearest_in_component(&self, root: usize, q: &[f64]) -> Option<usize> {
+        let mut best = None;
+        let mut best_d = f64::INFINITY;
+        for (i, n) in self.roadmap.nodes.iter().enumerate() {
+            if self.roadmap.component(i) != root {
+                continue;
+            }
+            let d = self.ctx.distance(&n.q, q);
+            if d < best_d {
+                best_d = d;
+                best = Some(i);
+            }
+        }
+        best
+    }
+
+    fn draw_transition(&self, state: StateId, rng: &mut ChaCha8Rng) -> Option<TransitionId> {
+        let out = &self.graph.state(state).outgoing;
+        let total: i64 = out
+            .iter()
+            .map(|&t| i64::from(self.graph.transition(t).weight.max(0)))
+            .sum();
+        if total <= 0 {
+            return None;
+        }
+        let mut r = rng.random_range(0..total);
+        for &t in out {
+            let w = i64::from(self.graph.transition(t).weight.max(0));
+            if r < w {
+                return Some(t);
+            }
+            r -= w;
+        }
+        None
+    }
+
+    /// Extends the roadmap from node `near` towards `q_rand`; returns the new node.
+    fn extend(&mut self, near: usize, q_rand: &[f64], rng: &mut ChaCha8Rng) -> Option<usize> {
+        let state = self.roadmap.nodes[near].state;
+        let t = self.draw_transition(state, rng)?;
+        self.record(t, Event::ExtensionAttempt);
+        let tr = self.graph.transition(t);
+        let chain: Vec<TransitionId> = if tr.waypoints.is_empty() {
+            vec![t]
+        } else {
+            tr.waypoints.clone()
+        };
+        let parent = (!tr.waypoints.is_empty()).then_some(t);
+        let mut q_prev = self.roadmap.nodes[near].q.clone();
+        let mut pieces = Vec::with_capacity(chain.len());
+        let last = chain.len() - 1;
+        let mut end_state = tr.to;
+        for (i, &e) in chain.iter().enumerate() {
+            let mut q_target = if i == 0 || i == last {
+                q_rand.to_vec()
+            } else {
+                q_prev.clone()
+            };
+            if !self.ctx.project_target(e, &q_prev, &mut q_target) {
+                self.record(t, Event::ProjectionFailure);
+                return None;
+            }
+            let sub = self.graph.transition(e);
+            let truncatable = i == last && sub.containing_state == sub.to;
+            match self.piece(t, e, &q_prev, &q_target, truncatable) {
+                PieceOutcome::Complete(path) => {
+                    q_prev.copy_from_slice(path.last().expect("non-empty"));
+                    pieces.push(PathPiece {
+                        transition: e,
+                        parent,
+                        path,
+                    });
+                }
+                PieceOutcome::Prefix(path) => {
+                    q_prev.copy_from_slice(path.last().expect("non-empty"));
+                    end_state = sub.containing_state;
+                    pieces.push(PathPiece {
+                        transition: e,
+                        parent,
+                        path,
+                    });
+                }
+                PieceOutcome::Failed => return None,
+            }
+        }
+        let near_q = &self.roadmap.nodes[near].q;
+        if self.ctx.distance(near_q, &q_prev) < self.settings.min_extension {
+            self.record(t, Event::CollisionFailure);
+            return None;
+        }
+        self.record(t, Event::Success);
+        let new = self.roadmap.add_node(q_prev, end_state);
+        self.roadmap.add_edge(Edge {
+            from: near,
+            to: new,
+            pieces,
+        });
+        Some(new)
+    }
+
+    /// Projects and validates the piece `q0 → q1` of sub-edge `e` (counted on `t`).
+    fn piece(
+        &mut self,
+        t: TransitionId,
+        e: TransitionId,
+        q0: &[f64],
+        q1: &[f64],
+        truncatable: bool,
+    ) -> PieceOutcome {
+        let mut path = Polyline::new(q0.len());
+        let complete = self.ctx.project_path(e, q0, q0, q1, &mut path);
+        if !complete {
+            self.record(t, Event::PathProjectionFailure);
+            if !truncatable || path.len() < 2 {
+                return PieceOutcome::Failed;
+            }
+        }
+        let valid = self.valid_prefix(t, &mut path);
+        if !valid && (!truncatable || path.len() < 2) {
+            return PieceOutcome::Failed;
+        }
+        if complete && valid {
+            PieceOutcome::Complete(path)
+        } else {
+            PieceOutcome::Prefix(path)
+        }
+    }
+
+    /// Truncates `path` to its collision-free prefix (whole vertices); returns whether the
+    /// whole path was valid. Collisions are recorded on `t`.
+    fn valid_prefix(&mut self, t: TransitionId, path: &mut Polyline) -> bool {
+        if let Err(pair) = self.ctx.validate_configuration(path.point(0)) {
+            self.record_collision(t, pair);
+            path.truncate(0);
+            return false;
+        }
+        for k in 1..path.len() {
+            if let SegmentValidity::Invalid { pair, .. } =
+                self.ctx.validate_segment(path.point(k - 1), path.point(k))
+            {
+                self.record_collision(t, pair);
+                path.truncate(k);
+                return false;
+            }
+        }
+        true
+    }
+
+    fn record_collision(&mut self, t: TransitionId, pair: Option<super::CollisionPair>) {
+        let name = &self.graph.transition(t).name;
+        match pair {
+            Some(p) => self.recorder.record_pair(t.index(), name, &p),
+            None => self
+                .recorder
+                .record(t.index(), name, Event::CollisionFailure),
+        }
+    }
+
+    fn connect_to_other_components(&mut self, new: usize) {
+        for root in self.roadmap.component_roots() {
+            if self.roadmap.component(root) == self.roadmap.component(new) {
+                continue;
+            }
+            let mut candidates: Vec<(f64, usize)> = (0..self.roadmap.nodes.len())
+                .filter(|&m| self.roadmap.component(m) == root)
+                .map(|m| {
+                    (
+                        self.ctx
+                            .distance(&self.roadmap.nodes[m].q, &self.roadmap.nodes[new].q),
+                        m,
+                    )
+                })
+                .collect();
+            candidates.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            for &(_, m) in candidates.iter().take(self.settings.connect_neighbours) {
+                if self.try_connect_nodes(new, m) || self.try_connect_nodes(m, new) {
+                    break;
+                }
+            }
+        }
+    }
+
+    /// Tries a direct path from node `a` to node `b` through a transition between their
+    /// states on whose leaf (through `a`) `b` lies.
+    fn try_connect_nodes(&mut self, a: usize, b: usize) -> bool {
+        let (sa, sb) = (self.roadmap.nodes[a].state, self.roadmap.nodes[b].state);
+        let transitions: Vec<TransitionId> = self.graph.connecting_transitions(sa, sb).collect();
+        for t in transitions {
+            self.record(t, Event::ConnectionAttempt);
+            let qa = self.roadmap.nodes[a].q.clone();
+            let qb = self.roadmap.nodes[b].q.clone();
+            if !self.ctx.on_leaf(t, &qa, &qb) {
+                continue;
+            }
+            let mut path = std::mem::replace(&mut self.scratch, Polyline::new(qa.len()));
+            let complete = self.ctx.project_path(t, &qa, &qa, &qb, &mut path);
+            let reached = complete
+                && path
+                    .last()
+                    .is_some_and(|q| self.ctx.distance(q, &qb) < 1e-4);
+            if !reached {
+                self.record(t, Event::PathProjectionFailure);
+                self.scratch = path;
+                continue;
+            }
+            let n = path.len();
+            path.truncate(n - 1);
+            path.push(&qb);
+            if !self.valid_prefix(t, &mut path) {
+                self.scratch = path;
+                continue;
+            }
+            self.record(t, Event::ConnectionSuccess);
+            self.roadmap.add_edge(Edge {
+                from: a,
+                to: b,
+                pieces: vec![PathPiece {
+                    transition: t,
+                    parent: None,
+                    path,
+                }],
+            });
+            return true;
+        }
+        false
+    }
+
+    fn diagnostics(self, reason: StopReason, iterations: usize, start: Instant) -> Diagnostics {
+        let mut reached = vec![false; self.graph.state_count()];
+        for n in &self.roadmap.nodes {
+            reached[n.state.index()] = true;
+        }
+        Diagnostics {
+            stop_reason: Some(reason),
+            iterations,
+            elapsed_ms: start.elapsed().as_secs_f64() * 1e3,
+            nodes: self.roadmap.nodes.len(),
+            components: self.roadmap.component_roots().len(),
+            goal_configurations: self.goals.len(),
+            states_reached: self
+                .graph
+                .states()
+                .filter(|(id, _)| reached[id.index()])
+                .map(|(_, s)| s.name.clone())
+                .collect(),
+            transitions: self.recorder.finish(),
+        }
+    }
+}

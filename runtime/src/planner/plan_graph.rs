@@ -1,0 +1,269 @@
+//! [`PlanGraph`]: the constraint graph as the planner walks it.
+//!
+//! It holds, for each state and transition, only what the search needs (names, weights,
+//! waypoint chains, controller names) plus two relations the runtime graph does not store:
+//! the *reverse* of each transition (the release of a grasp, the mirrored sub-edge of a
+//! waypoint chain, a loop itself), used to label paths found from the goal side, and the
+//! *parent* waypoint transition of each sub-edge. Ids are those of
+//! [`crate::graph::ConstraintGraph`] when built from one.
+
+use crate::graph::{ConstraintGraph, StateId, TransitionId};
+
+/// A state, as the planner sees it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanState {
+    /// Name.
+    pub name: String,
+    /// Whether it is a waypoint state.
+    pub is_waypoint: bool,
+    /// Number of constraints defining it (used to pick the most specific state of a
+    /// configuration).
+    pub constraint_count: usize,
+    /// Transitions leaving it.
+    pub outgoing: Vec<TransitionId>,
+}
+
+/// A transition, as the planner sees it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanTransition {
+    /// Name.
+    pub name: String,
+    /// Source state.
+    pub from: StateId,
+    /// Target state.
+    pub to: StateId,
+    /// Selection weight: `> 0` may be chosen to extend the roadmap; `0` only connects; `< 0`
+    /// (sub-edges) never chosen on its own.
+    pub weight: i32,
+    /// The state whose constraints hold along it.
+    pub containing_state: StateId,
+    /// Sub-edges, for a waypoint transition.
+    pub waypoints: Vec<TransitionId>,
+    /// Controller name (`None` for waypoint transitions).
+    pub controller: Option<String>,
+    /// The transition that undoes it (computed by [`PlanGraphBuilder::build`]).
+    pub reverse: Option<TransitionId>,
+    /// For a sub-edge, its waypoint transition.
+    pub parent: Option<TransitionId>,
+}
+
+/// The graph the planner searches.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanGraph {
+    states: Vec<PlanState>,
+    transitions: Vec<PlanTransition>,
+}
+
+/// Builds a [`PlanGraph`] by hand (tests, mock problems) or from a runtime graph.
+#[derive(Clone, Debug, Default)]
+pub struct PlanGraphBuilder {
+    states: Vec<PlanState>,
+    transitions: Vec<PlanTransition>,
+}
+
+impl PlanGraphBuilder {
+    /// An empty builder.
+    pub fn new() -> Self {
+        PlanGraphBuilder::default()
+    }
+
+    /// Adds a state.
+    pub fn add_state(
+        &mut self,
+        name: impl Into<String>,
+        is_waypoint: bool,
+        constraint_count: usize,
+    ) -> StateId {
+        self.states.push(PlanState {
+            name: name.into(),
+            is_waypoint,
+            constraint_count,
+            outgoing: Vec::new(),
+        });
+        StateId::from_index(self.states.len() - 1)
+    }
+
+    /// Adds a transition; `waypoints` must already have been added.
+    #[allow(clippy::too_many_arguments)]
+    pub fn add_transition(
+        &mut self,
+        name: impl Into<String>,
+        from: StateId,
+        to: StateId,
+        weight: i32,
+        containing_state: StateId,
+        waypoints: Vec<TransitionId>,
+        controller: Option<String>,
+    ) -> TransitionId {
+        self.transitions.push(PlanTransition {
+            name: name.into(),
+            from,
+            to,
+            weight,
+            containing_state,
+            waypoints,
+            controller,
+            reverse: None,
+            parent: None,
+        });
+        TransitionId::from_index(self.transitions.len() - 1)
+    }
+
+    /// Finishes the graph: outgoing lists, parents of sub-edges and reverses.
+    pub fn build(mut self) -> PlanGraph {
+        for s in &mut self.states {
+            s.outgoing.clear();
+        }
+        for i in 0..self.transitions.len() {
+            let from = self.transitions[i].from.index();
+            self.states[from].outgoing.push(TransitionId::from_index(i));
+            for w in self.transitions[i].waypoints.clone() {
+                self.transitions[w.index()].parent = Some(TransitionId::from_index(i));
+            }
+        }
+        let top_reverse: Vec<Option<TransitionId>> = (0..self.transitions.len())
+            .map(|i| self.top_level_reverse(i))
+            .collect();
+        for (i, r) in top_reverse.iter().enumerate() {
+            if self.transitions[i].parent.is_none() {
+                self.transitions[i].reverse = *r;
+            }
+        }
+        for i in 0..self.transitions.len() {
+            let Some(p) = self.transitions[i].parent else {
+                continue;
+            };
+            let parent = &self.transitions[p.index()];
+            let Some(rp) = parent.reverse else { continue };
+            let k = parent
+                .waypoints
+                .iter()
+                .position(|w| w.index() == i)
+                .expect("parent lists its sub-edge");
+            let rev_chain = &self.transitions[rp.index()].waypoints;
+            if rev_chain.len() == parent.waypoints.len() {
+                let r = rev_chain[rev_chain.len() - 1 - k];
+                let (t, rt) = (&self.transitions[i], &self.transitions[r.index()]);
+                if rt.from == t.to && rt.to == t.from {
+                    self.transitions[i].reverse = Some(r);
+                }
+            }
+        }
+        PlanGraph {
+            states: self.states,
+            transitions: self.transitions,
+        }
+    }
+
+    fn top_level_reverse(&self, i: usize) -> Option<TransitionId> {
+        let t = &self.transitions[i];
+        if t.parent.is_some() {
+            return None;
+        }
+        if t.from == t.to && t.waypoints.is_empty() {
+            return Some(TransitionId::from_index(i));
+        }
+        let is_ls = t.name.ends_with("_ls");
+        self.transitions
+            .iter()
+            .position(|r| {
+                r.parent.is_none()
+                    && r.from == t.to
+                    && r.to == t.from
+                    && r.waypoints.len() == t.waypoints.len()
+                    && r.name.ends_with("_ls") == is_ls
+            })
+            .map(TransitionId::from_index)
+    }
+}
+
+impl PlanGraph {
+    /// The planner's view of a runtime constraint graph (same ids).
+    pub fn from_constraint_graph(graph: &ConstraintGraph) -> PlanGraph {
+        let mut b = PlanGraphBuilder::new();
+        for (_, s) in graph.states() {
+            let _ = b.add_state(s.name.clone(), s.is_waypoint, s.constraints.len());
+        }
+        for (_, t) in graph.transitions() {
+            let _ = b.add_transition(
+                t.name.clone(),
+                t.from,
+                t.to,
+                t.weight,
+                t.containing_state,
+                t.waypoints.clone(),
+                t.controller.map(|c| graph.controller(c).name.clone()),
+            );
+        }
+        b.build()
+    }
+
+    /// Number of states.
+    pub fn state_count(&self) -> usize {
+        self.states.len()
+    }
+
+    /// Number of transitions.
+    pub fn transition_count(&self) -> usize {
+        self.transitions.len()
+    }
+
+    /// A state.
+    pub fn state(&self, id: StateId) -> &PlanState {
+        &self.states[id.index()]
+    }
+
+    /// A transition.
+    pub fn transition(&self, id: TransitionId) -> &PlanTransition {
+        &self.transitions[id.index()]
+    }
+
+    /// All states with their ids.
+    pub fn states(&self) -> impl Iterator<Item = (StateId, &PlanState)> {
+        self.states
+            .iter()
+            .enumerate()
+            .map(|(i, s)| (StateId::from_index(i), s))
+    }
+
+    /// All transitions with their ids.
+    pub fn transitions(&self) -> impl Iterator<Item = (TransitionId, &PlanTransition)> {
+        self.transitions
+            .iter()
+            .enumerate()
+            .map(|(i, t)| (TransitionId::from_index(i), t))
+    }
+
+    /// The state of that name.
+    pub fn state_by_name(&self, name: &str) -> Option<StateId> {
+        self.states
+            .iter()
+            .position(|s| s.name == name)
+            .map(StateId::from_index)
+    }
+
+    /// The transition of that name.
+    pub fn transition_by_name(&self, name: &str) -> Option<TransitionId> {
+        self.transitions
+            .iter()
+            .position(|t| t.name == name)
+            .map(TransitionId::from_index)
+    }
+
+    /// The transitions that go directly from `from` to `to` without waypoints and may
+    /// connect two configurations (weight `>= 0`), in graph order.
+    pub fn connecting_transitions(
+        &self,
+        from: StateId,
+        to: StateId,
+    ) -> impl Iterator<Item = TransitionId> + '_ {
+        self.states[from.index()]
+            .outgoing
+            .iter()
+            .copied()
+            .filter(move |&t| {
+                let tr = &self.transitions[t.index()];
+                tr.to == to && tr.weight >= 0 && tr.waypoints.is_empty()
+            })
+    }
+}

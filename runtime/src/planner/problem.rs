@@ -1,0 +1,37 @@
+//! [`PlanningProblem`]: where planning starts and what it must reach.
+//!
+//! Conventions: configurations of length `nq` in the model's joint order (rad, m,
+//! quaternions x y z w); `locked` goal coordinates are indices into q.
+
+use crate::graph::StateId;
+
+/// What planning must reach.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Goal {
+    /// One full configuration, lying in `state`.
+    Configuration {
+        /// The goal configuration.
+        q: Vec<f64>,
+        /// Its state.
+        state: StateId,
+    },
+    /// Any configuration of `state` whose listed coordinates have the given values (object
+    /// poses, robot posture): goal configurations are sampled by projection.
+    Partial {
+        /// The goal state.
+        state: StateId,
+        /// `(index in q, value)` of the coordinates that are given.
+        values: Vec<(usize, f64)>,
+    },
+}
+
+/// A manipulation planning problem on a [`super::PlanGraph`].
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanningProblem {
+    /// The initial configuration.
+    pub q_init: Vec<f64>,
+    /// Its state.
+    pub init_state: StateId,
+    /// The goal.
+    pub goal: Goal,
+}

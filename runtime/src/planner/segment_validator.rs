@@ -1,0 +1,53 @@
+//! [`SegmentValidator`]: what the planner needs of collision checking.
+//!
+//! A segment is the straight interpolation `q0 ⊕ t (q1 ⊖ q0)`, `t ∈ [0, 1]`. The validator
+//! is certified (continuous) or dense; either way it returns the longest valid prefix.
+
+/// The two geometries found in collision, by qualified name (`<body>/<link>`), sorted.
+#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct CollisionPair {
+    /// First geometry.
+    pub first: String,
+    /// Second geometry.
+    pub second: String,
+}
+
+impl CollisionPair {
+    /// A pair, its names sorted.
+    pub fn new(a: impl Into<String>, b: impl Into<String>) -> Self {
+        let (a, b) = (a.into(), b.into());
+        if a <= b {
+            CollisionPair {
+                first: a,
+                second: b,
+            }
+        } else {
+            CollisionPair {
+                first: b,
+                second: a,
+            }
+        }
+    }
+}
+
+/// Result of validating a segment.
+#[derive(Clone, Debug, PartialEq)]
+pub enum SegmentValidity {
+    /// The whole segment is collision-free.
+    Valid,
+    /// The segment is valid on `[0, valid_until)` only.
+    Invalid {
+        /// The end of the valid prefix, in `[0, 1]`.
+        valid_until: f64,
+        /// The pair found in collision, when known.
+        pair: Option<CollisionPair>,
+    },
+}
+
+/// Collision checking of configurations and straight segments.
+pub trait SegmentValidator {
+    /// Validates the segment `q0 → q1`.
+    fn validate_segment(&mut self, q0: &[f64], q1: &[f64]) -> SegmentValidity;
+    /// Whether one configuration is collision-free (`Err` holds a colliding pair).
+    fn validate_configuration(&mut self, q: &[f64]) -> Result<(), Option<CollisionPair>>;
+}

@@ -1,0 +1,58 @@
+//! [`PlannerSettings`]: budgets and tolerances of the manipulation planner.
+//!
+//! Conventions: distances are configuration-space distances (the weighted norm of
+//! `q1 ⊖ q0`, rad and m mixed as in HPP), durations are wall-clock [`Duration`]s, velocity
+//! limits in rad/s or m/s, acceleration limits in rad/s² or m/s².
+
+use std::time::Duration;
+
+/// Settings of [`super::plan`] and of the layers it drives.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlannerSettings {
+    /// Manipulation-RRT iterations before giving up (one iteration extends every connected
+    /// component once).
+    pub max_iterations: usize,
+    /// Wall-clock budget of the roadmap search; planning ends with diagnostics when it is
+    /// spent.
+    pub time_budget: Duration,
+    /// Attempts at sampling goal configurations when the goal is a state plus object poses.
+    pub goal_sample_attempts: usize,
+    /// Goal configurations kept (each becomes a connected component of the roadmap).
+    pub goal_samples: usize,
+    /// A valid prefix shorter than this (configuration-space distance) does not make a node.
+    pub min_extension: f64,
+    /// Nearest nodes of each other component tried when connecting a new node.
+    pub connect_neighbours: usize,
+    /// Random-shortcut iterations.
+    pub shortcut_iterations: usize,
+    /// Wall-clock budget of the random shortcut.
+    pub shortcut_time_budget: Duration,
+    /// Largest step (configuration-space distance) between two samples of the time
+    /// parameterisation grid.
+    pub timing_grid_step: f64,
+    /// Velocity limit used for joints whose model gives none (rad/s or m/s).
+    pub default_velocity_limit: f64,
+    /// Acceleration limit of every joint (rad/s² or m/s²); URDF gives none.
+    pub acceleration_limit: f64,
+    /// Fraction (0, 1] of the model's velocity limits the plan may use.
+    pub velocity_scale: f64,
+}
+
+impl Default for PlannerSettings {
+    fn default() -> Self {
+        PlannerSettings {
+            max_iterations: 5000,
+            time_budget: Duration::from_secs(60),
+            goal_sample_attempts: 200,
+            goal_samples: 4,
+            min_extension: 1e-3,
+            connect_neighbours: 2,
+            shortcut_iterations: 50,
+            shortcut_time_budget: Duration::from_secs(5),
+            timing_grid_step: 0.02,
+            default_velocity_limit: 1.0,
+            acceleration_limit: 2.0,
+            velocity_scale: 1.0,
+        }
+    }
+}
