@@ -1,0 +1,88 @@
+//! [`load`]: read, parse, deserialize and validate a task file in one call.
+
+use std::path::Path;
+
+use super::de::{from_node, Context};
+use super::diagnostic::{Code, Diagnostic};
+use super::options::LoadOptions;
+use super::source::SourceFile;
+use super::task_file::TaskFile;
+use super::validate::validate;
+use super::yaml::parse_yaml;
+use crate::ir::{TaskIr, Validated};
+
+/// The result of loading: the validated task with its warnings, or every diagnostic found
+/// (errors and warnings, in source order) when there is at least one error.
+pub type LoadResult = Result<(Validated<TaskIr>, Vec<Diagnostic>), Vec<Diagnostic>>;
+
+/// Loads the task file at `path`: reads it, parses the YAML, checks the format and the
+/// models it names, and builds the IR.
+pub fn load(path: &Path, options: &LoadOptions) -> LoadResult {
+    match std::fs::read_to_string(path) {
+        Ok(text) => load_source(&SourceFile::new(path, text), options),
+        Err(e) => Err(vec![Diagnostic::error(
+            Code::Io,
+            format!("cannot read the task file `{}`: {e}", path.display()),
+        )
+        .in_file(path)]),
+    }
+}
+
+/// Loads a task file already in memory (`source.path()` locates the relative model paths).
+pub fn load_source(source: &SourceFile, options: &LoadOptions) -> LoadResult {
+    let (file, mut diagnostics, root) = parse_source(source);
+    let (Some(file), Some(root)) = (file, root) else {
+        sort(&mut diagnostics);
+        return Err(diagnostics);
+    };
+    let (ir, more) = validate(&file, source, &root, options);
+    diagnostics.extend(more);
+    sort(&mut diagnostics);
+    match ir {
+        Some(ir) if !diagnostics.iter().any(Diagnostic::is_error) => {
+            Ok((Validated::new_unchecked(ir), diagnostics))
+        }
+        _ => Err(diagnostics),
+    }
+}
+
+/// Parses and deserializes a task file without looking at its models: the file as written
+/// (`None` when the YAML or its top level is unusable) and the diagnostics found so far.
+pub fn parse_task(source: &SourceFile) -> (Option<TaskFile>, Vec<Diagnostic>) {
+    let (file, mut diagnostics, _) = parse_source(source);
+    sort(&mut diagnostics);
+    (file, diagnostics)
+}
+
+fn parse_source(
+    source: &SourceFile,
+) -> (Option<TaskFile>, Vec<Diagnostic>, Option<super::yaml::Node>) {
+    let mut diagnostics = Vec::new();
+    let root = match parse_yaml(source, &mut diagnostics) {
+        Ok(root) => root,
+        Err(d) => {
+            diagnostics.push(d);
+            return (None, diagnostics, None);
+        }
+    };
+    let ctx = Context::new(source);
+    let file: Option<TaskFile> = if root.is_null() {
+        None
+    } else {
+        from_node(&root, &ctx)
+    };
+    diagnostics.extend(ctx.into_diagnostics());
+    if root.is_null() {
+        diagnostics.push(
+            Diagnostic::error(Code::MissingField, "the task file is empty")
+                .with_help("start the file with `version: 1`")
+                .located(source, Some(super::source::Span::new(0, 0))),
+        );
+    }
+    (file, diagnostics, Some(root))
+}
+
+/// Source order (by span start), diagnostics without a span first; stable otherwise.
+fn sort(diagnostics: &mut [Diagnostic]) {
+    diagnostics.sort_by_key(|d| d.span.map_or(0, |s| s.start));
+}

@@ -1,0 +1,270 @@
+//! The task file, version 1, as written: plain `serde` + `schemars` types.
+//!
+//! These types mirror the YAML one to one (unknown keys are errors); they hold names as
+//! written (unqualified) and poses as written (`rpy` or `quat_xyzw`). [`super::validate`]
+//! checks them against the models and turns them into the [`crate::ir::TaskIr`].
+//!
+//! Conventions: SI units (m, rad), Euler angles `rpy` = roll, pitch, yaw about the fixed
+//! axes x, y, z (URDF convention, R = Rz(yaw) Ry(pitch) Rx(roll)), quaternions (x, y, z, w).
+//!
+//! Top-level sections are optional in the types so that a missing or broken section does
+//! not hide errors in the others; validation reports missing required ones (`version`,
+//! `robots`), and the JSON Schema marks them required.
+
+use agimus_runtime::model::RootJoint;
+use schemars::JsonSchema;
+use serde::Deserialize;
+
+use super::tolerant::{NamedMap, Tolerant};
+
+/// A task file.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+#[schemars(title = "agimus task file, version 1")]
+pub struct TaskFile {
+    /// Format version; must be 1.
+    #[serde(default)]
+    #[schemars(required, range(min = 1, max = 1))]
+    pub version: Option<Tolerant<u32>>,
+    /// Task name (default: the file stem).
+    #[serde(default)]
+    pub name: Option<Tolerant<String>>,
+    /// Robots, by name: the bodies that carry grippers.
+    #[serde(default)]
+    #[schemars(required)]
+    pub robots: Option<Tolerant<NamedMap<RobotSpec>>>,
+    /// Objects, by name: free bodies with handles and contact surfaces.
+    #[serde(default)]
+    pub objects: Option<Tolerant<NamedMap<ObjectSpec>>>,
+    /// Environment bodies, by name: tables, shelves; they carry contact surfaces.
+    #[serde(default)]
+    pub environment: Option<Tolerant<NamedMap<EnvironmentSpec>>>,
+    /// Grasp rules, first applicable decides; absent = every grasp combination allowed.
+    #[serde(default)]
+    pub rules: Option<Tolerant<Vec<Tolerant<RuleSpec>>>>,
+    /// Numeric settings of the constraint graph.
+    #[serde(default)]
+    pub settings: Option<Tolerant<SettingsSpec>>,
+    /// Initial configuration and goal.
+    #[serde(default)]
+    pub problem: Option<Tolerant<ProblemSpec>>,
+}
+
+/// A rigid placement: translation and one of `rpy` or `quat_xyzw` (identity rotation if
+/// neither).
+#[derive(Clone, Debug, Default, PartialEq, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PoseSpec {
+    /// Translation (m); default zero.
+    #[serde(default)]
+    pub xyz: Option<[f64; 3]>,
+    /// Roll, pitch, yaw (rad) about the fixed x, y, z axes.
+    #[serde(default)]
+    pub rpy: Option<[f64; 3]>,
+    /// Unit quaternion (x, y, z, w); a non-unit one is normalised with a warning.
+    #[serde(default)]
+    pub quat_xyzw: Option<[f64; 4]>,
+}
+
+/// A robot.
+#[derive(Clone, Debug, PartialEq, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RobotSpec {
+    /// URDF file, relative to the task file, or a `package://` URI (no xacro).
+    pub urdf: String,
+    /// SRDF file (groups, disabled collisions, HPP `<gripper>` elements).
+    #[serde(default)]
+    pub srdf: Option<String>,
+    /// How the root link is attached to the world (default `fixed`).
+    #[serde(default)]
+    pub root_joint: Option<RootJoint>,
+    /// Placement of the root joint in the world (default identity).
+    #[serde(default)]
+    pub base_pose: Option<PoseSpec>,
+    /// Bounds of the root translation (m), `[[xmin, xmax], [ymin, ymax], [zmin, zmax]]`,
+    /// for a `freeflyer` or `planar` root (z ignored for planar); default unbounded.
+    #[serde(default)]
+    pub translation_bounds: Option<[[f64; 2]; 3]>,
+    /// Grippers, by name (more may come from the SRDF).
+    #[serde(default)]
+    pub grippers: Option<NamedMap<GripperSpec>>,
+    /// Static balance (humanoids): the feet that stay on the ground.
+    #[serde(default)]
+    pub balance: Option<BalanceSpec>,
+    /// gripper -> handle patterns (full-match regexes) it may hold; grippers not listed may
+    /// hold any handle (HPP's `setPossibleGrasps`).
+    #[serde(default)]
+    pub possible_grasps: Option<NamedMap<Vec<String>>>,
+}
+
+/// A gripper: a frame on a robot link; its x axis is the approach direction.
+#[derive(Clone, Debug, PartialEq, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct GripperSpec {
+    /// Link of the robot the gripper frame is attached to.
+    pub link: String,
+    /// Gripper frame in the link frame (default identity).
+    #[serde(default)]
+    pub pose: Option<PoseSpec>,
+    /// Distance (m) kept along the approach axis at pregrasp.
+    pub clearance: f64,
+    /// Finger joints, opened and closed by the gripper task.
+    #[serde(default)]
+    pub joints: Option<Vec<String>>,
+}
+
+/// Static balance of a humanoid.
+#[derive(Clone, Debug, PartialEq, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct BalanceSpec {
+    /// Foot links (usually two) that stay fixed on the ground.
+    pub feet: Vec<String>,
+}
+
+/// An object: a body with handles and contact surfaces.
+#[derive(Clone, Debug, PartialEq, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectSpec {
+    /// URDF file, relative to the task file, or a `package://` URI.
+    pub urdf: String,
+    /// SRDF file (HPP `<handle>` and `<contact>` elements).
+    #[serde(default)]
+    pub srdf: Option<String>,
+    /// Root joint (default `freeflyer`).
+    #[serde(default)]
+    pub root_joint: Option<RootJoint>,
+    /// Frame the root joint is expressed in (default identity).
+    #[serde(default)]
+    pub base_pose: Option<PoseSpec>,
+    /// Bounds of the root translation (m), `[[xmin, xmax], [ymin, ymax], [zmin, zmax]]`,
+    /// for a `freeflyer` or `planar` root (z ignored for planar); default unbounded.
+    #[serde(default)]
+    pub translation_bounds: Option<[[f64; 2]; 3]>,
+    /// Handles, by name (more may come from the SRDF).
+    #[serde(default)]
+    pub handles: Option<NamedMap<HandleSpec>>,
+    /// Contact surfaces, by name (more may come from the SRDF).
+    #[serde(default)]
+    pub contacts: Option<NamedMap<ContactSpec>>,
+}
+
+/// A handle: a frame on an object link; its x axis points where a gripper approaches from.
+#[derive(Clone, Debug, PartialEq, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct HandleSpec {
+    /// Link of the object the handle frame is attached to.
+    pub link: String,
+    /// Handle frame in the link frame (default identity).
+    #[serde(default)]
+    pub pose: Option<PoseSpec>,
+    /// Distance (m) kept along the approach axis at pregrasp.
+    pub clearance: f64,
+    /// Constrained coordinates (x, y, z, rx, ry, rz) of the grasp, 0 or 1 (default all 1).
+    #[serde(default)]
+    pub mask: Option<[u8; 6]>,
+}
+
+/// A contact surface: a convex planar polygon on a link.
+#[derive(Clone, Debug, PartialEq, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ContactSpec {
+    /// Link the polygon is attached to.
+    pub link: String,
+    /// Vertices in the link frame (m), counter-clockwise seen from outside (the outward
+    /// normal is (p1 - p0) x (p2 - p1)); at least 3, coplanar, convex.
+    pub polygon: Vec<[f64; 3]>,
+}
+
+/// An environment body (table, shelf).
+#[derive(Clone, Debug, PartialEq, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct EnvironmentSpec {
+    /// URDF file, relative to the task file, or a `package://` URI.
+    pub urdf: String,
+    /// SRDF file (HPP `<contact>` elements).
+    #[serde(default)]
+    pub srdf: Option<String>,
+    /// Root joint (default `fixed`; `freeflyer` when its pose is estimated).
+    #[serde(default)]
+    pub root_joint: Option<RootJoint>,
+    /// Placement of the root joint in the world (default identity).
+    #[serde(default)]
+    pub base_pose: Option<PoseSpec>,
+    /// Bounds of the root translation (m), `[[xmin, xmax], [ymin, ymax], [zmin, zmax]]`,
+    /// for a `freeflyer` or `planar` root (z ignored for planar); default unbounded.
+    #[serde(default)]
+    pub translation_bounds: Option<[[f64; 2]; 3]>,
+    /// Contact surfaces, by name (more may come from the SRDF).
+    #[serde(default)]
+    pub contacts: Option<NamedMap<ContactSpec>>,
+}
+
+/// A grasp rule.
+#[derive(Clone, Debug, PartialEq, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct RuleSpec {
+    /// gripper pattern -> handle pattern; full-match regexes on qualified names
+    /// (`ur5/gripper`, `box/h[12]`); `""` as handle pattern = holds nothing.
+    pub grasps: NamedMap<String>,
+    /// Verdict when the rule applies.
+    pub allow: bool,
+}
+
+/// Numeric settings.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct SettingsSpec {
+    /// Lift of the preplacement waypoint along the contact normal (m, > 0; default 0.05).
+    #[serde(default)]
+    pub preplacement_distance: Option<f64>,
+    /// Gap kept between a placed object and its support (m, >= 0; default 1e-4).
+    #[serde(default)]
+    pub placement_margin: Option<f64>,
+}
+
+/// The problem to solve.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ProblemSpec {
+    /// Initial configuration.
+    #[serde(default)]
+    pub initial: Option<Tolerant<ConfigurationSpec>>,
+    /// Goal.
+    #[serde(default)]
+    pub goal: Option<Tolerant<GoalSpec>>,
+}
+
+/// A (partial) configuration: joint values, body poses and named SRDF group states.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ConfigurationSpec {
+    /// `<body>/<joint>` -> value (rad or m) of a 1-dof joint.
+    #[serde(default)]
+    pub joints: Option<NamedMap<f64>>,
+    /// Body -> pose of its free-flyer (or planar) root in the world.
+    #[serde(default)]
+    pub poses: Option<NamedMap<PoseSpec>>,
+    /// Robot -> name of an SRDF `<group_state>` whose joint values apply (explicit
+    /// `joints` win over it).
+    #[serde(default)]
+    pub group_states: Option<NamedMap<String>>,
+}
+
+/// The goal: a grasp state and/or a partial configuration.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct GoalSpec {
+    /// `<robot>/<gripper>` -> `<object>/<handle>` held at the goal; grippers not listed
+    /// hold nothing. Absent = the state the goal configuration implies.
+    #[serde(default)]
+    pub grasps: Option<NamedMap<String>>,
+    /// `<body>/<joint>` -> value to reach.
+    #[serde(default)]
+    pub joints: Option<NamedMap<f64>>,
+    /// Body -> pose to reach.
+    #[serde(default)]
+    pub poses: Option<NamedMap<PoseSpec>>,
+    /// Robot -> name of an SRDF `<group_state>` to reach (explicit `joints` win over it).
+    #[serde(default)]
+    pub group_states: Option<NamedMap<String>>,
+}
