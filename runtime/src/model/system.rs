@@ -12,7 +12,9 @@ use serde::{Deserialize, Serialize};
 use crate::math::Pose;
 
 /// How a body's root link is attached to the world.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize, schemars::JsonSchema)]
+#[derive(
+    Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize, schemars::JsonSchema,
+)]
 #[serde(rename_all = "lowercase")]
 pub enum RootJoint {
     /// Rigidly fixed at its base pose (nq = nv = 0).

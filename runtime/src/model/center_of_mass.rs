@@ -1,0 +1,156 @@
+//! Centre of mass of the whole model or of one body, and its Jacobian.
+//!
+//! Conventions: world frame, metres, kilograms. Only links moved by joints count (links of
+//! bodies fixed in the world have no influence on the configuration and are left out, as
+//! in Pinocchio). The Jacobian is 3 × nv: `ċ = J v`, v in the model's tangent convention
+//! (free-flyer velocity in the root frame). All functions run forward kinematics at `q`
+//! and do not allocate.
+
+use std::ops::Range;
+
+use nalgebra::{Dim, Matrix, StorageMut, Vector3};
+
+use super::{forward_kinematics, BodyId, Data, JointKind, Model};
+
+/// The centre of mass of the whole model at `q` (also stored in `data.com`); zero when the
+/// model has no moving mass.
+pub fn center_of_mass(model: &Model, data: &mut Data, q: &[f64]) -> Vector3<f64> {
+    forward_kinematics(model, data, q);
+    com_over(model, data, 0..model.joints().len())
+}
+
+/// The centre of mass of one body (e.g. a humanoid, for balance) at `q`.
+pub fn body_center_of_mass(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    body: BodyId,
+) -> Vector3<f64> {
+    forward_kinematics(model, data, q);
+    com_over(model, data, model.body(body).joints.clone())
+}
+
+/// Writes the Jacobian of the whole model's centre of mass into `j` (3 × nv) and returns
+/// the centre of mass.
+///
+/// # Panics
+/// If `j` is not 3 × nv or `q.len() != nq`.
+pub fn jacobian_center_of_mass<R: Dim, C: Dim, S: StorageMut<f64, R, C>>(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    j: &mut Matrix<f64, R, C, S>,
+) -> Vector3<f64> {
+    forward_kinematics(model, data, q);
+    com_jacobian_over(model, data, 0..model.joints().len(), j)
+}
+
+/// Writes the Jacobian of one body's centre of mass into `j` (3 × nv; columns of other
+/// bodies are zero) and returns that centre of mass.
+///
+/// # Panics
+/// If `j` is not 3 × nv or `q.len() != nq`.
+pub fn jacobian_body_center_of_mass<R: Dim, C: Dim, S: StorageMut<f64, R, C>>(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    body: BodyId,
+    j: &mut Matrix<f64, R, C, S>,
+) -> Vector3<f64> {
+    forward_kinematics(model, data, q);
+    com_jacobian_over(model, data, model.body(body).joints.clone(), j)
+}
+
+fn com_over(model: &Model, data: &mut Data, joints: Range<usize>) -> Vector3<f64> {
+    let mut sum = Vector3::zeros();
+    let mut mass = 0.0;
+    for i in joints {
+        let inertia = &model.joints()[i].inertia;
+        if inertia.mass > 0.0 {
+            sum += data.joint_placements[i].act_point(&inertia.com) * inertia.mass;
+            mass += inertia.mass;
+        }
+    }
+    data.com = if mass > 0.0 {
+        sum / mass
+    } else {
+        Vector3::zeros()
+    };
+    data.com
+}
+
+fn com_jacobian_over<R: Dim, C: Dim, S: StorageMut<f64, R, C>>(
+    model: &Model,
+    data: &mut Data,
+    joints: Range<usize>,
+    j: &mut Matrix<f64, R, C, S>,
+) -> Vector3<f64> {
+    assert!(
+        j.nrows() == 3 && j.ncols() == model.nv(),
+        "centre-of-mass Jacobian must be 3 x nv"
+    );
+    j.fill(0.0);
+    for i in joints.clone() {
+        let inertia = &model.joints()[i].inertia;
+        data.subtree_mass[i] = inertia.mass;
+        data.subtree_mass_com[i] = data.joint_placements[i].act_point(&inertia.com) * inertia.mass;
+    }
+    let mut total = 0.0;
+    let mut sum = Vector3::zeros();
+    for i in joints.clone().rev() {
+        match model.joints()[i].parent {
+            Some(p) => {
+                let (m, c) = (data.subtree_mass[i], data.subtree_mass_com[i]);
+                data.subtree_mass[p.index()] += m;
+                data.subtree_mass_com[p.index()] += c;
+            }
+            None => {
+                total += data.subtree_mass[i];
+                sum += data.subtree_mass_com[i];
+            }
+        }
+    }
+    if total <= 0.0 {
+        data.com = Vector3::zeros();
+        return data.com;
+    }
+    for i in joints {
+        let joint = &model.joints()[i];
+        let (col, scale) = match joint.mimic {
+            Some(m) => (model.joint(m.joint).idx_v, m.multiplier / total),
+            None => (joint.idx_v, 1.0 / total),
+        };
+        let m = data.subtree_mass[i];
+        if m == 0.0 {
+            continue;
+        }
+        let x = &data.joint_placements[i];
+        // Mass-weighted lever arm from the joint origin to the subtree centre of mass.
+        let arm = data.subtree_mass_com[i] - x.translation * m;
+        let mut add = |c: usize, v: Vector3<f64>| {
+            for r in 0..3 {
+                j[(r, c)] += v[r] * scale;
+            }
+        };
+        match joint.kind {
+            JointKind::Revolute { axis } | JointKind::Continuous { axis } => {
+                add(col, (x.rotation * axis).cross(&arm));
+            }
+            JointKind::Prismatic { axis } => add(col, x.rotation * axis * m),
+            JointKind::Planar => {
+                add(col, x.rotation.column(0) * m);
+                add(col + 1, x.rotation.column(1) * m);
+                add(col + 2, x.rotation.column(2).cross(&arm));
+            }
+            JointKind::FreeFlyer => {
+                for k in 0..3 {
+                    let e = x.rotation.column(k).into_owned();
+                    add(col + k, e * m);
+                    add(col + 3 + k, e.cross(&arm));
+                }
+            }
+        }
+    }
+    data.com = sum / total;
+    data.com
+}

@@ -1,0 +1,36 @@
+//! [`forward_kinematics`]: the world placement `X_WJ` of every joint.
+//!
+//! `X_WJ = X_WP · X_PJ · X_J(q_J)` in topological order; a mimic joint uses the value
+//! `multiplier · q_mimicked + offset`. Does not allocate.
+
+use super::{Data, Model};
+use crate::math::Se3;
+
+/// Computes `data.joint_placements` (and `data.joint_values`) for configuration `q`
+/// (length nq).
+///
+/// # Panics
+/// If `q.len() != model.nq()` or `data` was made for another model.
+pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) {
+    data.check(model, q);
+    for (i, joint) in model.joints().iter().enumerate() {
+        let motion: Se3 = match joint.mimic {
+            Some(m) => {
+                let src = model.joint(m.joint);
+                let value = m.multiplier * q[src.idx_q] + m.offset;
+                data.joint_values[i] = value;
+                joint.kind.transform(&[value])
+            }
+            None => {
+                let qj = &q[joint.idx_q..joint.idx_q + joint.nq];
+                data.joint_values[i] = if joint.nq == 1 { qj[0] } else { 0.0 };
+                joint.kind.transform(qj)
+            }
+        };
+        let local = joint.placement * motion;
+        data.joint_placements[i] = match joint.parent {
+            Some(p) => data.joint_placements[p.index()] * local,
+            None => local,
+        };
+    }
+}
