@@ -1,9 +1,19 @@
 //! Newton-Raphson projection onto constraint sets, and progressive projection of paths.
 //!
 //! Conventions: configurations `q` have the model's `nq` coordinates, steps and velocities
-//! `v` its `nv` tangent coordinates; `q ⊕ v` is the model's `integrate`. Errors are
-//! `f(q) ⊖ rhs` in the units of each constraint (m, rad).
+//! `v` its `nv` tangent coordinates; `q ⊕ v` is the model's `integrate` (joint by joint on
+//! [`crate::math::JointSpace`]). Errors are `f(q) ⊖ rhs` in the units of each constraint
+//! (m, rad); distances between configurations are Euclidean norms of `q1 ⊖ q0`.
 
+mod configuration_ops;
+mod error;
 mod hierarchical_least_squares;
+mod projector;
+mod report;
+mod settings;
 
+pub use error::SolverError;
 pub use hierarchical_least_squares::{HierarchicalLeastSquares, RankSettings};
+pub use projector::Projector;
+pub use report::{FailureReason, ProjectionReport};
+pub use settings::ProjectorSettings;

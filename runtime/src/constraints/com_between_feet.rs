@@ -1,0 +1,192 @@
+//! [`ComBetweenFeet`]: static balance of a legged robot, its centre of mass over the middle
+//! of its feet.
+//!
+//! Value (2 rows, m): `c_xy - (1/n) Σ_f p_f,xy`, with `c` the robot's centre of mass in the
+//! world and `p_f` the origins of its n foot frames; world z is vertical. The right-hand side
+//! is zero: the centre of mass projects on the mean of the feet, which lies inside the
+//! support polygon of two flat feet (the polygon is the convex hull of the soles, and it
+//! contains the segment between their centres).
+//!
+//! Jacobian: the centre of mass of the robot's joints J (subtree masses `m_J` and
+//! mass-weighted centres `s_J` from [`super::update_kinematics`]) moves, for a velocity
+//! coordinate of joint K with world twist `(v_o, ω)` (velocity of the point at the world
+//! origin, angular velocity), by `(m_K v_o + ω × s_K) / M`; a foot origin moves by
+//! `R_WF · (linear rows of J_F)`.
+
+use nalgebra::{DMatrixViewMut, Vector3, Vector6};
+
+use super::{AttachedFrame, ConstraintError, DifferentiableFunction, Requirements, Workspace};
+use crate::model::{BodyId, Data, JointId, JointKind, Model};
+
+/// A robot's centre of mass over the mean of its feet; see the module doc.
+#[derive(Clone, Debug)]
+pub struct ComBetweenFeet {
+    name: String,
+    nv: usize,
+    /// The robot's joints (indices into the model's joints).
+    joints: std::ops::Range<usize>,
+    /// Its top joints (no parent within the robot).
+    roots: Vec<JointId>,
+    mass: f64,
+    feet: Vec<AttachedFrame>,
+}
+
+impl ComBetweenFeet {
+    /// The centre of mass of `robot` over the mean of `feet` (at least one). Fails if the
+    /// robot has no moving mass.
+    pub fn new(
+        name: &str,
+        model: &Model,
+        robot: BodyId,
+        feet: Vec<AttachedFrame>,
+    ) -> Result<ComBetweenFeet, ConstraintError> {
+        let body = model.body(robot);
+        if feet.is_empty() {
+            return Err(ConstraintError::Empty {
+                constraint: name.to_owned(),
+                what: "feet",
+            });
+        }
+        let joints = body.joints.clone();
+        let roots: Vec<JointId> = joints
+            .clone()
+            .filter(|&j| {
+                model.joints()[j]
+                    .parent
+                    .is_none_or(|p| !joints.contains(&p.index()))
+            })
+            .map(JointId::new)
+            .collect();
+        let mass: f64 = joints.clone().map(|j| model.joints()[j].inertia.mass).sum();
+        if mass <= 0.0 || !mass.is_finite() {
+            return Err(ConstraintError::Massless {
+                constraint: name.to_owned(),
+                body: body.name.clone(),
+            });
+        }
+        Ok(ComBetweenFeet {
+            name: name.to_owned(),
+            nv: model.nv(),
+            joints,
+            roots,
+            mass,
+            feet,
+        })
+    }
+
+    /// The robot's centre of mass (m, world) from an up-to-date `data`.
+    pub fn center_of_mass(&self, data: &Data) -> Vector3<f64> {
+        let mut s = Vector3::zeros();
+        for r in &self.roots {
+            s += data.subtree_mass_com[r.index()];
+        }
+        s / self.mass
+    }
+}
+
+impl DifferentiableFunction for ComBetweenFeet {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn value_size(&self) -> usize {
+        2
+    }
+
+    fn error_size(&self) -> usize {
+        2
+    }
+
+    fn nv(&self) -> usize {
+        self.nv
+    }
+
+    fn requirements(&self) -> Requirements {
+        Requirements {
+            kinematics: true,
+            center_of_mass: true,
+        }
+    }
+
+    fn value(&self, model: &Model, data: &Data, _q: &[f64], value: &mut [f64]) {
+        let c = self.center_of_mass(data);
+        let mut mid = Vector3::zeros();
+        for f in &self.feet {
+            mid += f.pose(model, data).translation;
+        }
+        mid /= self.feet.len() as f64;
+        value[0] = c.x - mid.x;
+        value[1] = c.y - mid.y;
+    }
+
+    fn jacobian(
+        &self,
+        model: &Model,
+        data: &Data,
+        _q: &[f64],
+        _rhs: &[f64],
+        workspace: &mut Workspace,
+        mut jacobian: DMatrixViewMut<'_, f64>,
+    ) {
+        jacobian.fill(0.0);
+        // Centre of mass.
+        for j in self.joints.clone() {
+            let joint = &model.joints()[j];
+            let x = &data.joint_placements[j];
+            let (m, s) = (data.subtree_mass[j], data.subtree_mass_com[j]);
+            let (column, scale) = match joint.mimic {
+                Some(mm) => (model.joint(mm.joint).idx_v, mm.multiplier),
+                None => (joint.idx_v, 1.0),
+            };
+            let mut put = |col: usize, local: Vector6<f64>| {
+                let t = x.act_motion(&local);
+                let v_o = Vector3::new(t[0], t[1], t[2]);
+                let w = Vector3::new(t[3], t[4], t[5]);
+                let d = (v_o * m + w.cross(&s)) * (scale / self.mass);
+                jacobian[(0, col)] += d.x;
+                jacobian[(1, col)] += d.y;
+            };
+            let z = Vector3::zeros();
+            match joint.kind {
+                JointKind::Revolute { axis } | JointKind::Continuous { axis } => {
+                    put(column, stack(z, axis))
+                }
+                JointKind::Prismatic { axis } => put(column, stack(axis, z)),
+                JointKind::Planar => {
+                    put(column, stack(Vector3::x(), z));
+                    put(column + 1, stack(Vector3::y(), z));
+                    put(column + 2, stack(z, Vector3::z()));
+                }
+                JointKind::FreeFlyer => {
+                    for c in 0..6 {
+                        let mut e = Vector6::zeros();
+                        e[c] = 1.0;
+                        put(column + c, e);
+                    }
+                }
+            }
+        }
+        // Feet.
+        let share = 1.0 / self.feet.len() as f64;
+        for f in &self.feet {
+            let r = f.pose(model, data).rotation;
+            f.local_jacobian(model, data, &mut workspace.jacobian_a);
+            for k in 0..self.nv {
+                let lin = Vector3::new(
+                    workspace.jacobian_a[(0, k)],
+                    workspace.jacobian_a[(1, k)],
+                    workspace.jacobian_a[(2, k)],
+                );
+                let dp = r * lin;
+                jacobian[(0, k)] -= share * dp.x;
+                jacobian[(1, k)] -= share * dp.y;
+            }
+        }
+    }
+}
+
+fn stack(linear: Vector3<f64>, angular: Vector3<f64>) -> Vector6<f64> {
+    Vector6::new(
+        linear.x, linear.y, linear.z, angular.x, angular.y, angular.z,
+    )
+}

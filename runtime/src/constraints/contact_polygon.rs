@@ -1,0 +1,232 @@
+//! [`ContactPolygon`]: a convex planar contact surface attached to a frame of the model, and
+//! its 2-D geometry (point-in-polygon, closest point).
+//!
+//! Conventions: the polygon is given by its vertices in the link frame L (m), counter-clockwise
+//! seen from outside, so the outward normal is `(p1 - p0) × (p2 - p1)` (Newell's normal for
+//! more than three vertices). Its *contact frame* C has its origin at the mean of the
+//! vertices, its z axis along the outward normal and its x axis towards the first vertex;
+//! `X_LC` places it in the link frame. The vertices are stored in C's xy plane,
+//! counter-clockwise about z.
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::ConstraintError;
+use crate::math::Se3;
+use crate::model::FrameId;
+
+/// Largest distance (m) of a vertex from the polygon's plane.
+const PLANARITY_TOLERANCE_M: f64 = 1e-6;
+
+/// A convex contact polygon on a frame of the model.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ContactPolygon {
+    /// Qualified name of the contact (`<body>/<contact>`), for messages.
+    pub name: String,
+    /// The frame the polygon is attached to (usually a link frame).
+    pub frame: FrameId,
+    /// Placement of the contact frame C in that frame, `X_LC`.
+    pub placement: Se3,
+    /// Vertices in C's xy plane (m), counter-clockwise about C's z axis.
+    vertices: Vec<[f64; 2]>,
+}
+
+impl ContactPolygon {
+    /// Builds the polygon of `points` (vertices in the frame `frame`, m, counter-clockwise seen
+    /// from outside). Fails if there are fewer than 3 vertices, they are not on one plane
+    /// (1 µm), the polygon has no area or is not convex.
+    pub fn new(
+        name: &str,
+        frame: FrameId,
+        points: &[[f64; 3]],
+    ) -> Result<ContactPolygon, ConstraintError> {
+        let degenerate = |reason: &'static str| ConstraintError::DegeneratePolygon {
+            contact: name.to_owned(),
+            reason,
+        };
+        if points.len() < 3 {
+            return Err(degenerate("fewer than 3 vertices"));
+        }
+        let pts: Vec<Vector3<f64>> = points.iter().map(|p| Vector3::from(*p)).collect();
+        let n = pts.len();
+        let centre = pts.iter().sum::<Vector3<f64>>() / n as f64;
+        // Newell's normal: robust for any planar polygon.
+        let mut normal = Vector3::zeros();
+        for k in 0..n {
+            let (a, b) = (&pts[k], &pts[(k + 1) % n]);
+            normal += Vector3::new(
+                (a.y - b.y) * (a.z + b.z),
+                (a.z - b.z) * (a.x + b.x),
+                (a.x - b.x) * (a.y + b.y),
+            );
+        }
+        let twice_area = normal.norm();
+        if !twice_area.is_finite() || twice_area < 1e-12 {
+            return Err(degenerate("zero area"));
+        }
+        let z = normal / twice_area;
+        if pts
+            .iter()
+            .any(|p| (p - centre).dot(&z).abs() > PLANARITY_TOLERANCE_M)
+        {
+            return Err(degenerate("vertices not on one plane"));
+        }
+        let to_first = pts[0] - centre;
+        let x = to_first - z * to_first.dot(&z);
+        if x.norm() < 1e-12 {
+            return Err(degenerate("first vertex at the centre"));
+        }
+        let x = x.normalize();
+        let y = z.cross(&x);
+        let rotation = Matrix3::from_columns(&[x, y, z]);
+        let placement = Se3::new(rotation, centre);
+        let vertices: Vec<[f64; 2]> = pts
+            .iter()
+            .map(|p| {
+                let local = placement.inverse_act_point(p);
+                [local.x, local.y]
+            })
+            .collect();
+        for k in 0..n {
+            let (a, b, c) = (vertices[k], vertices[(k + 1) % n], vertices[(k + 2) % n]);
+            let cross = (b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0]);
+            if cross < -1e-12 {
+                return Err(degenerate("not convex"));
+            }
+        }
+        Ok(ContactPolygon {
+            name: name.to_owned(),
+            frame,
+            placement,
+            vertices,
+        })
+    }
+
+    /// The vertices in the contact frame's xy plane (m), counter-clockwise.
+    pub fn vertices(&self) -> &[[f64; 2]] {
+        &self.vertices
+    }
+
+    /// `p - closest(p)`: the offset (m) from the closest point of the polygon (boundary
+    /// included) to the point `p` of the contact plane; zero when `p` is inside.
+    pub fn outside_offset(&self, p: [f64; 2]) -> [f64; 2] {
+        let n = self.vertices.len();
+        let mut inside = true;
+        for k in 0..n {
+            let (a, b) = (self.vertices[k], self.vertices[(k + 1) % n]);
+            let cross = (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]);
+            if cross < 0.0 {
+                inside = false;
+                break;
+            }
+        }
+        if inside {
+            return [0.0, 0.0];
+        }
+        let mut best = [f64::INFINITY, 0.0, 0.0];
+        for k in 0..n {
+            let (a, b) = (self.vertices[k], self.vertices[(k + 1) % n]);
+            let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
+            let len2 = ex * ex + ey * ey;
+            let t = if len2 > 0.0 {
+                (((p[0] - a[0]) * ex + (p[1] - a[1]) * ey) / len2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let (dx, dy) = (p[0] - (a[0] + t * ex), p[1] - (a[1] + t * ey));
+            let d2 = dx * dx + dy * dy;
+            if d2 < best[0] {
+                best = [d2, dx, dy];
+            }
+        }
+        [best[1], best[2]]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn frame() -> FrameId {
+        FrameId::new(0)
+    }
+
+    #[test]
+    fn table_top_frame_is_centred_with_upward_normal() {
+        let pts = [
+            [0.25, -0.4, 0.8],
+            [0.8, -0.4, 0.8],
+            [0.8, 0.4, 0.8],
+            [0.25, 0.4, 0.8],
+        ];
+        let c = ContactPolygon::new("table/top", frame(), &pts).unwrap();
+        let t = c.placement.translation;
+        assert!((t - Vector3::new(0.525, 0.0, 0.8)).norm() < 1e-12);
+        let z = c.placement.rotation.column(2).into_owned();
+        assert!((z - Vector3::z()).norm() < 1e-12);
+        // Vertices round-trip through the frame.
+        for (v, p) in c.vertices().iter().zip(&pts) {
+            let back = c.placement.act_point(&Vector3::new(v[0], v[1], 0.0));
+            assert!((back - Vector3::from(*p)).norm() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn box_bottom_normal_points_down() {
+        let pts = [
+            [-0.02, -0.02, -0.02],
+            [-0.02, 0.02, -0.02],
+            [0.02, 0.02, -0.02],
+            [0.02, -0.02, -0.02],
+        ];
+        let c = ContactPolygon::new("box/bottom", frame(), &pts).unwrap();
+        let z = c.placement.rotation.column(2).into_owned();
+        assert!((z + Vector3::z()).norm() < 1e-12);
+        assert!((c.placement.rotation.determinant() - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn outside_offset_of_a_unit_square() {
+        let pts = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [1.0, 1.0, 0.0],
+            [0.0, 1.0, 0.0],
+        ];
+        let c = ContactPolygon::new("s", frame(), &pts).unwrap();
+        // Work in the contact frame: centre (0.5, 0.5); x axis towards (0, 0).
+        let to_local = |x: f64, y: f64| {
+            let l = c.placement.inverse_act_point(&Vector3::new(x, y, 0.0));
+            [l.x, l.y]
+        };
+        assert_eq!(c.outside_offset(to_local(0.3, 0.9)), [0.0, 0.0]);
+        // 0.5 beyond the edge x = 1: distance 0.5.
+        let o = c.outside_offset(to_local(1.5, 0.5));
+        assert!(((o[0] * o[0] + o[1] * o[1]).sqrt() - 0.5).abs() < 1e-12);
+        // Beyond the corner (1, 1) by (0.3, 0.4): distance 0.5.
+        let o = c.outside_offset(to_local(1.3, 1.4));
+        assert!(((o[0] * o[0] + o[1] * o[1]).sqrt() - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn bad_polygons_are_refused() {
+        let f = frame();
+        assert!(ContactPolygon::new("a", f, &[[0.0; 3], [1.0, 0.0, 0.0]]).is_err());
+        let collinear = [[0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0]];
+        assert!(ContactPolygon::new("b", f, &collinear).is_err());
+        let not_planar = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [1.0, 1.0, 0.1],
+            [0.0, 1.0, 0.0],
+        ];
+        assert!(ContactPolygon::new("c", f, &not_planar).is_err());
+        let not_convex = [
+            [0.0, 0.0, 0.0],
+            [2.0, 0.0, 0.0],
+            [1.0, 0.5, 0.0],
+            [2.0, 2.0, 0.0],
+            [0.0, 2.0, 0.0],
+        ];
+        assert!(ContactPolygon::new("d", f, &not_convex).is_err());
+    }
+}
