@@ -181,8 +181,24 @@ pub enum GeometryError {
         /// The value given (m, or unitless for a scale).
         value_m: f64,
     },
+    /// The model describes a shape kind this version cannot build.
+    #[error(
+        "link `{link}`, geometry `{geometry}`: this shape kind is not supported for collision"
+    )]
+    UnsupportedShape {
+        /// The link.
+        link: String,
+        /// The geometry name.
+        geometry: String,
+    },
+    /// A collision pair or exclusion names a body that does not exist.
+    #[error("collision pair names body `{body}`, which is not a body of the model")]
+    UnknownBody {
+        /// The body name as given.
+        body: String,
+    },
     /// A collision pair or exclusion names a link that has no geometry in the model.
-    #[error("collision pair names link `{link}`, which is not a link of the model")]
+    #[error("collision pair names link `{link}`, which is not a frame of the model")]
     UnknownLink {
         /// The link name as given.
         link: String,

@@ -1,0 +1,173 @@
+//! Configuration collision checking over a [`CollisionPairs`] set: broad phase
+//! (sweep-and-prune of world AABBs along x) then narrow phase (parry intersection, distance
+//! or contact, depending on the pair's margin).
+//!
+//! Conventions: [`GeometryData`] must have been updated for the configuration (world
+//! placements and AABBs). Signed distances are in metres, negative = penetration depth.
+//! A pair collides when its signed distance is below its margin (see
+//! [`super::CollisionPairs`]). Nothing here allocates, except [`compute_distances`] growing
+//! its output on first use; pairs involving triangle meshes may use parry's internal
+//! traversal buffers.
+
+use parry3d_f64::query;
+
+use super::{CollisionPair, CollisionPairs, GeometryData, GeometryId, GeometryModel};
+
+/// A colliding pair found by [`first_collision`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Collision {
+    /// Index of the pair in [`CollisionPairs::pairs`].
+    pub pair: usize,
+    /// First geometry.
+    pub a: GeometryId,
+    /// Second geometry.
+    pub b: GeometryId,
+}
+
+impl Collision {
+    /// Names of the two geometries.
+    pub fn names<'g>(&self, geometry: &'g GeometryModel) -> (&'g str, &'g str) {
+        (
+            geometry.object(self.a).name.as_str(),
+            geometry.object(self.b).name.as_str(),
+        )
+    }
+}
+
+/// The signed distance of one pair, from [`compute_distances`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PairDistance {
+    /// Index of the pair in [`CollisionPairs::pairs`].
+    pub pair: usize,
+    /// Signed distance (m): separation, or minus the penetration depth.
+    pub signed_distance_m: f64,
+    /// Whether the pair collides (signed distance below its margin).
+    pub colliding: bool,
+}
+
+/// Whether a pair collides at the current placements (narrow phase only).
+pub fn pair_collides(geometry: &GeometryModel, data: &GeometryData, pair: &CollisionPair) -> bool {
+    let (a, b) = (pair.a.index(), pair.b.index());
+    let (ga, gb) = (
+        &*geometry.objects()[a].shape.shape,
+        &*geometry.objects()[b].shape.shape,
+    );
+    let (xa, xb) = (&data.X_WS[a], &data.X_WS[b]);
+    let margin = pair.margin_m;
+    if margin > 0.0 {
+        return match query::distance(xa, ga, xb, gb) {
+            Ok(d) => d.distance < margin,
+            Err(_) => true,
+        };
+    }
+    let intersecting = match query::intersection_test(xa, ga, xb, gb) {
+        Ok(i) => i.intersecting,
+        Err(_) => return true,
+    };
+    if !intersecting || margin == 0.0 {
+        return intersecting;
+    }
+    match query::contact(xa, ga, xb, gb, 0.0) {
+        Ok(Some(c)) => c.dist < margin,
+        Ok(None) => false,
+        Err(_) => true,
+    }
+}
+
+/// The signed distance of a pair at the current placements (m): the separation when apart,
+/// minus the penetration depth when overlapping. `-∞` if parry cannot compute it for these
+/// shapes (treated as a collision by callers).
+pub fn pair_signed_distance(
+    geometry: &GeometryModel,
+    data: &GeometryData,
+    pair: &CollisionPair,
+) -> f64 {
+    let (a, b) = (pair.a.index(), pair.b.index());
+    let (ga, gb) = (
+        &*geometry.objects()[a].shape.shape,
+        &*geometry.objects()[b].shape.shape,
+    );
+    let (xa, xb) = (&data.X_WS[a], &data.X_WS[b]);
+    match query::distance(xa, ga, xb, gb) {
+        Ok(d) if d.distance > 0.0 => d.distance,
+        Ok(_) => match query::contact(xa, ga, xb, gb, 0.0) {
+            Ok(Some(c)) => c.dist.min(0.0),
+            Ok(None) => 0.0,
+            Err(_) => f64::NEG_INFINITY,
+        },
+        Err(_) => f64::NEG_INFINITY,
+    }
+}
+
+/// A lower bound of a pair's distance from the world AABBs (m, 0 when they overlap).
+#[inline]
+pub fn pair_aabb_distance(data: &GeometryData, pair: &CollisionPair) -> f64 {
+    let (p, q) = (&data.aabbs[pair.a.index()], &data.aabbs[pair.b.index()]);
+    let dx = (p.mins.x - q.maxs.x).max(q.mins.x - p.maxs.x).max(0.0);
+    let dy = (p.mins.y - q.maxs.y).max(q.mins.y - p.maxs.y).max(0.0);
+    let dz = (p.mins.z - q.maxs.z).max(q.mins.z - p.maxs.z).max(0.0);
+    (dx * dx + dy * dy + dz * dz).sqrt()
+}
+
+/// The first colliding pair at the current placements, or `None` if the configuration is
+/// collision-free for `pairs`. Broad phase: sweep-and-prune over AABBs inflated by half the
+/// largest positive margin.
+pub fn first_collision(
+    geometry: &GeometryModel,
+    data: &GeometryData,
+    pairs: &CollisionPairs,
+) -> Option<Collision> {
+    debug_assert_eq!(pairs.geometry_count(), geometry.len());
+    let inflate = 0.5 * pairs.max_margin_m();
+    let order = &data.sweep_order;
+    let aabbs = &data.aabbs;
+    for (i, &gi) in order.iter().enumerate() {
+        let ai = &aabbs[gi as usize];
+        let max_x = ai.maxs.x + 2.0 * inflate;
+        for &gk in &order[i + 1..] {
+            let ak = &aabbs[gk as usize];
+            if ak.mins.x > max_x {
+                break;
+            }
+            if ak.mins.y > ai.maxs.y + 2.0 * inflate
+                || ai.mins.y > ak.maxs.y + 2.0 * inflate
+                || ak.mins.z > ai.maxs.z + 2.0 * inflate
+                || ai.mins.z > ak.maxs.z + 2.0 * inflate
+            {
+                continue;
+            }
+            let (a, b) = (GeometryId::new(gi as usize), GeometryId::new(gk as usize));
+            if let Some(k) = pairs.find(a, b) {
+                let pair = &pairs.pairs()[k];
+                if pair_collides(geometry, data, pair) {
+                    return Some(Collision {
+                        pair: k,
+                        a: pair.a,
+                        b: pair.b,
+                    });
+                }
+            }
+        }
+    }
+    None
+}
+
+/// Signed distances of every pair at the current placements, written into `out` (cleared
+/// first; its capacity is reused, so only the first call allocates).
+pub fn compute_distances(
+    geometry: &GeometryModel,
+    data: &GeometryData,
+    pairs: &CollisionPairs,
+    out: &mut Vec<PairDistance>,
+) {
+    out.clear();
+    for (k, pair) in pairs.pairs().iter().enumerate() {
+        let d = pair_signed_distance(geometry, data, pair);
+        out.push(PairDistance {
+            pair: k,
+            signed_distance_m: d,
+            colliding: d < pair.margin_m
+                || (pair.margin_m == 0.0 && d <= 0.0 && pair_collides(geometry, data, pair)),
+        });
+    }
+}

@@ -1,0 +1,95 @@
+//! [`GeometryData`]: the scratch of collision queries for one [`GeometryModel`]: world
+//! placements and AABBs of every geometry, and the broad-phase order.
+//!
+//! Conventions: `X_WS[g]` is the placement of geometry g's parry shape frame in the world W;
+//! AABBs are world-aligned, in metres. Everything is allocated by [`GeometryData::new`];
+//! updates and queries allocate nothing.
+
+use parry3d_f64::bounding_volume::Aabb;
+
+use super::{shape_pose_from_se3, GeometryModel, ShapePose};
+use crate::math::Se3;
+
+/// Per-configuration state of the geometries of a [`GeometryModel`].
+#[derive(Clone, Debug)]
+pub struct GeometryData {
+    /// World placement of each geometry's shape frame, `X_WS` (index = geometry index).
+    pub X_WS: Vec<ShapePose>,
+    /// World AABB of each geometry (m).
+    pub aabbs: Vec<Aabb>,
+    /// Joint placements converted to parry's type (scratch, index = joint index).
+    X_WJ: Vec<ShapePose>,
+    /// Geometry indices sorted by AABB lower x bound (sweep-and-prune order, kept between
+    /// updates so that insertion sort is nearly linear).
+    pub(crate) sweep_order: Vec<u32>,
+}
+
+impl GeometryData {
+    /// Allocates the scratch for `geometry` (placements at the identity).
+    pub fn new(geometry: &GeometryModel) -> GeometryData {
+        let n = geometry.len();
+        GeometryData {
+            X_WS: vec![ShapePose::IDENTITY; n],
+            aabbs: vec![Aabb::new_invalid(); n],
+            X_WJ: vec![ShapePose::IDENTITY; geometry.joint_count()],
+            sweep_order: (0..n as u32).collect(),
+        }
+    }
+
+    /// Computes world placements and AABBs of all geometries from the world placements of
+    /// the model joints, `X_WJ[j]` for joint index j (length: the model's joint count).
+    ///
+    /// # Panics
+    /// If `X_WJ` is shorter than the number of joints of the model.
+    pub fn update_from_joint_placements(&mut self, geometry: &GeometryModel, X_WJ: &[Se3]) {
+        assert!(
+            X_WJ.len() >= self.X_WJ.len(),
+            "joint placements: {} given, model has {} joints",
+            X_WJ.len(),
+            self.X_WJ.len()
+        );
+        for (out, x) in self.X_WJ.iter_mut().zip(X_WJ) {
+            *out = shape_pose_from_se3(x);
+        }
+        self.update_from_shape_joint_placements(geometry);
+    }
+
+    /// As [`GeometryData::update_from_joint_placements`], with the joint placements already
+    /// in parry's type (`X_WJ[j]`).
+    pub fn update_from_shape_joint_placements_slice(
+        &mut self,
+        geometry: &GeometryModel,
+        X_WJ: &[ShapePose],
+    ) {
+        self.X_WJ[..X_WJ.len()].copy_from_slice(X_WJ);
+        self.update_from_shape_joint_placements(geometry);
+    }
+
+    fn update_from_shape_joint_placements(&mut self, geometry: &GeometryModel) {
+        for (g, object) in geometry.objects().iter().enumerate() {
+            let X_WS = match object.parent_joint {
+                Some(j) => self.X_WJ[j.index()] * object.X_JS,
+                None => object.X_JS,
+            };
+            self.X_WS[g] = X_WS;
+            self.aabbs[g] = object.shape.shape.compute_aabb(&X_WS);
+        }
+        self.sort_sweep_order();
+    }
+
+    /// Insertion sort of the sweep order by AABB lower x bound (no allocation).
+    fn sort_sweep_order(&mut self) {
+        let order = &mut self.sweep_order;
+        let aabbs = &self.aabbs;
+        for i in 1..order.len() {
+            let item = order[i];
+            let key = aabbs[item as usize].mins.x;
+            let mut k = i;
+            while k > 0 && aabbs[order[k - 1] as usize].mins.x > key {
+                order[k] = order[k - 1];
+                k -= 1;
+            }
+            order[k] = item;
+        }
+    }
+}

@@ -1,0 +1,203 @@
+//! [`GeometryModel`]: the loaded collision geometry of a [`Model`], built once by
+//! [`GeometryModel::build`] with [`GeometryOptions`].
+//!
+//! Conventions: geometries keep the order of [`Model::collision_geometries`]; each is placed
+//! in its parent joint frame (`X_JS`, see [`super::GeometryObject`]). Meshes are read from
+//! their resolved paths with their URDF scale; by default a mesh becomes its convex hull
+//! ([`MeshCollisionMode::ConvexHull`]), a link can be switched to a triangle mesh.
+
+use std::collections::HashMap;
+
+use super::collision_shape::MeshShapeFailure;
+use super::{
+    load_mesh, shape_pose_from_se3, CollisionShape, GeometryError, GeometryId, GeometryObject,
+    MeshCollisionMode,
+};
+use crate::model::{GeometryShape, JointId, Model};
+
+/// Choices made when building a [`GeometryModel`].
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct GeometryOptions {
+    /// How meshes become shapes, unless overridden for their link.
+    pub mesh_mode: MeshCollisionMode,
+    /// Per-link override of `mesh_mode`, by link frame name (`<body>/<link>`).
+    pub link_mesh_modes: HashMap<String, MeshCollisionMode>,
+}
+
+/// The collision geometry of a model: one [`GeometryObject`] per URDF `<collision>`.
+#[derive(Clone, Debug)]
+pub struct GeometryModel {
+    objects: Vec<GeometryObject>,
+    /// Parent of each model joint (copied from the model: pair rules and motion bounds).
+    joint_parents: Vec<Option<JointId>>,
+    names: HashMap<String, GeometryId>,
+}
+
+fn positive(
+    value: f64,
+    field: &'static str,
+    link: &str,
+    geometry: &str,
+    allow_zero: bool,
+) -> Result<f64, GeometryError> {
+    let ok = value.is_finite() && (value > 0.0 || (allow_zero && value == 0.0));
+    if ok {
+        Ok(value)
+    } else {
+        Err(GeometryError::InvalidDimension {
+            link: link.to_string(),
+            geometry: geometry.to_string(),
+            field,
+            value_m: value,
+        })
+    }
+}
+
+impl GeometryModel {
+    /// Loads the shapes of every collision geometry of `model` (meshes read from disk).
+    pub fn build(model: &Model, options: &GeometryOptions) -> Result<GeometryModel, GeometryError> {
+        let mut objects = Vec::with_capacity(model.collision_geometries().len());
+        for geometry in model.collision_geometries() {
+            let link = model.frame(geometry.frame);
+            let link_name = link.name.as_str();
+            let name = geometry.name.as_str();
+            let mut mesh_path = None;
+            let shape = match &geometry.shape {
+                GeometryShape::Box { half_extents } => {
+                    let fields = ["half_extents.x", "half_extents.y", "half_extents.z"];
+                    for (k, field) in fields.into_iter().enumerate() {
+                        let _ = positive(half_extents[k], field, link_name, name, true)?;
+                    }
+                    CollisionShape::cuboid(*half_extents)
+                }
+                GeometryShape::Sphere { radius } => {
+                    CollisionShape::sphere(positive(*radius, "radius", link_name, name, false)?)
+                }
+                GeometryShape::Cylinder {
+                    radius,
+                    half_length,
+                } => CollisionShape::cylinder(
+                    positive(*radius, "radius", link_name, name, false)?,
+                    positive(*half_length, "half_length", link_name, name, false)?,
+                ),
+                GeometryShape::Capsule {
+                    radius,
+                    half_length,
+                } => CollisionShape::capsule(
+                    positive(*radius, "radius", link_name, name, false)?,
+                    positive(*half_length, "half_length", link_name, name, true)?,
+                ),
+                GeometryShape::Mesh { path, scale } => {
+                    for (k, field) in ["scale.x", "scale.y", "scale.z"].into_iter().enumerate() {
+                        if !scale[k].is_finite() || scale[k] == 0.0 {
+                            return Err(GeometryError::InvalidDimension {
+                                link: link_name.to_string(),
+                                geometry: name.to_string(),
+                                field,
+                                value_m: scale[k],
+                            });
+                        }
+                    }
+                    let mesh = load_mesh(path, *scale).map_err(|source| GeometryError::Mesh {
+                        link: link_name.to_string(),
+                        geometry: name.to_string(),
+                        source,
+                    })?;
+                    let mode = options
+                        .link_mesh_modes
+                        .get(link_name)
+                        .copied()
+                        .unwrap_or(options.mesh_mode);
+                    mesh_path = Some(path.clone());
+                    CollisionShape::from_mesh(&mesh, mode).map_err(|failure| match failure {
+                        MeshShapeFailure::DegenerateHull => GeometryError::DegenerateHull {
+                            link: link_name.to_string(),
+                            geometry: name.to_string(),
+                            path: path.clone(),
+                        },
+                        MeshShapeFailure::TriMesh(source) => GeometryError::TriMesh {
+                            link: link_name.to_string(),
+                            geometry: name.to_string(),
+                            path: path.clone(),
+                            source,
+                        },
+                    })?
+                }
+                // A shape kind added to the model later and not handled here: refuse it
+                // with a clear error rather than ignore it.
+                #[allow(unreachable_patterns)]
+                _ => {
+                    return Err(GeometryError::UnsupportedShape {
+                        link: link_name.to_string(),
+                        geometry: name.to_string(),
+                    })
+                }
+            };
+            // X_JG = X_JL · X_LG, then X_JS = X_JG · X_GS.
+            let X_JG = &link.placement * &geometry.placement;
+            let X_JS = shape_pose_from_se3(&X_JG) * shape.X_GS;
+            let radius_about_joint_m = X_JG.translation.norm() + shape.radius_m;
+            objects.push(GeometryObject {
+                name: geometry.name.clone(),
+                link: geometry.frame,
+                parent_joint: link.parent_joint,
+                body: link.body,
+                X_JS,
+                shape,
+                radius_about_joint_m,
+                mesh_path,
+            });
+        }
+        let names = objects
+            .iter()
+            .enumerate()
+            .map(|(i, o)| (o.name.clone(), GeometryId::new(i)))
+            .collect();
+        Ok(GeometryModel {
+            objects,
+            joint_parents: model.joints().iter().map(|j| j.parent).collect(),
+            names,
+        })
+    }
+
+    /// The geometries, in model order (index = [`GeometryId::index`]).
+    #[inline]
+    pub fn objects(&self) -> &[GeometryObject] {
+        &self.objects
+    }
+
+    /// One geometry.
+    #[inline]
+    pub fn object(&self, id: GeometryId) -> &GeometryObject {
+        &self.objects[id.index()]
+    }
+
+    /// Number of geometries.
+    #[inline]
+    pub fn len(&self) -> usize {
+        self.objects.len()
+    }
+
+    /// Whether there is no geometry.
+    #[inline]
+    pub fn is_empty(&self) -> bool {
+        self.objects.is_empty()
+    }
+
+    /// The id of the geometry named `name`.
+    pub fn geometry_id(&self, name: &str) -> Option<GeometryId> {
+        self.names.get(name).copied()
+    }
+
+    /// The parent of a model joint (`None` for a joint attached to the world).
+    #[inline]
+    pub fn joint_parent(&self, joint: JointId) -> Option<JointId> {
+        self.joint_parents[joint.index()]
+    }
+
+    /// Number of joints of the model this geometry was built for.
+    #[inline]
+    pub fn joint_count(&self) -> usize {
+        self.joint_parents.len()
+    }
+}

@@ -1,0 +1,102 @@
+//! Shared helpers of the geometry and validation tests (included with `#[path]`; compiled
+//! alone it holds no test): small systems from URDF strings and joint placements from q.
+
+#![allow(dead_code, non_snake_case)]
+
+use agimus_runtime::geometry::{CollisionPairs, GeometryData, GeometryModel, GeometryOptions};
+use agimus_runtime::math::{Pose, Se3};
+use agimus_runtime::model::{
+    BodyDescription, Model, PackageResolver, RootJoint, SystemDescription, UrdfSource,
+};
+
+/// A body from URDF text.
+pub fn body(name: &str, urdf: &str, root_joint: RootJoint, xyz: [f64; 3]) -> BodyDescription {
+    BodyDescription {
+        name: name.to_string(),
+        urdf: UrdfSource::Text(urdf.to_string()),
+        srdf: None,
+        root_joint,
+        base_pose: Pose {
+            xyz,
+            quat_xyzw: [0.0, 0.0, 0.0, 1.0],
+        },
+        extra_frames: Vec::new(),
+        translation_bounds: None,
+    }
+}
+
+/// Builds the model of the bodies.
+pub fn model(bodies: Vec<BodyDescription>) -> Model {
+    Model::build(&SystemDescription { bodies }, &PackageResolver::new()).unwrap()
+}
+
+/// World placements of every joint for configuration `q`, computed here independently of
+/// the model's own forward kinematics: `X_WJ = X_WP · X_PJ · X_J(q)`.
+pub fn joint_placements(model: &Model, q: &[f64]) -> Vec<Se3> {
+    let mut out: Vec<Se3> = Vec::with_capacity(model.joints().len());
+    for joint in model.joints() {
+        let motion = match joint.mimic {
+            Some(m) => {
+                let target = model.joint(m.joint);
+                joint
+                    .kind
+                    .transform(&[m.multiplier * q[target.idx_q] + m.offset])
+            }
+            None => joint
+                .kind
+                .transform(&q[joint.idx_q..joint.idx_q + joint.nq]),
+        };
+        let X_WP = joint.parent.map(|p| out[p.index()]).unwrap_or_default();
+        out.push(&(&X_WP * &joint.placement) * &motion);
+    }
+    out
+}
+
+/// Geometry model, data and base pairs of a model.
+pub fn geometry(model: &Model) -> (GeometryModel, GeometryData, CollisionPairs) {
+    let g = GeometryModel::build(model, &GeometryOptions::default()).unwrap();
+    let d = GeometryData::new(&g);
+    let p = CollisionPairs::base(model, &g);
+    (g, d, p)
+}
+
+/// Updates `data` for configuration `q`.
+pub fn place(model: &Model, g: &GeometryModel, data: &mut GeometryData, q: &[f64]) {
+    data.update_from_joint_placements(g, &joint_placements(model, q));
+}
+
+/// A box link element.
+pub fn box_link(name: &str, xyz: [f64; 3], size: [f64; 3]) -> String {
+    format!(
+        r#"<link name="{name}"><collision><origin xyz="{} {} {}"/><geometry><box size="{} {} {}"/></geometry></collision></link>"#,
+        xyz[0], xyz[1], xyz[2], size[0], size[1], size[2]
+    )
+}
+
+/// A two-link planar arm: `base_link` (10 cm cube at the origin), `joint1` (revolute z at
+/// z = 0.1) moving `link1` (a 0.5 m bar along x), `joint2` (revolute z at x = 0.5 of link1)
+/// moving `link2` (a 0.4 m bar along x). Bars are 6 cm thick.
+pub fn planar_arm_urdf() -> String {
+    format!(
+        r#"<robot name="arm">
+  {}
+  {}
+  {}
+  <joint name="joint1" type="revolute"><parent link="base_link"/><child link="link1"/>
+    <origin xyz="0 0 0.1"/><axis xyz="0 0 1"/><limit lower="-3.14" upper="3.14" effort="1" velocity="1"/></joint>
+  <joint name="joint2" type="revolute"><parent link="link1"/><child link="link2"/>
+    <origin xyz="0.5 0 0"/><axis xyz="0 0 1"/><limit lower="-3.14" upper="3.14" effort="1" velocity="1"/></joint>
+</robot>"#,
+        box_link("base_link", [0.0, 0.0, 0.0], [0.1, 0.1, 0.1]),
+        box_link("link1", [0.25, 0.0, 0.0], [0.5, 0.06, 0.06]),
+        box_link("link2", [0.2, 0.0, 0.0], [0.4, 0.06, 0.06]),
+    )
+}
+
+/// A single-link body with one box geometry centred on the link frame.
+pub fn box_urdf(name: &str, size: [f64; 3]) -> String {
+    format!(
+        r#"<robot name="{name}">{}</robot>"#,
+        box_link("base_link", [0.0, 0.0, 0.0], size)
+    )
+}
