@@ -10,6 +10,7 @@
 
 mod build;
 mod center_of_mass;
+pub mod configuration;
 mod data;
 mod error;
 mod forward_kinematics;
@@ -20,6 +21,7 @@ mod ids;
 mod inertia;
 mod jacobian;
 mod joint;
+mod limits;
 #[allow(clippy::module_inception)]
 mod model;
 mod package;
@@ -41,6 +43,7 @@ pub use ids::{BodyId, FrameId, JointId};
 pub use inertia::Inertia;
 pub use jacobian::{compute_frame_jacobian, frame_jacobian};
 pub use joint::{Joint, JointKind, Mimic};
+pub use limits::{saturate, within_limits};
 pub use model::{Body, JointGroup, Model, ModelWarning};
 pub use package::PackageResolver;
 pub use reference_frame::ReferenceFrame;
