@@ -117,6 +117,38 @@ pub fn first_collision(
     data: &GeometryData,
     pairs: &CollisionPairs,
 ) -> Option<Collision> {
+    let mut found = None;
+    sweep(geometry, data, pairs, |c| {
+        found = Some(c);
+        false
+    });
+    found
+}
+
+/// Every colliding pair at the current placements, written into `out` (cleared first; its
+/// capacity is reused). Returns the number found.
+pub fn all_collisions(
+    geometry: &GeometryModel,
+    data: &GeometryData,
+    pairs: &CollisionPairs,
+    out: &mut Vec<Collision>,
+) -> usize {
+    out.clear();
+    sweep(geometry, data, pairs, |c| {
+        out.push(c);
+        true
+    });
+    out.len()
+}
+
+/// Broad phase then narrow phase; calls `on_collision` for each colliding pair until it
+/// returns `false`.
+fn sweep(
+    geometry: &GeometryModel,
+    data: &GeometryData,
+    pairs: &CollisionPairs,
+    mut on_collision: impl FnMut(Collision) -> bool,
+) {
     debug_assert_eq!(pairs.geometry_count(), geometry.len());
     let inflate = 0.5 * pairs.max_margin_m();
     let order = &data.sweep_order;
@@ -139,17 +171,18 @@ pub fn first_collision(
             let (a, b) = (GeometryId::new(gi as usize), GeometryId::new(gk as usize));
             if let Some(k) = pairs.find(a, b) {
                 let pair = &pairs.pairs()[k];
-                if pair_collides(geometry, data, pair) {
-                    return Some(Collision {
+                if pair_collides(geometry, data, pair)
+                    && !on_collision(Collision {
                         pair: k,
                         a: pair.a,
                         b: pair.b,
-                    });
+                    })
+                {
+                    return;
                 }
             }
         }
     }
-    None
 }
 
 /// Signed distances of every pair at the current placements, written into `out` (cleared
@@ -166,8 +199,7 @@ pub fn compute_distances(
         out.push(PairDistance {
             pair: k,
             signed_distance_m: d,
-            colliding: d < pair.margin_m
-                || (pair.margin_m == 0.0 && d <= 0.0 && pair_collides(geometry, data, pair)),
+            colliding: pair_collides(geometry, data, pair),
         });
     }
 }

@@ -9,6 +9,7 @@ use parry3d_f64::bounding_volume::Aabb;
 
 use super::{shape_pose_from_se3, GeometryModel, ShapePose};
 use crate::math::Se3;
+use crate::model::Data;
 
 /// Per-configuration state of the geometries of a [`GeometryModel`].
 #[derive(Clone, Debug)]
@@ -34,6 +35,15 @@ impl GeometryData {
             X_WJ: vec![ShapePose::IDENTITY; geometry.joint_count()],
             sweep_order: (0..n as u32).collect(),
         }
+    }
+
+    /// Computes world placements and AABBs of all geometries from `data.joint_placements`
+    /// (valid after [`crate::model::forward_kinematics`]).
+    ///
+    /// # Panics
+    /// If `data` was made for another model (fewer joints).
+    pub fn update_placements(&mut self, geometry: &GeometryModel, data: &Data) {
+        self.update_from_joint_placements(geometry, &data.joint_placements);
     }
 
     /// Computes world placements and AABBs of all geometries from the world placements of

@@ -28,8 +28,8 @@ mod mesh_stl;
 mod pose_conversion;
 
 pub use collision_check::{
-    compute_distances, first_collision, pair_aabb_distance, pair_collides, pair_signed_distance,
-    Collision, PairDistance,
+    all_collisions, compute_distances, first_collision, pair_aabb_distance, pair_collides,
+    pair_signed_distance, Collision, PairDistance,
 };
 pub use collision_pairs::{
     CollisionPair, CollisionPairs, ContactAllowance, GeometrySelector, PairExclusions,

@@ -24,6 +24,11 @@ mod segment_validator;
 mod settings;
 mod space;
 mod time_parameterization;
+// Collision validation of configurations and paths (issue 5).
+mod validation;
+mod validation_bounds;
+mod validation_continuous;
+mod validation_error;
 
 pub use diagnostics::{Diagnostics, PairCount, StopReason, TransitionDiagnostics};
 pub use error::PlanFailure;
@@ -40,3 +45,10 @@ pub use segment_validator::{CollisionPair, SegmentValidator, SegmentValidity};
 pub use settings::PlannerSettings;
 pub use space::ConfigurationSpace;
 pub use time_parameterization::{time_parameterize, TimedPath, TimingLimits};
+pub use validation::ConfigurationValidator;
+pub use validation_bounds::{joint_speeds, JointSpeed, MotionBounds};
+pub use validation_continuous::{
+    ConfigurationPath, ContinuousOptions, ContinuousValidator, PathFailure, PathFailureKind,
+    PathValidation, StraightPath,
+};
+pub use validation_error::ValidationError;
