@@ -145,3 +145,18 @@ pub struct Joint {
     /// The frame of the joint's child link.
     pub child_link: FrameId,
 }
+
+impl Joint {
+    /// Whether the joint's kind has a single coordinate (revolute, continuous, prismatic);
+    /// true for mimic joints of those kinds too (check `mimic` / `nq` to tell them apart).
+    #[inline]
+    pub fn is_scalar(&self) -> bool {
+        self.kind.is_scalar()
+    }
+
+    /// Whether the joint mimics another (and so has no coordinates of its own).
+    #[inline]
+    pub fn is_mimic(&self) -> bool {
+        self.mimic.is_some()
+    }
+}
