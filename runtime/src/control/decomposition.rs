@@ -1,26 +1,34 @@
-//! [`LevelDecomposition`]: the rank-revealing SVD of one level's matrix `M = J_i K_i`
-//! (`m × r`), computed on preallocated buffers, with its damped pseudo-inverse and the
-//! orthonormal basis of its null space.
+//! [`LevelDecomposition`]: the rank-revealing decomposition of one level's matrix
+//! `M = J_i K_i` (`m × r`), computed on preallocated buffers, with its damped pseudo-inverse
+//! and the orthonormal basis of its null space.
 //!
-//! Method (no allocation after construction):
-//! 1. Householder QR with column pivoting of `A = Mᵀ` (`r × m`): `A Π = Q R`, with
-//!    `p = min(m, r)` reflectors; so `M = Π Rᵀ Q₁ᵀ` where `Q₁` holds the first `p` columns of `Q`.
-//! 2. One-sided (Hestenes) Jacobi SVD of `B = Rᵀ` (`m × p`): plane rotations accumulated in
-//!    `W` (`p × p`) until the columns of `X = B W` are orthogonal; `σ_k = ‖x_k‖`. The pivoted QR
-//!    is the preconditioner of Drmač and Veselić: the columns of `Rᵀ` are nearly orthogonal and
-//!    the sweeps converge in a few iterations, with high relative accuracy.
-//! 3. Hence `M = Σ_k (Π x_k)(Q₁ w_k)ᵀ`: right singular vectors `v_k = Q₁ w_k`, exactly
-//!    orthonormal (products of orthogonal factors), and the columns `p..r` of `Q` complete them.
+//! Method (no allocation after construction), with `p = min(m, r)`:
+//! 1. Householder QR with column pivoting of `A = Mᵀ` (`r × m`): `A Π = Q R`, so
+//!    `M = Π Rᵀ Qᵀ`. When `M` is wide or square (`m ≤ r`), the core `C = Rᵀ` is `p × p` lower
+//!    triangular and `M = Π C Q₁ᵀ` (`Q₁`: first `p` columns of `Q`). When it is tall
+//!    (`m > r`), a second, plain Householder QR `Rᵀ = Q_b C` gives an upper-triangular core
+//!    `C` (`p × p`) and `M = Π Q_b C Qᵀ`.
+//! 2. Fast path, exact when it applies: `σ_min(C) ≥ 1 / ‖C⁻¹‖_F` (a guaranteed lower bound,
+//!    within a factor `√p` of the truth) and `σ_max(C) ≤ ‖C‖_F`. When the lower bound shows
+//!    every singular value above the damping threshold and above the rank cut, the level has
+//!    full rank `p`, no damping applies, and `M⁺ = Q₁ C⁻¹ Πᵀ` (wide) or `Q C⁻¹ Q_bᵀ Πᵀ` (tall)
+//!    is the exact pseudo-inverse, with null space spanned by the columns `p..r` of `Q`.
+//! 3. Otherwise (near a singularity), a one-sided (Hestenes) Jacobi SVD of `C`: plane
+//!    rotations accumulated in `W` (`p × p`) until the columns of `X = C W` are orthogonal;
+//!    `σ_k = ‖x_k‖`. The pivoted QR is the preconditioner of Drmač and Veselić, and Jacobi has
+//!    high relative accuracy. Then `M = Σ_k (Π x_k)(Q₁ w_k)ᵀ` (tall: `(Π Q_b x_k)(Q w_k)ᵀ`):
+//!    the right singular vectors `Q₁ w_k` are exactly orthonormal (products of orthogonal
+//!    factors). The damped pseudo-inverse is `M⁺ y = Σ_{k<rank} Q₁ w_k g(σ_k) (x_kᵀ Πᵀ y)`
+//!    with `g(σ) = 1/(σ² + μ(σ)²)` ([`super::SolverSettings`]): it never divides by a small
+//!    `σ_k`, as `x_k` carries the factor `σ_k`. The null space is spanned by `Q₁ w_k` for
+//!    `k ≥ rank` and the columns `p..r` of `Q`.
 //!
-//! The damped pseudo-inverse is `M⁺ y = Σ_{k<rank} Q₁ w_k g(σ_k) (x_kᵀ Πᵀ y)` with
-//! `g(σ) = 1/(σ² + μ(σ)²)` ([`super::SolverSettings`]); it never divides by a small `σ_k`, as
-//! `x_k` carries the factor `σ_k`. The null space is spanned by `Q₁ w_k` for `k ≥ rank` and the
-//! columns `p..r` of `Q`.
+//! Both paths give the same result where both apply (tested); the fast path only skips work.
 //!
 //! Conventions: all buffers are column-major with leading dimension equal to the current
 //! number of rows.
 
-use super::dense::{axpy, dot, gemm_nn};
+use super::dense::{axpy, dot, gemm_nn, gemv_n};
 use super::SolverSettings;
 
 /// Workspace and result of the decomposition of one level (see the module documentation).
@@ -32,15 +40,22 @@ pub(crate) struct LevelDecomposition {
     r: usize,
     p: usize,
     rank: usize,
+    tall: bool,
+    fast: bool,
     /// `r × m`: `Mᵀ` on input; after the QR, `R` on and above the diagonal and the Householder
     /// vectors (with an implicit leading 1) below it.
     a: Vec<f64>,
     tau: Vec<f64>,
     perm: Vec<usize>,
     norms: Vec<f64>,
-    /// `m × p`: `Rᵀ`, then `X = Rᵀ W`.
-    b: Vec<f64>,
-    /// `p × p`: accumulated rotations.
+    /// `m × p`, tall case only: `Rᵀ`, then its Householder QR.
+    bq: Vec<f64>,
+    tau_b: Vec<f64>,
+    /// `p × p`: the triangular core `C`, then `X = C W` on the Jacobi path.
+    c: Vec<f64>,
+    /// `p × p`: `C⁻¹` on the fast path.
+    c_inv: Vec<f64>,
+    /// `p × p`: accumulated rotations (identity on the fast path).
     w: Vec<f64>,
     sigma: Vec<f64>,
     gain: Vec<f64>,
@@ -60,11 +75,16 @@ impl LevelDecomposition {
             r: 0,
             p: 0,
             rank: 0,
+            tall: false,
+            fast: false,
             a: vec![0.0; max_r * max_m],
             tau: vec![0.0; max_p],
             perm: vec![0; max_m],
             norms: vec![0.0; max_m],
-            b: vec![0.0; max_m * max_p],
+            bq: vec![0.0; max_m * max_p],
+            tau_b: vec![0.0; max_p],
+            c: vec![0.0; max_p * max_p],
+            c_inv: vec![0.0; max_p * max_p],
             w: vec![0.0; max_p * max_p],
             sigma: vec![0.0; max_p],
             gain: vec![0.0; max_p],
@@ -91,101 +111,145 @@ impl LevelDecomposition {
         self.rank
     }
 
-    /// Singular values of the last factorisation, decreasing (`min(m, r)` of them).
+    /// Whether the last factorisation took the fast (full-rank, undamped) path; then the rank
+    /// is `min(m, r)` and `W = I`.
+    pub(crate) fn is_fast(&self) -> bool {
+        self.fast
+    }
+
+    /// Singular values of the last Jacobi-path factorisation, decreasing.
+    #[cfg(test)]
     pub(crate) fn singular_values(&self) -> &[f64] {
         &self.sigma[..self.p]
     }
 
-    /// Jacobi sweeps used by the last factorisation.
+    /// Jacobi sweeps used by the last factorisation (0 on the fast path).
+    #[cfg(test)]
     pub(crate) fn sweeps(&self) -> usize {
         self.sweeps
     }
 
     /// Factorises the matrix written through [`Self::transposed_input`].
     pub(crate) fn factor(&mut self, settings: &SolverSettings) {
-        self.pivoted_qr();
-        self.jacobi(settings.max_jacobi_sweeps);
-        self.sort_and_rank(settings);
+        self.factor_with(settings, true);
     }
 
-    fn pivoted_qr(&mut self) {
+    /// As [`Self::factor`], with the fast path allowed or not (tests compare both).
+    pub(crate) fn factor_with(&mut self, settings: &SolverSettings, allow_fast: bool) {
         let (r, m, p) = (self.r, self.m, self.p);
-        let a = &mut self.a;
         for (j, pj) in self.perm[..m].iter_mut().enumerate() {
             *pj = j;
         }
-        for j in 0..p {
-            // Pivot: the remaining column of largest norm (recomputed, not downdated, which is
-            // exact and cheap at these sizes).
-            let mut best = j;
-            let mut best_norm = -1.0;
-            for c in j..m {
-                let col = &a[c * r + j..(c + 1) * r];
-                let n2 = dot(col, col);
-                self.norms[c] = n2;
-                if n2 > best_norm {
-                    best_norm = n2;
-                    best = c;
+        householder_qr(
+            &mut self.a[..r * m],
+            r,
+            m,
+            &mut self.tau[..p],
+            Some((&mut self.perm[..m], &mut self.norms[..m])),
+        );
+        self.tall = m > r;
+        let c = &mut self.c[..p * p];
+        if self.tall {
+            // Rᵀ (m × p, lower trapezoidal) then its QR; the core is the upper triangle.
+            let b = &mut self.bq[..m * p];
+            b.fill(0.0);
+            for i in 0..p {
+                for col in i..m {
+                    b[col + i * m] = self.a[i + col * r];
                 }
             }
-            if best != j {
-                for i in 0..r {
-                    a.swap(i + j * r, i + best * r);
+            householder_qr(b, m, p, &mut self.tau_b[..p], None);
+            c.fill(0.0);
+            for k in 0..p {
+                for i in 0..=k {
+                    c[i + k * p] = b[i + k * m];
                 }
-                self.perm.swap(j, best);
             }
-            // Householder reflector zeroing A[j+1.., j].
-            let alpha = a[j + j * r];
-            let tail_norm2 = {
-                let tail = &a[j * r + j + 1..(j + 1) * r];
-                dot(tail, tail)
-            };
-            if tail_norm2 == 0.0 {
-                self.tau[j] = 0.0;
-                continue;
-            }
-            let norm = (alpha * alpha + tail_norm2).sqrt();
-            let beta = if alpha >= 0.0 { -norm } else { norm };
-            self.tau[j] = (beta - alpha) / beta;
-            let scale = 1.0 / (alpha - beta);
-            for x in &mut a[j * r + j + 1..(j + 1) * r] {
-                *x *= scale;
-            }
-            a[j + j * r] = beta;
-            let tau = self.tau[j];
-            let (head, rest) = a.split_at_mut((j + 1) * r);
-            let v = &head[j * r + j + 1..(j + 1) * r];
-            for c in (j + 1)..m {
-                let col = &mut rest[(c - j - 1) * r + j..(c - j) * r];
-                let wv = tau * (col[0] + dot(v, &col[1..]));
-                col[0] -= wv;
-                axpy(-wv, v, &mut col[1..]);
+        } else {
+            // Rᵀ, lower triangular.
+            c.fill(0.0);
+            for i in 0..p {
+                for k in 0..=i {
+                    c[i + k * p] = self.a[k + i * r];
+                }
             }
         }
-        // B = Rᵀ (m × p), lower trapezoidal.
-        let b = &mut self.b[..m * p];
-        b.fill(0.0);
-        for i in 0..p {
-            for c in i..m {
-                b[c + i * m] = a[i + c * r];
+        self.fast = allow_fast && self.try_fast_path(settings);
+        if self.fast {
+            self.rank = p;
+            self.sweeps = 0;
+            let w = &mut self.w[..p * p];
+            w.fill(0.0);
+            for k in 0..p {
+                w[k + k * p] = 1.0;
             }
+        } else {
+            self.jacobi(settings.max_jacobi_sweeps);
+            self.sort_and_rank(settings);
         }
     }
 
+    /// Inverts the triangular core and checks the fast-path condition.
+    fn try_fast_path(&mut self, settings: &SolverSettings) -> bool {
+        let p = self.p;
+        if p == 0 {
+            return false;
+        }
+        let c = &self.c[..p * p];
+        let x = &mut self.c_inv[..p * p];
+        x.fill(0.0);
+        for j in 0..p {
+            let col = &mut x[j * p..(j + 1) * p];
+            col[j] = 1.0;
+            if self.tall {
+                // Upper triangular: backward substitution, column oriented.
+                for k in (0..=j).rev() {
+                    let d = c[k + k * p];
+                    if d == 0.0 {
+                        return false;
+                    }
+                    col[k] /= d;
+                    let xk = col[k];
+                    axpy(-xk, &c[k * p..k * p + k], &mut col[..k]);
+                }
+            } else {
+                // Lower triangular: forward substitution, column oriented.
+                for k in j..p {
+                    let d = c[k + k * p];
+                    if d == 0.0 {
+                        return false;
+                    }
+                    col[k] /= d;
+                    let xk = col[k];
+                    axpy(-xk, &c[k * p + k + 1..(k + 1) * p], &mut col[k + 1..]);
+                }
+            }
+        }
+        let inv_frob = dot(x, x).sqrt();
+        let frob = dot(c, c).sqrt();
+        if !inv_frob.is_finite() {
+            return false;
+        }
+        let sigma_min_lower = 1.0 / inv_frob;
+        sigma_min_lower >= settings.damping_threshold
+            && sigma_min_lower > settings.rank_tolerance * frob
+            && sigma_min_lower > settings.singular_value_floor
+    }
+
     fn jacobi(&mut self, max_sweeps: usize) {
-        let (m, p) = (self.m, self.p);
-        let b = &mut self.b[..m * p];
+        let p = self.p;
+        let c = &mut self.c[..p * p];
         let w = &mut self.w[..p * p];
         w.fill(0.0);
         for k in 0..p {
             w[k + k * p] = 1.0;
         }
-        let tol = f64::EPSILON * (m.max(1) as f64);
+        let tol = f64::EPSILON * (p.max(1) as f64);
         self.sweeps = 0;
         for _ in 0..max_sweeps {
             self.sweeps += 1;
             for k in 0..p {
-                let col = &b[k * m..(k + 1) * m];
+                let col = &c[k * p..(k + 1) * p];
                 self.norms[k] = dot(col, col);
             }
             let mut rotated = false;
@@ -196,19 +260,19 @@ impl LevelDecomposition {
                     if alpha == 0.0 || beta == 0.0 {
                         continue;
                     }
-                    let (bi, bj) = two_columns(b, m, i, j);
-                    let gamma = dot(bi, bj);
+                    let (ci, cj) = two_columns(c, p, i, j);
+                    let gamma = dot(ci, cj);
                     if gamma.abs() <= tol * (alpha * beta).sqrt() {
                         continue;
                     }
                     rotated = true;
                     let zeta = (beta - alpha) / (2.0 * gamma);
                     let t = zeta.signum() / (zeta.abs() + (1.0 + zeta * zeta).sqrt());
-                    let c = 1.0 / (1.0 + t * t).sqrt();
-                    let s = c * t;
-                    rotate(bi, bj, c, s);
+                    let cs = 1.0 / (1.0 + t * t).sqrt();
+                    let sn = cs * t;
+                    rotate(ci, cj, cs, sn);
                     let (wi, wj) = two_columns(w, p, i, j);
-                    rotate(wi, wj, c, s);
+                    rotate(wi, wj, cs, sn);
                     self.norms[i] = alpha - t * gamma;
                     self.norms[j] = beta + t * gamma;
                 }
@@ -220,9 +284,9 @@ impl LevelDecomposition {
     }
 
     fn sort_and_rank(&mut self, settings: &SolverSettings) {
-        let (m, p) = (self.m, self.p);
+        let p = self.p;
         for k in 0..p {
-            let col = &self.b[k * m..(k + 1) * m];
+            let col = &self.c[k * p..(k + 1) * p];
             self.sigma[k] = dot(col, col).sqrt();
         }
         // Selection sort by decreasing σ, swapping the columns of X and W along.
@@ -235,10 +299,8 @@ impl LevelDecomposition {
             }
             if best != k {
                 self.sigma.swap(k, best);
-                for i in 0..m {
-                    self.b.swap(i + k * m, i + best * m);
-                }
                 for i in 0..p {
+                    self.c.swap(i + k * p, i + best * p);
                     self.w.swap(i + k * p, i + best * p);
                 }
             }
@@ -261,36 +323,34 @@ impl LevelDecomposition {
         for j in 0..m {
             self.tmp_m[j] = y[self.perm[j]];
         }
-        // c_k = g_k x_kᵀ Πᵀ y, z = W[:, ..rank] c.
-        for k in 0..rank {
-            self.tmp_p[k] = self.gain[k] * dot(&self.b[k * m..(k + 1) * m], &self.tmp_m[..m]);
+        if self.tall {
+            // Q_bᵀ = H_{p−1} … H_0: apply H_0 first.
+            for j in 0..p {
+                apply_reflector(&self.bq[..m * p], m, j, self.tau_b[j], &mut self.tmp_m[..m]);
+            }
         }
+        let t = &self.tmp_m[..p];
         let u = &mut u[..r];
         u.fill(0.0);
-        gemm_nn(
-            &mut u[..p],
-            &self.w[..p * p],
-            &self.tmp_p[..rank],
-            p,
-            rank,
-            1,
-        );
+        if self.fast {
+            gemv_n(&mut u[..p], &self.c_inv[..p * p], t, p, p);
+        } else {
+            for k in 0..rank {
+                self.tmp_p[k] = self.gain[k] * dot(&self.c[k * p..(k + 1) * p], t);
+            }
+            gemm_nn(
+                &mut u[..p],
+                &self.w[..p * p],
+                &self.tmp_p[..rank],
+                p,
+                rank,
+                1,
+            );
+        }
         // u = Q [z; 0] = H_0 (H_1 (… H_{p−1} [z; 0])).
         for j in (0..p).rev() {
-            self.apply_reflector_to_vector(j, u);
+            apply_reflector(&self.a[..r * m], r, j, self.tau[j], u);
         }
-    }
-
-    fn apply_reflector_to_vector(&self, j: usize, x: &mut [f64]) {
-        let tau = self.tau[j];
-        if tau == 0.0 {
-            return;
-        }
-        let r = self.r;
-        let v = &self.a[j * r + j + 1..(j + 1) * r];
-        let wv = tau * (x[j] + dot(v, &x[j + 1..r]));
-        x[j] -= wv;
-        axpy(-wv, v, &mut x[j + 1..r]);
     }
 
     /// `t (n × r) ← t Q`, using `scratch` (length ≥ n).
@@ -315,6 +375,19 @@ impl LevelDecomposition {
         }
     }
 
+    /// Writes the columns `p..r` of `Q` (`r × (r − p)`) into `out`.
+    pub(crate) fn q_tail(&self, out: &mut [f64]) {
+        let (r, m, p) = (self.r, self.m, self.p);
+        for c in 0..(r - p) {
+            let col = &mut out[c * r..(c + 1) * r];
+            col.fill(0.0);
+            col[p + c] = 1.0;
+            for j in (0..p).rev() {
+                apply_reflector(&self.a[..r * m], r, j, self.tau[j], col);
+            }
+        }
+    }
+
     /// Given `tq = K Q` (`n × r`), writes the next basis `K Q diag(W, I)[:, rank..]`
     /// (`n × (r − rank)`) into `out`.
     pub(crate) fn null_basis(&self, tq: &[f64], n: usize, out: &mut [f64]) {
@@ -334,16 +407,91 @@ impl LevelDecomposition {
     /// Writes the range basis `V_range = Q [W[:, ..rank]; 0]` (`r × rank`), so that the
     /// undamped `M⁺ M = V_range V_rangeᵀ`.
     pub(crate) fn range_basis(&self, out: &mut [f64]) {
-        let (r, p, rank) = (self.r, self.p, self.rank);
+        let (r, m, p, rank) = (self.r, self.m, self.p, self.rank);
         for k in 0..rank {
             let col = &mut out[k * r..(k + 1) * r];
             col.fill(0.0);
             col[..p].copy_from_slice(&self.w[k * p..(k + 1) * p]);
             for j in (0..p).rev() {
-                self.apply_reflector_to_vector(j, col);
+                apply_reflector(&self.a[..r * m], r, j, self.tau[j], col);
             }
         }
     }
+}
+
+/// In-place Householder QR of `a` (`rows × cols`, column-major), with column pivoting when
+/// `pivot` gives the permutation (initialised by the caller) and a norm scratch. On return `R`
+/// is on and above the diagonal, the reflector vectors (implicit leading 1) below it, and
+/// `tau` holds `min(rows, cols)` reflector coefficients (`H = I − τ v vᵀ`).
+fn householder_qr(
+    a: &mut [f64],
+    rows: usize,
+    cols: usize,
+    tau: &mut [f64],
+    mut pivot: Option<(&mut [usize], &mut [f64])>,
+) {
+    let kmax = rows.min(cols);
+    for j in 0..kmax {
+        if let Some((perm, norms)) = pivot.as_mut() {
+            // The remaining column of largest norm (recomputed, not downdated: exact, and
+            // cheap at these sizes).
+            let mut best = j;
+            let mut best_norm = -1.0;
+            for c in j..cols {
+                let col = &a[c * rows + j..(c + 1) * rows];
+                let n2 = dot(col, col);
+                norms[c] = n2;
+                if n2 > best_norm {
+                    best_norm = n2;
+                    best = c;
+                }
+            }
+            if best != j {
+                for i in 0..rows {
+                    a.swap(i + j * rows, i + best * rows);
+                }
+                perm.swap(j, best);
+            }
+        }
+        let alpha = a[j + j * rows];
+        let tail_norm2 = {
+            let tail = &a[j * rows + j + 1..(j + 1) * rows];
+            dot(tail, tail)
+        };
+        if tail_norm2 == 0.0 {
+            tau[j] = 0.0;
+            continue;
+        }
+        let norm = (alpha * alpha + tail_norm2).sqrt();
+        let beta = if alpha >= 0.0 { -norm } else { norm };
+        tau[j] = (beta - alpha) / beta;
+        let scale = 1.0 / (alpha - beta);
+        for x in &mut a[j * rows + j + 1..(j + 1) * rows] {
+            *x *= scale;
+        }
+        a[j + j * rows] = beta;
+        let t = tau[j];
+        let (head, rest) = a.split_at_mut((j + 1) * rows);
+        let v = &head[j * rows + j + 1..(j + 1) * rows];
+        for c in (j + 1)..cols {
+            let col = &mut rest[(c - j - 1) * rows + j..(c - j) * rows];
+            let wv = t * (col[0] + dot(v, &col[1..]));
+            col[0] -= wv;
+            axpy(-wv, v, &mut col[1..]);
+        }
+    }
+}
+
+/// Applies reflector `j` of a QR stored in `a` (`rows` rows) to the vector `x` (`rows`).
+#[inline]
+fn apply_reflector(a: &[f64], rows: usize, j: usize, tau: f64, x: &mut [f64]) {
+    if tau == 0.0 {
+        return;
+    }
+    let v = &a[j * rows + j + 1..(j + 1) * rows];
+    let wv = tau * (x[j] + dot(v, &x[j + 1..rows]));
+    x[j] -= wv;
+    axpy(-wv, v, &mut x[j + 1..rows]);
 }
 
 /// Two distinct columns `i < j` of a column-major matrix with `m` rows, both mutable.
@@ -375,13 +523,68 @@ mod tests {
         DMatrix::from_fn(m, n, |_, _| rng.random_range(-1.0..1.0))
     }
 
-    fn decompose(mat: &DMatrix<f64>, s: &SolverSettings) -> LevelDecomposition {
+    fn decompose_with(mat: &DMatrix<f64>, s: &SolverSettings, fast: bool) -> LevelDecomposition {
         let (m, r) = mat.shape();
         let mut d = LevelDecomposition::new(m, r);
         d.transposed_input(m, r)
             .copy_from_slice(mat.transpose().as_slice());
-        d.factor(s);
+        d.factor_with(s, fast);
         d
+    }
+
+    fn decompose(mat: &DMatrix<f64>, s: &SolverSettings) -> LevelDecomposition {
+        decompose_with(mat, s, true)
+    }
+
+    #[test]
+    fn fast_path_equals_jacobi_path() {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        for &(m, r) in &[(3, 7), (6, 6), (9, 4), (1, 5), (5, 1), (15, 38), (32, 16)] {
+            let mat = random(&mut rng, m, r);
+            for s in [SolverSettings::undamped(), SolverSettings::default()] {
+                let mut fast = decompose_with(&mat, &s, true);
+                let mut slow = decompose_with(&mat, &s, false);
+                let smin = mat.clone().svd(false, false).singular_values.min();
+                let guaranteed = smin >= (m.min(r) as f64).sqrt() * s.damping_threshold;
+                assert!(
+                    !guaranteed || fast.is_fast(),
+                    "{m}x{r} should take the fast path"
+                );
+                if fast.is_fast() {
+                    assert_eq!(fast.sweeps(), 0);
+                }
+                assert!(!slow.is_fast() && slow.sweeps() > 0);
+                assert_eq!(fast.rank(), slow.rank());
+                let y = nalgebra::DVector::from_fn(m, |_, _| rng.random_range(-1.0..1.0));
+                let mut uf = vec![0.0; r];
+                let mut us = vec![0.0; r];
+                fast.solve(y.as_slice(), &mut uf);
+                slow.solve(y.as_slice(), &mut us);
+                let expected = mat.clone().pseudo_inverse(1e-12).unwrap() * &y;
+                for k in 0..r {
+                    assert!((uf[k] - us[k]).abs() < 1e-11, "{m}x{r}");
+                    if s.damping_threshold == 0.0 {
+                        assert!((uf[k] - expected[k]).abs() < 1e-11, "{m}x{r}");
+                    }
+                }
+                let nn = r - fast.rank();
+                let mut tq = DMatrix::<f64>::identity(r, r);
+                let mut scratch = vec![0.0; r];
+                fast.apply_q_right(tq.as_mut_slice(), r, &mut scratch);
+                let mut zf = DMatrix::<f64>::zeros(r, nn);
+                fast.null_basis(tq.as_slice(), r, zf.as_mut_slice());
+                let mut tail = DMatrix::<f64>::zeros(r, r - m.min(r));
+                fast.q_tail(tail.as_mut_slice());
+                assert!((&tail - &zf).norm() < 1e-12);
+                // Same null space from both paths (bases may differ by a rotation).
+                let mut tq2 = DMatrix::<f64>::identity(r, r);
+                slow.apply_q_right(tq2.as_mut_slice(), r, &mut scratch);
+                let mut zs = DMatrix::<f64>::zeros(r, nn);
+                slow.null_basis(tq2.as_slice(), r, zs.as_mut_slice());
+                assert!((&zf * zf.transpose() - &zs * zs.transpose()).norm() < 1e-11);
+                assert!((&mat * &zf).norm() < 1e-11);
+            }
+        }
     }
 
     #[test]
@@ -389,7 +592,7 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(7);
         for &(m, r) in &[(3, 7), (6, 6), (9, 4), (1, 5), (5, 1)] {
             let mat = random(&mut rng, m, r);
-            let d = decompose(&mat, &SolverSettings::undamped());
+            let d = decompose_with(&mat, &SolverSettings::undamped(), false);
             let mut reference: Vec<f64> = mat
                 .clone()
                 .svd(false, false)

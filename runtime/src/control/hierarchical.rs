@@ -23,7 +23,7 @@ use nalgebra::DVector;
 
 use super::clamping::{BoundClamping, SolveReport};
 use super::decomposition::LevelDecomposition;
-use super::dense::{gemm_tn, gemv_n_acc, transpose};
+use super::dense::{axpy, dot, gemv_n_acc, transpose};
 use super::{ControlError, SolverSettings, StackProblem};
 
 /// Hierarchical solver in null-space bases (eq. 5), set up for fixed level dimensions.
@@ -41,6 +41,7 @@ struct NullSpaceWorkspace {
     decomposition: LevelDecomposition,
     k: Vec<f64>,
     k_next: Vec<f64>,
+    kt: Vec<f64>,
     tq: Vec<f64>,
     jt: Vec<f64>,
     y: Vec<f64>,
@@ -62,6 +63,7 @@ impl HierarchicalSolver {
                 decomposition: LevelDecomposition::new(max_m, nv),
                 k: vec![0.0; nv * nv],
                 k_next: vec![0.0; nv * nv],
+                kt: vec![0.0; nv * nv],
                 tq: vec![0.0; nv * nv],
                 jt: vec![0.0; nv * max_m],
                 y: vec![0.0; max_m],
@@ -138,13 +140,9 @@ impl NullSpaceWorkspace {
         let nv = self.nv;
         qdot.copy_from_slice(base);
         let mut r = free.len();
-        // K_0: selection of the free coordinates.
-        let k0 = &mut self.k[..nv * r];
-        k0.fill(0.0);
-        for (a, &j) in free.iter().enumerate() {
-            k0[j + a * nv] = 1.0;
-        }
+        // K_0: selection of the free coordinates; `k` holds K (nv × r), `kt` its transpose.
         let n_levels = problem.levels.len();
+        let mut first = true;
         for (i, level) in problem.levels.iter().enumerate() {
             let m = level.dim();
             if m == 0 || r == 0 {
@@ -152,41 +150,75 @@ impl NullSpaceWorkspace {
                 self.null_dims[i] = r;
                 continue;
             }
-            let jac = level.jacobian.as_slice();
-            transpose(&mut self.jt, jac, m, nv);
+            transpose(&mut self.jt, level.jacobian.as_slice(), m, nv);
             // y = ė* − J q̇_i.
             for row in 0..m {
                 let jrow = &self.jt[row * nv..(row + 1) * nv];
-                self.y[row] = level.desired[row] - super::dense::dot(jrow, qdot);
+                self.y[row] = level.desired[row] - dot(jrow, qdot);
             }
-            // A = (J K)ᵀ = Kᵀ Jᵀ (r × m); on the first level K is a selection: gather.
+            // A = (J K)ᵀ (r × m): a gather while K is the selection, then
+            // A[:, row] = Σ_j J[row, j] Kᵀ[:, j], skipping the zeros of sparse Jacobians.
             let a = self.decomposition.transposed_input(m, r);
-            if i == 0 {
+            if first {
                 for row in 0..m {
                     for (c, &j) in free.iter().enumerate() {
                         a[c + row * r] = self.jt[j + row * nv];
                     }
                 }
             } else {
-                gemm_tn(a, &self.k[..nv * r], &self.jt[..nv * m], r, nv, m);
+                for row in 0..m {
+                    let col = &mut a[row * r..(row + 1) * r];
+                    col.fill(0.0);
+                    for j in 0..nv {
+                        let x = self.jt[j + row * nv];
+                        if x != 0.0 {
+                            axpy(x, &self.kt[j * r..(j + 1) * r], col);
+                        }
+                    }
+                }
             }
             self.decomposition.factor(settings);
             self.decomposition.solve(&self.y[..m], &mut self.u[..r]);
-            gemv_n_acc(qdot, &self.k[..nv * r], &self.u[..r], nv, r);
             let rank = self.decomposition.rank();
+            if first {
+                for (c, &j) in free.iter().enumerate() {
+                    qdot[j] += self.u[c];
+                }
+            } else {
+                gemv_n_acc(qdot, &self.k[..nv * r], &self.u[..r], nv, r);
+            }
             self.ranks[i] = rank;
             let next_r = r - rank;
             self.null_dims[i] = next_r;
-            if i + 1 < n_levels && rank > 0 {
-                self.tq[..nv * r].copy_from_slice(&self.k[..nv * r]);
-                self.decomposition
-                    .apply_q_right(&mut self.tq[..nv * r], nv, &mut self.scratch);
-                self.decomposition.null_basis(
-                    &self.tq[..nv * r],
-                    nv,
-                    &mut self.k_next[..nv * next_r],
-                );
+            if i + 1 < n_levels && next_r > 0 {
+                let next = &mut self.k_next[..nv * next_r];
+                if first && self.decomposition.is_fast() {
+                    // K_1 = K_0 Q[:, p..r]: the rows of Q's tail scattered to the free
+                    // coordinates.
+                    let tail = &mut self.tq[..r * next_r];
+                    self.decomposition.q_tail(tail);
+                    next.fill(0.0);
+                    for c in 0..next_r {
+                        for (a, &j) in free.iter().enumerate() {
+                            next[j + c * nv] = tail[a + c * r];
+                        }
+                    }
+                } else {
+                    let tq = &mut self.tq[..nv * r];
+                    if first {
+                        tq.fill(0.0);
+                        for (a, &j) in free.iter().enumerate() {
+                            tq[j + a * nv] = 1.0;
+                        }
+                    } else {
+                        tq.copy_from_slice(&self.k[..nv * r]);
+                    }
+                    self.decomposition.apply_q_right(tq, nv, &mut self.scratch);
+                    self.decomposition.null_basis(tq, nv, next);
+                }
                 std::mem::swap(&mut self.k, &mut self.k_next);
+                transpose(&mut self.kt, &self.k[..nv * next_r], nv, next_r);
+                first = false;
             }
             r = next_r;
         }
