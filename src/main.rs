@@ -1,1 +1,48 @@
-fn main() {}
+//! `agimus`: the command-line tool. It parses arguments, reads and writes files and prints
+//! progress; every computation lives in `agimus-compiler` and `agimus-runtime`.
+//!
+//! Exit status: 0 on success, 1 when a task or run fails, 2 on invalid input (a task file
+//! with errors, bad arguments, unreadable files).
+
+mod cli;
+mod commands;
+mod diagnostics;
+
+use std::process::ExitCode;
+
+use clap::Parser;
+
+use crate::cli::{Cli, Command};
+
+/// Why a command did not succeed, mapped to the exit status.
+#[derive(Debug)]
+pub enum Failure {
+    /// Invalid input (exit status 2); the diagnostics were already printed.
+    InvalidInput,
+    /// The task or run failed (exit status 1); the message says why.
+    Failed(String),
+    /// A file could not be read or written, or another error outside the task (status 2).
+    Error(String),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Check(args) => commands::check::run(args),
+        Command::Compile(args) => commands::compile::run(args),
+        Command::Explain(args) => commands::explain::run(args),
+        Command::Model(args) => commands::model::run(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::InvalidInput) => ExitCode::from(2),
+        Err(Failure::Failed(message)) => {
+            eprintln!("agimus: {message}");
+            ExitCode::from(1)
+        }
+        Err(Failure::Error(message)) => {
+            eprintln!("agimus: error: {message}");
+            ExitCode::from(2)
+        }
+    }
+}

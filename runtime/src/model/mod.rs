@@ -24,6 +24,7 @@ mod joint;
 mod limits;
 #[allow(clippy::module_inception)]
 mod model;
+mod named_configuration;
 mod package;
 mod reference_frame;
 pub mod srdf;
@@ -45,6 +46,7 @@ pub use jacobian::{compute_frame_jacobian, frame_jacobian};
 pub use joint::{Joint, JointKind, Mimic};
 pub use limits::{saturate, within_limits};
 pub use model::{Body, JointGroup, Model, ModelWarning};
+pub use named_configuration::{configuration_from_named, NamedConfigurationError};
 pub use package::PackageResolver;
 pub use reference_frame::ReferenceFrame;
 pub use srdf::{

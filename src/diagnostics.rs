@@ -1,0 +1,58 @@
+//! Printing task-file diagnostics: graphical on stderr (colour when it is a terminal), or
+//! one JSON document on stdout for `--format json`.
+
+use std::io::IsTerminal;
+
+use agimus_compiler::spec::{render_plain, Diagnostic};
+use miette::{GraphicalReportHandler, GraphicalTheme};
+use serde::Serialize;
+
+use crate::cli::Format;
+
+/// The JSON form of a check: `{"valid": bool, "errors": n, "warnings": n, "diagnostics": [...]}`.
+#[derive(Serialize)]
+struct Report<'a> {
+    file: String,
+    valid: bool,
+    errors: usize,
+    warnings: usize,
+    diagnostics: &'a [Diagnostic],
+}
+
+/// Prints `diagnostics` about `file` in `format`; `valid` says whether the task loaded.
+pub fn print(file: &std::path::Path, diagnostics: &[Diagnostic], valid: bool, format: Format) {
+    match format {
+        Format::Json => {
+            let errors = diagnostics.iter().filter(|d| d.is_error()).count();
+            let report = Report {
+                file: file.display().to_string(),
+                valid,
+                errors,
+                warnings: diagnostics.len() - errors,
+                diagnostics,
+            };
+            match serde_json::to_string_pretty(&report) {
+                Ok(text) => println!("{text}"),
+                Err(e) => eprintln!("agimus: cannot write the diagnostics as JSON: {e}"),
+            }
+        }
+        Format::Text => {
+            if diagnostics.is_empty() {
+                return;
+            }
+            if std::io::stderr().is_terminal() {
+                let handler = GraphicalReportHandler::new_themed(GraphicalTheme::unicode());
+                let mut out = String::new();
+                for d in diagnostics {
+                    if handler.render_report(&mut out, d).is_err() {
+                        out.push_str(&d.to_string());
+                    }
+                    out.push('\n');
+                }
+                eprint!("{out}");
+            } else {
+                eprint!("{}", render_plain(diagnostics));
+            }
+        }
+    }
+}
