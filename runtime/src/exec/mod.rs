@@ -11,18 +11,40 @@
 
 mod config_layout;
 mod contact_polygon;
+mod controller_port;
 mod error;
+mod estimator;
 mod fault;
 mod kinematics_port;
+mod markers;
+mod observer;
+mod plan_sampling;
+mod planner_port;
+mod projector_port;
+mod report;
 mod scene;
 mod sim_world;
+mod state_table;
+mod supervisor;
+mod tracking_controller;
 
 pub use config_layout::{ConfigLayout, JointSlot};
 pub use contact_polygon::{rotation_between, settle, ContactPolygon, SettleTolerances, Settlement};
+pub use controller_port::{ControlInput, ControlOutput, ControlStatus, ControllerPort};
 pub use error::ExecError;
+pub use estimator::{describe_grasps, BodyCorrection, Estimate, Estimator, EstimatorSettings};
 pub use fault::{Fault, FaultSet};
 pub use kinematics_port::{
     free_flyer_pose, set_free_flyer_pose, BodyRoot, KinematicsPort, ScalarJoint,
+};
+pub use markers::{average_poses, MarkerSensor, Measurements, SensorSettings};
+pub use observer::{ExecObserver, Fanout, NoObserver, TickRecord};
+pub use plan_sampling::{sample_segment, segment_duration, segment_end};
+pub use planner_port::{PlanRequest, PlannerPort, PlanningFailure};
+pub use projector_port::{GeometricProjector, ProjectionOutcome, ProjectorPort};
+pub use report::{
+    CalibrationRecord, EstimateSummary, FailureKind, FailureRecord, ObjectPoseError, RunReport,
+    Stage, StageTimings,
 };
 pub use scene::{
     grasp_error, FrameRef, Scene, SceneFixture, SceneGripper, SceneHandle, SceneObject,
@@ -31,3 +53,6 @@ pub use scene::{
 pub use sim_world::{
     GripperCommand, ObjectStatus, SimWorld, WorldEvent, WorldEventKind, WorldSettings,
 };
+pub use state_table::{StateEntry, StateTable, TransitionEntry};
+pub use supervisor::{pose_error, GoalPoses, Supervisor, SupervisorSettings};
+pub use tracking_controller::{TrackingController, TrackingSettings};

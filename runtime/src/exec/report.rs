@@ -1,0 +1,177 @@
+//! [`RunReport`]: what a supervised run did and how it ended.
+//!
+//! Conventions: wall-clock timings in seconds of computation (simulation stepping excluded
+//! from nothing: `execution_s` is the wall time of the control loop, which simulates
+//! faster than real time), simulated time in seconds, pose errors in metres and degrees.
+
+use serde::Serialize;
+
+use super::BodyCorrection;
+
+/// The stage of the pipeline something happened in.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Stage {
+    /// State estimation.
+    Estimation,
+    /// Planning.
+    Planning,
+    /// Execution of the segments.
+    Execution,
+    /// The final check against the goal.
+    GoalCheck,
+}
+
+/// What kind of failure was seen.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+#[non_exhaustive]
+pub enum FailureKind {
+    /// No state of the graph matches the measured world (e.g. the object fell).
+    NoMatchingState,
+    /// The planner found no path.
+    PlanningFailed,
+    /// A controller's end condition timed out (e.g. no contact: the grasp missed).
+    ControllerFailed,
+    /// After a mode change the world is not where the plan says (e.g. the object slipped).
+    WorldMismatch,
+    /// At pregrasp the gripper is not where the model says relative to the handle
+    /// (calibration error); a correction was applied.
+    CalibrationMismatch,
+    /// The plan was executed but the object is not at its goal.
+    GoalNotReached,
+    /// The re-planning budget is used up.
+    ReplanBudgetExhausted,
+}
+
+/// One failure seen during the run.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct FailureRecord {
+    /// Simulated time (s).
+    pub t_s: f64,
+    /// Stage.
+    pub stage: Stage,
+    /// Executed-segment index, when in execution.
+    pub segment: Option<usize>,
+    /// Transition of that segment.
+    pub transition: Option<String>,
+    /// Kind.
+    pub kind: FailureKind,
+    /// Explanation.
+    pub reason: String,
+    /// Whether the supervisor recovered from it (re-estimated and re-planned).
+    pub recovered: bool,
+}
+
+/// Wall-clock time spent per stage (s).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct StageTimings {
+    /// Estimation (all estimates of the run).
+    pub estimation_s: f64,
+    /// Planning (all plans of the run).
+    pub planning_s: f64,
+    /// Execution: the control loop and simulation.
+    pub execution_s: f64,
+    /// The whole run.
+    pub total_s: f64,
+}
+
+/// Final pose error of an object with respect to its goal.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ObjectPoseError {
+    /// Object name.
+    pub object: String,
+    /// Position error (m).
+    pub position_m: f64,
+    /// Rotation error (degrees).
+    pub rotation_deg: f64,
+}
+
+/// A calibration correction the supervisor applied.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct CalibrationRecord {
+    /// Simulated time (s).
+    pub t_s: f64,
+    /// Gripper.
+    pub gripper: String,
+    /// Translation of the correction (m).
+    pub translation: [f64; 3],
+    /// Rotation angle of the correction (rad).
+    pub rotation_rad: f64,
+}
+
+/// One estimate of the run, summarised.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct EstimateSummary {
+    /// Simulated time (s).
+    pub t_s: f64,
+    /// State recognised.
+    pub state: String,
+    /// Projection corrections.
+    pub corrections: Vec<BodyCorrection>,
+}
+
+/// The report of a run.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct RunReport {
+    /// Whether the task succeeded (the measured objects are at their goal).
+    pub success: bool,
+    /// Number of re-plans (plans after the first).
+    pub replans: usize,
+    /// Failures seen, in order.
+    pub failures: Vec<FailureRecord>,
+    /// Timings.
+    pub timings: StageTimings,
+    /// Simulated time at the end (s).
+    pub simulated_time_s: f64,
+    /// Segments executed (across plans).
+    pub segments_executed: usize,
+    /// The transitions executed, in order.
+    pub executed_transitions: Vec<String>,
+    /// The states visited, in order (the path through the graph).
+    pub visited_states: Vec<String>,
+    /// Final object pose errors vs the goal (true poses of the simulation).
+    pub final_errors: Vec<ObjectPoseError>,
+    /// Estimates made.
+    pub estimates: Vec<EstimateSummary>,
+    /// Calibration corrections applied.
+    pub calibrations: Vec<CalibrationRecord>,
+    /// Where the run stopped, when it did not succeed.
+    pub stopped: Option<String>,
+}
+
+impl RunReport {
+    /// The CLI exit status: 0 when the task succeeded, 1 otherwise.
+    pub fn exit_code(&self) -> i32 {
+        if self.success {
+            0
+        } else {
+            1
+        }
+    }
+
+    /// A one-paragraph human summary.
+    pub fn summary(&self) -> String {
+        let mut s = format!(
+            "{} after {} segment(s), {} re-plan(s), {:.2} s simulated; wall: estimation {:.3} s, planning {:.3} s, execution {:.3} s, total {:.3} s",
+            if self.success { "success" } else { "FAILURE" },
+            self.segments_executed,
+            self.replans,
+            self.simulated_time_s,
+            self.timings.estimation_s,
+            self.timings.planning_s,
+            self.timings.execution_s,
+            self.timings.total_s,
+        );
+        for e in &self.final_errors {
+            s.push_str(&format!(
+                "; {}: {:.4} m, {:.2} deg from goal",
+                e.object, e.position_m, e.rotation_deg
+            ));
+        }
+        if let Some(stop) = &self.stopped {
+            s.push_str(&format!("; stopped: {stop}"));
+        }
+        s
+    }
+}

@@ -1,0 +1,571 @@
+//! [`Supervisor`]: estimate → plan → execute each segment with its transition's controller
+//! → check the world after every mode change → on a mismatch re-estimate and re-plan, up to
+//! a budget → report.
+//!
+//! After each segment that changes the mode (its start and end states differ) the
+//! supervisor measures the world and compares every object with the plan's end of segment
+//! (object in hand, object on the table); at a pregrasp waypoint it also compares the
+//! measured gripper-handle relative pose (end-effector and object markers) with the planned
+//! one, and on a deviation applies a calibration correction of the gripper to the
+//! estimator, projector, planner and controller before re-planning (the paper's §VI.E
+//! remedy). A controller time-out (no contact: the grasp missed) also triggers a re-plan.
+//! The paper's system did not track failures; every failure seen here is recorded in the
+//! [`RunReport`].
+//!
+//! Conventions: simulated time in seconds; tolerances in m and rad; the believed
+//! configuration given to controllers is the encoders for the robots and the plan's
+//! reference for objects and fixtures.
+
+use std::ops::Range;
+use std::time::Instant;
+
+use nalgebra::DVector;
+
+use super::{
+    free_flyer_pose, sample_segment, segment_duration, segment_end, CalibrationRecord,
+    ControlInput, ControlOutput, ControlStatus, ControllerPort, EstimateSummary, Estimator,
+    ExecError, ExecObserver, FailureKind, FailureRecord, MarkerSensor, Measurements,
+    ObjectPoseError, PlanRequest, PlannerPort, ProjectorPort, RunReport, SimWorld, Stage,
+    TickRecord,
+};
+use crate::artifact::{Artifact, WaypointKind};
+use crate::math::{log3, Se3};
+use crate::planner::{Plan, PlanSegment};
+
+/// Tolerances and budgets of the supervisor.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SupervisorSettings {
+    /// Largest number of re-plans.
+    pub max_replans: usize,
+    /// Largest object position deviation from the plan after a mode change (m).
+    pub check_position_m: f64,
+    /// Largest object rotation deviation from the plan after a mode change (rad).
+    pub check_rotation_rad: f64,
+    /// Largest gripper-handle deviation at pregrasp before a calibration correction (m).
+    pub pregrasp_position_m: f64,
+    /// Goal position tolerance (m).
+    pub goal_position_m: f64,
+    /// Goal rotation tolerance (rad).
+    pub goal_rotation_rad: f64,
+    /// Longest a segment may run past its planned duration (s).
+    pub max_overrun_s: f64,
+}
+
+impl Default for SupervisorSettings {
+    fn default() -> Self {
+        SupervisorSettings {
+            max_replans: 4,
+            check_position_m: 0.015,
+            check_rotation_rad: 0.1,
+            pregrasp_position_m: 0.005,
+            goal_position_m: 0.01,
+            goal_rotation_rad: 2f64.to_radians(),
+            max_overrun_s: 30.0,
+        }
+    }
+}
+
+/// The goal poses of objects.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct GoalPoses {
+    /// (object scene index, goal pose `X_WO`).
+    pub objects: Vec<(usize, Se3)>,
+}
+
+impl GoalPoses {
+    /// The object poses of the artifact's goal, resolved against the estimator's scene.
+    pub fn from_artifact(
+        artifact: &Artifact,
+        estimator: &Estimator,
+    ) -> Result<GoalPoses, ExecError> {
+        let scene = estimator.scene();
+        let mut objects = Vec::new();
+        for (name, pose) in &artifact.problem.goal.poses {
+            if let Some(oi) = scene.object_index(name) {
+                objects.push((oi, pose.to_se3()));
+            } else if scene.fixtures.iter().all(|f| &f.name != name) {
+                return Err(ExecError::UnknownFrame {
+                    frame: name.clone(),
+                    needed_by: "the goal poses".to_string(),
+                });
+            }
+        }
+        Ok(GoalPoses { objects })
+    }
+}
+
+/// The parts a supervised run works with.
+pub struct Supervisor<'a> {
+    /// The simulated world.
+    pub world: &'a mut SimWorld,
+    /// Its sensors.
+    pub sensor: &'a mut MarkerSensor,
+    /// The estimator.
+    pub estimator: &'a mut Estimator,
+    /// The projector used by the estimator.
+    pub projector: &'a mut dyn ProjectorPort,
+    /// The planner.
+    pub planner: &'a mut dyn PlannerPort,
+    /// The controllers.
+    pub controller: &'a mut dyn ControllerPort,
+    /// Who is told what happens.
+    pub observer: &'a mut dyn ExecObserver,
+    /// Tolerances and budgets.
+    pub settings: SupervisorSettings,
+    /// The goal.
+    pub goal: GoalPoses,
+}
+
+enum Outcome {
+    Completed,
+    Replan,
+    Stop,
+}
+
+struct Loop {
+    belief: DVector<f64>,
+    q_plan: DVector<f64>,
+    v_plan: DVector<f64>,
+    out: ControlOutput,
+    forces: Vec<f64>,
+    objects: Vec<Se3>,
+    object_names: Vec<String>,
+    passive: Vec<Range<usize>>,
+    events_seen: usize,
+    segment: usize,
+}
+
+impl Supervisor<'_> {
+    /// Runs the task to the end; never panics on a failed task: the report says what
+    /// happened.
+    pub fn run(&mut self) -> RunReport {
+        let started = Instant::now();
+        let mut report = RunReport::default();
+        let nq = self.world.q().len();
+        let nv = self.world.kinematics().layout().nv();
+        let scene = self.world.scene();
+        let passive = scene
+            .objects
+            .iter()
+            .map(|o| o.idx_q..o.idx_q + 7)
+            .chain(scene.fixtures.iter().map(|f| f.idx_q..f.idx_q + 7))
+            .collect();
+        let mut lp = Loop {
+            belief: DVector::zeros(nq),
+            q_plan: DVector::zeros(nq),
+            v_plan: DVector::zeros(nv),
+            out: ControlOutput::new(nv, scene.grippers.len()),
+            forces: vec![0.0; scene.grippers.len()],
+            objects: vec![Se3::identity(); scene.objects.len()],
+            object_names: scene.objects.iter().map(|o| o.name.clone()).collect(),
+            passive,
+            events_seen: 0,
+            segment: 0,
+        };
+        let mut attempt = 0;
+        loop {
+            // Estimation.
+            self.observer.on_stage(Stage::Estimation, attempt);
+            let t0 = Instant::now();
+            let m = self.sensor.measure(self.world);
+            let estimate = self.estimator.estimate(&m, self.projector);
+            report.timings.estimation_s += t0.elapsed().as_secs_f64();
+            let estimate = match estimate {
+                Ok(e) => e,
+                Err(e) => {
+                    let kind = match e {
+                        ExecError::NoMatchingState { .. } => FailureKind::NoMatchingState,
+                        _ => FailureKind::NoMatchingState,
+                    };
+                    self.fail(
+                        &mut report,
+                        Stage::Estimation,
+                        None,
+                        None,
+                        kind,
+                        e.to_string(),
+                        false,
+                    );
+                    report.stopped = Some(format!("estimation failed: {e}"));
+                    break;
+                }
+            };
+            self.observer.on_estimate(&estimate);
+            report.estimates.push(EstimateSummary {
+                t_s: estimate.t_s,
+                state: estimate.state.clone(),
+                corrections: estimate.corrections.clone(),
+            });
+            push_state(&mut report, &estimate.state);
+            // Planning.
+            self.observer.on_stage(Stage::Planning, attempt);
+            let t0 = Instant::now();
+            let plan = self.planner.plan(&PlanRequest {
+                q_start: estimate.q.as_slice(),
+                start_state: &estimate.state,
+                attempt,
+            });
+            report.timings.planning_s += t0.elapsed().as_secs_f64();
+            attempt += 1;
+            let plan = match plan {
+                Ok(p) => p,
+                Err(f) => {
+                    let reason = format!("no plan from state `{}`: {}", estimate.state, f.reason);
+                    self.fail(
+                        &mut report,
+                        Stage::Planning,
+                        None,
+                        None,
+                        FailureKind::PlanningFailed,
+                        reason.clone(),
+                        false,
+                    );
+                    report.stopped = Some(reason);
+                    break;
+                }
+            };
+            self.observer.on_plan(&plan, attempt - 1);
+            // Execution.
+            self.observer.on_stage(Stage::Execution, attempt - 1);
+            let t0 = Instant::now();
+            let outcome = self.execute(&plan, &mut lp, &mut report);
+            report.timings.execution_s += t0.elapsed().as_secs_f64();
+            match outcome {
+                Outcome::Stop => break,
+                Outcome::Completed => {
+                    self.observer.on_stage(Stage::GoalCheck, attempt - 1);
+                    let m = self.sensor.measure(self.world);
+                    match self.goal_deviation(&m) {
+                        None => {
+                            report.success = true;
+                            break;
+                        }
+                        Some(reason) => {
+                            let recoverable = report.replans < self.settings.max_replans;
+                            self.fail(
+                                &mut report,
+                                Stage::GoalCheck,
+                                None,
+                                None,
+                                FailureKind::GoalNotReached,
+                                reason.clone(),
+                                recoverable,
+                            );
+                            if !recoverable {
+                                report.stopped = Some(format!("goal not reached: {reason}"));
+                                break;
+                            }
+                        }
+                    }
+                }
+                Outcome::Replan => {}
+            }
+            if report.replans >= self.settings.max_replans {
+                let reason = format!("re-plan budget of {} used up", self.settings.max_replans);
+                self.fail(
+                    &mut report,
+                    Stage::Execution,
+                    None,
+                    None,
+                    FailureKind::ReplanBudgetExhausted,
+                    reason.clone(),
+                    false,
+                );
+                report.stopped = Some(reason);
+                break;
+            }
+            report.replans += 1;
+        }
+        report.simulated_time_s = self.world.time();
+        report.final_errors = self.final_errors();
+        report.timings.total_s = started.elapsed().as_secs_f64();
+        self.observer.on_finish(&report);
+        report
+    }
+
+    #[allow(clippy::too_many_arguments)]
+    fn fail(
+        &mut self,
+        report: &mut RunReport,
+        stage: Stage,
+        segment: Option<usize>,
+        transition: Option<&str>,
+        kind: FailureKind,
+        reason: String,
+        recovered: bool,
+    ) {
+        let record = FailureRecord {
+            t_s: self.world.time(),
+            stage,
+            segment,
+            transition: transition.map(str::to_string),
+            kind,
+            reason,
+            recovered,
+        };
+        self.observer.on_failure(&record);
+        report.failures.push(record);
+    }
+
+    fn execute(&mut self, plan: &Plan, lp: &mut Loop, report: &mut RunReport) -> Outcome {
+        for seg in &plan.segments {
+            let index = lp.segment;
+            lp.segment += 1;
+            let duration = segment_duration(seg);
+            self.world.begin_segment(index, duration);
+            self.update_belief(seg, 0.0, lp);
+            if let Err(e) = self.controller.begin(index, seg, lp.belief.as_slice()) {
+                self.fail(
+                    report,
+                    Stage::Execution,
+                    Some(index),
+                    Some(&seg.transition),
+                    FailureKind::ControllerFailed,
+                    e.to_string(),
+                    false,
+                );
+                report.stopped = Some(format!("segment {index} (`{}`): {e}", seg.transition));
+                return Outcome::Stop;
+            }
+            let names: Vec<String> = self.controller.task_names().to_vec();
+            self.observer.on_segment_start(index, seg, &names);
+            let controller_name = seg
+                .controller
+                .clone()
+                .unwrap_or_else(|| seg.transition.clone());
+            let t_start = self.world.time();
+            let mut path_time = 0.0;
+            let status = loop {
+                let t = self.world.time() - t_start;
+                self.update_belief(seg, path_time, lp);
+                for (g, f) in lp.forces.iter_mut().enumerate() {
+                    *f = self.world.gripper_force(g);
+                }
+                let input = ControlInput {
+                    t_s: t,
+                    q: lp.belief.as_slice(),
+                    forces: &lp.forces,
+                };
+                let mut status = self.controller.step(&input, &mut lp.out);
+                path_time = lp.out.path_time_s;
+                self.world.step(lp.out.v.as_slice(), &lp.out.grippers);
+                self.forward_events(lp);
+                for (oi, x) in lp.objects.iter_mut().enumerate() {
+                    *x = self.world.object_pose(oi);
+                }
+                self.observer.on_tick(&TickRecord {
+                    t_s: self.world.time(),
+                    segment: index,
+                    controller: &controller_name,
+                    q: self.world.q().as_slice(),
+                    task_errors: &lp.out.task_errors,
+                    task_names: &names,
+                    objects: &lp.objects,
+                    object_names: &lp.object_names,
+                    forces: &lp.forces,
+                });
+                if status == ControlStatus::Running && t > duration + self.settings.max_overrun_s {
+                    status = ControlStatus::Failed {
+                        reason: format!(
+                            "segment ran {:.1} s past its planned duration",
+                            t - duration
+                        ),
+                    };
+                }
+                if status != ControlStatus::Running {
+                    break status;
+                }
+            };
+            report.segments_executed += 1;
+            report.executed_transitions.push(seg.transition.clone());
+            self.observer.on_segment_end(index, seg, &status);
+            if let ControlStatus::Failed { reason } = status {
+                return self.mismatch(report, index, seg, FailureKind::ControllerFailed, reason);
+            }
+            push_state(report, &seg.to_state);
+            if seg.from_state != seg.to_state {
+                let m = self.sensor.measure(self.world);
+                if let Some(reason) = self.plan_deviation(seg, &m) {
+                    return self.mismatch(report, index, seg, FailureKind::WorldMismatch, reason);
+                }
+                if let Some(outcome) = self.pregrasp_check(seg, index, &m, report) {
+                    return outcome;
+                }
+            }
+        }
+        Outcome::Completed
+    }
+
+    fn mismatch(
+        &mut self,
+        report: &mut RunReport,
+        index: usize,
+        seg: &PlanSegment,
+        kind: FailureKind,
+        reason: String,
+    ) -> Outcome {
+        let recoverable = report.replans < self.settings.max_replans;
+        self.fail(
+            report,
+            Stage::Execution,
+            Some(index),
+            Some(&seg.transition),
+            kind,
+            reason.clone(),
+            recoverable,
+        );
+        if recoverable {
+            Outcome::Replan
+        } else {
+            report.stopped = Some(format!(
+                "segment {index} (`{}`): {reason}; re-plan budget of {} used up",
+                seg.transition, self.settings.max_replans
+            ));
+            Outcome::Stop
+        }
+    }
+
+    fn update_belief(&mut self, seg: &PlanSegment, path_time: f64, lp: &mut Loop) {
+        lp.belief.copy_from(self.world.q());
+        let kin = self.estimator.kinematics();
+        sample_segment(
+            kin.layout(),
+            seg,
+            path_time,
+            lp.q_plan.as_mut_slice(),
+            lp.v_plan.as_mut_slice(),
+        );
+        for r in &lp.passive {
+            lp.belief.as_mut_slice()[r.clone()].copy_from_slice(&lp.q_plan.as_slice()[r.clone()]);
+        }
+    }
+
+    fn forward_events(&mut self, lp: &mut Loop) {
+        let events = self.world.events();
+        for e in &events[lp.events_seen..] {
+            self.observer.on_world_event(e);
+        }
+        lp.events_seen = events.len();
+    }
+
+    /// Why the measured objects are not where the plan's end of `seg` puts them, if so.
+    fn plan_deviation(&mut self, seg: &PlanSegment, m: &Measurements) -> Option<String> {
+        let q_end = segment_end(seg)?;
+        let scene = self.estimator.scene();
+        for (oi, o) in scene.objects.iter().enumerate() {
+            let planned = free_flyer_pose(q_end, o.idx_q, &o.base);
+            let (p, r) = pose_error(&planned, &m.objects[oi]);
+            if p > self.settings.check_position_m || r > self.settings.check_rotation_rad {
+                return Some(format!(
+                    "after `{}`, object `{}` is {:.3} m and {:.1} deg from where the plan puts it (tolerance {} m, {:.1} deg)",
+                    seg.transition,
+                    o.name,
+                    p,
+                    r.to_degrees(),
+                    self.settings.check_position_m,
+                    self.settings.check_rotation_rad.to_degrees()
+                ));
+            }
+        }
+        None
+    }
+
+    fn pregrasp_check(
+        &mut self,
+        seg: &PlanSegment,
+        index: usize,
+        m: &Measurements,
+        report: &mut RunReport,
+    ) -> Option<Outcome> {
+        let states = self.estimator.states();
+        let to = states.get(&seg.to_state)?;
+        if to.waypoint != Some(WaypointKind::Pregrasp) {
+            return None;
+        }
+        let entry = states.transition(&seg.transition)?;
+        let (g, h) = (entry.gripper?, entry.handle?);
+        let q_end = DVector::from_column_slice(segment_end(seg)?);
+        let scene = self.estimator.scene();
+        let handle = scene.handles[h].clone();
+        let object = scene.objects[handle.object].clone();
+        let gripper_name = scene.grippers[g].name.clone();
+        let x_wg_plan = self.estimator.gripper_pose(q_end.as_slice(), g);
+        let x_wh_plan = object.pose(q_end.as_slice()) * handle.x_oh;
+        let planned = x_wg_plan.inverse_mul(&x_wh_plan);
+        let measured = m.grippers[g].inverse_mul(&(m.objects[handle.object] * handle.x_oh));
+        let deviation = (planned.translation - measured.translation).norm();
+        if deviation <= self.settings.pregrasp_position_m {
+            return None;
+        }
+        let correction = self.estimator.gripper_correction(m, g);
+        self.estimator.apply_calibration(&gripper_name, &correction);
+        self.projector.apply_calibration(&gripper_name, &correction);
+        self.planner.apply_calibration(&gripper_name, &correction);
+        self.controller
+            .apply_calibration(&gripper_name, &correction);
+        report.calibrations.push(CalibrationRecord {
+            t_s: self.world.time(),
+            gripper: gripper_name.clone(),
+            translation: [
+                correction.translation.x,
+                correction.translation.y,
+                correction.translation.z,
+            ],
+            rotation_rad: log3(&correction.rotation).norm(),
+        });
+        let reason = format!(
+            "at pregrasp, `{gripper_name}` is {deviation:.4} m from where the model puts it relative to `{}` (tolerance {} m): applied a calibration correction of {:.4} m",
+            handle.name,
+            self.settings.pregrasp_position_m,
+            correction.translation.norm()
+        );
+        Some(self.mismatch(report, index, seg, FailureKind::CalibrationMismatch, reason))
+    }
+
+    fn goal_deviation(&mut self, m: &Measurements) -> Option<String> {
+        let scene = self.estimator.scene();
+        for &(oi, goal) in &self.goal.objects {
+            let (p, r) = pose_error(&goal, &m.objects[oi]);
+            if p > self.settings.goal_position_m || r > self.settings.goal_rotation_rad {
+                return Some(format!(
+                    "object `{}` measured {:.4} m and {:.2} deg from its goal (tolerance {} m, {:.1} deg)",
+                    scene.objects[oi].name,
+                    p,
+                    r.to_degrees(),
+                    self.settings.goal_position_m,
+                    self.settings.goal_rotation_rad.to_degrees()
+                ));
+            }
+        }
+        None
+    }
+
+    fn final_errors(&self) -> Vec<ObjectPoseError> {
+        self.goal
+            .objects
+            .iter()
+            .map(|&(oi, goal)| {
+                let (p, r) = pose_error(&goal, &self.world.object_pose(oi));
+                ObjectPoseError {
+                    object: self.world.scene().objects[oi].name.clone(),
+                    position_m: p,
+                    rotation_deg: r.to_degrees(),
+                }
+            })
+            .collect()
+    }
+}
+
+fn push_state(report: &mut RunReport, state: &str) {
+    if report.visited_states.last().map(String::as_str) != Some(state) {
+        report.visited_states.push(state.to_string());
+    }
+}
+
+/// (position error (m), rotation angle (rad)) between two poses.
+pub fn pose_error(a: &Se3, b: &Se3) -> (f64, f64) {
+    (
+        (a.translation - b.translation).norm(),
+        log3(&(a.rotation.transpose() * b.rotation)).norm(),
+    )
+}
