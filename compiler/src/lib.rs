@@ -9,3 +9,8 @@
 pub mod ir;
 pub mod spec;
 pub mod factory;
+pub mod controllers;
+pub mod emit;
+pub mod explain;
+
+pub use emit::{compile, compile_ir, CompileError, CompileOptions, CompileSummary, Compiled};

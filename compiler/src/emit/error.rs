@@ -1,0 +1,66 @@
+//! [`CompileError`] and [`EmitError`].
+
+use std::path::PathBuf;
+
+use crate::factory::FactoryError;
+
+/// Errors of [`super::compile`].
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum CompileError {
+    /// The graph factory refused the task.
+    #[error(transparent)]
+    Factory(#[from] FactoryError),
+    /// The goal names a gripper that does not exist.
+    #[error("goal: unknown gripper `{gripper}`")]
+    UnknownGoalGripper {
+        /// The name.
+        gripper: String,
+    },
+    /// The goal names a handle that does not exist.
+    #[error("goal: unknown handle `{handle}` (held by `{gripper}`)")]
+    UnknownGoalHandle {
+        /// Gripper.
+        gripper: String,
+        /// The name.
+        handle: String,
+    },
+    /// The goal state is not in the graph.
+    #[error("goal state `{state}` is not in the graph: {reason}")]
+    GoalStateAbsent {
+        /// The state's name.
+        state: String,
+        /// Why (see [`crate::explain`]).
+        reason: String,
+    },
+}
+
+/// Errors of writing an artifact.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum EmitError {
+    /// A model file could not be read for embedding.
+    #[error("cannot read the URDF of body `{body}` at {path}: {source}")]
+    ReadModel {
+        /// Body.
+        body: String,
+        /// File.
+        path: PathBuf,
+        /// Cause.
+        source: std::io::Error,
+    },
+    /// An output file could not be written.
+    #[error("cannot write {path}: {source}")]
+    Write {
+        /// File.
+        path: PathBuf,
+        /// Cause.
+        source: std::io::Error,
+    },
+    /// Serialisation failed (not expected for well-formed values; non-finite numbers).
+    #[error("cannot serialise the artifact: {source}")]
+    Json {
+        /// Cause.
+        source: serde_json::Error,
+    },
+}
