@@ -1,0 +1,104 @@
+//! Forward kinematics, frame placements, frame Jacobians, the centre of mass and its
+//! Jacobian, and the configuration operations do not allocate once the `Data` exists:
+//! counted by a global allocator wrapper (this test binary only).
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use agimus_runtime::math::Pose;
+use agimus_runtime::model::configuration::{
+    difference, integrate, interpolate, random_configuration,
+};
+use agimus_runtime::model::{
+    center_of_mass, compute_frame_jacobian, forward_kinematics, jacobian_center_of_mass,
+    update_frame_placements, BodyDescription, BuildOptions, Data, MeshPolicy, Model,
+    PackageResolver, ReferenceFrame, RootJoint, SystemDescription, UrdfSource,
+};
+use nalgebra::DMatrix;
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations_during(f: impl FnOnce()) -> usize {
+    let before = ALLOCATIONS.load(Ordering::SeqCst);
+    f();
+    ALLOCATIONS.load(Ordering::SeqCst) - before
+}
+
+#[test]
+fn kinematics_do_not_allocate() {
+    let shared = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared");
+    let system = SystemDescription {
+        bodies: vec![BodyDescription {
+            name: "talos".to_owned(),
+            urdf: UrdfSource::File(shared.join("reference-models/talos_reduced.urdf")),
+            srdf: None,
+            root_joint: RootJoint::Freeflyer,
+            base_pose: Pose::IDENTITY,
+            extra_frames: Vec::new(),
+            translation_bounds: Some([[-1.0, 1.0], [-1.0, 1.0], [0.0, 1.5]]),
+        }],
+    };
+    let options = BuildOptions {
+        mesh_policy: MeshPolicy::Describe,
+    };
+    let model = Model::build_with_options(&system, &PackageResolver::new(), &options).unwrap();
+    let mut data = Data::new(&model);
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let mut q = vec![0.0; model.nq()];
+    let mut q1 = vec![0.0; model.nq()];
+    let mut out = vec![0.0; model.nq()];
+    let mut v = vec![0.0; model.nv()];
+    let mut j = DMatrix::zeros(6, model.nv());
+    let mut jc = DMatrix::zeros(3, model.nv());
+    let frame = model.frame_id("talos/gripper_left_base_link").unwrap();
+    random_configuration(&model, &mut rng, &mut q1).unwrap();
+
+    let n = allocations_during(|| {
+        for _ in 0..100 {
+            random_configuration(&model, &mut rng, &mut q).unwrap();
+            forward_kinematics(&model, &mut data, &q);
+            update_frame_placements(&model, &mut data);
+            for rf in [
+                ReferenceFrame::World,
+                ReferenceFrame::Local,
+                ReferenceFrame::LocalWorldAligned,
+            ] {
+                compute_frame_jacobian(&model, &mut data, &q, frame, rf, &mut j);
+            }
+            let _ = center_of_mass(&model, &mut data, &q);
+            let _ = jacobian_center_of_mass(&model, &mut data, &q, &mut jc);
+            difference(&model, &q, &q1, &mut v);
+            integrate(&model, &q, &v, &mut out);
+            interpolate(&model, &q, &q1, 0.3, &mut out);
+        }
+    });
+    assert_eq!(n, 0, "{n} allocations in the kinematics loop");
+    // The counter does see allocations.
+    let seen = allocations_during(|| {
+        let v = std::hint::black_box(vec![1u8; 16]);
+        drop(v);
+    });
+    assert!(seen >= 1);
+}
