@@ -23,14 +23,12 @@ use super::tolerant::{NamedMap, Tolerant};
 #[schemars(title = "agimus task file, version 1")]
 pub struct TaskFile {
     /// Format version; must be 1.
-    #[serde(default)]
     #[schemars(required, range(min = 1, max = 1))]
     pub version: Option<Tolerant<u32>>,
     /// Task name (default: the file stem).
     #[serde(default)]
     pub name: Option<Tolerant<String>>,
     /// Robots, by name: the bodies that carry grippers.
-    #[serde(default)]
     #[schemars(required)]
     pub robots: Option<Tolerant<NamedMap<RobotSpec>>>,
     /// Objects, by name: free bodies with handles and contact surfaces.
@@ -77,7 +75,7 @@ pub struct RobotSpec {
     pub srdf: Option<String>,
     /// How the root link is attached to the world (default `fixed`).
     #[serde(default)]
-    pub root_joint: Option<RootJoint>,
+    pub root_joint: Option<Tolerant<RootJoint>>,
     /// Placement of the root joint in the world (default identity).
     #[serde(default)]
     pub base_pose: Option<PoseSpec>,
@@ -132,7 +130,7 @@ pub struct ObjectSpec {
     pub srdf: Option<String>,
     /// Root joint (default `freeflyer`).
     #[serde(default)]
-    pub root_joint: Option<RootJoint>,
+    pub root_joint: Option<Tolerant<RootJoint>>,
     /// Frame the root joint is expressed in (default identity).
     #[serde(default)]
     pub base_pose: Option<PoseSpec>,
@@ -186,7 +184,7 @@ pub struct EnvironmentSpec {
     pub srdf: Option<String>,
     /// Root joint (default `fixed`; `freeflyer` when its pose is estimated).
     #[serde(default)]
-    pub root_joint: Option<RootJoint>,
+    pub root_joint: Option<Tolerant<RootJoint>>,
     /// Placement of the root joint in the world (default identity).
     #[serde(default)]
     pub base_pose: Option<PoseSpec>,

@@ -565,7 +565,11 @@ pub fn validate(
                     path,
                     &r.urdf,
                     r.srdf.as_deref(),
-                    r.root_joint.unwrap_or(RootJoint::Fixed),
+                    r.root_joint
+                        .as_ref()
+                        .and_then(Tolerant::valid)
+                        .copied()
+                        .unwrap_or(RootJoint::Fixed),
                     r.base_pose.as_ref(),
                     r.translation_bounds,
                     Some(r),
@@ -586,7 +590,11 @@ pub fn validate(
                     path,
                     &o.urdf,
                     o.srdf.as_deref(),
-                    o.root_joint.unwrap_or(RootJoint::Freeflyer),
+                    o.root_joint
+                        .as_ref()
+                        .and_then(Tolerant::valid)
+                        .copied()
+                        .unwrap_or(RootJoint::Freeflyer),
                     o.base_pose.as_ref(),
                     o.translation_bounds,
                     None,
@@ -607,7 +615,11 @@ pub fn validate(
                     path,
                     &e.urdf,
                     e.srdf.as_deref(),
-                    e.root_joint.unwrap_or(RootJoint::Fixed),
+                    e.root_joint
+                        .as_ref()
+                        .and_then(Tolerant::valid)
+                        .copied()
+                        .unwrap_or(RootJoint::Fixed),
                     e.base_pose.as_ref(),
                     e.translation_bounds,
                     None,
@@ -710,8 +722,30 @@ pub fn validate(
         }
     }
 
-    let gripper_names: Vec<String> = grippers.iter().map(|g| g.name.clone()).collect();
-    let handle_names: Vec<String> = handles.iter().map(|h| h.name.clone()).collect();
+    // Names as declared (including items with errors, already reported), so that a bad
+    // gripper or handle does not make every rule naming it look wrong too.
+    let mut gripper_names: Vec<String> = Vec::new();
+    let mut handle_names: Vec<String> = Vec::new();
+    for body in &bodies {
+        let yaml: Vec<&str> = match (body.robot, body.object) {
+            (Some(r), _) => r.grippers.as_ref().map_or(vec![], |g| g.names().collect()),
+            (_, Some(o)) => o.handles.as_ref().map_or(vec![], |h| h.names().collect()),
+            _ => continue,
+        };
+        let srdf: Vec<&str> = match (&body.srdf, body.kind) {
+            (Some(s), BodyKind::Robot) => s.grippers.iter().map(|g| g.name.as_str()).collect(),
+            (Some(s), BodyKind::Object) => s.handles.iter().map(|h| h.name.as_str()).collect(),
+            _ => vec![],
+        };
+        let out = if body.kind == BodyKind::Robot {
+            &mut gripper_names
+        } else {
+            &mut handle_names
+        };
+        for n in yaml.iter().chain(srdf.iter().filter(|n| !yaml.contains(n))) {
+            out.push(format!("{}/{n}", body.name));
+        }
+    }
 
     // possible_grasps
     for body in &bodies {
@@ -831,6 +865,7 @@ pub fn validate(
                     &mut c,
                     gg,
                     &grippers,
+                    &gripper_names,
                     &handle_names,
                     &gpath.key("grasps"),
                 ));
@@ -1597,6 +1632,7 @@ fn goal_grasps(
     c: &mut Checker<'_>,
     grasps: &NamedMap<String>,
     grippers: &[GripperIr],
+    gripper_names: &[String],
     handles: &[String],
     path: &DocPath,
 ) -> Vec<(String, String)> {
@@ -1604,11 +1640,14 @@ fn goal_grasps(
     for (g, h) in grasps.iter() {
         let gpath = path.key(g);
         let Some(gripper) = grippers.iter().find(|x| x.name == g) else {
+            if gripper_names.iter().any(|x| x == g) {
+                continue; // declared with an error, already reported
+            }
             c.report_key(
                 Diagnostic::error(Code::UnknownGripper, format!("no gripper is named `{g}`"))
                     .with_label("unknown gripper")
                     .with_help("grippers are named `<robot>/<gripper>`")
-                    .with_suggestions(closest_names(g, grippers.iter().map(|x| x.name.as_str()))),
+                    .with_suggestions(closest_names(g, gripper_names.iter().map(String::as_str))),
                 &gpath,
             );
             continue;

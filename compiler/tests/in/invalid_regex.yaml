@@ -1,0 +1,7 @@
+version: 1
+robots:
+  arm: {urdf: models/arm.urdf, srdf: models/arm.srdf}
+objects:
+  box: {urdf: models/box.urdf, srdf: models/box.srdf}
+rules:
+  - {grasps: {arm/hand: "box/(top"}, allow: true}

@@ -1,0 +1,10 @@
+version: 1
+robots:
+  arm: {urdf: models/arm.urdf, srdf: models/arm.srdf}
+objects:
+  box: {urdf: models/box.urdf, srdf: models/box.srdf}
+problem:
+  goal:
+    grasps:
+      arm/hnad: box/top
+      arm/hand: box/tpo

@@ -1,0 +1,4 @@
+version: 1
+robots:
+  arm:
+    urdf: package://no_such_description/urdf/arm.urdf

@@ -1,0 +1,3 @@
+version: 2
+robots:
+  arm: {urdf: models/arm.urdf}
