@@ -13,6 +13,8 @@ mod error;
 mod leaf_projector;
 mod manipulation_path;
 mod manipulation_rrt;
+#[cfg(test)]
+mod mock_world;
 mod plan_graph;
 mod plan_output;
 mod plan_with_context;
@@ -23,6 +25,8 @@ mod roadmap;
 mod segment_validator;
 mod settings;
 mod space;
+#[cfg(test)]
+mod tests;
 mod time_parameterization;
 // Collision validation of configurations and paths (issue 5).
 mod validation;

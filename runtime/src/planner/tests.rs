@@ -1,0 +1,366 @@
+//! Unit tests of the planner on the mock world (see `mock_world.rs`).
+
+use std::time::Duration;
+
+use super::mock_world::{mock_graph, MockWorld};
+use super::*;
+
+const Q_INIT: [f64; 4] = [0.0, 0.0, 0.5, -0.4];
+const Q_GOAL: [f64; 4] = [0.0, 0.0, 0.5, 0.4];
+
+fn walls() -> Vec<[f64; 4]> {
+    vec![[0.3, 0.7, -0.05, 0.05]]
+}
+
+fn problem(m: &super::mock_world::MockGraph) -> PlanningProblem {
+    PlanningProblem {
+        q_init: Q_INIT.to_vec(),
+        init_state: m.free,
+        goal: Goal::Configuration {
+            q: Q_GOAL.to_vec(),
+            state: m.free,
+        },
+    }
+}
+
+fn settings() -> PlannerSettings {
+    PlannerSettings {
+        time_budget: Duration::from_secs(20),
+        ..PlannerSettings::default()
+    }
+}
+
+/// Checks a plan: a walk in the graph from the initial to the goal state, continuous, on
+/// its leaves at every sample, collision-free densely, timed monotonically, at rest at the
+/// ends of every segment.
+fn check_plan(
+    plan: &Plan,
+    graph: &PlanGraph,
+    world: &mut MockWorld,
+    q_init: &[f64],
+    q_goal: &[f64],
+) {
+    assert!(!plan.segments.is_empty());
+    assert_eq!(plan.segments[0].from_state, "free");
+    assert_eq!(plan.segments.last().unwrap().to_state, "free");
+    assert_eq!(plan.segments[0].samples[0].q, q_init);
+    assert_eq!(
+        plan.segments.last().unwrap().samples.last().unwrap().q,
+        q_goal
+    );
+    let mut t_prev = 0.0;
+    for (i, seg) in plan.segments.iter().enumerate() {
+        let t = graph
+            .transition_by_name(&seg.transition)
+            .expect("known transition");
+        let tr = graph.transition(t);
+        assert_eq!(graph.state(tr.from).name, seg.from_state);
+        assert_eq!(graph.state(tr.to).name, seg.to_state);
+        assert!(
+            tr.weight >= 0 || tr.parent.is_some(),
+            "{} chosen alone",
+            tr.name
+        );
+        if i > 0 {
+            let prev = &plan.segments[i - 1];
+            assert_eq!(
+                prev.to_state, seg.from_state,
+                "walk broken at {}",
+                seg.transition
+            );
+            assert_eq!(prev.samples.last().unwrap().q, seg.samples[0].q);
+            assert!((prev.end_time_s - seg.start_time_s).abs() < 1e-12);
+        }
+        let q_from = seg.samples[0].q.clone();
+        for s in &seg.samples {
+            assert!(
+                world.leaf_residual(t, &q_from, &s.q) < 1e-9,
+                "{} off its leaf",
+                seg.transition
+            );
+            assert!(s.t >= t_prev - 1e-12);
+            t_prev = s.t;
+        }
+        for w in seg.samples.windows(2) {
+            assert_eq!(
+                world.validate_segment(&w[0].q, &w[1].q),
+                SegmentValidity::Valid
+            );
+        }
+        for s in [&seg.samples[0], seg.samples.last().unwrap()] {
+            assert!(
+                s.v.iter().all(|v| v.abs() < 1e-9),
+                "not at rest at a segment end"
+            );
+        }
+    }
+    assert!((plan.duration_s - t_prev).abs() < 1e-9);
+}
+
+#[test]
+fn mock_pick_and_place_is_planned_on_leaves_and_collision_free() {
+    let m = mock_graph();
+    let mut world = MockWorld::new(&m.graph, walls());
+    let report = plan_with_context(&mut world, &m.graph, &problem(&m), &settings(), 7).unwrap();
+    assert_eq!(report.diagnostics.stop_reason, Some(StopReason::Solved));
+    let names: Vec<&str> = report
+        .plan
+        .segments
+        .iter()
+        .map(|s| s.transition.as_str())
+        .collect();
+    // It must grasp, transfer inside `held` (the last grasp sub-edge or a loop), release.
+    assert!(names.contains(&"g > o | f_01"), "{names:?}");
+    assert!(names.contains(&"g < o | 0_10"), "{names:?}");
+    check_plan(&report.plan, &m.graph, &mut world, &Q_INIT, &Q_GOAL);
+}
+
+#[test]
+fn same_seed_gives_byte_identical_plans_and_other_seeds_differ() {
+    let m = mock_graph();
+    let run = |seed| {
+        let mut world = MockWorld::new(&m.graph, walls());
+        plan_with_context(&mut world, &m.graph, &problem(&m), &settings(), seed)
+            .unwrap()
+            .plan
+            .to_json()
+    };
+    assert_eq!(run(3), run(3));
+    assert_ne!(run(3), run(4));
+}
+
+#[test]
+fn shortcut_never_lengthens_and_keeps_the_transition_sequence() {
+    let m = mock_graph();
+    for seed in 0..10 {
+        let mut world = MockWorld::new(&m.graph, walls());
+        let r = plan_with_context(&mut world, &m.graph, &problem(&m), &settings(), seed).unwrap();
+        assert!(
+            r.shortcut.length_after <= r.shortcut.length_before + 1e-12,
+            "seed {seed}"
+        );
+        let mut raw = r.raw_path.clone();
+        raw.merge_runs();
+        let seq = |p: &ManipulationPath| p.pieces.iter().map(|x| x.transition).collect::<Vec<_>>();
+        assert_eq!(seq(&raw), seq(&r.path));
+        assert!((r.path.length(&world) - r.shortcut.length_after).abs() < 1e-9);
+        assert!((raw.length(&world) - r.shortcut.length_before).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn unreachable_goal_ends_within_budget_with_diagnostics_naming_failing_transitions() {
+    let m = mock_graph();
+    // The object sits in a closed box of walls: no pregrasp configuration is free.
+    let mut cage = walls();
+    cage.extend([
+        [0.7, 1.1, 0.75, 0.78],
+        [0.7, 1.1, 0.92, 0.95],
+        [0.7, 0.78, 0.75, 0.95],
+        [1.02, 1.1, 0.75, 0.95],
+    ]);
+    let mut world = MockWorld::new(&m.graph, cage);
+    let p = PlanningProblem {
+        q_init: vec![0.0, 0.0, 0.9, 0.85],
+        init_state: m.free,
+        goal: Goal::Configuration {
+            q: vec![0.0, 0.0, 0.95, 0.85],
+            state: m.free,
+        },
+    };
+    let s = PlannerSettings {
+        max_iterations: 1_000_000,
+        time_budget: Duration::from_millis(300),
+        ..PlannerSettings::default()
+    };
+    let start = std::time::Instant::now();
+    let err = plan_with_context(&mut world, &m.graph, &p, &s, 1).unwrap_err();
+    assert!(start.elapsed() < Duration::from_secs(3));
+    let PlanFailure::NotFound { diagnostics } = err else {
+        panic!("expected NotFound");
+    };
+    assert_eq!(diagnostics.stop_reason, Some(StopReason::TimeBudget));
+    let failing: Vec<&str> = diagnostics
+        .failing_transitions()
+        .map(|t| t.transition.as_str())
+        .collect();
+    assert!(failing.contains(&"g > o | f"), "{failing:?}");
+    let grasp = diagnostics.transition("g > o | f").unwrap();
+    assert!(grasp.collision_failures > 0);
+    assert!(grasp
+        .colliding_pairs
+        .iter()
+        .any(|p| p.first.starts_with("env/wall")));
+    assert_eq!(
+        diagnostics.states_reached,
+        vec!["free".to_owned(), "g grasps o".to_owned()][..1]
+    );
+    let table = diagnostics.to_string();
+    assert!(
+        table.contains("g > o | f") && table.contains("collides"),
+        "{table}"
+    );
+    let back: Diagnostics = serde_json::from_str(&diagnostics.to_json()).unwrap();
+    assert_eq!(back.transitions, diagnostics.transitions);
+}
+
+#[test]
+fn iteration_budget_stops_the_search() {
+    let m = mock_graph();
+    let mut world = MockWorld::new(&m.graph, walls());
+    let s = PlannerSettings {
+        max_iterations: 0,
+        ..settings()
+    };
+    let err = plan_with_context(&mut world, &m.graph, &problem(&m), &s, 1).unwrap_err();
+    let PlanFailure::NotFound { diagnostics } = err else {
+        panic!("expected NotFound");
+    };
+    assert_eq!(diagnostics.stop_reason, Some(StopReason::IterationBudget));
+    assert_eq!(diagnostics.iterations, 0);
+}
+
+#[test]
+fn same_leaf_goal_is_connected_directly_by_the_loop() {
+    let m = mock_graph();
+    let mut world = MockWorld::new(&m.graph, vec![]);
+    let p = PlanningProblem {
+        q_init: Q_INIT.to_vec(),
+        init_state: m.free,
+        goal: Goal::Configuration {
+            q: vec![0.3, 0.2, 0.5, -0.4],
+            state: m.free,
+        },
+    };
+    let r = plan_with_context(&mut world, &m.graph, &p, &settings(), 1).unwrap();
+    assert_eq!(r.diagnostics.iterations, 0);
+    assert_eq!(r.plan.segments.len(), 1);
+    assert_eq!(r.plan.segments[0].transition, "Loop | f");
+    assert_eq!(r.plan.segments[0].controller.as_deref(), Some("Loop | f"));
+}
+
+#[test]
+fn partial_goal_samples_goal_configurations_by_projection() {
+    let m = mock_graph();
+    let mut world = MockWorld::new(&m.graph, walls());
+    let p = PlanningProblem {
+        q_init: Q_INIT.to_vec(),
+        init_state: m.free,
+        goal: Goal::Partial {
+            state: m.free,
+            values: vec![(2, 0.5), (3, 0.4)],
+        },
+    };
+    let r = plan_with_context(&mut world, &m.graph, &p, &settings(), 5).unwrap();
+    assert_eq!(r.diagnostics.goal_configurations, settings().goal_samples);
+    let last = r.plan.segments.last().unwrap().samples.last().unwrap();
+    assert_eq!(&last.q[2..], &[0.5, 0.4]);
+}
+
+#[test]
+fn held_goal_state_is_reached() {
+    let m = mock_graph();
+    let mut world = MockWorld::new(&m.graph, walls());
+    let p = PlanningProblem {
+        q_init: Q_INIT.to_vec(),
+        init_state: m.free,
+        goal: Goal::Partial {
+            state: m.held,
+            values: vec![(2, 0.5), (3, 0.4)],
+        },
+    };
+    let r = plan_with_context(&mut world, &m.graph, &p, &settings(), 2).unwrap();
+    assert_eq!(r.plan.segments.last().unwrap().to_state, "g grasps o");
+}
+
+#[test]
+fn reverse_transitions_pair_grasps_with_releases_and_mirror_sub_edges() {
+    let m = mock_graph();
+    let g = &m.graph;
+    let id = |n: &str| g.transition_by_name(n).unwrap();
+    let rev = |n: &str| {
+        g.transition(g.transition(id(n)).reverse.unwrap())
+            .name
+            .clone()
+    };
+    assert_eq!(rev("g > o | f"), "g < o | 0");
+    assert_eq!(rev("g < o | 0"), "g > o | f");
+    assert_eq!(rev("g > o | f_01"), "g < o | 0_10");
+    assert_eq!(rev("g > o | f_12"), "g < o | 0_21");
+    assert_eq!(rev("g > o | f_23"), "g < o | 0_32");
+    assert_eq!(rev("Loop | f"), "Loop | f");
+    assert_eq!(
+        g.transition(id("g > o | f_12")).parent,
+        Some(id("g > o | f"))
+    );
+    let connecting: Vec<_> = g.connecting_transitions(m.free, m.free).collect();
+    assert_eq!(connecting, vec![id("Loop | f")]);
+}
+
+#[test]
+fn rest_to_rest_timing_of_a_straight_line_matches_the_trapezoid() {
+    let m = mock_graph();
+    let world = MockWorld::new(&m.graph, vec![]);
+    let (v, a) = (1.0, 2.0);
+    let limits = TimingLimits {
+        velocity: &[v; 4],
+        acceleration: &[a; 4],
+        grid_step: 0.001,
+    };
+    // 1 m along one axis: accelerate 0.25 s to 1 m/s (0.25 m), cruise 0.5 m, brake: 1.5 s.
+    let path = Polyline::from_points(4, [&[0.0, 0.0, 0.0, 0.0][..], &[1.0, 0.0, 0.0, 0.0]]);
+    let timed = time_parameterize(&world, &path, limits);
+    let t = *timed.times.last().unwrap();
+    assert!((t - 1.5).abs() < 0.01, "{t}");
+    // 0.2 m: triangular profile, 2 sqrt(0.2 / 2) = 0.632 s.
+    let short = Polyline::from_points(4, [&[0.0, 0.0, 0.0, 0.0][..], &[0.0, 0.2, 0.0, 0.0]]);
+    let t = *time_parameterize(&world, &short, limits)
+        .times
+        .last()
+        .unwrap();
+    assert!((t - 2.0 * 0.1f64.sqrt()).abs() < 0.01, "{t}");
+}
+
+#[test]
+fn timing_respects_velocity_and_acceleration_limits_on_a_curve() {
+    let m = mock_graph();
+    let world = MockWorld::new(&m.graph, vec![]);
+    let limits = TimingLimits {
+        velocity: &[0.5, 0.8, 1.0, 1.0],
+        acceleration: &[1.0, 1.5, 1.0, 1.0],
+        grid_step: 0.05,
+    };
+    let pts: Vec<Vec<f64>> = (0..=100)
+        .map(|i| {
+            let s = i as f64 / 100.0 * std::f64::consts::PI;
+            vec![s.cos(), s.sin(), 0.0, 0.0]
+        })
+        .collect();
+    let path = Polyline::from_points(4, pts.iter().map(|p| p.as_slice()));
+    let timed = time_parameterize(&world, &path, limits);
+    let n = timed.times.len();
+    for i in 0..n {
+        for k in 0..4 {
+            assert!(timed.velocities[i * 4 + k].abs() <= limits.velocity[k] * (1.0 + 1e-6));
+        }
+    }
+    // Accelerations by finite differences of the velocities.
+    for i in 1..n {
+        let dt = timed.times[i] - timed.times[i - 1];
+        assert!(dt > 0.0);
+        for k in 0..2 {
+            let acc = (timed.velocities[i * 4 + k] - timed.velocities[(i - 1) * 4 + k]) / dt;
+            assert!(
+                acc.abs() <= limits.acceleration[k] * 1.1,
+                "joint {k} at {i}: {acc}"
+            );
+        }
+    }
+    // Positions agree with integrated velocities (trapezoidal rule).
+    let mut x = timed.points.point(0)[0];
+    for i in 1..n {
+        let dt = timed.times[i] - timed.times[i - 1];
+        x += 0.5 * dt * (timed.velocities[i * 4] + timed.velocities[(i - 1) * 4]);
+    }
+    assert!((x - timed.points.point(n - 1)[0]).abs() < 0.02, "{x}");
+}
