@@ -8,12 +8,14 @@
 mod configuration_ops;
 mod error;
 mod hierarchical_least_squares;
+mod path_projector;
 mod projector;
 mod report;
 mod settings;
 
 pub use error::SolverError;
 pub use hierarchical_least_squares::{HierarchicalLeastSquares, RankSettings};
+pub use path_projector::{PathEnd, PathProjector, PathProjectorSettings, ProjectedPath};
 pub use projector::Projector;
 pub use report::{FailureReason, ProjectionReport};
 pub use settings::ProjectorSettings;

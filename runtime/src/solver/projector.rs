@@ -4,7 +4,9 @@
 //! least-squares solution of `J_l d = -e_l` over the priority levels
 //! ([`HierarchicalLeastSquares`]: each level in the null space of the levels above,
 //! rank-revealing, optionally damped), scaled down to `max_step_norm`, and `α ∈ {1, 1/2, ..}`
-//! is chosen by backtracking on the squared error `φ = Σ_required |e_l|²` (Armijo:
+//! is chosen by backtracking on the squared error `φ = Σ |e_l|²` of the required levels down
+//! to the first one above its threshold (a lexicographic merit: a lower level cannot be
+//! traded against a higher one that is not solved yet) (Armijo:
 //! `φ(α) ≤ (1 - 2cα) φ(0)`; when no step satisfies it, the smallest step is taken if it
 //! decreases φ at all, else the projection fails with [`FailureReason::NoDescent`]).
 //!
@@ -13,8 +15,14 @@
 //! it further out is frozen (its Jacobian column removed) and the step is solved again, so
 //! the solver slides along the bound instead of stalling on it.
 //!
+//! The step is computed for the levels down to the first unsatisfied one only; the levels
+//! below wait until it is solved (they would otherwise pull the iterate off it).
+//!
 //! Termination: success when every required level's error norm is at most its threshold;
-//! failure after `max_iterations` steps, on no descent, or on a non-finite value. The set's
+//! failure after `max_iterations` steps, on no descent, or on a non-finite value. On failure
+//! the best iterate met is returned, in the lexicographic order (deepest level satisfied,
+//! then smallest error of the first unsatisfied level), so a failing lower level never
+//! leaves a higher level unsolved that was solved on the way. The set's
 //! right-hand sides are used as they are (set them first, e.g. with
 //! [`ConstraintSet::set_rhs_from_configuration`]). Every buffer is allocated in
 //! [`Projector::new`]; a step does not allocate.
@@ -41,6 +49,7 @@ pub struct Projector {
     target: DVector<f64>,
     step: DVector<f64>,
     trial: DVector<f64>,
+    best: DVector<f64>,
     trial_error: DVector<f64>,
     at_lower: Vec<bool>,
     at_upper: Vec<bool>,
@@ -97,6 +106,7 @@ impl Projector {
             target: DVector::zeros(m),
             step: DVector::zeros(nv),
             trial: DVector::zeros(nq),
+            best: DVector::zeros(nq),
             trial_error: DVector::zeros(m),
             at_lower: vec![false; nv],
             at_upper: vec![false; nv],
@@ -191,8 +201,10 @@ impl Projector {
         (phi, worst)
     }
 
-    fn merit(&self, error: &DVector<f64>) -> f64 {
-        self.level_rows
+    /// Squared error of the required levels down to `last` (all when `None`).
+    fn merit(&self, error: &DVector<f64>, last: Option<usize>) -> f64 {
+        let n = last.map_or(self.level_rows.len(), |l| l + 1);
+        self.level_rows[..n]
             .iter()
             .filter(|r| r.3)
             .map(|&(a, b, _, _)| error.as_slice()[a..b].iter().map(|e| e * e).sum::<f64>())
@@ -215,6 +227,8 @@ impl Projector {
             self.at_upper.fill(false);
         }
         let mut iterations = 0;
+        let mut best: Option<(usize, f64)> = None;
+        let levels = self.level_rows.len();
         loop {
             self.set.evaluate_with_jacobian(
                 model,
@@ -225,36 +239,38 @@ impl Projector {
                 &mut self.jacobian,
             );
             let (phi, worst) = self.assess();
-            let report = |success: bool, failure: Option<FailureReason>, iterations: usize| {
-                ProjectionReport {
-                    success,
-                    iterations,
-                    error_norm: phi.sqrt(),
-                    worst_level: worst,
-                    failure,
-                }
-            };
             if !phi.is_finite() {
-                return Ok(report(false, Some(FailureReason::NonFinite), iterations));
+                return Ok(self.fail(model, data, q, iterations, FailureReason::NonFinite, best));
             }
             if worst.is_none() {
-                return Ok(report(true, None, iterations));
+                return Ok(ProjectionReport {
+                    success: true,
+                    iterations,
+                    error_norm: phi.sqrt(),
+                    worst_level: None,
+                    failure: None,
+                });
+            }
+            // Lexicographic merit: the levels down to the first unsatisfied one (a lower level
+            // may not be traded against a higher one that is not solved yet).
+            let phi = self.merit(&self.error, worst);
+            let key = (worst.unwrap_or(levels), phi);
+            if best.is_none_or(|b| key.0 > b.0 || (key.0 == b.0 && key.1 < b.1)) {
+                best = Some(key);
+                self.best.copy_from_slice(q);
             }
             if iterations >= self.settings.max_iterations {
-                return Ok(report(
-                    false,
-                    Some(FailureReason::MaxIterations),
-                    iterations,
-                ));
+                let r = FailureReason::MaxIterations;
+                return Ok(self.fail(model, data, q, iterations, r, best));
             }
             iterations += 1;
-            self.compute_step(nv);
+            self.compute_step(nv, worst);
             // Backtracking line search.
             let mut alpha = 1.0;
             let mut accepted = false;
             for halving in 0..=self.settings.max_halvings {
                 self.trial_step(model, data, q, alpha);
-                let phi_trial = self.merit(&self.trial_error);
+                let phi_trial = self.merit(&self.trial_error, worst);
                 let armijo = phi_trial <= (1.0 - 2.0 * self.settings.armijo * alpha) * phi;
                 let last = halving == self.settings.max_halvings;
                 if armijo || (last && phi_trial < phi) {
@@ -264,17 +280,50 @@ impl Projector {
                 alpha *= 0.5;
             }
             if !accepted {
-                // q is left at the last accepted iterate.
-                return Ok(report(false, Some(FailureReason::NoDescent), iterations));
+                let r = FailureReason::NoDescent;
+                return Ok(self.fail(model, data, q, iterations, r, best));
             }
             q.copy_from_slice(self.trial.as_slice());
         }
     }
 
-    /// The Newton direction into `self.step`, with frozen saturated coordinates.
-    fn compute_step(&mut self, nv: usize) {
+    /// On failure: returns to the best iterate in the lexicographic order (deepest level
+    /// reached, then smallest error) and reports there.
+    fn fail(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        q: &mut [f64],
+        iterations: usize,
+        reason: FailureReason,
+        best: Option<(usize, f64)>,
+    ) -> ProjectionReport {
+        if best.is_some() && q != self.best.as_slice() {
+            q.copy_from_slice(self.best.as_slice());
+        }
+        self.set.evaluate(model, data, q, self.error.as_mut_slice());
+        let (phi, worst) = self.assess();
+        ProjectionReport {
+            success: false,
+            iterations,
+            error_norm: phi.sqrt(),
+            worst_level: worst,
+            failure: Some(reason),
+        }
+    }
+
+    /// The Newton direction into `self.step` for the levels down to `worst` (the rows of
+    /// the levels below are removed), with frozen saturated coordinates.
+    fn compute_step(&mut self, nv: usize, worst: Option<usize>) {
         for (t, e) in self.target.iter_mut().zip(self.error.iter()) {
             *t = -e;
+        }
+        if let Some(&(first_unused, _, _, _)) = worst.and_then(|w| self.level_rows.get(w + 1)) {
+            let m = self.target.len();
+            self.target.as_mut_slice()[first_unused..].fill(0.0);
+            self.jacobian
+                .view_mut((first_unused, 0), (m - first_unused, nv))
+                .fill(0.0);
         }
         self.frozen.fill(false);
         self.hls.solve(

@@ -1,0 +1,369 @@
+//! The Newton-Raphson projector and the path projector on analytic functions of a point
+//! `(x, y, z)` of ℝ³ (a robot of three orthogonal prismatic joints): circle, sphere, the
+//! intersection of a sphere and a plane, priority levels, joint limits, and a constraint
+//! with a fold for the discontinuity detection of the path projector.
+
+use std::sync::Arc;
+
+use agimus_runtime::constraints::{
+    Constraint, ConstraintSet, DifferentiableFunction, Requirements, Workspace,
+};
+use agimus_runtime::model::{
+    BodyDescription, Data, Model, PackageResolver, RootJoint, SystemDescription, UrdfSource,
+};
+use agimus_runtime::solver::{
+    FailureReason, PathEnd, PathProjector, PathProjectorSettings, Projector,
+};
+use nalgebra::DMatrixViewMut;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn point_robot(x_limit: f64) -> Model {
+    let urdf = format!(
+        r#"<robot name="point">
+  <link name="base"/><link name="lx"/><link name="ly"/>
+  <link name="lz"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="x" type="prismatic"><parent link="base"/><child link="lx"/><axis xyz="1 0 0"/><limit lower="-{x_limit}" upper="{x_limit}" effort="1" velocity="1"/></joint>
+  <joint name="y" type="prismatic"><parent link="lx"/><child link="ly"/><axis xyz="0 1 0"/><limit lower="-10" upper="10" effort="1" velocity="1"/></joint>
+  <joint name="z" type="prismatic"><parent link="ly"/><child link="lz"/><axis xyz="0 0 1"/><limit lower="-10" upper="10" effort="1" velocity="1"/></joint>
+</robot>"#
+    );
+    let system = SystemDescription {
+        bodies: vec![BodyDescription {
+            name: "point".into(),
+            urdf: UrdfSource::Text(urdf),
+            srdf: None,
+            root_joint: RootJoint::Fixed,
+            base_pose: Default::default(),
+            extra_frames: Vec::new(),
+            translation_bounds: None,
+        }],
+    };
+    Model::build(&system, &PackageResolver::new()).unwrap()
+}
+
+/// Analytic scalar functions of `p = (x, y, z) = q`.
+#[derive(Debug, Clone, Copy)]
+enum Shape {
+    /// `x² + y² - r²`.
+    Circle(f64),
+    /// `x² + y² + z² - r²`.
+    Sphere(f64),
+    /// `n · p - c`.
+    Plane([f64; 3], f64),
+    /// `y² - 1/4`: the map `y ↦ y²` folds the line at `y = 0`, where the Jacobian vanishes;
+    /// the solutions are the planes `y = ±1/2`.
+    Fold,
+}
+
+#[derive(Debug)]
+struct Analytic {
+    name: &'static str,
+    shape: Shape,
+}
+
+impl Analytic {
+    fn constraint(name: &'static str, shape: Shape) -> Constraint {
+        Constraint::new(Arc::new(Analytic { name, shape }))
+    }
+
+    fn gradient(&self, q: &[f64]) -> [f64; 3] {
+        match self.shape {
+            Shape::Circle(_) => [2.0 * q[0], 2.0 * q[1], 0.0],
+            Shape::Sphere(_) => [2.0 * q[0], 2.0 * q[1], 2.0 * q[2]],
+            Shape::Plane(n, _) => n,
+            Shape::Fold => [0.0, 2.0 * q[1], 0.0],
+        }
+    }
+}
+
+impl DifferentiableFunction for Analytic {
+    fn name(&self) -> &str {
+        self.name
+    }
+    fn value_size(&self) -> usize {
+        1
+    }
+    fn error_size(&self) -> usize {
+        1
+    }
+    fn nv(&self) -> usize {
+        3
+    }
+    fn requirements(&self) -> Requirements {
+        Requirements::default()
+    }
+    fn value(&self, _: &Model, _: &Data, q: &[f64], value: &mut [f64]) {
+        value[0] = match self.shape {
+            Shape::Circle(r) => q[0] * q[0] + q[1] * q[1] - r * r,
+            Shape::Sphere(r) => q[0] * q[0] + q[1] * q[1] + q[2] * q[2] - r * r,
+            Shape::Plane(n, c) => n[0] * q[0] + n[1] * q[1] + n[2] * q[2] - c,
+            Shape::Fold => q[1] * q[1] - 0.25,
+        };
+    }
+    fn jacobian(
+        &self,
+        _: &Model,
+        _: &Data,
+        q: &[f64],
+        _: &[f64],
+        _: &mut Workspace,
+        mut jacobian: DMatrixViewMut<'_, f64>,
+    ) {
+        let g = self.gradient(q);
+        for k in 0..3 {
+            jacobian[(0, k)] = g[k];
+        }
+    }
+}
+
+fn random_point(rng: &mut ChaCha8Rng, half_width: f64) -> Vec<f64> {
+    (0..3)
+        .map(|_| rng.random_range(-half_width..half_width))
+        .collect()
+}
+
+#[test]
+fn circle_from_random_starts() {
+    let model = point_robot(10.0);
+    let mut set = ConstraintSet::new(&model);
+    let l = set.add_level(1e-10);
+    set.push(l, Analytic::constraint("circle", Shape::Circle(1.0)))
+        .unwrap();
+    let mut projector = Projector::new(&model, &set).unwrap();
+    let mut data = Data::new(&model);
+    let mut rng = ChaCha8Rng::seed_from_u64(1);
+    for _ in 0..50 {
+        let mut q = random_point(&mut rng, 2.0);
+        let z0 = q[2];
+        let report = projector.project(&model, &mut data, &mut q).unwrap();
+        assert!(report.success, "{report:?} from {q:?}");
+        let r = (q[0] * q[0] + q[1] * q[1]).sqrt();
+        assert!((r - 1.0).abs() < 1e-10);
+        // The minimum-norm Newton step never moves z (its gradient component is zero).
+        assert_eq!(q[2], z0);
+        assert!(report.iterations <= 12, "{report:?}");
+        assert!(projector.residuals()[0] <= 1e-10);
+    }
+}
+
+#[test]
+fn newton_converges_quadratically_near_the_sphere() {
+    let model = point_robot(10.0);
+    let mut set = ConstraintSet::new(&model);
+    let l = set.add_level(1e-14);
+    set.push(l, Analytic::constraint("sphere", Shape::Sphere(2.0)))
+        .unwrap();
+    let mut projector = Projector::new(&model, &set).unwrap();
+    let mut data = Data::new(&model);
+    // Start 1 % off the sphere along the radius: Newton on r² - 4 converges in a few steps.
+    let mut q = vec![1.212, -0.808, 1.01];
+    let report = projector.project(&model, &mut data, &mut q).unwrap();
+    assert!(report.success && report.iterations <= 4, "{report:?}");
+    let r = (q[0] * q[0] + q[1] * q[1] + q[2] * q[2]).sqrt();
+    assert!((r - 2.0).abs() < 1e-14);
+    // The step is along the gradient: the direction is unchanged.
+    let dir = [1.212 / 1.802_2, -0.808 / 1.802_2, 1.01 / 1.802_2];
+    let norm_start = (1.212f64.powi(2) + 0.808f64.powi(2) + 1.01f64.powi(2)).sqrt();
+    for k in 0..3 {
+        let expected = [1.212, -0.808, 1.01][k] / norm_start * 2.0;
+        assert!((q[k] - expected).abs() < 1e-12, "{q:?}");
+        let _ = dir;
+    }
+}
+
+#[test]
+fn intersection_of_sphere_and_plane_in_one_level() {
+    let model = point_robot(10.0);
+    let mut set = ConstraintSet::new(&model);
+    let l = set.add_level(1e-10);
+    set.push(l, Analytic::constraint("sphere", Shape::Sphere(1.0)))
+        .unwrap();
+    set.push(
+        l,
+        Analytic::constraint("plane", Shape::Plane([0.0, 0.0, 1.0], 0.6)),
+    )
+    .unwrap();
+    let mut projector = Projector::new(&model, &set).unwrap();
+    let mut data = Data::new(&model);
+    let mut rng = ChaCha8Rng::seed_from_u64(2);
+    let mut successes = 0;
+    for _ in 0..50 {
+        let mut q = random_point(&mut rng, 2.0);
+        let report = projector.project(&model, &mut data, &mut q).unwrap();
+        if report.success {
+            successes += 1;
+            assert!((q[2] - 0.6).abs() < 1e-9);
+            assert!(((q[0] * q[0] + q[1] * q[1]).sqrt() - 0.8).abs() < 1e-9);
+        }
+    }
+    // Only starts on the z axis (measure zero) are singular.
+    assert_eq!(successes, 50);
+}
+
+#[test]
+fn lower_priority_level_is_solved_in_the_null_space_of_the_higher() {
+    let model = point_robot(10.0);
+    // Level 0: the sphere r = 1; level 1: the plane x = 2, which misses the sphere.
+    let mut set = ConstraintSet::new(&model);
+    let l0 = set.add_level(1e-10);
+    let l1 = set.add_level(1e-10);
+    set.push(l0, Analytic::constraint("sphere", Shape::Sphere(1.0)))
+        .unwrap();
+    set.push(
+        l1,
+        Analytic::constraint("x = 2", Shape::Plane([1.0, 0.0, 0.0], 2.0)),
+    )
+    .unwrap();
+    let mut projector = Projector::new(&model, &set).unwrap();
+    let mut data = Data::new(&model);
+    let mut q = vec![0.3, 0.5, -0.4];
+    let report = projector.project(&model, &mut data, &mut q).unwrap();
+    assert!(!report.success);
+    assert_eq!(
+        report.worst_level,
+        Some(1),
+        "{report:?} {q:?} {:?}",
+        projector.residuals()
+    );
+    assert!(matches!(
+        report.failure,
+        Some(FailureReason::NoDescent) | Some(FailureReason::MaxIterations)
+    ));
+    // The higher level holds whatever the lower asks.
+    assert!(
+        projector.residuals()[0] < 1e-8,
+        "{:?}",
+        projector.residuals()
+    );
+    assert!(q[0] > 0.9, "x pushed towards 2 along the sphere: {q:?}");
+
+    // Compatible levels: sphere ≻ plane z = 0.6 ≻ plane x = y: solved exactly.
+    let mut set = ConstraintSet::new(&model);
+    for (name, shape) in [
+        ("sphere", Shape::Sphere(1.0)),
+        ("z = 0.6", Shape::Plane([0.0, 0.0, 1.0], 0.6)),
+        ("x = y", Shape::Plane([1.0, -1.0, 0.0], 0.0)),
+    ] {
+        let l = set.add_level(1e-10);
+        set.push(l, Analytic::constraint(name, shape)).unwrap();
+    }
+    let mut projector = Projector::new(&model, &set).unwrap();
+    let mut q = vec![0.9, 0.1, 0.1];
+    let report = projector.project(&model, &mut data, &mut q).unwrap();
+    assert!(report.success, "{report:?}");
+    let s = 0.8 / 2f64.sqrt();
+    assert!((q[0] - s).abs() < 1e-9 && (q[1] - s).abs() < 1e-9 && (q[2] - 0.6).abs() < 1e-9);
+}
+
+#[test]
+fn joint_limits_are_respected() {
+    // x ∈ [-0.5, 0.5]: the circle r = 1 is only reachable with |y| ≥ √0.75.
+    let model = point_robot(0.5);
+    let mut set = ConstraintSet::new(&model);
+    let l = set.add_level(1e-10);
+    set.push(l, Analytic::constraint("circle", Shape::Circle(1.0)))
+        .unwrap();
+    let mut projector = Projector::new(&model, &set).unwrap();
+    let mut data = Data::new(&model);
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    for _ in 0..30 {
+        // Starts to the right of the allowed strip, where the unconstrained Newton step would
+        // push x beyond 0.5.
+        let mut q = vec![rng.random_range(0.3..0.5), rng.random_range(-0.2..0.2), 0.0];
+        let report = projector.project(&model, &mut data, &mut q).unwrap();
+        assert!(report.success, "{report:?}");
+        assert!(q[0] <= 0.5 && q[0] >= -0.5, "{q:?}");
+        assert!((q[0] * q[0] + q[1] * q[1] - 1.0).abs() < 1e-9);
+    }
+    // A start outside the bounds is clamped first (not at y = 0, where the circle's
+    // gradient is along x only and x is on its bound: no direction would be left).
+    let mut q = vec![3.0, 0.1, 0.0];
+    let report = projector.project(&model, &mut data, &mut q).unwrap();
+    assert!(report.success && q[0] <= 0.5);
+}
+
+#[test]
+fn path_projector_follows_a_circle() {
+    let model = point_robot(10.0);
+    let mut set = ConstraintSet::new(&model);
+    let l = set.add_level(1e-10);
+    set.push(l, Analytic::constraint("circle", Shape::Circle(1.0)))
+        .unwrap();
+    let mut pp = PathProjector::new(&model, &set, PathProjectorSettings::default()).unwrap();
+    let mut data = Data::new(&model);
+    // A chord of the unit circle between angles 0 and 1 rad.
+    let q0 = [1.0, 0.0, 0.0];
+    let q1 = [1f64.cos(), 1f64.sin(), 0.0];
+    let path = pp.project(&model, &mut data, &q0, &q1).unwrap();
+    assert!(path.is_complete(), "{:?}", path.end);
+    let chord = ((q1[0] - 1.0f64).powi(2) + q1[1].powi(2)).sqrt();
+    assert_eq!(path.waypoints.len(), (chord / 0.01).ceil() as usize + 1);
+    let mut previous = 0.0;
+    for w in &path.waypoints {
+        assert!((w[0] * w[0] + w[1] * w[1] - 1.0).abs() < 1e-9);
+        let angle = w[1].atan2(w[0]);
+        assert!(angle >= previous - 1e-12, "monotonic along the arc");
+        previous = angle;
+    }
+    assert!((previous - 1.0).abs() < 1e-9);
+}
+
+#[test]
+fn path_projector_detects_the_jump_at_a_fold() {
+    // y² = 1/4 along the straight path from y = 1 to y = -0.903 (x = 0.3, z = 0): Newton
+    // from a point with y > 0 lands on y = 1/2, from y < 0 on y = -1/2; the straight path
+    // crosses the fold y = 0 at t* = 1 / 1.903 (between two samples), where the projected
+    // path jumps by 1.
+    let model = point_robot(10.0);
+    let mut set = ConstraintSet::new(&model);
+    let l = set.add_level(1e-10);
+    set.push(l, Analytic::constraint("fold", Shape::Fold))
+        .unwrap();
+    let mut pp = PathProjector::new(&model, &set, PathProjectorSettings::default()).unwrap();
+    let mut data = Data::new(&model);
+    let path = pp
+        .project(&model, &mut data, &[0.3, 1.0, 0.0], &[0.3, -0.903, 0.0])
+        .unwrap();
+    let t_star = 1.0 / 1.903;
+    let n = (1.903f64 / 0.01).ceil();
+    let h = 1.903 / n;
+    match path.end {
+        PathEnd::Discontinuity { t, distance, limit } => {
+            assert!(
+                t > t_star && t <= t_star + 1.0 / n + 1e-12,
+                "stopped at t = {t}"
+            );
+            assert!((distance - 1.0).abs() < 1e-9, "jump {distance}");
+            assert!((limit - 2.0 * h).abs() < 1e-12);
+        }
+        other => panic!("the fold was not detected: {other:?}"),
+    }
+    // The kept prefix: every point before the fold, all on the branch y = 1/2.
+    assert_eq!(path.waypoints.len(), (t_star * n).floor() as usize + 1);
+    for w in &path.waypoints {
+        assert!((w[1] - 0.5).abs() < 1e-9 && w[0] == 0.3, "{w}");
+    }
+    assert!(path.reached() < t_star);
+}
+
+#[test]
+fn path_projector_detects_the_jump_across_a_singularity() {
+    // A straight path passing 1 mm from the centre of the unit circle: its projection sweeps
+    // a quarter of the circle within the step nearest the centre.
+    let model = point_robot(10.0);
+    let mut set = ConstraintSet::new(&model);
+    let l = set.add_level(1e-10);
+    set.push(l, Analytic::constraint("circle", Shape::Circle(1.0)))
+        .unwrap();
+    let mut pp = PathProjector::new(&model, &set, PathProjectorSettings::default()).unwrap();
+    let mut data = Data::new(&model);
+    let path = pp
+        .project(&model, &mut data, &[1.0, 0.001, 0.0], &[-1.0, 0.001, 0.0])
+        .unwrap();
+    match path.end {
+        PathEnd::Discontinuity { t, .. } => assert!((t - 0.5).abs() < 0.02, "t = {t}"),
+        other => panic!("not detected: {other:?}"),
+    }
+    assert!(path.waypoints.iter().all(|w| w[0] > 0.0));
+}
