@@ -1,8 +1,9 @@
 //! [`TrackingController`]: a controller executing the artifact's controller definitions
 //! with joint-space posture tracking as its motion law.
 //!
-//! Motion: `v = v_ref(τ) + gain · (q_ref(τ) ⊖ q)` on the robots' coordinates (objects and
-//! fixtures are not actuated: their velocity entries are zero). The end conditions, gripper
+//! Motion: `v = v_ref(τ) + gain · (q_ref(τ) ⊖ q)` on the robots' coordinates (objects,
+//! fixtures and finger joints are not tracked: their velocity entries are zero; fingers
+//! follow the gripper commands). The end conditions, gripper
 //! actions and task errors follow the segment's [`ControllerDef`]: on an approach step the
 //! gripper closes once the path is finished and the segment ends on contact (grip force
 //! over the task's threshold) or fails at the time-out; on a release step the gripper
@@ -90,6 +91,10 @@ impl TrackingController {
             if let Some(s) = layout.slot_at_q(idx_q) {
                 passive_v[s.idx_v..s.idx_v + s.space.nv()].fill(true);
             }
+        }
+        // Finger joints follow the gripper commands, not the posture task.
+        for f in scene.grippers.iter().flat_map(|g| &g.fingers) {
+            passive_v[f.idx_v] = true;
         }
         TrackingController {
             q_ref: DVector::zeros(layout.nq()),

@@ -179,3 +179,87 @@ pub fn box_on_table(x: f64, y: f64, yaw: f64) -> Se3 {
 pub fn gripper_at_handle(x_wo: &Se3, clearance: f64) -> Se3 {
     x_wo * x_oh() * Se3::from_translation(Vector3::new(-clearance, 0.0, 0.0))
 }
+
+pub mod graph;
+
+use agimus_runtime::exec::{
+    Estimator, EstimatorSettings, ExecObserver, FaultSet, GeometricProjector, GoalPoses,
+    MarkerSensor, NoObserver, RunReport, SensorSettings, SimWorld, Supervisor, SupervisorSettings,
+    TrackingController, TrackingSettings, WorldSettings,
+};
+
+/// Runs the gantry pick-and-place from `start` to `goal` with `faults`, seeded.
+pub fn run_gantry(
+    start: &Se3,
+    goal: &Se3,
+    faults: &[&str],
+    seed: u64,
+    settings: SupervisorSettings,
+    observer: &mut dyn ExecObserver,
+) -> (RunReport, SimWorld) {
+    let faults = FaultSet::parse(faults).unwrap();
+    let x_wg0 = Se3::from_rpy(
+        0.0,
+        std::f64::consts::FRAC_PI_2,
+        0.0,
+        Vector3::new(0.3, 0.0, 0.3),
+    );
+    let q0 = config(&x_wg0, 0.0, start);
+    let mut world = SimWorld::new(
+        Box::new(Gantry::new()),
+        scene(),
+        &q0,
+        WorldSettings::default(),
+        faults.clone(),
+        seed,
+    )
+    .unwrap();
+    let mut sensor = MarkerSensor::new(SensorSettings::with_faults(&faults), seed);
+    let mut estimator = Estimator::new(
+        Box::new(Gantry::new()),
+        scene(),
+        graph::states(),
+        EstimatorSettings::default(),
+    );
+    let mut projector = GeometricProjector::new(Box::new(Gantry::new()), scene(), graph::states());
+    let mut planner = graph::LinePlanner::new(*goal);
+    let mut controller = TrackingController::new(
+        graph::controllers(),
+        Box::new(Gantry::new()),
+        scene(),
+        graph::states(),
+        TrackingSettings::default(),
+    );
+    let report = Supervisor {
+        world: &mut world,
+        sensor: &mut sensor,
+        estimator: &mut estimator,
+        projector: &mut projector,
+        planner: &mut planner,
+        controller: &mut controller,
+        observer,
+        settings,
+        goal: GoalPoses {
+            objects: vec![(0, *goal)],
+        },
+    }
+    .run();
+    (report, world)
+}
+
+/// Runs without observer.
+pub fn run_gantry_quiet(
+    start: &Se3,
+    goal: &Se3,
+    faults: &[&str],
+    seed: u64,
+) -> (RunReport, SimWorld) {
+    run_gantry(
+        start,
+        goal,
+        faults,
+        seed,
+        SupervisorSettings::default(),
+        &mut NoObserver,
+    )
+}

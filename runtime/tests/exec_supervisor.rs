@@ -1,0 +1,145 @@
+//! The supervisor on the gantry: nominal run, calibration offset corrected at pregrasp,
+//! slip detected after the next mode change and recovered, missed grasp recovered, and an
+//! impossible goal reported as a failure.
+
+mod exec_support;
+
+use agimus_runtime::exec::{FailureKind, NoObserver, ObjectStatus, SupervisorSettings};
+use exec_support::graph::*;
+use exec_support::*;
+
+fn start() -> agimus_runtime::math::Se3 {
+    box_on_table(0.5, -0.2, 0.0)
+}
+
+#[test]
+fn nominal_run_reaches_the_goal() {
+    let (report, world) = run_gantry_quiet(&start(), &default_goal(), &[], 1);
+    assert!(
+        report.success,
+        "{}\n{:#?}",
+        report.summary(),
+        report.failures
+    );
+    assert_eq!(report.exit_code(), 0);
+    assert_eq!(report.replans, 0);
+    assert!(report.failures.is_empty());
+    assert_eq!(report.segments_executed, 9);
+    let e = &report.final_errors[0];
+    assert!(e.position_m < 0.01 && e.rotation_deg < 2.0, "{e:?}");
+    assert!(matches!(
+        world.object_status(0),
+        ObjectStatus::Resting { .. }
+    ));
+    assert_eq!(
+        report.visited_states.first().map(String::as_str),
+        Some(FREE)
+    );
+    assert!(report.visited_states.iter().any(|s| s == GRASP));
+    assert_eq!(report.visited_states.last().map(String::as_str), Some(FREE));
+    assert!(report.timings.total_s > 0.0 && report.simulated_time_s > 5.0);
+}
+
+#[test]
+fn calibration_offset_is_corrected_at_pregrasp() {
+    let (report, _) = run_gantry_quiet(&start(), &default_goal(), &["calibration:0.02"], 2);
+    assert!(
+        report.success,
+        "{}\n{:#?}",
+        report.summary(),
+        report.failures
+    );
+    assert_eq!(report.calibrations.len(), 1);
+    assert_eq!(report.failures[0].kind, FailureKind::CalibrationMismatch);
+    assert!(report.failures[0].recovered);
+    assert_eq!(report.replans, 1);
+    let c = &report.calibrations[0].translation;
+    let norm = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
+    assert!((norm - 0.02).abs() < 0.003, "estimated correction {norm}");
+    let e = &report.final_errors[0];
+    assert!(e.position_m < 0.01 && e.rotation_deg < 2.0, "{e:?}");
+}
+
+#[test]
+fn calibration_offset_without_correction_misses_every_grasp() {
+    // Same fault, but a pregrasp tolerance so large the supervisor never corrects: every
+    // grasp misses (no contact), re-planning alone cannot help, and the budget runs out.
+    let settings = SupervisorSettings {
+        pregrasp_position_m: 1.0,
+        ..SupervisorSettings::default()
+    };
+    let (report, _) = run_gantry(
+        &start(),
+        &default_goal(),
+        &["calibration:0.02"],
+        2,
+        settings,
+        &mut NoObserver,
+    );
+    assert!(!report.success);
+    assert!(report.calibrations.is_empty());
+    assert_eq!(report.replans, settings.max_replans);
+    assert!(report
+        .failures
+        .iter()
+        .take(4)
+        .all(|f| f.kind == FailureKind::ControllerFailed && f.recovered));
+    assert_eq!(
+        report.failures.last().unwrap().kind,
+        FailureKind::ControllerFailed
+    );
+    assert!(report.stopped.as_deref().unwrap().contains("budget"));
+}
+
+#[test]
+fn slip_is_detected_after_the_next_mode_change_and_recovered() {
+    // Segment 4 is the transit holding the box; it slips halfway and lands on the table.
+    let (report, world) = run_gantry_quiet(&start(), &default_goal(), &["slip:4"], 3);
+    assert!(
+        report.success,
+        "{}\n{:#?}",
+        report.summary(),
+        report.failures
+    );
+    let f = &report.failures[0];
+    assert_eq!(f.kind, FailureKind::WorldMismatch);
+    assert_eq!(
+        f.segment,
+        Some(5),
+        "detected at the end of the next mode change"
+    );
+    assert!(f.recovered);
+    assert_eq!(report.replans, 1);
+    assert!(world
+        .events()
+        .iter()
+        .any(|e| matches!(e.kind, agimus_runtime::exec::WorldEventKind::Slipped { .. })));
+    let e = &report.final_errors[0];
+    assert!(e.position_m < 0.01 && e.rotation_deg < 2.0, "{e:?}");
+}
+
+#[test]
+fn missed_grasp_is_recovered_by_replanning() {
+    let (report, _) = run_gantry_quiet(&start(), &default_goal(), &["miss-grasp:1"], 4);
+    assert!(
+        report.success,
+        "{}\n{:#?}",
+        report.summary(),
+        report.failures
+    );
+    assert_eq!(report.failures[0].kind, FailureKind::ControllerFailed);
+    assert_eq!(report.failures[0].segment, Some(1));
+    assert!(report.failures[0].reason.contains("no contact"));
+}
+
+#[test]
+fn impossible_goal_ends_with_a_failure_report() {
+    let goal = box_on_table(1.5, 0.0, 0.0);
+    let (report, _) = run_gantry_quiet(&start(), &goal, &[], 5);
+    assert!(!report.success);
+    assert_eq!(report.exit_code(), 1);
+    assert_eq!(report.failures.len(), 1);
+    assert_eq!(report.failures[0].kind, FailureKind::PlanningFailed);
+    assert!(report.stopped.as_deref().unwrap().contains("no plan"));
+    assert_eq!(report.segments_executed, 0);
+}
