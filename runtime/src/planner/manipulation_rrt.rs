@@ -153,7 +153,7 @@ impl<C: PlanningContext> Search<'_, C> {
     fn add_goals(&mut self, goal: &Goal, rng: &mut ChaCha8Rng) {
         match goal {
             Goal::Configuration { q, state } => {
-                if self.ctx.validate_configuration(q).is_ok() {
+                if self.ctx.validate_configuration(*state, q).is_ok() {
                     let n = self.roadmap.add_node(q.clone(), *state);
                     self.goals.push(n);
                 }
@@ -173,7 +173,7 @@ impl<C: PlanningContext> Search<'_, C> {
                     if !self.ctx.project_state(*state, &locked, &mut q) {
                         continue;
                     }
-                    if self.ctx.validate_configuration(&q).is_err() {
+                    if self.ctx.validate_configuration(*state, &q).is_err() {
                         continue;
                     }
                     let n = self.roadmap.add_node(q.clone(), *state);
@@ -309,7 +309,7 @@ impl<C: PlanningContext> Search<'_, C> {
                 return PieceOutcome::Failed;
             }
         }
-        let valid = self.valid_prefix(t, &mut path);
+        let valid = self.valid_prefix(t, e, &mut path);
         if !valid && (!truncatable || path.len() < 2) {
             return PieceOutcome::Failed;
         }
@@ -322,15 +322,11 @@ impl<C: PlanningContext> Search<'_, C> {
 
     /// Truncates `path` to its collision-free prefix (whole vertices); returns whether the
     /// whole path was valid. Collisions are recorded on `t`.
-    fn valid_prefix(&mut self, t: TransitionId, path: &mut Polyline) -> bool {
-        if let Err(pair) = self.ctx.validate_configuration(path.point(0)) {
-            self.record_collision(t, pair);
-            path.truncate(0);
-            return false;
-        }
+    fn valid_prefix(&mut self, t: TransitionId, e: TransitionId, path: &mut Polyline) -> bool {
         for k in 1..path.len() {
             if let SegmentValidity::Invalid { pair, .. } =
-                self.ctx.validate_segment(path.point(k - 1), path.point(k))
+                self.ctx
+                    .validate_segment(e, path.point(k - 1), path.point(k))
             {
                 self.record_collision(t, pair);
                 path.truncate(k);
@@ -400,7 +396,7 @@ impl<C: PlanningContext> Search<'_, C> {
             let n = path.len();
             path.truncate(n - 1);
             path.push(&qb);
-            if !self.valid_prefix(t, &mut path) {
+            if !self.valid_prefix(t, t, &mut path) {
                 self.scratch = path;
                 continue;
             }

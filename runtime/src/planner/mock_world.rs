@@ -296,7 +296,7 @@ impl LeafProjector for MockWorld {
 }
 
 impl SegmentValidator for MockWorld {
-    fn validate_segment(&mut self, q0: &[f64], q1: &[f64]) -> SegmentValidity {
+    fn validate_segment(&mut self, _: TransitionId, q0: &[f64], q1: &[f64]) -> SegmentValidity {
         self.segment_checks += 1;
         let n = (self.distance(q0, q1) / CHECK_STEP).ceil().max(1.0) as usize;
         let mut q = [0.0; 4];
@@ -313,7 +313,11 @@ impl SegmentValidator for MockWorld {
         SegmentValidity::Valid
     }
 
-    fn validate_configuration(&mut self, q: &[f64]) -> Result<(), Option<CollisionPair>> {
+    fn validate_configuration(
+        &mut self,
+        _: StateId,
+        q: &[f64],
+    ) -> Result<(), Option<CollisionPair>> {
         match self.colliding(q) {
             Some(p) => Err(Some(p)),
             None => Ok(()),

@@ -61,11 +61,13 @@ pub fn plan_with_context<C: PlanningContext>(
             });
         }
     }
-    for (what, q) in std::iter::once(("initial", &problem.q_init)).chain(match &problem.goal {
-        super::Goal::Configuration { q, .. } => Some(("goal", q)),
+    let goal_configuration = match &problem.goal {
+        super::Goal::Configuration { q, state } => Some(("goal", *state, q)),
         super::Goal::Partial { .. } => None,
-    }) {
-        if let Err(pair) = ctx.validate_configuration(q) {
+    };
+    let initial = ("initial", problem.init_state, &problem.q_init);
+    for (what, state, q) in std::iter::once(initial).chain(goal_configuration) {
+        if let Err(pair) = ctx.validate_configuration(state, q) {
             return Err(PlanFailure::InCollision {
                 what,
                 pair: pair.map(|p| (p.first, p.second)),

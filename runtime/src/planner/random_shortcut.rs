@@ -102,7 +102,7 @@ pub fn random_shortcut<C: PlanningContext>(
         if new_length >= old_length * (1.0 - MIN_RELATIVE_GAIN) {
             continue;
         }
-        if !all_valid(ctx, &projected) {
+        if !all_valid(ctx, transition, &projected) {
             continue;
         }
         let old = &path.pieces[k].path;
@@ -123,10 +123,14 @@ pub fn random_shortcut<C: PlanningContext>(
     report
 }
 
-fn all_valid<C: PlanningContext>(ctx: &mut C, path: &Polyline) -> bool {
+fn all_valid<C: PlanningContext>(
+    ctx: &mut C,
+    transition: crate::graph::TransitionId,
+    path: &Polyline,
+) -> bool {
     (1..path.len()).all(|k| {
         matches!(
-            ctx.validate_segment(path.point(k - 1), path.point(k)),
+            ctx.validate_segment(transition, path.point(k - 1), path.point(k)),
             SegmentValidity::Valid
         )
     })

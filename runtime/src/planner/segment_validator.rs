@@ -3,6 +3,8 @@
 //! A segment is the straight interpolation `q0 ⊕ t (q1 ⊖ q0)`, `t ∈ [0, 1]`. The validator
 //! is certified (continuous) or dense; either way it returns the longest valid prefix.
 
+use crate::graph::{StateId, TransitionId};
+
 /// The two geometries found in collision, by qualified name (`<body>/<link>`), sorted.
 #[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct CollisionPair {
@@ -44,10 +46,21 @@ pub enum SegmentValidity {
     },
 }
 
-/// Collision checking of configurations and straight segments.
+/// Collision checking of configurations and straight segments. The pairs checked depend on
+/// where the motion happens: a held object does not collide with its gripper, a placed
+/// object may touch its support.
 pub trait SegmentValidator {
-    /// Validates the segment `q0 → q1`.
-    fn validate_segment(&mut self, q0: &[f64], q1: &[f64]) -> SegmentValidity;
-    /// Whether one configuration is collision-free (`Err` holds a colliding pair).
-    fn validate_configuration(&mut self, q: &[f64]) -> Result<(), Option<CollisionPair>>;
+    /// Validates the segment `q0 → q1` of a path along `transition`.
+    fn validate_segment(
+        &mut self,
+        transition: TransitionId,
+        q0: &[f64],
+        q1: &[f64],
+    ) -> SegmentValidity;
+    /// Whether a configuration of `state` is collision-free (`Err` holds a colliding pair).
+    fn validate_configuration(
+        &mut self,
+        state: StateId,
+        q: &[f64],
+    ) -> Result<(), Option<CollisionPair>>;
 }

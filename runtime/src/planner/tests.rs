@@ -83,7 +83,7 @@ fn check_plan(
         }
         for w in seg.samples.windows(2) {
             assert_eq!(
-                world.validate_segment(&w[0].q, &w[1].q),
+                world.validate_segment(t, &w[0].q, &w[1].q),
                 SegmentValidity::Valid
             );
         }
