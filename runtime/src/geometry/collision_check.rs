@@ -9,9 +9,10 @@
 //! its output on first use; pairs involving triangle meshes may use parry's internal
 //! traversal buffers.
 
-use parry3d_f64::query;
+use parry3d_f64::query::{self, details};
+use parry3d_f64::shape::{Shape, SupportMap};
 
-use super::{CollisionPair, CollisionPairs, GeometryData, GeometryId, GeometryModel};
+use super::{CollisionPair, CollisionPairs, GeometryData, GeometryId, GeometryModel, ShapePose};
 
 /// A colliding pair found by [`first_collision`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -45,32 +46,100 @@ pub struct PairDistance {
     pub colliding: bool,
 }
 
+/// The two shapes of a pair with their world placements.
+struct PairShapes<'a> {
+    ga: &'a dyn Shape,
+    gb: &'a dyn Shape,
+    xa: &'a ShapePose,
+    xb: &'a ShapePose,
+}
+
+impl<'a> PairShapes<'a> {
+    #[inline]
+    fn new(geometry: &'a GeometryModel, data: &'a GeometryData, pair: &CollisionPair) -> Self {
+        let (a, b) = (pair.a.index(), pair.b.index());
+        PairShapes {
+            ga: &*geometry.objects()[a].shape.shape,
+            gb: &*geometry.objects()[b].shape.shape,
+            xa: &data.X_WS[a],
+            xb: &data.X_WS[b],
+        }
+    }
+
+    /// Both shapes as support maps (convex), with `X_AB`.
+    #[inline]
+    fn convex(&self) -> Option<(&'a dyn SupportMap, &'a dyn SupportMap, ShapePose)> {
+        match (self.ga.as_support_map(), self.gb.as_support_map()) {
+            (Some(sa), Some(sb)) => Some((sa, sb, self.xa.inv_mul(self.xb))),
+            _ => None,
+        }
+    }
+
+    fn intersecting(&self) -> bool {
+        match self.convex() {
+            Some((sa, sb, x_ab)) => {
+                details::intersection_test_support_map_support_map(&x_ab, sa, sb)
+            }
+            None => match query::intersection_test(self.xa, self.ga, self.xb, self.gb) {
+                Ok(i) => i.intersecting,
+                Err(_) => true,
+            },
+        }
+    }
+
+    /// Separation distance (m, 0 when overlapping); `None` if unsupported.
+    fn distance(&self) -> Option<f64> {
+        match self.convex() {
+            Some((sa, sb, x_ab)) => Some(details::distance_support_map_support_map(&x_ab, sa, sb)),
+            None => query::distance(self.xa, self.ga, self.xb, self.gb)
+                .ok()
+                .map(|d| d.distance),
+        }
+    }
+
+    /// Minus the penetration depth of overlapping shapes (m, ≤ 0); `None` if unsupported.
+    fn penetration(&self) -> Option<f64> {
+        let contact = match self.convex() {
+            Some((sa, sb, x_ab)) => {
+                Ok(details::contact_support_map_support_map(&x_ab, sa, sb, 0.0))
+            }
+            None => query::contact(self.xa, self.ga, self.xb, self.gb, 0.0),
+        };
+        match contact {
+            Ok(Some(c)) => Some(c.dist.min(0.0)),
+            Ok(None) => Some(0.0),
+            Err(_) => None,
+        }
+    }
+
+    /// Signed distance (m); `-∞` if unsupported.
+    fn signed_distance(&self) -> f64 {
+        match self.distance() {
+            Some(d) if d > 0.0 => d,
+            Some(_) => self.penetration().unwrap_or(f64::NEG_INFINITY),
+            None => f64::NEG_INFINITY,
+        }
+    }
+}
+
 /// Whether a pair collides at the current placements (narrow phase only).
+///
+/// Convex pairs use parry's GJK/EPA kernels directly (`*_support_map_support_map`);
+/// parry 0.31's specialised cuboid-cuboid distance can overestimate the distance, which a
+/// certified validator cannot afford.
 pub fn pair_collides(geometry: &GeometryModel, data: &GeometryData, pair: &CollisionPair) -> bool {
-    let (a, b) = (pair.a.index(), pair.b.index());
-    let (ga, gb) = (
-        &*geometry.objects()[a].shape.shape,
-        &*geometry.objects()[b].shape.shape,
-    );
-    let (xa, xb) = (&data.X_WS[a], &data.X_WS[b]);
+    let shapes = PairShapes::new(geometry, data, pair);
     let margin = pair.margin_m;
     if margin > 0.0 {
-        return match query::distance(xa, ga, xb, gb) {
-            Ok(d) => d.distance < margin,
-            Err(_) => true,
-        };
+        return shapes.signed_distance() < margin;
     }
-    let intersecting = match query::intersection_test(xa, ga, xb, gb) {
-        Ok(i) => i.intersecting,
-        Err(_) => return true,
-    };
+    let intersecting = shapes.intersecting();
     if !intersecting || margin == 0.0 {
         return intersecting;
     }
-    match query::contact(xa, ga, xb, gb, 0.0) {
-        Ok(Some(c)) => c.dist < margin,
-        Ok(None) => false,
-        Err(_) => true,
+    match shapes.penetration() {
+        Some(depth) => depth < margin,
+        None => true,
     }
 }
 
@@ -82,21 +151,7 @@ pub fn pair_signed_distance(
     data: &GeometryData,
     pair: &CollisionPair,
 ) -> f64 {
-    let (a, b) = (pair.a.index(), pair.b.index());
-    let (ga, gb) = (
-        &*geometry.objects()[a].shape.shape,
-        &*geometry.objects()[b].shape.shape,
-    );
-    let (xa, xb) = (&data.X_WS[a], &data.X_WS[b]);
-    match query::distance(xa, ga, xb, gb) {
-        Ok(d) if d.distance > 0.0 => d.distance,
-        Ok(_) => match query::contact(xa, ga, xb, gb, 0.0) {
-            Ok(Some(c)) => c.dist.min(0.0),
-            Ok(None) => 0.0,
-            Err(_) => f64::NEG_INFINITY,
-        },
-        Err(_) => f64::NEG_INFINITY,
-    }
+    PairShapes::new(geometry, data, pair).signed_distance()
 }
 
 /// A lower bound of a pair's distance from the world AABBs (m, 0 when they overlap).

@@ -1,0 +1,355 @@
+//! Certified continuous path validation: a thin obstacle that a 5 cm fixed-step check
+//! misses, certified vs dense sampling over random segments (seeded), held and placed
+//! objects along paths, and start configurations in collision.
+
+#[path = "geometry_common.rs"]
+mod common;
+
+use agimus_runtime::geometry::{
+    CollisionPairs, ContactAllowance, GeometryModel, GeometrySelector, PairExclusions,
+};
+use agimus_runtime::model::configuration::interpolate;
+use agimus_runtime::model::{Model, RootJoint};
+use agimus_runtime::planner::{
+    ConfigurationValidator, ContinuousOptions, ContinuousValidator, PathFailureKind,
+};
+use common::*;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// A free-flying 1 cm cube and a 2 mm thick plate (x in [0.524, 0.526]).
+fn cube_and_plate() -> Model {
+    model(vec![
+        body(
+            "cube",
+            &box_urdf("cube", [0.01, 0.01, 0.01]),
+            RootJoint::Freeflyer,
+            [0.0; 3],
+        ),
+        body(
+            "plate",
+            &box_urdf("plate", [0.002, 1.0, 1.0]),
+            RootJoint::Fixed,
+            [0.525, 0.0, 0.0],
+        ),
+    ])
+}
+
+fn cube_at(x: f64) -> Vec<f64> {
+    vec![x, 0.1, -0.2, 0.0, 0.0, 0.0, 1.0]
+}
+
+/// First collision time of a segment by checking `n + 1` evenly spaced samples, if any.
+fn dense_first_collision(
+    m: &Model,
+    g: &GeometryModel,
+    pairs: &CollisionPairs,
+    q0: &[f64],
+    q1: &[f64],
+    n: usize,
+) -> Option<f64> {
+    let mut checker = ConfigurationValidator::new(m, g);
+    let mut q = vec![0.0; m.nq()];
+    (0..=n).map(|i| i as f64 / n as f64).find(|&t| {
+        interpolate(m, q0, q1, t, &mut q);
+        checker.validate(m, g, pairs, &q).is_err()
+    })
+}
+
+#[test]
+fn thin_obstacle_missed_by_5cm_steps_is_caught() {
+    let m = cube_and_plate();
+    let (g, _, pairs) = geometry(&m);
+    let (q0, q1) = (cube_at(0.0), cube_at(1.0));
+    // A fixed-step check every 5 cm (21 samples over 1 m) sees nothing.
+    assert_eq!(dense_first_collision(&m, &g, &pairs, &q0, &q1, 20), None);
+    // A dense check does see the plate (the cube touches it from x = 0.519 to 0.531).
+    let t_hit = dense_first_collision(&m, &g, &pairs, &q0, &q1, 10_000).unwrap();
+    assert!((t_hit - 0.519).abs() < 2e-4, "{t_hit}");
+
+    let mut validator =
+        ContinuousValidator::new(&m, &g, &pairs, ContinuousOptions::default()).unwrap();
+    let result = validator.validate_segment(&m, &g, &pairs, &q0, &q1);
+    assert!(!result.is_valid());
+    // The certified prefix stops before the contact, within the tolerance (1e-4 m = 1e-4
+    // of t here, the cube moving 1 m per unit t).
+    assert!(result.valid_until <= 0.519 + 1e-9, "{result:?}");
+    assert!(result.valid_until >= 0.519 - 2e-4, "{result:?}");
+    assert!(result.last_clear_sample <= result.valid_until);
+    let failure = result.failure.unwrap();
+    // The cube approaches face-on at exactly its speed bound, so the certified steps land
+    // on the contact itself (touching) or just short of it.
+    assert!(
+        matches!(
+            failure.kind,
+            PathFailureKind::ClearanceBelowTolerance | PathFailureKind::Collision
+        ),
+        "{failure:?}"
+    );
+    // Backwards too.
+    let back = validator.validate_segment(&m, &g, &pairs, &q1, &q0);
+    assert!(!back.is_valid());
+    assert!((back.valid_until - (1.0 - 0.531)).abs() < 3e-4, "{back:?}");
+}
+
+#[test]
+fn segment_clear_of_the_plate_is_valid_in_few_samples() {
+    let m = cube_and_plate();
+    let (g, _, pairs) = geometry(&m);
+    let mut validator =
+        ContinuousValidator::new(&m, &g, &pairs, ContinuousOptions::default()).unwrap();
+    // Moving away from the plate, with a rotation of 2 rad about a tilted axis.
+    let (s, c) = (1.0f64).sin_cos();
+    let n = (1.0f64 / 3.0).sqrt();
+    let q0 = cube_at(0.3);
+    let q1 = vec![-0.5, 0.4, 0.2, s * n, s * n, s * n, c];
+    let result = validator.validate_segment(&m, &g, &pairs, &q0, &q1);
+    assert!(result.is_valid(), "{result:?}");
+    assert_eq!(result.valid_until, 1.0);
+    assert!(result.samples < 20, "{} samples", result.samples);
+    // A zero-length segment is checked once.
+    let still = validator.validate_segment(&m, &g, &pairs, &q0, &q0);
+    assert!(still.is_valid());
+    assert_eq!(still.samples, 1);
+}
+
+#[test]
+fn start_in_collision_has_empty_prefix() {
+    let m = cube_and_plate();
+    let (g, _, pairs) = geometry(&m);
+    let mut validator =
+        ContinuousValidator::new(&m, &g, &pairs, ContinuousOptions::default()).unwrap();
+    let result = validator.validate_segment(&m, &g, &pairs, &cube_at(0.525), &cube_at(0.0));
+    assert_eq!(result.valid_until, 0.0);
+    let failure = result.failure.unwrap();
+    assert_eq!(failure.kind, PathFailureKind::Collision);
+    let (a, b) = failure.collision.unwrap().names(&g);
+    assert!(a.starts_with("cube/") && b.starts_with("plate/"), "{a} {b}");
+}
+
+fn arm_and_obstacle() -> Model {
+    model(vec![
+        body("arm", &planar_arm_urdf(), RootJoint::Fixed, [0.0; 3]),
+        body(
+            "obstacle",
+            &box_urdf("obstacle", [0.1, 0.1, 0.6]),
+            RootJoint::Fixed,
+            [0.6, 0.3, 0.1],
+        ),
+        body(
+            "cube",
+            &box_urdf("cube", [0.08, 0.08, 0.08]),
+            RootJoint::Freeflyer,
+            [0.0; 3],
+        ),
+    ])
+}
+
+/// A random configuration of the arm + cube system: arm joints in [-3, 3] rad, the cube in
+/// a 1.6 m box around the arm at the arm's height, any orientation.
+fn random_q(rng: &mut ChaCha8Rng) -> Vec<f64> {
+    let mut quat: [f64; 4] = std::array::from_fn(|_| rng.random_range(-1.0..1.0));
+    let n = quat.iter().map(|c| c * c).sum::<f64>().sqrt().max(1e-9);
+    for c in &mut quat {
+        *c /= n;
+    }
+    vec![
+        rng.random_range(-3.0..3.0),
+        rng.random_range(-3.0..3.0),
+        rng.random_range(-0.8..0.8),
+        rng.random_range(-0.8..0.8),
+        rng.random_range(0.0..0.2),
+        quat[0],
+        quat[1],
+        quat[2],
+        quat[3],
+    ]
+}
+
+#[test]
+fn certified_never_accepts_what_dense_sampling_rejects() {
+    let m = arm_and_obstacle();
+    let (g, _, pairs) = geometry(&m);
+    let mut validator =
+        ContinuousValidator::new(&m, &g, &pairs, ContinuousOptions::default()).unwrap();
+    let mut checker = ConfigurationValidator::new(&m, &g);
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let mut q = vec![0.0; m.nq()];
+    let (mut valid, mut invalid, mut checked) = (0, 0, 0);
+    while checked < 150 {
+        let q0 = random_q(&mut rng);
+        if checker.validate(&m, &g, &pairs, &q0).is_err() {
+            continue;
+        }
+        // Short and long segments.
+        let q_far = random_q(&mut rng);
+        let scale = [0.1, 0.3, 1.0][checked % 3];
+        let mut q1 = vec![0.0; m.nq()];
+        interpolate(&m, &q0, &q_far, scale, &mut q1);
+        checked += 1;
+        let result = validator.validate_segment(&m, &g, &pairs, &q0, &q1);
+        let n = 2000;
+        for i in 0..=n {
+            let t = i as f64 / n as f64;
+            if t >= result.valid_until {
+                break;
+            }
+            interpolate(&m, &q0, &q1, t, &mut q);
+            assert!(
+                checker.validate(&m, &g, &pairs, &q).is_ok(),
+                "certified valid up to {} but collision at t = {t} (q0 {q0:?}, q1 {q1:?})",
+                result.valid_until
+            );
+        }
+        // The config kept by a planner is itself collision-free.
+        interpolate(&m, &q0, &q1, result.last_clear_sample, &mut q);
+        assert!(checker.validate(&m, &g, &pairs, &q).is_ok());
+        if result.is_valid() {
+            valid += 1;
+        } else {
+            invalid += 1;
+            // Not overly conservative: a dense check finds the problem within the
+            // tolerance-scaled neighbourhood after the prefix, or the clearance is tiny.
+            let failure = result.failure.unwrap();
+            assert_ne!(failure.kind, PathFailureKind::SampleLimit, "{result:?}");
+        }
+    }
+    // Both outcomes occur, so the property is exercised on both sides.
+    assert!(
+        valid > 20 && invalid > 20,
+        "valid {valid}, invalid {invalid}"
+    );
+}
+
+#[test]
+fn certified_rejections_are_real_near_contacts() {
+    // When the certified check rejects a segment, the configuration at the failure is
+    // within the tolerance of contact (or in collision): check with distances.
+    let m = arm_and_obstacle();
+    let (g, _, pairs) = geometry(&m);
+    let options = ContinuousOptions::default();
+    let mut validator = ContinuousValidator::new(&m, &g, &pairs, options).unwrap();
+    let mut checker = ConfigurationValidator::new(&m, &g);
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let mut q = vec![0.0; m.nq()];
+    let mut distances = Vec::new();
+    let mut rejections = 0;
+    while rejections < 30 {
+        let q0 = random_q(&mut rng);
+        let q1 = random_q(&mut rng);
+        if checker.validate(&m, &g, &pairs, &q0).is_err() {
+            continue;
+        }
+        let result = validator.validate_segment(&m, &g, &pairs, &q0, &q1);
+        let Some(failure) = result.failure else {
+            continue;
+        };
+        rejections += 1;
+        interpolate(&m, &q0, &q1, failure.t, &mut q);
+        checker.distances(&m, &g, &pairs, &q, &mut distances);
+        let pair = failure.collision.unwrap().pair;
+        let d = distances[pair].signed_distance_m - pairs.pairs()[pair].margin_m;
+        assert!(
+            d < options.tolerance_m + 1e-9,
+            "rejected at clearance {d} m"
+        );
+    }
+}
+
+/// The arm with a 10 cm cube resting on a table under its reach, and a hand-held cube.
+#[test]
+fn placed_object_touching_its_support_stays_valid_while_the_arm_moves() {
+    let table = format!(
+        r#"<robot name="table">{}</robot>"#,
+        box_link("base_link", [0.0, 0.0, -0.02], [0.4, 0.4, 0.04])
+    );
+    let m = model(vec![
+        body("arm", &planar_arm_urdf(), RootJoint::Fixed, [0.0; 3]),
+        body("table", &table, RootJoint::Fixed, [0.0, -0.8, 0.0]),
+        body(
+            "cube",
+            &box_urdf("cube", [0.1, 0.1, 0.1]),
+            RootJoint::Freeflyer,
+            [0.0; 3],
+        ),
+    ]);
+    let (g, _, base) = geometry(&m);
+    let placed = base
+        .with_exclusions(
+            &m,
+            &g,
+            &PairExclusions {
+                excluded: vec![],
+                contacts: vec![ContactAllowance {
+                    a: GeometrySelector::Body("cube".into()),
+                    b: GeometrySelector::Body("table".into()),
+                    allowed_penetration_m: 1e-3,
+                }],
+            },
+        )
+        .unwrap();
+    let mut validator =
+        ContinuousValidator::new(&m, &g, &placed, ContinuousOptions::default()).unwrap();
+    // Cube resting on the table top (z = 0) with 0.2 mm of penetration.
+    let cube = [0.0, -0.8, 0.0498, 0.0, 0.0, 0.0, 1.0];
+    let q0: Vec<f64> = [0.0, 0.0].iter().chain(cube.iter()).copied().collect();
+    let q1: Vec<f64> = [1.0, -0.5].iter().chain(cube.iter()).copied().collect();
+    let result = validator.validate_segment(&m, &g, &placed, &q0, &q1);
+    assert!(result.is_valid(), "{result:?}");
+    // Without the allowance the start itself collides.
+    let mut strict = ContinuousValidator::new(&m, &g, &base, ContinuousOptions::default()).unwrap();
+    let result = strict.validate_segment(&m, &g, &base, &q0, &q1);
+    assert_eq!(result.valid_until, 0.0);
+}
+
+#[test]
+fn held_object_moving_with_its_gripper_is_valid_when_excluded() {
+    let hand = format!(
+        r#"<robot name="hand">{}{}
+  <joint name="finger" type="fixed"><parent link="palm"/><child link="finger"/><origin xyz="0 0.06 0"/></joint>
+</robot>"#,
+        box_link("palm", [0.0, 0.0, 0.1], [0.05, 0.2, 0.04]),
+        box_link("finger", [0.0, 0.0, 0.0], [0.02, 0.02, 0.2]),
+    );
+    let m = model(vec![
+        body("hand", &hand, RootJoint::Freeflyer, [0.0; 3]),
+        body(
+            "cube",
+            &box_urdf("cube", [0.104, 0.104, 0.104]),
+            RootJoint::Freeflyer,
+            [0.0; 3],
+        ),
+    ]);
+    let (g, _, base) = geometry(&m);
+    let held = base
+        .with_exclusions(
+            &m,
+            &g,
+            &PairExclusions {
+                excluded: ["hand/palm", "hand/finger"]
+                    .into_iter()
+                    .map(|l| {
+                        (
+                            GeometrySelector::Body("cube".into()),
+                            GeometrySelector::Link(l.into()),
+                        )
+                    })
+                    .collect(),
+                contacts: vec![],
+            },
+        )
+        .unwrap();
+    assert!(held.is_empty());
+    let pose0 = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0];
+    let (s, c) = (0.7f64).sin_cos();
+    let pose1 = [0.5, -0.3, 0.8, s, 0.0, 0.0, c];
+    let q0: Vec<f64> = pose0.iter().chain(pose0.iter()).copied().collect();
+    let q1: Vec<f64> = pose1.iter().chain(pose1.iter()).copied().collect();
+    let mut validator =
+        ContinuousValidator::new(&m, &g, &held, ContinuousOptions::default()).unwrap();
+    assert!(validator
+        .validate_segment(&m, &g, &held, &q0, &q1)
+        .is_valid());
+    let mut strict = ContinuousValidator::new(&m, &g, &base, ContinuousOptions::default()).unwrap();
+    assert!(!strict.validate_segment(&m, &g, &base, &q0, &q1).is_valid());
+}
