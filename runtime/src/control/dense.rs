@@ -50,17 +50,6 @@ pub(crate) fn gemm_nn(c: &mut [f64], a: &[f64], b: &[f64], m: usize, k: usize, n
     }
 }
 
-/// `c (m × n) = aᵀ b` with `a` of size `k × m` and `b` of size `k × n`.
-pub(crate) fn gemm_tn(c: &mut [f64], a: &[f64], b: &[f64], m: usize, k: usize, n: usize) {
-    debug_assert!(c.len() >= m * n && a.len() >= k * m && b.len() >= k * n);
-    for j in 0..n {
-        let bj = &b[j * k..(j + 1) * k];
-        for i in 0..m {
-            c[i + j * m] = dot(&a[i * k..(i + 1) * k], bj);
-        }
-    }
-}
-
 /// `y (m) = a (m × n) * x (n)`.
 pub(crate) fn gemv_n(y: &mut [f64], a: &[f64], x: &[f64], m: usize, n: usize) {
     let y = &mut y[..m];
@@ -79,13 +68,6 @@ pub(crate) fn gemv_n_acc(y: &mut [f64], a: &[f64], x: &[f64], m: usize, n: usize
         if xj != 0.0 {
             axpy(xj, &a[j * m..(j + 1) * m], y);
         }
-    }
-}
-
-/// `y (n) = aᵀ x` with `a` of size `m × n` and `x` of length `m`.
-pub(crate) fn gemv_t(y: &mut [f64], a: &[f64], x: &[f64], m: usize, n: usize) {
-    for (j, yj) in y[..n].iter_mut().enumerate() {
-        *yj = dot(&a[j * m..(j + 1) * m], &x[..m]);
     }
 }
 
@@ -113,11 +95,6 @@ mod tests {
             assert!((x - y).abs() < 1e-14);
         }
         let at = a.transpose();
-        let mut c2 = vec![0.0; 6];
-        gemm_tn(&mut c2, at.as_slice(), b.as_slice(), 3, 5, 2);
-        for (x, y) in c2.iter().zip(expected.as_slice()) {
-            assert!((x - y).abs() < 1e-14);
-        }
         let mut t = vec![0.0; 15];
         transpose(&mut t, a.as_slice(), 3, 5);
         assert_eq!(&t[..], at.as_slice());
@@ -126,13 +103,6 @@ mod tests {
         gemv_n(&mut y, a.as_slice(), x.as_slice(), 3, 5);
         let ey = &a * &x;
         for (p, q) in y.iter().zip(ey.as_slice()) {
-            assert!((p - q).abs() < 1e-14);
-        }
-        let z = nalgebra::DVector::from_fn(3, |i, _| 0.5 * i as f64 + 0.25);
-        let mut w = vec![0.0; 5];
-        gemv_t(&mut w, a.as_slice(), z.as_slice(), 3, 5);
-        let ew = a.transpose() * &z;
-        for (p, q) in w.iter().zip(ew.as_slice()) {
             assert!((p - q).abs() < 1e-14);
         }
     }

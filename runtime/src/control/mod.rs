@@ -18,6 +18,7 @@ mod hierarchical;
 mod projector;
 mod settings;
 mod stack_problem;
+mod tasks;
 
 pub use clamping::SolveReport;
 pub use error::ControlError;
@@ -25,3 +26,7 @@ pub use hierarchical::HierarchicalSolver;
 pub use projector::ProjectorSolver;
 pub use settings::SolverSettings;
 pub use stack_problem::{StackProblem, TaskLevel, VelocityBounds};
+pub use tasks::{
+    CenterOfMassTask, PostureTask, RelativePoseTask, SupportPolygon, Task, TaskOutput,
+    TranslationAlongAxisTask,
+};
