@@ -8,8 +8,6 @@
 
 use agimus_runtime::math::Pose;
 
-use super::pose::quat_from_rpy;
-
 /// The kind of a URDF joint.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum UrdfJointKind {
@@ -145,6 +143,8 @@ pub struct SrdfGripper {
     pub clearance: f64,
     /// Finger joints.
     pub joints: Vec<String>,
+    /// Line of the element in the SRDF (1-based).
+    pub line: u32,
 }
 
 /// An HPP `<handle>` element.
@@ -160,6 +160,8 @@ pub struct SrdfHandle {
     pub clearance: f64,
     /// Mask (x, y, z, rx, ry, rz).
     pub mask: [bool; 6],
+    /// Line of the element in the SRDF (1-based).
+    pub line: u32,
 }
 
 /// An HPP `<contact>` element.
@@ -171,6 +173,8 @@ pub struct SrdfContact {
     pub link: String,
     /// The polygon's vertices in the link frame (m), in `<shape>` order.
     pub points: Vec<[f64; 3]>,
+    /// Line of the element in the SRDF (1-based).
+    pub line: u32,
 }
 
 /// A `<group_state>`: joint name -> values (one for 1-dof joints, 7 for a free-flyer
@@ -196,157 +200,65 @@ pub struct SrdfInfo {
     pub group_states: Vec<SrdfGroupState>,
 }
 
-fn numbers(text: &str, what: &str) -> Result<Vec<f64>, String> {
-    text.split_whitespace()
-        .map(|t| {
-            t.parse::<f64>()
-                .map_err(|_| format!("{what}: `{t}` is not a number"))
-        })
-        .collect()
-}
-
-fn fixed<const N: usize>(text: &str, what: &str) -> Result<[f64; N], String> {
-    let v = numbers(text, what)?;
-    v.try_into()
-        .map_err(|v: Vec<f64>| format!("{what}: expected {N} numbers, found {}", v.len()))
-}
-
-fn element_name(node: roxmltree::Node<'_, '_>, what: &str) -> Result<String, String> {
-    node.attribute("name")
-        .map(str::to_string)
-        .ok_or_else(|| format!("a <{what}> has no name"))
-}
-
-fn child_name(node: roxmltree::Node<'_, '_>, child: &str, owner: &str) -> Result<String, String> {
-    node.children()
-        .find(|c| c.has_tag_name(child))
-        .and_then(|c| c.attribute("name"))
-        .map(str::to_string)
-        .ok_or_else(|| format!("`{owner}` has no <{child} name=...>"))
-}
-
-fn position(node: roxmltree::Node<'_, '_>, owner: &str) -> Result<Pose, String> {
-    let Some(p) = node.children().find(|c| c.has_tag_name("position")) else {
-        return Ok(Pose::IDENTITY);
-    };
-    let what = format!("position of `{owner}`");
-    if let Some(xyz) = p.attribute("xyz") {
-        let xyz = fixed::<3>(xyz, &what)?;
-        let quat = match (p.attribute("xyzw"), p.attribute("rpy")) {
-            (Some(q), _) => fixed::<4>(q, &what)?,
-            (None, Some(rpy)) => quat_from_rpy(fixed::<3>(rpy, &what)?),
-            (None, None) => [0.0, 0.0, 0.0, 1.0],
-        };
-        return Ok(Pose {
-            xyz,
-            quat_xyzw: quat,
+/// Reads the HPP elements and group states of an SRDF text, with the runtime's SRDF
+/// reader ([`agimus_runtime::model::srdf::parse_srdf`]). A contact with several `<shape>`
+/// polygons gives one contact per polygon, named `<name>`, `<name>_1`, `<name>_2`, ...
+pub fn read_srdf(text: &str) -> Result<SrdfInfo, String> {
+    let srdf = agimus_runtime::model::srdf::parse_srdf(text).map_err(|e| e.to_string())?;
+    let mut info = SrdfInfo::default();
+    for g in srdf.grippers {
+        info.grippers.push(SrdfGripper {
+            pose: g.placement.to_pose(),
+            name: g.name,
+            link: g.link,
+            clearance: g.clearance,
+            joints: g.joints,
+            line: g.position.line,
         });
     }
-    let v = fixed::<7>(p.text().unwrap_or(""), &what)?;
-    Ok(Pose {
-        xyz: [v[0], v[1], v[2]],
-        quat_xyzw: [v[4], v[5], v[6], v[3]],
-    })
-}
-
-fn clearance(node: roxmltree::Node<'_, '_>, owner: &str) -> Result<f64, String> {
-    match node.attribute("clearance") {
-        None => Ok(0.0),
-        Some(c) => c
-            .trim()
-            .parse()
-            .map_err(|_| format!("clearance of `{owner}`: `{c}` is not a number")),
+    for h in srdf.handles {
+        info.handles.push(SrdfHandle {
+            pose: h.placement.to_pose(),
+            name: h.name,
+            link: h.link,
+            clearance: h.clearance,
+            mask: h.mask,
+            line: h.position.line,
+        });
     }
-}
-
-/// Reads the HPP elements and group states of an SRDF text.
-pub fn read_srdf(text: &str) -> Result<SrdfInfo, String> {
-    let doc = roxmltree::Document::parse(text).map_err(|e| e.to_string())?;
-    let root = doc.root_element();
-    let mut info = SrdfInfo::default();
-    for node in root.children().filter(|n| n.is_element()) {
-        match node.tag_name().name() {
-            "gripper" => {
-                let name = element_name(node, "gripper")?;
-                info.grippers.push(SrdfGripper {
-                    link: child_name(node, "link", &name)?,
-                    pose: position(node, &name)?,
-                    clearance: clearance(node, &name)?,
-                    joints: node
-                        .children()
-                        .filter(|c| c.has_tag_name("joint"))
-                        .filter_map(|c| c.attribute("name").map(str::to_string))
-                        .collect(),
-                    name,
-                });
-            }
-            "handle" => {
-                let name = element_name(node, "handle")?;
-                let mask = match node.children().find(|c| c.has_tag_name("mask")) {
-                    None => [true; 6],
-                    Some(m) => fixed::<6>(m.text().unwrap_or(""), &format!("mask of `{name}`"))?
-                        .map(|v| v != 0.0),
-                };
-                info.handles.push(SrdfHandle {
-                    link: child_name(node, "link", &name)?,
-                    pose: position(node, &name)?,
-                    clearance: clearance(node, &name)?,
-                    mask,
-                    name,
-                });
-            }
-            "contact" => {
-                let name = element_name(node, "contact")?;
-                let link = child_name(node, "link", &name)?;
-                let what = format!("points of `{name}`");
-                let raw = numbers(
-                    node.children()
-                        .find(|c| c.has_tag_name("point"))
-                        .and_then(|c| c.text())
-                        .unwrap_or(""),
-                    &what,
-                )?;
-                if raw.len() % 3 != 0 {
-                    return Err(format!(
-                        "{what}: {} numbers is not a multiple of 3",
-                        raw.len()
-                    ));
-                }
-                let all: Vec<[f64; 3]> = raw.chunks(3).map(|c| [c[0], c[1], c[2]]).collect();
-                let points = match node.children().find(|c| c.has_tag_name("shape")) {
-                    None => all,
-                    Some(shape) => {
-                        let idx =
-                            numbers(shape.text().unwrap_or(""), &format!("shape of `{name}`"))?;
-                        let count = idx.first().copied().unwrap_or(0.0) as usize;
-                        idx.iter()
-                            .skip(1)
-                            .take(count)
-                            .map(|&i| {
-                                all.get(i as usize)
-                                    .copied()
-                                    .ok_or_else(|| format!("shape of `{name}`: no point {i}"))
-                            })
-                            .collect::<Result<_, _>>()?
-                    }
-                };
-                info.contacts.push(SrdfContact { name, link, points });
-            }
-            "group_state" => {
-                let name = element_name(node, "group_state")?;
-                let mut joints = Vec::new();
-                for j in node.children().filter(|c| c.has_tag_name("joint")) {
-                    let jn = element_name(j, "joint")?;
-                    let values = numbers(
-                        j.attribute("value").unwrap_or(""),
-                        &format!("value of `{jn}` in `{name}`"),
-                    )?;
-                    joints.push((jn, values));
-                }
-                info.group_states.push(SrdfGroupState { name, joints });
-            }
-            _ => {}
+    for c in srdf.contacts {
+        let all: Vec<[f64; 3]> = c.points.iter().map(|p| [p.x, p.y, p.z]).collect();
+        let shapes = if c.shapes.is_empty() {
+            vec![(0..all.len()).collect()]
+        } else {
+            c.shapes.clone()
+        };
+        for (k, shape) in shapes.iter().enumerate() {
+            let points = shape
+                .iter()
+                .map(|&i| {
+                    all.get(i).copied().ok_or_else(|| {
+                        format!("contact `{}`: shape index {i} names no point", c.name)
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            info.contacts.push(SrdfContact {
+                name: if k == 0 {
+                    c.name.clone()
+                } else {
+                    format!("{}_{k}", c.name)
+                },
+                link: c.link.clone(),
+                points,
+                line: c.position.line,
+            });
         }
+    }
+    for s in srdf.group_states {
+        info.group_states.push(SrdfGroupState {
+            name: s.name,
+            joints: s.joints.into_iter().map(|j| (j.joint, j.values)).collect(),
+        });
     }
     Ok(info)
 }
@@ -364,10 +276,15 @@ mod tests {
           <group_state name="home" group="all"><joint name="j" value="0.5"/></group_state>
         </robot>"#;
         let info = read_srdf(srdf).unwrap();
+        assert_eq!(info.grippers[0].line, 2);
         assert_eq!(info.grippers[0].pose.quat_xyzw, [0.0, 0.0, 0.0, 1.0]);
         assert_eq!(info.grippers[0].pose.xyz, [0.0, 0.0, 0.1]);
         assert_eq!(info.grippers[0].joints, vec!["f"]);
-        assert_eq!(info.handles[0].pose.quat_xyzw, [0.0, 0.0, 1.0, 0.0]);
+        let q = info.handles[0].pose.quat_xyzw;
+        assert!(
+            (q[2].abs() - 1.0).abs() < 1e-12 && q[0].abs() + q[1].abs() + q[3].abs() < 1e-12,
+            "{q:?}"
+        );
         assert_eq!(info.handles[0].mask, [true, true, true, false, false, true]);
         assert_eq!(info.contacts[0].points.len(), 4);
         assert_eq!(

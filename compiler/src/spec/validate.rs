@@ -1118,8 +1118,8 @@ fn collect_grippers(
                 Diagnostic::error(
                     Code::UnknownLink,
                     format!(
-                        "gripper `{}` of the SRDF: body `{}` has no link `{}`",
-                        s.name, body.name, s.link
+                        "gripper `{}` of the SRDF (line {}): body `{}` has no link `{}`",
+                        s.name, s.line, body.name, s.link
                     ),
                 )
                 .with_label("in this SRDF")
@@ -1134,8 +1134,8 @@ fn collect_grippers(
                     Diagnostic::error(
                         Code::UnknownJoint,
                         format!(
-                            "gripper `{}` of the SRDF: body `{}` has no joint `{j}`",
-                            s.name, body.name
+                            "gripper `{}` of the SRDF (line {}): body `{}` has no joint `{j}`",
+                            s.name, s.line, body.name
                         ),
                     )
                     .with_label("in this SRDF"),
@@ -1176,7 +1176,10 @@ fn collect_grippers(
                 body,
                 Diagnostic::error(
                     Code::InvalidSrdf,
-                    format!("gripper `{}` of the SRDF has a zero quaternion", s.name),
+                    format!(
+                        "gripper `{}` of the SRDF (line {}) has a zero quaternion",
+                        s.name, s.line
+                    ),
                 )
                 .with_label("in this SRDF"),
             ),
@@ -1272,8 +1275,8 @@ fn collect_handles(
                 Diagnostic::error(
                     Code::UnknownLink,
                     format!(
-                        "handle `{}` of the SRDF: body `{}` has no link `{}`",
-                        s.name, body.name, s.link
+                        "handle `{}` of the SRDF (line {}): body `{}` has no link `{}`",
+                        s.name, s.line, body.name, s.link
                     ),
                 )
                 .with_label("in this SRDF")
@@ -1286,7 +1289,10 @@ fn collect_handles(
                 body,
                 Diagnostic::error(
                     Code::InvalidSrdf,
-                    format!("handle `{}` of the SRDF has a zero quaternion", s.name),
+                    format!(
+                        "handle `{}` of the SRDF (line {}) has a zero quaternion",
+                        s.name, s.line
+                    ),
                 )
                 .with_label("in this SRDF"),
             );
@@ -1374,8 +1380,8 @@ fn collect_contacts(
                 Diagnostic::error(
                     Code::UnknownLink,
                     format!(
-                        "contact `{}` of the SRDF: body `{}` has no link `{}`",
-                        s.name, body.name, s.link
+                        "contact `{}` of the SRDF (line {}): body `{}` has no link `{}`",
+                        s.name, s.line, body.name, s.link
                     ),
                 )
                 .with_label("in this SRDF"),
@@ -1390,7 +1396,7 @@ fn collect_contacts(
             };
             c.srdf_problem(
                 body,
-                Diagnostic::error(code, format!("contact `{}` of the SRDF is not a convex planar polygon of 3 or more points", s.name))
+                Diagnostic::error(code, format!("contact `{}` of the SRDF (line {}) is not a convex planar polygon of 3 or more points", s.name, s.line))
                     .with_label("in this SRDF"),
             );
             continue;
