@@ -1,0 +1,70 @@
+//! End to end through the task files: `spec::load` of `examples/*/task.yaml`, compile,
+//! artifact; insta snapshots of the summaries and of the Talos controllers, and the
+//! artifact loads into the runtime graph.
+
+use std::path::Path;
+
+use agimus_compiler::emit::{artifact_json, to_artifact};
+use agimus_compiler::spec::{load, LoadOptions};
+use agimus_compiler::{compile, CompileOptions, Compiled};
+use agimus_runtime::artifact::artifact_from_json;
+use agimus_runtime::graph::ConstraintGraph;
+
+fn compile_example(name: &str) -> Compiled {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../examples")
+        .join(name)
+        .join("task.yaml");
+    let (task, _warnings) = match load(&path, &LoadOptions::default()) {
+        Ok(ok) => ok,
+        Err(diagnostics) => panic!("{name}: {diagnostics:#?}"),
+    };
+    compile(&task, &CompileOptions::default()).unwrap()
+}
+
+fn controllers_text(compiled: &Compiled) -> String {
+    let mut out = String::new();
+    for i in 0..compiled.graph.transitions.len() {
+        let id = agimus_compiler::factory::TransitionId(i as u32);
+        if let Some(c) = agimus_compiler::emit::controller_def_of(compiled, id) {
+            out.push_str(&format!("{} [{:?}]\n", c.name, c.step));
+            for level in &c.levels {
+                let names: Vec<&str> = level.iter().map(|t| t.name.as_str()).collect();
+                out.push_str(&format!("  > {}\n", names.join(", ")));
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn examples_compile_and_load_in_the_runtime() {
+    for name in ["ur5-pick-place", "talos-box-flip", "dual-arm-handover"] {
+        let compiled = compile_example(name);
+        let artifact = to_artifact(&compiled).unwrap();
+        let text = artifact_json(&artifact).unwrap();
+        let back = artifact_from_json(&text).unwrap();
+        let graph = ConstraintGraph::from_artifact(&back).unwrap();
+        assert_eq!(graph.state_count(), compiled.summary.states);
+        // Every executable transition finds its controller by name.
+        for (_, t) in graph.transitions() {
+            if t.waypoints.is_empty() {
+                assert!(
+                    graph.controller_of_transition(&t.name).is_some(),
+                    "{}",
+                    t.name
+                );
+            }
+        }
+        insta::assert_snapshot!(format!("summary_{name}"), compiled.summary.to_string());
+    }
+}
+
+#[test]
+fn talos_example_matches_the_paper_counts_and_stacks() {
+    let compiled = compile_example("talos-box-flip");
+    assert_eq!(compiled.summary.grasp_states, 17);
+    assert_eq!(compiled.summary.states, 57);
+    assert_eq!(compiled.summary.transitions, 193);
+    insta::assert_snapshot!("talos_box_flip_controllers", controllers_text(&compiled));
+}
