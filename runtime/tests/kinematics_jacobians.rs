@@ -6,6 +6,7 @@
 //! continuous, prismatic, a mimic joint, fixed joints, extra frames) plus a free-flying
 //! object, and the Talos humanoid with a free-flyer root.
 
+use std::f64::consts::FRAC_1_SQRT_2;
 use std::path::PathBuf;
 
 use agimus_runtime::math::{exp6, log6, Pose, Se3};
@@ -112,7 +113,7 @@ fn fixture() -> Model {
                     link: "tool".to_owned(),
                     placement: Pose {
                         xyz: [0.0, 0.0, 0.13],
-                        quat_xyzw: [0.0, 0.7071067811865476, 0.0, 0.7071067811865476],
+                        quat_xyzw: [0.0, FRAC_1_SQRT_2, 0.0, FRAC_1_SQRT_2],
                     },
                 }],
                 translation_bounds: Some([[-1.0, 1.0], [-1.0, 1.0], [0.0, 0.0]]),

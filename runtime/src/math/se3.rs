@@ -207,11 +207,20 @@ impl Se3 {
     }
 }
 
+/// `a * b`: `X_AC = X_AB · X_BC`.
+#[inline]
+fn compose(a: &Se3, b: &Se3) -> Se3 {
+    Se3 {
+        rotation: a.rotation * b.rotation,
+        translation: a.rotation * b.translation + a.translation,
+    }
+}
+
 impl Mul for Se3 {
     type Output = Se3;
     #[inline]
     fn mul(self, rhs: Se3) -> Se3 {
-        &self * &rhs
+        compose(&self, &rhs)
     }
 }
 
@@ -219,10 +228,7 @@ impl Mul<&Se3> for &Se3 {
     type Output = Se3;
     #[inline]
     fn mul(self, rhs: &Se3) -> Se3 {
-        Se3 {
-            rotation: self.rotation * rhs.rotation,
-            translation: self.rotation * rhs.translation + self.translation,
-        }
+        compose(self, rhs)
     }
 }
 
@@ -230,7 +236,7 @@ impl Mul<Se3> for &Se3 {
     type Output = Se3;
     #[inline]
     fn mul(self, rhs: Se3) -> Se3 {
-        self * &rhs
+        compose(self, &rhs)
     }
 }
 
@@ -238,7 +244,7 @@ impl Mul<&Se3> for Se3 {
     type Output = Se3;
     #[inline]
     fn mul(self, rhs: &Se3) -> Se3 {
-        &self * rhs
+        compose(&self, rhs)
     }
 }
 
