@@ -18,6 +18,7 @@ mod fault;
 mod kinematics_port;
 mod markers;
 mod observer;
+pub mod output;
 mod plan_sampling;
 mod planner_port;
 mod projector_port;

@@ -1,0 +1,106 @@
+//! [`TrajectoryCsv`]: `trajectory.csv`, one row per logged control tick.
+//!
+//! Columns: `time_s, segment, controller, <q names...>, task_errors`; the last column is
+//! `name=value` pairs separated by `;` (each controller has its own tasks), quoted. Rows are
+//! written as the run goes and the file is flushed at every segment end, so a run stopped
+//! early leaves a valid CSV. Conventions: SI units, quaternions x y z w, task errors in the
+//! tasks' units (`nan` when unavailable).
+
+use std::fs::File;
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+use super::super::{ExecError, TickRecord};
+
+/// The CSV writer.
+pub struct TrajectoryCsv {
+    out: BufWriter<File>,
+    path: PathBuf,
+    every: usize,
+    ticks: usize,
+    rows: usize,
+}
+
+impl TrajectoryCsv {
+    /// Creates `path` and writes the header; one row every `every` ticks (≥ 1).
+    pub fn create(
+        path: &Path,
+        q_names: &[String],
+        every: usize,
+    ) -> Result<TrajectoryCsv, ExecError> {
+        let io = |source| ExecError::Io {
+            path: path.to_path_buf(),
+            source,
+        };
+        let mut out = BufWriter::new(File::create(path).map_err(io)?);
+        write!(out, "time_s,segment,controller").map_err(io)?;
+        for n in q_names {
+            write!(out, ",{}", csv_field(n)).map_err(io)?;
+        }
+        writeln!(out, ",task_errors").map_err(io)?;
+        Ok(TrajectoryCsv {
+            out,
+            path: path.to_path_buf(),
+            every: every.max(1),
+            ticks: 0,
+            rows: 0,
+        })
+    }
+
+    /// Rows written so far.
+    pub fn rows(&self) -> usize {
+        self.rows
+    }
+
+    /// Logs one tick (every `every`-th one is written).
+    pub fn write_tick(&mut self, tick: &TickRecord<'_>) -> Result<(), ExecError> {
+        self.ticks += 1;
+        if (self.ticks - 1) % self.every != 0 {
+            return Ok(());
+        }
+        let path = &self.path;
+        let io = |source| ExecError::Io {
+            path: path.clone(),
+            source,
+        };
+        let o = &mut self.out;
+        write!(
+            o,
+            "{:.4},{},{}",
+            tick.t_s,
+            tick.segment,
+            csv_field(tick.controller)
+        )
+        .map_err(io)?;
+        for x in tick.q {
+            write!(o, ",{x:.6}").map_err(io)?;
+        }
+        write!(o, ",\"").map_err(io)?;
+        for (k, (n, e)) in tick.task_names.iter().zip(tick.task_errors).enumerate() {
+            if k > 0 {
+                write!(o, ";").map_err(io)?;
+            }
+            write!(o, "{}={:.3e}", n.replace('"', "'"), e).map_err(io)?;
+        }
+        writeln!(o, "\"").map_err(io)?;
+        self.rows += 1;
+        Ok(())
+    }
+
+    /// Flushes to disk.
+    pub fn flush(&mut self) -> Result<(), ExecError> {
+        self.out.flush().map_err(|source| ExecError::Io {
+            path: self.path.clone(),
+            source,
+        })
+    }
+}
+
+/// A CSV field, quoted when it holds a comma, quote or newline.
+fn csv_field(s: &str) -> std::borrow::Cow<'_, str> {
+    if s.contains([',', '"', '\n']) {
+        format!("\"{}\"", s.replace('"', "\"\"")).into()
+    } else {
+        s.into()
+    }
+}

@@ -1,0 +1,236 @@
+//! Output writers: a gantry run with a slip writes plan.json, trajectory.csv, run.mcap,
+//! report.json and report.html; the MCAP file is read back with the mcap crate (channels,
+//! message counts), the CSV has consistent rows, the HTML is well-formed XML (and loads in
+//! headless Chromium without console errors when /usr/bin/chromium exists), and an
+//! interrupted run leaves valid files and a page saying where it stopped.
+
+mod exec_support;
+
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+
+use agimus_runtime::exec::output::{
+    RecorderOptions, RunRecorder, TOPIC_CONTROLLER, TOPIC_EVENTS, TOPIC_JOINTS, TOPIC_OBJECTS,
+};
+use agimus_runtime::exec::{ExecObserver, SupervisorSettings, TickRecord};
+use agimus_runtime::math::Se3;
+use agimus_runtime::planner::Plan;
+use exec_support::graph::*;
+use exec_support::*;
+
+fn out_dir(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("agimus-exec-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn options() -> RecorderOptions {
+    let mut names: Vec<String> = ["x", "y", "z", "qx", "qy", "qz", "qw"]
+        .iter()
+        .map(|s| format!("robot/root_joint/{s}"))
+        .collect();
+    names.push("robot/finger".into());
+    names.extend(
+        ["x", "y", "z", "qx", "qy", "qz", "qw"]
+            .iter()
+            .map(|s| format!("box/root_joint/{s}")),
+    );
+    let states = states()
+        .states
+        .iter()
+        .map(|s| (s.name.clone(), s.waypoint.is_some()))
+        .collect();
+    RecorderOptions::new("gantry pick-and-place", names, vec![0, 1, 2, 7], states)
+}
+
+fn channel_counts(bytes: &[u8]) -> BTreeMap<String, usize> {
+    let mut counts = BTreeMap::new();
+    for m in mcap::MessageStream::new(bytes).unwrap() {
+        let m = m.unwrap();
+        assert_eq!(m.channel.message_encoding, "json");
+        let schema = m.channel.schema.as_ref().unwrap();
+        assert_eq!(schema.encoding, "jsonschema");
+        let _: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+        *counts.entry(m.channel.topic.clone()).or_insert(0) += 1;
+    }
+    counts
+}
+
+#[test]
+fn a_run_writes_every_output() {
+    let dir = out_dir("full");
+    let mut rec = RunRecorder::create(&dir, options()).unwrap();
+    let (report, _) = run_gantry(
+        &box_on_table(0.5, -0.2, 0.0),
+        &default_goal(),
+        &["slip:4"],
+        3,
+        SupervisorSettings::default(),
+        &mut rec,
+    );
+    assert!(rec.take_error().is_none());
+    drop(rec);
+    assert!(report.success);
+    let ticks = (report.simulated_time_s * 1000.0).round() as usize;
+
+    // plan.json: the latest plan, and one file per attempt.
+    let plan = Plan::from_json(&std::fs::read_to_string(dir.join("plan.json")).unwrap()).unwrap();
+    assert!(!plan.segments.is_empty());
+    assert!(dir.join("plan.0.json").exists() && dir.join("plan.1.json").exists());
+
+    // MCAP: four channels; joint states and poses at 100 Hz; one switch per segment.
+    let bytes = std::fs::read(dir.join("run.mcap")).unwrap();
+    let summary = mcap::Summary::read(&bytes)
+        .unwrap()
+        .expect("summary written");
+    let topics: Vec<&str> = summary
+        .channels
+        .values()
+        .map(|c| c.topic.as_str())
+        .collect();
+    for t in [TOPIC_JOINTS, TOPIC_OBJECTS, TOPIC_CONTROLLER, TOPIC_EVENTS] {
+        assert!(topics.contains(&t), "{t} missing from {topics:?}");
+    }
+    let counts = channel_counts(&bytes);
+    let expected = ticks.div_ceil(10);
+    assert!(
+        counts[TOPIC_JOINTS].abs_diff(expected) <= 1,
+        "{} vs {expected}",
+        counts[TOPIC_JOINTS]
+    );
+    assert_eq!(counts[TOPIC_OBJECTS], counts[TOPIC_JOINTS]);
+    assert_eq!(counts[TOPIC_CONTROLLER], report.segments_executed);
+    assert!(
+        counts[TOPIC_EVENTS] >= 5,
+        "estimates, grasps, slip, failure, settles"
+    );
+    let stats = summary.stats.unwrap();
+    assert_eq!(stats.message_count as usize, counts.values().sum::<usize>());
+
+    // CSV: header + one row every 10 ticks, all rows the same width.
+    let csv = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(header.len(), 3 + 15 + 1);
+    assert_eq!(header[0], "time_s");
+    let rows: Vec<&str> = lines.collect();
+    assert!(rows.len().abs_diff(expected) <= 1);
+    for r in &rows {
+        let (plain, quoted) = r.split_at(r.find(",\"").unwrap());
+        assert_eq!(plain.split(',').count(), 3 + 15, "{r}");
+        assert!(quoted.ends_with('"'));
+    }
+    let last_t: f64 = rows
+        .last()
+        .unwrap()
+        .split(',')
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert!(last_t <= report.simulated_time_s + 1e-9);
+
+    // report.json round-trips the report's figures.
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
+    assert_eq!(json["success"], true);
+    assert_eq!(json["replans"], 1);
+    assert_eq!(json["failures"][0]["kind"], "world_mismatch");
+
+    // report.html: well-formed, self-contained, with plots and the graph.
+    let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    check_html(&html);
+    assert!(html.contains("SUCCESS") && html.contains("WorldMismatch"));
+    chromium_check(&dir.join("report.html"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn check_html(html: &str) {
+    let doc = roxmltree::Document::parse_with_options(
+        html,
+        roxmltree::ParsingOptions {
+            allow_dtd: true,
+            ..Default::default()
+        },
+    )
+    .expect("report.html is well-formed XML");
+    let svgs = doc.descendants().filter(|n| n.has_tag_name("svg")).count();
+    assert!(svgs >= 4, "plots and graph: {svgs} svg elements");
+    for n in doc.descendants() {
+        for a in n.attributes() {
+            assert!(
+                !a.value().starts_with("http://") || a.name() == "xmlns",
+                "external resource {}",
+                a.value()
+            );
+        }
+        assert!(!n.has_tag_name("script") && !n.has_tag_name("link") && !n.has_tag_name("img"));
+    }
+}
+
+fn chromium_check(path: &std::path::Path) {
+    let chromium = std::path::Path::new("/usr/bin/chromium");
+    if !chromium.exists() {
+        println!("note: /usr/bin/chromium absent, headless browser check skipped");
+        return;
+    }
+    let out = std::process::Command::new(chromium)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--enable-logging=stderr",
+            "--v=0",
+            "--dump-dom",
+        ])
+        .arg(format!("file://{}", path.display()))
+        .output()
+        .expect("chromium runs");
+    assert!(
+        out.status.success(),
+        "chromium failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let dom = String::from_utf8_lossy(&out.stdout);
+    assert!(dom.contains("agimus run"), "the DOM was rendered");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        !stderr.contains("CONSOLE(") && !stderr.contains("Uncaught"),
+        "console errors: {stderr}"
+    );
+}
+
+#[test]
+fn an_interrupted_run_leaves_valid_files_and_says_where_it_stopped() {
+    let dir = out_dir("interrupted");
+    {
+        let mut rec = RunRecorder::create(&dir, options()).unwrap();
+        let q = vec![0.0; 15];
+        let objects = [Se3::identity()];
+        let names = ["box".to_string()];
+        let task_names = ["posture".to_string()];
+        for k in 0..50 {
+            rec.on_tick(&TickRecord {
+                t_s: k as f64 * 1e-3,
+                segment: 0,
+                controller: "Loop | f",
+                q: &q,
+                task_errors: &[1e-3],
+                task_names: &task_names,
+                objects: &objects,
+                object_names: &names,
+                forces: &[0.0],
+            });
+        }
+        // Dropped without on_finish: the run was interrupted.
+    }
+    let bytes = std::fs::read(dir.join("run.mcap")).unwrap();
+    assert!(mcap::Summary::read(&bytes).unwrap().is_some());
+    assert_eq!(channel_counts(&bytes)[TOPIC_JOINTS], 5);
+    let csv = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 1 + 5);
+    let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
+    check_html(&html);
+    assert!(html.contains("INTERRUPTED") && html.contains("interrupted at t = 0.049 s"));
+    let _ = std::fs::remove_dir_all(&dir);
+}
