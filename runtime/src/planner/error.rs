@@ -49,9 +49,45 @@ pub enum PlanFailure {
         name: String,
     },
     /// The constraints of the artifact could not be built.
-    #[error("cannot build the constraints of the graph: {message}")]
+    #[error("cannot build the constraints of the graph")]
     Constraints {
-        /// The underlying error, rendered.
-        message: String,
+        /// The underlying error.
+        #[source]
+        source: crate::constraints::ConstraintError,
+    },
+    /// A projector could not be set up.
+    #[error("cannot set up the projectors")]
+    Solver {
+        /// The underlying error.
+        #[source]
+        source: crate::solver::SolverError,
+    },
+    /// The collision geometry could not be built.
+    #[error("cannot build the collision geometry")]
+    Geometry {
+        /// The underlying error.
+        #[source]
+        source: crate::geometry::GeometryError,
+    },
+    /// Continuous collision checking could not be set up.
+    #[error("cannot set up path validation")]
+    Validation {
+        /// The underlying error.
+        #[source]
+        source: super::ValidationError,
+    },
+    /// Configurations cannot be sampled (a translation without bounds).
+    #[error("cannot sample configurations")]
+    Sampling {
+        /// The underlying error.
+        #[source]
+        source: crate::model::ModelError,
+    },
+    /// The problem's configurations cannot be built.
+    #[error("cannot build the problem's configurations")]
+    Problem {
+        /// The underlying error.
+        #[source]
+        source: crate::model::NamedConfigurationError,
     },
 }

@@ -158,7 +158,11 @@ impl<C: PlanningContext> Search<'_, C> {
                     self.goals.push(n);
                 }
             }
-            Goal::Partial { state, values } => {
+            Goal::Partial {
+                state,
+                values,
+                guesses,
+            } => {
                 let nq = self.ctx.nq();
                 let locked: Vec<usize> = values.iter().map(|&(i, _)| i).collect();
                 let mut q = vec![0.0; nq];
@@ -167,7 +171,7 @@ impl<C: PlanningContext> Search<'_, C> {
                         break;
                     }
                     self.ctx.random_configuration(rng, &mut q);
-                    for &(i, v) in values {
+                    for &(i, v) in guesses.iter().chain(values) {
                         q[i] = v;
                     }
                     if !self.ctx.project_state(*state, &locked, &mut q) {

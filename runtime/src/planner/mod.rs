@@ -8,6 +8,7 @@
 //! configuration-space metric, times in seconds.
 
 // Manipulation planner (issue 6).
+mod artifact_constraints;
 mod diagnostics;
 mod error;
 mod leaf_projector;
@@ -15,6 +16,7 @@ mod manipulation_path;
 mod manipulation_rrt;
 #[cfg(test)]
 mod mock_world;
+mod plan_artifact;
 mod plan_graph;
 mod plan_output;
 mod plan_with_context;
@@ -25,6 +27,7 @@ mod roadmap;
 mod segment_validator;
 mod settings;
 mod space;
+mod system_context;
 #[cfg(test)]
 mod tests;
 mod time_parameterization;
@@ -34,11 +37,13 @@ mod validation_bounds;
 mod validation_continuous;
 mod validation_error;
 
+pub use artifact_constraints::constraint_from_definition;
 pub use diagnostics::{Diagnostics, PairCount, StopReason, TransitionDiagnostics};
 pub use error::PlanFailure;
 pub use leaf_projector::LeafProjector;
 pub use manipulation_path::{ManipulationPath, PathPiece};
 pub use manipulation_rrt::{manipulation_rrt, PlanningContext, SearchResult};
+pub use plan_artifact::{initial_configuration, plan, plan_artifact, planning_problem, state_of};
 pub use plan_graph::{PlanGraph, PlanGraphBuilder, PlanState, PlanTransition};
 pub use plan_output::{Plan, PlanSample, PlanSegment, PlanStatistics, PLAN_FORMAT_VERSION};
 pub use plan_with_context::{plan_with_context, timed_plan, PlanReport};
@@ -48,6 +53,7 @@ pub use random_shortcut::{random_shortcut, ShortcutReport};
 pub use segment_validator::{CollisionPair, SegmentValidator, SegmentValidity};
 pub use settings::PlannerSettings;
 pub use space::ConfigurationSpace;
+pub use system_context::SystemContext;
 pub use time_parameterization::{time_parameterize, TimedPath, TimingLimits};
 pub use validation::ConfigurationValidator;
 pub use validation_bounds::{joint_speeds, JointSpeed, MotionBounds};

@@ -20,8 +20,11 @@ pub enum Goal {
     Partial {
         /// The goal state.
         state: StateId,
-        /// `(index in q, value)` of the coordinates that are given.
+        /// `(index in q, value)` of the coordinates that are given (kept by the projection).
         values: Vec<(usize, f64)>,
+        /// `(index in q, value)` of coordinates that start at a value instead of a random
+        /// one (e.g. the environment at its initial pose); the projection may move them.
+        guesses: Vec<(usize, f64)>,
     },
 }
 

@@ -36,6 +36,17 @@ pub struct PlannerSettings {
     pub acceleration_limit: f64,
     /// Fraction (0, 1] of the model's velocity limits the plan may use.
     pub velocity_scale: f64,
+    /// Error threshold of every projection (norm of the stacked constraint error; m and rad
+    /// mixed, HPP's `errorThreshold`).
+    pub error_threshold: f64,
+    /// Newton iterations of one projection.
+    pub projection_iterations: usize,
+    /// Step of the progressive path projection (configuration-space distance).
+    pub path_projection_step: f64,
+    /// Clearance (m) under which a moving pair stops continuous collision checking.
+    pub collision_tolerance_m: f64,
+    /// Penetration (m) tolerated between a placed object and its support.
+    pub contact_penetration_m: f64,
 }
 
 impl Default for PlannerSettings {
@@ -49,10 +60,15 @@ impl Default for PlannerSettings {
             connect_neighbours: 2,
             shortcut_iterations: 50,
             shortcut_time_budget: Duration::from_secs(5),
-            timing_grid_step: 0.02,
+            timing_grid_step: 0.05,
             default_velocity_limit: 1.0,
             acceleration_limit: 2.0,
             velocity_scale: 1.0,
+            error_threshold: 1e-4,
+            projection_iterations: 40,
+            path_projection_step: 0.02,
+            collision_tolerance_m: 1e-4,
+            contact_penetration_m: 1e-3,
         }
     }
 }

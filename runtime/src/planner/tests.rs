@@ -249,6 +249,7 @@ fn partial_goal_samples_goal_configurations_by_projection() {
         goal: Goal::Partial {
             state: m.free,
             values: vec![(2, 0.5), (3, 0.4)],
+            guesses: vec![],
         },
     };
     let r = plan_with_context(&mut world, &m.graph, &p, &settings(), 5).unwrap();
@@ -267,6 +268,7 @@ fn held_goal_state_is_reached() {
         goal: Goal::Partial {
             state: m.held,
             values: vec![(2, 0.5), (3, 0.4)],
+            guesses: vec![],
         },
     };
     let r = plan_with_context(&mut world, &m.graph, &p, &settings(), 2).unwrap();

@@ -1,0 +1,151 @@
+//! [`plan`]: plans the problem of a compiled artifact on its model — what
+//! `agimus plan ARTIFACT -o DIR --seed N` runs.
+//!
+//! The initial configuration is the model's neutral one overridden by the problem's named
+//! joints and poses; its state is the most constrained non-waypoint state it satisfies.
+//! The goal is a full configuration when the problem gives every coordinate, otherwise a
+//! goal state (the problem's, or the initial state) with the given coordinates kept, goal
+//! configurations then being sampled by projection (coordinates of bodies that are neither
+//! robots nor objects start at their initial values). Conventions: rad, m, quaternions
+//! (x, y, z, w).
+
+use crate::artifact::Artifact;
+use crate::graph::{ConstraintGraph, StateId};
+use crate::model::{configuration_from_named, Model};
+
+use super::{
+    plan_with_context, Goal, LeafProjector, Plan, PlanFailure, PlanGraph, PlanReport,
+    PlannerSettings, PlanningProblem, SystemContext,
+};
+
+/// Plans the artifact's problem; same seed, same plan (byte for byte as JSON).
+pub fn plan(
+    model: &Model,
+    graph: &ConstraintGraph,
+    artifact: &Artifact,
+    settings: &PlannerSettings,
+    seed: u64,
+) -> Result<Plan, PlanFailure> {
+    plan_artifact(model, graph, artifact, settings, seed).map(|r| r.plan)
+}
+
+/// [`plan`], returning the search and optimisation figures too.
+pub fn plan_artifact(
+    model: &Model,
+    graph: &ConstraintGraph,
+    artifact: &Artifact,
+    settings: &PlannerSettings,
+    seed: u64,
+) -> Result<PlanReport, PlanFailure> {
+    let q_init = initial_configuration(model, artifact)?;
+    let mut ctx = SystemContext::new(model, artifact, graph, &q_init, settings)?;
+    let plan_graph = PlanGraph::from_constraint_graph(graph);
+    let problem = planning_problem(&mut ctx, graph, artifact, &q_init)?;
+    plan_with_context(&mut ctx, &plan_graph, &problem, settings, seed)
+}
+
+/// The initial configuration of the artifact's problem.
+pub fn initial_configuration(model: &Model, artifact: &Artifact) -> Result<Vec<f64>, PlanFailure> {
+    let mut q = vec![0.0; model.nq()];
+    let init = &artifact.problem.initial;
+    configuration_from_named(model, &init.joints, &init.poses, &mut q)
+        .map_err(|source| PlanFailure::Problem { source })?;
+    Ok(q)
+}
+
+/// The most constrained non-waypoint state `q` satisfies.
+pub fn state_of(
+    ctx: &mut impl LeafProjector,
+    graph: &ConstraintGraph,
+    q: &[f64],
+) -> Option<StateId> {
+    let mut best: Option<(usize, StateId)> = None;
+    for (id, s) in graph.states() {
+        if s.is_waypoint || !ctx.satisfies_state(id, q) {
+            continue;
+        }
+        if best.is_none_or(|(n, _)| s.constraints.len() > n) {
+            best = Some((s.constraints.len(), id));
+        }
+    }
+    best.map(|(_, id)| id)
+}
+
+/// The planning problem of the artifact.
+pub fn planning_problem(
+    ctx: &mut SystemContext<'_>,
+    graph: &ConstraintGraph,
+    artifact: &Artifact,
+    q_init: &[f64],
+) -> Result<PlanningProblem, PlanFailure> {
+    let model = ctx.model();
+    let init_state =
+        state_of(ctx, graph, q_init).ok_or(PlanFailure::NoState { what: "initial" })?;
+    let goal_def = &artifact.problem.goal;
+    let mut given = vec![false; model.nq()];
+    let mut q_goal = q_init.to_vec();
+    configuration_from_named(model, &goal_def.joints, &goal_def.poses, &mut q_goal)
+        .map_err(|source| PlanFailure::Problem { source })?;
+    for (name, _) in &goal_def.joints {
+        if let Some(j) = model.joint_id(name) {
+            given[model.joint(j).idx_q] = true;
+        }
+    }
+    for (body, _) in &goal_def.poses {
+        let root = model
+            .body_id(body)
+            .and_then(|b| model.body(b).root_joint)
+            .ok_or_else(|| PlanFailure::UnknownJoint { name: body.clone() })?;
+        let j = model.joint(root);
+        for g in &mut given[j.idx_q..j.idx_q + j.nq] {
+            *g = true;
+        }
+    }
+    let named_state = match &artifact.problem.goal_state {
+        Some(name) => Some(
+            graph
+                .state_by_name(name)
+                .ok_or_else(|| PlanFailure::UnknownState { name: name.clone() })?,
+        ),
+        None => None,
+    };
+    let goal = if given.iter().all(|&g| g) {
+        let state = match named_state {
+            Some(s) => s,
+            None => state_of(ctx, graph, &q_goal).ok_or(PlanFailure::NoState { what: "goal" })?,
+        };
+        Goal::Configuration { q: q_goal, state }
+    } else {
+        let values = (0..model.nq())
+            .filter(|&k| given[k])
+            .map(|k| (k, q_goal[k]))
+            .collect();
+        let movable: Vec<&str> = artifact
+            .grippers
+            .iter()
+            .map(|g| g.robot.as_str())
+            .chain(artifact.objects.iter().map(|o| o.name.as_str()))
+            .collect();
+        let mut guesses = Vec::new();
+        for b in model.bodies() {
+            if movable.contains(&b.name.as_str()) {
+                continue;
+            }
+            for k in b.q_range.clone() {
+                if !given[k] {
+                    guesses.push((k, q_init[k]));
+                }
+            }
+        }
+        Goal::Partial {
+            state: named_state.unwrap_or(init_state),
+            values,
+            guesses,
+        }
+    };
+    Ok(PlanningProblem {
+        q_init: q_init.to_vec(),
+        init_state,
+        goal,
+    })
+}

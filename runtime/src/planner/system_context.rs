@@ -1,0 +1,483 @@
+//! [`SystemContext`]: the [`PlanningContext`](super::PlanningContext) of a real system — the
+//! model's configuration space, the artifact's constraints projected by Newton-Raphson, and
+//! certified continuous collision checking with one pair set per transition.
+//!
+//! Constraint sets (one level each, threshold [`PlannerSettings::error_threshold`]):
+//! - of a state: its constraints;
+//! - the *target* set of a transition: its target state's constraints and its path
+//!   constraints;
+//! - the *leaf* set of a transition: its containing state's constraints and its path
+//!   constraints (projected progressively along paths).
+//!
+//! Right-hand sides of parametric constraints (complements, locked joints, feet poses) come
+//! from the configuration an edge starts from; they are first set from the initial
+//! configuration, so that constraints such as the feet poses of a balancing robot keep their
+//! initial value.
+//!
+//! Pair sets: the base pairs of the model, minus the pairs (gripper link, held object) of
+//! every grasp of the transition's containing, source and target states, and with the pairs
+//! (placed object, its supports) allowed to touch by
+//! [`PlannerSettings::contact_penetration_m`] where the object is placed. Units: m, rad.
+
+use std::collections::BTreeSet;
+
+use rand_chacha::ChaCha8Rng;
+
+use crate::artifact::{Artifact, ConstraintKind};
+use crate::constraints::{Constraint, ConstraintSet};
+use crate::geometry::{
+    CollisionPairs, ContactAllowance, GeometryModel, GeometryOptions, GeometrySelector,
+    PairExclusions,
+};
+use crate::graph::{ConstraintGraph, StateId, TransitionId};
+use crate::model::{configuration, Data, Model};
+use crate::solver::{PathProjector, PathProjectorSettings, Projector, ProjectorSettings};
+
+use super::artifact_constraints::constraint_from_definition;
+use super::{
+    CollisionPair, ConfigurationSpace, ConfigurationValidator, ContinuousOptions,
+    ContinuousValidator, LeafProjector, PlanFailure, PlannerSettings, Polyline, SegmentValidator,
+    SegmentValidity,
+};
+
+/// The planning context of a compiled artifact on its model.
+pub struct SystemContext<'m> {
+    model: &'m Model,
+    geometry: GeometryModel,
+    data: Data,
+    velocity: Vec<f64>,
+    projector_settings: ProjectorSettings,
+    state_sets: Vec<ConstraintSet>,
+    state_projectors: Vec<Projector>,
+    target_projectors: Vec<Projector>,
+    leaf_projectors: Vec<PathProjector>,
+    locked_projectors: Vec<(StateId, Vec<usize>, Projector)>,
+    pair_sets: Vec<CollisionPairs>,
+    validators: Vec<ContinuousValidator>,
+    configuration_validator: ConfigurationValidator,
+    transition_pairs: Vec<usize>,
+    state_pairs: Vec<usize>,
+    q_init: Vec<f64>,
+}
+
+/// What decides the pair set of a place of the graph: grasps (gripper link, object) and
+/// placements (object, support body).
+type PairKey = (Vec<(String, String)>, Vec<(String, String)>);
+
+impl<'m> SystemContext<'m> {
+    /// Builds the constraint sets, projectors and collision checkers of `artifact`'s graph.
+    pub fn new(
+        model: &'m Model,
+        artifact: &Artifact,
+        graph: &ConstraintGraph,
+        q_init: &[f64],
+        settings: &PlannerSettings,
+    ) -> Result<SystemContext<'m>, PlanFailure> {
+        let constraints: Vec<Constraint> = artifact
+            .constraints
+            .iter()
+            .map(|def| constraint_from_definition(model, artifact, def))
+            .collect::<Result<_, _>>()
+            .map_err(|source| PlanFailure::Constraints { source })?;
+        let mut data = Data::new(model);
+        let projector_settings = ProjectorSettings {
+            max_iterations: settings.projection_iterations,
+            ..ProjectorSettings::default()
+        };
+        let make_set = |data: &mut Data, ids: &mut dyn Iterator<Item = usize>| {
+            let mut set = ConstraintSet::new(model);
+            let level = set.add_level(settings.error_threshold);
+            let mut seen = BTreeSet::new();
+            for i in ids {
+                if seen.insert(i) {
+                    set.push(level, constraints[i].clone())
+                        .map_err(|source| PlanFailure::Constraints { source })?;
+                }
+            }
+            set.set_rhs_from_configuration(model, data, q_init)
+                .map_err(|source| PlanFailure::Constraints { source })?;
+            Ok::<_, PlanFailure>(set)
+        };
+        let state_ids = |s: StateId| graph.state(s).constraints.iter().map(|c| c.index());
+        let mut state_sets = Vec::with_capacity(graph.state_count());
+        for (id, _) in graph.states() {
+            state_sets.push(make_set(&mut data, &mut state_ids(id))?);
+        }
+        let solver = |e| PlanFailure::Solver { source: e };
+        let state_projectors = state_sets
+            .iter()
+            .map(|s| Projector::with_settings(model, s, projector_settings))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(solver)?;
+        let path_settings = PathProjectorSettings {
+            step: settings.path_projection_step,
+            projector: projector_settings,
+            ..PathProjectorSettings::default()
+        };
+        let mut target_projectors = Vec::with_capacity(graph.transition_count());
+        let mut leaf_projectors = Vec::with_capacity(graph.transition_count());
+        for (_, t) in graph.transitions() {
+            let path = t.path_constraints.iter().map(|c| c.index());
+            let target = make_set(&mut data, &mut state_ids(t.to).chain(path.clone()))?;
+            let leaf = make_set(&mut data, &mut state_ids(t.containing_state).chain(path))?;
+            target_projectors.push(
+                Projector::with_settings(model, &target, projector_settings).map_err(solver)?,
+            );
+            leaf_projectors.push(PathProjector::new(model, &leaf, path_settings).map_err(solver)?);
+        }
+        let geometry = GeometryModel::build(model, &GeometryOptions::default())
+            .map_err(|source| PlanFailure::Geometry { source })?;
+        let base = CollisionPairs::base(model, &geometry);
+        let key_of = |states: &[StateId]| pair_key(artifact, graph, states);
+        let mut keys: Vec<PairKey> = Vec::new();
+        let mut index_of = |key: PairKey| match keys.iter().position(|k| *k == key) {
+            Some(i) => i,
+            None => {
+                keys.push(key);
+                keys.len() - 1
+            }
+        };
+        let state_pairs: Vec<usize> = graph
+            .states()
+            .map(|(id, _)| index_of(key_of(&[id])))
+            .collect();
+        let transition_pairs: Vec<usize> = graph
+            .transitions()
+            .map(|(_, t)| index_of(key_of(&[t.containing_state, t.from, t.to])))
+            .collect();
+        let options = ContinuousOptions {
+            tolerance_m: settings.collision_tolerance_m,
+            ..ContinuousOptions::default()
+        };
+        let mut pair_sets = Vec::with_capacity(keys.len());
+        let mut validators = Vec::with_capacity(keys.len());
+        for (grasps, placements) in &keys {
+            let exclusions = PairExclusions {
+                excluded: grasps
+                    .iter()
+                    .map(|(link, object)| {
+                        (
+                            GeometrySelector::Link(link.clone()),
+                            GeometrySelector::Body(object.clone()),
+                        )
+                    })
+                    .collect(),
+                contacts: placements
+                    .iter()
+                    .map(|(object, support)| ContactAllowance {
+                        a: GeometrySelector::Body(object.clone()),
+                        b: GeometrySelector::Body(support.clone()),
+                        allowed_penetration_m: settings.contact_penetration_m,
+                    })
+                    .collect(),
+            };
+            let pairs = base
+                .with_exclusions(model, &geometry, &exclusions)
+                .map_err(|source| PlanFailure::Geometry { source })?;
+            validators.push(
+                ContinuousValidator::new(model, &geometry, &pairs, options)
+                    .map_err(|source| PlanFailure::Validation { source })?,
+            );
+            pair_sets.push(pairs);
+        }
+        let mut probe = vec![0.0; model.nq()];
+        let mut rng = <ChaCha8Rng as rand::SeedableRng>::seed_from_u64(0);
+        configuration::random_configuration(model, &mut rng, &mut probe)
+            .map_err(|source| PlanFailure::Sampling { source })?;
+        Ok(SystemContext {
+            model,
+            configuration_validator: ConfigurationValidator::new(model, &geometry),
+            geometry,
+            data,
+            velocity: model.velocity_limits().as_slice().to_vec(),
+            projector_settings,
+            state_sets,
+            state_projectors,
+            target_projectors,
+            leaf_projectors,
+            locked_projectors: Vec::new(),
+            pair_sets,
+            validators,
+            transition_pairs,
+            state_pairs,
+            q_init: q_init.to_vec(),
+        })
+    }
+
+    /// The model.
+    pub fn model(&self) -> &'m Model {
+        self.model
+    }
+
+    /// The collision geometry.
+    pub fn geometry(&self) -> &GeometryModel {
+        &self.geometry
+    }
+
+    /// The pairs checked along `transition`.
+    pub fn transition_pairs(&self, transition: TransitionId) -> &CollisionPairs {
+        &self.pair_sets[self.transition_pairs[transition.index()]]
+    }
+
+    /// The pairs checked for configurations of `state`.
+    pub fn state_pairs(&self, state: StateId) -> &CollisionPairs {
+        &self.pair_sets[self.state_pairs[state.index()]]
+    }
+
+    /// Whether `q` lies on every constraint of `state` (initial right-hand sides).
+    pub fn in_state(&mut self, state: StateId, q: &[f64]) -> bool {
+        let p = &mut self.state_projectors[state.index()];
+        matches!(p.evaluate(self.model, &mut self.data, q), Ok((_, None)))
+    }
+
+    /// A collision-free check of one configuration on the pairs of `transition`.
+    pub fn configuration_collides_on(
+        &mut self,
+        transition: TransitionId,
+        q: &[f64],
+    ) -> Option<CollisionPair> {
+        let pairs = &self.pair_sets[self.transition_pairs[transition.index()]];
+        self.configuration_validator
+            .validate(self.model, &self.geometry, pairs, q)
+            .err()
+            .map(|c| {
+                let (a, b) = c.names(&self.geometry);
+                CollisionPair::new(a, b)
+            })
+    }
+
+    fn locked_projector(&mut self, state: StateId, locked: &[usize]) -> Option<&mut Projector> {
+        let pos = self
+            .locked_projectors
+            .iter()
+            .position(|(s, l, _)| *s == state && l == locked);
+        let pos = match pos {
+            Some(p) => p,
+            None => {
+                let mut set = self.state_sets[state.index()].clone();
+                let level = set.add_level(self.state_sets[state.index()].levels()[0].threshold);
+                let level = if set.levels()[0].constraints.is_empty() {
+                    level
+                } else {
+                    0
+                };
+                for (j, joint) in self.model.joints().iter().enumerate() {
+                    let r = joint.idx_q..joint.idx_q + joint.nq;
+                    if joint.nq == 0 || !r.clone().all(|k| locked.contains(&k)) {
+                        continue;
+                    }
+                    let name = format!("locked {}", joint.name);
+                    let f = crate::constraints::LockedJoint::new(
+                        &name,
+                        self.model,
+                        crate::model::JointId::new(j),
+                    )
+                    .ok()?;
+                    set.push(level, Constraint::parametric(std::sync::Arc::new(f)))
+                        .ok()?;
+                }
+                let p = Projector::with_settings(self.model, &set, self.projector_settings).ok()?;
+                self.locked_projectors.push((state, locked.to_vec(), p));
+                self.locked_projectors.len() - 1
+            }
+        };
+        Some(&mut self.locked_projectors[pos].2)
+    }
+}
+
+fn pair_key(artifact: &Artifact, graph: &ConstraintGraph, states: &[StateId]) -> PairKey {
+    let mut grasps = BTreeSet::new();
+    let mut placements = BTreeSet::new();
+    for &s in states {
+        let name = &graph.state(s).name;
+        let Some(def) = artifact.states.iter().find(|d| &d.name == name) else {
+            continue;
+        };
+        for (g, handle) in def.grasps.iter().enumerate() {
+            let (Some(handle), Some(gripper)) = (handle, artifact.grippers.get(g)) else {
+                continue;
+            };
+            if let Some(h) = artifact.handles.iter().find(|h| &h.name == handle) {
+                let _ = grasps.insert((gripper.link.clone(), h.object.clone()));
+            }
+        }
+        for c in &def.constraints {
+            let Some(cd) = artifact.constraints.iter().find(|d| &d.name == c) else {
+                continue;
+            };
+            if let ConstraintKind::Placement {
+                object,
+                environment_contacts,
+                ..
+            }
+            | ConstraintKind::Preplacement {
+                object,
+                environment_contacts,
+                ..
+            } = &cd.kind
+            {
+                for e in environment_contacts {
+                    if let Some(contact) = artifact.contacts.iter().find(|k| &k.name == e) {
+                        let _ = placements.insert((object.clone(), contact.owner.clone()));
+                    }
+                }
+            }
+        }
+    }
+    (
+        grasps.into_iter().collect(),
+        placements.into_iter().collect(),
+    )
+}
+
+impl ConfigurationSpace for SystemContext<'_> {
+    fn nq(&self) -> usize {
+        self.model.nq()
+    }
+
+    fn nv(&self) -> usize {
+        self.model.nv()
+    }
+
+    fn random_configuration(&self, rng: &mut ChaCha8Rng, out: &mut [f64]) {
+        // Bounds were checked in `new`.
+        if configuration::random_configuration(self.model, rng, out).is_err() {
+            out.copy_from_slice(&self.q_init);
+        }
+    }
+
+    fn distance(&self, q0: &[f64], q1: &[f64]) -> f64 {
+        configuration::distance(self.model, q0, q1)
+    }
+
+    fn interpolate(&self, q0: &[f64], q1: &[f64], t: f64, out: &mut [f64]) {
+        configuration::interpolate(self.model, q0, q1, t, out);
+    }
+
+    fn difference(&self, q0: &[f64], q1: &[f64], out: &mut [f64]) {
+        configuration::difference(self.model, q0, q1, out);
+    }
+
+    fn velocity_limits(&self) -> &[f64] {
+        &self.velocity
+    }
+}
+
+impl LeafProjector for SystemContext<'_> {
+    fn project_target(&mut self, transition: TransitionId, q_from: &[f64], q: &mut [f64]) -> bool {
+        let p = &mut self.target_projectors[transition.index()];
+        if p.set_rhs_from_configuration(self.model, &mut self.data, q_from)
+            .is_err()
+        {
+            return false;
+        }
+        matches!(p.project(self.model, &mut self.data, q), Ok(r) if r.success)
+    }
+
+    fn project_state(&mut self, state: StateId, locked: &[usize], q: &mut [f64]) -> bool {
+        let model = self.model;
+        let mut data = Data::new(model);
+        let Some(p) = self.locked_projector(state, locked) else {
+            return false;
+        };
+        if p.set_rhs_from_configuration(model, &mut data, q).is_err() {
+            return false;
+        }
+        matches!(p.project(model, &mut data, q), Ok(r) if r.success)
+    }
+
+    fn satisfies_state(&mut self, state: StateId, q: &[f64]) -> bool {
+        self.in_state(state, q)
+    }
+
+    fn on_leaf(&mut self, transition: TransitionId, q_from: &[f64], q: &[f64]) -> bool {
+        let p = self.leaf_projectors[transition.index()].projector_mut();
+        if p.set_rhs_from_configuration(self.model, &mut self.data, q_from)
+            .is_err()
+        {
+            return false;
+        }
+        matches!(p.evaluate(self.model, &mut self.data, q), Ok((_, None)))
+    }
+
+    fn project_path(
+        &mut self,
+        transition: TransitionId,
+        q_from: &[f64],
+        q0: &[f64],
+        q1: &[f64],
+        out: &mut Polyline,
+    ) -> bool {
+        out.clear();
+        let pp = &mut self.leaf_projectors[transition.index()];
+        if pp
+            .projector_mut()
+            .set_rhs_from_configuration(self.model, &mut self.data, q_from)
+            .is_err()
+        {
+            return false;
+        }
+        let Ok(path) = pp.project(self.model, &mut self.data, q0, q1) else {
+            return false;
+        };
+        for w in &path.waypoints {
+            out.push(w.as_slice());
+        }
+        path.is_complete()
+    }
+
+    fn leaf_residual(&mut self, transition: TransitionId, q_from: &[f64], q: &[f64]) -> f64 {
+        let p = self.leaf_projectors[transition.index()].projector_mut();
+        if p.set_rhs_from_configuration(self.model, &mut self.data, q_from)
+            .is_err()
+        {
+            return f64::INFINITY;
+        }
+        match p.evaluate(self.model, &mut self.data, q) {
+            Ok((phi, _)) => phi.sqrt(),
+            Err(_) => f64::INFINITY,
+        }
+    }
+}
+
+impl SegmentValidator for SystemContext<'_> {
+    fn validate_segment(
+        &mut self,
+        transition: TransitionId,
+        q0: &[f64],
+        q1: &[f64],
+    ) -> SegmentValidity {
+        let k = self.transition_pairs[transition.index()];
+        let v = self.validators[k].validate_segment(
+            self.model,
+            &self.geometry,
+            &self.pair_sets[k],
+            q0,
+            q1,
+        );
+        match v.failure {
+            None => SegmentValidity::Valid,
+            Some(f) => SegmentValidity::Invalid {
+                valid_until: v.valid_until,
+                pair: f.collision.map(|c| {
+                    let (a, b) = c.names(&self.geometry);
+                    CollisionPair::new(a, b)
+                }),
+            },
+        }
+    }
+
+    fn validate_configuration(
+        &mut self,
+        state: StateId,
+        q: &[f64],
+    ) -> Result<(), Option<CollisionPair>> {
+        let pairs = &self.pair_sets[self.state_pairs[state.index()]];
+        self.configuration_validator
+            .validate(self.model, &self.geometry, pairs, q)
+            .map_err(|c| {
+                let (a, b) = c.names(&self.geometry);
+                Some(CollisionPair::new(a, b))
+            })
+    }
+}
