@@ -75,4 +75,49 @@ pub enum ControlError {
         /// The time step (s).
         dt_s: f64,
     },
+    /// A frame named by a controller definition is not in the model.
+    #[error("unknown frame `{name}`")]
+    UnknownFrame {
+        /// The name looked up.
+        name: String,
+    },
+    /// A joint named by a controller definition is not in the model.
+    #[error("unknown joint `{name}`")]
+    UnknownJoint {
+        /// The name looked up.
+        name: String,
+    },
+    /// A robot (body) named by a controller definition is not in the model.
+    #[error("unknown robot `{name}`")]
+    UnknownBody {
+        /// The name looked up.
+        name: String,
+    },
+    /// A contact surface named by a controller definition is not in the artifact.
+    #[error("unknown contact surface `{name}`")]
+    UnknownContact {
+        /// The name looked up.
+        name: String,
+    },
+    /// A task's gain is negative or not finite.
+    #[error("task `{task}`: gain {gain_per_s} 1/s is not a finite non-negative number")]
+    InvalidGain {
+        /// Task name.
+        task: String,
+        /// The gain (1/s).
+        gain_per_s: f64,
+    },
+    /// A controller with no task at all.
+    #[error("controller `{controller}` has no task")]
+    EmptyStack {
+        /// Controller name.
+        controller: String,
+    },
+    /// The support polygon of a centre-of-mass task cannot be formed (fewer than 3
+    /// non-collinear points).
+    #[error("task `{task}`: the feet do not make a support polygon")]
+    DegenerateSupport {
+        /// Task name.
+        task: String,
+    },
 }

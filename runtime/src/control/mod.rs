@@ -11,18 +11,26 @@
 //! construction.
 
 mod clamping;
+mod controller;
+mod controller_build;
 mod decomposition;
 mod dense;
 mod error;
 mod hierarchical;
+mod joint_limits;
 mod projector;
 mod settings;
 mod stack_problem;
 mod tasks;
 
 pub use clamping::SolveReport;
+pub use controller::{
+    Controller, ControllerSettings, ControllerStatus, ReferenceSource, References, StackTask,
+    StepReport,
+};
 pub use error::ControlError;
 pub use hierarchical::HierarchicalSolver;
+pub use joint_limits::set_joint_limit_bounds;
 pub use projector::ProjectorSolver;
 pub use settings::SolverSettings;
 pub use stack_problem::{StackProblem, TaskLevel, VelocityBounds};

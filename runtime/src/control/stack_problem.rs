@@ -97,8 +97,8 @@ impl VelocityBounds {
         self.upper[index] = hi;
     }
 
-    /// Checks lengths and that every interval is a non-empty interval of numbers.
-    pub fn validate(&self, nv: usize) -> Result<(), ControlError> {
+    /// Checks that both vectors have length `nv`.
+    pub fn validate_len(&self, nv: usize) -> Result<(), ControlError> {
         for (what, v) in [("lower bound", &self.lower), ("upper bound", &self.upper)] {
             if v.len() != nv {
                 return Err(ControlError::VectorSize {
@@ -108,6 +108,12 @@ impl VelocityBounds {
                 });
             }
         }
+        Ok(())
+    }
+
+    /// Checks lengths and that every interval is a non-empty interval of numbers.
+    pub fn validate(&self, nv: usize) -> Result<(), ControlError> {
+        self.validate_len(nv)?;
         for index in 0..nv {
             let (lo, hi) = (self.lower[index], self.upper[index]);
             if lo.is_nan() || hi.is_nan() || lo > hi {

@@ -59,6 +59,11 @@ impl TranslationAlongAxisTask {
         self.reference_velocity = rate;
     }
 
+    /// The frame's origin `p_F` (world, m) at the kinematics in `data`.
+    pub fn frame_position(&self, model: &Model, data: &mut Data) -> Vector3<f64> {
+        crate::model::frame_placement(model, data, self.frame).translation
+    }
+
     /// The displacement `n · (p_F − p_0)` at the kinematics in `data`.
     pub fn displacement(&self, model: &Model, data: &mut Data) -> f64 {
         let x = crate::model::frame_placement(model, data, self.frame);
