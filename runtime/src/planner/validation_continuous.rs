@@ -25,6 +25,10 @@ use crate::model::{forward_kinematics, Data, Model};
 use super::validation_bounds::joint_speeds;
 use super::{JointSpeed, MotionBounds, ValidationError};
 
+/// Relative accuracy of the narrow-phase distances (parry's GJK stops within about 1e-7
+/// of the distance): clearances are shrunk by this fraction before computing intervals.
+const DISTANCE_RELATIVE_ACCURACY: f64 = 1e-6;
+
 /// A path `t ↦ q(t)` on `[0, 1]` with a bound on its velocity.
 pub trait ConfigurationPath {
     /// Writes `q(t)` (length nq) into `out`, for `t ∈ [0, 1]`.
@@ -244,8 +248,9 @@ impl ContinuousValidator {
                     self.next[k] = f64::INFINITY;
                     continue;
                 }
-                let clearance =
-                    pair_signed_distance(geometry, &self.geometry_data, pair) - pair.margin_m;
+                let signed = pair_signed_distance(geometry, &self.geometry_data, pair);
+                // GJK stops within a relative accuracy; never trust more than the lower end.
+                let clearance = signed - signed.abs() * DISTANCE_RELATIVE_ACCURACY - pair.margin_m;
                 if clearance < 0.0 || pair_collides(geometry, &self.geometry_data, pair) {
                     return failed(
                         t,
