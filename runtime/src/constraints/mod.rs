@@ -13,7 +13,7 @@
 //! - [`ComBetweenFeet`] and [`WorldPoses`]: static balance (centre of mass over the middle
 //!   of the feet, feet at their poses).
 //!
-//! `from_definition` builds them from the artifact's constraint definitions.
+//! [`from_definition`] builds them from the artifact's constraint definitions.
 
 mod attached_frame;
 mod com_between_feet;
@@ -22,6 +22,7 @@ mod constraint_set;
 mod contact_pair;
 mod contact_polygon;
 mod error;
+mod from_definition;
 mod function;
 mod kinematics;
 mod locked_joint;
@@ -37,6 +38,7 @@ pub use constraint_set::{ConstraintSet, PriorityLevel, DEFAULT_ERROR_THRESHOLD};
 pub use contact_pair::{ContactPairs, SelectedPair};
 pub use contact_polygon::ContactPolygon;
 pub use error::ConstraintError;
+pub use from_definition::{from_definition, set_from_definitions};
 pub use function::{DifferentiableFunction, Requirements, Workspace};
 pub use kinematics::update_kinematics;
 pub use locked_joint::LockedJoint;

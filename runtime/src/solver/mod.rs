@@ -8,6 +8,7 @@
 mod configuration_ops;
 mod error;
 mod hierarchical_least_squares;
+mod joint_bounds;
 mod path_projector;
 mod projector;
 mod report;

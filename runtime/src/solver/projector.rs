@@ -11,9 +11,11 @@
 //! decreases φ at all, else the projection fails with [`FailureReason::NoDescent`]).
 //!
 //! Joint limits: after each step q is clamped to the model's bounds (scalar joints,
-//! free-flyer and planar translations). A scalar coordinate on a bound whose step would push
-//! it further out is frozen (its Jacobian column removed) and the step is solved again, so
-//! the solver slides along the bound instead of stalling on it.
+//! free-flyer and planar translations). A bounded coordinate on its bound that the step would
+//! push further out is held there by a row of a top priority level (its derivative along
+//! `q ⊕ v`, so a free-flyer's world translation is held, not a body velocity coordinate),
+//! and the step is solved again: the solver slides along the bound instead of stalling on
+//! it.
 //!
 //! The step is computed for the levels down to the first unsatisfied one only; the levels
 //! below wait until it is solved (they would otherwise pull the iterate off it).
@@ -29,7 +31,8 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::configuration_ops::{integrate, saturate};
+use super::configuration_ops::integrate;
+use super::joint_bounds::JointBounds;
 use super::{
     FailureReason, HierarchicalLeastSquares, ProjectionReport, ProjectorSettings, SolverError,
 };
@@ -46,14 +49,16 @@ pub struct Projector {
     /// Stacked error and Jacobian.
     error: DVector<f64>,
     jacobian: DMatrix<f64>,
-    target: DVector<f64>,
     step: DVector<f64>,
     trial: DVector<f64>,
     best: DVector<f64>,
     trial_error: DVector<f64>,
-    at_lower: Vec<bool>,
-    at_upper: Vec<bool>,
-    frozen: Vec<bool>,
+    bounds: JointBounds,
+    /// Bound rows on top of the constraint rows, for the hierarchical solve.
+    stacked: DMatrix<f64>,
+    stacked_target: DVector<f64>,
+    row: Vec<f64>,
+    no_frozen: Vec<bool>,
     /// Rows of every level, and whether it counts for success.
     level_rows: Vec<(usize, usize, f64, bool)>,
     /// Rows of every constraint.
@@ -91,6 +96,9 @@ impl Projector {
             level_rows.push((start, start + size, level.threshold, !level.optional));
             start += size;
         }
+        let bounds = JointBounds::new(model);
+        let mut hls_sizes = vec![bounds.len()];
+        hls_sizes.extend_from_slice(&sizes);
         let constraint_rows = set
             .constraint_rows()
             .into_iter()
@@ -99,18 +107,19 @@ impl Projector {
         Ok(Projector {
             set: set.clone(),
             settings,
-            hls: HierarchicalLeastSquares::new(nv, &sizes),
+            hls: HierarchicalLeastSquares::new(nv, &hls_sizes),
             workspace: Workspace::new(nv),
             error: DVector::zeros(m),
             jacobian: DMatrix::zeros(m, nv),
-            target: DVector::zeros(m),
             step: DVector::zeros(nv),
             trial: DVector::zeros(nq),
             best: DVector::zeros(nq),
             trial_error: DVector::zeros(m),
-            at_lower: vec![false; nv],
-            at_upper: vec![false; nv],
-            frozen: vec![false; nv],
+            stacked: DMatrix::zeros(bounds.len() + m, nv),
+            stacked_target: DVector::zeros(bounds.len() + m),
+            row: vec![0.0; nv],
+            no_frozen: vec![false; nv],
+            bounds,
             residuals: vec![0.0; constraint_rows.len()],
             level_rows,
             constraint_rows,
@@ -221,10 +230,9 @@ impl Projector {
         self.check_q(q)?;
         let nv = model.nv();
         if self.settings.saturate {
-            saturate(model, q, &mut self.at_lower, &mut self.at_upper);
+            self.bounds.saturate(model, q);
         } else {
-            self.at_lower.fill(false);
-            self.at_upper.fill(false);
+            self.bounds.clear();
         }
         let mut iterations = 0;
         let mut best: Option<(usize, f64)> = None;
@@ -264,7 +272,7 @@ impl Projector {
                 return Ok(self.fail(model, data, q, iterations, r, best));
             }
             iterations += 1;
-            self.compute_step(nv, worst);
+            self.compute_step(q, nv, worst);
             // Backtracking line search.
             let mut alpha = 1.0;
             let mut accepted = false;
@@ -313,39 +321,58 @@ impl Projector {
     }
 
     /// The Newton direction into `self.step` for the levels down to `worst` (the rows of
-    /// the levels below are removed), with frozen saturated coordinates.
-    fn compute_step(&mut self, nv: usize, worst: Option<usize>) {
-        for (t, e) in self.target.iter_mut().zip(self.error.iter()) {
+    /// the levels below are removed). Bounded coordinates on a bound that the step would
+    /// push further out are then held by rows of a top priority level, and the step solved
+    /// again.
+    fn compute_step(&mut self, q: &[f64], nv: usize, worst: Option<usize>) {
+        let nb = self.bounds.len();
+        let m = self.error.len();
+        self.stacked.view_mut((0, 0), (nb, nv)).fill(0.0);
+        self.stacked
+            .view_mut((nb, 0), (m, nv))
+            .copy_from(&self.jacobian);
+        self.stacked_target.as_mut_slice()[..nb].fill(0.0);
+        for (t, e) in self.stacked_target.as_mut_slice()[nb..]
+            .iter_mut()
+            .zip(self.error.iter())
+        {
             *t = -e;
         }
         if let Some(&(first_unused, _, _, _)) = worst.and_then(|w| self.level_rows.get(w + 1)) {
-            let m = self.target.len();
-            self.target.as_mut_slice()[first_unused..].fill(0.0);
-            self.jacobian
-                .view_mut((first_unused, 0), (m - first_unused, nv))
+            let first = nb + first_unused;
+            self.stacked_target.as_mut_slice()[first..].fill(0.0);
+            self.stacked
+                .view_mut((first, 0), (nb + m - first, nv))
                 .fill(0.0);
         }
-        self.frozen.fill(false);
         self.hls.solve(
-            &self.jacobian,
-            self.target.as_slice(),
-            &self.frozen,
+            &self.stacked,
+            self.stacked_target.as_slice(),
+            &self.no_frozen,
             &self.settings.rank,
             self.step.as_mut_slice(),
         );
-        let mut refreeze = false;
-        for k in 0..nv {
-            if (self.at_lower[k] && self.step[k] < 0.0) || (self.at_upper[k] && self.step[k] > 0.0)
-            {
-                self.frozen[k] = true;
-                refreeze = true;
+        let mut held = false;
+        for i in 0..nb {
+            self.bounds.row(i, q, &mut self.row);
+            let rate: f64 = self
+                .row
+                .iter()
+                .zip(self.step.iter())
+                .map(|(a, b)| a * b)
+                .sum();
+            if self.bounds.pushes_out(i, rate) {
+                for k in 0..nv {
+                    self.stacked[(i, k)] = self.row[k];
+                }
+                held = true;
             }
         }
-        if refreeze {
+        if held {
             self.hls.solve(
-                &self.jacobian,
-                self.target.as_slice(),
-                &self.frozen,
+                &self.stacked,
+                self.stacked_target.as_slice(),
+                &self.no_frozen,
                 &self.settings.rank,
                 self.step.as_mut_slice(),
             );
@@ -362,12 +389,7 @@ impl Projector {
         integrate(model, q, self.step.as_slice(), self.trial.as_mut_slice());
         self.step /= alpha;
         if self.settings.saturate {
-            saturate(
-                model,
-                self.trial.as_mut_slice(),
-                &mut self.at_lower,
-                &mut self.at_upper,
-            );
+            self.bounds.saturate(model, self.trial.as_mut_slice());
         }
         self.set.evaluate(
             model,
