@@ -10,7 +10,7 @@
 use agimus_runtime::math::Pose;
 use agimus_runtime::model::SystemDescription;
 
-/// The validated task. Only [`crate::spec::validate`] builds one (see [`Validated`]).
+/// The validated task. Only [`crate::spec::load`] builds one (see [`Validated`]).
 #[derive(Clone, Debug, PartialEq)]
 pub struct TaskIr {
     /// Task name (from the file, or its stem).

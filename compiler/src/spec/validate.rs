@@ -468,6 +468,7 @@ fn contact_frame(points: &[[f64; 3]]) -> Pose {
 
 /// Validates a deserialized task file; `root` is its YAML tree (for spans), `source` its
 /// text. Returns the IR when no error was found, and all diagnostics (errors and warnings).
+#[allow(clippy::needless_range_loop)] // bodies[b] is re-borrowed mutably in the loop
 pub fn validate(
     file: &TaskFile,
     source: &SourceFile,
@@ -963,7 +964,10 @@ fn load_body<'t>(
         .pose(base_pose, &path.key("base_pose"))
         .unwrap_or_default();
     if let Some(tb) = translation_bounds {
-        if tb.iter().any(|[lo, hi]| !(lo <= hi)) {
+        if tb
+            .iter()
+            .any(|[lo, hi]| lo.is_nan() || hi.is_nan() || lo > hi)
+        {
             c.report(
                 Diagnostic::error(
                     Code::InvalidValue,
@@ -1595,7 +1599,7 @@ fn configuration(
                 continue;
             }
             if let Some((lo, hi)) = joint.limits {
-                if !(*value >= lo - 1e-9 && *value <= hi + 1e-9) {
+                if value.is_nan() || *value < lo - 1e-9 || *value > hi + 1e-9 {
                     c.report(
                         Diagnostic::error(Code::OutOfLimits, format!("value {value} of joint `{qname}` is outside its limits [{lo}, {hi}]"))
                             .with_label("out of limits")

@@ -7,6 +7,9 @@
 //! that the deserializer can apply the YAML 1.2 core schema (`true`, `1`, `1.5e3`, `null`)
 //! only to plain scalars.
 
+// The error path is cold (parsing stops at the first syntax error): no need to box it.
+#![allow(clippy::result_large_err)]
+
 use yaml_rust2::parser::{Event, Parser};
 use yaml_rust2::scanner::{Marker, TScalarStyle};
 
