@@ -1,0 +1,79 @@
+//! No allocation per check after set-up: configuration validation (forward kinematics,
+//! placements, broad and narrow phase, distances) and certified segment validation, counted
+//! by a global allocator wrapper.
+
+#[path = "geometry_common.rs"]
+mod common;
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+use agimus_runtime::model::RootJoint;
+use agimus_runtime::planner::{ConfigurationValidator, ContinuousOptions, ContinuousValidator};
+use common::*;
+
+struct Counting;
+
+static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
+
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+#[test]
+fn checks_do_not_allocate_after_set_up() {
+    let m = model(vec![
+        body("arm", &planar_arm_urdf(), RootJoint::Fixed, [0.0; 3]),
+        body(
+            "obstacle",
+            &box_urdf("obstacle", [0.1, 0.1, 0.6]),
+            RootJoint::Fixed,
+            [0.6, 0.3, 0.1],
+        ),
+        body(
+            "cube",
+            &box_urdf("cube", [0.08, 0.08, 0.08]),
+            RootJoint::Freeflyer,
+            [0.0; 3],
+        ),
+    ]);
+    let (g, _, pairs) = geometry(&m);
+    let mut checker = ConfigurationValidator::new(&m, &g);
+    let mut validator =
+        ContinuousValidator::new(&m, &g, &pairs, ContinuousOptions::default()).unwrap();
+    let mut distances = Vec::new();
+    let mut collisions = Vec::new();
+    let q0 = [0.3, -0.4, 0.5, -0.6, 0.1, 0.0, 0.0, 0.0, 1.0];
+    let (s, c) = 0.4f64.sin_cos();
+    let q1 = [2.0, 1.0, -0.5, 0.6, 0.15, 0.0, s, 0.0, c];
+    // Warm-up: output vectors grow once.
+    checker.distances(&m, &g, &pairs, &q0, &mut distances);
+    let _ = checker.colliding_pairs(&m, &g, &pairs, &q1, &mut collisions);
+    let before = ALLOCATIONS.load(Ordering::Relaxed);
+    let mut outcomes = 0;
+    for k in 0..50 {
+        let t = k as f64 / 50.0;
+        outcomes += usize::from(checker.validate(&m, &g, &pairs, &q0).is_ok());
+        checker.distances(&m, &g, &pairs, &q1, &mut distances);
+        let _ = checker.colliding_pairs(&m, &g, &pairs, &q1, &mut collisions);
+        let result = validator.validate_segment(&m, &g, &pairs, &q0, &q1);
+        outcomes += usize::from(result.valid_until >= t);
+    }
+    let after = ALLOCATIONS.load(Ordering::Relaxed);
+    assert!(outcomes > 0);
+    assert_eq!(
+        after - before,
+        0,
+        "{} allocations in 50 rounds",
+        after - before
+    );
+}
