@@ -474,3 +474,35 @@ fn fixed_body_frames_are_placed_at_the_base_pose() {
             .approx_eq(&top.placement, 0.0)
     );
 }
+
+#[test]
+fn example_models_build_with_their_srdfs() {
+    let examples = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../examples");
+    let Ok(entries) = std::fs::read_dir(&examples) else {
+        return;
+    };
+    let mut built = 0;
+    for entry in entries.flatten() {
+        let models = entry.path().join("models");
+        let Ok(files) = std::fs::read_dir(&models) else {
+            continue;
+        };
+        for f in files.flatten() {
+            let path = f.path();
+            if path.extension().is_none_or(|e| e != "urdf") {
+                continue;
+            }
+            let mut b = body("b", UrdfSource::File(path.clone()));
+            b.root_joint = RootJoint::Freeflyer;
+            let srdf = path.with_extension("srdf");
+            if srdf.exists() {
+                b.srdf = Some(read(&srdf));
+            }
+            let m = Model::build(&system(vec![b]), &PackageResolver::new())
+                .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            assert!(m.nq() >= 7);
+            built += 1;
+        }
+    }
+    assert!(built > 0);
+}
