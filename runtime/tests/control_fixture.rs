@@ -184,3 +184,97 @@ pub fn finite_difference_jacobian(
 pub fn se3(xyz: [f64; 3], rpy: [f64; 3]) -> Se3 {
     Se3::from_rpy(rpy[0], rpy[1], rpy[2], Vector3::from(xyz))
 }
+
+use agimus_runtime::artifact::EndCondition;
+use agimus_runtime::control::{
+    CenterOfMassTask, Controller, ControllerSettings, PostureTask, ReferenceSource,
+    RelativePoseTask, StackTask,
+};
+
+/// A stack task with a persistent end condition.
+pub fn stack_task(name: &str, task: Task, gain: f64, reference: ReferenceSource) -> StackTask {
+    StackTask {
+        name: name.to_owned(),
+        task,
+        gain_per_s: gain,
+        end: EndCondition::Persistent,
+        reference,
+    }
+}
+
+/// The SoT_6 stack of the Agimus paper on Talos: balance (CoM x y + both feet, 14 rows) ≻
+/// right hand relative to the left hand (6) ≻ left gripper (1) ≻ posture (32); nv 38.
+pub fn talos_sot6(model: &Model, settings: ControllerSettings) -> Controller {
+    let nv = model.nv();
+    let lf = model.frame_id("talos/left_sole_link").unwrap();
+    let rf = model.frame_id("talos/right_sole_link").unwrap();
+    let lh = model.frame_id("talos/left_gripper").unwrap();
+    let rh = model.frame_id("talos/right_gripper").unwrap();
+    let com = CenterOfMassTask::new(model.body_id("talos"), [true, true, false], nv);
+    let balance = vec![
+        stack_task(
+            "com",
+            Task::CenterOfMass(com),
+            10.0,
+            ReferenceSource::SegmentStart,
+        ),
+        stack_task(
+            "left foot",
+            Task::RelativePose(RelativePoseTask::new(lf, None, [true; 6], nv)),
+            10.0,
+            ReferenceSource::SegmentStart,
+        ),
+        stack_task(
+            "right foot",
+            Task::RelativePose(RelativePoseTask::new(rf, None, [true; 6], nv)),
+            10.0,
+            ReferenceSource::SegmentStart,
+        ),
+    ];
+    let grasp = vec![stack_task(
+        "right hand / left hand",
+        Task::RelativePose(RelativePoseTask::new(rh, Some(lh), [true; 6], nv)),
+        5.0,
+        ReferenceSource::PlannedPath,
+    )];
+    let gripper = vec![stack_task(
+        "left gripper",
+        Task::Posture(PostureTask::new(
+            model,
+            &joints(model, "talos", &["gripper_left_joint"]),
+        )),
+        5.0,
+        ReferenceSource::PlannedPath,
+    )];
+    let posture = vec![stack_task(
+        "posture",
+        Task::Posture(PostureTask::new(model, &actuated_joints(model, "talos"))),
+        2.0,
+        ReferenceSource::PlannedPath,
+    )];
+    Controller::new(
+        "SoT_6",
+        vec![balance, grasp, gripper, posture],
+        vec![],
+        vec![vec![lf, rf]],
+        vec![],
+        model,
+        settings,
+    )
+    .expect("SoT_6 builds")
+}
+
+/// `q` with every scalar joint clamped to its limits shrunk by `margin` (rad or m).
+pub fn inside_limits(model: &Model, q: &[f64], margin: f64) -> Vec<f64> {
+    let mut out = q.to_vec();
+    for j in model.joints() {
+        if j.nq == 1 && j.nv == 1 {
+            let lo = model.lower_limits()[j.idx_q];
+            let hi = model.upper_limits()[j.idx_q];
+            if lo.is_finite() && hi.is_finite() && hi - lo > 2.0 * margin {
+                out[j.idx_q] = out[j.idx_q].clamp(lo + margin, hi - margin);
+            }
+        }
+    }
+    out
+}
