@@ -2,11 +2,18 @@
 //! (its own test binary, so no other test shares the allocator). Only allocations made by the
 //! measuring thread are counted.
 
+#[path = "control_fixture.rs"]
+mod fixture;
+
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use agimus_runtime::control::{HierarchicalSolver, ProjectorSolver, SolverSettings, StackProblem};
+use agimus_runtime::control::{
+    ControllerSettings, HierarchicalSolver, ProjectorSolver, References, SolverSettings,
+    StackProblem,
+};
+use agimus_runtime::model::Data;
 use nalgebra::DVector;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -96,5 +103,52 @@ fn solver_ticks_do_not_allocate() {
             let _ = projector.solve(&problem, &mut qdot).unwrap();
         });
         assert_eq!(n, 0, "tick {tick} allocated {n} times");
+    }
+}
+
+#[test]
+fn controller_ticks_do_not_allocate() {
+    // The Talos SoT_6 stack on the real model: kinematics, Jacobians, centre of mass,
+    // references from a moving planned path, joint-limit bounds, solver, blending.
+    let model = fixture::talos();
+    let q0 = fixture::talos_half_sitting(&model);
+    let nv = model.nv();
+    let mut controller = fixture::talos_sot6(&model, ControllerSettings::default());
+    let mut data = Data::new(&model);
+    let mut q = q0.clone();
+    let mut q_ref = q0.clone();
+    let mut v_ref = vec![0.0; nv];
+    let mut qdot = DVector::zeros(nv);
+    let dt = 1e-3;
+    let mut step = |k: usize, q: &mut Vec<f64>, q_ref: &mut Vec<f64>, v_ref: &mut Vec<f64>| {
+        let t = k as f64 * dt;
+        // A moving reference: every actuated joint swings slowly.
+        for (i, v) in v_ref.iter_mut().enumerate().skip(6) {
+            *v = 0.05 * (t + i as f64).sin();
+        }
+        let refs = References {
+            configuration: q_ref,
+            velocity: v_ref,
+            path_finished: false,
+            contact_forces_n: &[],
+        };
+        let _ = controller
+            .step(&model, &mut data, q, t, &refs, dt, &mut qdot)
+            .unwrap();
+        for i in 0..nv {
+            // q ← q + q̇ dt on the scalar joints (indices past the free-flyer's 7 coordinates),
+            // in place, without the allocating fixture helper.
+            if i >= 6 {
+                q[i + 1] += qdot[i] * dt;
+                q_ref[i + 1] += v_ref[i] * dt;
+            }
+        }
+    };
+    for k in 0..5 {
+        step(k, &mut q, &mut q_ref, &mut v_ref);
+    }
+    for k in 5..105 {
+        let n = count(|| step(k, &mut q, &mut q_ref, &mut v_ref));
+        assert_eq!(n, 0, "tick {k} allocated {n} times");
     }
 }
