@@ -76,7 +76,7 @@ fn grasp_carry_release_settle() {
     assert_eq!(w.held_handle(0), Some(0));
     assert!((w.gripper_closure(0) - 0.6).abs() < 1e-12);
     assert!(
-        (w.q()[7] - 0.6 * 0.04).abs() < 1e-12,
+        (w.q()[7] - 0.4 * 0.04).abs() < 1e-12,
         "finger follows the closure"
     );
     assert!(w.gripper_force(0) > 10.0);

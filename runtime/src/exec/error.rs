@@ -71,6 +71,20 @@ pub enum ExecError {
         /// Why (which object is neither held nor resting).
         reason: String,
     },
+    /// The artifact's graph does not resolve.
+    #[error("the artifact's constraint graph is invalid: {source}")]
+    Graph {
+        /// The cause.
+        #[source]
+        source: crate::graph::GraphError,
+    },
+    /// The artifact's problem (initial configuration) is invalid.
+    #[error("the artifact's problem is invalid: {source}")]
+    Problem {
+        /// The cause.
+        #[source]
+        source: crate::planner::PlanFailure,
+    },
     /// An output file could not be written.
     #[error("cannot write `{path}`: {source}")]
     Io {

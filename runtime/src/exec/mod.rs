@@ -27,6 +27,7 @@ mod scene;
 mod sim_world;
 mod state_table;
 mod supervisor;
+pub mod system;
 mod tracking_controller;
 
 pub use config_layout::{ConfigLayout, JointSlot};

@@ -21,7 +21,8 @@ pub struct FrameRef {
 }
 
 impl FrameRef {
-    /// Resolves `name` directly, or `<owner>/<link>` followed by `placement`.
+    /// Resolves `name` directly, or the link (`link` as given, else `<owner>/<link>`)
+    /// followed by `placement`.
     pub fn resolve(
         kin: &dyn KinematicsPort,
         name: &str,
@@ -36,7 +37,11 @@ impl FrameRef {
             });
         }
         let link_name = format!("{owner}/{link}");
-        match kin.frame_index(&link_name) {
+        // The link may be given qualified (`<owner>/<link>`) or local.
+        let found = kin
+            .frame_index(link)
+            .or_else(|| kin.frame_index(&link_name));
+        match found {
             Some(frame) => Ok(FrameRef {
                 frame,
                 offset: *placement,

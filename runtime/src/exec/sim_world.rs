@@ -10,7 +10,8 @@
 //!
 //! A gripper's closure is a number in [0, 1] (0 open, 1 closed) moved by a
 //! [`GripperCommand`]; finger joints, when the gripper has some, follow it linearly from
-//! their lower (open) to their upper (closed) limit. Closing on a handle stops the fingers
+//! their upper (open) to their lower (closed) limit (the runtime's convention: closing moves
+//! fingers toward the lower limit). Closing on a handle stops the fingers
 //! at `contact_closure`; further closing squeezes, and the grip force grows with the squeeze
 //! up to `max_force_n`.
 //!
@@ -595,7 +596,7 @@ impl SimWorld {
     fn write_fingers(&mut self) {
         for (g, sim) in self.scene.grippers.iter().zip(&self.grippers) {
             for f in &g.fingers {
-                self.q[f.idx_q] = f.lower + sim.closure * (f.upper - f.lower);
+                self.q[f.idx_q] = f.upper + sim.closure * (f.lower - f.upper);
             }
         }
     }

@@ -318,11 +318,17 @@ pub fn graph_svg(states: &[(String, bool)], visited: &[String], width: f64, heig
         } else {
             0.0
         };
+        let ty = if anchor != "middle" {
+            y + 4.0
+        } else if y < cy {
+            y - 16.0
+        } else {
+            y + 22.0
+        };
         let _ = write!(
             o,
-            r##"<circle cx="{x:.1}" cy="{y:.1}" r="{rad}" fill="{fill}" stroke="#333"><title>{}</title></circle><text x="{tx:.1}" y="{:.1}" text-anchor="{anchor}">{}</text>"##,
+            r##"<circle cx="{x:.1}" cy="{y:.1}" r="{rad}" fill="{fill}" stroke="#333"><title>{}</title></circle><text x="{tx:.1}" y="{ty:.1}" text-anchor="{anchor}">{}</text>"##,
             xml_escape(name),
-            y + 4.0,
             xml_escape(&truncate(name, 40))
         );
     }

@@ -1,0 +1,14 @@
+//! Adapters wiring the execution layer to the real stack: the model's kinematics, the
+//! planner over the artifact, calibration of the artifact's grippers, and [`run_artifact`].
+//!
+//! Conventions: those of the layers adapted (SI units, quaternions x y z w, `X_WF`).
+
+mod calibration;
+mod model_kinematics;
+mod run_artifact;
+mod system_planner;
+
+pub use calibration::apply_gripper_correction;
+pub use model_kinematics::ModelKinematics;
+pub use run_artifact::{recorder_options, run_artifact, RunOptions};
+pub use system_planner::SystemPlanner;

@@ -1,0 +1,209 @@
+//! [`run_artifact`]: one supervised run of a compiled artifact's problem in the simulated
+//! world — what `agimus run ARTIFACT -o DIR --seed N --inject ...` executes.
+//!
+//! Wiring: the true world runs on the model (plus the calibration fault); the estimator,
+//! projector, planner and controller believe the model (and the corrections the supervisor
+//! applies). Projection of the estimate is closed-form ([`GeometricProjector`]: full grasps
+//! and placements); planning is `crate::planner` over the artifact; segments are executed by
+//! [`TrackingController`] (posture tracking of the planned path with the artifact's end
+//! conditions and gripper actions). The start can be perturbed: every object resting on a
+//! support is moved by a seeded random offset in the support plane (up to
+//! `start_offset_m`) and yaw (up to `start_yaw_rad`), then settled.
+//!
+//! Conventions: SI units; `seed` seeds every random process of the run (sensors, faults,
+//! start perturbation, planner seed).
+
+use std::sync::Arc;
+
+use nalgebra::Vector3;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+use super::super::output::RecorderOptions;
+use super::super::{
+    set_free_flyer_pose, Estimator, EstimatorSettings, ExecError, ExecObserver, FaultSet,
+    GeometricProjector, GoalPoses, MarkerSensor, RunReport, Scene, SensorSettings, SimWorld,
+    StateTable, Supervisor, SupervisorSettings, TrackingController, TrackingSettings,
+    WorldSettings,
+};
+use super::{ModelKinematics, SystemPlanner};
+use crate::artifact::Artifact;
+use crate::graph::ConstraintGraph;
+use crate::math::{JointSpace, Se3};
+use crate::model::Model;
+use crate::planner::{initial_configuration, PlannerSettings};
+
+/// Options of a run.
+#[derive(Clone, Debug)]
+pub struct RunOptions {
+    /// Seed of every random process.
+    pub seed: u64,
+    /// Injected faults.
+    pub faults: FaultSet,
+    /// Planner settings.
+    pub planner: PlannerSettings,
+    /// Supervisor tolerances and budget.
+    pub supervisor: SupervisorSettings,
+    /// Simulation settings.
+    pub world: WorldSettings,
+    /// Sensor noise (defaults overridden by the `noise:`/`bias:` faults when `None`).
+    pub sensors: Option<SensorSettings>,
+    /// Tracking controller settings.
+    pub tracking: TrackingSettings,
+    /// Largest start offset of resting objects in their support plane (m).
+    pub start_offset_m: f64,
+    /// Largest start yaw of resting objects about the support normal (rad).
+    pub start_yaw_rad: f64,
+}
+
+impl Default for RunOptions {
+    fn default() -> Self {
+        RunOptions {
+            seed: 0,
+            faults: FaultSet::default(),
+            planner: PlannerSettings::default(),
+            supervisor: SupervisorSettings::default(),
+            world: WorldSettings::default(),
+            sensors: None,
+            tracking: TrackingSettings::default(),
+            start_offset_m: 0.0,
+            start_yaw_rad: 0.0,
+        }
+    }
+}
+
+/// Runs the artifact's problem on `model` (built from `artifact.system`).
+pub fn run_artifact(
+    artifact: &Artifact,
+    model: Arc<Model>,
+    options: &RunOptions,
+    observer: &mut dyn ExecObserver,
+) -> Result<RunReport, ExecError> {
+    let graph =
+        ConstraintGraph::from_artifact(artifact).map_err(|source| ExecError::Graph { source })?;
+    let mut q0 =
+        initial_configuration(&model, artifact).map_err(|source| ExecError::Problem { source })?;
+    let mut kin = ModelKinematics::new(model.clone());
+    let scene = Scene::from_artifact(artifact, &mut kin, &q0)?;
+    perturb_start(&scene, &mut kin, &mut q0, options);
+    let states = StateTable::from_artifact(artifact, &scene)?;
+    let mut world = SimWorld::new(
+        Box::new(kin.clone()),
+        scene.clone(),
+        &q0,
+        options.world,
+        options.faults.clone(),
+        options.seed,
+    )?;
+    let sensors = options
+        .sensors
+        .unwrap_or_else(|| SensorSettings::with_faults(&options.faults));
+    let mut sensor = MarkerSensor::new(sensors, options.seed);
+    let mut estimator = Estimator::new(
+        Box::new(kin.clone()),
+        scene.clone(),
+        states.clone(),
+        EstimatorSettings::default(),
+    );
+    let mut projector =
+        GeometricProjector::new(Box::new(kin.clone()), scene.clone(), states.clone());
+    let mut planner = SystemPlanner::new(
+        model.clone(),
+        artifact.clone(),
+        graph,
+        options.planner.clone(),
+        options.seed,
+    );
+    let mut controller = TrackingController::new(
+        artifact.controllers.clone(),
+        Box::new(kin),
+        scene,
+        states,
+        options.tracking,
+    );
+    let goal = GoalPoses::from_artifact(artifact, &estimator)?;
+    let report = Supervisor {
+        world: &mut world,
+        sensor: &mut sensor,
+        estimator: &mut estimator,
+        projector: &mut projector,
+        planner: &mut planner,
+        controller: &mut controller,
+        observer,
+        settings: options.supervisor,
+        goal,
+    }
+    .run();
+    Ok(report)
+}
+
+/// Moves every resting object by a seeded offset in its support plane and a yaw.
+fn perturb_start(scene: &Scene, kin: &mut ModelKinematics, q: &mut [f64], options: &RunOptions) {
+    if options.start_offset_m <= 0.0 && options.start_yaw_rad <= 0.0 {
+        return;
+    }
+    let mut rng = ChaCha8Rng::seed_from_u64(options.seed ^ 0x57a7_7000);
+    let mut supports = Vec::new();
+    scene.world_supports(kin, q, &mut supports);
+    for obj in &scene.objects {
+        let x_wo = obj.pose(q);
+        let Some(s) = super::super::settle(&x_wo, &obj.faces, &supports, &Default::default())
+        else {
+            continue;
+        };
+        let n = supports[s.support].normal;
+        let helper = if n.x.abs() < 0.9 {
+            Vector3::x()
+        } else {
+            Vector3::y()
+        };
+        let u = n.cross(&helper).normalize();
+        let w = n.cross(&u);
+        let r = options.start_offset_m * rng.random::<f64>().sqrt();
+        let a = rng.random_range(0.0..std::f64::consts::TAU);
+        let yaw = options.start_yaw_rad * rng.random_range(-1.0..1.0);
+        let shift = (u * a.cos() + w * a.sin()) * r;
+        let rot = crate::math::exp3(&(n * yaw));
+        let moved = Se3::new(
+            rot * x_wo.rotation,
+            rot * (x_wo.translation - s.pose.translation) + s.pose.translation + shift,
+        );
+        set_free_flyer_pose(q, obj.idx_q, &obj.base, &moved);
+    }
+}
+
+/// Recorder options for a run of `artifact` on `model`: coordinate names
+/// (`<joint>` for scalar joints, `<joint>/x`..`/qw` for free-flyers, `<joint>/x`, `/y`,
+/// `/cos`, `/sin` for planar ones), the robots' scalar joints plotted, the graph's states.
+pub fn recorder_options(artifact: &Artifact, model: &Model) -> RecorderOptions {
+    let mut names = Vec::with_capacity(model.nq());
+    let mut plot = Vec::new();
+    let robots: Vec<&str> = artifact.grippers.iter().map(|g| g.robot.as_str()).collect();
+    for j in model.joints() {
+        match j.kind.space() {
+            JointSpace::Scalar => {
+                let body = &model.body(j.body).name;
+                if robots.contains(&body.as_str()) {
+                    plot.push(names.len());
+                }
+                names.push(j.name.clone());
+            }
+            JointSpace::FreeFlyer => {
+                for c in ["x", "y", "z", "qx", "qy", "qz", "qw"] {
+                    names.push(format!("{}/{c}", j.name));
+                }
+            }
+            JointSpace::Planar => {
+                for c in ["x", "y", "cos", "sin"] {
+                    names.push(format!("{}/{c}", j.name));
+                }
+            }
+        }
+    }
+    let states = artifact
+        .states
+        .iter()
+        .map(|s| (s.name.clone(), s.is_waypoint))
+        .collect();
+    RecorderOptions::new(&artifact.name, names, plot, states)
+}

@@ -1,0 +1,101 @@
+//! [`SystemPlanner`]: the [`PlannerPort`] over `crate::planner` (Manipulation-RRT with its
+//! system context: the artifact's constraints, projectors and collision checking).
+//!
+//! Each request plans from the given configuration and state to the artifact's goal; the
+//! seed of request `attempt` is `seed + attempt`. A calibration correction is applied to the
+//! artifact's gripper placement and the model is rebuilt, so later plans use it.
+//! Conventions: those of `crate::planner`.
+
+use std::sync::Arc;
+
+use super::super::{PlanRequest, PlannerPort, PlanningFailure};
+use super::apply_gripper_correction;
+use crate::artifact::Artifact;
+use crate::graph::ConstraintGraph;
+use crate::math::Se3;
+use crate::model::{Model, PackageResolver};
+use crate::planner::{
+    plan_with_context, planning_problem, Plan, PlanGraph, PlannerSettings, SystemContext,
+};
+
+/// The system planner.
+pub struct SystemPlanner {
+    model: Arc<Model>,
+    artifact: Artifact,
+    graph: ConstraintGraph,
+    settings: PlannerSettings,
+    seed: u64,
+}
+
+impl SystemPlanner {
+    /// A planner for `artifact` on `model` (built from that artifact's system).
+    pub fn new(
+        model: Arc<Model>,
+        artifact: Artifact,
+        graph: ConstraintGraph,
+        settings: PlannerSettings,
+        seed: u64,
+    ) -> SystemPlanner {
+        SystemPlanner {
+            model,
+            artifact,
+            graph,
+            settings,
+            seed,
+        }
+    }
+
+    /// The artifact as corrected so far.
+    pub fn artifact(&self) -> &Artifact {
+        &self.artifact
+    }
+}
+
+/// Rebuilds the model of `artifact`'s system (meshes optional: the models are embedded).
+pub(crate) fn rebuild_model(artifact: &Artifact) -> Option<Model> {
+    Model::build(&artifact.system, &PackageResolver::from_env()).ok()
+}
+
+impl PlannerPort for SystemPlanner {
+    fn plan(&mut self, request: &PlanRequest<'_>) -> Result<Plan, PlanningFailure> {
+        let fail = |e: &dyn std::fmt::Display| PlanningFailure {
+            reason: e.to_string(),
+        };
+        let start = self
+            .graph
+            .state_by_name(request.start_state)
+            .ok_or_else(|| PlanningFailure {
+                reason: format!("unknown start state `{}`", request.start_state),
+            })?;
+        let mut ctx = SystemContext::new(
+            &self.model,
+            &self.artifact,
+            &self.graph,
+            request.q_start,
+            &self.settings,
+        )
+        .map_err(|e| fail(&e))?;
+        let plan_graph = PlanGraph::from_constraint_graph(&self.graph);
+        let mut problem = planning_problem(&mut ctx, &self.graph, &self.artifact, request.q_start)
+            .map_err(|e| fail(&e))?;
+        problem.init_state = start;
+        problem.q_init = request.q_start.to_vec();
+        let report = plan_with_context(
+            &mut ctx,
+            &plan_graph,
+            &problem,
+            &self.settings,
+            self.seed.wrapping_add(request.attempt as u64),
+        )
+        .map_err(|e| fail(&e))?;
+        Ok(report.plan)
+    }
+
+    fn apply_calibration(&mut self, gripper: &str, correction: &Se3) {
+        if apply_gripper_correction(&mut self.artifact, gripper, correction) {
+            if let Some(m) = rebuild_model(&self.artifact) {
+                self.model = Arc::new(m);
+            }
+        }
+    }
+}
