@@ -1,0 +1,104 @@
+//! Planner benchmark over 20 seeds per example: success rate, median planning time (search),
+//! median random-shortcut time, roadmap nodes and path lengths before/after the shortcut.
+//!
+//! Run: `cargo bench --bench planner` (optionally `AGIMUS_BENCH_EXAMPLES=ur5-pick-place`,
+//! `AGIMUS_BENCH_SEEDS=20`, `AGIMUS_BENCH_BUDGET_S=60`). Reference (HPP 9.0.2 on
+//! ur5-pick-place, 20 seeds): 20/20 solved, planning median 51.6 ms, 11 roadmap nodes,
+//! shortcut median 38.8 ms, path longer after the shortcut in 4/20.
+
+use std::path::Path;
+use std::time::Duration;
+
+use agimus_compiler::emit::to_artifact;
+use agimus_compiler::spec::{load, LoadOptions};
+use agimus_compiler::{compile, CompileOptions};
+use agimus_runtime::graph::ConstraintGraph;
+use agimus_runtime::model::{Model, PackageResolver};
+use agimus_runtime::planner::{plan_artifact, PlannerSettings};
+
+fn median(v: &mut [f64]) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+fn main() {
+    let examples = std::env::var("AGIMUS_BENCH_EXAMPLES")
+        .unwrap_or_else(|_| "ur5-pick-place,dual-arm-handover,talos-box-flip".to_owned());
+    let seeds: u64 = std::env::var("AGIMUS_BENCH_SEEDS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(20);
+    let budget: f64 = std::env::var("AGIMUS_BENCH_BUDGET_S")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(60.0);
+    for name in examples.split(',').filter(|s| !s.is_empty()) {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("examples")
+            .join(name)
+            .join("task.yaml");
+        let Ok((task, _)) = load(&path, &LoadOptions::default()) else {
+            println!("{name}: cannot load the task");
+            continue;
+        };
+        let compiled = compile(&task, &CompileOptions::default()).expect("compiles");
+        let artifact = to_artifact(&compiled).expect("emits");
+        let model = Model::build(&artifact.system, &PackageResolver::new()).expect("model");
+        let graph = ConstraintGraph::from_artifact(&artifact).expect("graph");
+        let settings = PlannerSettings {
+            time_budget: Duration::from_secs_f64(budget),
+            max_iterations: usize::MAX,
+            ..PlannerSettings::default()
+        };
+        let (mut plan_ms, mut short_ms, mut nodes) = (Vec::new(), Vec::new(), Vec::new());
+        let (mut before, mut after) = (Vec::new(), Vec::new());
+        let mut lengthened = 0;
+        let mut solved = 0;
+        for seed in 0..seeds {
+            match plan_artifact(&model, &graph, &artifact, &settings, seed) {
+                Ok(r) => {
+                    solved += 1;
+                    plan_ms.push(r.search_time.as_secs_f64() * 1e3);
+                    short_ms.push(r.shortcut_time.as_secs_f64() * 1e3);
+                    nodes.push(r.diagnostics.nodes as f64);
+                    before.push(r.shortcut.length_before);
+                    after.push(r.shortcut.length_after);
+                    if r.shortcut.length_after > r.shortcut.length_before {
+                        lengthened += 1;
+                    }
+                    println!(
+                        "{name} seed {seed}: solved in {:.1} ms ({} nodes), shortcut {:.1} ms, length {:.3} -> {:.3}",
+                        r.search_time.as_secs_f64() * 1e3,
+                        r.diagnostics.nodes,
+                        r.shortcut_time.as_secs_f64() * 1e3,
+                        r.shortcut.length_before,
+                        r.shortcut.length_after
+                    );
+                }
+                Err(e) => println!("{name} seed {seed}: not solved: {e}"),
+            }
+        }
+        let (pmin, pmax) = (
+            plan_ms.iter().copied().fold(f64::INFINITY, f64::min),
+            plan_ms.iter().copied().fold(0.0, f64::max),
+        );
+        println!(
+            "{name}: {solved}/{seeds} solved; planning median {:.1} ms (min {:.1}, max {:.1}); nodes median {:.0}; shortcut median {:.1} ms; length median {:.3} -> {:.3}; longer after shortcut in {lengthened}/{solved}",
+            median(&mut plan_ms),
+            pmin,
+            pmax,
+            median(&mut nodes),
+            median(&mut short_ms),
+            median(&mut before),
+            median(&mut after),
+        );
+    }
+}
