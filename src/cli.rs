@@ -28,6 +28,14 @@ pub enum Command {
     /// Explain the graph: why a grasp combination is absent, the transitions of a state,
     /// the controller stack of a transition.
     Explain(ExplainArgs),
+    /// Plan the problem of a task or artifact (Manipulation-RRT, random shortcut, time
+    /// parameterisation); writes plan.json, or the per-transition diagnostics when no plan
+    /// is found (exit status 1).
+    Plan(PlanArgs),
+    /// Estimate, plan and execute the problem in the kinematic simulation at 1 kHz with
+    /// failure detection and re-planning; writes plan.json, trajectory.csv, run.mcap,
+    /// report.json and report.html. Exit status 0 only when the task succeeded.
+    Run(RunArgs),
     /// Print a robot model (URDF or task file): joint tree, frames, limits, nq/nv, and
     /// optionally frame poses at a configuration.
     Model(ModelArgs),
@@ -130,4 +138,72 @@ pub enum RootJointArg {
     Freeflyer,
     /// Planar (x y cos sin).
     Planar,
+}
+
+/// `agimus plan`.
+#[derive(Debug, Args)]
+pub struct PlanArgs {
+    /// A task file (.yaml, compiled first, its artifact written into DIR) or a compiled
+    /// artifact (artifact.json or the directory holding it).
+    pub input: PathBuf,
+    /// Output directory (created if missing).
+    #[arg(short, long, value_name = "DIR")]
+    pub output: PathBuf,
+    /// Seed of the planner's random processes (same seed, same plan).
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Wall-clock budget of the search (s).
+    #[arg(long, value_name = "SECONDS", default_value_t = 60.0)]
+    pub budget: f64,
+    /// Iteration budget of the search.
+    #[arg(long, value_name = "N", default_value_t = 5000)]
+    pub max_iterations: usize,
+    /// No progress spinner.
+    #[arg(short, long)]
+    pub quiet: bool,
+    /// Format of the summary printed on stdout.
+    #[arg(long, value_enum, default_value_t)]
+    pub format: Format,
+    #[command(flatten)]
+    pub task_input: TaskInput,
+}
+
+/// `agimus run`.
+#[derive(Debug, Args)]
+pub struct RunArgs {
+    /// A task file (.yaml, compiled first, its artifact written into DIR) or a compiled
+    /// artifact (artifact.json or the directory holding it).
+    pub input: PathBuf,
+    /// Output directory (created if missing).
+    #[arg(short, long, value_name = "DIR", default_value = "agimus-run")]
+    pub output: PathBuf,
+    /// Seed of every random process of the run (sensor noise, start perturbation, faults,
+    /// planner).
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Inject a fault; may be repeated: `calibration:M` (gripper offset of M metres),
+    /// `noise:M` (marker noise sigma), `bias:M` (marker bias), `slip:K` (the held object
+    /// slips during executed segment K), `miss-grasp:K` (the grasp of segment K misses).
+    #[arg(long, value_name = "FAULT")]
+    pub inject: Vec<String>,
+    /// Largest random offset of the resting objects' start poses in their support plane (m).
+    #[arg(long, value_name = "M", default_value_t = 0.01)]
+    pub start_offset: f64,
+    /// Largest random yaw of the resting objects' start poses (rad).
+    #[arg(long, value_name = "RAD", default_value_t = 0.1)]
+    pub start_yaw: f64,
+    /// Largest number of re-plans after a failure.
+    #[arg(long, value_name = "N", default_value_t = 4)]
+    pub max_replans: usize,
+    /// Wall-clock budget of each planning request (s).
+    #[arg(long, value_name = "SECONDS", default_value_t = 60.0)]
+    pub plan_budget: f64,
+    /// No progress bars.
+    #[arg(short, long)]
+    pub quiet: bool,
+    /// Format of the report printed on stdout.
+    #[arg(long, value_enum, default_value_t)]
+    pub format: Format,
+    #[command(flatten)]
+    pub task_input: TaskInput,
 }

@@ -32,6 +32,8 @@ fn main() -> ExitCode {
         Command::Compile(args) => commands::compile::run(args),
         Command::Explain(args) => commands::explain::run(args),
         Command::Model(args) => commands::model::run(args),
+        Command::Plan(args) => commands::plan::run(args),
+        Command::Run(args) => commands::run::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

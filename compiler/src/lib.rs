@@ -6,11 +6,11 @@
 
 #![warn(missing_docs)]
 
-pub mod ir;
-pub mod spec;
-pub mod factory;
 pub mod controllers;
 pub mod emit;
 pub mod explain;
+pub mod factory;
+pub mod ir;
+pub mod spec;
 
 pub use emit::{compile, compile_ir, CompileError, CompileOptions, CompileSummary, Compiled};

@@ -224,7 +224,7 @@ fn task_strategy() -> impl Strategy<Value = TaskIr> {
 fn seeded(cases: u32) -> Config {
     Config {
         cases,
-        rng_seed: RngSeed::Fixed(0x5eed_a61),
+        rng_seed: RngSeed::Fixed(0x05ee_da61),
         failure_persistence: None,
         ..Config::default()
     }

@@ -85,3 +85,38 @@ fn write_artifact_writes_the_files() {
         .starts_with("<svg"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+#[test]
+fn talos_box_flip_graph_snapshot() {
+    let compiled = compile_ir(&fixtures::talos_box_flip(), &CompileOptions::default()).unwrap();
+    let g = &compiled.graph;
+    let list = |r| {
+        g.constraint_list(r)
+            .iter()
+            .map(|&c| g.constraints.name(c))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let mut out = String::new();
+    for s in &g.states {
+        out.push_str(&format!(
+            "state {} [{}]\n",
+            g.names.get(s.name),
+            list(s.constraints)
+        ));
+    }
+    for (i, t) in g.transitions.iter().enumerate() {
+        let id = agimus_compiler::factory::TransitionId(i as u32);
+        out.push_str(&format!(
+            "{} : {} -> {} w={} in={} short={} path=[{}]\n",
+            g.transition_name(id),
+            g.state_name(t.from),
+            g.state_name(t.to),
+            t.weight,
+            g.state_name(t.containing),
+            t.short,
+            list(t.path_constraints)
+        ));
+    }
+    insta::assert_snapshot!("talos_box_flip_graph", out);
+}

@@ -14,13 +14,13 @@
 
 #![warn(missing_docs)]
 
+pub mod artifact;
+pub mod constraints;
+pub mod control;
+pub mod exec;
+pub mod geometry;
+pub mod graph;
 pub mod math;
 pub mod model;
-pub mod geometry;
-pub mod control;
-pub mod artifact;
-pub mod graph;
-pub mod constraints;
-pub mod solver;
 pub mod planner;
-pub mod exec;
+pub mod solver;

@@ -68,7 +68,7 @@ fn solver_ticks_do_not_allocate() {
     let mut qdot = DVector::zeros(nv);
     let mut hierarchical = HierarchicalSolver::new(&dims, nv, SolverSettings::default());
     let mut projector = ProjectorSolver::new(&dims, nv, SolverSettings::default());
-    let mut fill = |p: &mut StackProblem, rng: &mut ChaCha8Rng, tight: bool| {
+    let fill = |p: &mut StackProblem, rng: &mut ChaCha8Rng, tight: bool| {
         for level in &mut p.levels {
             for x in level.jacobian.iter_mut() {
                 *x = rng.random_range(-1.0..1.0);

@@ -142,7 +142,9 @@ fn a_run_writes_every_output() {
     check_html(&html);
     assert!(html.contains("SUCCESS") && html.contains("WorldMismatch"));
     chromium_check(&dir.join("report.html"));
-    let _ = std::fs::remove_dir_all(&dir);
+    if std::env::var_os("AGIMUS_KEEP_TEST_OUTPUT").is_none() {
+        let _ = std::fs::remove_dir_all(&dir);
+    }
 }
 
 fn check_html(html: &str) {

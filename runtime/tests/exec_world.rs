@@ -72,7 +72,7 @@ fn grasp_carry_release_settle() {
         }
     ));
     // Close: contact at closure 0.6 after 0.3 s, then the force rises.
-    run(&mut w, &vec![0.0; 13], CLOSE, 400);
+    run(&mut w, &[0.0; 13], CLOSE, 400);
     assert_eq!(w.held_handle(0), Some(0));
     assert!((w.gripper_closure(0) - 0.6).abs() < 1e-12);
     assert!(
@@ -99,7 +99,7 @@ fn grasp_carry_release_settle() {
     );
     // Open: the squeeze goes first, then the contact breaks and the box drops 10 cm and
     // settles flat on the table where it was, yaw kept.
-    run(&mut w, &vec![0.0; 13], OPEN, 500);
+    run(&mut w, &[0.0; 13], OPEN, 500);
     assert_eq!(w.held_handle(0), None);
     assert_eq!(w.gripper_force(0), 0.0);
     let settled = w.object_pose(0);
@@ -126,7 +126,7 @@ fn released_off_the_table_falls() {
     // Nothing to hold any more once fallen.
     let x_wo = box_on_table(0.9, 0.0, 0.0);
     let mut w = world(&config(&gripper_at_handle(&x_wo, 0.0), 0.0, &x_wo), &[]);
-    run(&mut w, &vec![0.0; 13], CLOSE, 400);
+    run(&mut w, &[0.0; 13], CLOSE, 400);
     // Carry it 0.5 m along world +x (gripper x = -world z, so body y/z span the horizontal:
     // with R_y(90°) the body z axis is world +x).
     run(
@@ -136,7 +136,7 @@ fn released_off_the_table_falls() {
         1000,
     );
     assert!(w.object_pose(0).translation.x > 1.3);
-    run(&mut w, &vec![0.0; 13], OPEN, 500);
+    run(&mut w, &[0.0; 13], OPEN, 500);
     assert_eq!(w.object_status(0), ObjectStatus::Fallen);
     assert!(w.object_pose(0).translation.z.abs() < 1e-12);
     assert!(w
@@ -151,7 +151,7 @@ fn grasp_out_of_tolerance_closes_on_nothing() {
     // 2 cm beside the handle: more than the 1 cm tolerance.
     let x_wg = gripper_at_handle(&x_wo, 0.0) * Se3::from_translation(Vector3::new(0.0, 0.02, 0.0));
     let mut w = world(&config(&x_wg, 0.0, &x_wo), &[]);
-    run(&mut w, &vec![0.0; 13], CLOSE, 600);
+    run(&mut w, &[0.0; 13], CLOSE, 600);
     assert_eq!(w.held_handle(0), None);
     assert_eq!(w.gripper_closure(0), 1.0);
     assert!(w
@@ -170,7 +170,7 @@ fn calibration_offset_moves_the_true_gripper() {
     let truth = w.gripper_pose(0);
     assert!(((truth.translation - x_wg.translation).norm() - 0.02).abs() < 1e-12);
     // The model says the gripper is on the handle; the true gripper misses it.
-    run(&mut w, &vec![0.0; 13], CLOSE, 600);
+    run(&mut w, &[0.0; 13], CLOSE, 600);
     assert_eq!(w.held_handle(0), None);
 }
 
@@ -182,7 +182,7 @@ fn slip_drops_the_object_halfway_through_the_segment() {
         &["slip:1"],
     );
     w.begin_segment(0, 0.4);
-    run(&mut w, &vec![0.0; 13], CLOSE, 400);
+    run(&mut w, &[0.0; 13], CLOSE, 400);
     assert_eq!(w.held_handle(0), Some(0));
     w.begin_segment(1, 1.0);
     // Lift at 0.1 m/s: it slips at 0.5 s, 5 cm up, and settles back on the table.
@@ -218,10 +218,10 @@ fn miss_grasp_fault_closes_on_nothing_in_that_segment_only() {
         &["miss-grasp:0"],
     );
     w.begin_segment(0, 1.0);
-    run(&mut w, &vec![0.0; 13], CLOSE, 600);
+    run(&mut w, &[0.0; 13], CLOSE, 600);
     assert_eq!(w.held_handle(0), None);
     w.begin_segment(1, 1.0);
-    run(&mut w, &vec![0.0; 13], OPEN, 600);
-    run(&mut w, &vec![0.0; 13], CLOSE, 400);
+    run(&mut w, &[0.0; 13], OPEN, 600);
+    run(&mut w, &[0.0; 13], CLOSE, 400);
     assert_eq!(w.held_handle(0), Some(0));
 }

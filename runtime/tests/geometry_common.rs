@@ -47,7 +47,7 @@ pub fn joint_placements(model: &Model, q: &[f64]) -> Vec<Se3> {
                 .transform(&q[joint.idx_q..joint.idx_q + joint.nq]),
         };
         let X_WP = joint.parent.map(|p| out[p.index()]).unwrap_or_default();
-        out.push(&(&X_WP * &joint.placement) * &motion);
+        out.push(X_WP * joint.placement * motion);
     }
     out
 }

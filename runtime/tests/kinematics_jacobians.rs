@@ -63,7 +63,7 @@ pub const ARM_URDF: &str = r#"<?xml version="1.0"?>
   </link>
   <joint name="j1" type="revolute">
     <parent link="base"/><child link="l1"/><origin xyz="0 0 0.1" rpy="0 0 0.2"/>
-    <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="10" velocity="2"/>
+    <axis xyz="0 0 -1"/><limit lower="-3" upper="3" effort="10" velocity="2"/>
   </joint>
   <joint name="j2" type="continuous">
     <parent link="l1"/><child link="l2"/><origin xyz="0 0 0.4" rpy="0.3 0 0"/>
@@ -278,12 +278,12 @@ fn forward_kinematics_by_hand() {
     let j1 = m.joint(m.joint_id("arm/j1").unwrap());
     q[j1.idx_q] = 0.5;
     forward_kinematics(&m, &mut data, q.as_slice());
-    // Joint j1: X_W,root = base pose; X_root,j1 = (rz 0.2, z 0.1); rotation by 0.5 about z.
+    // Joint j1: X_W,root = base pose; X_root,j1 = (rz 0.2, z 0.1); rotation by 0.5 about -z.
     let base = Se3::from_quaternion_xyzw(
         [0.0, 0.0, 0.38268343236508984, 0.9238795325112867],
         Vector3::new(0.3, -0.2, 0.1),
     );
-    let expected = base * Se3::from_rpy(0.0, 0.0, 0.7, Vector3::new(0.0, 0.0, 0.1));
+    let expected = base * Se3::from_rpy(0.0, 0.0, 0.2 - 0.5, Vector3::new(0.0, 0.0, 0.1));
     let id = m.joint_id("arm/j1").unwrap();
     assert!(data.joint_placements[id.index()].approx_eq(&expected, 1e-14));
     // The mimic joint's value follows j4: -1.5 q4 + 0.2.

@@ -109,9 +109,9 @@ fn check_robot(key: &str, body: &str, model: &Model) {
                     t[a]
                 );
                 let row = floats(&f["rotation"][a]);
-                for b in 0..3 {
+                for (b, expected) in row.iter().enumerate().take(3) {
                     assert!(
-                        (x.rotation[(a, b)] - row[b]).abs() < TOL,
+                        (x.rotation[(a, b)] - expected).abs() < TOL,
                         "{key} sample {k} {fname} R[{a}][{b}]"
                     );
                 }

@@ -1,6 +1,9 @@
 //! One file per subcommand.
 
+pub mod artifact_input;
 pub mod check;
 pub mod compile;
 pub mod explain;
 pub mod model;
+pub mod plan;
+pub mod run;

@@ -117,8 +117,8 @@ pub fn enumerate_grasps(
             if next[g] != NO_HANDLE {
                 continue;
             }
-            for h in 0..handles {
-                if held[h] {
+            for (h, &taken) in held.iter().enumerate().take(handles) {
+                if taken {
                     continue;
                 }
                 next[g] = h as u16;

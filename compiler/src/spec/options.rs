@@ -1,12 +1,14 @@
 //! [`LoadOptions`]: where `package://` URIs are searched.
 //!
-//! A `package://<pkg>/<rest>` URI resolves to `<dir>/<pkg>/<rest>` for the first directory
-//! holding `<pkg>`: first the `package_paths` (`--package-path`), then, when
-//! `use_environment` is set, the `ROS_PACKAGE_PATH` entries (an entry may also be the
-//! package directory itself) and `<prefix>/share/<pkg>` for every `AMENT_PREFIX_PATH`
+//! Resolution is the runtime's [`PackageResolver`]: a `package://<pkg>/<rest>` URI
+//! resolves to `<dir>/<pkg>/<rest>` for the first directory holding `<pkg>`, searched in
+//! the `package_paths` (`--package-path`) first, then, when `use_environment` is set, the
+//! `ROS_PACKAGE_PATH` entries and `<prefix>/share/<pkg>` for every `AMENT_PREFIX_PATH`
 //! prefix. Plain relative paths are relative to the task file's directory.
 
 use std::path::{Path, PathBuf};
+
+use agimus_runtime::model::{ModelError, PackageResolver};
 
 /// Options of [`super::load`].
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -41,50 +43,36 @@ pub enum Unresolved {
 }
 
 impl LoadOptions {
-    fn candidates(&self, package: &str) -> Vec<PathBuf> {
-        let mut dirs: Vec<PathBuf> = self.package_paths.clone();
-        let mut prefixes = Vec::new();
-        if self.use_environment {
-            if let Ok(p) = std::env::var("ROS_PACKAGE_PATH") {
-                dirs.extend(std::env::split_paths(&p).filter(|d| !d.as_os_str().is_empty()));
-            }
-            if let Ok(p) = std::env::var("AMENT_PREFIX_PATH") {
-                prefixes.extend(std::env::split_paths(&p).filter(|d| !d.as_os_str().is_empty()));
-            }
+    /// The runtime resolver these options describe (the environment is read now).
+    pub fn resolver(&self) -> PackageResolver {
+        let mut r = if self.use_environment {
+            PackageResolver::from_env()
+        } else {
+            PackageResolver::new()
+        };
+        for p in &self.package_paths {
+            r = r.with_package_path(p.clone());
         }
-        let mut c = Vec::new();
-        for dir in dirs {
-            if dir.file_name().is_some_and(|n| n == package) {
-                c.push(dir.clone());
-            }
-            c.push(dir.join(package));
-        }
-        c.extend(prefixes.into_iter().map(|p| p.join("share").join(package)));
-        c
+        r
     }
 
     /// Resolves a URI or path written in a task file located in `base_dir`.
     pub fn resolve(&self, uri: &str, base_dir: &Path) -> Result<PathBuf, Unresolved> {
-        if let Some(rest) = uri.strip_prefix("package://") {
-            let (package, path) = rest.split_once('/').unwrap_or((rest, ""));
-            if package.is_empty() {
-                return Err(Unresolved::Unsupported);
-            }
-            let searched = self.candidates(package);
-            return match searched.iter().find(|d| d.is_dir()) {
-                Some(dir) => Ok(dir.join(path)),
-                None => Err(Unresolved::Package {
-                    package: package.to_string(),
-                    searched,
-                }),
-            };
-        }
-        if let Some(path) = uri.strip_prefix("file://") {
-            return Ok(PathBuf::from(path));
-        }
-        if uri.is_empty() || uri.contains("://") {
-            return Err(Unresolved::Unsupported);
-        }
-        Ok(base_dir.join(uri))
+        resolve_with(&self.resolver(), uri, base_dir)
+    }
+}
+
+/// Resolves a URI or path with `resolver`, relative paths against `base_dir`.
+pub(crate) fn resolve_with(
+    resolver: &PackageResolver,
+    uri: &str,
+    base_dir: &Path,
+) -> Result<PathBuf, Unresolved> {
+    match resolver.resolve_relative_to(uri, Some(base_dir)) {
+        Ok(p) => Ok(p),
+        Err(ModelError::UnresolvedPackage {
+            package, searched, ..
+        }) => Err(Unresolved::Package { package, searched }),
+        Err(_) => Err(Unresolved::Unsupported),
     }
 }

@@ -9,12 +9,13 @@ use std::path::{Path, PathBuf};
 
 use agimus_runtime::math::Pose;
 use agimus_runtime::model::{
-    BodyDescription, ExtraFrame, RootJoint, SystemDescription, UrdfSource,
+    BodyDescription, BuildOptions, ExtraFrame, Model, ModelError, PackageResolver, RootJoint,
+    SystemDescription, UrdfSource,
 };
 
 use super::diagnostic::{Code, Diagnostic};
 use super::models::{is_xacro, read_srdf, read_urdf, SrdfInfo, UrdfInfo};
-use super::options::{LoadOptions, Unresolved};
+use super::options::{resolve_with, LoadOptions, Unresolved};
 use super::path::DocPath;
 use super::polygon::{check_polygon, PolygonProblem};
 use super::pose::{pose_from_spec, PoseProblem};
@@ -69,7 +70,7 @@ struct Checker<'a> {
     source: &'a SourceFile,
     root: &'a Node,
     dir: PathBuf,
-    options: &'a LoadOptions,
+    resolver: PackageResolver,
     diagnostics: Vec<Diagnostic>,
 }
 
@@ -115,7 +116,7 @@ impl<'a> Checker<'a> {
             );
             return None;
         }
-        let file = match self.options.resolve(uri, &self.dir) {
+        let file = match resolve_with(&self.resolver, uri, &self.dir) {
             Ok(f) => f,
             Err(Unresolved::Package { package, searched }) => {
                 let searched: Vec<String> =
@@ -483,7 +484,7 @@ pub fn validate(
         source,
         root,
         dir,
-        options,
+        resolver: options.resolver(),
         diagnostics: Vec::new(),
     };
     let top = DocPath::root();
@@ -877,6 +878,10 @@ pub fn validate(
     if c.diagnostics.iter().any(Diagnostic::is_error) {
         return (None, c.diagnostics);
     }
+    let seen_paths: Vec<(String, DocPath)> = bodies
+        .iter()
+        .map(|b| (b.name.clone(), b.path.clone()))
+        .collect();
     let system = SystemDescription {
         bodies: bodies
             .into_iter()
@@ -891,6 +896,20 @@ pub fn validate(
             })
             .collect(),
     };
+    // The runtime must accept the system as well (one root link per URDF, supported
+    // joints, meshes that exist, ...): build its model once.
+    if let Err(e) = Model::build_with_options(&system, &c.resolver, &BuildOptions::default()) {
+        let (code, body) = model_error_place(&e);
+        let path = body
+            .and_then(|b| seen_paths.iter().find(|(n, _)| *n == b))
+            .map_or_else(DocPath::root, |(_, p)| p.key("urdf"));
+        c.report(
+            Diagnostic::error(code, format!("the system model cannot be built: {e}"))
+                .with_label("while building this model"),
+            &path,
+        );
+        return (None, c.diagnostics);
+    }
     let ir = TaskIr {
         name,
         system,
@@ -904,6 +923,26 @@ pub fn validate(
         problem,
     };
     (Some(ir), c.diagnostics)
+}
+
+/// The code of a model-build error and the body it is about, when it names one.
+fn model_error_place(e: &ModelError) -> (Code, Option<&str>) {
+    match e {
+        ModelError::MissingMesh { link, .. } => {
+            (Code::MissingFile, link.split_once('/').map(|(b, _)| b))
+        }
+        ModelError::UnresolvedPackage { .. } => (Code::UnresolvedPackage, None),
+        ModelError::Xacro { body, .. } => (Code::XacroFile, Some(body)),
+        ModelError::Urdf { body, .. }
+        | ModelError::RootLinks { body, .. }
+        | ModelError::LinkWithTwoParents { body, .. }
+        | ModelError::UnknownLink { body, .. }
+        | ModelError::UnknownMimickedJoint { body, .. }
+        | ModelError::InvalidMimic { body, .. }
+        | ModelError::ZeroAxis { body, .. }
+        | ModelError::UnsupportedJoint { body, .. } => (Code::InvalidUrdf, Some(body)),
+        _ => (Code::InvalidUrdf, None),
+    }
 }
 
 fn regex_error(pattern: &str, error: &str) -> Diagnostic {

@@ -255,6 +255,35 @@ impl ConstraintSet {
         }
     }
 
+    /// Writes the stacked Jacobian (`error_size × nv`) at `q`, with `data` already up to date
+    /// at `q` (after [`Self::evaluate`] at the same `q`).
+    ///
+    /// # Panics
+    /// If `jacobian` has the wrong size.
+    pub fn jacobian(
+        &self,
+        model: &Model,
+        data: &Data,
+        q: &[f64],
+        workspace: &mut Workspace,
+        jacobian: &mut DMatrix<f64>,
+    ) {
+        let mut row = 0;
+        for (_, c) in self.constraints() {
+            let f = c.function();
+            let m = f.error_size();
+            f.jacobian(
+                model,
+                data,
+                q,
+                c.rhs(),
+                workspace,
+                jacobian.view_mut((row, 0), (m, self.nv)),
+            );
+            row += m;
+        }
+    }
+
     fn errors_at(&self, model: &Model, data: &Data, q: &[f64], error: &mut [f64]) {
         let mut row = 0;
         for (_, c) in self.constraints() {

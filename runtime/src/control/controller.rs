@@ -472,10 +472,8 @@ impl Controller {
         }
         let q_ref = references.configuration;
         let v_ref = references.velocity;
-        let mut index = 0;
-        for task in self.levels.iter_mut().flatten() {
+        for (index, task) in self.levels.iter_mut().flatten().enumerate() {
             let latched = self.states[index].latched;
-            index += 1;
             match (&mut task.task, &task.reference) {
                 (Task::RelativePose(t), ReferenceSource::PlannedPath) => {
                     let x = t.placement(model, &mut self.data_ref);
@@ -548,8 +546,7 @@ impl Controller {
         let mut contacts_met = true;
         let mut path_tasks_met = true;
         let mut timed_out = None;
-        let mut index = 0;
-        for task in self.levels.iter().flatten() {
+        for (index, task) in self.levels.iter().flatten().enumerate() {
             let state = &mut self.states[index];
             let gripper = match task.reference {
                 ReferenceSource::Finger { gripper, .. } => Some(gripper),
@@ -610,7 +607,6 @@ impl Controller {
                     }
                 }
             }
-            index += 1;
         }
         if let Some(task) = timed_out {
             return ControllerStatus::TimedOut { task };

@@ -36,7 +36,7 @@ impl ContactPolygon {
         }
         let n = Vector3::from(normal);
         let norm = n.norm();
-        if !(norm > 1e-12) {
+        if norm.is_nan() || norm <= 1e-12 {
             return Err(ExecError::DegeneratePolygon {
                 contact: name.to_string(),
                 reason: "zero normal",
@@ -258,7 +258,7 @@ mod tests {
         let s = settle(
             &x,
             &[bottom],
-            &[table.clone()],
+            std::slice::from_ref(&table),
             &SettleTolerances::default(),
         )
         .unwrap();

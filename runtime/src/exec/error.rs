@@ -83,7 +83,7 @@ pub enum ExecError {
     Problem {
         /// The cause.
         #[source]
-        source: crate::planner::PlanFailure,
+        source: Box<crate::planner::PlanFailure>,
     },
     /// An output file could not be written.
     #[error("cannot write `{path}`: {source}")]

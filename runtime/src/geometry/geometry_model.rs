@@ -134,7 +134,7 @@ impl GeometryModel {
                 }
             };
             // X_JG = X_JL · X_LG, then X_JS = X_JG · X_GS.
-            let X_JG = &link.placement * &geometry.placement;
+            let X_JG = link.placement * geometry.placement;
             let X_JS = shape_pose_from_se3(&X_JG) * shape.X_GS;
             let radius_about_joint_m = X_JG.translation.norm() + shape.radius_m;
             objects.push(GeometryObject {

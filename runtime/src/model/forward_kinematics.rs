@@ -3,6 +3,7 @@
 //! `X_WJ = X_WP · X_PJ · X_J(q_J)` in topological order; a mimic joint uses the value
 //! `multiplier · q_mimicked + offset`. Does not allocate.
 
+use super::joint::placed_motion;
 use super::{Data, Model};
 use crate::math::Se3;
 
@@ -14,20 +15,19 @@ use crate::math::Se3;
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) {
     data.check(model, q);
     for (i, joint) in model.joints().iter().enumerate() {
-        let motion: Se3 = match joint.mimic {
+        let local: Se3 = match joint.mimic {
             Some(m) => {
                 let src = model.joint(m.joint);
                 let value = m.multiplier * q[src.idx_q] + m.offset;
                 data.joint_values[i] = value;
-                joint.kind.transform(&[value])
+                placed_motion(&joint.kind, &joint.placement, &[value])
             }
             None => {
                 let qj = &q[joint.idx_q..joint.idx_q + joint.nq];
                 data.joint_values[i] = if joint.nq == 1 { qj[0] } else { 0.0 };
-                joint.kind.transform(qj)
+                placed_motion(&joint.kind, &joint.placement, qj)
             }
         };
-        let local = joint.placement * motion;
         data.joint_placements[i] = match joint.parent {
             Some(p) => data.joint_placements[p.index()] * local,
             None => local,

@@ -84,6 +84,45 @@ impl JointKind {
     }
 }
 
+/// `X_PJ · X_J(q)` for a joint placed at `placement`, without forming `X_J(q)` when the
+/// joint is a single rotation or translation (the hot path of forward kinematics).
+#[inline]
+pub(crate) fn placed_motion(kind: &JointKind, placement: &Se3, q: &[f64]) -> Se3 {
+    match kind {
+        JointKind::Revolute { axis } | JointKind::Continuous { axis } => Se3 {
+            rotation: rotated_about(&placement.rotation, axis, q[0]),
+            translation: placement.translation,
+        },
+        JointKind::Prismatic { axis } => Se3 {
+            rotation: placement.rotation,
+            translation: placement.translation + placement.rotation * (axis * q[0]),
+        },
+        _ => placement * kind.transform(q),
+    }
+}
+
+/// `r · R(axis, theta)`, with a cheaper path for the coordinate axes (±x, ±y, ±z).
+#[inline]
+fn rotated_about(r: &Matrix3<f64>, axis: &Vector3<f64>, theta: f64) -> Matrix3<f64> {
+    let aligned = |k: usize| {
+        let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+        axis[i] == 0.0 && axis[j] == 0.0 && axis[k].abs() == 1.0
+    };
+    for k in 0..3 {
+        if aligned(k) {
+            let (s, c) = (theta * axis[k]).sin_cos();
+            let (i, j) = ((k + 1) % 3, (k + 2) % 3);
+            // Rotation about e_k: e_i -> c e_i + s e_j, e_j -> -s e_i + c e_j.
+            let (ci, cj) = (r.column(i).into_owned(), r.column(j).into_owned());
+            let mut out = *r;
+            out.set_column(i, &(ci * c + cj * s));
+            out.set_column(j, &(cj * c - ci * s));
+            return out;
+        }
+    }
+    r * axis_rotation(axis, theta)
+}
+
 /// Rotation of angle `theta` (rad) about the unit `axis` (Rodrigues).
 #[inline]
 fn axis_rotation(axis: &Vector3<f64>, theta: f64) -> Matrix3<f64> {

@@ -24,7 +24,7 @@ use std::collections::BTreeSet;
 use rand_chacha::ChaCha8Rng;
 
 use crate::artifact::{Artifact, ConstraintKind};
-use crate::constraints::{Constraint, ConstraintSet};
+use crate::constraints::{Constraint, ConstraintSet, LockedJoint};
 use crate::geometry::{
     CollisionPairs, ContactAllowance, GeometryModel, GeometryOptions, GeometrySelector,
     PairExclusions,
@@ -58,6 +58,12 @@ pub struct SystemContext<'m> {
     transition_pairs: Vec<usize>,
     state_pairs: Vec<usize>,
     q_init: Vec<f64>,
+    /// Sampling bounds: the model's, except the coordinates of environment bodies, which
+    /// are pinned to their initial values.
+    sample_lower: Vec<f64>,
+    sample_upper: Vec<f64>,
+    /// Coordinate ranges of environment bodies (kept at their initial values).
+    environment_q: Vec<std::ops::Range<usize>>,
 }
 
 /// What decides the pair set of a place of the graph: grasps (gripper link, object) and
@@ -79,6 +85,7 @@ impl<'m> SystemContext<'m> {
             .map(|def| constraint_from_definition(model, artifact, def))
             .collect::<Result<_, _>>()
             .map_err(|source| PlanFailure::Constraints { source })?;
+        let environment = environment_locks(model, artifact)?;
         let mut data = Data::new(model);
         let projector_settings = ProjectorSettings {
             max_iterations: settings.projection_iterations,
@@ -93,6 +100,10 @@ impl<'m> SystemContext<'m> {
                     set.push(level, constraints[i].clone())
                         .map_err(|source| PlanFailure::Constraints { source })?;
                 }
+            }
+            for lock in &environment {
+                set.push(level, lock.clone())
+                    .map_err(|source| PlanFailure::Constraints { source })?;
             }
             set.set_rhs_from_configuration(model, data, q_init)
                 .map_err(|source| PlanFailure::Constraints { source })?;
@@ -180,10 +191,25 @@ impl<'m> SystemContext<'m> {
             );
             pair_sets.push(pairs);
         }
+        let environment_q: Vec<std::ops::Range<usize>> = environment_bodies(model, artifact)
+            .map(|b| b.q_range.clone())
+            .collect();
+        let mut sample_lower = model.lower_limits().as_slice().to_vec();
+        let mut sample_upper = model.upper_limits().as_slice().to_vec();
+        for r in &environment_q {
+            sample_lower[r.clone()].copy_from_slice(&q_init[r.clone()]);
+            sample_upper[r.clone()].copy_from_slice(&q_init[r.clone()]);
+        }
         let mut probe = vec![0.0; model.nq()];
         let mut rng = <ChaCha8Rng as rand::SeedableRng>::seed_from_u64(0);
-        configuration::random_configuration(model, &mut rng, &mut probe)
-            .map_err(|source| PlanFailure::Sampling { source })?;
+        configuration::random_configuration_within(
+            model,
+            &sample_lower,
+            &sample_upper,
+            &mut rng,
+            &mut probe,
+        )
+        .map_err(|source| PlanFailure::Sampling { source })?;
         Ok(SystemContext {
             model,
             configuration_validator: ConfigurationValidator::new(model, &geometry),
@@ -201,6 +227,9 @@ impl<'m> SystemContext<'m> {
             transition_pairs,
             state_pairs,
             q_init: q_init.to_vec(),
+            sample_lower,
+            sample_upper,
+            environment_q,
         })
     }
 
@@ -341,8 +370,19 @@ impl ConfigurationSpace for SystemContext<'_> {
 
     fn random_configuration(&self, rng: &mut ChaCha8Rng, out: &mut [f64]) {
         // Bounds were checked in `new`.
-        if configuration::random_configuration(self.model, rng, out).is_err() {
+        if configuration::random_configuration_within(
+            self.model,
+            &self.sample_lower,
+            &self.sample_upper,
+            rng,
+            out,
+        )
+        .is_err()
+        {
             out.copy_from_slice(&self.q_init);
+        }
+        for r in &self.environment_q {
+            out[r.clone()].copy_from_slice(&self.q_init[r.clone()]);
         }
     }
 
@@ -480,4 +520,37 @@ impl SegmentValidator for SystemContext<'_> {
                 Some(CollisionPair::new(a, b))
             })
     }
+}
+
+/// Bodies of the system that are neither a robot (a body with a gripper) nor an object of
+/// the task, and that have coordinates (e.g. a table on a free-flyer whose pose was
+/// estimated): the planner does not move them.
+fn environment_bodies<'a>(
+    model: &'a Model,
+    artifact: &'a Artifact,
+) -> impl Iterator<Item = &'a crate::model::Body> + 'a {
+    model.bodies().iter().filter(move |b| {
+        !b.q_range.is_empty()
+            && !artifact.grippers.iter().any(|g| g.robot == b.name)
+            && !artifact.objects.iter().any(|o| o.name == b.name)
+    })
+}
+
+/// One locked-joint constraint (parametric: its right-hand side is the initial
+/// configuration's) per joint of every environment body.
+fn environment_locks(model: &Model, artifact: &Artifact) -> Result<Vec<Constraint>, PlanFailure> {
+    let mut locks = Vec::new();
+    for body in environment_bodies(model, artifact) {
+        for index in body.joints.clone() {
+            let joint = &model.joints()[index];
+            if joint.nq == 0 {
+                continue;
+            }
+            let id = model.joint_id(&joint.name).expect("joint of the model");
+            let lock = LockedJoint::new(&format!("locked {}", joint.name), model, id)
+                .map_err(|source| PlanFailure::Constraints { source })?;
+            locks.push(Constraint::parametric(std::sync::Arc::new(lock)));
+        }
+    }
+    Ok(locks)
 }

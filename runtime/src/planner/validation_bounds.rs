@@ -5,9 +5,11 @@
 //! of any point of g relative to the frame of joint jₖ's parent is bounded by
 //! `Σ_{i ≤ k} (lin_i + ang_i · r_{g,i})`, where `lin_i`, `ang_i` bound the linear speed of
 //! joint i's origin and its angular speed along the path (per unit path parameter), and
-//! `r_{g,i}` bounds the distance from joint i's origin to any point of g: the radius of g
-//! about its own joint plus the lengths `|X_PJ.translation|` (plus prismatic travel) of the
-//! joints between. The distance of a pair (a, b) depends only on the joints that move one
+//! `r_{g,i}` bounds the distance from joint i's axis (revolute and continuous joints) or
+//! origin (other joints) to any point of g: the radius of g's shape about its frame origin,
+//! plus the distance of that origin from joint 1's axis or origin, plus, further up, the
+//! lengths `|X_PJ.translation|` (and prismatic travel) of the joints between, the last one
+//! measured to joint i's axis. The distance of a pair (a, b) depends only on the joints that move one
 //! but not both (joints common to both chains move them rigidly together), so it changes at
 //! most at the rate `Σ` over those joints of both chains.
 //!
@@ -91,15 +93,29 @@ impl MotionBounds {
             });
         }
         // Chain of each geometry, from its own joint to the root: (joint, lever arm).
+        // Walking up, `offset` is the position, in the current joint's frame, of a point
+        // (the geometry origin, then the child joint's origin) around which every point of
+        // the geometry lies within `radius`. A revolute joint's lever arm is measured to its
+        // axis (rotation about the axis keeps the distance to it), any other joint's to its
+        // origin.
         let mut chains: Vec<Vec<Term>> = Vec::with_capacity(n);
         for object in geometry.objects() {
             let mut chain = Vec::new();
-            let mut radius = object.radius_about_joint_m;
+            let t = object.X_JS.translation;
+            let mut offset = nalgebra::Vector3::new(t.x, t.y, t.z);
+            let mut radius = object.shape.radius_m;
             let mut joint = object.parent_joint;
             while let Some(j) = joint {
+                let kind = model.joint(j).kind;
+                let lever = match kind {
+                    JointKind::Revolute { axis } | JointKind::Continuous { axis } => {
+                        (offset - axis * axis.dot(&offset)).norm()
+                    }
+                    _ => offset.norm(),
+                };
                 chain.push(Term {
                     joint: j.index() as u32,
-                    radius_m: radius,
+                    radius_m: lever + radius,
                 });
                 let parent = geometry.joint_parent(j);
                 if parent.is_some() {
@@ -111,7 +127,10 @@ impl MotionBounds {
                             travel_m: travel,
                         });
                     }
-                    radius += model.joint(j).placement.translation.norm() + travel;
+                    // Radius about this joint's origin (prismatic travel included), then
+                    // this joint's origin seen from its parent.
+                    radius += offset.norm() + travel;
+                    offset = model.joint(j).placement.translation;
                 }
                 joint = parent;
             }

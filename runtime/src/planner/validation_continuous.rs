@@ -71,6 +71,11 @@ pub struct ContinuousOptions {
     /// Most samples (forward kinematics + due pairs) per path before giving up (the path
     /// is then declared invalid at the last sample).
     pub max_samples: usize,
+    /// Fraction of the remaining path (unitless, in [0, 1]) within which a pair whose
+    /// certified interval ends is re-evaluated at the current sample rather than at a sample
+    /// of its own. 0 evaluates each pair exactly when due (most samples, fewest distance
+    /// queries).
+    pub lookahead: f64,
 }
 
 impl Default for ContinuousOptions {
@@ -78,6 +83,7 @@ impl Default for ContinuousOptions {
         ContinuousOptions {
             tolerance_m: 1e-4,
             max_samples: 100_000,
+            lookahead: 0.2,
         }
     }
 }
@@ -203,6 +209,7 @@ impl ContinuousValidator {
             self.next[k] = 0.0;
         }
         let tolerance = self.options.tolerance_m;
+        let lookahead = self.options.lookahead.clamp(0.0, 1.0);
         let mut t = 0.0;
         let mut last_clear_sample = 0.0;
         let mut samples = 0;
@@ -218,8 +225,11 @@ impl ContinuousValidator {
                 }
             }
             let remaining = 1.0 - t;
+            // Pairs due soon are evaluated now as well: an earlier evaluation never ends
+            // before the current interval does, and it saves forward-kinematics samples.
+            let due = t + lookahead * remaining;
             for (k, pair) in pairs.pairs().iter().enumerate() {
-                if self.next[k] > t {
+                if self.next[k] > due {
                     continue;
                 }
                 let rate = self.rates[k];

@@ -145,16 +145,15 @@ impl HierarchicalLeastSquares {
         debug_assert_eq!(jacobian.ncols(), nv);
         debug_assert_eq!(target.len(), m);
         debug_assert_eq!(v.len(), nv);
-        for j in 0..m {
-            for k in 0..nv {
-                self.bt[(k, j)] = if frozen.get(k).copied().unwrap_or(false) {
-                    0.0
-                } else {
-                    jacobian[(j, k)]
-                };
+        let any_frozen = frozen.iter().any(|&f| f);
+        for k in 0..nv {
+            let keep = !(any_frozen && frozen.get(k).copied().unwrap_or(false));
+            let column = jacobian.column(k);
+            for j in 0..m {
+                self.bt[(k, j)] = if keep { column[j] } else { 0.0 };
             }
-            self.b[j] = target[j];
         }
+        self.b.copy_from_slice(target);
         self.z.fill(0.0);
         let mut start = 0;
         for level in 0..self.levels() {
@@ -218,7 +217,7 @@ impl HierarchicalLeastSquares {
         let height = nv - start;
         for j in 0..width {
             self.perm[c0 + j] = j;
-            self.norms[c0 + j] = (start..nv).map(|i| self.bt[(i, c0 + j)].powi(2)).sum();
+            self.norms[c0 + j] = tail_norm2(&self.bt, c0 + j, start);
         }
         let steps = width.min(height);
         let mut first_pivot: f64 = 0.0;
@@ -249,7 +248,7 @@ impl HierarchicalLeastSquares {
             let col = c0 + k;
             let row0 = start + k;
             let alpha = self.bt[(row0, col)];
-            let tail: f64 = (row0 + 1..nv).map(|i| self.bt[(i, col)].powi(2)).sum();
+            let tail: f64 = tail_norm2(&self.bt, col, row0 + 1);
             let tau = if tail == 0.0 {
                 0.0
             } else {
@@ -273,7 +272,7 @@ impl HierarchicalLeastSquares {
                 }
             }
             for j in col + 1..c1 {
-                self.norms[j] = (row0 + 1..nv).map(|i| self.bt[(i, j)].powi(2)).sum();
+                self.norms[j] = tail_norm2(&self.bt, j, row0 + 1);
             }
             rank = k + 1;
         }
@@ -356,20 +355,33 @@ impl HierarchicalLeastSquares {
 }
 
 /// Applies `I - τ u uᵀ` (u stored in column `col` below row `row0`, `u[row0] = 1`) to the rows
-/// `row0..` of column `j` of `m`.
+/// `row0..` of column `j > col` of `m`.
 #[inline]
 fn apply_reflection(m: &mut DMatrix<f64>, col: usize, j: usize, row0: usize, tau: f64) {
     let n = m.nrows();
-    let mut dot = m[(row0, j)];
-    for i in row0 + 1..n {
-        dot += m[(i, col)] * m[(i, j)];
+    debug_assert!(j > col);
+    let (left, right) = m.as_mut_slice().split_at_mut(j * n);
+    let u = &left[col * n + row0..(col + 1) * n];
+    let x = &mut right[row0..n];
+    let mut dot = x[0];
+    for (ui, xi) in u[1..].iter().zip(&x[1..]) {
+        dot += ui * xi;
     }
     let f = tau * dot;
-    m[(row0, j)] -= f;
-    for i in row0 + 1..n {
-        let u = m[(i, col)];
-        m[(i, j)] -= f * u;
+    x[0] -= f;
+    for (ui, xi) in u[1..].iter().zip(x[1..].iter_mut()) {
+        *xi -= f * ui;
     }
+}
+
+/// Squared norm of rows `row0..` of column `j` of `m`.
+#[inline]
+fn tail_norm2(m: &DMatrix<f64>, j: usize, row0: usize) -> f64 {
+    let n = m.nrows();
+    m.as_slice()[j * n + row0..(j + 1) * n]
+        .iter()
+        .map(|v| v * v)
+        .sum()
 }
 
 #[cfg(test)]

@@ -118,7 +118,7 @@ impl PathProjector {
                 range: "(0, ∞)",
             });
         }
-        if !(settings.discontinuity_factor > 1.0) {
+        if settings.discontinuity_factor.is_nan() || settings.discontinuity_factor <= 1.0 {
             return Err(SolverError::InvalidSetting {
                 name: "discontinuity_factor",
                 value: settings.discontinuity_factor,

@@ -203,7 +203,7 @@ impl Projector {
             }
             let n2: f64 = self.error.as_slice()[a..b].iter().map(|e| e * e).sum();
             phi += n2;
-            if worst.is_none() && !(n2.sqrt() <= threshold) {
+            if worst.is_none() && (n2.is_nan() || n2.sqrt() > threshold) {
                 worst = Some(l);
             }
         }
@@ -237,15 +237,8 @@ impl Projector {
         let mut iterations = 0;
         let mut best: Option<(usize, f64)> = None;
         let levels = self.level_rows.len();
+        self.set.evaluate(model, data, q, self.error.as_mut_slice());
         loop {
-            self.set.evaluate_with_jacobian(
-                model,
-                data,
-                q,
-                &mut self.workspace,
-                self.error.as_mut_slice(),
-                &mut self.jacobian,
-            );
             let (phi, worst) = self.assess();
             if !phi.is_finite() {
                 return Ok(self.fail(model, data, q, iterations, FailureReason::NonFinite, best));
@@ -272,6 +265,9 @@ impl Projector {
                 return Ok(self.fail(model, data, q, iterations, r, best));
             }
             iterations += 1;
+            // `data` is up to date at q (its error was the last evaluation).
+            self.set
+                .jacobian(model, data, q, &mut self.workspace, &mut self.jacobian);
             self.compute_step(q, nv, worst);
             // Backtracking line search.
             let mut alpha = 1.0;
@@ -292,6 +288,7 @@ impl Projector {
                 return Ok(self.fail(model, data, q, iterations, r, best));
             }
             q.copy_from_slice(self.trial.as_slice());
+            std::mem::swap(&mut self.error, &mut self.trial_error);
         }
     }
 
@@ -405,7 +402,7 @@ fn check_settings(s: &ProjectorSettings) -> Result<(), SolverError> {
     if !(s.armijo > 0.0 && s.armijo < 0.5) {
         return bad("armijo", s.armijo, "(0, 0.5)");
     }
-    if !(s.max_step_norm > 0.0) {
+    if s.max_step_norm.is_nan() || s.max_step_norm <= 0.0 {
         return bad("max_step_norm", s.max_step_norm, "(0, ∞]");
     }
     if !(s.rank.rank_tolerance >= 0.0 && s.rank.rank_tolerance.is_finite()) {

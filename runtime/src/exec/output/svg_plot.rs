@@ -83,10 +83,15 @@ pub fn nice_ticks(lo: f64, hi: f64, n: usize) -> Vec<f64> {
         .unwrap_or(10.0 * mag);
     let first = (lo / step).ceil() * step;
     let mut ticks = Vec::new();
-    let mut t = first;
-    while t <= hi + 1e-9 * step {
-        ticks.push(if t.abs() < 1e-12 * step { 0.0 } else { t });
-        t += step;
+    // Multiples of the step (no accumulated rounding).
+    let mut i = 0.0;
+    loop {
+        let t = first + i * step;
+        if t > hi + 1e-9 * step {
+            break;
+        }
+        ticks.push(if t.abs() < 1e-9 * step { 0.0 } else { t });
+        i += 1.0;
     }
     ticks
 }
@@ -346,9 +351,15 @@ mod tests {
             nice_ticks(0.0, 10.0, 5),
             vec![0.0, 2.0, 4.0, 6.0, 8.0, 10.0]
         );
+        // (0.021 + 0.013) / 6 = 0.00567: the smallest 1-2-5 step above it is 0.01.
         let t = nice_ticks(-0.013, 0.021, 6);
         assert!(t.first().unwrap() >= &-0.013 && t.last().unwrap() <= &0.021);
-        assert!((t[1] - t[0] - 0.005).abs() < 1e-12);
+        assert_eq!(t.len(), 4);
+        assert!((t[1] - t[0] - 0.01).abs() < 1e-12);
+        assert_eq!(t[1], 0.0);
+        // 0.7 / 7 = 0.1 exactly a nice step: at most 7 intervals.
+        let t = nice_ticks(0.0, 0.7, 7);
+        assert_eq!(t.len(), 8);
     }
 
     #[test]

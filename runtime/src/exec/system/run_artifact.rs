@@ -81,8 +81,9 @@ pub fn run_artifact(
 ) -> Result<RunReport, ExecError> {
     let graph =
         ConstraintGraph::from_artifact(artifact).map_err(|source| ExecError::Graph { source })?;
-    let mut q0 =
-        initial_configuration(&model, artifact).map_err(|source| ExecError::Problem { source })?;
+    let mut q0 = initial_configuration(&model, artifact).map_err(|source| ExecError::Problem {
+        source: Box::new(source),
+    })?;
     let mut kin = ModelKinematics::new(model.clone());
     let scene = Scene::from_artifact(artifact, &mut kin, &q0)?;
     perturb_start(&scene, &mut kin, &mut q0, options);

@@ -1,0 +1,252 @@
+//! Collision benchmarks on the example models: one configuration check of every pair of a
+//! state (Talos + box + table, box placed on the table), and certified validation of a
+//! 1 rad joint-space segment of a UR5 next to its table and box.
+
+use std::f64::consts::FRAC_PI_2;
+use std::hint::black_box;
+use std::path::PathBuf;
+
+use agimus_runtime::geometry::{
+    CollisionPairs, ContactAllowance, GeometryModel, GeometryOptions, GeometrySelector,
+    PairExclusions,
+};
+use agimus_runtime::math::Pose;
+use agimus_runtime::model::{
+    BodyDescription, Model, PackageResolver, RootJoint, SystemDescription, UrdfSource,
+};
+use agimus_runtime::planner::{ConfigurationValidator, ContinuousOptions, ContinuousValidator};
+use criterion::{criterion_group, criterion_main, Criterion};
+
+fn example(path: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../examples")
+        .join(path)
+}
+
+fn body(name: &str, urdf: &str, srdf: Option<&str>, root_joint: RootJoint) -> BodyDescription {
+    BodyDescription {
+        name: name.to_string(),
+        urdf: UrdfSource::File(example(urdf)),
+        srdf: srdf.map(|s| std::fs::read_to_string(example(s)).expect("example SRDF")),
+        root_joint,
+        base_pose: Pose::IDENTITY,
+        extra_frames: Vec::new(),
+        translation_bounds: None,
+    }
+}
+
+/// A model, its geometry and the pair set of the "box placed on the table" state.
+struct Fixture {
+    model: Model,
+    geometry: GeometryModel,
+    pairs: CollisionPairs,
+}
+
+fn fixture(bodies: Vec<BodyDescription>) -> Fixture {
+    let model =
+        Model::build(&SystemDescription { bodies }, &PackageResolver::new()).expect("model");
+    let geometry = GeometryModel::build(&model, &GeometryOptions::default()).expect("geometry");
+    let pairs = CollisionPairs::base(&model, &geometry)
+        .with_exclusions(
+            &model,
+            &geometry,
+            &PairExclusions {
+                excluded: vec![],
+                contacts: vec![ContactAllowance {
+                    a: GeometrySelector::Body("box".into()),
+                    b: GeometrySelector::Body("table".into()),
+                    allowed_penetration_m: 1e-3,
+                }],
+            },
+        )
+        .expect("pairs");
+    Fixture {
+        model,
+        geometry,
+        pairs,
+    }
+}
+
+fn set(model: &Model, q: &mut [f64], joint: &str, values: &[f64]) {
+    let j = model.joint(
+        model
+            .joint_id(joint)
+            .unwrap_or_else(|| panic!("no joint {joint}")),
+    );
+    q[j.idx_q..j.idx_q + values.len()].copy_from_slice(values);
+}
+
+fn talos(c: &mut Criterion) {
+    let f = fixture(vec![
+        body(
+            "talos",
+            "talos-box-flip/models/talos.urdf",
+            Some("talos-box-flip/models/talos.srdf"),
+            RootJoint::Freeflyer,
+        ),
+        body(
+            "box",
+            "talos-box-flip/models/box.urdf",
+            None,
+            RootJoint::Freeflyer,
+        ),
+        body(
+            "table",
+            "talos-box-flip/models/table.urdf",
+            None,
+            RootJoint::Freeflyer,
+        ),
+    ]);
+    let m = &f.model;
+    let mut q = m.neutral().as_slice().to_vec();
+    // The half-sitting posture of the example's SRDF, the box on the table.
+    set(
+        m,
+        &mut q,
+        "talos/root_joint",
+        &[0.0, 0.0, 1.01927, 0.0, 0.0, 0.0, 1.0],
+    );
+    for (side, sign) in [("left", 1.0), ("right", -1.0)] {
+        set(
+            m,
+            &mut q,
+            &format!("talos/arm_{side}_1_joint"),
+            &[sign * 0.25847],
+        );
+        set(
+            m,
+            &mut q,
+            &format!("talos/arm_{side}_2_joint"),
+            &[sign * 0.173046],
+        );
+        set(
+            m,
+            &mut q,
+            &format!("talos/arm_{side}_4_joint"),
+            &[-0.525366],
+        );
+        set(m, &mut q, &format!("talos/arm_{side}_7_joint"), &[0.1]);
+        set(
+            m,
+            &mut q,
+            &format!("talos/leg_{side}_3_joint"),
+            &[-0.411354],
+        );
+        set(m, &mut q, &format!("talos/leg_{side}_4_joint"), &[0.859395]);
+        set(
+            m,
+            &mut q,
+            &format!("talos/leg_{side}_5_joint"),
+            &[-0.448041],
+        );
+        set(
+            m,
+            &mut q,
+            &format!("talos/leg_{side}_6_joint"),
+            &[-0.001708],
+        );
+    }
+    set(m, &mut q, "talos/torso_2_joint", &[0.006761]);
+    set(
+        m,
+        &mut q,
+        "box/root_joint",
+        &[0.38, 0.0, 0.8751, 0.0, 0.0, 0.0, 1.0],
+    );
+    let mut validator = ConfigurationValidator::new(m, &f.geometry);
+    let outcome = validator.validate(m, &f.geometry, &f.pairs, &q);
+    eprintln!(
+        "talos + box + table: {} geometries, {} pairs, half-sitting {}",
+        f.geometry.len(),
+        f.pairs.len(),
+        match outcome {
+            Ok(()) => "collision-free".to_string(),
+            Err(c) => format!("collides: {:?}", c.names(&f.geometry)),
+        }
+    );
+    c.bench_function("collision/talos_box_table/validate_configuration", |b| {
+        b.iter(|| {
+            black_box(
+                validator
+                    .validate(m, &f.geometry, &f.pairs, black_box(&q))
+                    .is_ok(),
+            )
+        })
+    });
+}
+
+fn ur5(c: &mut Criterion) {
+    let f = fixture(vec![
+        body(
+            "ur5",
+            "ur5-pick-place/models/ur5.urdf",
+            Some("ur5-pick-place/models/ur5.srdf"),
+            RootJoint::Fixed,
+        ),
+        body(
+            "box",
+            "ur5-pick-place/models/box.urdf",
+            None,
+            RootJoint::Freeflyer,
+        ),
+        body(
+            "table",
+            "ur5-pick-place/models/table.urdf",
+            None,
+            RootJoint::Fixed,
+        ),
+    ]);
+    let m = &f.model;
+    let mut q0 = m.neutral().as_slice().to_vec();
+    let arm0 = [0.0, -FRAC_PI_2, FRAC_PI_2, -FRAC_PI_2, -FRAC_PI_2, 0.0];
+    let names = [
+        "shoulder_pan",
+        "shoulder_lift",
+        "elbow",
+        "wrist_1",
+        "wrist_2",
+        "wrist_3",
+    ];
+    for (name, v) in names.iter().zip(arm0) {
+        set(m, &mut q0, &format!("ur5/{name}_joint"), &[v]);
+    }
+    set(
+        m,
+        &mut q0,
+        "box/root_joint",
+        &[0.5, -0.2, 0.0201, 0.0, 0.0, 0.0, 1.0],
+    );
+    // A segment of joint-space length 1 rad: every arm joint moves 1/√6 rad.
+    let step = 1.0 / 6f64.sqrt();
+    let signs = [1.0, 1.0, -1.0, 1.0, 1.0, -1.0];
+    let mut q1 = q0.clone();
+    for (name, (v, s)) in names.iter().zip(arm0.iter().zip(signs)) {
+        set(m, &mut q1, &format!("ur5/{name}_joint"), &[v + s * step]);
+    }
+    let mut validator =
+        ContinuousValidator::new(m, &f.geometry, &f.pairs, ContinuousOptions::default())
+            .expect("validator");
+    let result = validator.validate_segment(m, &f.geometry, &f.pairs, &q0, &q1);
+    eprintln!(
+        "ur5 + box + table: {} geometries, {} pairs, 1 rad segment valid = {}, valid_until = {:.4}, {} samples",
+        f.geometry.len(),
+        f.pairs.len(),
+        result.is_valid(),
+        result.valid_until,
+        result.samples
+    );
+    c.bench_function("collision/ur5/certified_segment_1rad", |b| {
+        b.iter(|| {
+            black_box(validator.validate_segment(
+                m,
+                &f.geometry,
+                &f.pairs,
+                black_box(&q0),
+                black_box(&q1),
+            ))
+        })
+    });
+}
+
+criterion_group!(benches, talos, ur5);
+criterion_main!(benches);

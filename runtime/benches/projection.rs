@@ -1,0 +1,190 @@
+//! Projection benchmarks on the Talos box-flip intersection set (left gripper grasps h1 +
+//! box placed on the table + balance: feet poses, centre of mass between the feet, table
+//! locked): one Newton step (a projection capped at one iteration: evaluation with
+//! Jacobians, hierarchical solve, line search, final evaluation), and the full projection
+//! of near-manifold configurations (every joint moved by up to ±0.05 rad from a
+//! configuration of the manifold: half-sitting projected).
+//! Before timing, prints the success rate and iterations over
+//! seeded starts at two spreads. Starts are drawn once from a seeded generator.
+
+#[path = "../tests/constraints_fixture.rs"]
+mod fixture;
+
+use std::hint::black_box;
+
+use agimus_runtime::artifact::{ConstraintDef, ConstraintKind, ContactDef};
+use agimus_runtime::constraints::{set_from_definitions, ConstraintSet};
+use agimus_runtime::model::{Data, Model};
+use agimus_runtime::solver::{Projector, ProjectorSettings};
+use criterion::{criterion_group, criterion_main, Criterion};
+use fixture::*;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+fn def(name: &str, kind: ConstraintKind) -> ConstraintDef {
+    ConstraintDef {
+        name: name.into(),
+        kind,
+    }
+}
+
+fn contact(name: &str, owner: &str, link: &str, points: &[[f64; 3]]) -> ContactDef {
+    ContactDef {
+        name: name.into(),
+        owner: owner.into(),
+        link: link.into(),
+        points: points.to_vec(),
+        normal: [0.0; 3],
+    }
+}
+
+struct Fixture {
+    model: Model,
+    data: Data,
+    set: ConstraintSet,
+    q0: Vec<f64>,
+}
+
+impl Fixture {
+    fn new() -> Fixture {
+        let model = build(&talos_system());
+        let contacts = vec![
+            contact("box/bottom", "box", "box/base_link", &TALOS_BOX_BOTTOM),
+            contact("box/top", "box", "box/base_link", &TALOS_BOX_TOP),
+            contact("table/top", "table", "table/base_link", &TALOS_TABLE_TOP),
+        ];
+        let feet = vec![
+            "talos/left_sole_link".to_string(),
+            "talos/right_sole_link".to_string(),
+        ];
+        let defs = [
+            def(
+                "balance/feet",
+                ConstraintKind::BalanceFeet {
+                    robot: "talos".into(),
+                    feet: feet.clone(),
+                },
+            ),
+            def(
+                "balance/com",
+                ConstraintKind::BalanceCom {
+                    robot: "talos".into(),
+                    feet,
+                },
+            ),
+            def(
+                "lock table",
+                ConstraintKind::LockedJoint {
+                    joint: "table/root_joint".into(),
+                },
+            ),
+            def(
+                "talos/left_gripper grasps box/h1",
+                ConstraintKind::Grasp {
+                    gripper: "talos/left_gripper".into(),
+                    handle: "box/h1".into(),
+                    mask: [true; 6],
+                },
+            ),
+            def(
+                "place_box",
+                ConstraintKind::Placement {
+                    object: "box".into(),
+                    object_contacts: vec!["box/bottom".into(), "box/top".into()],
+                    environment_contacts: vec!["table/top".into()],
+                    margin_m: 1e-4,
+                },
+            ),
+        ];
+        let q0 = talos_initial(&model);
+        let mut data = Data::new(&model);
+        let mut set = set_from_definitions(&model, &contacts, &defs, 1e-6).unwrap();
+        set.set_rhs_from_configuration(&model, &mut data, &q0)
+            .unwrap();
+        Fixture {
+            model,
+            data,
+            set,
+            q0,
+        }
+    }
+
+    /// The on-manifold configuration with every scalar joint moved by up to ±`spread` rad.
+    fn starts(&self, spread: f64, n: usize, seed: u64) -> Vec<Vec<f64>> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let (lo, hi) = (self.model.lower_limits(), self.model.upper_limits());
+        (0..n)
+            .map(|_| {
+                let mut q = self.q0.clone();
+                for j in self.model.joints() {
+                    if j.nq == 1 {
+                        let i = j.idx_q;
+                        q[i] = (q[i] + rng.random_range(-spread..spread)).clamp(lo[i], hi[i]);
+                    }
+                }
+                q
+            })
+            .collect()
+    }
+}
+
+fn print_statistics(f: &mut Fixture) {
+    let mut projector = Projector::new(&f.model, &f.set).unwrap();
+    println!(
+        "Talos grasp + placement + balance set: nv = {}, {} error rows",
+        f.model.nv(),
+        f.set.error_size()
+    );
+    for spread in [0.05, 0.3] {
+        let starts = f.starts(spread, 100, 7);
+        let (mut ok, mut iterations) = (0, Vec::new());
+        for s in &starts {
+            let mut q = s.clone();
+            let r = projector.project(&f.model, &mut f.data, &mut q).unwrap();
+            if r.success {
+                ok += 1;
+                iterations.push(r.iterations);
+            }
+        }
+        iterations.sort_unstable();
+        let median = iterations.get(iterations.len() / 2).copied().unwrap_or(0);
+        let max = iterations.last().copied().unwrap_or(0);
+        println!(
+            "  starts ±{spread} rad: {ok}/100 successes, iterations median {median}, max {max}"
+        );
+    }
+}
+
+fn bench_projection(c: &mut Criterion) {
+    let mut f = Fixture::new();
+    print_statistics(&mut f);
+    let starts = f.starts(0.05, 32, 11);
+
+    let one_step = ProjectorSettings {
+        max_iterations: 1,
+        ..ProjectorSettings::default()
+    };
+    let mut projector = Projector::with_settings(&f.model, &f.set, one_step).unwrap();
+    let mut q = starts[0].clone();
+    let mut k = 0;
+    c.bench_function("projection/talos_newton_step", |b| {
+        b.iter(|| {
+            q.copy_from_slice(&starts[k % starts.len()]);
+            k += 1;
+            black_box(projector.project(&f.model, &mut f.data, &mut q).unwrap())
+        })
+    });
+
+    let mut projector = Projector::new(&f.model, &f.set).unwrap();
+    let mut k = 0;
+    c.bench_function("projection/talos_full_near_manifold", |b| {
+        b.iter(|| {
+            q.copy_from_slice(&starts[k % starts.len()]);
+            k += 1;
+            black_box(projector.project(&f.model, &mut f.data, &mut q).unwrap())
+        })
+    });
+}
+
+criterion_group!(benches, bench_projection);
+criterion_main!(benches);

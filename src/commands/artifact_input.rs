@@ -1,0 +1,89 @@
+//! The input of `agimus plan` and `agimus run`: a task file (compiled first, its artifact
+//! written into the output directory) or a compiled artifact (`artifact.json`, or the
+//! directory holding it).
+
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+
+use agimus_compiler::emit::{write_artifact, EmitOptions};
+use agimus_compiler::{compile, CompileOptions};
+use agimus_runtime::artifact::{load_artifact, Artifact};
+use agimus_runtime::model::{Model, PackageResolver};
+
+use crate::cli::{Format, TaskInput};
+use crate::commands::check::load_task;
+use crate::Failure;
+
+/// A loaded artifact with its model and the graph drawing beside it, if any.
+pub struct LoadedArtifact {
+    /// Where the artifact was read from.
+    pub path: PathBuf,
+    /// The artifact.
+    pub artifact: Artifact,
+    /// The system model built from the artifact.
+    pub model: Arc<Model>,
+    /// `graph.svg` beside the artifact, if present.
+    pub graph_svg: Option<String>,
+}
+
+/// Whether `path` names a task file (by its extension).
+fn is_task_file(path: &Path) -> bool {
+    matches!(
+        path.extension().and_then(|e| e.to_str()),
+        Some("yaml" | "yml")
+    )
+}
+
+/// Loads the artifact named by `input`; a task file is compiled and its artifact written
+/// into `output` first (`artifact.json`, `graph.dot`, `graph.svg`), so that the run's
+/// directory holds everything it used.
+pub fn load_input(
+    input: &Path,
+    task_input: &TaskInput,
+    output: &Path,
+) -> Result<LoadedArtifact, Failure> {
+    let artifact_path = if is_task_file(input) {
+        let task = load_task(input, task_input, Format::Text)?;
+        let compiled = compile(&task, &CompileOptions::default())
+            .map_err(|e| Failure::Error(format!("cannot compile `{}`: {e}", input.display())))?;
+        let files = write_artifact(&compiled, output, &EmitOptions::default())
+            .map_err(|e| Failure::Error(e.to_string()))?;
+        eprintln!(
+            "compiled {}: {}",
+            input.display(),
+            compiled
+                .summary
+                .to_string()
+                .lines()
+                .next()
+                .unwrap_or_default()
+        );
+        files.artifact
+    } else if input.is_dir() {
+        input.join("artifact.json")
+    } else {
+        input.to_path_buf()
+    };
+    let artifact = load_artifact(&artifact_path).map_err(|e| {
+        Failure::Error(format!(
+            "cannot load the artifact `{}`: {e}",
+            artifact_path.display()
+        ))
+    })?;
+    let model = Model::build(&artifact.system, &PackageResolver::new()).map_err(|e| {
+        Failure::Error(format!(
+            "cannot build the model of `{}`: {e}",
+            artifact_path.display()
+        ))
+    })?;
+    let graph_svg = artifact_path
+        .parent()
+        .map(|d| d.join("graph.svg"))
+        .and_then(|p| std::fs::read_to_string(p).ok());
+    Ok(LoadedArtifact {
+        path: artifact_path,
+        artifact,
+        model: Arc::new(model),
+        graph_svg,
+    })
+}

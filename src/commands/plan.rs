@@ -1,0 +1,176 @@
+//! `agimus plan TASK|ARTIFACT -o DIR`: plan the artifact's problem (Manipulation-RRT,
+//! random shortcut, time parameterisation) and write `plan.json`; when no plan is found,
+//! print the per-transition diagnostics and write them as `diagnostics.json` (exit 1).
+
+use std::time::Duration;
+
+use agimus_runtime::graph::ConstraintGraph;
+use agimus_runtime::planner::{plan_artifact, Diagnostics, PlanFailure, PlannerSettings};
+use indicatif::ProgressBar;
+use serde::Serialize;
+
+use crate::cli::{Format, PlanArgs};
+use crate::commands::artifact_input::load_input;
+use crate::Failure;
+
+#[derive(Serialize)]
+struct Output<'a> {
+    plan: String,
+    diagnostics: String,
+    segments: usize,
+    duration_s: f64,
+    search_ms: f64,
+    shortcut_ms: f64,
+    timing_ms: f64,
+    length_before_shortcut: f64,
+    length_after_shortcut: f64,
+    search: &'a Diagnostics,
+}
+
+/// Runs `agimus plan`.
+pub fn run(args: &PlanArgs) -> Result<(), Failure> {
+    let loaded = load_input(&args.input, &args.task_input, &args.output)?;
+    let graph = ConstraintGraph::from_artifact(&loaded.artifact)
+        .map_err(|e| Failure::Error(format!("the artifact's graph is invalid: {e}")))?;
+    let settings = PlannerSettings {
+        time_budget: Duration::from_secs_f64(args.budget),
+        max_iterations: args.max_iterations,
+        ..PlannerSettings::default()
+    };
+    let spinner = if args.format == Format::Text && !args.quiet {
+        ProgressBar::new_spinner()
+    } else {
+        ProgressBar::hidden()
+    };
+    spinner.enable_steady_tick(Duration::from_millis(100));
+    spinner.set_message(format!("planning (seed {})", args.seed));
+    let result = plan_artifact(
+        &loaded.model,
+        &graph,
+        &loaded.artifact,
+        &settings,
+        args.seed,
+    );
+    spinner.finish_and_clear();
+    std::fs::create_dir_all(&args.output)
+        .map_err(|e| Failure::Error(format!("cannot create `{}`: {e}", args.output.display())))?;
+    let diagnostics_path = args.output.join("diagnostics.json");
+    let write = |path: &std::path::Path, text: &str| {
+        std::fs::write(path, text)
+            .map_err(|e| Failure::Error(format!("cannot write `{}`: {e}", path.display())))
+    };
+    match result {
+        Ok(report) => {
+            let plan_path = report
+                .plan
+                .write_to_dir(&args.output)
+                .map_err(|e| Failure::Error(format!("cannot write plan.json: {e}")))?;
+            write(&diagnostics_path, &report.diagnostics.to_json())?;
+            let s = &report.plan.statistics;
+            match args.format {
+                Format::Text => {
+                    println!(
+                        "plan found: {} segment(s), {:.2} s; search {:.1} ms ({} iterations, {} nodes), shortcut {:.1} ms (length {:.3} -> {:.3}), timing {:.1} ms",
+                        report.plan.segments.len(),
+                        report.plan.duration_s,
+                        report.search_time.as_secs_f64() * 1e3,
+                        s.iterations,
+                        s.roadmap_nodes,
+                        report.shortcut_time.as_secs_f64() * 1e3,
+                        s.length_before_shortcut,
+                        s.length_after_shortcut,
+                        report.timing_time.as_secs_f64() * 1e3,
+                    );
+                    for seg in &report.plan.segments {
+                        println!(
+                            "  {:8.3} .. {:8.3} s  {}  [{}]",
+                            seg.start_time_s,
+                            seg.end_time_s,
+                            seg.transition,
+                            seg.controller.as_deref().unwrap_or("-")
+                        );
+                    }
+                    println!("wrote {}", plan_path.display());
+                    println!("wrote {}", diagnostics_path.display());
+                }
+                Format::Json => {
+                    let out = Output {
+                        plan: plan_path.display().to_string(),
+                        diagnostics: diagnostics_path.display().to_string(),
+                        segments: report.plan.segments.len(),
+                        duration_s: report.plan.duration_s,
+                        search_ms: report.search_time.as_secs_f64() * 1e3,
+                        shortcut_ms: report.shortcut_time.as_secs_f64() * 1e3,
+                        timing_ms: report.timing_time.as_secs_f64() * 1e3,
+                        length_before_shortcut: s.length_before_shortcut,
+                        length_after_shortcut: s.length_after_shortcut,
+                        search: &report.diagnostics,
+                    };
+                    let text = serde_json::to_string_pretty(&out).map_err(|e| {
+                        Failure::Error(format!("cannot write the summary as JSON: {e}"))
+                    })?;
+                    println!("{text}");
+                }
+            }
+            Ok(())
+        }
+        Err(PlanFailure::NotFound { diagnostics }) => {
+            write(&diagnostics_path, &diagnostics.to_json())?;
+            if args.format == Format::Text {
+                print_diagnostics(&diagnostics);
+            } else {
+                println!("{}", diagnostics.to_json());
+            }
+            Err(Failure::Failed(format!(
+                "no plan found; diagnostics written to `{}`",
+                diagnostics_path.display()
+            )))
+        }
+        Err(e) => Err(Failure::Failed(format!("cannot plan: {e}"))),
+    }
+}
+
+/// The "why can't it plan?" table.
+fn print_diagnostics(d: &Diagnostics) {
+    println!(
+        "no plan: {} after {} iterations, {:.0} ms; {} nodes in {} component(s), {} goal configuration(s)",
+        d.stop_reason
+            .map_or_else(|| "stopped".to_string(), |r| r.to_string()),
+        d.iterations,
+        d.elapsed_ms,
+        d.nodes,
+        d.components,
+        d.goal_configurations
+    );
+    println!("states reached: {}", d.states_reached.join(", "));
+    println!(
+        "{:<60} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8}  most colliding pair",
+        "transition", "extend", "proj-x", "path-x", "coll-x", "ok", "connect"
+    );
+    for t in &d.transitions {
+        let pair = t
+            .colliding_pairs
+            .first()
+            .map(|p| format!("{} / {} ({})", p.first, p.second, p.count))
+            .unwrap_or_default();
+        println!(
+            "{:<60} {:>8} {:>8} {:>8} {:>8} {:>8} {:>5}/{:<3} {}",
+            t.transition,
+            t.extension_attempts,
+            t.projection_failures,
+            t.path_projection_failures,
+            t.collision_failures,
+            t.successes,
+            t.connection_successes,
+            t.connection_attempts,
+            pair
+        );
+    }
+    let failing: Vec<&str> = d
+        .failing_transitions()
+        .map(|t| t.transition.as_str())
+        .collect();
+    if !failing.is_empty() {
+        println!("never succeeded: {}", failing.join(", "));
+    }
+}

@@ -1,0 +1,178 @@
+//! `agimus run TASK|ARTIFACT -o DIR`: estimate, plan and execute the problem in the
+//! simulated world, writing plan.json, trajectory.csv, run.mcap, report.json and
+//! report.html into DIR as the run goes. Exit status 0 only when the task succeeded.
+
+use std::time::Duration;
+
+use agimus_runtime::exec::output::RunRecorder;
+use agimus_runtime::exec::system::{recorder_options, run_artifact, RunOptions};
+use agimus_runtime::exec::{
+    ControlStatus, ExecObserver, FailureRecord, Fanout, FaultSet, RunReport, Stage,
+};
+use agimus_runtime::planner::{Plan, PlanSegment};
+use indicatif::{ProgressBar, ProgressStyle};
+
+use crate::cli::{Format, RunArgs};
+use crate::commands::artifact_input::load_input;
+use crate::Failure;
+
+/// Runs `agimus run`.
+pub fn run(args: &RunArgs) -> Result<(), Failure> {
+    let faults = FaultSet::parse(&args.inject)
+        .map_err(|e| Failure::Error(format!("invalid --inject: {e}")))?;
+    let loaded = load_input(&args.input, &args.task_input, &args.output)?;
+    let mut options = RunOptions {
+        seed: args.seed,
+        faults,
+        start_offset_m: args.start_offset,
+        start_yaw_rad: args.start_yaw,
+        ..RunOptions::default()
+    };
+    options.supervisor.max_replans = args.max_replans;
+    options.planner.time_budget = Duration::from_secs_f64(args.plan_budget);
+    let mut recorder_opts = recorder_options(&loaded.artifact, &loaded.model);
+    recorder_opts.graph_svg = loaded.graph_svg.clone();
+    let mut recorder = RunRecorder::create(&args.output, recorder_opts)
+        .map_err(|e| Failure::Error(e.to_string()))?;
+    let mut progress = Progress::new(args.format == Format::Text && !args.quiet);
+    let report = {
+        let mut fan = Fanout {
+            first: &mut recorder,
+            second: &mut progress,
+        };
+        run_artifact(&loaded.artifact, loaded.model.clone(), &options, &mut fan)
+    };
+    progress.finish();
+    let write_error = recorder.take_error();
+    drop(recorder);
+    let report = report.map_err(|e| Failure::Failed(format!("the run could not start: {e}")))?;
+    if let Some(e) = write_error {
+        return Err(Failure::Error(format!(
+            "the run's outputs in `{}` are incomplete: {e}",
+            args.output.display()
+        )));
+    }
+    print_report(&report, &loaded.path, args)?;
+    if report.success {
+        Ok(())
+    } else {
+        Err(Failure::Failed(format!(
+            "the task did not succeed{}; outputs in `{}`",
+            report
+                .stopped
+                .as_deref()
+                .map(|s| format!(" (stopped: {s})"))
+                .unwrap_or_default(),
+            args.output.display()
+        )))
+    }
+}
+
+fn print_report(
+    report: &RunReport,
+    artifact: &std::path::Path,
+    args: &RunArgs,
+) -> Result<(), Failure> {
+    match args.format {
+        Format::Text => {
+            println!("artifact: {}", artifact.display());
+            println!("{}", report.summary());
+            println!(
+                "path through the graph: {}",
+                report.visited_states.join(" -> ")
+            );
+            for f in &report.failures {
+                println!("{}", describe_failure(f));
+            }
+            println!(
+                "wrote {0}/plan.json, {0}/trajectory.csv, {0}/run.mcap, {0}/report.json, {0}/report.html",
+                args.output.display()
+            );
+        }
+        Format::Json => {
+            let text = serde_json::to_string_pretty(report)
+                .map_err(|e| Failure::Error(format!("cannot write the report as JSON: {e}")))?;
+            println!("{text}");
+        }
+    }
+    Ok(())
+}
+
+/// One line about a failure the supervisor saw.
+fn describe_failure(f: &FailureRecord) -> String {
+    format!(
+        "failure at t = {:.3} s ({:?}{}): {:?}: {}{}",
+        f.t_s,
+        f.stage,
+        f.transition
+            .as_deref()
+            .map(|t| format!(", transition {t}"))
+            .unwrap_or_default(),
+        f.kind,
+        f.reason,
+        if f.recovered { " (recovered)" } else { "" }
+    )
+}
+
+/// Progress bars on stderr: a spinner while estimating and planning, a bar over the
+/// segments while executing. Hidden when stderr is not a terminal or when disabled.
+struct Progress {
+    bar: ProgressBar,
+    segments: u64,
+}
+
+impl Progress {
+    fn new(enabled: bool) -> Progress {
+        let bar = if enabled {
+            ProgressBar::new_spinner()
+        } else {
+            ProgressBar::hidden()
+        };
+        bar.enable_steady_tick(Duration::from_millis(100));
+        Progress { bar, segments: 0 }
+    }
+
+    fn finish(&self) {
+        self.bar.finish_and_clear();
+    }
+}
+
+impl ExecObserver for Progress {
+    fn on_stage(&mut self, stage: Stage, attempt: usize) {
+        let text = match stage {
+            Stage::Estimation => "estimating the state".to_string(),
+            Stage::Planning => format!("planning (request {})", attempt + 1),
+            Stage::Execution => "executing".to_string(),
+            Stage::GoalCheck => "checking the goal".to_string(),
+        };
+        if !matches!(stage, Stage::Execution) {
+            self.bar.set_style(ProgressStyle::default_spinner());
+        }
+        self.bar.set_message(text);
+    }
+
+    fn on_plan(&mut self, plan: &Plan, attempt: usize) {
+        self.segments = plan.segments.len() as u64;
+        let style = ProgressStyle::with_template(
+            "{spinner} executing plan {prefix} [{bar:30}] {pos}/{len} segments {msg}",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> ");
+        self.bar.set_style(style);
+        self.bar.set_prefix(format!("{}", attempt + 1));
+        self.bar.set_length(self.segments);
+        self.bar.set_position(0);
+    }
+
+    fn on_segment_start(&mut self, _index: usize, segment: &PlanSegment, _tasks: &[String]) {
+        self.bar.set_message(segment.transition.clone());
+    }
+
+    fn on_segment_end(&mut self, _index: usize, _segment: &PlanSegment, _status: &ControlStatus) {
+        self.bar.inc(1);
+    }
+
+    fn on_failure(&mut self, failure: &FailureRecord) {
+        self.bar.println(describe_failure(failure));
+    }
+}
