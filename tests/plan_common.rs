@@ -12,8 +12,8 @@ use agimus_runtime::artifact::Artifact;
 use agimus_runtime::graph::ConstraintGraph;
 use agimus_runtime::model::{Model, PackageResolver};
 use agimus_runtime::planner::{
-    initial_configuration, ConfigurationSpace, LeafProjector, Plan, PlannerSettings,
-    SegmentValidator, SegmentValidity, SystemContext,
+    initial_configuration, planning_problem, ConfigurationSpace, LeafProjector, Plan,
+    PlannerSettings, SegmentValidator, SegmentValidity, SystemContext,
 };
 
 /// A compiled example.
@@ -59,7 +59,14 @@ pub fn check_plan(ex: &Example, plan: &Plan, settings: &PlannerSettings) {
         SystemContext::new(&ex.model, &ex.artifact, &ex.graph, &q_init, settings).expect("context");
     assert!(!plan.segments.is_empty());
     let first = &plan.segments[0];
-    assert!(ctx.distance(&first.samples[0].q, &q_init) < 1e-9);
+    // The plan starts at the problem's start, settled onto its state when it lay on none.
+    let (problem, settled) =
+        planning_problem(&mut ctx, &ex.graph, &ex.artifact, &q_init).expect("problem");
+    if let Some(s) = &settled {
+        assert!(s.distance <= settings.settle_distance);
+        assert!(ctx.distance(&q_init, &problem.q_init) <= settings.settle_distance);
+    }
+    assert!(ctx.distance(&first.samples[0].q, &problem.q_init) < 1e-9);
     let mut worst = 0.0f64;
     for (i, seg) in plan.segments.iter().enumerate() {
         let t = ex

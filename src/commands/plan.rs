@@ -24,6 +24,8 @@ struct Output<'a> {
     timing_ms: f64,
     length_before_shortcut: f64,
     length_after_shortcut: f64,
+    /// Configuration distance by which the start was settled onto its state, if it was.
+    settled_distance: Option<f64>,
     search: &'a Diagnostics,
 }
 
@@ -69,6 +71,13 @@ pub fn run(args: &PlanArgs) -> Result<(), Failure> {
             let s = &report.plan.statistics;
             match args.format {
                 Format::Text => {
+                    if let Some(settled) = &report.settled {
+                        println!(
+                            "the start satisfied no state exactly: settled onto `{}` (moved by {:.2e} in configuration distance)",
+                            graph.state(settled.state).name,
+                            settled.distance
+                        );
+                    }
                     println!(
                         "plan found: {} segment(s), {:.2} s; search {:.1} ms ({} iterations, {} nodes), shortcut {:.1} ms (length {:.3} -> {:.3}), timing {:.1} ms",
                         report.plan.segments.len(),
@@ -104,6 +113,7 @@ pub fn run(args: &PlanArgs) -> Result<(), Failure> {
                         timing_ms: report.timing_time.as_secs_f64() * 1e3,
                         length_before_shortcut: s.length_before_shortcut,
                         length_after_shortcut: s.length_after_shortcut,
+                        settled_distance: report.settled.as_ref().map(|s| s.distance),
                         search: &report.diagnostics,
                     };
                     let text = serde_json::to_string_pretty(&out).map_err(|e| {

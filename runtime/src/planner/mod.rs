@@ -43,7 +43,9 @@ pub use error::PlanFailure;
 pub use leaf_projector::LeafProjector;
 pub use manipulation_path::{ManipulationPath, PathPiece};
 pub use manipulation_rrt::{manipulation_rrt, PlanningContext, SearchResult};
-pub use plan_artifact::{initial_configuration, plan, plan_artifact, planning_problem, state_of};
+pub use plan_artifact::{
+    initial_configuration, plan, plan_artifact, planning_problem, settle, state_of, Settled,
+};
 pub use plan_graph::{PlanGraph, PlanGraphBuilder, PlanState, PlanTransition};
 pub use plan_output::{Plan, PlanSample, PlanSegment, PlanStatistics, PLAN_FORMAT_VERSION};
 pub use plan_with_context::{plan_with_context, timed_plan, PlanReport};

@@ -3,6 +3,12 @@
 //!
 //! The initial configuration is the model's neutral one overridden by the problem's named
 //! joints and poses; its state is the most constrained non-waypoint state it satisfies.
+//! When it satisfies none (a named posture whose centre of mass is a few millimetres off
+//! the middle of the feet), it is *settled*: projected onto the non-waypoint state it is
+//! nearest to, within [`super::PlannerSettings::settle_distance`], and planning starts from
+//! the projection ([`Settled`] says how far it moved). Goal coordinates that the problem
+//! gives with the same value as the unsettled start ("the robot back to its start
+//! posture") take the settled value, so that start and goal postures stay equal.
 //! The goal is a full configuration when the problem gives every coordinate, otherwise a
 //! goal state (the problem's, or the initial state) with the given coordinates kept, goal
 //! configurations then being sampled by projection (coordinates of bodies that are neither
@@ -14,8 +20,8 @@ use crate::graph::{ConstraintGraph, StateId};
 use crate::model::{configuration_from_named, Model};
 
 use super::{
-    plan_with_context, Goal, LeafProjector, Plan, PlanFailure, PlanGraph, PlanReport,
-    PlannerSettings, PlanningProblem, SystemContext,
+    plan_with_context, ConfigurationSpace, Goal, LeafProjector, Plan, PlanFailure, PlanGraph,
+    PlanReport, PlannerSettings, PlanningProblem, SystemContext,
 };
 
 /// Plans the artifact's problem; same seed, same plan (byte for byte as JSON).
@@ -40,8 +46,10 @@ pub fn plan_artifact(
     let q_init = initial_configuration(model, artifact)?;
     let mut ctx = SystemContext::new(model, artifact, graph, &q_init, settings)?;
     let plan_graph = PlanGraph::from_constraint_graph(graph);
-    let problem = planning_problem(&mut ctx, graph, artifact, &q_init)?;
-    plan_with_context(&mut ctx, &plan_graph, &problem, settings, seed)
+    let (problem, settled) = planning_problem(&mut ctx, graph, artifact, &q_init)?;
+    let mut report = plan_with_context(&mut ctx, &plan_graph, &problem, settings, seed)?;
+    report.settled = settled;
+    Ok(report)
 }
 
 /// The initial configuration of the artifact's problem.
@@ -71,21 +79,87 @@ pub fn state_of(
     best.map(|(_, id)| id)
 }
 
-/// The planning problem of the artifact.
+/// A start configuration projected onto the state it was nearest to.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Settled {
+    /// The state.
+    pub state: StateId,
+    /// The projected configuration.
+    pub q: Vec<f64>,
+    /// Configuration-space distance from the given configuration to `q`.
+    pub distance: f64,
+}
+
+/// Projects `q`, which satisfies no state, onto the non-waypoint state nearest to it: the
+/// projection that moves it least, within `max_distance` (ties go to the more constrained
+/// state). `None` when no state is that near.
+pub fn settle(
+    ctx: &mut SystemContext<'_>,
+    graph: &ConstraintGraph,
+    q: &[f64],
+    max_distance: f64,
+) -> Option<Settled> {
+    let mut best: Option<(Settled, usize)> = None;
+    let mut q_proj = q.to_vec();
+    for (id, s) in graph.states() {
+        if s.is_waypoint {
+            continue;
+        }
+        q_proj.copy_from_slice(q);
+        if !ctx.project_state(id, &[], &mut q_proj) {
+            continue;
+        }
+        let d = ctx.distance(q, &q_proj);
+        if d > max_distance {
+            continue;
+        }
+        let n = s.constraints.len();
+        let better = match &best {
+            None => true,
+            Some((b, bn)) => d < b.distance - 1e-12 || (d <= b.distance + 1e-12 && n > *bn),
+        };
+        if better {
+            best = Some((
+                Settled {
+                    state: id,
+                    q: q_proj.clone(),
+                    distance: d,
+                },
+                n,
+            ));
+        }
+    }
+    best.map(|(s, _)| s)
+}
+
+/// The planning problem of the artifact, and the settling of its start when it needed one.
 pub fn planning_problem(
     ctx: &mut SystemContext<'_>,
     graph: &ConstraintGraph,
     artifact: &Artifact,
-    q_init: &[f64],
-) -> Result<PlanningProblem, PlanFailure> {
+    q_given: &[f64],
+) -> Result<(PlanningProblem, Option<Settled>), PlanFailure> {
     let model = ctx.model();
-    let init_state =
-        state_of(ctx, graph, q_init).ok_or(PlanFailure::NoState { what: "initial" })?;
+    let (init_state, settled) = match state_of(ctx, graph, q_given) {
+        Some(s) => (s, None),
+        None => {
+            let s = settle(ctx, graph, q_given, ctx.settle_distance())
+                .ok_or(PlanFailure::NoState { what: "initial" })?;
+            (s.state, Some(s))
+        }
+    };
+    let q_init: &[f64] = settled.as_ref().map_or(q_given, |s| &s.q);
     let goal_def = &artifact.problem.goal;
     let mut given = vec![false; model.nq()];
-    let mut q_goal = q_init.to_vec();
+    let mut q_goal = q_given.to_vec();
     configuration_from_named(model, &goal_def.joints, &goal_def.poses, &mut q_goal)
         .map_err(|source| PlanFailure::Problem { source })?;
+    // "Back to the start posture": a goal value equal to the given start follows its settling.
+    for k in 0..model.nq() {
+        if q_goal[k] == q_given[k] {
+            q_goal[k] = q_init[k];
+        }
+    }
     for (name, _) in &goal_def.joints {
         if let Some(j) = model.joint_id(name) {
             given[model.joint(j).idx_q] = true;
@@ -143,9 +217,12 @@ pub fn planning_problem(
             guesses,
         }
     };
-    Ok(PlanningProblem {
-        q_init: q_init.to_vec(),
-        init_state,
-        goal,
-    })
+    Ok((
+        PlanningProblem {
+            q_init: q_init.to_vec(),
+            init_state,
+            goal,
+        },
+        settled,
+    ))
 }

@@ -34,6 +34,9 @@ pub struct PlanReport {
     pub shortcut_time: Duration,
     /// Wall-clock time of the time parameterisation.
     pub timing_time: Duration,
+    /// How the start was settled onto its state, when it satisfied none
+    /// (set by [`super::plan_artifact()`]).
+    pub settled: Option<super::Settled>,
 }
 
 /// Plans `problem` on `graph` with `ctx`.
@@ -104,6 +107,7 @@ pub fn plan_with_context<C: PlanningContext>(
         search_time,
         shortcut_time,
         timing_time,
+        settled: None,
     })
 }
 

@@ -47,6 +47,10 @@ pub struct PlannerSettings {
     pub collision_tolerance_m: f64,
     /// Penetration (m) tolerated between a placed object and its support.
     pub contact_penetration_m: f64,
+    /// Largest configuration-space distance by which a start configuration that satisfies
+    /// the constraints of no state (a named posture slightly off balance, a box a hair above
+    /// its table) may be projected onto the nearest state; 0 refuses any settling.
+    pub settle_distance: f64,
 }
 
 impl Default for PlannerSettings {
@@ -69,6 +73,7 @@ impl Default for PlannerSettings {
             path_projection_step: 0.02,
             collision_tolerance_m: 1e-4,
             contact_penetration_m: 1e-3,
+            settle_distance: 0.1,
         }
     }
 }

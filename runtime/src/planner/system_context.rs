@@ -64,6 +64,8 @@ pub struct SystemContext<'m> {
     sample_upper: Vec<f64>,
     /// Coordinate ranges of environment bodies (kept at their initial values).
     environment_q: Vec<std::ops::Range<usize>>,
+    /// [`PlannerSettings::settle_distance`].
+    settle_distance: f64,
 }
 
 /// What decides the pair set of a place of the graph: grasps (gripper link, object) and
@@ -230,7 +232,14 @@ impl<'m> SystemContext<'m> {
             sample_lower,
             sample_upper,
             environment_q,
+            settle_distance: settings.settle_distance,
         })
+    }
+
+    /// How far a start configuration may be settled onto a state
+    /// ([`PlannerSettings::settle_distance`]).
+    pub fn settle_distance(&self) -> f64 {
+        self.settle_distance
     }
 
     /// The model.

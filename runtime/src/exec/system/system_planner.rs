@@ -76,10 +76,13 @@ impl PlannerPort for SystemPlanner {
         )
         .map_err(|e| fail(&e))?;
         let plan_graph = PlanGraph::from_constraint_graph(&self.graph);
-        let mut problem = planning_problem(&mut ctx, &self.graph, &self.artifact, request.q_start)
-            .map_err(|e| fail(&e))?;
-        problem.init_state = start;
-        problem.q_init = request.q_start.to_vec();
+        let (mut problem, settled) =
+            planning_problem(&mut ctx, &self.graph, &self.artifact, request.q_start)
+                .map_err(|e| fail(&e))?;
+        if settled.is_none() {
+            problem.init_state = start;
+            problem.q_init = request.q_start.to_vec();
+        }
         let report = plan_with_context(
             &mut ctx,
             &plan_graph,
