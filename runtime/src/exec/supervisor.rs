@@ -83,7 +83,10 @@ impl GoalPoses {
         for (name, pose) in &artifact.problem.goal.poses {
             if let Some(oi) = scene.object_index(name) {
                 objects.push((oi, pose.to_se3()));
-            } else if scene.fixtures.iter().all(|f| &f.name != name) {
+            } else if scene.fixtures.iter().all(|f| &f.name != name)
+                && artifact.system.bodies.iter().all(|b| &b.name != name)
+            {
+                // a robot's root pose (from a named posture) is the planner's business
                 return Err(ExecError::UnknownFrame {
                     frame: name.clone(),
                     needed_by: "the goal poses".to_string(),

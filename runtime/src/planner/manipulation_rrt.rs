@@ -162,19 +162,32 @@ impl<C: PlanningContext> Search<'_, C> {
                 state,
                 values,
                 guesses,
+                tolerance,
             } => {
                 let nq = self.ctx.nq();
-                let locked: Vec<usize> = values.iter().map(|&(i, _)| i).collect();
+                let exact: Vec<usize> = values.iter().map(|&(i, _)| i).collect();
                 let mut q = vec![0.0; nq];
-                for _ in 0..self.settings.goal_sample_attempts {
+                // The given values locked; past half the attempts with nothing found and a
+                // tolerance, the given values only start the projection.
+                let relax_after = if *tolerance > 0.0 {
+                    self.settings.goal_sample_attempts / 2
+                } else {
+                    usize::MAX
+                };
+                for attempt in 0..self.settings.goal_sample_attempts {
                     if self.goals.len() >= self.settings.goal_samples {
                         break;
                     }
+                    let relaxed = self.goals.is_empty() && attempt >= relax_after;
                     self.ctx.random_configuration(rng, &mut q);
                     for &(i, v) in guesses.iter().chain(values) {
                         q[i] = v;
                     }
-                    if !self.ctx.project_state(*state, &locked, &mut q) {
+                    let locked: &[usize] = if relaxed { &[] } else { &exact };
+                    if !self.ctx.project_state(*state, locked, &mut q) {
+                        continue;
+                    }
+                    if relaxed && values.iter().any(|&(i, v)| (q[i] - v).abs() > *tolerance) {
                         continue;
                     }
                     if self.ctx.validate_configuration(*state, &q).is_err() {

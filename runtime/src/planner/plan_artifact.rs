@@ -7,8 +7,9 @@
 //! the middle of the feet), it is *settled*: projected onto the non-waypoint state it is
 //! nearest to, within [`super::PlannerSettings::settle_distance`], and planning starts from
 //! the projection ([`Settled`] says how far it moved). Goal coordinates that the problem
-//! gives with the same value as the unsettled start ("the robot back to its start
-//! posture") take the settled value, so that start and goal postures stay equal.
+//! gives with the same value as its initial configuration ("the robot back to its start
+//! posture") take the value of the problem's initial configuration settled onto its
+//! state, so that start and goal postures stay equal, whatever the start of a re-plan.
 //! The goal is a full configuration when the problem gives every coordinate, otherwise a
 //! goal state (the problem's, or the initial state) with the given coordinates kept, goal
 //! configurations then being sampled by projection (coordinates of bodies that are neither
@@ -151,15 +152,9 @@ pub fn planning_problem(
     let q_init: &[f64] = settled.as_ref().map_or(q_given, |s| &s.q);
     let goal_def = &artifact.problem.goal;
     let mut given = vec![false; model.nq()];
-    let mut q_goal = q_given.to_vec();
+    let mut q_goal = q_init.to_vec();
     configuration_from_named(model, &goal_def.joints, &goal_def.poses, &mut q_goal)
         .map_err(|source| PlanFailure::Problem { source })?;
-    // "Back to the start posture": a goal value equal to the given start follows its settling.
-    for k in 0..model.nq() {
-        if q_goal[k] == q_given[k] {
-            q_goal[k] = q_init[k];
-        }
-    }
     for (name, _) in &goal_def.joints {
         if let Some(j) = model.joint_id(name) {
             given[model.joint(j).idx_q] = true;
@@ -173,6 +168,31 @@ pub fn planning_problem(
         let j = model.joint(root);
         for g in &mut given[j.idx_q..j.idx_q + j.nq] {
             *g = true;
+        }
+    }
+    // "Back to the start posture": a goal value equal to the problem's initial one takes the
+    // value of the initial configuration settled onto its state (the same across re-plans
+    // from anywhere, since it depends on the problem only).
+    let nominal = initial_configuration(model, artifact)?;
+    if given
+        .iter()
+        .zip(&q_goal)
+        .zip(&nominal)
+        .any(|((&g, a), b)| g && a == b)
+    {
+        let reference = if state_of(ctx, graph, &nominal).is_some() {
+            None
+        } else if nominal.as_slice() == q_given {
+            settled.as_ref().map(|s| s.q.clone())
+        } else {
+            settle(ctx, graph, &nominal, ctx.settle_distance()).map(|s| s.q)
+        };
+        if let Some(reference) = reference {
+            for k in 0..model.nq() {
+                if given[k] && q_goal[k] == nominal[k] {
+                    q_goal[k] = reference[k];
+                }
+            }
         }
     }
     let named_state = match &artifact.problem.goal_state {
@@ -215,6 +235,7 @@ pub fn planning_problem(
             state: named_state.unwrap_or(init_state),
             values,
             guesses,
+            tolerance: ctx.goal_tolerance(),
         }
     };
     Ok((

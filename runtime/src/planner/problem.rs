@@ -25,6 +25,11 @@ pub enum Goal {
         /// `(index in q, value)` of coordinates that start at a value instead of a random
         /// one (e.g. the environment at its initial pose); the projection may move them.
         guesses: Vec<(usize, f64)>,
+        /// When no projection keeps the given values exactly (a posture a hair off balance, an
+        /// object pose given in the world above an estimated table), the largest deviation of
+        /// a given coordinate (m or rad) a projection that starts from them may make; 0 keeps
+        /// them exact.
+        tolerance: f64,
     },
 }
 

@@ -51,6 +51,9 @@ pub struct PlannerSettings {
     /// the constraints of no state (a named posture slightly off balance, a box a hair above
     /// its table) may be projected onto the nearest state; 0 refuses any settling.
     pub settle_distance: f64,
+    /// Largest deviation (m or rad per coordinate) of a partial goal's given coordinates when
+    /// they admit no exact projection ([`super::Goal::Partial`]); 0 keeps them exact.
+    pub goal_tolerance: f64,
 }
 
 impl Default for PlannerSettings {
@@ -74,6 +77,7 @@ impl Default for PlannerSettings {
             collision_tolerance_m: 1e-4,
             contact_penetration_m: 1e-3,
             settle_distance: 0.1,
+            goal_tolerance: 0.02,
         }
     }
 }

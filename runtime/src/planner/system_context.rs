@@ -66,6 +66,8 @@ pub struct SystemContext<'m> {
     environment_q: Vec<std::ops::Range<usize>>,
     /// [`PlannerSettings::settle_distance`].
     settle_distance: f64,
+    /// [`PlannerSettings::goal_tolerance`].
+    goal_tolerance: f64,
 }
 
 /// What decides the pair set of a place of the graph: grasps (gripper link, object) and
@@ -233,6 +235,7 @@ impl<'m> SystemContext<'m> {
             sample_upper,
             environment_q,
             settle_distance: settings.settle_distance,
+            goal_tolerance: settings.goal_tolerance,
         })
     }
 
@@ -240,6 +243,12 @@ impl<'m> SystemContext<'m> {
     /// ([`PlannerSettings::settle_distance`]).
     pub fn settle_distance(&self) -> f64 {
         self.settle_distance
+    }
+
+    /// How far a partial goal's given coordinates may give way
+    /// ([`PlannerSettings::goal_tolerance`]).
+    pub fn goal_tolerance(&self) -> f64 {
+        self.goal_tolerance
     }
 
     /// The model.

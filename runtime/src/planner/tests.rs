@@ -250,6 +250,7 @@ fn partial_goal_samples_goal_configurations_by_projection() {
             state: m.free,
             values: vec![(2, 0.5), (3, 0.4)],
             guesses: vec![],
+            tolerance: 0.0,
         },
     };
     let r = plan_with_context(&mut world, &m.graph, &p, &settings(), 5).unwrap();
@@ -269,6 +270,7 @@ fn held_goal_state_is_reached() {
             state: m.held,
             values: vec![(2, 0.5), (3, 0.4)],
             guesses: vec![],
+            tolerance: 0.0,
         },
     };
     let r = plan_with_context(&mut world, &m.graph, &p, &settings(), 2).unwrap();
