@@ -80,11 +80,31 @@ pub struct CompileArgs {
     /// Output directory (created if missing): artifact.json, graph.dot, graph.svg.
     #[arg(short, long, value_name = "DIR")]
     pub output: PathBuf,
+    /// Remove grasp states with no collision-free configuration (`auto`: seeded random
+    /// projections per state; the evidence is printed and recorded in the artifact).
+    #[arg(long, value_enum, default_value_t)]
+    pub prune: PruneMode,
+    /// Seed of `--prune auto`.
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub prune_seed: u64,
+    /// Projections tried per state by `--prune auto` before it is declared infeasible.
+    #[arg(long, value_name = "N", default_value_t = 200)]
+    pub prune_tries: usize,
     /// Format of the summary printed on stdout.
     #[arg(long, value_enum, default_value_t)]
     pub format: Format,
     #[command(flatten)]
     pub input: TaskInput,
+}
+
+/// Pruning of infeasible grasp states.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, ValueEnum)]
+pub enum PruneMode {
+    /// Keep every state the rules allow.
+    #[default]
+    None,
+    /// Test every grasp state and remove those with no collision-free configuration.
+    Auto,
 }
 
 /// `agimus explain`.

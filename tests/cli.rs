@@ -221,3 +221,27 @@ fn commands_reading_a_task_reject_a_missing_file_with_exit_2() {
         assert_eq!(out.status.code(), Some(2), "{cmd}: {}", text(&out.stderr));
     }
 }
+
+#[test]
+fn compile_prune_auto_records_its_evidence_in_the_artifact() {
+    let dir = scratch("compile-prune");
+    let out = agimus(&[
+        "compile",
+        "examples/ur5-pick-place/task.yaml",
+        "-o",
+        dir.to_str().unwrap(),
+        "--prune",
+        "auto",
+        "--prune-tries",
+        "20",
+        "--format",
+        "json",
+    ]);
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let summary: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(summary["pruning"]["tries_per_state"], 20);
+    let artifact: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("artifact.json")).unwrap()).unwrap();
+    assert_eq!(artifact["pruning"], summary["pruning"]);
+    assert_eq!(artifact["pruning"]["states"][0]["verdict"], "feasible");
+}

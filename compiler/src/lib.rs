@@ -11,6 +11,7 @@ pub mod emit;
 pub mod explain;
 pub mod factory;
 pub mod ir;
+pub mod prune;
 pub mod spec;
 
 pub use emit::{compile, compile_ir, CompileError, CompileOptions, CompileSummary, Compiled};

@@ -76,6 +76,7 @@ fn tiny() -> Artifact {
         }],
         problem: ProblemDef::default(),
         rule_statistics: RuleStatistics::default(),
+        pruning: None,
     }
 }
 

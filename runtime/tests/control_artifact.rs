@@ -37,6 +37,7 @@ fn artifact(controllers: Vec<ControllerDef>) -> Artifact {
         controllers,
         problem: ProblemDef::default(),
         rule_statistics: RuleStatistics::default(),
+        pruning: None,
     }
 }
 

@@ -1,10 +1,12 @@
 //! `agimus compile TASK -o DIR`: write the artifact, graph.dot and graph.svg.
 
 use agimus_compiler::emit::{write_artifact, EmitOptions};
+use agimus_compiler::prune::{prune_auto, PruneSettings};
 use agimus_compiler::{compile, CompileOptions};
+use agimus_runtime::artifact::{Feasibility, PruningReport};
 use serde::Serialize;
 
-use crate::cli::{CompileArgs, Format};
+use crate::cli::{CompileArgs, Format, PruneMode};
 use crate::commands::check::load_task;
 use crate::Failure;
 
@@ -14,17 +16,33 @@ struct Output<'a> {
     dot: Option<String>,
     svg: Option<String>,
     summary: &'a agimus_compiler::CompileSummary,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pruning: Option<&'a PruningReport>,
 }
 
 /// Runs `agimus compile`.
 pub fn run(args: &CompileArgs) -> Result<(), Failure> {
     let task = load_task(&args.task, &args.input, Format::Text)?;
-    let compiled = compile(&task, &CompileOptions::default())
-        .map_err(|e| Failure::Error(format!("cannot compile `{}`: {e}", args.task.display())))?;
+    let cannot = |e: &dyn std::fmt::Display| {
+        Failure::Error(format!("cannot compile `{}`: {e}", args.task.display()))
+    };
+    let compiled = match args.prune {
+        PruneMode::None => compile(&task, &CompileOptions::default()).map_err(|e| cannot(&e))?,
+        PruneMode::Auto => {
+            let settings = PruneSettings {
+                seed: args.prune_seed,
+                tries_per_state: args.prune_tries,
+            };
+            prune_auto(task.get(), &CompileOptions::default(), &settings).map_err(|e| cannot(&e))?
+        }
+    };
     let files = write_artifact(&compiled, &args.output, &EmitOptions::default())
         .map_err(|e| Failure::Error(e.to_string()))?;
     match args.format {
         Format::Text => {
+            if let Some(report) = &compiled.pruning {
+                print_pruning(report);
+            }
             println!("{}", compiled.summary);
             println!("wrote {}", files.artifact.display());
             for path in files.dot.iter().chain(files.svg.iter()) {
@@ -37,6 +55,7 @@ pub fn run(args: &CompileArgs) -> Result<(), Failure> {
                 dot: files.dot.as_ref().map(|p| p.display().to_string()),
                 svg: files.svg.as_ref().map(|p| p.display().to_string()),
                 summary: &compiled.summary,
+                pruning: compiled.pruning.as_ref(),
             };
             let text = serde_json::to_string_pretty(&output)
                 .map_err(|e| Failure::Error(format!("cannot write the summary as JSON: {e}")))?;
@@ -44,4 +63,38 @@ pub fn run(args: &CompileArgs) -> Result<(), Failure> {
         }
     }
     Ok(())
+}
+
+/// The evidence of `--prune auto`: one line per state, the removed ones with the pairs that
+/// collided most.
+fn print_pruning(report: &PruningReport) {
+    println!(
+        "automatic pruning (seed {}, up to {} projections per state): {} of {} grasp states removed",
+        report.seed,
+        report.tries_per_state,
+        report.pruned.len(),
+        report.states.len()
+    );
+    for s in &report.states {
+        match s.verdict {
+            Feasibility::Feasible => println!(
+                "  kept     {}  (collision-free after {} tries)",
+                s.state, s.tries
+            ),
+            Feasibility::Infeasible => {
+                println!(
+                    "  REMOVED  {}  ({} tries: {} projections failed, {} in collision)",
+                    s.state, s.tries, s.projection_failures, s.collisions
+                );
+                for (pair, n) in &s.colliding_pairs {
+                    println!("             {n:4} x {pair}");
+                }
+            }
+            Feasibility::ImpliedInfeasible => println!(
+                "  REMOVED  {}  (holds the grasps of `{}`)",
+                s.state,
+                s.implied_by.as_deref().unwrap_or("?")
+            ),
+        }
+    }
 }

@@ -496,6 +496,7 @@ pub fn to_artifact(compiled: &Compiled) -> Result<Artifact, EmitError> {
             refused_no_rule_applies: summary.refused_no_rule_applies,
             refused_possible_grasps: summary.refused_possible_grasps,
         },
+        pruning: compiled.pruning.clone(),
     })
 }
 

@@ -2,7 +2,7 @@
 
 use super::{CompileError, CompileSummary};
 use crate::controllers::{generate_controllers, ControllerSet, ControllerSettings};
-use crate::factory::{build_graph, Graph, NO_HANDLE};
+use crate::factory::{build_graph_pruned, Graph, NO_HANDLE};
 use crate::ir::{TaskIr, Validated};
 
 /// Options of the compilation.
@@ -10,6 +10,9 @@ use crate::ir::{TaskIr, Validated};
 pub struct CompileOptions {
     /// Gains, thresholds and time-outs of the generated tasks.
     pub controllers: ControllerSettings,
+    /// Grasp sets (gripper, handle names) found infeasible: states holding all the grasps
+    /// of one are left out of the graph (what `--prune auto` feeds back).
+    pub pruned: Vec<Vec<(String, String)>>,
 }
 
 /// A compiled task: what `emit` writes.
@@ -27,6 +30,8 @@ pub struct Compiled {
     pub summary: CompileSummary,
     /// The options used.
     pub options: CompileOptions,
+    /// The evidence of automatic pruning, when it ran (recorded in the artifact).
+    pub pruning: Option<agimus_runtime::artifact::PruningReport>,
 }
 
 /// Compiles a validated task.
@@ -41,7 +46,7 @@ pub fn compile(
 /// re-checks the invariants it relies on (unique names, handle ownership, patterns) and
 /// reports a [`CompileError`] instead of failing later.
 pub fn compile_ir(task: &TaskIr, options: &CompileOptions) -> Result<Compiled, CompileError> {
-    let graph = build_graph(task)?;
+    let graph = build_graph_pruned(task, &options.pruned)?;
     let goal_state = match &task.problem.goal_grasps {
         None => None,
         Some(pairs) => {
@@ -89,6 +94,7 @@ pub fn compile_ir(task: &TaskIr, options: &CompileOptions) -> Result<Compiled, C
         goal_state,
         summary,
         options: options.clone(),
+        pruning: None,
     })
 }
 

@@ -46,6 +46,9 @@ pub struct CompileSummary {
     pub refused_no_rule_applies: usize,
     /// Vectors refused by `possible_grasps`.
     pub refused_possible_grasps: usize,
+    /// Vectors refused by automatic pruning (`--prune auto`).
+    #[serde(skip_serializing_if = "is_zero")]
+    pub refused_pruned: usize,
 }
 
 impl CompileSummary {
@@ -65,6 +68,7 @@ impl CompileSummary {
             .collect();
         let mut no_rule = 0;
         let mut possible = 0;
+        let mut pruned = 0;
         let kept = (0..graph.grasps.len()).map(|i| graph.grasps.verdict(i));
         let refused = graph.grasps.refused().map(|(_, v)| v);
         for verdict in kept.chain(refused) {
@@ -77,6 +81,7 @@ impl CompileSummary {
                 }
                 Verdict::NoRuleApplies => no_rule += 1,
                 Verdict::NotPossible { .. } => possible += 1,
+                Verdict::Pruned { .. } => pruned += 1,
                 Verdict::AllowedNoRules => {}
             }
         }
@@ -92,8 +97,13 @@ impl CompileSummary {
             rules,
             refused_no_rule_applies: no_rule,
             refused_possible_grasps: possible,
+            refused_pruned: pruned,
         }
     }
+}
+
+fn is_zero(n: &usize) -> bool {
+    *n == 0
 }
 
 impl fmt::Display for CompileSummary {
@@ -134,6 +144,13 @@ impl fmt::Display for CompileSummary {
                 f,
                 "  outside possible_grasps: removed {}",
                 self.refused_possible_grasps
+            )?;
+        }
+        if self.refused_pruned > 0 {
+            writeln!(
+                f,
+                "  found infeasible by --prune auto: removed {}",
+                self.refused_pruned
             )?;
         }
         Ok(())

@@ -30,8 +30,17 @@ use crate::ir::TaskIr;
 
 /// Builds the constraint graph of a task.
 pub fn build_graph(ir: &TaskIr) -> Result<Graph, FactoryError> {
+    build_graph_pruned(ir, &[])
+}
+
+/// Builds the constraint graph of a task without the states that hold every grasp of one of
+/// `pruned` (gripper and handle names; see [`RuleSet::with_pruned`]).
+pub fn build_graph_pruned(
+    ir: &TaskIr,
+    pruned: &[Vec<(String, String)>],
+) -> Result<Graph, FactoryError> {
     let handle_object = check_task(ir)?;
-    let rules = RuleSet::new(ir)?;
+    let rules = RuleSet::new(ir)?.with_pruned(ir, pruned)?;
     let grasps = enumerate_grasps(ir.grippers.len(), ir.handles.len(), &rules)?;
     Ok(Builder::new(ir, grasps, handle_object).run())
 }

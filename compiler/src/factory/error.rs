@@ -22,6 +22,14 @@ pub enum FactoryError {
         /// Unknown handle.
         handle: String,
     },
+    /// A pruned grasp set names an unknown gripper or handle.
+    #[error("pruned grasp `{gripper}` > `{handle}`: no such gripper or handle in the task")]
+    UnknownPrunedGrasp {
+        /// Gripper.
+        gripper: String,
+        /// Handle.
+        handle: String,
+    },
     /// Too many grippers, handles or objects for the compact ids.
     #[error("too many {what}: {count} (at most {max})")]
     TooMany {

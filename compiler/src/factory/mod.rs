@@ -27,7 +27,7 @@ mod ids;
 mod names;
 mod rules;
 
-pub use build::build_graph;
+pub use build::{build_graph, build_graph_pruned};
 pub use constraints::{ConstraintTable, FactoryConstraint};
 pub use enumerate::{enumerate_grasps, GraspEdge, GraspEnumeration};
 pub use error::FactoryError;

@@ -6,7 +6,8 @@
 //! gripper selected by a pair's gripper pattern holds a handle matching that pair's handle
 //! pattern (holding nothing = the empty name). The first applicable rule decides; when none
 //! applies the vector is refused. No rules at all (`None`) = everything allowed.
-//! Independently, a gripper with `possible_handles` may hold only those handles.
+//! Independently, a gripper with `possible_handles` may hold only those handles, and a
+//! vector holding every grasp of a set that automatic pruning found infeasible is refused.
 //!
 //! The regular expressions are evaluated once, at compile time of the set, against every
 //! (gripper, handle-or-nothing) pair; judging a vector is then `O(rules x grippers)` table
@@ -38,6 +39,11 @@ pub enum Verdict {
         /// Index of the handle.
         handle: u16,
     },
+    /// The vector holds every grasp of a set found infeasible by automatic pruning.
+    Pruned {
+        /// Index of the set in [`RuleSet::with_pruned`]'s list.
+        set: usize,
+    },
 }
 
 impl Verdict {
@@ -60,6 +66,8 @@ pub struct RuleSet {
     rules: Option<Vec<(Vec<bool>, bool)>>,
     /// `possible[g * stride + slot]`.
     possible: Vec<bool>,
+    /// Grasp sets found infeasible: per set, (gripper, handle) pairs.
+    pruned: Vec<Vec<(u16, u16)>>,
 }
 
 fn full_match(rule: usize, pattern: &str) -> Result<Regex, FactoryError> {
@@ -121,7 +129,36 @@ impl RuleSet {
             stride,
             rules,
             possible,
+            pruned: Vec::new(),
         })
+    }
+
+    /// Also refuses every vector that holds all the grasps of one of `sets` (gripper and
+    /// handle names), e.g. the states automatic pruning found infeasible: a vector with more
+    /// grasps than an infeasible one has fewer configurations still.
+    pub fn with_pruned(
+        mut self,
+        ir: &TaskIr,
+        sets: &[Vec<(String, String)>],
+    ) -> Result<Self, FactoryError> {
+        for set in sets {
+            let mut pairs = Vec::with_capacity(set.len());
+            for (gripper, handle) in set {
+                let g = ir.grippers.iter().position(|x| &x.name == gripper);
+                let h = ir.handles.iter().position(|x| &x.name == handle);
+                match (g, h) {
+                    (Some(g), Some(h)) => pairs.push((g as u16, h as u16)),
+                    _ => {
+                        return Err(FactoryError::UnknownPrunedGrasp {
+                            gripper: gripper.clone(),
+                            handle: handle.clone(),
+                        })
+                    }
+                }
+            }
+            self.pruned.push(pairs);
+        }
+        Ok(self)
     }
 
     #[inline]
@@ -142,6 +179,11 @@ impl RuleSet {
                     gripper: g as u16,
                     handle: h,
                 };
+            }
+        }
+        for (set, pairs) in self.pruned.iter().enumerate() {
+            if pairs.iter().all(|&(g, h)| grasps[g as usize] == h) {
+                return Verdict::Pruned { set };
             }
         }
         let Some(rules) = &self.rules else {

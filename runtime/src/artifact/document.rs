@@ -62,4 +62,7 @@ pub struct Artifact {
     pub problem: ProblemDef,
     /// What the rules removed.
     pub rule_statistics: RuleStatistics,
+    /// What automatic pruning tried and removed (`agimus compile --prune auto`), if it ran.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pruning: Option<super::PruningReport>,
 }

@@ -22,6 +22,7 @@ mod error;
 mod graph_def;
 mod load;
 mod problem;
+mod pruning;
 mod scene;
 
 pub use constraint::{ConstraintDef, ConstraintKind};
@@ -33,4 +34,5 @@ pub use graph_def::{
 };
 pub use load::{artifact_from_json, load_artifact, model_hashes, sha256_hex};
 pub use problem::{ConfigurationDef, ProblemDef, RuleStatistics, RuleVerdictCount};
+pub use pruning::{Feasibility, PruningReport, StateFeasibility};
 pub use scene::{ContactDef, GripperDef, HandleDef, ObjectDef};
