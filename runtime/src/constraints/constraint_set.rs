@@ -193,6 +193,31 @@ impl ConstraintSet {
         Ok(())
     }
 
+    /// Sets the right-hand side of the parametric constraints that `select` picks to their
+    /// value at `q` (the others keep theirs), e.g. locked joints at goal values while the
+    /// feet keep the start's leaf.
+    pub fn set_rhs_from_configuration_if(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        q: &[f64],
+        select: impl Fn(&Constraint) -> bool,
+    ) -> Result<(), ConstraintError> {
+        self.check_q(q)?;
+        update_kinematics(model, data, q, self.requirements);
+        for c in self
+            .levels
+            .iter_mut()
+            .flat_map(|l| l.constraints.iter_mut())
+        {
+            if c.is_parametric() && select(c) {
+                let f = c.function().clone();
+                f.value(model, data, q, c.rhs_mut());
+            }
+        }
+        Ok(())
+    }
+
     /// Sets the right-hand side of *every* constraint (parametric or not) to its value at
     /// `q`, so that `q` satisfies the set.
     pub fn set_all_rhs_from_configuration(

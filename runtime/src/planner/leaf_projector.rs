@@ -19,7 +19,11 @@ pub trait LeafProjector {
     fn project_target(&mut self, transition: TransitionId, q_from: &[f64], q: &mut [f64]) -> bool;
 
     /// Projects `q` (in place) onto the constraints of `state`, keeping the coordinates of
-    /// q listed in `locked` at their values. Returns whether the projection converged.
+    /// q listed in `locked` at their values. Parametric constraints of the state (the feet
+    /// of a balancing robot, environment bodies) take their right-hand side from the
+    /// planning start, so that every configuration found this way (goals) lies on the
+    /// start's leaf of them: a robot that does not walk keeps its feet where they are.
+    /// Returns whether the projection converged.
     fn project_state(&mut self, state: StateId, locked: &[usize], q: &mut [f64]) -> bool;
 
     /// Whether `q` satisfies the constraints of `state`.

@@ -124,6 +124,10 @@ pub fn manipulation_rrt<C: PlanningContext>(
     }
 }
 
+/// Where [`Search::project_toward`] retries a projection that did not converge: fractions
+/// of the way from the configuration extended from to the sample.
+const RETRY_FRACTIONS: [f64; 2] = [0.5, 0.2];
+
 struct Search<'a, C> {
     ctx: &'a mut C,
     graph: &'a PlanGraph,
@@ -267,7 +271,7 @@ impl<C: PlanningContext> Search<'_, C> {
             } else {
                 q_prev.clone()
             };
-            if !self.ctx.project_target(e, &q_prev, &mut q_target) {
+            if !self.project_toward(e, &q_prev, &mut q_target) {
                 self.record(t, Event::ProjectionFailure);
                 return None;
             }
@@ -307,6 +311,25 @@ impl<C: PlanningContext> Search<'_, C> {
             pieces,
         });
         Some(new)
+    }
+
+    /// Projects `q` onto the target of sub-edge `e` through `q_from`; when the projection
+    /// of `q` itself does not converge, retries from points nearer `q_from` (which lies on
+    /// most of the constraints already): fractions [`RETRY_FRACTIONS`] of the way from
+    /// `q_from` to `q`. A humanoid's balance with a grasp rarely converges from a uniform
+    /// sample; from a step toward it, it does.
+    fn project_toward(&mut self, e: TransitionId, q_from: &[f64], q: &mut [f64]) -> bool {
+        let goal = q.to_vec();
+        if self.ctx.project_target(e, q_from, q) {
+            return true;
+        }
+        for &f in &RETRY_FRACTIONS {
+            self.ctx.interpolate(q_from, &goal, f, q);
+            if self.ctx.project_target(e, q_from, q) {
+                return true;
+            }
+        }
+        false
     }
 
     /// Projects and validates the piece `q0 → q1` of sub-edge `e` (counted on `t`).

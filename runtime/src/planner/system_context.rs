@@ -313,7 +313,7 @@ impl<'m> SystemContext<'m> {
                     if joint.nq == 0 || !r.clone().all(|k| locked.contains(&k)) {
                         continue;
                     }
-                    let name = format!("locked {}", joint.name);
+                    let name = format!("{LOCK_PREFIX}{}", joint.name);
                     let f = crate::constraints::LockedJoint::new(
                         &name,
                         self.model,
@@ -331,6 +331,9 @@ impl<'m> SystemContext<'m> {
         Some(&mut self.locked_projectors[pos].2)
     }
 }
+
+/// Name prefix of the locked-joint constraints [`SystemContext`] adds for kept coordinates.
+const LOCK_PREFIX: &str = "locked ";
 
 fn pair_key(artifact: &Artifact, graph: &ConstraintGraph, states: &[StateId]) -> PairKey {
     let mut grasps = BTreeSet::new();
@@ -435,10 +438,20 @@ impl LeafProjector for SystemContext<'_> {
     fn project_state(&mut self, state: StateId, locked: &[usize], q: &mut [f64]) -> bool {
         let model = self.model;
         let mut data = Data::new(model);
+        let q_start = self.q_init.clone();
         let Some(p) = self.locked_projector(state, locked) else {
             return false;
         };
-        if p.set_rhs_from_configuration(model, &mut data, q).is_err() {
+        let set = p.set_mut();
+        if set
+            .set_rhs_from_configuration(model, &mut data, &q_start)
+            .is_err()
+            || set
+                .set_rhs_from_configuration_if(model, &mut data, q, |c| {
+                    c.name().starts_with(LOCK_PREFIX)
+                })
+                .is_err()
+        {
             return false;
         }
         matches!(p.project(model, &mut data, q), Ok(r) if r.success)
