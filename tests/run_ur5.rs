@@ -1,6 +1,6 @@
 //! End to end: the UR5 pick-and-place runs in the simulated world from seeded noisy starts;
-//! it succeeds with the box within 1 cm and 2° of its goal, survives a 2 cm calibration
-//! offset and a slip, and writes its outputs.
+//! it succeeds with the box within 1 cm and 2° of its goal, and survives a 2 cm calibration
+//! offset (detected at pregrasp and corrected), a slip and a missed grasp (both re-planned).
 
 mod run_common;
 
@@ -12,4 +12,30 @@ fn ur5_succeeds_from_a_noisy_start() {
     println!("{}", report.summary());
     assert_success(&report);
     assert_eq!(report.exit_code(), 0);
+}
+
+#[test]
+fn ur5_recovers_from_a_2_cm_calibration_offset() {
+    let report = run("ur5-pick-place", &["calibration:0.02"], 1, None);
+    assert_success(&report);
+    assert!(
+        !report.calibrations.is_empty(),
+        "the offset was never detected: {}",
+        report.summary()
+    );
+}
+
+#[test]
+fn ur5_recovers_from_a_slip_by_re_planning() {
+    let report = run("ur5-pick-place", &["slip:3"], 1, None);
+    assert_success(&report);
+    assert!(report.replans >= 1, "{}", report.summary());
+    assert!(report.failures.iter().any(|f| f.recovered));
+}
+
+#[test]
+fn ur5_recovers_from_a_missed_grasp() {
+    let report = run("ur5-pick-place", &["miss-grasp:1"], 1, None);
+    assert_success(&report);
+    assert!(report.replans >= 1, "{}", report.summary());
 }

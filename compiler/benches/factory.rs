@@ -4,12 +4,23 @@
 //! (graph, constraints, controllers).
 
 use agimus_compiler::emit::{artifact_json, to_artifact};
-use agimus_compiler::factory::{build_graph, fixtures};
+use agimus_compiler::factory::{build_graph, enumerate_grasps, fixtures, RuleSet};
 use agimus_compiler::{compile_ir, CompileOptions};
 use criterion::{criterion_group, criterion_main, Criterion};
 
 fn talos(c: &mut Criterion) {
     let ir = fixtures::talos_box_flip();
+    let rules = RuleSet::new(&ir).unwrap();
+    c.bench_function("talos_box_flip/enumerate_grasp_vectors", |b| {
+        b.iter(|| {
+            enumerate_grasps(
+                ir.grippers.len(),
+                ir.handles.len(),
+                std::hint::black_box(&rules),
+            )
+            .unwrap()
+        })
+    });
     c.bench_function("talos_box_flip/enumerate_graph", |b| {
         b.iter(|| build_graph(std::hint::black_box(&ir)).unwrap())
     });
@@ -31,6 +42,15 @@ fn synthetic(c: &mut Criterion) {
         b.iter(|| compile_ir(std::hint::black_box(&ir), &options).unwrap())
     });
     group.finish();
+    // Peak resident set of the bench process (Linux), which the 4x5x2 compile dominates.
+    if let Ok(status) = std::fs::read_to_string("/proc/self/status") {
+        if let Some(line) = status.lines().find(|l| l.starts_with("VmHWM")) {
+            println!(
+                "synthetic_4x5x2: peak RSS of the bench process: {}",
+                line[6..].trim()
+            );
+        }
+    }
 }
 
 criterion_group!(benches, talos, synthetic);

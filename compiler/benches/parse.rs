@@ -1,9 +1,15 @@
 //! Loading the Talos box-flip example: YAML parse + deserialize + validation against the
-//! URDF/SRDF (`spec::load`), and the same followed by the system `Model` build.
+//! URDF/SRDF (`spec::load`), the same followed by the system `Model` build, the whole
+//! `agimus compile` (task file -> artifact JSON), and the runtime's load of that artifact
+//! (JSON -> `Artifact` with hash checks -> `ConstraintGraph`).
 
 use std::path::Path;
 
+use agimus_compiler::emit::{artifact_json, to_artifact};
 use agimus_compiler::spec::{load, LoadOptions};
+use agimus_compiler::{compile, CompileOptions};
+use agimus_runtime::artifact::artifact_from_json;
+use agimus_runtime::graph::ConstraintGraph;
 use agimus_runtime::model::{BuildOptions, Model, PackageResolver};
 use criterion::{criterion_group, criterion_main, Criterion};
 
@@ -31,6 +37,24 @@ fn bench_load(c: &mut Criterion) {
             let model =
                 Model::build_with_options(&ir.system, &resolver, &build).expect("model builds");
             std::hint::black_box(model);
+        })
+    });
+    let compile_options = CompileOptions::default();
+    c.bench_function("compile_talos_task_file_to_artifact_json", |b| {
+        b.iter(|| {
+            let (ir, _) = load(&path, &options).expect("the Talos example is valid");
+            let compiled = compile(&ir, &compile_options).expect("compiles");
+            artifact_json(&to_artifact(&compiled).expect("artifact")).expect("json")
+        })
+    });
+    let (ir, _) = load(&path, &options).expect("the Talos example is valid");
+    let json =
+        artifact_json(&to_artifact(&compile(&ir, &compile_options).unwrap()).unwrap()).unwrap();
+    c.bench_function("artifact_load_talos", |b| {
+        b.iter(|| {
+            let artifact = artifact_from_json(std::hint::black_box(&json)).expect("loads");
+            let graph = ConstraintGraph::from_artifact(&artifact).expect("graph");
+            std::hint::black_box((artifact, graph));
         })
     });
 }
