@@ -35,6 +35,9 @@ use crate::emit::{to_artifact, EmitError};
 use crate::ir::TaskIr;
 use crate::{compile_ir, CompileError, CompileOptions, Compiled};
 
+/// (gripper, handle) names of the grasps of a state.
+type GraspSet = Vec<(String, String)>;
+
 /// Effort and seed of [`prune_auto`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct PruneSettings {
@@ -95,7 +98,7 @@ pub fn prune_auto(
     .map_err(setup)?;
 
     // Grasp states (with their grasps, from the artifact), fewest grasps first.
-    let mut order: Vec<(usize, StateId, Vec<(String, String)>)> = Vec::new();
+    let mut order: Vec<(usize, StateId, GraspSet)> = Vec::new();
     for def in artifact.states.iter().filter(|s| !s.is_waypoint) {
         let id = graph
             .state_by_name(&def.name)
@@ -113,7 +116,7 @@ pub fn prune_auto(
     order.sort_by_key(|(n, id, _)| (*n, id.index()));
 
     let mut verdicts: BTreeMap<usize, StateFeasibility> = BTreeMap::new();
-    let mut infeasible: Vec<(String, Vec<(String, String)>)> = Vec::new();
+    let mut infeasible: Vec<(String, GraspSet)> = Vec::new();
     for (_, id, set) in order {
         let name = graph.state(id).name.clone();
         let implied = infeasible
@@ -140,8 +143,7 @@ pub fn prune_auto(
         let _ = verdicts.insert(id.index(), record);
     }
 
-    let pruned_sets: Vec<Vec<(String, String)>> =
-        infeasible.into_iter().map(|(_, set)| set).collect();
+    let pruned_sets: Vec<GraspSet> = infeasible.into_iter().map(|(_, set)| set).collect();
     let mut options = options.clone();
     options.pruned.extend(pruned_sets);
     let mut compiled = compile_ir(task, &options)?;
