@@ -6,28 +6,14 @@
 //! ur5-pick-place, 20 seeds): 20/20 solved, planning median 51.6 ms, 11 roadmap nodes,
 //! shortcut median 38.8 ms, path longer after the shortcut in 4/20.
 
-use std::path::Path;
 use std::time::Duration;
 
-use agimus_compiler::emit::to_artifact;
-use agimus_compiler::spec::{load, LoadOptions};
-use agimus_compiler::{compile, CompileOptions};
 use agimus_runtime::graph::ConstraintGraph;
-use agimus_runtime::model::{Model, PackageResolver};
 use agimus_runtime::planner::{plan_artifact, PlannerSettings};
 
-fn median(v: &mut [f64]) -> f64 {
-    if v.is_empty() {
-        return f64::NAN;
-    }
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
-}
+mod common;
+
+use common::{load_example, median};
 
 fn main() {
     let examples = std::env::var("AGIMUS_BENCH_EXAMPLES")
@@ -41,17 +27,9 @@ fn main() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(60.0);
     for name in examples.split(',').filter(|s| !s.is_empty()) {
-        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("examples")
-            .join(name)
-            .join("task.yaml");
-        let Ok((task, _)) = load(&path, &LoadOptions::default()) else {
-            println!("{name}: cannot load the task");
+        let Some((artifact, model)) = load_example(name) else {
             continue;
         };
-        let compiled = compile(&task, &CompileOptions::default()).expect("compiles");
-        let artifact = to_artifact(&compiled).expect("emits");
-        let model = Model::build(&artifact.system, &PackageResolver::new()).expect("model");
         let graph = ConstraintGraph::from_artifact(&artifact).expect("graph");
         let settings = PlannerSettings {
             time_budget: Duration::from_secs_f64(budget),

@@ -7,28 +7,14 @@
 //! `AGIMUS_BENCH_SEEDS=20`). Targets: UR5 20/20 and the whole run under 1 s; Talos box flip
 //! at least 19/20.
 
-use std::path::Path;
 use std::sync::Arc;
 
-use agimus_compiler::emit::to_artifact;
-use agimus_compiler::spec::{load, LoadOptions};
-use agimus_compiler::{compile, CompileOptions};
 use agimus_runtime::exec::system::{run_artifact, RunOptions};
 use agimus_runtime::exec::NoObserver;
-use agimus_runtime::model::{Model, PackageResolver};
 
-fn median(v: &mut [f64]) -> f64 {
-    if v.is_empty() {
-        return f64::NAN;
-    }
-    v.sort_by(f64::total_cmp);
-    let n = v.len();
-    if n % 2 == 1 {
-        v[n / 2]
-    } else {
-        0.5 * (v[n / 2 - 1] + v[n / 2])
-    }
-}
+mod common;
+
+use common::{load_example, median};
 
 fn main() {
     let examples = std::env::var("AGIMUS_BENCH_EXAMPLES")
@@ -38,18 +24,10 @@ fn main() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(20);
     for name in examples.split(',').filter(|s| !s.is_empty()) {
-        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("examples")
-            .join(name)
-            .join("task.yaml");
-        let Ok((task, _)) = load(&path, &LoadOptions::default()) else {
-            println!("{name}: cannot load the task");
+        let Some((artifact, model)) = load_example(name) else {
             continue;
         };
-        let compiled = compile(&task, &CompileOptions::default()).expect("compiles");
-        let artifact = to_artifact(&compiled).expect("emits");
-        let model =
-            Arc::new(Model::build(&artifact.system, &PackageResolver::new()).expect("model"));
+        let model = Arc::new(model);
         let (mut est, mut plan, mut exec, mut total) = (vec![], vec![], vec![], vec![]);
         let (mut solved, mut replans, mut worst_m, mut worst_deg) = (0, 0, 0.0f64, 0.0f64);
         for seed in 0..seeds {

@@ -178,19 +178,7 @@ impl ConstraintSet {
         data: &mut Data,
         q: &[f64],
     ) -> Result<(), ConstraintError> {
-        self.check_q(q)?;
-        update_kinematics(model, data, q, self.requirements);
-        for c in self
-            .levels
-            .iter_mut()
-            .flat_map(|l| l.constraints.iter_mut())
-        {
-            if c.is_parametric() {
-                let f = c.function().clone();
-                f.value(model, data, q, c.rhs_mut());
-            }
-        }
-        Ok(())
+        self.set_rhs_from_configuration_if(model, data, q, |_| true)
     }
 
     /// Sets the right-hand side of the parametric constraints that `select` picks to their

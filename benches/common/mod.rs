@@ -1,0 +1,41 @@
+//! What the example benchmarks share: loading a bundled example as the CLI would (task file
+//! -> compiled artifact -> model) and the median of a sample.
+
+use std::path::Path;
+
+use agimus_compiler::emit::to_artifact;
+use agimus_compiler::spec::{load, LoadOptions};
+use agimus_compiler::{compile, CompileOptions};
+use agimus_runtime::artifact::Artifact;
+use agimus_runtime::model::{Model, PackageResolver};
+
+/// `examples/<name>/task.yaml` compiled, and its model; `None` (with a message) when the task
+/// does not load.
+pub fn load_example(name: &str) -> Option<(Artifact, Model)> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("examples")
+        .join(name)
+        .join("task.yaml");
+    let Ok((task, _)) = load(&path, &LoadOptions::default()) else {
+        println!("{name}: cannot load the task");
+        return None;
+    };
+    let compiled = compile(&task, &CompileOptions::default()).expect("compiles");
+    let artifact = to_artifact(&compiled).expect("emits");
+    let model = Model::build(&artifact.system, &PackageResolver::new()).expect("model");
+    Some((artifact, model))
+}
+
+/// The median of `v` (sorted in place); NaN when empty.
+pub fn median(v: &mut [f64]) -> f64 {
+    if v.is_empty() {
+        return f64::NAN;
+    }
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
