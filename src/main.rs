@@ -25,7 +25,23 @@ pub enum Failure {
     Error(String),
 }
 
+/// Restores the default action of SIGPIPE (end the process quietly), as command-line tools
+/// do: `agimus plan ... | head -1` must not end in a "broken pipe" panic. Rust's runtime
+/// ignores the signal, which turns every later `println!` into a panic.
+#[cfg(unix)]
+fn quiet_broken_pipe() {
+    // SAFETY: called once at start-up before any other thread exists; SIG_DFL is a valid
+    // disposition for SIGPIPE.
+    unsafe {
+        let _ = libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
+}
+
+#[cfg(not(unix))]
+fn quiet_broken_pipe() {}
+
 fn main() -> ExitCode {
+    quiet_broken_pipe();
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Check(args) => commands::check::run(args),
