@@ -13,20 +13,13 @@ use agimus_runtime::planner::{plan_artifact, PlannerSettings};
 
 mod common;
 
-use common::{load_example, median};
+use common::{env_number, examples, load_example, median};
 
 fn main() {
-    let examples = std::env::var("AGIMUS_BENCH_EXAMPLES")
-        .unwrap_or_else(|_| "ur5-pick-place,dual-arm-handover,talos-box-flip".to_owned());
-    let seeds: u64 = std::env::var("AGIMUS_BENCH_SEEDS")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(20);
-    let budget: f64 = std::env::var("AGIMUS_BENCH_BUDGET_S")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(60.0);
-    for name in examples.split(',').filter(|s| !s.is_empty()) {
+    let seeds: u64 = env_number("SEEDS", 20);
+    let budget: f64 = env_number("BUDGET_S", 60.0);
+    for name in &examples() {
+        let name = name.as_str();
         let Some((artifact, model)) = load_example(name) else {
             continue;
         };

@@ -1,5 +1,5 @@
-//! What the example benchmarks share: loading a bundled example as the CLI would (task file
-//! -> compiled artifact -> model) and the median of a sample.
+//! What the example benchmarks share: their environment settings, loading a bundled example
+//! as the CLI would (task file -> compiled artifact -> model) and the median of a sample.
 
 use std::path::Path;
 
@@ -38,4 +38,22 @@ pub fn median(v: &mut [f64]) -> f64 {
     } else {
         0.5 * (v[n / 2 - 1] + v[n / 2])
     }
+}
+
+/// The examples named by `AGIMUS_BENCH_EXAMPLES` (comma-separated; all three by default).
+pub fn examples() -> Vec<String> {
+    std::env::var("AGIMUS_BENCH_EXAMPLES")
+        .unwrap_or_else(|_| "ur5-pick-place,dual-arm-handover,talos-box-flip".to_owned())
+        .split(',')
+        .filter(|s| !s.is_empty())
+        .map(str::to_owned)
+        .collect()
+}
+
+/// The number `AGIMUS_BENCH_<name>` holds, or `default`.
+pub fn env_number<T: std::str::FromStr>(name: &str, default: T) -> T {
+    std::env::var(format!("AGIMUS_BENCH_{name}"))
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(default)
 }
