@@ -125,9 +125,9 @@ fn plan_writes_a_plan_that_starts_and_ends_in_the_problem_states() {
 #[test]
 fn plan_out_of_reach_ends_in_its_budget_with_diagnostics_and_exits_1() {
     let dir = scratch("plan-unreachable");
-    // on the table, but 1.0 m from the arm's base: beyond the UR5's reach
+    // on the table (clear of its edges), but 0.92 m from the arm's base: beyond its reach
     let task = edited_ur5(&dir, |t| {
-        t.replace("[0.5, 0.2, 0.0201]", "[0.84, 0.5, 0.0201]")
+        t.replace("[0.5, 0.2, 0.0201]", "[0.80, 0.45, 0.0201]")
     });
     let out_dir = dir.join("out");
     let out = agimus(&[

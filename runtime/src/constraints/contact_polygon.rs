@@ -140,6 +140,59 @@ impl ContactPolygon {
         }
         [best[1], best[2]]
     }
+
+    /// The polygon with every edge moved inward by `d` (m), at most half the distance from
+    /// the contact frame's origin (the vertices' mean) to the nearest edge line, so that the
+    /// result stays a non-empty convex polygon; same frame and placement. Used to keep a
+    /// placed object's centre away from the edge of its support.
+    pub fn inset(&self, d: f64) -> ContactPolygon {
+        let v = &self.vertices;
+        let n = v.len();
+        // Unit inward normal of edge k (v_k -> v_k+1), counter-clockwise polygon: the left one.
+        let normal = |k: usize| {
+            let (a, b) = (v[k], v[(k + 1) % n]);
+            let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
+            let len = (ex * ex + ey * ey).sqrt();
+            if len > 0.0 {
+                [-ey / len, ex / len]
+            } else {
+                [0.0, 0.0]
+            }
+        };
+        let inradius = (0..n)
+            .map(|k| {
+                let m = normal(k);
+                // distance from the origin to the edge line, origin inside
+                -(v[k][0] * m[0] + v[k][1] * m[1])
+            })
+            .fold(f64::INFINITY, f64::min);
+        let d = d.clamp(0.0, 0.5 * inradius.max(0.0));
+        let vertices = (0..n)
+            .map(|k| {
+                let (m1, m2) = (normal((k + n - 1) % n), normal(k));
+                // Intersection of the two inset edge lines through v_k: m_i · p = m_i · v_k + d.
+                let (r1, r2) = (
+                    m1[0] * v[k][0] + m1[1] * v[k][1] + d,
+                    m2[0] * v[k][0] + m2[1] * v[k][1] + d,
+                );
+                let det = m1[0] * m2[1] - m1[1] * m2[0];
+                if det.abs() < 1e-12 {
+                    [v[k][0] + d * m2[0], v[k][1] + d * m2[1]]
+                } else {
+                    [
+                        (r1 * m2[1] - r2 * m1[1]) / det,
+                        (m1[0] * r2 - m2[0] * r1) / det,
+                    ]
+                }
+            })
+            .collect();
+        ContactPolygon {
+            name: self.name.clone(),
+            frame: self.frame,
+            placement: self.placement,
+            vertices,
+        }
+    }
 }
 
 #[cfg(test)]
@@ -148,6 +201,55 @@ mod tests {
 
     fn frame() -> FrameId {
         FrameId::new(0)
+    }
+
+    #[test]
+    fn inset_moves_every_edge_inward_and_is_bounded() {
+        // 0.6 m x 1.0 m rectangle: inset by 3 cm gives 0.54 x 0.94 about the same centre.
+        let pts = [
+            [0.25, -0.5, 0.0],
+            [0.85, -0.5, 0.0],
+            [0.85, 0.5, 0.0],
+            [0.25, 0.5, 0.0],
+        ];
+        let c = ContactPolygon::new("table/top", frame(), &pts).unwrap();
+        let i = c.inset(0.03);
+        let (xs, ys): (Vec<f64>, Vec<f64>) = i.vertices().iter().map(|v| (v[0], v[1])).unzip();
+        let span = |v: &[f64]| {
+            v.iter().cloned().fold(f64::MIN, f64::max) - v.iter().cloned().fold(f64::MAX, f64::min)
+        };
+        let mut spans = [span(&xs), span(&ys)];
+        spans.sort_by(f64::total_cmp);
+        assert!((spans[0] - 0.54).abs() < 1e-12 && (spans[1] - 0.94).abs() < 1e-12);
+        // A point 2 cm inside an edge is inside the original, outside the inset one.
+        let near_edge = [0.0, 0.3 - 0.02];
+        let p = if c.outside_offset(near_edge) == [0.0, 0.0] {
+            near_edge
+        } else {
+            [0.5 - 0.02, 0.0]
+        };
+        assert_eq!(c.outside_offset(p), [0.0, 0.0]);
+        let o = i.outside_offset(p);
+        assert!(
+            ((o[0] * o[0] + o[1] * o[1]).sqrt() - 0.01).abs() < 1e-12,
+            "{o:?}"
+        );
+        // Bounded by half the inradius: a 4 cm square keeps a 2 cm square at most.
+        let small = ContactPolygon::new(
+            "box/bottom",
+            frame(),
+            &[
+                [0.0, 0.0, 0.0],
+                [0.04, 0.0, 0.0],
+                [0.04, 0.04, 0.0],
+                [0.0, 0.04, 0.0],
+            ],
+        )
+        .unwrap();
+        let s = small.inset(1.0);
+        for v in s.vertices() {
+            assert!((v[0].abs() - 0.01).abs() < 1e-12 && (v[1].abs() - 0.01).abs() < 1e-12);
+        }
     }
 
     #[test]

@@ -4,7 +4,8 @@
 //! Mapping (see [`crate::artifact::ConstraintKind`]): grasp, pregrasp and grasp complement
 //! are masked relative transformations gripper -> handle (a pregrasp moves the handle frame
 //! back by the clearance along its x axis); placement, preplacement and placement
-//! complement act on the contact polygons of the artifact; locked joints, centre of mass
+//! complement act on the contact polygons of the artifact, the supports inset by
+//! [`SUPPORT_INSET_M`] so that planned placements keep clear of their edges; locked joints, centre of mass
 //! between the feet and feet poses are the balance and locking constraints. Complements,
 //! locked joints and feet poses are *parametric*: their right-hand side is taken from a
 //! configuration (the start of an edge, or the initial configuration). Frames are model
@@ -21,6 +22,12 @@ use crate::constraints::{
 };
 use crate::math::Se3;
 use crate::model::Model;
+
+/// How far inside the edges of a support (m) the planner places an object's face centre:
+/// execution lands objects up to ~2 cm from where they were planned, and an object whose
+/// centre is over the edge falls. At most half the support's inradius
+/// ([`ContactPolygon::inset`]).
+pub const SUPPORT_INSET_M: f64 = 0.03;
 
 fn frame(model: &Model, constraint: &str, name: &str) -> Result<AttachedFrame, ConstraintError> {
     let id = model
@@ -68,7 +75,10 @@ fn contact_pairs(
     environment: &[String],
 ) -> Result<ContactPairs, ConstraintError> {
     let o = polygons(model, artifact, constraint, object)?;
-    let e = polygons(model, artifact, constraint, environment)?;
+    let e: Vec<ContactPolygon> = polygons(model, artifact, constraint, environment)?
+        .iter()
+        .map(|p| p.inset(SUPPORT_INSET_M))
+        .collect();
     if o.is_empty() || e.is_empty() {
         return Err(ConstraintError::Empty {
             constraint: constraint.to_owned(),
