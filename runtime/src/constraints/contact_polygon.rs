@@ -214,25 +214,31 @@ mod tests {
         ];
         let c = ContactPolygon::new("table/top", frame(), &pts).unwrap();
         let i = c.inset(0.03);
-        let (xs, ys): (Vec<f64>, Vec<f64>) = i.vertices().iter().map(|v| (v[0], v[1])).unzip();
-        let span = |v: &[f64]| {
-            v.iter().cloned().fold(f64::MIN, f64::max) - v.iter().cloned().fold(f64::MAX, f64::min)
+        let v = i.vertices();
+        let length = |k: usize| {
+            let (a, b) = (v[k], v[(k + 1) % v.len()]);
+            ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt()
         };
-        let mut spans = [span(&xs), span(&ys)];
-        spans.sort_by(f64::total_cmp);
-        assert!((spans[0] - 0.54).abs() < 1e-12 && (spans[1] - 0.94).abs() < 1e-12);
-        // A point 2 cm inside an edge is inside the original, outside the inset one.
-        let near_edge = [0.0, 0.3 - 0.02];
-        let p = if c.outside_offset(near_edge) == [0.0, 0.0] {
-            near_edge
-        } else {
-            [0.5 - 0.02, 0.0]
-        };
+        let mut lengths: Vec<f64> = (0..4).map(length).collect();
+        lengths.sort_by(f64::total_cmp);
+        for (l, want) in lengths.iter().zip([0.54, 0.54, 0.94, 0.94]) {
+            assert!((l - want).abs() < 1e-12, "{lengths:?}");
+        }
+        // A point 2 cm inside an edge (from its midpoint, along the inward normal) is inside
+        // the original polygon and 1 cm outside the inset one.
+        let o = c.vertices();
+        let (a, b) = (o[0], o[1]);
+        let len = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
+        let inward = [-(b[1] - a[1]) / len, (b[0] - a[0]) / len];
+        let p = [
+            0.5 * (a[0] + b[0]) + 0.02 * inward[0],
+            0.5 * (a[1] + b[1]) + 0.02 * inward[1],
+        ];
         assert_eq!(c.outside_offset(p), [0.0, 0.0]);
-        let o = i.outside_offset(p);
+        let off = i.outside_offset(p);
         assert!(
-            ((o[0] * o[0] + o[1] * o[1]).sqrt() - 0.01).abs() < 1e-12,
-            "{o:?}"
+            ((off[0].powi(2) + off[1].powi(2)).sqrt() - 0.01).abs() < 1e-12,
+            "{off:?}"
         );
         // Bounded by half the inradius: a 4 cm square keeps a 2 cm square at most.
         let small = ContactPolygon::new(
@@ -247,8 +253,10 @@ mod tests {
         )
         .unwrap();
         let s = small.inset(1.0);
+        // inradius 2 cm, so a 1 cm inset: a 2 cm square, corners 1 cm·√2 from the centre
         for v in s.vertices() {
-            assert!((v[0].abs() - 0.01).abs() < 1e-12 && (v[1].abs() - 0.01).abs() < 1e-12);
+            let r = (v[0] * v[0] + v[1] * v[1]).sqrt();
+            assert!((r - 0.01 * std::f64::consts::SQRT_2).abs() < 1e-12, "{v:?}");
         }
     }
 
