@@ -16,9 +16,17 @@ struct Counting;
 
 static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    /// Whether allocations of this thread are counted: only the measured code's thread, so
+    /// that the test harness's own threads cannot disturb the count.
+    static COUNTING: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        if COUNTING.try_with(|c| c.get()).unwrap_or(false) {
+            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
+        }
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -59,6 +67,7 @@ fn checks_do_not_allocate_after_set_up() {
     checker.distances(&m, &g, &pairs, &q0, &mut distances);
     let _ = checker.colliding_pairs(&m, &g, &pairs, &q1, &mut collisions);
     let before = ALLOCATIONS.load(Ordering::Relaxed);
+    COUNTING.with(|c| c.set(true));
     let mut outcomes = 0;
     for k in 0..50 {
         let t = k as f64 / 50.0;
@@ -68,6 +77,7 @@ fn checks_do_not_allocate_after_set_up() {
         let result = validator.validate_segment(&m, &g, &pairs, &q0, &q1);
         outcomes += usize::from(result.valid_until >= t);
     }
+    COUNTING.with(|c| c.set(false));
     let after = ALLOCATIONS.load(Ordering::Relaxed);
     assert!(outcomes > 0);
     assert_eq!(
