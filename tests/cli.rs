@@ -245,3 +245,40 @@ fn compile_prune_auto_records_its_evidence_in_the_artifact() {
     assert_eq!(artifact["pruning"], summary["pruning"]);
     assert_eq!(artifact["pruning"]["states"][0]["verdict"], "feasible");
 }
+
+#[test]
+fn run_with_an_unreachable_goal_fails_with_a_report_and_exits_1() {
+    let dir = scratch("run-unreachable");
+    let task = edited_ur5(&dir, |t| {
+        t.replace("[0.5, 0.2, 0.0201]", "[0.80, 0.45, 0.0201]")
+    });
+    let out_dir = dir.join("out");
+    let out = agimus(&[
+        "run",
+        task.to_str().unwrap(),
+        "-o",
+        out_dir.to_str().unwrap(),
+        "--plan-budget",
+        "3",
+        "--max-replans",
+        "0",
+        "-q",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
+    let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(report["success"], false);
+    assert!(
+        report["stopped"]
+            .as_str()
+            .is_some_and(|s| s.contains("no plan")),
+        "{report}"
+    );
+    // What was written up to the failure is kept and valid.
+    let saved: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out_dir.join("report.json")).unwrap())
+            .unwrap();
+    assert_eq!(saved["success"], false);
+    assert!(out_dir.join("report.html").exists() && out_dir.join("run.mcap").exists());
+}
