@@ -43,6 +43,14 @@ fn edited_ur5(dir: &Path, edit: impl Fn(&str) -> String) -> PathBuf {
     path
 }
 
+/// The UR5 example with its goal on the table (clear of its edges) but 0.92 m from the arm's
+/// base: beyond its reach.
+fn unreachable_ur5(dir: &Path) -> PathBuf {
+    edited_ur5(dir, |t| {
+        t.replace("[0.5, 0.2, 0.0201]", "[0.80, 0.45, 0.0201]")
+    })
+}
+
 #[test]
 fn check_accepts_every_example() {
     for ex in ["ur5-pick-place", "talos-box-flip", "dual-arm-handover"] {
@@ -125,10 +133,7 @@ fn plan_writes_a_plan_that_starts_and_ends_in_the_problem_states() {
 #[test]
 fn plan_out_of_reach_ends_in_its_budget_with_diagnostics_and_exits_1() {
     let dir = scratch("plan-unreachable");
-    // on the table (clear of its edges), but 0.92 m from the arm's base: beyond its reach
-    let task = edited_ur5(&dir, |t| {
-        t.replace("[0.5, 0.2, 0.0201]", "[0.80, 0.45, 0.0201]")
-    });
+    let task = unreachable_ur5(&dir);
     let out_dir = dir.join("out");
     let out = agimus(&[
         "plan",
@@ -249,9 +254,7 @@ fn compile_prune_auto_records_its_evidence_in_the_artifact() {
 #[test]
 fn run_with_an_unreachable_goal_fails_with_a_report_and_exits_1() {
     let dir = scratch("run-unreachable");
-    let task = edited_ur5(&dir, |t| {
-        t.replace("[0.5, 0.2, 0.0201]", "[0.80, 0.45, 0.0201]")
-    });
+    let task = unreachable_ur5(&dir);
     let out_dir = dir.join("out");
     let out = agimus(&[
         "run",
