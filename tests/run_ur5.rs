@@ -38,4 +38,14 @@ fn ur5_recovers_from_a_missed_grasp() {
     let report = run("ur5-pick-place", &["miss-grasp:1"], 1, None);
     assert_success(&report);
     assert!(report.replans >= 1, "{}", report.summary());
+    assert!(report.faults_without_effect.is_empty());
+}
+
+#[test]
+fn a_fault_aimed_at_a_segment_that_holds_nothing_is_reported_without_effect() {
+    // Segment 0 approaches the box: nothing is held yet, so nothing can slip.
+    let report = run("ur5-pick-place", &["slip:0"], 1, None);
+    assert_success(&report);
+    assert_eq!(report.replans, 0);
+    assert_eq!(report.faults_without_effect, vec!["slip:0".to_string()]);
 }

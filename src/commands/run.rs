@@ -84,6 +84,9 @@ fn print_report(
             for f in &report.failures {
                 println!("{}", describe_failure(f));
             }
+            for f in &report.faults_without_effect {
+                println!("note: the injected fault `{f}` had no effect (its segment held or closed nothing)");
+            }
             println!(
                 "wrote {0}/plan.json, {0}/trajectory.csv, {0}/run.mcap, {0}/report.json, {0}/report.html",
                 args.output.display()

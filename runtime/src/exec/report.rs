@@ -138,6 +138,10 @@ pub struct RunReport {
     pub calibrations: Vec<CalibrationRecord>,
     /// Where the run stopped, when it did not succeed.
     pub stopped: Option<String>,
+    /// Injected faults that never acted (their segment held or closed nothing), as written
+    /// on the command line.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub faults_without_effect: Vec<String>,
 }
 
 impl RunReport {

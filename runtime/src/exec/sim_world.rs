@@ -27,8 +27,8 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::{
-    grasp_error, set_free_flyer_pose, settle, ContactPolygon, ExecError, FaultSet, KinematicsPort,
-    Scene, SettleTolerances,
+    grasp_error, set_free_flyer_pose, settle, ContactPolygon, ExecError, Fault, FaultSet,
+    KinematicsPort, Scene, SettleTolerances,
 };
 use crate::math::Se3;
 
@@ -193,6 +193,10 @@ pub struct SimWorld {
     segment: Option<(usize, f64, f64)>,
     slipped: bool,
     events: Vec<WorldEvent>,
+    /// Per fault of `faults`, whether it acted (calibration, noise and bias always do; a
+    /// slip when its segment held something, a missed grasp when its segment closed a
+    /// gripper).
+    fault_acted: Vec<bool>,
 }
 
 impl SimWorld {
@@ -251,6 +255,11 @@ impl SimWorld {
                 x_go: Se3::identity(),
             })
             .collect();
+        let fault_acted = faults
+            .faults
+            .iter()
+            .map(|f| !matches!(f, Fault::Slip { .. } | Fault::MissGrasp { .. }))
+            .collect();
         let mut world = SimWorld {
             kin,
             scene,
@@ -268,6 +277,7 @@ impl SimWorld {
             segment: None,
             slipped: false,
             events: Vec::new(),
+            fault_acted,
         };
         world.write_fingers();
         for oi in 0..world.objects.len() {
@@ -447,10 +457,11 @@ impl SimWorld {
     /// The handle (not already held by this gripper) whose frame is within tolerance of
     /// gripper `gi`'s true frame.
     fn handle_in_reach(&mut self, gi: usize) -> Option<usize> {
-        if self
+        if let Some(k) = self
             .segment_index()
-            .is_some_and(|k| self.faults.misses_grasp_at(k))
+            .filter(|&k| self.faults.misses_grasp_at(k))
         {
+            self.mark_acted(|f| matches!(f, Fault::MissGrasp { segment } if *segment == k));
             return None;
         }
         let x_wg = self.gripper_pose(gi);
@@ -537,11 +548,36 @@ impl SimWorld {
             return;
         }
         self.slipped = true;
+        let mut released = false;
         for gi in 0..self.grippers.len() {
             if self.grippers[gi].holding.is_some() {
                 self.release(gi, true);
+                released = true;
             }
         }
+        if released {
+            self.mark_acted(|f| matches!(f, Fault::Slip { segment } if *segment == k));
+        }
+    }
+
+    fn mark_acted(&mut self, which: impl Fn(&Fault) -> bool) {
+        for (f, acted) in self.faults.faults.iter().zip(&mut self.fault_acted) {
+            if which(f) {
+                *acted = true;
+            }
+        }
+    }
+
+    /// The injected faults that have not acted so far (e.g. `slip:K` on a segment that held
+    /// nothing, `miss-grasp:K` on one that closed no gripper), written as on the command line.
+    pub fn faults_without_effect(&self) -> Vec<String> {
+        self.faults
+            .faults
+            .iter()
+            .zip(&self.fault_acted)
+            .filter(|(_, &acted)| !acted)
+            .map(|(f, _)| f.to_string())
+            .collect()
     }
 
     fn settle_object(&mut self, oi: usize) {

@@ -281,6 +281,7 @@ impl Supervisor<'_> {
         }
         report.simulated_time_s = self.world.time();
         report.final_errors = self.final_errors();
+        report.faults_without_effect = self.world.faults_without_effect();
         report.timings.total_s = started.elapsed().as_secs_f64();
         self.observer.on_finish(&report);
         report
