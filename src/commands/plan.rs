@@ -140,42 +140,10 @@ pub fn run(args: &PlanArgs) -> Result<(), Failure> {
     }
 }
 
-/// The "why can't it plan?" table.
+/// The "why can't it plan?" table (the diagnostics' own rendering: every transition with
+/// its counts and the pairs that collided most), then the transitions that never succeeded.
 fn print_diagnostics(d: &Diagnostics) {
-    println!(
-        "no plan: {} after {} iterations, {:.0} ms; {} nodes in {} component(s), {} goal configuration(s)",
-        d.stop_reason
-            .map_or_else(|| "stopped".to_string(), |r| r.to_string()),
-        d.iterations,
-        d.elapsed_ms,
-        d.nodes,
-        d.components,
-        d.goal_configurations
-    );
-    println!("states reached: {}", d.states_reached.join(", "));
-    println!(
-        "{:<60} {:>8} {:>8} {:>8} {:>8} {:>8} {:>8}  most colliding pair",
-        "transition", "extend", "proj-x", "path-x", "coll-x", "ok", "connect"
-    );
-    for t in &d.transitions {
-        let pair = t
-            .colliding_pairs
-            .first()
-            .map(|p| format!("{} / {} ({})", p.first, p.second, p.count))
-            .unwrap_or_default();
-        println!(
-            "{:<60} {:>8} {:>8} {:>8} {:>8} {:>8} {:>5}/{:<3} {}",
-            t.transition,
-            t.extension_attempts,
-            t.projection_failures,
-            t.path_projection_failures,
-            t.collision_failures,
-            t.successes,
-            t.connection_successes,
-            t.connection_attempts,
-            pair
-        );
-    }
+    print!("{d}");
     let failing: Vec<&str> = d
         .failing_transitions()
         .map(|t| t.transition.as_str())
