@@ -233,11 +233,11 @@ fn placement_jacobian_inside_and_outside_the_support() {
     let model = build(&test_system());
     let f = Placement::new("place_box", &model, test_pairs(&model), 1e-4);
     // Random configurations: the box is almost always outside the tray polygon.
-    check(&model, &f, &[0.0; 3], 20);
+    check(&model, &f, &[0.0; 5], 20);
     let mut rng = ChaCha8Rng::seed_from_u64(21);
     for s in 0..SAMPLES {
         let q = near_placement(&model, &mut rng);
-        let (a, n) = jacobians(&model, &f, &[0.0; 3], &q, EPS);
+        let (a, n) = jacobians(&model, &f, &[0.0; 5], &q, EPS);
         assert_jacobians_match(&format!("placement near, sample {s}"), &a, &n, TOL);
     }
 }
@@ -275,14 +275,14 @@ fn placement_value_on_the_support_is_zero() {
     q[b.idx_q..b.idx_q + 3].copy_from_slice(x.translation.as_slice());
     q[b.idx_q + 3..b.idx_q + 7].copy_from_slice(&x.quaternion_xyzw());
     update_kinematics(&model, &mut data, &q, req);
-    let mut v = [1.0; 3];
+    let mut v = [1.0; 5];
     f.value(&model, &data, &q, &mut v);
     assert!(v.iter().all(|e| e.abs() < 1e-12), "{v:?}");
     // Complement: the tray's contact frame E is centred on its polygon with x towards the
     // first vertex (-0.3, -0.2): rotated by a = atan2(-0.2, -0.3) about the top link's z. The
     // bottom face's frame is centred on the face, x towards its first vertex (-0.02, -0.02)
     // (-135° in the box frame), turned over about x: heading 0.7 - 3π/4 in the top link.
-    c.value(&model, &data, &q, &mut v);
+    c.value(&model, &data, &q, &mut v[..3]);
     let a = (-0.2f64).atan2(-0.3);
     let (sa, ca) = a.sin_cos();
     let (px, py) = (ca * 0.05 + sa * -0.03, -sa * 0.05 + ca * -0.03);
@@ -301,6 +301,21 @@ fn placement_value_on_the_support_is_zero() {
     update_kinematics(&model, &mut data, &q, req);
     f.value(&model, &data, &q, &mut v);
     assert!((v[0] - 0.01).abs() < 1e-12, "{v:?}");
+    // On the plane but beyond the edge x = 0.3 by 5 cm, then beyond the corner (0.3, 0.2)
+    // by (3, 4) cm: rows 3, 4 are the offset (5 cm long both times, in E's axes), the other
+    // rows stay zero.
+    for (x, y) in [(0.35, 0.0), (0.33, 0.24)] {
+        let out = top * Se3::from_rpy(0.0, 0.0, 0.7, Vector3::new(x, y, 0.0201));
+        q[b.idx_q..b.idx_q + 3].copy_from_slice(out.translation.as_slice());
+        q[b.idx_q + 3..b.idx_q + 7].copy_from_slice(&out.quaternion_xyzw());
+        update_kinematics(&model, &mut data, &q, req);
+        f.value(&model, &data, &q, &mut v);
+        assert!(v[..3].iter().all(|e| e.abs() < 1e-12), "{v:?}");
+        assert!(
+            ((v[3].powi(2) + v[4].powi(2)).sqrt() - 0.05).abs() < 1e-12,
+            "{v:?}"
+        );
+    }
 }
 
 fn agimus_wrap(a: f64) -> f64 {

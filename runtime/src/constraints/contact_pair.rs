@@ -42,6 +42,9 @@ pub struct SelectedPair {
     /// Offset (m), in E's xy plane, from the support polygon to the projection of O's origin;
     /// zero when it is inside.
     pub outside: [f64; 2],
+    /// Derivative of `outside` with respect to the projection of O's origin (row-major,
+    /// unitless); see [`ContactPolygon::outside_offset_with_derivative`].
+    pub outside_derivative: [[f64; 2]; 2],
 }
 
 impl ContactPairs {
@@ -90,7 +93,7 @@ impl ContactPairs {
             for (j, (ep, ef)) in self.environment.iter().enumerate() {
                 let x_eo = ef.pose(model, data).inverse_mul(&x_wo);
                 let p = x_eo.translation;
-                let outside = ep.outside_offset([p.x, p.y]);
+                let (outside, outside_derivative) = ep.outside_offset_with_derivative([p.x, p.y]);
                 let w = log3(&x_eo.rotation);
                 let score = p.z * p.z
                     + outside[0] * outside[0]
@@ -102,6 +105,7 @@ impl ContactPairs {
                     environment: j,
                     x_eo,
                     outside,
+                    outside_derivative,
                 };
                 if best.as_ref().is_none_or(|(s, _)| score < *s) {
                     best = Some((score, pair));
@@ -114,6 +118,7 @@ impl ContactPairs {
             environment: 0,
             x_eo: Se3::identity(),
             outside: [0.0, 0.0],
+            outside_derivative: [[0.0; 2]; 2],
         })
     }
 

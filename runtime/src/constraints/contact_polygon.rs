@@ -109,36 +109,47 @@ impl ContactPolygon {
     /// `p - closest(p)`: the offset (m) from the closest point of the polygon (boundary
     /// included) to the point `p` of the contact plane; zero when `p` is inside.
     pub fn outside_offset(&self, p: [f64; 2]) -> [f64; 2] {
+        self.outside_offset_with_derivative(p).0
+    }
+
+    /// [`Self::outside_offset`] and its derivative with respect to `p` (row-major 2 × 2,
+    /// unitless): zero inside, `n nᵀ` beyond an edge of outward unit normal `n` (the offset
+    /// moves only across the edge), the identity beyond a vertex. The offset is continuous
+    /// and piecewise linear in `p`; its derivative jumps across the regions' borders.
+    pub fn outside_offset_with_derivative(&self, p: [f64; 2]) -> ([f64; 2], [[f64; 2]; 2]) {
         let n = self.vertices.len();
-        let mut inside = true;
-        for k in 0..n {
+        let inside = (0..n).all(|k| {
             let (a, b) = (self.vertices[k], self.vertices[(k + 1) % n]);
-            let cross = (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]);
-            if cross < 0.0 {
-                inside = false;
-                break;
-            }
-        }
+            (b[0] - a[0]) * (p[1] - a[1]) - (b[1] - a[1]) * (p[0] - a[0]) >= 0.0
+        });
         if inside {
-            return [0.0, 0.0];
+            return ([0.0, 0.0], [[0.0; 2]; 2]);
         }
-        let mut best = [f64::INFINITY, 0.0, 0.0];
+        let mut best = (f64::INFINITY, [0.0, 0.0], [[1.0, 0.0], [0.0, 1.0]]);
         for k in 0..n {
             let (a, b) = (self.vertices[k], self.vertices[(k + 1) % n]);
             let (ex, ey) = (b[0] - a[0], b[1] - a[1]);
             let len2 = ex * ex + ey * ey;
             let t = if len2 > 0.0 {
-                (((p[0] - a[0]) * ex + (p[1] - a[1]) * ey) / len2).clamp(0.0, 1.0)
+                ((p[0] - a[0]) * ex + (p[1] - a[1]) * ey) / len2
             } else {
                 0.0
             };
-            let (dx, dy) = (p[0] - (a[0] + t * ex), p[1] - (a[1] + t * ey));
+            let tc = t.clamp(0.0, 1.0);
+            let (dx, dy) = (p[0] - (a[0] + tc * ex), p[1] - (a[1] + tc * ey));
             let d2 = dx * dx + dy * dy;
-            if d2 < best[0] {
-                best = [d2, dx, dy];
+            if d2 < best.0 {
+                // Strictly within the edge: only the component across it moves.
+                let derivative = if t > 0.0 && t < 1.0 {
+                    let (ux, uy) = (ey / len2.sqrt(), -ex / len2.sqrt());
+                    [[ux * ux, ux * uy], [uy * ux, uy * uy]]
+                } else {
+                    [[1.0, 0.0], [0.0, 1.0]]
+                };
+                best = (d2, [dx, dy], derivative);
             }
         }
-        [best[1], best[2]]
+        (best.1, best.2)
     }
 
     /// The polygon with every edge moved inward by `d` (m), at most half the distance from
@@ -315,6 +326,37 @@ mod tests {
         // Beyond the corner (1, 1) by (0.3, 0.4): distance 0.5.
         let o = c.outside_offset(to_local(1.3, 1.4));
         assert!(((o[0] * o[0] + o[1] * o[1]).sqrt() - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn outside_offset_derivative_matches_finite_differences() {
+        let pts = [
+            [0.0, 0.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [1.2, 0.8, 0.0],
+            [0.1, 1.0, 0.0],
+        ];
+        let c = ContactPolygon::new("s", frame(), &pts).unwrap();
+        let h = 1e-7;
+        // A grid around the polygon: inside, beyond edges, beyond vertices.
+        for i in 0..21 {
+            for j in 0..21 {
+                let p = [-1.5 + 0.15 * i as f64, -1.5 + 0.15 * j as f64];
+                let (_, d) = c.outside_offset_with_derivative(p);
+                for (k, dk) in [[h, 0.0], [0.0, h]].iter().enumerate() {
+                    let plus = c.outside_offset([p[0] + dk[0], p[1] + dk[1]]);
+                    let minus = c.outside_offset([p[0] - dk[0], p[1] - dk[1]]);
+                    for r in 0..2 {
+                        let numeric = (plus[r] - minus[r]) / (2.0 * h);
+                        assert!(
+                            (numeric - d[r][k]).abs() < 1e-6,
+                            "at {p:?}: d{r}/dp{k} analytic {} numeric {numeric}",
+                            d[r][k]
+                        );
+                    }
+                }
+            }
+        }
     }
 
     #[test]

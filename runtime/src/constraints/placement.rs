@@ -3,22 +3,26 @@
 //!
 //! Method: on the selected pair ([`ContactPairs`], frames E and O there), with
 //! `X_EO = (p, R)`, `a = p_z - gap` (m), `o` the offset from the support polygon to the
-//! projection of O's origin (zero inside, m) and `ω = log3(R)` (rad), the value is 3 rows:
-//! - row 0: `a` when the face's centre projects inside the support polygon, otherwise
-//!   `sign(a) · sqrt(a² + |o|²)` (so the row vanishes only on the support, and its gradient
-//!   pulls the object back over the polygon); `sign(0) = +1`;
+//! projection of O's origin (zero inside, m) and `ω = log3(R)` (rad), the value is 5 rows
+//! (HPP's convex-shape contact has the same 5):
+//! - row 0: `a`, the gap error along the support normal;
 //! - rows 1, 2: `ω_x`, `ω_y`, the tilt of O's normal away from E's (zero iff the rotation is
-//!   about the support normal).
+//!   about the support normal);
+//! - rows 3, 4: `o_x`, `o_y`, how far the face's centre is outside the support polygon.
 //!
 //! The right-hand side is zero. The zero set is: the face at `gap` above the support,
-//! normals opposite, its centre over the polygon. The inside condition is thus an equality
-//! on a distance that is zero on the whole polygon (an inequality written as an equality),
-//! which keeps the function continuous across the polygon's edges.
+//! normals opposite, its centre over the polygon. The inside condition is an equality on an
+//! offset that is zero on the whole polygon (an inequality written as an equality): the
+//! offset is continuous and piecewise linear in the centre's position, so Newton's method
+//! on it lands on the polygon's edge in one step, with the gap and the tilt solved in the
+//! same step. (A single row `sqrt(a² + |o|²)` for both, as an earlier version had, lets each
+//! step trade one for the other: the iterates alternated between "inside but sunk" and
+//! "on the plane but outside" and converged only linearly.)
 //!
 //! Jacobian: `d p` and the body angular velocity `ω_b` of O in E from
-//! [`ContactPairs::relative_jacobian`]; row 0 is `d p_z` inside and
-//! `sign(a) (a dp_z + o · dp_xy) / sqrt(a² + |o|²)` outside; rows 1, 2 are rows x, y of
-//! `jlog3(R) ω_b`.
+//! [`ContactPairs::relative_jacobian`]; row 0 is `d p_z`, rows 1, 2 rows x, y of
+//! `jlog3(R) ω_b`, rows 3, 4 `D dp_xy` with `D` the offset's derivative (zero inside, the
+//! projector onto the edge normal beyond an edge, the identity beyond a vertex).
 
 use nalgebra::{DMatrixViewMut, Vector3};
 
@@ -59,25 +63,17 @@ impl Placement {
     }
 }
 
-fn sign(a: f64) -> f64 {
-    if a < 0.0 {
-        -1.0
-    } else {
-        1.0
-    }
-}
-
 impl DifferentiableFunction for Placement {
     fn name(&self) -> &str {
         &self.name
     }
 
     fn value_size(&self) -> usize {
-        3
+        5
     }
 
     fn error_size(&self) -> usize {
-        3
+        5
     }
 
     fn nv(&self) -> usize {
@@ -93,17 +89,12 @@ impl DifferentiableFunction for Placement {
 
     fn value(&self, model: &Model, data: &Data, _q: &[f64], value: &mut [f64]) {
         let pair = self.pairs.select(model, data);
-        let p = pair.x_eo.translation;
-        let a = p.z - self.gap_m;
-        let o2 = pair.outside[0].powi(2) + pair.outside[1].powi(2);
-        value[0] = if o2 == 0.0 {
-            a
-        } else {
-            sign(a) * (a * a + o2).sqrt()
-        };
+        value[0] = pair.x_eo.translation.z - self.gap_m;
         let w = log3(&pair.x_eo.rotation);
         value[1] = w.x;
         value[2] = w.y;
+        value[3] = pair.outside[0];
+        value[4] = pair.outside[1];
     }
 
     fn jacobian(
@@ -124,22 +115,17 @@ impl DifferentiableFunction for Placement {
             &mut workspace.jacobian_b,
         );
         let d = &workspace.jacobian_b;
-        let p = pair.x_eo.translation;
-        let a = p.z - self.gap_m;
-        let o = pair.outside;
-        let o2 = o[0] * o[0] + o[1] * o[1];
-        let s = (a * a + o2).sqrt();
+        let od = pair.outside_derivative;
         let jl = jlog3(&pair.x_eo.rotation);
         for k in 0..self.nv {
-            jacobian[(0, k)] = if o2 == 0.0 {
-                d[(2, k)]
-            } else {
-                sign(a) * (a * d[(2, k)] + o[0] * d[(0, k)] + o[1] * d[(1, k)]) / s
-            };
+            jacobian[(0, k)] = d[(2, k)];
             let w = Vector3::new(d[(3, k)], d[(4, k)], d[(5, k)]);
             let dw = jl * w;
             jacobian[(1, k)] = dw.x;
             jacobian[(2, k)] = dw.y;
+            let (dx, dy) = (d[(0, k)], d[(1, k)]);
+            jacobian[(3, k)] = od[0][0] * dx + od[0][1] * dy;
+            jacobian[(4, k)] = od[1][0] * dx + od[1][1] * dy;
         }
     }
 }

@@ -28,8 +28,8 @@
 //! Conventions: all buffers are column-major with leading dimension equal to the current
 //! number of rows.
 
-use super::dense::{axpy, dot, gemm_nn, gemv_n};
 use super::SolverSettings;
+use crate::math::dense::{axpy, dot, gemm_nn, gemv_n};
 
 /// Workspace and result of the decomposition of one level (see the module documentation).
 #[derive(Clone, Debug)]

@@ -23,8 +23,8 @@ use nalgebra::DVector;
 
 use super::clamping::{BoundClamping, SolveReport};
 use super::decomposition::LevelDecomposition;
-use super::dense::{axpy, dot, gemv_n_acc, transpose};
 use super::{ControlError, SolverSettings, StackProblem};
+use crate::math::dense::{axpy, dot, gemv_n_acc, transpose};
 
 /// Hierarchical solver in null-space bases (eq. 5), set up for fixed level dimensions.
 #[derive(Clone, Debug)]

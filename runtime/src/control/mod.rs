@@ -14,7 +14,6 @@ mod clamping;
 mod controller;
 mod controller_build;
 mod decomposition;
-mod dense;
 mod error;
 mod hierarchical;
 mod joint_limits;

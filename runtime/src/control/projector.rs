@@ -19,8 +19,8 @@ use nalgebra::DVector;
 
 use super::clamping::{BoundClamping, SolveReport};
 use super::decomposition::LevelDecomposition;
-use super::dense::{axpy, dot, gemm_nn, transpose};
 use super::{ControlError, SolverSettings, StackProblem};
+use crate::math::dense::{axpy, dot, gemm_nn, transpose};
 
 /// Hierarchical solver with explicit projectors (eq. 2), set up for fixed level dimensions.
 #[derive(Clone, Debug)]

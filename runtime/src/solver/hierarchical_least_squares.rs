@@ -30,6 +30,12 @@
 
 use nalgebra::{DMatrix, DVector};
 
+use crate::math::dense::{axpy, dot, transpose};
+
+/// Fraction of a column's squared norm below which its downdated norm is recomputed
+/// (the downdate `|x|² - r²` loses all precision once it cancels to this level).
+const DOWNDATE_RECOMPUTE: f64 = 1e-4;
+
 /// Settings of the rank decision and damping of [`HierarchicalLeastSquares`].
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct RankSettings {
@@ -64,8 +70,11 @@ pub struct HierarchicalLeastSquares {
     tau: Vec<f64>,
     /// Column permutation of every level (indices local to the level).
     perm: Vec<usize>,
-    /// Squared norms of the trailing parts of the columns (pivoting).
+    /// Squared norms of the trailing parts of the columns (pivoting), downdated step by step.
     norms: Vec<f64>,
+    /// The squared norm of every column when it was last computed in full (the downdate
+    /// cancels: it is recomputed once it falls below `DOWNDATE_RECOMPUTE` of this).
+    norms_computed: Vec<f64>,
     /// Numerical rank of every level.
     ranks: Vec<usize>,
     /// First free coordinate of every level.
@@ -96,6 +105,7 @@ impl HierarchicalLeastSquares {
             tau: vec![0.0; total],
             perm: vec![0; total],
             norms: vec![0.0; total],
+            norms_computed: vec![0.0; total],
             ranks: vec![0; level_sizes.len()],
             starts: vec![0; level_sizes.len()],
             z: DVector::zeros(nv),
@@ -145,12 +155,10 @@ impl HierarchicalLeastSquares {
         debug_assert_eq!(jacobian.ncols(), nv);
         debug_assert_eq!(target.len(), m);
         debug_assert_eq!(v.len(), nv);
-        let any_frozen = frozen.iter().any(|&f| f);
-        for k in 0..nv {
-            let keep = !(any_frozen && frozen.get(k).copied().unwrap_or(false));
-            let column = jacobian.column(k);
+        transpose(self.bt.as_mut_slice(), jacobian.as_slice(), m, nv);
+        for (k, _) in frozen.iter().take(nv).enumerate().filter(|(_, &f)| f) {
             for j in 0..m {
-                self.bt[(k, j)] = if keep { column[j] } else { 0.0 };
+                self.bt[(k, j)] = 0.0;
             }
         }
         self.b.copy_from_slice(target);
@@ -161,11 +169,8 @@ impl HierarchicalLeastSquares {
             self.starts[level] = start;
             // Reduce the targets by what the levels above already produce: b -= Bᵀ[0..start] z.
             for j in c0..c1 {
-                let mut s = 0.0;
-                for k in 0..start {
-                    s += self.bt[(k, j)] * self.z[k];
-                }
-                self.b[j] -= s;
+                let column = &self.bt.as_slice()[j * nv..j * nv + start];
+                self.b[j] -= dot(column, &self.z.as_slice()[..start]);
             }
             let rank = self.factor_level(level, start, settings.rank_tolerance);
             self.ranks[level] = rank;
@@ -194,15 +199,11 @@ impl HierarchicalLeastSquares {
                     continue;
                 }
                 let row0 = s0 + k;
-                let mut dot = self.z[row0];
-                for i in row0 + 1..nv {
-                    dot += self.bt[(i, col)] * self.z[i];
-                }
-                let f = tau * dot;
-                self.z[row0] -= f;
-                for i in row0 + 1..nv {
-                    self.z[i] -= f * self.bt[(i, col)];
-                }
+                let u = &self.bt.as_slice()[col * nv + row0 + 1..(col + 1) * nv];
+                let z = &mut self.z.as_mut_slice()[row0..];
+                let f = tau * (z[0] + dot(u, &z[1..]));
+                z[0] -= f;
+                axpy(-f, u, &mut z[1..]);
             }
         }
         v.copy_from_slice(self.z.as_slice());
@@ -218,6 +219,7 @@ impl HierarchicalLeastSquares {
         for j in 0..width {
             self.perm[c0 + j] = j;
             self.norms[c0 + j] = tail_norm2(&self.bt, c0 + j, start);
+            self.norms_computed[c0 + j] = self.norms[c0 + j];
         }
         let steps = width.min(height);
         let mut first_pivot: f64 = 0.0;
@@ -244,6 +246,7 @@ impl HierarchicalLeastSquares {
                 self.b.swap_rows(c0 + k, c0 + best);
                 self.perm.swap(c0 + k, c0 + best);
                 self.norms.swap(c0 + k, c0 + best);
+                self.norms_computed.swap(c0 + k, c0 + best);
             }
             let col = c0 + k;
             let row0 = start + k;
@@ -271,8 +274,16 @@ impl HierarchicalLeastSquares {
                     apply_reflection(&mut self.bt, col, j, row0, tau);
                 }
             }
+            // The tail loses its first entry (now in R): downdate, recompute on cancellation.
             for j in col + 1..c1 {
-                self.norms[j] = tail_norm2(&self.bt, j, row0 + 1);
+                let r = self.bt[(row0, j)];
+                let n2 = self.norms[j] - r * r;
+                if n2 <= DOWNDATE_RECOMPUTE * self.norms_computed[j] {
+                    self.norms[j] = tail_norm2(&self.bt, j, row0 + 1);
+                    self.norms_computed[j] = self.norms[j];
+                } else {
+                    self.norms[j] = n2;
+                }
             }
             rank = k + 1;
         }
@@ -293,11 +304,9 @@ impl HierarchicalLeastSquares {
         if damping <= 0.0 && rank == width {
             // Forward substitution with the lower-triangular R_11ᵀ: R_11ᵀ[i][k] = R_11[k][i].
             for i in 0..rank {
-                let mut s = self.b[c0 + i];
-                for k in 0..i {
-                    s -= self.bt[(start + k, c0 + i)] * self.z[start + k];
-                }
-                self.z[start + i] = s / self.bt[(start + i, c0 + i)];
+                let column = &self.bt.as_slice()[(c0 + i) * self.nv + start..];
+                let s = self.b[c0 + i] - dot(&column[..i], &self.z.as_slice()[start..start + i]);
+                self.z[start + i] = s / column[i];
             }
             return;
         }
@@ -361,27 +370,19 @@ fn apply_reflection(m: &mut DMatrix<f64>, col: usize, j: usize, row0: usize, tau
     let n = m.nrows();
     debug_assert!(j > col);
     let (left, right) = m.as_mut_slice().split_at_mut(j * n);
-    let u = &left[col * n + row0..(col + 1) * n];
+    let u = &left[col * n + row0 + 1..(col + 1) * n];
     let x = &mut right[row0..n];
-    let mut dot = x[0];
-    for (ui, xi) in u[1..].iter().zip(&x[1..]) {
-        dot += ui * xi;
-    }
-    let f = tau * dot;
+    let f = tau * (x[0] + dot(u, &x[1..]));
     x[0] -= f;
-    for (ui, xi) in u[1..].iter().zip(x[1..].iter_mut()) {
-        *xi -= f * ui;
-    }
+    axpy(-f, u, &mut x[1..]);
 }
 
 /// Squared norm of rows `row0..` of column `j` of `m`.
 #[inline]
 fn tail_norm2(m: &DMatrix<f64>, j: usize, row0: usize) -> f64 {
     let n = m.nrows();
-    m.as_slice()[j * n + row0..(j + 1) * n]
-        .iter()
-        .map(|v| v * v)
-        .sum()
+    let x = &m.as_slice()[j * n + row0..(j + 1) * n];
+    dot(x, x)
 }
 
 #[cfg(test)]

@@ -1,4 +1,5 @@
-//! Small dense kernels on column-major slices, used by the control layer's hot loop.
+//! Small dense kernels on column-major slices, used by the hot loops of the control layer
+//! and of the projection solver.
 //!
 //! Conventions: every matrix is a contiguous column-major slice whose leading dimension is its
 //! number of rows (element `(i, j)` of an `m × n` matrix is at `i + j * m`). The kernels never
