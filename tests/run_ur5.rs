@@ -27,7 +27,10 @@ fn ur5_recovers_from_a_2_cm_calibration_offset() {
 
 #[test]
 fn ur5_recovers_from_a_slip_by_re_planning() {
-    let report = run("ur5-pick-place", &["slip:3"], 1, None);
+    // Segment 2 lifts the box off the table: it slips upright and lands back on the table.
+    // (Later, in transit, the hand may carry it tilted: a box that lands on a side the task
+    // declares no contact for has fallen, and no state of the graph can describe it.)
+    let report = run("ur5-pick-place", &["slip:2"], 1, None);
     assert_success(&report);
     assert!(report.replans >= 1, "{}", report.summary());
     assert!(report.failures.iter().any(|f| f.recovered));

@@ -3,7 +3,9 @@
 //! locked): one Newton step (a projection capped at one iteration: evaluation with
 //! Jacobians, hierarchical solve, line search, final evaluation), and the full projection
 //! of near-manifold configurations (every joint moved by up to ±0.05 rad from a
-//! configuration of the manifold: half-sitting projected).
+//! configuration of the manifold: half-sitting projected). Each twice: with the table lock
+//! and the grasp solved explicitly (the default) and with every constraint implicit (the
+//! `_implicit` baseline, as before explicit constraints existed).
 //! Before timing, prints the success rate and iterations over
 //! seeded starts at two spreads. Starts are drawn once from a seeded generator.
 
@@ -128,12 +130,21 @@ impl Fixture {
     }
 }
 
-fn print_statistics(f: &mut Fixture) {
-    let mut projector = Projector::new(&f.model, &f.set).unwrap();
+fn print_statistics(f: &mut Fixture, explicit: bool) {
+    let settings = ProjectorSettings {
+        explicit,
+        ..ProjectorSettings::default()
+    };
+    let mut projector = Projector::with_settings(&f.model, &f.set, settings).unwrap();
     println!(
-        "Talos grasp + placement + balance set: nv = {}, {} error rows",
+        "Talos grasp + placement + balance set: nv = {}, {} error rows, {}",
         f.model.nv(),
-        f.set.error_size()
+        f.set.error_size(),
+        if explicit {
+            "table lock and grasp explicit"
+        } else {
+            "all implicit"
+        }
     );
     for spread in [0.05, 0.3] {
         let starts = f.starts(spread, 100, 7);
@@ -157,33 +168,42 @@ fn print_statistics(f: &mut Fixture) {
 
 fn bench_projection(c: &mut Criterion) {
     let mut f = Fixture::new();
-    print_statistics(&mut f);
+    print_statistics(&mut f, true);
+    print_statistics(&mut f, false);
     let starts = f.starts(0.05, 32, 11);
-
-    let one_step = ProjectorSettings {
-        max_iterations: 1,
-        ..ProjectorSettings::default()
-    };
-    let mut projector = Projector::with_settings(&f.model, &f.set, one_step).unwrap();
     let mut q = starts[0].clone();
-    let mut k = 0;
-    c.bench_function("projection/talos_newton_step", |b| {
-        b.iter(|| {
-            q.copy_from_slice(&starts[k % starts.len()]);
-            k += 1;
-            black_box(projector.project(&f.model, &mut f.data, &mut q).unwrap())
-        })
-    });
-
-    let mut projector = Projector::new(&f.model, &f.set).unwrap();
-    let mut k = 0;
-    c.bench_function("projection/talos_full_near_manifold", |b| {
-        b.iter(|| {
-            q.copy_from_slice(&starts[k % starts.len()]);
-            k += 1;
-            black_box(projector.project(&f.model, &mut f.data, &mut q).unwrap())
-        })
-    });
+    for (explicit, suffix) in [(true, ""), (false, "_implicit")] {
+        let one_step = ProjectorSettings {
+            max_iterations: 1,
+            explicit,
+            ..ProjectorSettings::default()
+        };
+        let mut projector = Projector::with_settings(&f.model, &f.set, one_step).unwrap();
+        let mut k = 0;
+        c.bench_function(&format!("projection/talos_newton_step{suffix}"), |b| {
+            b.iter(|| {
+                q.copy_from_slice(&starts[k % starts.len()]);
+                k += 1;
+                black_box(projector.project(&f.model, &mut f.data, &mut q).unwrap())
+            })
+        });
+        let full = ProjectorSettings {
+            explicit,
+            ..ProjectorSettings::default()
+        };
+        let mut projector = Projector::with_settings(&f.model, &f.set, full).unwrap();
+        let mut k = 0;
+        c.bench_function(
+            &format!("projection/talos_full_near_manifold{suffix}"),
+            |b| {
+                b.iter(|| {
+                    q.copy_from_slice(&starts[k % starts.len()]);
+                    k += 1;
+                    black_box(projector.project(&f.model, &mut f.data, &mut q).unwrap())
+                })
+            },
+        );
+    }
 }
 
 criterion_group!(benches, bench_projection);

@@ -409,3 +409,81 @@ fn talos_box_flip_states() {
     // Measured 40/40.
     assert!(rate.successes >= 32);
 }
+
+/// Explicit constraints (the locked table, the box held in the hand) are solved by
+/// substitution: the projection lands on the same set as the fully implicit one, holds the
+/// explicit constraints exactly, and converges quadratically near the set (which it would
+/// not if the chain rule through the held box were wrong).
+#[test]
+fn talos_explicit_projection_matches_the_implicit_one() {
+    let model = build(&talos_system());
+    let contacts = talos_contacts();
+    let q0 = talos_initial(&model);
+    let [feet, com, table] = talos_balance();
+    let [place, _] = placement("box", &["box/bottom", "box/top"], &["table/top"]);
+    let g = grasp("talos/left_gripper", "box/h1");
+    let mut data = Data::new(&model);
+    let mut set = set_of(&model, &contacts, &[feet, com, table, g, place]);
+    set.set_rhs_from_configuration(&model, &mut data, &q0)
+        .unwrap();
+    let implicit_settings = ProjectorSettings {
+        explicit: false,
+        ..ProjectorSettings::default()
+    };
+    let mut explicit = Projector::new(&model, &set).unwrap();
+    let mut implicit = Projector::with_settings(&model, &set, implicit_settings).unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(44);
+    let (mut ok, mut ok_implicit, mut its, mut its_implicit) = (0, 0, 0, 0);
+    let mut e = vec![0.0; set.error_size()];
+    let table_joint = model.joint(model.joint_id("table/root_joint").unwrap());
+    let tq = table_joint.idx_q..table_joint.idx_q + 7;
+    for _ in 0..30 {
+        let start = talos_near_start(&model, &q0, 0.05, &mut rng);
+        let mut q = start.clone();
+        let r = explicit.project(&model, &mut data, &mut q).unwrap();
+        if r.success {
+            ok += 1;
+            its += r.iterations;
+            assert!(set.is_satisfied(&model, &mut data, &q, &mut e), "{e:?}");
+            // Exact by construction: the table at its locked value, the box in the hand.
+            assert_eq!(q[tq.clone()], q0[tq.clone()]);
+            let x = relative(&model, &q, "talos/left_gripper", "box/h1");
+            assert!(x.approx_eq(&agimus_runtime::math::Se3::identity(), 1e-12));
+        }
+        let mut q = start;
+        let r = implicit.project(&model, &mut data, &mut q).unwrap();
+        if r.success {
+            ok_implicit += 1;
+            its_implicit += r.iterations;
+        }
+    }
+    println!(
+        "explicit {ok}/30 ({} iterations in all), implicit {ok_implicit}/30 ({})",
+        its, its_implicit
+    );
+    // Measured: explicit 30/30 in 207 iterations, implicit 29/30 in 297.
+    assert!(ok >= 28 && ok + 2 >= ok_implicit);
+
+    // Quadratic convergence from near the set: from an error of about 1e-2, the 1e-6
+    // threshold is reached in at most 3 steps (a linear rate of 1/2 would need 14).
+    let mut on = q0.clone();
+    assert!(
+        explicit
+            .project(&model, &mut data, &mut on)
+            .unwrap()
+            .success
+    );
+    for _ in 0..10 {
+        let v: Vec<f64> = (0..model.nv())
+            .map(|_| rng.random_range(-2e-3..2e-3))
+            .collect();
+        let mut q = integrate(&model, &on, &v);
+        let (phi, _) = explicit.evaluate(&model, &mut data, &q).unwrap();
+        let r = explicit.project(&model, &mut data, &mut q).unwrap();
+        assert!(
+            r.success && r.iterations <= 3,
+            "from error {:.1e}: {r:?}",
+            phi.sqrt()
+        );
+    }
+}

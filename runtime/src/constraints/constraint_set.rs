@@ -12,7 +12,9 @@ use std::ops::Range;
 
 use nalgebra::DMatrix;
 
-use super::{update_kinematics, Constraint, ConstraintError, Requirements, Workspace};
+use super::{
+    update_kinematics, update_subtree_masses, Constraint, ConstraintError, Requirements, Workspace,
+};
 use crate::model::{Data, Model};
 
 /// Default error threshold of a level (norm of its error).
@@ -237,6 +239,24 @@ impl ConstraintSet {
         self.errors_at(model, data, q, error);
     }
 
+    /// [`Self::evaluate`] with `data`'s forward kinematics already up to date at `q` (the
+    /// centre-of-mass quantities are updated when a constraint needs them).
+    ///
+    /// # Panics
+    /// As [`Self::evaluate`].
+    pub fn evaluate_with_kinematics(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        q: &[f64],
+        error: &mut [f64],
+    ) {
+        if self.requirements.center_of_mass {
+            update_subtree_masses(model, data);
+        }
+        self.errors_at(model, data, q, error);
+    }
+
     /// Writes the stacked error and Jacobian (`error_size × nv`) at `q`; updates `data`.
     ///
     /// # Panics
@@ -281,10 +301,32 @@ impl ConstraintSet {
         workspace: &mut Workspace,
         jacobian: &mut DMatrix<f64>,
     ) {
+        self.jacobian_except(model, data, q, workspace, jacobian, &[]);
+    }
+
+    /// [`Self::jacobian`] without the rows of the constraints `i` (stacking order) with
+    /// `skip[i]` true, which are left as they were (a solver that does not read them saves
+    /// their cost). A `skip` shorter than the number of constraints skips none beyond it.
+    ///
+    /// # Panics
+    /// If `jacobian` has the wrong size.
+    pub fn jacobian_except(
+        &self,
+        model: &Model,
+        data: &Data,
+        q: &[f64],
+        workspace: &mut Workspace,
+        jacobian: &mut DMatrix<f64>,
+        skip: &[bool],
+    ) {
         let mut row = 0;
-        for (_, c) in self.constraints() {
+        for (i, (_, c)) in self.constraints().enumerate() {
             let f = c.function();
             let m = f.error_size();
+            if skip.get(i).copied().unwrap_or(false) {
+                row += m;
+                continue;
+            }
             f.jacobian(
                 model,
                 data,

@@ -19,7 +19,8 @@ use std::fmt::Debug;
 
 use nalgebra::{DMatrix, DMatrixViewMut};
 
-use crate::model::{Data, Model};
+use super::AttachedFrame;
+use crate::model::{Data, JointId, Model};
 
 /// What a function reads from the [`Data`]; the evaluating set computes the union once per
 /// configuration.
@@ -61,6 +62,33 @@ impl Workspace {
             jacobian_c: DMatrix::zeros(3, nv),
         }
     }
+}
+
+/// How a constraint `f(q) ⊖ rhs = 0` can be solved by substitution, as HPP's explicit
+/// constraints are: some coordinates of q are then a function of the others, and a solver
+/// may compute them instead of iterating on them.
+// Built once per projector: the size difference of the variants does not matter.
+#[allow(clippy::large_enum_variant)]
+#[derive(Clone, Debug, PartialEq)]
+pub enum ExplicitForm {
+    /// The coordinates of `joint` equal the right-hand side (a [`super::LockedJoint`]).
+    Locked {
+        /// The locked joint.
+        joint: JointId,
+    },
+    /// `X_W1⁻¹ X_W2 = exp6(rhs)` for the pose of frame 1 and frame 2 (a full-mask
+    /// [`super::RelativeTransformation`]: a grasp, a pregrasp or a grasp complement), where
+    /// frame 2 moves with `joint` only, a free-flyer attached to the world: the joint's
+    /// configuration is then the pose that puts frame 2 where frame 1 and the right-hand
+    /// side say (an object held in a gripper follows the gripper).
+    Attached {
+        /// The reference frame (the gripper).
+        frame1: AttachedFrame,
+        /// The frame that follows it (the handle).
+        frame2: AttachedFrame,
+        /// The free-flyer root joint that frame 2 moves with.
+        joint: JointId,
+    },
 }
 
 /// A differentiable function of the configuration; see the module doc for the conventions.
@@ -111,4 +139,10 @@ pub trait DifferentiableFunction: Debug + Send + Sync {
         workspace: &mut Workspace,
         jacobian: DMatrixViewMut<'_, f64>,
     );
+
+    /// The form in which `f(q) ⊖ rhs = 0` can be solved by substitution, if it can (by
+    /// default it cannot). A solver may use it or ignore it: the zero set is the same.
+    fn explicit_form(&self, _model: &Model) -> Option<ExplicitForm> {
+        None
+    }
 }

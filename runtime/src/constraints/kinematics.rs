@@ -20,6 +20,14 @@ pub fn update_kinematics(model: &Model, data: &mut Data, q: &[f64], requirements
         forward_kinematics(model, data, q);
     }
     if requirements.center_of_mass {
+        update_subtree_masses(model, data);
+    }
+}
+
+/// The centre-of-mass part of [`update_kinematics`] alone: subtree masses and mass-weighted
+/// centres from `data.joint_placements`, which must be up to date.
+pub fn update_subtree_masses(model: &Model, data: &mut Data) {
+    {
         for (j, joint) in model.joints().iter().enumerate() {
             let x = &data.joint_placements[j];
             data.subtree_mass[j] = joint.inertia.mass;

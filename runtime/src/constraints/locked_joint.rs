@@ -8,7 +8,7 @@
 
 use nalgebra::DMatrixViewMut;
 
-use super::{ConstraintError, DifferentiableFunction, Requirements, Workspace};
+use super::{ConstraintError, DifferentiableFunction, ExplicitForm, Requirements, Workspace};
 use crate::math::JointSpace;
 use crate::model::{Data, JointId, Model};
 
@@ -104,5 +104,9 @@ impl DifferentiableFunction for LockedJoint {
                 jacobian[(i, self.idx_v + k)] = block[(i, k)];
             }
         }
+    }
+
+    fn explicit_form(&self, _model: &Model) -> Option<ExplicitForm> {
+        Some(ExplicitForm::Locked { joint: self.joint })
     }
 }

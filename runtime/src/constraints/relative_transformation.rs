@@ -20,9 +20,9 @@
 
 use nalgebra::{DMatrixViewMut, Matrix6, Vector6};
 
-use super::{AttachedFrame, DifferentiableFunction, Requirements, Workspace};
+use super::{AttachedFrame, DifferentiableFunction, ExplicitForm, Requirements, Workspace};
 use crate::math::{jlog6, log6, Se3};
-use crate::model::{Data, Model};
+use crate::model::{Data, JointKind, Model};
 
 /// The masked relative transformation of two frames; see the module doc.
 #[derive(Clone, Debug)]
@@ -138,5 +138,34 @@ impl DifferentiableFunction for RelativeTransformation {
                 jacobian[(i, k)] = jlog.row(row).dot(&twist.transpose());
             }
         }
+    }
+
+    /// Explicit when every row is selected and frame 2 moves with a world-attached
+    /// free-flyer only (an object's root) that frame 1 does not depend on.
+    fn explicit_form(&self, model: &Model) -> Option<ExplicitForm> {
+        if self.nrows != 6 {
+            return None;
+        }
+        let joint = model.frame(self.frame2.frame()?).parent_joint?;
+        let j = model.joint(joint);
+        if j.kind != JointKind::FreeFlyer || j.parent.is_some() {
+            return None;
+        }
+        // Frame 1 must not move with the joint (it would follow itself).
+        let mut k = self
+            .frame1
+            .frame()
+            .and_then(|f| model.frame(f).parent_joint);
+        while let Some(id) = k {
+            if id == joint {
+                return None;
+            }
+            k = model.joint(id).parent;
+        }
+        Some(ExplicitForm::Attached {
+            frame1: self.frame1.clone(),
+            frame2: self.frame2.clone(),
+            joint,
+        })
     }
 }

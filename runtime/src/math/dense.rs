@@ -10,19 +10,19 @@
 #[inline]
 pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
     debug_assert_eq!(a.len(), b.len());
-    // Four accumulators let the compiler vectorise the loop.
+    // Four independent accumulators over exact chunks: no bounds checks, and the compiler
+    // vectorises the loop instead of waiting on one addition chain.
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
     let mut acc = [0.0; 4];
-    let chunks = a.len() / 4;
-    for c in 0..chunks {
-        let i = 4 * c;
-        acc[0] += a[i] * b[i];
-        acc[1] += a[i + 1] * b[i + 1];
-        acc[2] += a[i + 2] * b[i + 2];
-        acc[3] += a[i + 3] * b[i + 3];
+    for (x, y) in ca.zip(cb) {
+        for k in 0..4 {
+            acc[k] += x[k] * y[k];
+        }
     }
     let mut sum = (acc[0] + acc[1]) + (acc[2] + acc[3]);
-    for i in 4 * chunks..a.len() {
-        sum += a[i] * b[i];
+    for (x, y) in ra.iter().zip(rb) {
+        sum += x * y;
     }
     sum
 }
@@ -74,9 +74,13 @@ pub(crate) fn gemv_n_acc(y: &mut [f64], a: &[f64], x: &[f64], m: usize, n: usize
 
 /// Transposes `a` (m × n) into `t` (n × m).
 pub(crate) fn transpose(t: &mut [f64], a: &[f64], m: usize, n: usize) {
-    for j in 0..n {
-        for i in 0..m {
-            t[j + i * n] = a[i + j * m];
+    if m == 0 || n == 0 {
+        return;
+    }
+    // Row i of `a` (stride m) is column i of `t` (contiguous).
+    for (i, column) in t[..m * n].chunks_exact_mut(n).enumerate() {
+        for (x, y) in column.iter_mut().zip(a[i..].iter().step_by(m)) {
+            *x = *y;
         }
     }
 }

@@ -13,8 +13,25 @@ use crate::math::Se3;
 /// # Panics
 /// If `q.len() != model.nq()` or `data` was made for another model.
 pub fn forward_kinematics(model: &Model, data: &mut Data, q: &[f64]) {
+    forward_kinematics_of_joints(model, data, q, 0..model.joints().len());
+}
+
+/// Recomputes the placements of the joints whose indices are in `joints` only, from `q`; the
+/// placements of their parents outside the range must be up to date (e.g. after
+/// [`forward_kinematics`], for the joints of one body after its coordinates changed).
+///
+/// # Panics
+/// If `q.len() != model.nq()`, `data` was made for another model, or the range exceeds the
+/// joints.
+pub fn forward_kinematics_of_joints(
+    model: &Model,
+    data: &mut Data,
+    q: &[f64],
+    joints: std::ops::Range<usize>,
+) {
     data.check(model, q);
-    for (i, joint) in model.joints().iter().enumerate() {
+    for i in joints {
+        let joint = &model.joints()[i];
         let local: Se3 = match joint.mimic {
             Some(m) => {
                 let src = model.joint(m.joint);

@@ -36,7 +36,7 @@ pub use center_of_mass::{
 };
 pub use data::Data;
 pub use error::ModelError;
-pub use forward_kinematics::forward_kinematics;
+pub use forward_kinematics::{forward_kinematics, forward_kinematics_of_joints};
 pub use frame::{Frame, FrameKind};
 pub use frame_placement::{frame_placement, update_frame_placements};
 pub use geometry::{Geometry, GeometryShape};

@@ -71,6 +71,17 @@ impl JointBounds {
         JointBounds { coordinates, side }
     }
 
+    /// The velocity coordinate of bounded coordinate `i` (its first one for a free-flyer's or
+    /// a planar joint's translation: the joint's linear velocity column `k`).
+    pub(crate) fn velocity_index(&self, i: usize) -> usize {
+        self.coordinates[i].iv
+    }
+
+    /// The configuration coordinate of bounded coordinate `i`.
+    pub(crate) fn position_index(&self, i: usize) -> usize {
+        self.coordinates[i].iq
+    }
+
     /// Number of bounded coordinates.
     pub(crate) fn len(&self) -> usize {
         self.coordinates.len()

@@ -7,6 +7,7 @@
 
 mod configuration_ops;
 mod error;
+mod explicit;
 mod hierarchical_least_squares;
 mod joint_bounds;
 mod path_projector;

@@ -20,6 +20,13 @@
 //! The step is computed for the levels down to the first unsatisfied one only; the levels
 //! below wait until it is solved (they would otherwise pull the iterate off it).
 //!
+//! Explicit constraints ([`ProjectorSettings::explicit`], on by default): locked joints and
+//! grasps of free-flying objects are solved by substitution (their coordinates are set from
+//! the others before every evaluation), and the Newton step acts on the remaining velocity
+//! coordinates and the remaining constraints' rows only, through the chain rule; see
+//! the `explicit` module. The result lies on the same manifold; the
+//! step is smaller and cheaper (a held object follows the hand instead of being solved for).
+//!
 //! Termination: success when every required level's error norm is at most its threshold;
 //! failure after `max_iterations` steps, on no descent, or on a non-finite value. On failure
 //! the best iterate met is returned, in the lexicographic order (deepest level satisfied,
@@ -32,6 +39,7 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::configuration_ops::integrate;
+use super::explicit::ExplicitConstraints;
 use super::joint_bounds::JointBounds;
 use super::{
     FailureReason, HierarchicalLeastSquares, ProjectionReport, ProjectorSettings, SolverError,
@@ -44,26 +52,47 @@ use crate::model::{Data, Model};
 pub struct Projector {
     set: ConstraintSet,
     settings: ProjectorSettings,
+    /// The hierarchy of the implicit levels alone (the first solve of a step, when no bound
+    /// is held) and with the bound level on top (the second).
     hls: HierarchicalLeastSquares,
+    hls_bounded: HierarchicalLeastSquares,
     workspace: Workspace,
-    /// Stacked error and Jacobian.
+    /// Constraints solved by substitution, and the free columns and implicit rows they leave.
+    explicit: ExplicitConstraints,
+    /// Stacked error and Jacobian (all constraints; the explicit ones' rows are not filled).
     error: DVector<f64>,
     jacobian: DMatrix<f64>,
+    /// The step on all velocity coordinates (zero on the explicit ones) and on the free ones.
     step: DVector<f64>,
+    step_free: DVector<f64>,
     trial: DVector<f64>,
     best: DVector<f64>,
     trial_error: DVector<f64>,
     bounds: JointBounds,
-    /// Bound rows on top of the constraint rows, for the hierarchical solve.
+    /// The bounded coordinates that are not explicit (their rows are the top level).
+    bound_ids: Vec<usize>,
+    /// The reduced Jacobian (implicit rows, free columns) and its target.
+    reduced: DMatrix<f64>,
+    reduced_target: DVector<f64>,
+    /// Bound rows on top of the reduced Jacobian, for the second solve.
     stacked: DMatrix<f64>,
     stacked_target: DVector<f64>,
     row: Vec<f64>,
     no_frozen: Vec<bool>,
     /// Rows of every level, and whether it counts for success.
     level_rows: Vec<(usize, usize, f64, bool)>,
+    /// First row of every level in the implicit rows.
+    reduced_level_start: Vec<usize>,
     /// Rows of every constraint.
     constraint_rows: Vec<(usize, usize)>,
     residuals: Vec<f64>,
+    /// The bounded coordinates of the attached (explicit) joints.
+    explicit_bound_ids: Vec<usize>,
+    /// The configuration a projection started from.
+    start: DVector<f64>,
+    /// The same projector with every constraint implicit, for a projection whose explicit
+    /// result leaves an object's bounds (`None` when nothing is explicit).
+    fallback: Option<Box<Projector>>,
 }
 
 impl Projector {
@@ -96,9 +125,31 @@ impl Projector {
             level_rows.push((start, start + size, level.threshold, !level.optional));
             start += size;
         }
+        let explicit = ExplicitConstraints::new(model, set, settings.explicit);
         let bounds = JointBounds::new(model);
-        let mut hls_sizes = vec![bounds.len()];
-        hls_sizes.extend_from_slice(&sizes);
+        let (bound_ids, explicit_bound_ids): (Vec<usize>, Vec<usize>) =
+            (0..bounds.len()).partition(|&i| explicit.is_free(bounds.velocity_index(i)));
+        let fallback = if explicit.any() {
+            let implicit = ProjectorSettings {
+                explicit: false,
+                ..settings
+            };
+            Some(Box::new(Projector::with_settings(model, set, implicit)?))
+        } else {
+            None
+        };
+        let (nf, mi) = (explicit.free().len(), explicit.rows().len());
+        let reduced_level_start: Vec<usize> = level_rows
+            .iter()
+            .map(|&(a, _, _, _)| explicit.rows().iter().filter(|&&r| r < a).count())
+            .collect();
+        let mut hls_sizes = vec![bound_ids.len()];
+        for (l, &start) in reduced_level_start.iter().enumerate() {
+            let end = reduced_level_start.get(l + 1).copied().unwrap_or(mi);
+            hls_sizes.push(end - start);
+        }
+        let hls = HierarchicalLeastSquares::new(nf, &hls_sizes[1..]);
+        let nb = bound_ids.len();
         let constraint_rows = set
             .constraint_rows()
             .into_iter()
@@ -107,22 +158,32 @@ impl Projector {
         Ok(Projector {
             set: set.clone(),
             settings,
-            hls: HierarchicalLeastSquares::new(nv, &hls_sizes),
+            hls,
+            hls_bounded: HierarchicalLeastSquares::new(nf, &hls_sizes),
             workspace: Workspace::new(nv),
+            explicit,
             error: DVector::zeros(m),
             jacobian: DMatrix::zeros(m, nv),
             step: DVector::zeros(nv),
+            step_free: DVector::zeros(nf),
             trial: DVector::zeros(nq),
             best: DVector::zeros(nq),
             trial_error: DVector::zeros(m),
-            stacked: DMatrix::zeros(bounds.len() + m, nv),
-            stacked_target: DVector::zeros(bounds.len() + m),
+            reduced: DMatrix::zeros(mi, nf),
+            reduced_target: DVector::zeros(mi),
+            stacked: DMatrix::zeros(nb + mi, nf),
+            stacked_target: DVector::zeros(nb + mi),
             row: vec![0.0; nv],
-            no_frozen: vec![false; nv],
+            no_frozen: vec![false; nf],
             bounds,
+            bound_ids,
+            reduced_level_start,
             residuals: vec![0.0; constraint_rows.len()],
             level_rows,
             constraint_rows,
+            explicit_bound_ids,
+            start: DVector::zeros(nq),
+            fallback,
         })
     }
 
@@ -221,6 +282,11 @@ impl Projector {
     }
 
     /// Projects `q` (in place) onto the set; `data` is scratch for `model`.
+    ///
+    /// With explicit constraints, a result (success or failure) whose explicit coordinates
+    /// leave their bounds (an object carried beyond its root's bounds) is replaced by the
+    /// fully implicit projection from the same start, which keeps every coordinate within its
+    /// bounds.
     pub fn project(
         &mut self,
         model: &Model,
@@ -228,6 +294,42 @@ impl Projector {
         q: &mut [f64],
     ) -> Result<ProjectionReport, SolverError> {
         self.check_q(q)?;
+        if self.fallback.is_none() {
+            return self.project_once(model, data, q);
+        }
+        self.start.copy_from_slice(q);
+        let report = self.project_once(model, data, q)?;
+        let (lo, hi) = (model.lower_limits(), model.upper_limits());
+        let within = self.explicit_bound_ids.iter().all(|&i| {
+            let k = self.bounds.position_index(i);
+            q[k] >= lo[k] && q[k] <= hi[k]
+        });
+        if within {
+            return Ok(report);
+        }
+        let Some(fallback) = self.fallback.as_mut() else {
+            return Ok(report);
+        };
+        for (mine, theirs) in self.set.levels().iter().zip(fallback.set.levels_mut()) {
+            theirs.threshold = mine.threshold;
+            theirs.optional = mine.optional;
+            for (a, b) in mine.constraints.iter().zip(theirs.constraints.iter_mut()) {
+                b.rhs_mut().copy_from_slice(a.rhs());
+            }
+        }
+        q.copy_from_slice(self.start.as_slice());
+        let mut implicit = fallback.project_once(model, data, q)?;
+        implicit.iterations += report.iterations;
+        self.residuals.copy_from_slice(&fallback.residuals);
+        Ok(implicit)
+    }
+
+    fn project_once(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        q: &mut [f64],
+    ) -> Result<ProjectionReport, SolverError> {
         let nv = model.nv();
         if self.settings.saturate {
             self.bounds.saturate(model, q);
@@ -238,6 +340,16 @@ impl Projector {
         let mut best: Option<(usize, f64)> = None;
         let levels = self.level_rows.len();
         self.set.evaluate(model, data, q, self.error.as_mut_slice());
+        // A configuration already on the set is returned as it is; otherwise the explicit
+        // coordinates are set first (they would move by up to the thresholds).
+        if self.explicit.any() && self.assess().1.is_some() {
+            if self.explicit.apply(model, data, &self.set, q) {
+                self.set
+                    .evaluate_with_kinematics(model, data, q, self.error.as_mut_slice());
+            } else {
+                self.set.evaluate(model, data, q, self.error.as_mut_slice());
+            }
+        }
         loop {
             let (phi, worst) = self.assess();
             if !phi.is_finite() {
@@ -266,9 +378,15 @@ impl Projector {
             }
             iterations += 1;
             // `data` is up to date at q (its error was the last evaluation).
-            self.set
-                .jacobian(model, data, q, &mut self.workspace, &mut self.jacobian);
-            self.compute_step(q, nv, worst);
+            self.set.jacobian_except(
+                model,
+                data,
+                q,
+                &mut self.workspace,
+                &mut self.jacobian,
+                self.explicit.is_explicit(),
+            );
+            self.compute_step(model, data, q, nv, worst);
             // Backtracking line search.
             let mut alpha = 1.0;
             let mut accepted = false;
@@ -318,65 +436,88 @@ impl Projector {
     }
 
     /// The Newton direction into `self.step` for the levels down to `worst` (the rows of
-    /// the levels below are removed). Bounded coordinates on a bound that the step would
+    /// the levels below are removed), on the free columns and implicit rows (the explicit
+    /// coordinates' entries are zero). Bounded coordinates on a bound that the step would
     /// push further out are then held by rows of a top priority level, and the step solved
     /// again.
-    fn compute_step(&mut self, q: &[f64], nv: usize, worst: Option<usize>) {
-        let nb = self.bounds.len();
-        let m = self.error.len();
-        self.stacked.view_mut((0, 0), (nb, nv)).fill(0.0);
-        self.stacked
-            .view_mut((nb, 0), (m, nv))
-            .copy_from(&self.jacobian);
-        self.stacked_target.as_mut_slice()[..nb].fill(0.0);
-        for (t, e) in self.stacked_target.as_mut_slice()[nb..]
+    fn compute_step(
+        &mut self,
+        model: &Model,
+        data: &Data,
+        q: &[f64],
+        nv: usize,
+        worst: Option<usize>,
+    ) {
+        let nb = self.bound_ids.len();
+        let nf = self.step_free.len();
+        let mi = self.explicit.rows().len();
+        self.explicit
+            .reduce(model, data, &self.set, &self.jacobian, &mut self.reduced, 0);
+        for (t, &r) in self
+            .reduced_target
+            .as_mut_slice()
             .iter_mut()
-            .zip(self.error.iter())
+            .zip(self.explicit.rows())
         {
-            *t = -e;
+            *t = -self.error[r];
         }
-        if let Some(&(first_unused, _, _, _)) = worst.and_then(|w| self.level_rows.get(w + 1)) {
-            let first = nb + first_unused;
-            self.stacked_target.as_mut_slice()[first..].fill(0.0);
-            self.stacked
-                .view_mut((first, 0), (nb + m - first, nv))
+        if let Some(&first) = worst.and_then(|w| self.reduced_level_start.get(w + 1)) {
+            self.reduced_target.as_mut_slice()[first..].fill(0.0);
+            self.reduced
+                .view_mut((first, 0), (mi - first, nf))
                 .fill(0.0);
         }
         self.hls.solve(
-            &self.stacked,
-            self.stacked_target.as_slice(),
+            &self.reduced,
+            self.reduced_target.as_slice(),
             &self.no_frozen,
             &self.settings.rank,
-            self.step.as_mut_slice(),
+            self.step_free.as_mut_slice(),
         );
         let mut held = false;
-        for i in 0..nb {
+        for (b, &i) in self.bound_ids.iter().enumerate() {
             self.bounds.row(i, q, &mut self.row);
             let rate: f64 = self
-                .row
+                .explicit
+                .free()
                 .iter()
-                .zip(self.step.iter())
-                .map(|(a, b)| a * b)
+                .zip(self.step_free.iter())
+                .map(|(&k, s)| self.row[k] * s)
                 .sum();
-            if self.bounds.pushes_out(i, rate) {
-                for k in 0..nv {
-                    self.stacked[(i, k)] = self.row[k];
-                }
+            if !self.bounds.pushes_out(i, rate) {
+                continue;
+            }
+            if !held {
+                self.stacked.view_mut((0, 0), (nb, nf)).fill(0.0);
                 held = true;
+            }
+            for (c, &k) in self.explicit.free().iter().enumerate() {
+                self.stacked[(b, c)] = self.row[k];
             }
         }
         if held {
-            self.hls.solve(
+            self.stacked
+                .view_mut((nb, 0), (mi, nf))
+                .copy_from(&self.reduced);
+            self.stacked_target.as_mut_slice()[..nb].fill(0.0);
+            self.stacked_target.as_mut_slice()[nb..]
+                .copy_from_slice(self.reduced_target.as_slice());
+            self.hls_bounded.solve(
                 &self.stacked,
                 self.stacked_target.as_slice(),
                 &self.no_frozen,
                 &self.settings.rank,
-                self.step.as_mut_slice(),
+                self.step_free.as_mut_slice(),
             );
         }
-        let n = self.step.norm();
+        let n = self.step_free.norm();
         if n > self.settings.max_step_norm {
-            self.step *= self.settings.max_step_norm / n;
+            self.step_free *= self.settings.max_step_norm / n;
+        }
+        debug_assert_eq!(self.step.len(), nv);
+        self.step.fill(0.0);
+        for (&k, &s) in self.explicit.free().iter().zip(self.step_free.iter()) {
+            self.step[k] = s;
         }
     }
 
@@ -388,12 +529,13 @@ impl Projector {
         if self.settings.saturate {
             self.bounds.saturate(model, self.trial.as_mut_slice());
         }
-        self.set.evaluate(
-            model,
-            data,
-            self.trial.as_slice(),
-            self.trial_error.as_mut_slice(),
-        );
+        let trial = self.trial.as_mut_slice();
+        let error = self.trial_error.as_mut_slice();
+        if self.explicit.apply(model, data, &self.set, trial) {
+            self.set.evaluate_with_kinematics(model, data, trial, error);
+        } else {
+            self.set.evaluate(model, data, trial, error);
+        }
     }
 }
 

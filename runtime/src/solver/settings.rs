@@ -21,6 +21,9 @@ pub struct ProjectorSettings {
     pub max_step_norm: f64,
     /// Whether to clamp configurations to the model's joint bounds after every step.
     pub saturate: bool,
+    /// Whether to solve the constraints that have an explicit form (locked joints, grasps of
+    /// free-flying objects) by substitution instead of by Newton steps.
+    pub explicit: bool,
 }
 
 impl Default for ProjectorSettings {
@@ -32,6 +35,7 @@ impl Default for ProjectorSettings {
             max_halvings: 10,
             max_step_norm: 1.0,
             saturate: true,
+            explicit: true,
         }
     }
 }
