@@ -435,3 +435,45 @@ fn joint_space_jacobians_match_finite_differences() {
         }
     }
 }
+
+/// The free-flyer difference, computed on quaternions, is `log6(M(q0)⁻¹ M(q1))` computed on
+/// matrices: random pairs, small relative rotations, and rotations close to a half turn.
+#[test]
+fn free_flyer_difference_is_the_se3_logarithm() {
+    use agimus_runtime::math::{log6, Se3};
+    let mut rng = ChaCha8Rng::seed_from_u64(77);
+    let space = JointSpace::FreeFlyer;
+    let pose = |q: &[f64]| Se3::from_quaternion_xyzw([q[3], q[4], q[5], q[6]], Vector3::new(q[0], q[1], q[2]));
+    for k in 0..300 {
+        let mut q0 = [0.0; 7];
+        space.random(&mut rng, &[-1.0; 3], &[1.0; 3], &mut q0).unwrap();
+        // Relative rotation angle: uniform, tiny, or near π.
+        let angle = match k % 3 {
+            0 => rng.random_range(0.0..3.1),
+            1 => rng.random_range(0.0..1e-7),
+            _ => std::f64::consts::PI - rng.random_range(1e-6..1e-2),
+        };
+        let axis = Vector3::new(
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+            rng.random_range(-1.0..1.0),
+        )
+        .normalize();
+        let mut v = [0.0; 6];
+        for i in 0..3 {
+            v[i] = rng.random_range(-1.0..1.0);
+            v[3 + i] = axis[i] * angle;
+        }
+        let mut q1 = [0.0; 7];
+        space.integrate(&q0, &v, &mut q1);
+        let mut d = [0.0; 6];
+        space.difference(&q0, &q1, &mut d);
+        let expected = log6(&pose(&q0).inverse_mul(&pose(&q1)));
+        for i in 0..6 {
+            assert!(
+                (d[i] - expected[i]).abs() < 1e-9 * (1.0 + expected[i].abs()),
+                "pair {k}: {d:?} vs {expected:?}"
+            );
+        }
+    }
+}

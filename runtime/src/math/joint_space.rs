@@ -105,8 +105,7 @@ impl JointSpace {
                 out[..3].copy_from_slice(&v);
             }
             JointSpace::FreeFlyer => {
-                let d = se3_from_q(q0).inverse_mul(&se3_from_q(q1));
-                let v = super::log6(&d);
+                let v = free_flyer_log(q0, q1);
                 out[..6].copy_from_slice(v.as_slice());
             }
         }
@@ -345,6 +344,34 @@ fn normalized(q: [f64; 4]) -> [f64; 4] {
     } else {
         [0.0, 0.0, 0.0, 1.0]
     }
+}
+
+/// `log6(M(q0)⁻¹ M(q1))` for free-flyer configurations, computed on the quaternions (no
+/// rotation matrix, no matrix-to-quaternion conversion): the relative rotation
+/// `r = q0* ⊗ q1` (sign chosen with `w ≥ 0`, so the angle is in `[0, π]`) gives
+/// `ω = 2 atan2(|r_xyz|, r_w) r_xyz / |r_xyz|`, and the translation in frame 0,
+/// `p = R0ᵀ (p1 - p0)`, gives `ρ = V(ω)⁻¹ p`.
+fn free_flyer_log(q0: &[f64], q1: &[f64]) -> Vector6<f64> {
+    let a = normalized([q0[3], q0[4], q0[5], q0[6]]);
+    let b = normalized([q1[3], q1[4], q1[5], q1[6]]);
+    let conj = [-a[0], -a[1], -a[2], a[3]];
+    let mut r = quaternion_mul(conj, b);
+    if r[3] < 0.0 {
+        r = [-r[0], -r[1], -r[2], -r[3]];
+    }
+    let xyz = Vector3::new(r[0], r[1], r[2]);
+    let s = xyz.norm();
+    let theta = 2.0 * s.atan2(r[3]);
+    // θ / s → 2 / w as s → 0 (w → 1).
+    let k = if s > 1e-12 { theta / s } else { 2.0 / r[3] };
+    let omega = xyz * k;
+    let dp = Vector3::new(q1[0] - q0[0], q1[1] - q0[1], q1[2] - q0[2]);
+    // R0ᵀ dp: rotate by the conjugate, v' = v + 2 u × (u × v + w v) with u = -a_xyz.
+    let u = Vector3::new(conj[0], conj[1], conj[2]);
+    let p = dp + 2.0 * u.cross(&(u.cross(&dp) + dp * conj[3]));
+    let wp = omega.cross(&p);
+    let rho = p - wp * 0.5 + omega.cross(&wp) * super::so3_jacobian::inverse_coefficient(theta);
+    Vector6::new(rho.x, rho.y, rho.z, omega.x, omega.y, omega.z)
 }
 
 /// The unit quaternion (x, y, z, w) of `exp3(ω)`.
