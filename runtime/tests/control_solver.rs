@@ -331,3 +331,107 @@ fn bad_sizes_are_errors() {
         Err(ControlError::VectorSize { what: "qdot", .. })
     ));
 }
+
+#[test]
+fn several_active_bounds_keep_every_bound_and_the_priorities_of_the_clamped_problem() {
+    // The Talos SoT_6 sizes with a few coordinates bounded below their unbounded velocity:
+    // the passes after the first update its factorisation instead of refactorising, and must
+    // give the solution of the clamped problem (the hierarchy on the free coordinates with
+    // the clamped ones fixed on their bound), as the projector formulation, which refactorises
+    // every pass, and an independent nalgebra reference do.
+    let mut rng = ChaCha8Rng::seed_from_u64(606);
+    let nv = 38;
+    let dims = [15, 6, 1, 32];
+    let mut updated = 0;
+    let mut several = 0;
+    for case in 0..40 {
+        let mut p = random_problem(&mut rng, &dims, nv);
+        let settings = if case % 2 == 0 {
+            SolverSettings::undamped()
+        } else {
+            SolverSettings::default()
+        };
+        let mut q_free = DVector::zeros(nv);
+        let _ = HierarchicalSolver::new(&dims, nv, settings)
+            .solve(&p, &mut q_free)
+            .unwrap();
+        let loose = q_free.amax() + 1.0;
+        p.bounds.lower.fill(-loose);
+        p.bounds.upper.fill(loose);
+        let n_tight = 1 + case % 5;
+        for _ in 0..n_tight {
+            let j = rng.random_range(0..nv);
+            let v = q_free[j] * rng.random_range(0.2..0.8);
+            if q_free[j] > 0.0 {
+                p.bounds.upper[j] = v;
+            } else {
+                p.bounds.lower[j] = v;
+            }
+        }
+        let mut s = HierarchicalSolver::new(&dims, nv, settings);
+        let mut q = DVector::zeros(nv);
+        let report = s.solve(&p, &mut q).unwrap();
+        assert!(report.clamped >= 1, "case {case}");
+        assert!(s.updated_passes() < report.passes);
+        updated += s.updated_passes();
+        if report.clamped >= 2 {
+            several += 1;
+        }
+        for j in 0..nv {
+            assert!(
+                q[j] >= p.bounds.lower[j] - 1e-12 && q[j] <= p.bounds.upper[j] + 1e-12,
+                "case {case}: coordinate {j}"
+            );
+        }
+        let mut b = ProjectorSolver::new(&dims, nv, settings);
+        let mut qb = DVector::zeros(nv);
+        let rb = b.solve(&p, &mut qb).unwrap();
+        assert_eq!(report, rb, "case {case}");
+        assert!(
+            (&q - &qb).amax() < 1e-9,
+            "case {case}: {}",
+            (&q - &qb).amax()
+        );
+        // Level 0 (15 rows, at most 5 coordinates clamped) is still met exactly.
+        let r0 = &p.levels[0].jacobian * &q - &p.levels[0].desired;
+        assert!(
+            r0.amax() < 1e-9,
+            "case {case}: level 0 residual {}",
+            r0.amax()
+        );
+        if settings == SolverSettings::undamped() {
+            // The clamped problem from scratch: the free columns, the clamped velocities moved
+            // to the right-hand side.
+            let clamped: Vec<usize> = (0..nv)
+                .filter(|&j| q[j] == p.bounds.lower[j] || q[j] == p.bounds.upper[j])
+                .collect();
+            assert_eq!(clamped.len(), report.clamped, "case {case}");
+            let free: Vec<usize> = (0..nv).filter(|j| !clamped.contains(j)).collect();
+            let mut reduced = StackProblem::new(&dims, free.len());
+            for (level, out) in p.levels.iter().zip(reduced.levels.iter_mut()) {
+                let mut d = level.desired.clone();
+                for &j in &clamped {
+                    d -= level.jacobian.column(j) * q[j];
+                }
+                out.desired = d;
+                for (c, &j) in free.iter().enumerate() {
+                    out.jacobian.set_column(c, &level.jacobian.column(j));
+                }
+            }
+            let reference = reference_solution(&reduced, free.len());
+            for (c, &j) in free.iter().enumerate() {
+                assert!(
+                    (q[j] - reference[c]).abs() < 1e-8,
+                    "case {case}: coordinate {j}: {} vs {}",
+                    q[j],
+                    reference[c]
+                );
+            }
+        }
+    }
+    assert!(
+        several >= 10,
+        "{several} cases with several clamped coordinates"
+    );
+    assert!(updated >= 20, "only {updated} updated passes");
+}

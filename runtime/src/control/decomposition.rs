@@ -62,6 +62,9 @@ pub(crate) struct LevelDecomposition {
     tmp_m: Vec<f64>,
     tmp_p: Vec<f64>,
     sweeps: usize,
+    /// Fast path: the guaranteed lower bound `1 / ‖C⁻¹‖_F` on `σ_min(M)` and `‖C‖_F ≥ σ_max(M)`.
+    sigma_lower: f64,
+    frob: f64,
 }
 
 impl LevelDecomposition {
@@ -91,6 +94,8 @@ impl LevelDecomposition {
             tmp_m: vec![0.0; max_m],
             tmp_p: vec![0.0; max_p],
             sweeps: 0,
+            sigma_lower: 0.0,
+            frob: 0.0,
         }
     }
 
@@ -231,9 +236,9 @@ impl LevelDecomposition {
             return false;
         }
         let sigma_min_lower = 1.0 / inv_frob;
-        sigma_min_lower >= settings.damping_threshold
-            && sigma_min_lower > settings.rank_tolerance * frob
-            && sigma_min_lower > settings.singular_value_floor
+        self.sigma_lower = sigma_min_lower;
+        self.frob = frob;
+        undamped_full_rank(sigma_min_lower, frob, settings)
     }
 
     fn jacobi(&mut self, max_sweeps: usize) {
@@ -416,6 +421,306 @@ impl LevelDecomposition {
                 apply_reflector(&self.a[..r * m], r, j, self.tau[j], col);
             }
         }
+    }
+}
+
+/// Whether a guaranteed lower bound `sigma_lower` on the smallest singular value of a matrix
+/// whose largest one is at most `frob` shows it undamped and of full rank: every singular
+/// value is above the damping threshold, the relative rank cut and the absolute floor.
+fn undamped_full_rank(sigma_lower: f64, frob: f64, settings: &SolverSettings) -> bool {
+    sigma_lower >= settings.damping_threshold
+        && sigma_lower > settings.rank_tolerance * frob
+        && sigma_lower > settings.singular_value_floor
+}
+
+/// Smallest value of `σ_min(G)` (for `G` with orthonormal-row-bounded columns) under which
+/// [`orthonormal_columns`] refuses to build a basis: the constrained directions are then too
+/// ill-determined for an update, and the caller refactorises instead.
+pub(crate) const CONSTRAINT_CONDITION_FLOOR: f64 = 1e-6;
+
+/// Scratch of [`LevelDecomposition::constrained_solve`] and [`orthonormal_columns`] for
+/// levels of at most `max_m` rows and `max_r` columns (and at most `max_r` constraints);
+/// allocated once.
+#[derive(Clone, Debug)]
+pub(crate) struct ConstraintScratch {
+    /// `r × c`: `W = Qᵀ Y`.
+    w: Vec<f64>,
+    /// `r × c` (column case): `B = C⁻ᵀ W`.
+    b: Vec<f64>,
+    /// `c × c`: a Gram matrix, then its Cholesky factor.
+    gram: Vec<f64>,
+    /// `m`: the permuted (and, tall, rotated) right-hand side.
+    rhs: Vec<f64>,
+    /// `r`: `x = C⁻¹ t`.
+    x: Vec<f64>,
+    /// `c`: multipliers.
+    z: Vec<f64>,
+    /// `max(r, c)`: one column of a triangular inverse, or `B z`.
+    col: Vec<f64>,
+    /// `c`: Householder coefficients of [`orthonormal_columns`].
+    tau: Vec<f64>,
+}
+
+impl ConstraintScratch {
+    /// Scratch for levels of at most `max_m` rows and `max_r` columns.
+    pub(crate) fn new(max_m: usize, max_r: usize) -> Self {
+        ConstraintScratch {
+            rhs: vec![0.0; max_m],
+            w: vec![0.0; max_r * max_r],
+            b: vec![0.0; max_r * max_r],
+            gram: vec![0.0; max_r * max_r],
+            x: vec![0.0; max_r],
+            z: vec![0.0; max_r],
+            col: vec![0.0; max_r],
+            tau: vec![0.0; max_r],
+        }
+    }
+}
+
+impl LevelDecomposition {
+    /// Solves the level restricted to the subspace `{u : Yᵀ u = 0}` of its `r` columns, where
+    /// `Y` (`r × c`, orthonormal columns) spans the removed directions, by updating the last
+    /// factorisation instead of refactorising `M Z` (`Z`: an orthonormal basis of that
+    /// subspace). Writes `u = Z (M Z)⁺ rhs` (length `r`) and returns the rank of `M Z`, or
+    /// `None` (and leaves `u` unspecified) when the update would not be exact.
+    ///
+    /// It applies only on the fast path, and only when `(M Z)⁺` is the undamped pseudo-inverse
+    /// of a full-rank matrix, which is then exactly what a refactorisation would give:
+    /// - row case (`M` wide, `r − c ≥ m`, `M Z` must keep full row rank): with
+    ///   `M = Π C Q₁ᵀ`, `W = Q₁ᵀ Y` and `T = I − WᵀW` (computed as the Gram of the rows of
+    ///   `Qᵀ Y` past `p`), `M Z Zᵀ Mᵀ = Π C (I − W Wᵀ) Cᵀ Πᵀ`, so
+    ///   `σ_min(M Z) ≥ σ_min(C) · √λ_min(T)`; the bound `(1/‖C⁻¹‖_F) · min(1, 1/‖L⁻¹‖_F)`
+    ///   (`T = L Lᵀ`) must pass the fast-path test. Then with `x = C⁻¹ Πᵀ rhs` and
+    ///   `T z = Wᵀ x`: `u = Q₁ (x + W z) − Y z` (Woodbury on `(I − W Wᵀ)⁻¹`).
+    /// - column case (`M` tall or square, full column rank `r`): `M Z` keeps full column rank
+    ///   and `σ_min(M Z) ≥ σ_min(M)`, so the fast-path test of `M` still holds. It is the
+    ///   least-squares problem `min ‖C v − t‖` under `Wᵀ v = 0` (`v = Qᵀ u`, `W = Qᵀ Y`):
+    ///   with `x = C⁻¹ t`, `B = C⁻ᵀ W`, `(BᵀB) z = Wᵀ x`: `u = Q (x − C⁻¹ B z)`.
+    pub(crate) fn constrained_solve(
+        &self,
+        rhs: &[f64],
+        y: &[f64],
+        c: usize,
+        settings: &SolverSettings,
+        s: &mut ConstraintScratch,
+        u: &mut [f64],
+    ) -> Option<usize> {
+        let (m, r, p) = (self.m, self.r, self.p);
+        if !self.fast || c > r {
+            return None;
+        }
+        let row_case = !self.tall && r - c >= p;
+        if !row_case && p != r {
+            return None;
+        }
+        // W = Qᵀ Y (r × c): Qᵀ = H_{p−1} … H_0, H_0 applied first.
+        let w = &mut s.w[..r * c];
+        w.copy_from_slice(&y[..r * c]);
+        for d in 0..c {
+            let col = &mut w[d * r..(d + 1) * r];
+            for j in 0..p {
+                apply_reflector(&self.a[..r * m], r, j, self.tau[j], col);
+            }
+        }
+        // t = Q_bᵀ Πᵀ rhs (tall) or Πᵀ rhs, then x = C⁻¹ t.
+        let x = &mut s.x[..p];
+        let tm = &mut s.rhs[..m];
+        for j in 0..m {
+            tm[j] = rhs[self.perm[j]];
+        }
+        if self.tall {
+            for j in 0..p {
+                apply_reflector(&self.bq[..m * p], m, j, self.tau_b[j], tm);
+            }
+        }
+        gemv_n(x, &self.c_inv[..p * p], &tm[..p], p, p);
+        let z = &mut s.z[..c];
+        let gram = &mut s.gram[..c * c];
+        let u = &mut u[..r];
+        if row_case {
+            for a in 0..c {
+                for b in 0..=a {
+                    let g = dot(&w[a * r + p..(a + 1) * r], &w[b * r + p..(b + 1) * r]);
+                    gram[a + b * c] = g;
+                    gram[b + a * c] = g;
+                }
+            }
+            if !cholesky(gram, c) {
+                return None;
+            }
+            let inv2 = lower_inverse_frobenius2(gram, c, &mut s.col[..c]);
+            if !inv2.is_finite() {
+                return None;
+            }
+            let lambda_lower = if inv2 > 0.0 {
+                (1.0 / inv2).min(1.0)
+            } else {
+                1.0
+            };
+            if !undamped_full_rank(self.sigma_lower * lambda_lower.sqrt(), self.frob, settings) {
+                return None;
+            }
+            for d in 0..c {
+                z[d] = dot(&w[d * r..d * r + p], x);
+            }
+            cholesky_solve(gram, c, z);
+            u.fill(0.0);
+            u[..p].copy_from_slice(x);
+            for d in 0..c {
+                axpy(z[d], &w[d * r..d * r + p], &mut u[..p]);
+            }
+            for j in (0..p).rev() {
+                apply_reflector(&self.a[..r * m], r, j, self.tau[j], u);
+            }
+            for d in 0..c {
+                axpy(-z[d], &y[d * r..(d + 1) * r], u);
+            }
+            Some(p)
+        } else {
+            // p = r: B = C⁻ᵀ W, B[k, d] = (column k of C⁻¹) · (column d of W).
+            let b = &mut s.b[..r * c];
+            for d in 0..c {
+                for k in 0..r {
+                    b[k + d * r] = dot(&self.c_inv[k * r..(k + 1) * r], &w[d * r..(d + 1) * r]);
+                }
+            }
+            for a in 0..c {
+                for e in 0..=a {
+                    let g = dot(&b[a * r..(a + 1) * r], &b[e * r..(e + 1) * r]);
+                    gram[a + e * c] = g;
+                    gram[e + a * c] = g;
+                }
+            }
+            if !cholesky(gram, c) {
+                return None;
+            }
+            for d in 0..c {
+                z[d] = dot(&w[d * r..(d + 1) * r], x);
+            }
+            cholesky_solve(gram, c, z);
+            let bz = &mut s.col[..r];
+            bz.fill(0.0);
+            for d in 0..c {
+                axpy(z[d], &b[d * r..(d + 1) * r], bz);
+            }
+            gemv_n(u, &self.c_inv[..r * r], bz, r, r);
+            for (ui, xi) in u.iter_mut().zip(x.iter()) {
+                *ui = xi - *ui;
+            }
+            for j in (0..p).rev() {
+                apply_reflector(&self.a[..r * m], r, j, self.tau[j], u);
+            }
+            Some(r - c)
+        }
+    }
+}
+
+/// Orthonormalises the columns of `g` (`rows × cols`, overwritten by its Householder QR) into
+/// `y` (`rows × cols`, spanning the same space). Returns `false` when `cols > rows` or when
+/// the guaranteed lower bound `1 / ‖R⁻¹‖_F` on `σ_min(g)` is under
+/// [`CONSTRAINT_CONDITION_FLOOR`].
+pub(crate) fn orthonormal_columns(
+    g: &mut [f64],
+    rows: usize,
+    cols: usize,
+    s: &mut ConstraintScratch,
+    y: &mut [f64],
+) -> bool {
+    if cols > rows {
+        return false;
+    }
+    let g = &mut g[..rows * cols];
+    let tau = &mut s.tau[..cols];
+    householder_qr(g, rows, cols, tau, None);
+    let inv2 = upper_inverse_frobenius2(g, cols, rows, &mut s.col[..cols]);
+    if !inv2.is_finite() || inv2 * CONSTRAINT_CONDITION_FLOOR * CONSTRAINT_CONDITION_FLOOR > 1.0 {
+        return false;
+    }
+    for d in 0..cols {
+        let col = &mut y[d * rows..(d + 1) * rows];
+        col.fill(0.0);
+        col[d] = 1.0;
+        for j in (0..cols).rev() {
+            apply_reflector(g, rows, j, tau[j], col);
+        }
+    }
+    true
+}
+
+/// `‖T⁻¹‖_F²` of the upper triangle `T` of an `n × n` block with leading dimension `ld`
+/// (infinite or NaN when `T` is singular); `x` is a scratch of length `n`.
+fn upper_inverse_frobenius2(t: &[f64], n: usize, ld: usize, x: &mut [f64]) -> f64 {
+    let mut sum = 0.0;
+    for j in 0..n {
+        for k in (0..=j).rev() {
+            let mut v = if k == j { 1.0 } else { 0.0 };
+            for l in (k + 1)..=j {
+                v -= t[k + l * ld] * x[l];
+            }
+            x[k] = v / t[k + k * ld];
+            sum += x[k] * x[k];
+        }
+    }
+    sum
+}
+
+/// `‖L⁻¹‖_F²` of the lower triangle `L` of an `n × n` column-major matrix; `x` is a scratch
+/// of length `n`.
+fn lower_inverse_frobenius2(l: &[f64], n: usize, x: &mut [f64]) -> f64 {
+    let mut sum = 0.0;
+    for j in 0..n {
+        for k in j..n {
+            let mut v = if k == j { 1.0 } else { 0.0 };
+            for i in j..k {
+                v -= l[k + i * n] * x[i];
+            }
+            x[k] = v / l[k + k * n];
+            sum += x[k] * x[k];
+        }
+    }
+    sum
+}
+
+/// In-place Cholesky factorisation `A = L Lᵀ` of a symmetric `n × n` column-major matrix
+/// (only its lower triangle is read; `L` replaces it). Returns `false` when `A` is not
+/// numerically positive definite.
+fn cholesky(a: &mut [f64], n: usize) -> bool {
+    for j in 0..n {
+        let mut d = a[j + j * n];
+        for k in 0..j {
+            d -= a[j + k * n] * a[j + k * n];
+        }
+        if !(d > 0.0) {
+            return false;
+        }
+        let d = d.sqrt();
+        a[j + j * n] = d;
+        for i in (j + 1)..n {
+            let mut v = a[i + j * n];
+            for k in 0..j {
+                v -= a[i + k * n] * a[j + k * n];
+            }
+            a[i + j * n] = v / d;
+        }
+    }
+    true
+}
+
+/// Solves `L Lᵀ x = b` in place, `L` from [`cholesky`].
+fn cholesky_solve(l: &[f64], n: usize, b: &mut [f64]) {
+    for k in 0..n {
+        let mut v = b[k];
+        for i in 0..k {
+            v -= l[k + i * n] * b[i];
+        }
+        b[k] = v / l[k + k * n];
+    }
+    for k in (0..n).rev() {
+        let mut v = b[k];
+        for i in (k + 1)..n {
+            v -= l[i + k * n] * b[i];
+        }
+        b[k] = v / l[k + k * n];
     }
 }
 

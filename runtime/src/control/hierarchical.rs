@@ -15,6 +15,14 @@
 //! so lower levels work on ever smaller matrices. Velocity bounds are inequalities above every
 //! level, handled by the clamping loop of `clamping.rs`.
 //!
+//! Passes after the first of a solve (more clamped coordinates `D`) keep the bases `K_i` and the
+//! decompositions of the last full pass: when every level above `i` has full rank in both
+//! problems, the null space the clamped problem gives level `i` is `range(K_i) ∩ {q̇_D = 0}`,
+//! so level `i` solves `J_i K_i u = ė*_i − J_i q̇` on `{u : K_i[D, :] u = 0}`, from its existing
+//! factorisation (`LevelDecomposition::constrained_solve`). That update is used only where
+//! it is exactly the undamped full-rank solve a refactorisation would make (guaranteed
+//! singular-value bounds); otherwise the pass is computed from scratch.
+//!
 //! Conventions: velocities in the tangent space (`nv`), units of the model (m/s, rad/s).
 //! All workspaces are allocated by [`HierarchicalSolver::new`]; [`HierarchicalSolver::solve`]
 //! does not allocate.
@@ -22,7 +30,7 @@
 use nalgebra::DVector;
 
 use super::clamping::{BoundClamping, SolveReport};
-use super::decomposition::LevelDecomposition;
+use super::decomposition::{orthonormal_columns, ConstraintScratch, LevelDecomposition};
 use super::{ControlError, SolverSettings, StackProblem};
 use crate::math::dense::{axpy, dot, gemv_n_acc, transpose};
 
@@ -38,9 +46,13 @@ pub struct HierarchicalSolver {
 struct NullSpaceWorkspace {
     nv: usize,
     dims: Vec<usize>,
-    decomposition: LevelDecomposition,
-    k: Vec<f64>,
-    k_next: Vec<f64>,
+    /// One decomposition per level, kept after a full pass for the updates.
+    decompositions: Vec<LevelDecomposition>,
+    /// `n_levels` slots of `nv × nv`: slot `s` holds a basis `K` (`nv × cols`), column-major.
+    bases: Vec<f64>,
+    /// Per level, in the last full pass: the slot of its `K_i`, and its number of columns.
+    level_slot: Vec<usize>,
+    level_cols: Vec<usize>,
     kt: Vec<f64>,
     tq: Vec<f64>,
     jt: Vec<f64>,
@@ -49,28 +61,52 @@ struct NullSpaceWorkspace {
     scratch: Vec<f64>,
     ranks: Vec<usize>,
     null_dims: Vec<usize>,
+    /// The free coordinates of the last full pass, and whether it belongs to this solve.
+    reference_free: Vec<bool>,
+    reference_valid: bool,
+    /// Update scratch: the current free set as a mask, the coordinates clamped since the full
+    /// pass, `K_i[D, :]ᵀ` and its orthonormal basis `Y_i` (`r × c`).
+    in_free: Vec<bool>,
+    added: Vec<usize>,
+    g: Vec<f64>,
+    yc: Vec<f64>,
+    constraint: ConstraintScratch,
+    updated_passes: usize,
 }
 
 impl HierarchicalSolver {
     /// A solver for levels of the given dimensions (rows) over `nv` velocity coordinates.
     pub fn new(level_dims: &[usize], nv: usize, settings: SolverSettings) -> Self {
         let max_m = level_dims.iter().copied().max().unwrap_or(0);
+        let n_levels = level_dims.len();
         HierarchicalSolver {
             settings,
             workspace: NullSpaceWorkspace {
                 nv,
                 dims: level_dims.to_vec(),
-                decomposition: LevelDecomposition::new(max_m, nv),
-                k: vec![0.0; nv * nv],
-                k_next: vec![0.0; nv * nv],
+                decompositions: level_dims
+                    .iter()
+                    .map(|&m| LevelDecomposition::new(m, nv))
+                    .collect(),
+                bases: vec![0.0; n_levels.max(1) * nv * nv],
+                level_slot: vec![0; n_levels],
+                level_cols: vec![0; n_levels],
                 kt: vec![0.0; nv * nv],
                 tq: vec![0.0; nv * nv],
                 jt: vec![0.0; nv * max_m],
                 y: vec![0.0; max_m],
                 u: vec![0.0; nv],
                 scratch: vec![0.0; nv],
-                ranks: vec![0; level_dims.len()],
-                null_dims: vec![0; level_dims.len()],
+                ranks: vec![0; n_levels],
+                null_dims: vec![0; n_levels],
+                reference_free: vec![false; nv],
+                reference_valid: false,
+                in_free: vec![false; nv],
+                added: Vec::with_capacity(nv),
+                g: vec![0.0; nv * nv],
+                yc: vec![0.0; nv * nv],
+                constraint: ConstraintScratch::new(max_m, nv),
+                updated_passes: 0,
             },
             clamping: BoundClamping::new(nv),
         }
@@ -101,6 +137,12 @@ impl HierarchicalSolver {
         self.workspace.null_dims[level]
     }
 
+    /// Number of passes of the last solve that updated the factorisation of its first pass
+    /// instead of refactorising every level (see `clamping.rs`); at most `passes − 1`.
+    pub fn updated_passes(&self) -> usize {
+        self.workspace.updated_passes
+    }
+
     /// Solves `problem` and writes the velocity into `qdot` (length `nv`).
     pub fn solve(
         &mut self,
@@ -118,6 +160,8 @@ impl HierarchicalSolver {
         }
         let settings = self.settings;
         let workspace = &mut self.workspace;
+        workspace.reference_valid = false;
+        workspace.updated_passes = 0;
         Ok(self.clamping.run(
             &problem.bounds,
             &settings,
@@ -128,7 +172,8 @@ impl HierarchicalSolver {
 }
 
 impl NullSpaceWorkspace {
-    /// One pass of eq. (5) with the coordinates outside `free` fixed to `base`.
+    /// One pass of eq. (5) with the coordinates outside `free` fixed to `base`: an update of
+    /// the last full pass of this solve when it applies exactly, a full pass otherwise.
     fn pass(
         &mut self,
         problem: &StackProblem,
@@ -137,19 +182,136 @@ impl NullSpaceWorkspace {
         base: &[f64],
         qdot: &mut [f64],
     ) {
+        if self.update_pass(problem, settings, free, base, qdot) {
+            self.updated_passes += 1;
+        } else {
+            self.full_pass(problem, settings, free, base, qdot);
+        }
+    }
+
+    /// The pass with the coordinates `D` clamped since the last full pass, from that pass's
+    /// factorisations: the levels keep their bases `K_i` and solve on the subspace
+    /// `{u : K_i[D, :] u = 0}` (`LevelDecomposition::constrained_solve`). With every level above
+    /// of full rank in both problems, `range(K_i) ∩ {q̇_D = 0}` is exactly the null space the
+    /// full pass would hand to level `i`, so the result is the same. Returns `false` (with
+    /// `qdot` unspecified) when some level does not allow an exact update.
+    fn update_pass(
+        &mut self,
+        problem: &StackProblem,
+        settings: &SolverSettings,
+        free: &[usize],
+        base: &[f64],
+        qdot: &mut [f64],
+    ) -> bool {
+        if !self.reference_valid {
+            return false;
+        }
         let nv = self.nv;
+        self.in_free.fill(false);
+        for &j in free {
+            if !self.reference_free[j] {
+                return false;
+            }
+            self.in_free[j] = true;
+        }
+        self.added.clear();
+        for j in 0..nv {
+            if self.reference_free[j] && !self.in_free[j] {
+                self.added.push(j);
+            }
+        }
+        let c = self.added.len();
+        if c == 0 {
+            return false;
+        }
+        qdot.copy_from_slice(base);
+        for (i, level) in problem.levels.iter().enumerate() {
+            let m = level.dim();
+            let r = self.level_cols[i];
+            if m == 0 || r == 0 {
+                self.ranks[i] = 0;
+                self.null_dims[i] = r.saturating_sub(c);
+                continue;
+            }
+            let k = &self.bases[self.level_slot[i] * nv * nv..][..nv * r];
+            // G = K_i[D, :]ᵀ (r × c), then Y_i spanning it.
+            let g = &mut self.g[..r * c];
+            for (d, &j) in self.added.iter().enumerate() {
+                for a in 0..r {
+                    g[a + d * r] = k[j + a * nv];
+                }
+            }
+            if !orthonormal_columns(g, r, c, &mut self.constraint, &mut self.yc[..r * c]) {
+                return false;
+            }
+            // rhs = ė* − J q̇ (column-major J, skipping the zero velocities).
+            let rhs = &mut self.y[..m];
+            rhs.copy_from_slice(level.desired.as_slice());
+            let jac = level.jacobian.as_slice();
+            for (j, &qj) in qdot.iter().enumerate() {
+                if qj != 0.0 {
+                    axpy(-qj, &jac[j * m..(j + 1) * m], rhs);
+                }
+            }
+            let Some(rank) = self.decompositions[i].constrained_solve(
+                rhs,
+                &self.yc[..r * c],
+                c,
+                settings,
+                &mut self.constraint,
+                &mut self.u[..r],
+            ) else {
+                return false;
+            };
+            gemv_n_acc(qdot, k, &self.u[..r], nv, r);
+            self.ranks[i] = rank;
+            self.null_dims[i] = r - c - rank;
+        }
+        // K_i[D, :] u = 0 holds to rounding only: put the clamped coordinates exactly on
+        // their bound.
+        for (q, (&b, &f)) in qdot.iter_mut().zip(base.iter().zip(&self.in_free)) {
+            if !f {
+                *q = b;
+            }
+        }
+        true
+    }
+
+    /// One pass of eq. (5) from scratch; it becomes the reference of later updates.
+    fn full_pass(
+        &mut self,
+        problem: &StackProblem,
+        settings: &SolverSettings,
+        free: &[usize],
+        base: &[f64],
+        qdot: &mut [f64],
+    ) {
+        let nv = self.nv;
+        let slot_len = nv * nv;
         qdot.copy_from_slice(base);
         let mut r = free.len();
-        // K_0: selection of the free coordinates; `k` holds K (nv × r), `kt` its transpose.
+        // K_0: selection of the free coordinates, in slot 0; `kt` holds the transpose of the
+        // current K (nv × r) once it is no longer the selection.
+        {
+            let k0 = &mut self.bases[..nv * r];
+            k0.fill(0.0);
+            for (c, &j) in free.iter().enumerate() {
+                k0[j + c * nv] = 1.0;
+            }
+        }
+        let mut slot = 0;
         let n_levels = problem.levels.len();
         let mut first = true;
         for (i, level) in problem.levels.iter().enumerate() {
+            self.level_slot[i] = slot;
+            self.level_cols[i] = r;
             let m = level.dim();
             if m == 0 || r == 0 {
                 self.ranks[i] = 0;
                 self.null_dims[i] = r;
                 continue;
             }
+            let decomposition = &mut self.decompositions[i];
             transpose(&mut self.jt, level.jacobian.as_slice(), m, nv);
             // y = ė* − J q̇_i.
             for row in 0..m {
@@ -158,7 +320,7 @@ impl NullSpaceWorkspace {
             }
             // A = (J K)ᵀ (r × m): a gather while K is the selection, then
             // A[:, row] = Σ_j J[row, j] Kᵀ[:, j], skipping the zeros of sparse Jacobians.
-            let a = self.decomposition.transposed_input(m, r);
+            let a = decomposition.transposed_input(m, r);
             if first {
                 for row in 0..m {
                     for (c, &j) in free.iter().enumerate() {
@@ -177,50 +339,52 @@ impl NullSpaceWorkspace {
                     }
                 }
             }
-            self.decomposition.factor(settings);
-            self.decomposition.solve(&self.y[..m], &mut self.u[..r]);
-            let rank = self.decomposition.rank();
+            decomposition.factor(settings);
+            decomposition.solve(&self.y[..m], &mut self.u[..r]);
+            let rank = decomposition.rank();
+            let (head, tail) = self.bases.split_at_mut((slot + 1) * slot_len);
+            let k = &head[slot * slot_len..slot * slot_len + nv * r];
             if first {
                 for (c, &j) in free.iter().enumerate() {
                     qdot[j] += self.u[c];
                 }
             } else {
-                gemv_n_acc(qdot, &self.k[..nv * r], &self.u[..r], nv, r);
+                gemv_n_acc(qdot, k, &self.u[..r], nv, r);
             }
             self.ranks[i] = rank;
             let next_r = r - rank;
             self.null_dims[i] = next_r;
             if i + 1 < n_levels && next_r > 0 {
-                let next = &mut self.k_next[..nv * next_r];
-                if first && self.decomposition.is_fast() {
+                // K_{i+1} goes to slot i + 1 (> slot: the slots in use are never overwritten).
+                let next_slot = i + 1;
+                let next = &mut tail[(next_slot - slot - 1) * slot_len..][..nv * next_r];
+                if first && decomposition.is_fast() {
                     // K_1 = K_0 Q[:, p..r]: the rows of Q's tail scattered to the free
                     // coordinates.
-                    let tail = &mut self.tq[..r * next_r];
-                    self.decomposition.q_tail(tail);
+                    let qt = &mut self.tq[..r * next_r];
+                    decomposition.q_tail(qt);
                     next.fill(0.0);
                     for c in 0..next_r {
                         for (a, &j) in free.iter().enumerate() {
-                            next[j + c * nv] = tail[a + c * r];
+                            next[j + c * nv] = qt[a + c * r];
                         }
                     }
                 } else {
                     let tq = &mut self.tq[..nv * r];
-                    if first {
-                        tq.fill(0.0);
-                        for (a, &j) in free.iter().enumerate() {
-                            tq[j + a * nv] = 1.0;
-                        }
-                    } else {
-                        tq.copy_from_slice(&self.k[..nv * r]);
-                    }
-                    self.decomposition.apply_q_right(tq, nv, &mut self.scratch);
-                    self.decomposition.null_basis(tq, nv, next);
+                    tq.copy_from_slice(k);
+                    decomposition.apply_q_right(tq, nv, &mut self.scratch);
+                    decomposition.null_basis(tq, nv, next);
                 }
-                std::mem::swap(&mut self.k, &mut self.k_next);
-                transpose(&mut self.kt, &self.k[..nv * next_r], nv, next_r);
+                transpose(&mut self.kt, next, nv, next_r);
+                slot = next_slot;
                 first = false;
             }
             r = next_r;
         }
+        self.reference_free.fill(false);
+        for &j in free {
+            self.reference_free[j] = true;
+        }
+        self.reference_valid = true;
     }
 }
