@@ -435,3 +435,63 @@ fn several_active_bounds_keep_every_bound_and_the_priorities_of_the_clamped_prob
     );
     assert!(updated >= 20, "only {updated} updated passes");
 }
+
+#[test]
+fn a_level_on_clamped_coordinates_only_loses_its_rank_as_in_a_full_solve() {
+    // The SoT_6 structure: a gripper level that is one joint's velocity, and a posture level
+    // that is a selection of joints. When the gripper joint and another joint hit their
+    // bounds, the gripper level has nothing left (rank 0) and the clamped joints drop out of
+    // the posture level: the updated passes must agree with the projector formulation.
+    let mut rng = ChaCha8Rng::seed_from_u64(808);
+    let nv = 38;
+    let dims = [14, 6, 1, 32];
+    let mut updated = 0;
+    for case in 0..20 {
+        let mut p = random_problem(&mut rng, &dims, nv);
+        let gripper = 6 + rng.random_range(0..32);
+        p.levels[2].jacobian.fill(0.0);
+        p.levels[2].jacobian[(0, gripper)] = 1.0;
+        p.levels[2].desired[0] = 2.0;
+        p.levels[3].jacobian.fill(0.0);
+        for row in 0..32 {
+            p.levels[3].jacobian[(row, 6 + row)] = 1.0;
+        }
+        let settings = if case % 2 == 0 {
+            SolverSettings::undamped()
+        } else {
+            SolverSettings::default()
+        };
+        let mut q_free = DVector::zeros(nv);
+        let _ = HierarchicalSolver::new(&dims, nv, settings)
+            .solve(&p, &mut q_free)
+            .unwrap();
+        let loose = q_free.amax() + 1.0;
+        p.bounds.lower.fill(-loose);
+        p.bounds.upper.fill(loose);
+        p.bounds.upper[gripper] = 0.5;
+        let other = (gripper + 1 + rng.random_range(0..nv - 1)) % nv;
+        let v = 0.5 * q_free[other];
+        if v > 0.0 {
+            p.bounds.upper[other] = v;
+        } else {
+            p.bounds.lower[other] = v;
+        }
+        let mut s = HierarchicalSolver::new(&dims, nv, settings);
+        let mut q = DVector::zeros(nv);
+        let report = s.solve(&p, &mut q).unwrap();
+        assert!(report.clamped >= 1, "case {case}");
+        assert_eq!(q[gripper], 0.5, "case {case}");
+        updated += s.updated_passes();
+        let mut b = ProjectorSolver::new(&dims, nv, settings);
+        let mut qb = DVector::zeros(nv);
+        assert_eq!(b.solve(&p, &mut qb).unwrap(), report, "case {case}");
+        assert!(
+            (&q - &qb).amax() < 1e-9,
+            "case {case}: {}",
+            (&q - &qb).amax()
+        );
+        let r0 = &p.levels[0].jacobian * &q - &p.levels[0].desired;
+        assert!(r0.amax() < 1e-9, "case {case}");
+    }
+    assert!(updated >= 20, "only {updated} updated passes");
+}

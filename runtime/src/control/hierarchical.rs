@@ -234,16 +234,17 @@ impl NullSpaceWorkspace {
                 continue;
             }
             let k = &self.bases[self.level_slot[i] * nv * nv..][..nv * r];
-            // G = K_i[D, :]ᵀ (r × c), then Y_i spanning it.
+            // G = K_i[D, :]ᵀ (r × c), then Y_i (r × c_i) spanning it: c_i < c when levels
+            // above already fix some clamped directions.
             let g = &mut self.g[..r * c];
             for (d, &j) in self.added.iter().enumerate() {
                 for a in 0..r {
                     g[a + d * r] = k[j + a * nv];
                 }
             }
-            if !orthonormal_columns(g, r, c, &mut self.constraint, &mut self.yc[..r * c]) {
+            let Some(ci) = orthonormal_columns(g, r, c, &mut self.constraint, &mut self.yc) else {
                 return false;
-            }
+            };
             // rhs = ė* − J q̇ (column-major J, skipping the zero velocities).
             let rhs = &mut self.y[..m];
             rhs.copy_from_slice(level.desired.as_slice());
@@ -255,8 +256,8 @@ impl NullSpaceWorkspace {
             }
             let Some(rank) = self.decompositions[i].constrained_solve(
                 rhs,
-                &self.yc[..r * c],
-                c,
+                &self.yc[..r * ci],
+                ci,
                 settings,
                 &mut self.constraint,
                 &mut self.u[..r],
@@ -265,7 +266,7 @@ impl NullSpaceWorkspace {
             };
             gemv_n_acc(qdot, k, &self.u[..r], nv, r);
             self.ranks[i] = rank;
-            self.null_dims[i] = r - c - rank;
+            self.null_dims[i] = r - ci - rank;
         }
         // K_i[D, :] u = 0 holds to rounding only: put the clamped coordinates exactly on
         // their bound.
