@@ -586,8 +586,8 @@ impl LevelDecomposition {
                     wp[d * p..(d + 1) * p].copy_from_slice(&wq[d * r..d * r + p]);
                 }
             } else {
-                for k in 0..rank {
-                    x[k] = self.gain[k] * dot(&self.c[k * p..(k + 1) * p], t);
+                for (k, xk) in x.iter_mut().enumerate() {
+                    *xk = self.gain[k] * dot(&self.c[k * p..(k + 1) * p], t);
                 }
                 for d in 0..c {
                     let wd = &wq[d * r..d * r + p];
@@ -609,15 +609,18 @@ impl LevelDecomposition {
             }
             let lambda_lower = if cholesky(gram, c) {
                 let inv2 = lower_inverse_frobenius2(gram, c, &mut s.col[..c]);
-                if inv2 > 0.0 {
+                if c == 0 {
+                    1.0
+                } else if inv2.is_finite() && inv2 > 0.0 {
                     (1.0 / inv2).min(1.0)
                 } else {
-                    1.0
+                    0.0
                 }
             } else {
                 0.0
             };
-            if !(lambda_lower >= CONSTRAINT_CONDITION_FLOOR * CONSTRAINT_CONDITION_FLOOR) {
+            // (`lambda_lower` is never NaN: 0 when the Cholesky factorisation fails.)
+            if lambda_lower < CONSTRAINT_CONDITION_FLOOR * CONSTRAINT_CONDITION_FLOOR {
                 // Some of the range lies in span(Y). Only the whole of it is handled: then
                 // M Z = (M − M_eff) Z, whose norm is at most ‖Zᵀ V‖ σ_max + dropped, and
                 // Zᵀ V = 0 ⟺ E = Qᵀ (V − Y W'ᵀ) = [W_k; 0] − Wq W'ᵀ = 0 (no cancellation in
@@ -814,7 +817,7 @@ fn cholesky(a: &mut [f64], n: usize) -> bool {
         for k in 0..j {
             d -= a[j + k * n] * a[j + k * n];
         }
-        if !(d > 0.0) {
+        if d.is_nan() || d <= 0.0 {
             return false;
         }
         let d = d.sqrt();

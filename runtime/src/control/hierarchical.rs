@@ -32,7 +32,7 @@ use nalgebra::DVector;
 use super::clamping::{BoundClamping, SolveReport};
 use super::decomposition::{orthonormal_columns, ConstraintScratch, LevelDecomposition};
 use super::{ControlError, SolverSettings, StackProblem};
-use crate::math::dense::{axpy, dot, gemv_n_acc, transpose};
+use crate::math::dense::{axpy, gemv_n_acc, transpose};
 
 /// Hierarchical solver in null-space bases (eq. 5), set up for fixed level dimensions.
 #[derive(Clone, Debug)]
@@ -55,7 +55,6 @@ struct NullSpaceWorkspace {
     level_cols: Vec<usize>,
     kt: Vec<f64>,
     tq: Vec<f64>,
-    jt: Vec<f64>,
     y: Vec<f64>,
     u: Vec<f64>,
     scratch: Vec<f64>,
@@ -93,7 +92,6 @@ impl HierarchicalSolver {
                 level_cols: vec![0; n_levels],
                 kt: vec![0.0; nv * nv],
                 tq: vec![0.0; nv * nv],
-                jt: vec![0.0; nv * max_m],
                 y: vec![0.0; max_m],
                 u: vec![0.0; nv],
                 scratch: vec![0.0; nv],
@@ -313,11 +311,15 @@ impl NullSpaceWorkspace {
                 continue;
             }
             let decomposition = &mut self.decompositions[i];
-            transpose(&mut self.jt, level.jacobian.as_slice(), m, nv);
-            // y = ė* − J q̇_i.
-            for row in 0..m {
-                let jrow = &self.jt[row * nv..(row + 1) * nv];
-                self.y[row] = level.desired[row] - dot(jrow, qdot);
+            // J is column-major (m × nv): J[row, j] = jac[row + j m].
+            let jac = level.jacobian.as_slice();
+            // y = ė* − J q̇_i, by columns, skipping the zero velocities.
+            let y = &mut self.y[..m];
+            y.copy_from_slice(level.desired.as_slice());
+            for (j, &qj) in qdot.iter().enumerate() {
+                if qj != 0.0 {
+                    axpy(-qj, &jac[j * m..(j + 1) * m], y);
+                }
             }
             // A = (J K)ᵀ (r × m): a gather while K is the selection, then
             // A[:, row] = Σ_j J[row, j] Kᵀ[:, j], skipping the zeros of sparse Jacobians.
@@ -325,7 +327,7 @@ impl NullSpaceWorkspace {
             if first {
                 for row in 0..m {
                     for (c, &j) in free.iter().enumerate() {
-                        a[c + row * r] = self.jt[j + row * nv];
+                        a[c + row * r] = jac[row + j * m];
                     }
                 }
             } else {
@@ -333,7 +335,7 @@ impl NullSpaceWorkspace {
                     let col = &mut a[row * r..(row + 1) * r];
                     col.fill(0.0);
                     for j in 0..nv {
-                        let x = self.jt[j + row * nv];
+                        let x = jac[row + j * m];
                         if x != 0.0 {
                             axpy(x, &self.kt[j * r..(j + 1) * r], col);
                         }

@@ -175,12 +175,30 @@ impl StackProblem {
                     expected: d,
                 });
             }
-            let finite =
-                l.jacobian.iter().all(|x| x.is_finite()) && l.desired.iter().all(|x| x.is_finite());
+            let finite = all_finite(l.jacobian.as_slice()) && all_finite(l.desired.as_slice());
             if !finite {
                 return Err(ControlError::NonFinite { level });
             }
         }
         self.bounds.validate(nv)
     }
+}
+
+/// Whether every entry is finite: `x · 0` is `0` for a finite `x` and NaN for an infinite or
+/// NaN one, and a NaN survives the sum; a branch-free loop the compiler vectorises.
+fn all_finite(v: &[f64]) -> bool {
+    let mut acc = [0.0f64; 4];
+    let chunks = v.chunks_exact(4);
+    let rest = chunks.remainder();
+    for c in chunks {
+        acc[0] += c[0] * 0.0;
+        acc[1] += c[1] * 0.0;
+        acc[2] += c[2] * 0.0;
+        acc[3] += c[3] * 0.0;
+    }
+    let mut sum = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    for x in rest {
+        sum += x * 0.0;
+    }
+    sum == 0.0
 }
