@@ -25,6 +25,13 @@
 //!
 //! Both paths give the same result where both apply (tested); the fast path only skips work.
 //!
+//! 4. Update for clamped coordinates (`constrained_solve`): the same level restricted to
+//!    `{u : Yᵀ u = 0}` (`Y` orthonormal, the directions the clamped coordinates remove) is
+//!    solved from the factorisation above, by a small Woodbury / constrained least-squares
+//!    correction of size `c = cols(Y)`, when guaranteed singular-value bounds show that a
+//!    refactorisation would find the same rank and no damping; otherwise it declines and the
+//!    caller refactorises.
+//!
 //! Conventions: all buffers are column-major with leading dimension equal to the current
 //! number of rows.
 
