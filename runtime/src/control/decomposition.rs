@@ -90,7 +90,7 @@ impl LevelDecomposition {
             a: vec![0.0; max_r * max_m],
             tau: vec![0.0; max_p],
             perm: vec![0; max_m],
-            norms: vec![0.0; max_m],
+            norms: vec![0.0; 2 * max_m.max(max_p)],
             bq: vec![0.0; max_m * max_p],
             tau_b: vec![0.0; max_p],
             c: vec![0.0; max_p * max_p],
@@ -157,7 +157,7 @@ impl LevelDecomposition {
             r,
             m,
             &mut self.tau[..p],
-            Some((&mut self.perm[..m], &mut self.norms[..m])),
+            Some((&mut self.perm[..m], &mut self.norms[..2 * m])),
         );
         self.tall = m > r;
         let c = &mut self.c[..p * p];
@@ -493,7 +493,7 @@ impl ConstraintScratch {
             col: vec![0.0; max_r],
             tau: vec![0.0; max_r],
             perm: vec![0; max_r],
-            norms: vec![0.0; max_r],
+            norms: vec![0.0; 2 * max_r],
         }
     }
 }
@@ -753,7 +753,7 @@ pub(crate) fn orthonormal_columns(
         rows,
         cols,
         tau,
-        Some((&mut s.perm[..cols], &mut s.norms[..cols])),
+        Some((&mut s.perm[..cols], &mut s.norms[..2 * cols])),
     );
     let mut k = 0;
     while k < kmax {
@@ -858,8 +858,12 @@ fn cholesky_solve(l: &[f64], n: usize, b: &mut [f64]) {
     }
 }
 
+/// Relative size under which a downdated squared column norm is recomputed (`√ε`).
+const NORM_RECOMPUTE: f64 = 1.5e-8;
+
 /// In-place Householder QR of `a` (`rows × cols`, column-major), with column pivoting when
-/// `pivot` gives the permutation (initialised by the caller) and a norm scratch. On return `R`
+/// `pivot` gives the permutation (initialised by the caller) and a norm scratch of length
+/// `2 cols`. On return `R`
 /// is on and above the diagonal, the reflector vectors (implicit leading 1) below it, and
 /// `tau` holds `min(rows, cols)` reflector coefficients (`H = I − τ v vᵀ`).
 fn householder_qr(
@@ -872,14 +876,29 @@ fn householder_qr(
     let kmax = rows.min(cols);
     for j in 0..kmax {
         if let Some((perm, norms)) = pivot.as_mut() {
-            // The remaining column of largest norm (recomputed, not downdated: exact, and
-            // cheap at these sizes).
+            // The remaining column of largest norm. Squared norms of the rows j.. are
+            // downdated (minus the square of the entry of row j − 1) and recomputed exactly on
+            // the first step and whenever the downdate has cancelled below √ε of the last
+            // exact value (LAPACK's xGEQP3 safeguard); `norms[cols..]` keeps the exact values.
+            let (cur, exact) = norms.split_at_mut(cols);
             let mut best = j;
             let mut best_norm = -1.0;
             for c in j..cols {
-                let col = &a[c * rows + j..(c + 1) * rows];
-                let n2 = dot(col, col);
-                norms[c] = n2;
+                let n2 = if j > 0 {
+                    let top = a[(j - 1) + c * rows];
+                    cur[c] - top * top
+                } else {
+                    -1.0
+                };
+                let n2 = if j == 0 || n2 <= NORM_RECOMPUTE * exact[c] {
+                    let col = &a[c * rows + j..(c + 1) * rows];
+                    let e = dot(col, col);
+                    exact[c] = e;
+                    e
+                } else {
+                    n2
+                };
+                cur[c] = n2;
                 if n2 > best_norm {
                     best_norm = n2;
                     best = c;
@@ -890,6 +909,8 @@ fn householder_qr(
                     a.swap(i + j * rows, i + best * rows);
                 }
                 perm.swap(j, best);
+                cur.swap(j, best);
+                exact.swap(j, best);
             }
         }
         let alpha = a[j + j * rows];
