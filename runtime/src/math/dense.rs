@@ -10,15 +10,20 @@
 #[inline]
 pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
     debug_assert_eq!(a.len(), b.len());
-    // Four independent accumulators over exact chunks: no bounds checks, and the compiler
-    // vectorises the loop instead of waiting on one addition chain.
-    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
-    let (ra, rb) = (ca.remainder(), cb.remainder());
+    // Four accumulators let the compiler vectorise the loop; exact chunks remove the bounds
+    // checks. Summation order: lane k of every chunk into acc[k], then
+    // (acc[0] + acc[1]) + (acc[2] + acc[3]), then the remainder in order.
+    let n = a.len().min(b.len());
+    let (a, b) = (&a[..n], &b[..n]);
     let mut acc = [0.0; 4];
+    let ca = a.chunks_exact(4);
+    let cb = b.chunks_exact(4);
+    let (ra, rb) = (ca.remainder(), cb.remainder());
     for (x, y) in ca.zip(cb) {
-        for k in 0..4 {
-            acc[k] += x[k] * y[k];
-        }
+        acc[0] += x[0] * y[0];
+        acc[1] += x[1] * y[1];
+        acc[2] += x[2] * y[2];
+        acc[3] += x[3] * y[3];
     }
     let mut sum = (acc[0] + acc[1]) + (acc[2] + acc[3]);
     for (x, y) in ra.iter().zip(rb) {
