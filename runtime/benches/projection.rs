@@ -5,7 +5,9 @@
 //! of near-manifold configurations (every joint moved by up to ±0.05 rad from a
 //! configuration of the manifold: half-sitting projected). Each twice: with the table lock
 //! and the grasp solved explicitly (the default) and with every constraint implicit (the
-//! `_implicit` baseline, as before explicit constraints existed).
+//! `_implicit` baseline, as before explicit constraints existed). Also the full projection
+//! of the points a progressive path projection meets: manifold configurations moved by a
+//! random tangent step of norm 0.02 (the planner's path-projection step).
 //! Before timing, prints the success rate and iterations over
 //! seeded starts at two spreads. Starts are drawn once from a seeded generator.
 
@@ -111,6 +113,36 @@ impl Fixture {
         }
     }
 
+    /// Configurations of the manifold (projections of ±0.3 rad starts) moved by a random
+    /// tangent step of norm `step` (configuration-space distance): the points a progressive
+    /// path projection meets (the planner's step is 0.02).
+    fn path_step_starts(&self, step: f64, n: usize, seed: u64) -> Vec<Vec<f64>> {
+        let mut projector = Projector::new(&self.model, &self.set).unwrap();
+        let mut data = Data::new(&self.model);
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut out = Vec::new();
+        for s in self.starts(0.3, 4 * n, seed) {
+            let mut q = s;
+            if !projector
+                .project(&self.model, &mut data, &mut q)
+                .unwrap()
+                .success
+            {
+                continue;
+            }
+            let mut v: Vec<f64> = (0..self.model.nv())
+                .map(|_| rng.random_range(-1.0..1.0))
+                .collect();
+            let norm = v.iter().map(|x| x * x).sum::<f64>().sqrt();
+            v.iter_mut().for_each(|x| *x *= step / norm);
+            out.push(integrate(&self.model, &q, &v));
+            if out.len() == n {
+                break;
+            }
+        }
+        out
+    }
+
     /// The on-manifold configuration with every scalar joint moved by up to ±`spread` rad.
     fn starts(&self, spread: f64, n: usize, seed: u64) -> Vec<Vec<f64>> {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
@@ -171,6 +203,7 @@ fn bench_projection(c: &mut Criterion) {
     print_statistics(&mut f, true);
     print_statistics(&mut f, false);
     let starts = f.starts(0.05, 32, 11);
+    let path_starts = f.path_step_starts(0.02, 32, 12);
     let mut q = starts[0].clone();
     for (explicit, suffix) in [(true, ""), (false, "_implicit")] {
         let one_step = ProjectorSettings {
@@ -193,6 +226,14 @@ fn bench_projection(c: &mut Criterion) {
         };
         let mut projector = Projector::with_settings(&f.model, &f.set, full).unwrap();
         let mut k = 0;
+        c.bench_function(&format!("projection/talos_full_path_step{suffix}"), |b| {
+            b.iter(|| {
+                q.copy_from_slice(&path_starts[k % path_starts.len()]);
+                k += 1;
+                black_box(projector.project(&f.model, &mut f.data, &mut q).unwrap())
+            })
+        });
+        k = 0;
         c.bench_function(
             &format!("projection/talos_full_near_manifold{suffix}"),
             |b| {

@@ -443,10 +443,14 @@ fn free_flyer_difference_is_the_se3_logarithm() {
     use agimus_runtime::math::{log6, Se3};
     let mut rng = ChaCha8Rng::seed_from_u64(77);
     let space = JointSpace::FreeFlyer;
-    let pose = |q: &[f64]| Se3::from_quaternion_xyzw([q[3], q[4], q[5], q[6]], Vector3::new(q[0], q[1], q[2]));
+    let pose = |q: &[f64]| {
+        Se3::from_quaternion_xyzw([q[3], q[4], q[5], q[6]], Vector3::new(q[0], q[1], q[2]))
+    };
     for k in 0..300 {
         let mut q0 = [0.0; 7];
-        space.random(&mut rng, &[-1.0; 3], &[1.0; 3], &mut q0).unwrap();
+        space
+            .random(&mut rng, &[-1.0; 3], &[1.0; 3], &mut q0)
+            .unwrap();
         // Relative rotation angle: uniform, tiny, or near π.
         let angle = match k % 3 {
             0 => rng.random_range(0.0..3.1),

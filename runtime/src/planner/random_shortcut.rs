@@ -51,11 +51,13 @@ pub fn random_shortcut<C: PlanningContext>(
     let nq = ctx.nq();
     let (mut q1, mut q2) = (vec![0.0; nq], vec![0.0; nq]);
     let mut projected = Polyline::new(nq);
+    // Lengths and cumulative lengths of the pieces, recomputed for a piece when it changes.
+    let mut lengths: Vec<f64> = path.pieces.iter().map(|p| p.path.length(ctx)).collect();
+    let mut cumulatives: Vec<Option<Vec<f64>>> = vec![None; path.pieces.len()];
     for _ in 0..settings.shortcut_iterations {
         if start.elapsed() >= settings.shortcut_time_budget {
             break;
         }
-        let lengths: Vec<f64> = path.pieces.iter().map(|p| p.path.length(ctx)).collect();
         let total: f64 = lengths.iter().sum();
         if total <= 0.0 {
             break;
@@ -72,15 +74,15 @@ pub fn random_shortcut<C: PlanningContext>(
         if piece.path.len() < 3 {
             continue;
         }
-        let cumulative = piece.path.cumulative_lengths(ctx);
+        let cumulative = cumulatives[k].get_or_insert_with(|| piece.path.cumulative_lengths(&*ctx));
         let len = lengths[k];
         let (mut s1, mut s2) = (rng.random_range(0.0..len), rng.random_range(0.0..len));
         if s1 > s2 {
             std::mem::swap(&mut s1, &mut s2);
         }
         // Snap outwards to vertices (projected points, on the leaf): a <= s1 < s2 <= b.
-        let a = piece.path.point_at(ctx, &cumulative, s1, &mut q1);
-        let b = (piece.path.point_at(ctx, &cumulative, s2, &mut q2) + 1).min(piece.path.len() - 1);
+        let a = piece.path.point_at(ctx, cumulative, s1, &mut q1);
+        let b = (piece.path.point_at(ctx, cumulative, s2, &mut q2) + 1).min(piece.path.len() - 1);
         if b < a + 2 {
             continue; // one straight interval: nothing to gain
         }
@@ -117,6 +119,8 @@ pub fn random_shortcut<C: PlanningContext>(
             spliced.push(p);
         }
         path.pieces[k].path = spliced;
+        lengths[k] = path.pieces[k].path.length(ctx);
+        cumulatives[k] = None;
         report.accepted += 1;
     }
     report.length_after = path.length(ctx);
