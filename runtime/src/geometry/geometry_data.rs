@@ -6,6 +6,8 @@
 //! updates and queries allocate nothing.
 
 use parry3d_f64::bounding_volume::Aabb;
+use parry3d_f64::math::Vector;
+use parry3d_f64::shape::Shape;
 
 use super::{shape_pose_from_se3, GeometryModel, ShapePose};
 use crate::math::Se3;
@@ -82,7 +84,7 @@ impl GeometryData {
                 None => object.X_JS,
             };
             self.X_WS[g] = X_WS;
-            self.aabbs[g] = object.shape.shape.compute_aabb(&X_WS);
+            self.aabbs[g] = shape_aabb(&*object.shape.shape, &X_WS);
         }
         self.sort_sweep_order();
     }
@@ -100,6 +102,59 @@ impl GeometryData {
                 k -= 1;
             }
             order[k] = item;
+        }
+    }
+}
+
+/// The world AABB of `shape` at `pose`: parry's, except for cylinders, which parry bounds by
+/// six support-point queries and which have a closed form: with `a` the axis (y in the
+/// shape frame) in the world, the half-extent along world axis i is
+/// `h |a_i| + r sqrt(1 - a_i²)` (half height h, radius r). Same box, a fraction of the cost.
+fn shape_aabb(shape: &dyn Shape, pose: &ShapePose) -> Aabb {
+    if let Some(c) = shape.as_cylinder() {
+        let axis = pose.rotation * Vector::Y;
+        let extent = |a: f64| c.half_height * a.abs() + c.radius * (1.0 - a * a).max(0.0).sqrt();
+        let e = Vector::new(extent(axis.x), extent(axis.y), extent(axis.z));
+        return Aabb::new(pose.translation - e, pose.translation + e);
+    }
+    shape.compute_aabb(pose)
+}
+
+#[cfg(test)]
+mod tests {
+    use parry3d_f64::math::Rotation;
+    use parry3d_f64::shape::Cylinder;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    use super::*;
+
+    #[test]
+    fn cylinder_aabb_is_parrys() {
+        let mut rng = ChaCha8Rng::seed_from_u64(5);
+        for _ in 0..200 {
+            let c = Cylinder::new(rng.random_range(0.01..0.5), rng.random_range(0.01..0.3));
+            let axis = Vector::new(
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+                rng.random_range(-1.0..1.0),
+            )
+            .normalize();
+            let mut pose = ShapePose::from_rotation(Rotation::from_axis_angle(
+                axis,
+                rng.random_range(-3.0..3.0),
+            ));
+            pose.translation = Vector::new(rng.random_range(-1.0..1.0), 0.3, -0.2);
+            let ours = shape_aabb(&c, &pose);
+            let parrys = c.compute_aabb(&pose);
+            assert!(
+                (ours.mins - parrys.mins).abs().max_element() < 1e-9,
+                "{ours:?} {parrys:?}"
+            );
+            assert!(
+                (ours.maxs - parrys.maxs).abs().max_element() < 1e-9,
+                "{ours:?} {parrys:?}"
+            );
         }
     }
 }
