@@ -87,6 +87,7 @@ impl ContactPairs {
 
     /// Selects the pair at the configuration `data` is up to date at.
     pub fn select(&self, model: &Model, data: &Data) -> SelectedPair {
+        let single = self.object.len() == 1 && self.environment.len() == 1;
         let mut best: Option<(f64, SelectedPair)> = None;
         for (i, (_, of)) in self.object.iter().enumerate() {
             let x_wo = of.pose(model, data);
@@ -94,12 +95,6 @@ impl ContactPairs {
                 let x_eo = ef.pose(model, data).inverse_mul(&x_wo);
                 let p = x_eo.translation;
                 let (outside, outside_derivative) = ep.outside_offset_with_derivative([p.x, p.y]);
-                let w = log3(&x_eo.rotation);
-                let score = p.z * p.z
-                    + outside[0] * outside[0]
-                    + outside[1] * outside[1]
-                    + w.x * w.x
-                    + w.y * w.y;
                 let pair = SelectedPair {
                     object: i,
                     environment: j,
@@ -107,6 +102,16 @@ impl ContactPairs {
                     outside,
                     outside_derivative,
                 };
+                // One pair: nothing to compare, no score to compute.
+                if single {
+                    return pair;
+                }
+                let w = log3(&x_eo.rotation);
+                let score = p.z * p.z
+                    + outside[0] * outside[0]
+                    + outside[1] * outside[1]
+                    + w.x * w.x
+                    + w.y * w.y;
                 if best.as_ref().is_none_or(|(s, _)| score < *s) {
                     best = Some((score, pair));
                 }
