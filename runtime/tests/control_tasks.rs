@@ -111,6 +111,55 @@ fn posture_jacobian_matches_finite_differences_including_the_free_flyer() {
     check_jacobian(&mut Task::Posture(t), &model, &q, "gripper");
 }
 
+/// The posture task writes its rows joint by joint (a block for the free-flyer, a 1 per scalar
+/// joint, the reference derivative only where the reference moves): its Jacobian against
+/// finite differences and the dense `ddifference_dq1`, and its feed-forward against the time
+/// derivative of the error and the dense `ddifference_dq0`, with a static and a moving
+/// reference, on every joint including the free-flyer.
+#[test]
+fn posture_rows_match_dense_derivatives_with_static_and_moving_reference() {
+    use agimus_runtime::model::configuration::{
+        ddifference_dq0, ddifference_dq1, difference, integrate,
+    };
+    let (model, q, mut rng) = talos_setup(9);
+    let nv = model.nv();
+    let all: Vec<_> = (0..model.joints().len())
+        .map(agimus_runtime::model::JointId::new)
+        .collect();
+    let q_ref = fixture::perturbed(&model, &q, &mut rng, 0.5);
+    let moving: Vec<f64> = (0..nv).map(|k| 0.02 * (k as f64 - 17.0)).collect();
+    let mut d1 = nalgebra::DMatrix::zeros(nv, nv);
+    let mut d0 = nalgebra::DMatrix::zeros(nv, nv);
+    ddifference_dq1(&model, &q_ref, &q, &mut d1);
+    ddifference_dq0(&model, &q_ref, &q, &mut d0);
+    let mut data = Data::new(&model);
+    for v_ref in [vec![0.0; nv], moving] {
+        let mut t = PostureTask::new(&model, &all);
+        assert_eq!(t.dim(), nv);
+        t.set_reference(&q_ref, &v_ref);
+        let (e0, j, ff) = Task::Posture(t.clone()).evaluate_owned(&model, &mut data, &q);
+        assert!((&j - &d1).amax() < 1e-15);
+        let dense_ff = -(&d0 * nalgebra::DVector::from_column_slice(&v_ref));
+        assert!((&ff - &dense_ff).amax() < 1e-15);
+        check_jacobian(&mut Task::Posture(t.clone()), &model, &q, "posture");
+        // de/dt at fixed q while the reference moves: −(feed-forward).
+        let dt = 1e-6;
+        let step: Vec<f64> = v_ref.iter().map(|x| x * dt).collect();
+        let mut q_ref1 = vec![0.0; model.nq()];
+        integrate(&model, &q_ref, &step, &mut q_ref1);
+        let mut e1 = vec![0.0; nv];
+        difference(&model, &q_ref1, &q, &mut e1);
+        for k in 0..nv {
+            let de_dt = (e1[k] - e0[k]) / dt;
+            assert!(
+                (de_dt + ff[k]).abs() < 1e-5,
+                "row {k}: {de_dt} vs {}",
+                ff[k]
+            );
+        }
+    }
+}
+
 #[test]
 fn translation_along_axis_jacobian_matches_finite_differences() {
     let (model, q, _) = talos_setup(6);

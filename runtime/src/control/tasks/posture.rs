@@ -6,10 +6,20 @@
 //! the same rows of `∂ difference(q*, q) / ∂q` (identity rows for scalar joints). A reference
 //! moving at `v*` adds the feed-forward `−(∂ difference / ∂q*) v*` (= `v*` for scalar
 //! joints).
+//!
+//! Both derivatives are block diagonal (one block per joint), so the task writes its rows
+//! joint by joint, never forming an `nv × nv` matrix: a scalar joint's Jacobian row is a
+//! single 1 (and its feed-forward `v*`); a free-flyer or planar joint's block is
+//! [`JointSpace::ddifference_dq1`], and its `∂ difference / ∂q*` block
+//! ([`JointSpace::ddifference_dq0`]) is computed only when the reference velocity is non-zero
+//! on that joint (otherwise its feed-forward is zero). Every other entry of the rows is zero.
+//! The values are those of the dense derivatives of `model::configuration` (the same
+//! operations on the non-zero entries).
 
-use nalgebra::{DMatrix, DVector};
+use nalgebra::DVector;
 
-use crate::model::configuration::{ddifference_dq0, ddifference_dq1, difference};
+use crate::math::JointSpace;
+use crate::model::configuration::difference;
 use crate::model::{JointId, Model};
 
 use super::TaskOutput;
@@ -21,8 +31,17 @@ pub struct PostureTask {
     reference: DVector<f64>,
     reference_velocity: DVector<f64>,
     diff: DVector<f64>,
-    d0: DMatrix<f64>,
-    d1: DMatrix<f64>,
+    /// One entry per regulated joint, in increasing `idx_v`.
+    blocks: Vec<PostureBlock>,
+}
+
+/// A regulated joint: its space, its coordinates and its first row in the task.
+#[derive(Clone, Copy, Debug)]
+struct PostureBlock {
+    space: JointSpace,
+    idx_q: usize,
+    idx_v: usize,
+    row: usize,
 }
 
 impl PostureTask {
@@ -36,14 +55,29 @@ impl PostureTask {
         }
         rows.sort_unstable();
         rows.dedup();
+        let mut blocks: Vec<PostureBlock> = joints
+            .iter()
+            .map(|&id| model.joint(id))
+            .filter(|j| j.nv > 0)
+            .map(|j| PostureBlock {
+                space: j.kind.space(),
+                idx_q: j.idx_q,
+                idx_v: j.idx_v,
+                // Whole joints are regulated, so the joint's rows are consecutive.
+                row: rows
+                    .binary_search(&j.idx_v)
+                    .expect("joint rows are regulated"),
+            })
+            .collect();
+        blocks.sort_unstable_by_key(|b| b.idx_v);
+        blocks.dedup_by_key(|b| b.idx_v);
         let nv = model.nv();
         PostureTask {
             rows,
             reference: model.neutral().clone(),
             reference_velocity: DVector::zeros(nv),
             diff: DVector::zeros(nv),
-            d0: DMatrix::zeros(nv, nv),
-            d1: DMatrix::zeros(nv, nv),
+            blocks,
         }
     }
 
@@ -72,16 +106,38 @@ impl PostureTask {
     pub fn evaluate(&mut self, model: &Model, q: &[f64], out: &mut TaskOutput<'_>) {
         let q_ref = self.reference.as_slice();
         difference(model, q_ref, q, self.diff.as_mut_slice());
-        ddifference_dq1(model, q_ref, q, &mut self.d1);
-        ddifference_dq0(model, q_ref, q, &mut self.d0);
         for (k, &r) in self.rows.iter().enumerate() {
             out.error[k] = self.diff[r];
-            let mut ff = 0.0;
-            for c in 0..self.d0.ncols() {
-                out.jacobian[(k, c)] = self.d1[(r, c)];
-                ff -= self.d0[(r, c)] * self.reference_velocity[c];
+        }
+        out.jacobian.fill(0.0);
+        let v_ref = self.reference_velocity.as_slice();
+        for b in &self.blocks {
+            if b.space == JointSpace::Scalar {
+                out.jacobian[(b.row, b.idx_v)] = 1.0;
+                out.feedforward[b.row] = v_ref[b.idx_v];
+                continue;
             }
-            out.feedforward[k] = ff;
+            let (nq, nv) = (b.space.nq(), b.space.nv());
+            let (q0, q1) = (&q_ref[b.idx_q..b.idx_q + nq], &q[b.idx_q..b.idx_q + nq]);
+            let d1 = b.space.ddifference_dq1(q0, q1);
+            for a in 0..nv {
+                for c in 0..nv {
+                    out.jacobian[(b.row + a, b.idx_v + c)] = d1[(a, c)];
+                }
+            }
+            let v = &v_ref[b.idx_v..b.idx_v + nv];
+            if v.iter().all(|&x| x == 0.0) {
+                out.feedforward[b.row..b.row + nv].fill(0.0);
+            } else {
+                let d0 = b.space.ddifference_dq0(q0, q1);
+                for a in 0..nv {
+                    let mut ff = 0.0;
+                    for (c, &vc) in v.iter().enumerate() {
+                        ff -= d0[(a, c)] * vc;
+                    }
+                    out.feedforward[b.row + a] = ff;
+                }
+            }
         }
     }
 }
