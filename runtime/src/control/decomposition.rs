@@ -905,9 +905,8 @@ fn householder_qr(
                 }
             }
             if best != j {
-                for i in 0..rows {
-                    a.swap(i + j * rows, i + best * rows);
-                }
+                let (lo, hi) = a.split_at_mut(best * rows);
+                lo[j * rows..(j + 1) * rows].swap_with_slice(&mut hi[..rows]);
                 perm.swap(j, best);
                 cur.swap(j, best);
                 exact.swap(j, best);
