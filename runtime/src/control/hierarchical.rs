@@ -322,7 +322,9 @@ impl NullSpaceWorkspace {
                 }
             }
             // A = (J K)ᵀ (r × m): a gather while K is the selection, then
-            // A[:, row] = Σ_j J[row, j] Kᵀ[:, j], skipping the zeros of sparse Jacobians.
+            // A[:, row] = Σ_j J[row, j] Kᵀ[:, j] (j increasing), skipping the zeros of sparse
+            // Jacobians; J is read by columns (contiguous), each A column receiving its terms
+            // in the same order as a row-by-row loop would.
             let a = decomposition.transposed_input(m, r);
             if first {
                 for row in 0..m {
@@ -331,13 +333,12 @@ impl NullSpaceWorkspace {
                     }
                 }
             } else {
-                for row in 0..m {
-                    let col = &mut a[row * r..(row + 1) * r];
-                    col.fill(0.0);
-                    for j in 0..nv {
-                        let x = jac[row + j * m];
+                a.fill(0.0);
+                for (j, jcol) in jac.chunks_exact(m).enumerate().take(nv) {
+                    let ktj = &self.kt[j * r..(j + 1) * r];
+                    for (col, &x) in a.chunks_exact_mut(r).zip(jcol) {
                         if x != 0.0 {
-                            axpy(x, &self.kt[j * r..(j + 1) * r], col);
+                            axpy(x, ktj, col);
                         }
                     }
                 }
