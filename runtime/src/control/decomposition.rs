@@ -36,7 +36,7 @@
 //! number of rows.
 
 use super::SolverSettings;
-use crate::math::dense::{axpy, dot, gemm_nn, gemv_n};
+use crate::math::dense::{axpy, dot, dot4, gemm_nn, gemv_n};
 
 /// Workspace and result of the decomposition of one level (see the module documentation).
 #[derive(Clone, Debug)]
@@ -387,15 +387,42 @@ impl LevelDecomposition {
         }
     }
 
-    /// Writes the columns `p..r` of `Q` (`r × (r − p)`) into `out`.
+    /// Writes the columns `p..r` of `Q` (`r × (r − p)`) into `out`: each column `e_{p+c}` with
+    /// the reflectors applied, `H_0 (… H_{p−1} e_{p+c})`; four columns at a time share each
+    /// reflector (their reductions interleaved by [`dot4`]), with the same operations per
+    /// column as [`apply_reflector`].
     pub(crate) fn q_tail(&self, out: &mut [f64]) {
         let (r, m, p) = (self.r, self.m, self.p);
-        for c in 0..(r - p) {
-            let col = &mut out[c * r..(c + 1) * r];
+        let a = &self.a[..r * m];
+        let out = &mut out[..r * (r - p)];
+        for (c, col) in out.chunks_exact_mut(r).enumerate() {
             col.fill(0.0);
             col[p + c] = 1.0;
+        }
+        for group in out.chunks_mut(4 * r) {
+            if group.len() < 4 * r {
+                for col in group.chunks_exact_mut(r) {
+                    for j in (0..p).rev() {
+                        apply_reflector(a, r, j, self.tau[j], col);
+                    }
+                }
+                continue;
+            }
+            let (c0, rest) = group.split_at_mut(r);
+            let (c1, rest) = rest.split_at_mut(r);
+            let (c2, c3) = rest.split_at_mut(r);
             for j in (0..p).rev() {
-                apply_reflector(&self.a[..r * m], r, j, self.tau[j], col);
+                let tau = self.tau[j];
+                if tau == 0.0 {
+                    continue;
+                }
+                let v = &a[j * r + j + 1..(j + 1) * r];
+                let d = dot4(v, [&c0[j + 1..], &c1[j + 1..], &c2[j + 1..], &c3[j + 1..]]);
+                for (col, dk) in [&mut *c0, &mut *c1, &mut *c2, &mut *c3].into_iter().zip(d) {
+                    let wv = tau * (col[j] + dk);
+                    col[j] -= wv;
+                    axpy(-wv, v, &mut col[j + 1..]);
+                }
             }
         }
     }

@@ -32,6 +32,40 @@ pub(crate) fn dot(a: &[f64], b: &[f64]) -> f64 {
     sum
 }
 
+/// The four dot products `dot(a, b[k])` (all slices of equal length), each with exactly the
+/// summation order of [`dot`], so bit-identical to four calls; the four reductions are
+/// interleaved, so that their additions do not wait on one another.
+#[inline]
+pub(crate) fn dot4(a: &[f64], b: [&[f64]; 4]) -> [f64; 4] {
+    let n = a.len();
+    let b = [&b[0][..n], &b[1][..n], &b[2][..n], &b[3][..n]];
+    let mut acc = [[0.0; 4]; 4];
+    let chunks = a
+        .chunks_exact(4)
+        .zip(b[0].chunks_exact(4))
+        .zip(b[1].chunks_exact(4))
+        .zip(b[2].chunks_exact(4))
+        .zip(b[3].chunks_exact(4));
+    for ((((x, y0), y1), y2), y3) in chunks {
+        for (acc, y) in acc.iter_mut().zip([y0, y1, y2, y3]) {
+            acc[0] += x[0] * y[0];
+            acc[1] += x[1] * y[1];
+            acc[2] += x[2] * y[2];
+            acc[3] += x[3] * y[3];
+        }
+    }
+    let tail = n - n % 4;
+    let mut out = [0.0; 4];
+    for ((o, acc), y) in out.iter_mut().zip(&acc).zip(b) {
+        let mut sum = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+        for (x, y) in a[tail..].iter().zip(&y[tail..]) {
+            sum += x * y;
+        }
+        *o = sum;
+    }
+    out
+}
+
 /// `y += alpha * x`.
 #[inline]
 pub(crate) fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
@@ -114,6 +148,23 @@ mod tests {
         let ey = &a * &x;
         for (p, q) in y.iter().zip(ey.as_slice()) {
             assert!((p - q).abs() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn dot4_is_four_dots_bit_for_bit() {
+        for n in 0..11 {
+            let col = |k: usize| -> Vec<f64> {
+                (0..n)
+                    .map(|i| ((i * 13 + k * 7) as f64 * 0.37).sin())
+                    .collect()
+            };
+            let a = col(9);
+            let b: Vec<Vec<f64>> = (0..4).map(col).collect();
+            let d = dot4(&a, [&b[0], &b[1], &b[2], &b[3]]);
+            for k in 0..4 {
+                assert_eq!(d[k].to_bits(), dot(&a, &b[k]).to_bits());
+            }
         }
     }
 }
