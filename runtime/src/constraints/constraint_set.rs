@@ -272,20 +272,7 @@ impl ConstraintSet {
     ) {
         update_kinematics(model, data, q, self.requirements);
         self.errors_at(model, data, q, error);
-        let mut row = 0;
-        for (_, c) in self.constraints() {
-            let f = c.function();
-            let m = f.error_size();
-            f.jacobian(
-                model,
-                data,
-                q,
-                c.rhs(),
-                workspace,
-                jacobian.view_mut((row, 0), (m, self.nv)),
-            );
-            row += m;
-        }
+        self.jacobian(model, data, q, workspace, jacobian);
     }
 
     /// Writes the stacked Jacobian (`error_size × nv`) at `q`, with `data` already up to date
