@@ -86,7 +86,7 @@ pub struct Projector {
     /// Rows of every constraint.
     constraint_rows: Vec<(usize, usize)>,
     residuals: Vec<f64>,
-    /// The bounded coordinates of the attached (explicit) joints.
+    /// The bounded coordinates of the explicit joints (locked and attached).
     explicit_bound_ids: Vec<usize>,
     /// The configuration a projection started from.
     start: DVector<f64>,
@@ -330,7 +330,6 @@ impl Projector {
         data: &mut Data,
         q: &mut [f64],
     ) -> Result<ProjectionReport, SolverError> {
-        let nv = model.nv();
         if self.settings.saturate {
             self.bounds.saturate(model, q);
         } else {
@@ -386,7 +385,7 @@ impl Projector {
                 &mut self.jacobian,
                 self.explicit.is_explicit(),
             );
-            self.compute_step(model, data, q, nv, worst);
+            self.compute_step(model, data, q, worst);
             // Backtracking line search.
             let mut alpha = 1.0;
             let mut accepted = false;
@@ -440,14 +439,7 @@ impl Projector {
     /// coordinates' entries are zero). Bounded coordinates on a bound that the step would
     /// push further out are then held by rows of a top priority level, and the step solved
     /// again.
-    fn compute_step(
-        &mut self,
-        model: &Model,
-        data: &Data,
-        q: &[f64],
-        nv: usize,
-        worst: Option<usize>,
-    ) {
+    fn compute_step(&mut self, model: &Model, data: &Data, q: &[f64], worst: Option<usize>) {
         let nb = self.bound_ids.len();
         let nf = self.step_free.len();
         let mi = self.explicit.rows().len();
@@ -514,7 +506,6 @@ impl Projector {
         if n > self.settings.max_step_norm {
             self.step_free *= self.settings.max_step_norm / n;
         }
-        debug_assert_eq!(self.step.len(), nv);
         self.step.fill(0.0);
         for (&k, &s) in self.explicit.free().iter().zip(self.step_free.iter()) {
             self.step[k] = s;
