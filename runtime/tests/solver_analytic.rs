@@ -228,7 +228,7 @@ fn lower_priority_level_is_solved_in_the_null_space_of_the_higher() {
     );
     assert!(matches!(
         report.failure,
-        Some(FailureReason::NoDescent) | Some(FailureReason::MaxIterations)
+        Some(FailureReason::NoDescent | FailureReason::MaxIterations | FailureReason::Stalled)
     ));
     // The higher level holds whatever the lower asks.
     assert!(

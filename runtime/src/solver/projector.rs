@@ -8,7 +8,10 @@
 //! to the first one above its threshold (a lexicographic merit: a lower level cannot be
 //! traded against a higher one that is not solved yet) (Armijo:
 //! `φ(α) ≤ (1 - 2cα) φ(0)`; when no step satisfies it, the smallest step is taken if it
-//! decreases φ at all, else the projection fails with [`FailureReason::NoDescent`]).
+//! decreases φ at all, else the projection fails with [`FailureReason::NoDescent`]; after
+//! `max_stalled_steps` such steps in a row it fails with [`FailureReason::Stalled`]: the
+//! iterates crawl into a local minimum of φ off the manifold, and planners are better served
+//! by an early failure than by spending the remaining iterations there).
 //!
 //! Joint limits: after each step q is clamped to the model's bounds (scalar joints,
 //! free-flyer and planar translations). A bounded coordinate on its bound that the step would
@@ -336,6 +339,7 @@ impl Projector {
             self.bounds.clear();
         }
         let mut iterations = 0;
+        let mut stalled = 0;
         let mut best: Option<(usize, f64)> = None;
         let levels = self.level_rows.len();
         self.set.evaluate(model, data, q, self.error.as_mut_slice());
@@ -375,6 +379,10 @@ impl Projector {
                 let r = FailureReason::MaxIterations;
                 return Ok(self.fail(model, data, q, iterations, r, best));
             }
+            if stalled >= self.settings.max_stalled_steps {
+                let r = FailureReason::Stalled;
+                return Ok(self.fail(model, data, q, iterations, r, best));
+            }
             iterations += 1;
             // `data` is up to date at q (its error was the last evaluation).
             self.set.jacobian_except(
@@ -396,6 +404,7 @@ impl Projector {
                 let last = halving == self.settings.max_halvings;
                 if armijo || (last && phi_trial < phi) {
                     accepted = true;
+                    stalled = if armijo { 0 } else { stalled + 1 };
                     break;
                 }
                 alpha *= 0.5;
@@ -404,6 +413,7 @@ impl Projector {
                 let r = FailureReason::NoDescent;
                 return Ok(self.fail(model, data, q, iterations, r, best));
             }
+
             q.copy_from_slice(self.trial.as_slice());
             std::mem::swap(&mut self.error, &mut self.trial_error);
         }

@@ -9,6 +9,9 @@ pub enum FailureReason {
     /// No step along the Newton direction decreased the error (a local minimum of the
     /// squared error off the manifold, or a singular configuration).
     NoDescent,
+    /// `max_stalled_steps` consecutive steps decreased the error by less than the Armijo
+    /// condition asks (a local minimum of the squared error approached, not the manifold).
+    Stalled,
     /// The error or the configuration became NaN or infinite.
     NonFinite,
 }

@@ -19,6 +19,12 @@ pub struct ProjectorSettings {
     /// Largest norm of a Newton step in the tangent space (m and rad mixed); longer steps
     /// are scaled down before the line search. `f64::INFINITY` disables it.
     pub max_step_norm: f64,
+    /// Number of consecutive steps without sufficient decrease (no step length met the
+    /// Armijo condition; the smallest one was taken because it decreased the error a
+    /// little) after which the projection stops with [`super::FailureReason::Stalled`]:
+    /// the iterate is crawling into a local minimum of the error off the manifold, where
+    /// the remaining iterations would be spent for nothing. `usize::MAX` disables it.
+    pub max_stalled_steps: usize,
     /// Whether to clamp configurations to the model's joint bounds after every step.
     pub saturate: bool,
     /// Whether to solve the constraints that have an explicit form (locked joints, grasps of
@@ -34,6 +40,7 @@ impl Default for ProjectorSettings {
             armijo: 1e-4,
             max_halvings: 10,
             max_step_norm: 1.0,
+            max_stalled_steps: 3,
             saturate: true,
             explicit: true,
         }
