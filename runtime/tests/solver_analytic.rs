@@ -12,7 +12,7 @@ use agimus_runtime::model::{
     BodyDescription, Data, Model, PackageResolver, RootJoint, SystemDescription, UrdfSource,
 };
 use agimus_runtime::solver::{
-    FailureReason, PathEnd, PathProjector, PathProjectorSettings, Projector,
+    FailureReason, PathEnd, PathProjector, PathProjectorSettings, Projector, ProjectorSettings,
 };
 use nalgebra::DMatrixViewMut;
 use rand::{Rng, SeedableRng};
@@ -366,4 +366,63 @@ fn path_projector_detects_the_jump_across_a_singularity() {
         other => panic!("not detected: {other:?}"),
     }
     assert!(path.waypoints.iter().all(|w| w[0] > 0.0));
+}
+
+#[test]
+fn a_projection_crawling_into_a_local_minimum_stops_as_stalled() {
+    // One level asks for the sphere r = 1 and the point (2, 0, 0) at once (four rows, three
+    // unknowns): no point satisfies them, and the Gauss-Newton iterates approach the
+    // least-squares point (on the x axis, between the sphere and x = 2) linearly, the
+    // error's decrease soon less than the Armijo condition asks of it. Without the stall
+    // rule every start spends the 40 iterations for the same error.
+    let model = point_robot(10.0);
+    let mut set = ConstraintSet::new(&model);
+    let l = set.add_level(1e-10);
+    set.push(l, Analytic::constraint("sphere", Shape::Sphere(1.0)))
+        .unwrap();
+    for (name, normal, offset) in [
+        ("x = 2", [1.0, 0.0, 0.0], 2.0),
+        ("y = 0", [0.0, 1.0, 0.0], 0.0),
+        ("z = 0", [0.0, 0.0, 1.0], 0.0),
+    ] {
+        set.push(l, Analytic::constraint(name, Shape::Plane(normal, offset)))
+            .unwrap();
+    }
+    let mut data = Data::new(&model);
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let starts: Vec<Vec<f64>> = (0..20).map(|_| random_point(&mut rng, 2.0)).collect();
+    let run = |settings: ProjectorSettings, data: &mut Data| {
+        let mut projector = Projector::with_settings(&model, &set, settings).unwrap();
+        starts
+            .iter()
+            .map(|s| {
+                let mut q = s.clone();
+                let r = projector.project(&model, data, &mut q).unwrap();
+                assert!(!r.success);
+                (r.iterations, r.failure, r.error_norm)
+            })
+            .collect::<Vec<_>>()
+    };
+    let stopped = run(ProjectorSettings::default(), &mut data);
+    let crawled = run(
+        ProjectorSettings {
+            max_stalled_steps: usize::MAX,
+            ..ProjectorSettings::default()
+        },
+        &mut data,
+    );
+    let stalled = stopped
+        .iter()
+        .filter(|r| r.1 == Some(FailureReason::Stalled))
+        .count();
+    assert!(stalled > 0, "{stopped:?}");
+    for (s, c) in stopped.iter().zip(&crawled) {
+        assert!(s.0 <= c.0, "{s:?} {c:?}");
+        assert_ne!(c.1, Some(FailureReason::Stalled));
+        if s.1 == Some(FailureReason::Stalled) {
+            // Stopping early gave up next to nothing: the error was at its plateau.
+            assert!(s.0 < c.0, "{s:?} {c:?}");
+            assert!(s.2 - c.2 < 1e-3 * c.2, "{s:?} {c:?}");
+        }
+    }
 }
