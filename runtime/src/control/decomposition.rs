@@ -7,7 +7,10 @@
 //!    `M = Π Rᵀ Qᵀ`. When `M` is wide or square (`m ≤ r`), the core `C = Rᵀ` is `p × p` lower
 //!    triangular and `M = Π C Q₁ᵀ` (`Q₁`: first `p` columns of `Q`). When it is tall
 //!    (`m > r`), a second, plain Householder QR `Rᵀ = Q_b C` gives an upper-triangular core
-//!    `C` (`p × p`) and `M = Π Q_b C Qᵀ`.
+//!    `C` (`p × p`) and `M = Π Q_b C Qᵀ`. A tall `M` first tries a single plain QR of `M`
+//!    itself, `M = Q_b C` (the same form with `Π = I`, `Q = I`); it is kept only when the
+//!    fast path of step 2 applies (then the rank is `r` and there is no null space), and the
+//!    pivoted route above runs otherwise.
 //! 2. Fast path, exact when it applies: `σ_min(C) ≥ 1 / ‖C⁻¹‖_F` (a guaranteed lower bound,
 //!    within a factor `√p` of the truth) and `σ_max(C) ≤ ‖C‖_F`. When the lower bound shows
 //!    every singular value above the damping threshold and above the rank cut, the level has
@@ -36,7 +39,7 @@
 //! number of rows.
 
 use super::SolverSettings;
-use crate::math::dense::{axpy, dot, dot4, gemm_nn, gemv_n};
+use crate::math::dense::{axpy, dot, dot4, gemm_nn, gemv_n, transpose};
 
 /// Workspace and result of the decomposition of one level (see the module documentation).
 #[derive(Clone, Debug)]
@@ -148,7 +151,21 @@ impl LevelDecomposition {
 
     /// As [`Self::factor`], with the fast path allowed or not (tests compare both).
     pub(crate) fn factor_with(&mut self, settings: &SolverSettings, allow_fast: bool) {
+        self.factor_route(settings, allow_fast, allow_fast);
+    }
+
+    /// As [`Self::factor`], with the tall direct route of [`Self::try_tall_direct`] not
+    /// tried: the pivoted route of the module documentation (tests compare both).
+    #[cfg(test)]
+    pub(crate) fn factor_pivoted(&mut self, settings: &SolverSettings) {
+        self.factor_route(settings, true, false);
+    }
+
+    fn factor_route(&mut self, settings: &SolverSettings, allow_fast: bool, allow_direct: bool) {
         let (r, m, p) = (self.r, self.m, self.p);
+        if allow_direct && m > r && self.try_tall_direct(settings) {
+            return;
+        }
         for (j, pj) in self.perm[..m].iter_mut().enumerate() {
             *pj = j;
         }
@@ -199,6 +216,42 @@ impl LevelDecomposition {
             self.jacobi(settings.max_jacobi_sweeps);
             self.sort_and_rank(settings);
         }
+    }
+
+    /// Tall fast path (`m > r`): a plain Householder QR of `M` itself, `M = Q_b C`, with `Π`
+    /// the identity and `Q = I` (no reflector: every `τ` is 0), which is the form of the
+    /// tall case of the module documentation. One QR of `m × r` instead of two; the bound
+    /// `1 / ‖C⁻¹‖_F = 1 / ‖M⁺‖_F` does not depend on the factorisation, so the fast-path
+    /// decision is the one the pivoted route would make (to rounding). Returns `false`, with
+    /// the input `Mᵀ` untouched, when the fast path does not apply.
+    fn try_tall_direct(&mut self, settings: &SolverSettings) -> bool {
+        let (r, m, p) = (self.r, self.m, self.p);
+        debug_assert!(m > r && p == r);
+        let b = &mut self.bq[..m * p];
+        transpose(b, &self.a[..r * m], r, m);
+        householder_qr(b, m, p, &mut self.tau_b[..p], None);
+        let c = &mut self.c[..p * p];
+        c.fill(0.0);
+        for k in 0..p {
+            c[k * p..k * p + k + 1].copy_from_slice(&b[k * m..k * m + k + 1]);
+        }
+        self.tall = true;
+        if !self.try_fast_path(settings) {
+            return false;
+        }
+        self.fast = true;
+        self.rank = p;
+        self.sweeps = 0;
+        self.tau[..p].fill(0.0);
+        for (j, pj) in self.perm[..m].iter_mut().enumerate() {
+            *pj = j;
+        }
+        let w = &mut self.w[..p * p];
+        w.fill(0.0);
+        for k in 0..p {
+            w[k + k * p] = 1.0;
+        }
+        true
     }
 
     /// Inverts the triangular core and checks the fast-path condition.
@@ -1071,6 +1124,92 @@ mod tests {
                 assert!((&mat * &zf).norm() < 1e-11);
             }
         }
+    }
+
+    /// `m × r` rows of a random `n × r` matrix with orthonormal columns (the structure of a
+    /// posture level: `J K` with `J` a selection), optionally with `r − rank` columns
+    /// combinations of the others.
+    fn selected_orthonormal(rng: &mut ChaCha8Rng, m: usize, n: usize, r: usize) -> DMatrix<f64> {
+        let k = random(rng, n, r).qr().q();
+        k.rows(n - m, m).into_owned()
+    }
+
+    #[test]
+    fn tall_direct_route_equals_pivoted_route() {
+        let mut rng = ChaCha8Rng::seed_from_u64(19);
+        let s = SolverSettings::default();
+        let mut mats = Vec::new();
+        for &(m, r) in &[(9, 4), (5, 1), (32, 16), (7, 6), (32, 20)] {
+            mats.push(random(&mut rng, m, r));
+        }
+        for &(m, n, r) in &[(32, 38, 16), (32, 38, 10), (12, 14, 9), (32, 38, 30)] {
+            mats.push(selected_orthonormal(&mut rng, m, n, r));
+        }
+        // Rank deficient (the direct route must decline) and nearly so.
+        let low = random(&mut rng, 32, 5) * random(&mut rng, 5, 16);
+        mats.push(low.clone());
+        let mut near = low;
+        near += random(&mut rng, 32, 16) * 1e-6;
+        mats.push(near);
+        let mut graded = random(&mut rng, 20, 8);
+        for (k, mut col) in graded.column_iter_mut().enumerate() {
+            col *= 10f64.powi(-(k as i32));
+        }
+        mats.push(graded);
+        let mut fast_count = 0;
+        for mat in &mats {
+            let (m, r) = mat.shape();
+            let mut direct = decompose(mat, &s);
+            fast_count += usize::from(direct.is_fast());
+            let mut pivoted = LevelDecomposition::new(m, r);
+            pivoted
+                .transposed_input(m, r)
+                .copy_from_slice(mat.transpose().as_slice());
+            pivoted.factor_pivoted(&s);
+            assert_eq!(direct.is_fast(), pivoted.is_fast(), "{m}x{r}");
+            assert_eq!(direct.rank(), pivoted.rank(), "{m}x{r}");
+            let y = nalgebra::DVector::from_fn(m, |_, _| rng.random_range(-1.0..1.0));
+            let mut ud = vec![0.0; r];
+            let mut up = vec![0.0; r];
+            direct.solve(y.as_slice(), &mut ud);
+            pivoted.solve(y.as_slice(), &mut up);
+            let scale = up.iter().fold(1.0f64, |a, x| a.max(x.abs()));
+            for k in 0..r {
+                assert!((ud[k] - up[k]).abs() < 1e-11 * scale, "{m}x{r}");
+            }
+            // The update of clamped directions (column case) from both factorisations.
+            if direct.is_fast() && r > 2 {
+                let yc = random(&mut rng, r, 2).qr().q();
+                let mut scratch = ConstraintScratch::new(m, r);
+                let (mut cd, mut cp) = (vec![0.0; r], vec![0.0; r]);
+                let kd = direct.constrained_solve(
+                    y.as_slice(),
+                    yc.as_slice(),
+                    2,
+                    &s,
+                    &mut scratch,
+                    &mut cd,
+                );
+                let kp = pivoted.constrained_solve(
+                    y.as_slice(),
+                    yc.as_slice(),
+                    2,
+                    &s,
+                    &mut scratch,
+                    &mut cp,
+                );
+                assert_eq!(kd, kp, "{m}x{r}");
+                for k in 0..r {
+                    assert!((cd[k] - cp[k]).abs() < 1e-11 * scale, "{m}x{r}");
+                }
+                let mut tq = DMatrix::<f64>::identity(r, r);
+                let mut sc = vec![0.0; r];
+                direct.apply_q_right(tq.as_mut_slice(), r, &mut sc);
+                assert_eq!(tq, DMatrix::<f64>::identity(r, r));
+            }
+        }
+        // Both routes exercised: the direct one, and its fallback.
+        assert!(fast_count >= 9 && fast_count < mats.len(), "{fast_count}");
     }
 
     #[test]
