@@ -71,6 +71,9 @@ struct NullSpaceWorkspace {
     yc: Vec<f64>,
     constraint: ConstraintScratch,
     updated_passes: usize,
+    /// Per level and column `j` (at `i nv + j`): the rows `lo..hi` of `J_i[:, j]` outside
+    /// which it is zero, found once per solve (the Jacobians do not change between passes).
+    nonzero_rows: Vec<[usize; 2]>,
 }
 
 impl HierarchicalSolver {
@@ -105,6 +108,7 @@ impl HierarchicalSolver {
                 yc: vec![0.0; nv * nv],
                 constraint: ConstraintScratch::new(max_m, nv),
                 updated_passes: 0,
+                nonzero_rows: vec![[0, 0]; n_levels * nv],
             },
             clamping: BoundClamping::new(nv),
         }
@@ -160,6 +164,7 @@ impl HierarchicalSolver {
         let workspace = &mut self.workspace;
         workspace.reference_valid = false;
         workspace.updated_passes = 0;
+        workspace.find_nonzero_rows(problem);
         Ok(self.clamping.run(
             &problem.bounds,
             &settings,
@@ -170,6 +175,31 @@ impl HierarchicalSolver {
 }
 
 impl NullSpaceWorkspace {
+    /// Fills `nonzero_rows` from the Jacobians of `problem`.
+    fn find_nonzero_rows(&mut self, problem: &StackProblem) {
+        let nv = self.nv;
+        for (i, level) in problem.levels.iter().enumerate() {
+            let m = level.dim();
+            let ranges = &mut self.nonzero_rows[i * nv..(i + 1) * nv];
+            if m == 0 {
+                ranges.fill([0, 0]);
+                continue;
+            }
+            for (range, col) in ranges
+                .iter_mut()
+                .zip(level.jacobian.as_slice().chunks_exact(m))
+            {
+                *range = match col.iter().position(|&x| x != 0.0) {
+                    None => [0, 0],
+                    Some(lo) => [
+                        lo,
+                        m - col.iter().rev().position(|&x| x != 0.0).unwrap_or(0),
+                    ],
+                };
+            }
+        }
+    }
+
     /// One pass of eq. (5) with the coordinates outside `free` fixed to `base`: an update of
     /// the last full pass of this solve when it applies exactly, a full pass otherwise.
     fn pass(
@@ -243,15 +273,16 @@ impl NullSpaceWorkspace {
             let Some(ci) = orthonormal_columns(g, r, c, &mut self.constraint, &mut self.yc) else {
                 return false;
             };
-            // rhs = ė* − J q̇ (column-major J, skipping the zero velocities).
+            // rhs = ė* − J q̇ (column-major J, skipping the zero velocities and the zero rows
+            // at either end of each column).
             let rhs = &mut self.y[..m];
             rhs.copy_from_slice(level.desired.as_slice());
-            let jac = level.jacobian.as_slice();
-            for (j, &qj) in qdot.iter().enumerate() {
-                if qj != 0.0 {
-                    axpy(-qj, &jac[j * m..(j + 1) * m], rhs);
-                }
-            }
+            subtract_jacobian_times(
+                rhs,
+                level.jacobian.as_slice(),
+                &self.nonzero_rows[i * nv..(i + 1) * nv],
+                qdot,
+            );
             let Some(rank) = self.decompositions[i].constrained_solve(
                 rhs,
                 &self.yc[..r * ci],
@@ -313,14 +344,12 @@ impl NullSpaceWorkspace {
             let decomposition = &mut self.decompositions[i];
             // J is column-major (m × nv): J[row, j] = jac[row + j m].
             let jac = level.jacobian.as_slice();
-            // y = ė* − J q̇_i, by columns, skipping the zero velocities.
+            // y = ė* − J q̇_i, by columns, skipping the zero velocities and the zero rows at
+            // either end of each column.
+            let nonzero_rows = &self.nonzero_rows[i * nv..(i + 1) * nv];
             let y = &mut self.y[..m];
             y.copy_from_slice(level.desired.as_slice());
-            for (j, &qj) in qdot.iter().enumerate() {
-                if qj != 0.0 {
-                    axpy(-qj, &jac[j * m..(j + 1) * m], y);
-                }
-            }
+            subtract_jacobian_times(y, jac, nonzero_rows, qdot);
             // A = (J K)ᵀ (r × m): a gather while K is the selection, then
             // A[:, row] = Σ_j J[row, j] Kᵀ[:, j] (j increasing), skipping the zeros of sparse
             // Jacobians; J is read by columns (contiguous), each A column receiving its terms
@@ -334,9 +363,9 @@ impl NullSpaceWorkspace {
                 }
             } else {
                 a.fill(0.0);
-                for (j, jcol) in jac.chunks_exact(m).enumerate().take(nv) {
+                for (j, (jcol, &[lo, hi])) in jac.chunks_exact(m).zip(nonzero_rows).enumerate() {
                     let ktj = &self.kt[j * r..(j + 1) * r];
-                    for (col, &x) in a.chunks_exact_mut(r).zip(jcol) {
+                    for (col, &x) in a[lo * r..hi * r].chunks_exact_mut(r).zip(&jcol[lo..hi]) {
                         if x != 0.0 {
                             axpy(x, ktj, col);
                         }
@@ -390,5 +419,17 @@ impl NullSpaceWorkspace {
             self.reference_free[j] = true;
         }
         self.reference_valid = true;
+    }
+}
+
+/// `y −= J q̇` for a column-major `J` (`y.len()` rows) whose column `j` is zero outside the rows
+/// `nonzero_rows[j]`, skipping the zero velocities: per entry the same operations, in the same
+/// order, as subtracting every column (the skipped terms are exact zeros).
+fn subtract_jacobian_times(y: &mut [f64], jac: &[f64], nonzero_rows: &[[usize; 2]], qdot: &[f64]) {
+    let m = y.len();
+    for ((jcol, &[lo, hi]), &qj) in jac.chunks_exact(m).zip(nonzero_rows).zip(qdot) {
+        if qj != 0.0 {
+            axpy(-qj, &jcol[lo..hi], &mut y[lo..hi]);
+        }
     }
 }
