@@ -10,7 +10,11 @@
 //!    `C` (`p × p`) and `M = Π Q_b C Qᵀ`. A tall `M` first tries a single plain QR of `M`
 //!    itself, `M = Q_b C` (the same form with `Π = I`, `Q = I`); it is kept only when the
 //!    fast path of step 2 applies (then the rank is `r` and there is no null space), and the
-//!    pivoted route above runs otherwise.
+//!    pivoted route above runs otherwise. Likewise a wide `M` whose rows end in zero columns
+//!    (stacked foot Jacobians: free-flyer and one leg) first tries the profile route: rows
+//!    ordered by where their nonzeros end (that order is `Π`) and a plain QR that works only
+//!    down to each column's profile, so that every reflector is exactly zero below it and is
+//!    applied on those rows only (`vend`); it too is kept only on the fast path.
 //! 2. Fast path, exact when it applies: `σ_min(C) ≥ 1 / ‖C⁻¹‖_F` (a guaranteed lower bound,
 //!    within a factor `√p` of the truth) and `σ_max(C) ≤ ‖C‖_F`. When the lower bound shows
 //!    every singular value above the damping threshold and above the rank cut, the level has
@@ -56,6 +60,11 @@ pub(crate) struct LevelDecomposition {
     /// vectors (with an implicit leading 1) below it.
     a: Vec<f64>,
     tau: Vec<f64>,
+    /// Per reflector `j`: the end (exclusive) of its rows in `a`; its vector is exactly zero
+    /// below (`r` on the pivoted route, the column profile on the profile route).
+    vend: Vec<usize>,
+    /// `r × m`: a copy of the input `Mᵀ` while the profile route is tried.
+    a_copy: Vec<f64>,
     perm: Vec<usize>,
     norms: Vec<f64>,
     /// `m × p`, tall case only: `Rᵀ`, then its Householder QR.
@@ -92,6 +101,8 @@ impl LevelDecomposition {
             fast: false,
             a: vec![0.0; max_r * max_m],
             tau: vec![0.0; max_p],
+            vend: vec![0; max_p],
+            a_copy: vec![0.0; max_r * max_m],
             perm: vec![0; max_m],
             norms: vec![0.0; 2 * max_m.max(max_p)],
             bq: vec![0.0; max_m * max_p],
@@ -166,6 +177,10 @@ impl LevelDecomposition {
         if allow_direct && m > r && self.try_tall_direct(settings) {
             return;
         }
+        if allow_direct && m <= r && self.try_profile(settings) {
+            return;
+        }
+        self.vend[..p].fill(r);
         for (j, pj) in self.perm[..m].iter_mut().enumerate() {
             *pj = j;
         }
@@ -243,6 +258,7 @@ impl LevelDecomposition {
         self.rank = p;
         self.sweeps = 0;
         self.tau[..p].fill(0.0);
+        self.vend[..p].fill(r);
         for (j, pj) in self.perm[..m].iter_mut().enumerate() {
             *pj = j;
         }
@@ -252,6 +268,93 @@ impl LevelDecomposition {
             w[k + k * p] = 1.0;
         }
         true
+    }
+
+    /// Wide fast path on sparse input (`m ≤ r`): when the columns of `Mᵀ` (the rows of `M`)
+    /// end, below, in rows of zeros, order them by the row where their nonzeros end (that is
+    /// `Π`, instead of norm pivoting) and run a plain Householder QR that works only on the
+    /// rows down to each column's running profile: the reflectors' vectors are exactly zero
+    /// below it (`vend`), so every later application of `Q` skips those rows. The core and
+    /// the form are those of the module documentation (`M = Π C Q₁ᵀ`); the route is kept only
+    /// when the fast path applies (its bound does not depend on the factorisation). Returns
+    /// `false`, with the input restored, otherwise, or when the profile would save less than
+    /// a quarter of the rows.
+    fn try_profile(&mut self, settings: &SolverSettings) -> bool {
+        let (r, m, p) = (self.r, self.m, self.p);
+        if m == 0 {
+            return false;
+        }
+        // The profile end of each column, in `norms[..m]` (small integers, exact as f64).
+        let mut total = 0;
+        for (k, pk) in self.perm[..m].iter_mut().enumerate() {
+            *pk = k;
+        }
+        {
+            let norms = &mut self.norms[..m];
+            for (k, col) in self.a[..r * m].chunks_exact(r).enumerate() {
+                let end = r - col.iter().rev().take_while(|&&x| x == 0.0).count();
+                norms[k] = end as f64;
+                total += end;
+            }
+        }
+        if 4 * total > 3 * r * m {
+            return false;
+        }
+        {
+            let norms = &self.norms[..m];
+            self.perm[..m].sort_unstable_by_key(|&k| (norms[k] as usize, k));
+        }
+        let (a, backup) = (&mut self.a[..r * m], &mut self.a_copy[..r * m]);
+        backup.copy_from_slice(a);
+        for (k, col) in a.chunks_exact_mut(r).enumerate() {
+            let src = self.perm[k];
+            col.copy_from_slice(&backup[src * r..(src + 1) * r]);
+        }
+        // Running profile: after the reflectors 0..j, column j is zero below the largest end
+        // of the columns 0..=j, which the sorting makes its own (at least j + 1).
+        let mut running = 0;
+        for j in 0..p {
+            let end = self.norms[self.perm[j]] as usize;
+            running = running.max(end).max(j + 1);
+            self.vend[j] = running;
+        }
+        householder_qr_profile(a, r, m, &mut self.tau[..p], &self.vend[..p]);
+        let c = &mut self.c[..p * p];
+        c.fill(0.0);
+        for i in 0..p {
+            for k in 0..=i {
+                c[i + k * p] = a[k + i * r];
+            }
+        }
+        self.tall = false;
+        if !self.try_fast_path(settings) {
+            self.a[..r * m].copy_from_slice(&self.a_copy[..r * m]);
+            return false;
+        }
+        self.fast = true;
+        self.rank = p;
+        self.sweeps = 0;
+        let w = &mut self.w[..p * p];
+        w.fill(0.0);
+        for k in 0..p {
+            w[k + k * p] = 1.0;
+        }
+        true
+    }
+
+    /// Applies reflector `j` of the QR in `a` to `x` (`r`), on its rows `j..vend[j]`.
+    #[inline]
+    fn reflect(&self, j: usize, x: &mut [f64]) {
+        let tau = self.tau[j];
+        if tau == 0.0 {
+            return;
+        }
+        let r = self.r;
+        let end = self.vend[j];
+        let v = &self.a[j * r + j + 1..j * r + end];
+        let wv = tau * (x[j] + dot(v, &x[j + 1..end]));
+        x[j] -= wv;
+        axpy(-wv, v, &mut x[j + 1..end]);
     }
 
     /// Inverts the triangular core and checks the fast-path condition.
@@ -414,7 +517,7 @@ impl LevelDecomposition {
         }
         // u = Q [z; 0] = H_0 (H_1 (… H_{p−1} [z; 0])).
         for j in (0..p).rev() {
-            apply_reflector(&self.a[..r * m], r, j, self.tau[j], u);
+            self.reflect(j, u);
         }
     }
 
@@ -427,8 +530,8 @@ impl LevelDecomposition {
             if tau == 0.0 {
                 continue;
             }
-            let v = &self.a[j * r + j + 1..(j + 1) * r];
-            // tv = T v with v = [0…0, 1, v_tail].
+            let v = &self.a[j * r + j + 1..j * r + self.vend[j]];
+            // tv = T v with v = [0…0, 1, v_tail] (zero below `vend[j]`).
             tv.copy_from_slice(&t[j * n..(j + 1) * n]);
             for (a, &va) in v.iter().enumerate() {
                 axpy(va, &t[(j + 1 + a) * n..(j + 2 + a) * n], tv);
@@ -456,7 +559,7 @@ impl LevelDecomposition {
             if group.len() < 4 * r {
                 for col in group.chunks_exact_mut(r) {
                     for j in (0..p).rev() {
-                        apply_reflector(a, r, j, self.tau[j], col);
+                        self.reflect(j, col);
                     }
                 }
                 continue;
@@ -469,12 +572,21 @@ impl LevelDecomposition {
                 if tau == 0.0 {
                     continue;
                 }
-                let v = &a[j * r + j + 1..(j + 1) * r];
-                let d = dot4(v, [&c0[j + 1..], &c1[j + 1..], &c2[j + 1..], &c3[j + 1..]]);
+                let end = self.vend[j];
+                let v = &a[j * r + j + 1..j * r + end];
+                let d = dot4(
+                    v,
+                    [
+                        &c0[j + 1..end],
+                        &c1[j + 1..end],
+                        &c2[j + 1..end],
+                        &c3[j + 1..end],
+                    ],
+                );
                 for (col, dk) in [&mut *c0, &mut *c1, &mut *c2, &mut *c3].into_iter().zip(d) {
                     let wv = tau * (col[j] + dk);
                     col[j] -= wv;
-                    axpy(-wv, v, &mut col[j + 1..]);
+                    axpy(-wv, v, &mut col[j + 1..end]);
                 }
             }
         }
@@ -499,13 +611,13 @@ impl LevelDecomposition {
     /// Writes the range basis `V_range = Q [W[:, ..rank]; 0]` (`r × rank`), so that the
     /// undamped `M⁺ M = V_range V_rangeᵀ`.
     pub(crate) fn range_basis(&self, out: &mut [f64]) {
-        let (r, m, p, rank) = (self.r, self.m, self.p, self.rank);
+        let (r, p, rank) = (self.r, self.p, self.rank);
         for k in 0..rank {
             let col = &mut out[k * r..(k + 1) * r];
             col.fill(0.0);
             col[..p].copy_from_slice(&self.w[k * p..(k + 1) * p]);
             for j in (0..p).rev() {
-                apply_reflector(&self.a[..r * m], r, j, self.tau[j], col);
+                self.reflect(j, col);
             }
         }
     }
@@ -644,7 +756,7 @@ impl LevelDecomposition {
         for d in 0..c {
             let col = &mut wq[d * r..(d + 1) * r];
             for j in 0..p {
-                apply_reflector(&self.a[..r * m], r, j, self.tau[j], col);
+                self.reflect(j, col);
             }
         }
         // t = Q_bᵀ Πᵀ rhs (tall) or Πᵀ rhs.
@@ -762,7 +874,7 @@ impl LevelDecomposition {
                 gemv_n(&mut u[..p], &self.w[..p * rank], x, p, rank);
             }
             for j in (0..p).rev() {
-                apply_reflector(&self.a[..r * m], r, j, self.tau[j], u);
+                self.reflect(j, u);
             }
             for d in 0..c {
                 axpy(-z[d], &y[d * r..(d + 1) * r], u);
@@ -802,7 +914,7 @@ impl LevelDecomposition {
                 *ui = xi - *ui;
             }
             for j in (0..p).rev() {
-                apply_reflector(&self.a[..r * m], r, j, self.tau[j], u);
+                self.reflect(j, u);
             }
             Some(r - c)
         }
@@ -1021,6 +1133,50 @@ fn householder_qr(
     }
 }
 
+/// In-place Householder QR of `a` (`rows × cols`, column-major, no pivoting) whose column `j`
+/// is zero below row `ends[j]` once the reflectors `0..j` are applied (`ends` nondecreasing,
+/// `j < ends[j] ≤ rows`, for the `min(rows, cols)` reflectors): reflector `j` is computed and
+/// applied on the rows `j..ends[j]` only. Output as [`householder_qr`]; the reflector vectors
+/// are zero below `ends[j]`.
+fn householder_qr_profile(
+    a: &mut [f64],
+    rows: usize,
+    cols: usize,
+    tau: &mut [f64],
+    ends: &[usize],
+) {
+    let kmax = rows.min(cols);
+    for j in 0..kmax {
+        let end = ends[j];
+        let alpha = a[j + j * rows];
+        let tail_norm2 = {
+            let tail = &a[j * rows + j + 1..j * rows + end];
+            dot(tail, tail)
+        };
+        if tail_norm2 == 0.0 {
+            tau[j] = 0.0;
+            continue;
+        }
+        let norm = (alpha * alpha + tail_norm2).sqrt();
+        let beta = if alpha >= 0.0 { -norm } else { norm };
+        tau[j] = (beta - alpha) / beta;
+        let scale = 1.0 / (alpha - beta);
+        for x in &mut a[j * rows + j + 1..j * rows + end] {
+            *x *= scale;
+        }
+        a[j + j * rows] = beta;
+        let t = tau[j];
+        let (head, rest) = a.split_at_mut((j + 1) * rows);
+        let v = &head[j * rows + j + 1..j * rows + end];
+        for col in rest[..(cols - j - 1) * rows].chunks_exact_mut(rows) {
+            let col = &mut col[j..end];
+            let wv = t * (col[0] + dot(v, &col[1..]));
+            col[0] -= wv;
+            axpy(-wv, v, &mut col[1..]);
+        }
+    }
+}
+
 /// Applies reflector `j` of a QR stored in `a` (`rows` rows) to the vector `x` (`rows`).
 #[inline]
 fn apply_reflector(a: &[f64], rows: usize, j: usize, tau: f64, x: &mut [f64]) {
@@ -1210,6 +1366,102 @@ mod tests {
         }
         // Both routes exercised: the direct one, and its fallback.
         assert!(fast_count >= 9 && fast_count < mats.len(), "{fast_count}");
+    }
+
+    /// `m × r` with row `i` zero beyond column `ends[i]` (the profile of stacked foot and
+    /// centre-of-mass Jacobians), rows in the given order.
+    fn profiled(rng: &mut ChaCha8Rng, ends: &[usize], r: usize) -> DMatrix<f64> {
+        let mut mat = random(rng, ends.len(), r);
+        for (i, &e) in ends.iter().enumerate() {
+            for c in e..r {
+                mat[(i, c)] = 0.0;
+            }
+        }
+        mat
+    }
+
+    #[test]
+    fn profile_route_equals_pivoted_route() {
+        let mut rng = ChaCha8Rng::seed_from_u64(23);
+        let s = SolverSettings::default();
+        let feet: Vec<usize> = [38, 38].into_iter().chain([12; 6]).chain([18; 6]).collect();
+        let mut mats = vec![
+            profiled(&mut rng, &feet, 38),
+            profiled(&mut rng, &[5, 9, 9, 3, 20, 7], 20),
+            profiled(&mut rng, &[4, 4, 4, 4], 12),
+            profiled(&mut rng, &[1, 2, 3, 30, 4], 30),
+            // Square, the rows given out of profile order.
+            profiled(&mut rng, &[6, 2, 1, 4, 3, 6], 6),
+        ];
+        // Rank deficient (two equal rows: the route must decline), a zero row, and rows whose
+        // profiles leave fewer columns than rows above them (`ends[j] ≤ j`: zero pivots).
+        let mut twins = profiled(&mut rng, &feet, 38);
+        let row = twins.row(3).into_owned();
+        twins.set_row(4, &row);
+        mats.push(twins);
+        let mut zero = profiled(&mut rng, &[10, 10, 10], 30);
+        zero.row_mut(1).fill(0.0);
+        mats.push(zero);
+        mats.push(profiled(&mut rng, &[1, 1, 3, 5], 10));
+        let mut taken = 0;
+        for mat in &mats {
+            let (m, r) = mat.shape();
+            let mut route = decompose(mat, &s);
+            let mut pivoted = LevelDecomposition::new(m, r);
+            pivoted
+                .transposed_input(m, r)
+                .copy_from_slice(mat.transpose().as_slice());
+            pivoted.factor_pivoted(&s);
+            taken += usize::from(route.vend[..route.p].iter().any(|&e| e < r));
+            assert_eq!(route.is_fast(), pivoted.is_fast(), "{m}x{r}");
+            assert_eq!(route.rank(), pivoted.rank(), "{m}x{r}");
+            let y = nalgebra::DVector::from_fn(m, |_, _| rng.random_range(-1.0..1.0));
+            let (mut ua, mut ub) = (vec![0.0; r], vec![0.0; r]);
+            route.solve(y.as_slice(), &mut ua);
+            pivoted.solve(y.as_slice(), &mut ub);
+            let scale = ub.iter().fold(1.0f64, |a, x| a.max(x.abs()));
+            for k in 0..r {
+                assert!((ua[k] - ub[k]).abs() < 1e-11 * scale, "{m}x{r}");
+            }
+            // Same null space (q_tail and apply_q_right + null_basis) and range.
+            let nn = r - route.rank();
+            let null = |d: &LevelDecomposition| {
+                let mut tq = DMatrix::<f64>::identity(r, r);
+                d.apply_q_right(tq.as_mut_slice(), r, &mut vec![0.0; r]);
+                let mut z = DMatrix::<f64>::zeros(r, nn);
+                d.null_basis(tq.as_slice(), r, z.as_mut_slice());
+                z
+            };
+            let (za, zb) = (null(&route), null(&pivoted));
+            assert!((&za * za.transpose() - &zb * zb.transpose()).norm() < 1e-11);
+            assert!((za.transpose() * &za - DMatrix::identity(nn, nn)).norm() < 1e-12);
+            if route.is_fast() {
+                let mut tail = DMatrix::<f64>::zeros(r, r - m.min(r));
+                route.q_tail(tail.as_mut_slice());
+                assert!((&tail - &za).norm() < 1e-12, "{m}x{r}");
+            }
+            let rank = route.rank();
+            let (mut va, mut vb) = (DMatrix::zeros(r, rank), DMatrix::zeros(r, rank));
+            route.range_basis(va.as_mut_slice());
+            pivoted.range_basis(vb.as_mut_slice());
+            assert!((&va * va.transpose() - &vb * vb.transpose()).norm() < 1e-11);
+            // The update for clamped directions (range case).
+            if route.is_fast() && rank + 2 <= r {
+                let yc = random(&mut rng, r, 2).qr().q();
+                let mut cs = ConstraintScratch::new(m, r);
+                let (mut ca, mut cb) = (vec![0.0; r], vec![0.0; r]);
+                let ka =
+                    route.constrained_solve(y.as_slice(), yc.as_slice(), 2, &s, &mut cs, &mut ca);
+                let kb =
+                    pivoted.constrained_solve(y.as_slice(), yc.as_slice(), 2, &s, &mut cs, &mut cb);
+                assert_eq!(ka, kb, "{m}x{r}");
+                for k in 0..r {
+                    assert!((ca[k] - cb[k]).abs() < 1e-11 * scale, "{m}x{r}");
+                }
+            }
+        }
+        // The route taken on the full-rank profiles, declined on the others.
+        assert_eq!(taken, 5);
     }
 
     #[test]
