@@ -495,3 +495,83 @@ fn a_level_on_clamped_coordinates_only_loses_its_rank_as_in_a_full_solve() {
     }
     assert!(updated >= 20, "only {updated} updated passes");
 }
+
+/// The sparsity of the real SoT_6 stack (nv 38) on random values: level 0 = CoM (2 dense
+/// rows) then two feet whose rows end at the leg coordinates (12 and 18), level 2 a single
+/// coordinate, level 3 the posture (identity on the 32 actuated coordinates).
+fn sot6_like_problem(rng: &mut ChaCha8Rng) -> StackProblem {
+    let nv = 38;
+    let dims = [14, 6, 1, 32];
+    let mut p = random_problem(rng, &dims, nv);
+    let j0 = &mut p.levels[0].jacobian;
+    for row in 2..14 {
+        let end = if row < 8 { 12 } else { 18 };
+        for c in end..nv {
+            j0[(row, c)] = 0.0;
+        }
+    }
+    p.levels[2].jacobian.fill(0.0);
+    p.levels[2].jacobian[(0, 27)] = 1.0;
+    p.levels[3].jacobian.fill(0.0);
+    for k in 0..32 {
+        p.levels[3].jacobian[(k, 6 + k)] = 1.0;
+    }
+    p
+}
+
+#[test]
+fn sot6_sparsity_gives_the_reference_solution_with_and_without_bounds() {
+    // The structural routes of the decomposition (profile-ordered QR of the balance level,
+    // direct QR of the tall posture level) against the projector formulation and an
+    // independent reference, also through the clamped updates.
+    let mut rng = ChaCha8Rng::seed_from_u64(707);
+    let nv = 38;
+    let dims = [14, 6, 1, 32];
+    let mut updated = 0;
+    for case in 0..20 {
+        let mut p = sot6_like_problem(&mut rng);
+        let settings = if case % 2 == 0 {
+            SolverSettings::undamped()
+        } else {
+            SolverSettings::default()
+        };
+        let mut q_free = DVector::zeros(nv);
+        let mut s = HierarchicalSolver::new(&dims, nv, settings);
+        let _ = s.solve(&p, &mut q_free).unwrap();
+        if settings == SolverSettings::undamped() {
+            let reference = reference_solution(&p, nv);
+            assert!((&q_free - &reference).amax() < 1e-8, "case {case}");
+        }
+        let loose = q_free.amax() + 1.0;
+        p.bounds.lower.fill(-loose);
+        p.bounds.upper.fill(loose);
+        for _ in 0..1 + case % 3 {
+            let j = rng.random_range(6..nv);
+            let v = q_free[j] * rng.random_range(0.2..0.8);
+            if q_free[j] > 0.0 {
+                p.bounds.upper[j] = v;
+            } else {
+                p.bounds.lower[j] = v;
+            }
+        }
+        let mut q = DVector::zeros(nv);
+        let report = s.solve(&p, &mut q).unwrap();
+        updated += s.updated_passes();
+        let mut b = ProjectorSolver::new(&dims, nv, settings);
+        let mut qb = DVector::zeros(nv);
+        let rb = b.solve(&p, &mut qb).unwrap();
+        assert_eq!(report, rb, "case {case}");
+        assert!(
+            (&q - &qb).amax() < 1e-9,
+            "case {case}: {}",
+            (&q - &qb).amax()
+        );
+        let r0 = &p.levels[0].jacobian * &q - &p.levels[0].desired;
+        assert!(
+            r0.amax() < 1e-9,
+            "case {case}: level 0 residual {}",
+            r0.amax()
+        );
+    }
+    assert!(updated >= 10, "only {updated} updated passes");
+}
