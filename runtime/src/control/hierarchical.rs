@@ -62,6 +62,8 @@ struct NullSpaceWorkspace {
     null_dims: Vec<usize>,
     /// The free coordinates of the last full pass, and whether it belongs to this solve.
     reference_free: Vec<bool>,
+    /// The same free coordinates, increasing: the columns of the selection `K_0`.
+    reference_free_list: Vec<usize>,
     reference_valid: bool,
     /// Update scratch: the current free set as a mask, the coordinates clamped since the full
     /// pass, `K_i[D, :]ᵀ` and its orthonormal basis `Y_i` (`r × c`).
@@ -101,6 +103,7 @@ impl HierarchicalSolver {
                 ranks: vec![0; n_levels],
                 null_dims: vec![0; n_levels],
                 reference_free: vec![false; nv],
+                reference_free_list: Vec::with_capacity(nv),
                 reference_valid: false,
                 in_free: vec![false; nv],
                 added: Vec::with_capacity(nv),
@@ -293,7 +296,14 @@ impl NullSpaceWorkspace {
             ) else {
                 return false;
             };
-            gemv_n_acc(qdot, k, &self.u[..r], nv, r);
+            if self.level_slot[i] == 0 {
+                // K_i is still the selection K_0 of the reference's free coordinates.
+                for (&j, &uc) in self.reference_free_list.iter().zip(&self.u[..r]) {
+                    qdot[j] += uc;
+                }
+            } else {
+                gemv_n_acc(qdot, k, &self.u[..r], nv, r);
+            }
             self.ranks[i] = rank;
             self.null_dims[i] = r - ci - rank;
         }
@@ -418,6 +428,8 @@ impl NullSpaceWorkspace {
         for &j in free {
             self.reference_free[j] = true;
         }
+        self.reference_free_list.clear();
+        self.reference_free_list.extend_from_slice(free);
         self.reference_valid = true;
     }
 }
