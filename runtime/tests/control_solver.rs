@@ -575,3 +575,65 @@ fn sot6_sparsity_gives_the_reference_solution_with_and_without_bounds() {
     }
     assert!(updated >= 10, "only {updated} updated passes");
 }
+
+#[test]
+fn second_level_basis_cases_match_the_projector_through_clamped_updates() {
+    // The basis after the first level is kept implicit (reflectors of the first level); the
+    // second level then is the last one, or of full rank with a level after it, or rank
+    // deficient with a level after it (the basis is then formed explicitly): each with and
+    // without clamped coordinates, against the projector formulation.
+    let mut rng = ChaCha8Rng::seed_from_u64(808);
+    let nv = 12;
+    let mut updated = 0;
+    for case in 0..30 {
+        let dims: &[usize] = match case % 3 {
+            0 => &[5, 4],
+            _ => &[5, 4, 6],
+        };
+        let mut p = random_problem(&mut rng, dims, nv);
+        if case % 3 == 2 {
+            let row = p.levels[1].jacobian.row(0).into_owned();
+            p.levels[1].jacobian.set_row(1, &row);
+        }
+        let settings = if case % 2 == 0 {
+            SolverSettings::undamped()
+        } else {
+            SolverSettings::default()
+        };
+        let mut s = HierarchicalSolver::new(dims, nv, settings);
+        let mut b = ProjectorSolver::new(dims, nv, settings);
+        let (mut q, mut qb) = (DVector::zeros(nv), DVector::zeros(nv));
+        let _ = s.solve(&p, &mut q).unwrap();
+        let _ = b.solve(&p, &mut qb).unwrap();
+        assert!(
+            (&q - &qb).amax() < 1e-9,
+            "case {case}: {}",
+            (&q - &qb).amax()
+        );
+        if case % 3 == 2 {
+            assert_eq!(s.level_rank(1), 3, "case {case}");
+        }
+        let loose = q.amax() + 1.0;
+        p.bounds.lower.fill(-loose);
+        p.bounds.upper.fill(loose);
+        for _ in 0..1 + case % 3 {
+            let j = rng.random_range(0..nv);
+            let v = q[j] * rng.random_range(0.2..0.8);
+            if q[j] > 0.0 {
+                p.bounds.upper[j] = v;
+            } else {
+                p.bounds.lower[j] = v;
+            }
+        }
+        let report = s.solve(&p, &mut q).unwrap();
+        updated += s.updated_passes();
+        let rb = b.solve(&p, &mut qb).unwrap();
+        assert_eq!(report, rb, "case {case}");
+        assert!(
+            (&q - &qb).amax() < 1e-9,
+            "case {case}: {}",
+            (&q - &qb).amax()
+        );
+    }
+    assert!(updated >= 10, "only {updated} updated passes");
+}

@@ -548,13 +548,40 @@ impl LevelDecomposition {
     /// reflector (their reductions interleaved by [`dot4`]), with the same operations per
     /// column as [`apply_reflector`].
     pub(crate) fn q_tail(&self, out: &mut [f64]) {
-        let (r, m, p) = (self.r, self.m, self.p);
-        let a = &self.a[..r * m];
+        let (r, p) = (self.r, self.p);
         let out = &mut out[..r * (r - p)];
         for (c, col) in out.chunks_exact_mut(r).enumerate() {
             col.fill(0.0);
             col[p + c] = 1.0;
         }
+        self.apply_q_columns(out);
+    }
+
+    /// `x ← Qᵀ x` (`r`): the reflectors `H_0` first.
+    pub(crate) fn apply_qt(&self, x: &mut [f64]) {
+        for j in 0..self.p {
+            self.reflect(j, x);
+        }
+    }
+
+    /// `x ← Q x` (`r`): `H_0 (… H_{p−1} x)`.
+    pub(crate) fn apply_q(&self, x: &mut [f64]) {
+        for j in (0..self.p).rev() {
+            self.reflect(j, x);
+        }
+    }
+
+    /// Each column of `out` (`r × k`, `k = out.len() / r`) ← `Q` times it, as [`Self::apply_q`]
+    /// per column; four columns at a time share each reflector (their reductions interleaved
+    /// by [`dot4`]), with the same operations per column.
+    pub(crate) fn apply_q_columns(&self, out: &mut [f64]) {
+        let (r, m, p) = (self.r, self.m, self.p);
+        let a = &self.a[..r * m];
+        if r == 0 {
+            return;
+        }
+        let n = out.len() / r * r;
+        let out = &mut out[..n];
         for group in out.chunks_mut(4 * r) {
             if group.len() < 4 * r {
                 for col in group.chunks_exact_mut(r) {

@@ -23,6 +23,12 @@
 //! it is exactly the undamped full-rank solve a refactorisation would make (guaranteed
 //! singular-value bounds); otherwise the pass is computed from scratch.
 //!
+//! The basis after the first level, `K_1 = K_0 Q_0 [0; I]` (`Q_0` the orthogonal factor of the
+//! first level's decomposition, on its fast path), is not formed: the next level reads it
+//! through `Q_0`'s reflectors (`J K_1`, `K_1 u`, and in updates the rows `K_1[D, :]`), and
+//! builds its own successor directly as `K_0 Q_0 [0; Q_1 [0; I]]`; it is formed only when that
+//! level is not on its fast path and has levels after it.
+//!
 //! Conventions: velocities in the tangent space (`nv`), units of the model (m/s, rad/s).
 //! All workspaces are allocated by [`HierarchicalSolver::new`]; [`HierarchicalSolver::solve`]
 //! does not allocate.
@@ -53,6 +59,10 @@ struct NullSpaceWorkspace {
     /// Per level, in the last full pass: the slot of its `K_i`, and its number of columns.
     level_slot: Vec<usize>,
     level_cols: Vec<usize>,
+    /// Per level, in the last full pass: `Some(l)` when its `K_i` is not in its slot but
+    /// implicit, `K_i = S Q_l [0; I]` (`S` the selection `K_0`, `Q_l` the reflectors of level
+    /// `l`, the first level, on its fast path): see `full_pass`.
+    level_implicit: Vec<Option<usize>>,
     kt: Vec<f64>,
     tq: Vec<f64>,
     y: Vec<f64>,
@@ -95,6 +105,7 @@ impl HierarchicalSolver {
                 bases: vec![0.0; n_levels.max(1) * nv * nv],
                 level_slot: vec![0; n_levels],
                 level_cols: vec![0; n_levels],
+                level_implicit: vec![None; n_levels],
                 kt: vec![0.0; nv * nv],
                 tq: vec![0.0; nv * nv],
                 y: vec![0.0; max_m],
@@ -265,12 +276,23 @@ impl NullSpaceWorkspace {
                 continue;
             }
             let k = &self.bases[self.level_slot[i] * nv * nv..][..nv * r];
+            let implicit = self.level_implicit[i].map(|l| &self.decompositions[l]);
             // G = K_i[D, :]ᵀ (r × c), then Y_i (r × c_i) spanning it: c_i < c when levels
             // above already fix some clamped directions.
             let g = &mut self.g[..r * c];
             for (d, &j) in self.added.iter().enumerate() {
-                for a in 0..r {
-                    g[a + d * r] = k[j + a * nv];
+                if let Some(dl) = implicit {
+                    // K_i[j, :]ᵀ = (Q_lᵀ e_pos)[p_l..], pos the place of j among the free.
+                    let pos = self.reference_free_list.binary_search(&j).unwrap_or(0);
+                    let x = &mut self.scratch[..self.reference_free_list.len()];
+                    x.fill(0.0);
+                    x[pos] = 1.0;
+                    dl.apply_qt(x);
+                    g[d * r..(d + 1) * r].copy_from_slice(&x[x.len() - r..]);
+                } else {
+                    for a in 0..r {
+                        g[a + d * r] = k[j + a * nv];
+                    }
                 }
             }
             let Some(ci) = orthonormal_columns(g, r, c, &mut self.constraint, &mut self.yc) else {
@@ -296,7 +318,15 @@ impl NullSpaceWorkspace {
             ) else {
                 return false;
             };
-            if self.level_slot[i] == 0 {
+            if let Some(l) = self.level_implicit[i] {
+                add_implicit(
+                    &self.decompositions[l],
+                    &self.reference_free_list,
+                    &self.u[..r],
+                    &mut self.scratch,
+                    qdot,
+                );
+            } else if self.level_slot[i] == 0 {
                 // K_i is still the selection K_0 of the reference's free coordinates.
                 for (&j, &uc) in self.reference_free_list.iter().zip(&self.u[..r]) {
                     qdot[j] += uc;
@@ -342,16 +372,20 @@ impl NullSpaceWorkspace {
         let mut slot = 0;
         let n_levels = problem.levels.len();
         let mut first = true;
+        // `Some(l)`: the current K is implicit, `S Q_l [0; I]` (not in its slot).
+        let mut implicit: Option<usize> = None;
         for (i, level) in problem.levels.iter().enumerate() {
             self.level_slot[i] = slot;
             self.level_cols[i] = r;
+            self.level_implicit[i] = implicit;
             let m = level.dim();
             if m == 0 || r == 0 {
                 self.ranks[i] = 0;
                 self.null_dims[i] = r;
                 continue;
             }
-            let decomposition = &mut self.decompositions[i];
+            let (above, rest) = self.decompositions.split_at_mut(i);
+            let decomposition = &mut rest[0];
             // J is column-major (m × nv): J[row, j] = jac[row + j m].
             let jac = level.jacobian.as_slice();
             // y = ė* − J q̇_i, by columns, skipping the zero velocities and the zero rows at
@@ -371,6 +405,17 @@ impl NullSpaceWorkspace {
                         a[c + row * r] = jac[row + j * m];
                     }
                 }
+            } else if let Some(l) = implicit {
+                // A[:, row] = K_iᵀ J[row, :]ᵀ = (Q_lᵀ S ᵀ J[row, :]ᵀ)[p_l..].
+                let dl = &above[l];
+                let x = &mut self.scratch[..free.len()];
+                for (row, col) in a.chunks_exact_mut(r).enumerate() {
+                    for (xc, &j) in x.iter_mut().zip(free) {
+                        *xc = jac[row + j * m];
+                    }
+                    dl.apply_qt(x);
+                    col.copy_from_slice(&x[free.len() - r..]);
+                }
             } else {
                 a.fill(0.0);
                 for (j, (jcol, &[lo, hi])) in jac.chunks_exact(m).zip(nonzero_rows).enumerate() {
@@ -386,17 +431,69 @@ impl NullSpaceWorkspace {
             decomposition.solve(&self.y[..m], &mut self.u[..r]);
             let rank = decomposition.rank();
             let (head, tail) = self.bases.split_at_mut((slot + 1) * slot_len);
-            let k = &head[slot * slot_len..slot * slot_len + nv * r];
+            let k = &mut head[slot * slot_len..slot * slot_len + nv * r];
             if first {
                 for (c, &j) in free.iter().enumerate() {
                     qdot[j] += self.u[c];
                 }
+            } else if let Some(l) = implicit {
+                add_implicit(&above[l], free, &self.u[..r], &mut self.scratch, qdot);
             } else {
                 gemv_n_acc(qdot, k, &self.u[..r], nv, r);
             }
             self.ranks[i] = rank;
             let next_r = r - rank;
             self.null_dims[i] = next_r;
+            if i + 1 < n_levels && next_r > 0 && first && decomposition.is_fast() {
+                // K_{i+1} = S Q_i [0; I] stays implicit: the next level forms J K from the
+                // reflectors (cheaper than the nv × next_r product), and builds its own next
+                // basis as S Q_i [0; Q_{i+1} [0; I]], without K_{i+1} Q_{i+1} in nv rows.
+                implicit = Some(i);
+                slot = i + 1;
+                first = false;
+                r = next_r;
+                continue;
+            }
+            if let (Some(l), true) = (implicit, i + 1 < n_levels && next_r > 0) {
+                let dl = &above[l];
+                let r0 = free.len();
+                if decomposition.is_fast() {
+                    // K_{i+1} = S Q_l [0; Q_i [0; I]], into slot i + 1.
+                    let next = &mut tail[(i - slot) * slot_len..][..nv * next_r];
+                    let qt = &mut self.tq[..r * next_r];
+                    decomposition.q_tail(qt);
+                    let cols = &mut self.g[..r0 * next_r];
+                    for (col, q) in cols.chunks_exact_mut(r0).zip(qt.chunks_exact(r)) {
+                        col[..r0 - r].fill(0.0);
+                        col[r0 - r..].copy_from_slice(q);
+                    }
+                    dl.apply_q_columns(cols);
+                    next.fill(0.0);
+                    for (out, col) in next.chunks_exact_mut(nv).zip(cols.chunks_exact(r0)) {
+                        for (&j, &x) in free.iter().zip(col) {
+                            out[j] = x;
+                        }
+                    }
+                    transpose(&mut self.kt, next, nv, next_r);
+                    slot = i + 1;
+                    implicit = None;
+                    r = next_r;
+                    continue;
+                }
+                // Otherwise K_i itself, S Q_l [0; I], into its slot, for the general path
+                // below. (A last level keeps its K_i implicit: the updates handle both.)
+                let qt = &mut self.tq[..r0 * r];
+                dl.q_tail(qt);
+                k.fill(0.0);
+                for (out, col) in k.chunks_exact_mut(nv).zip(qt.chunks_exact(r0)) {
+                    for (&j, &x) in free.iter().zip(col) {
+                        out[j] = x;
+                    }
+                }
+                self.level_implicit[i] = None;
+                implicit = None;
+            }
+            let k = &*k;
             if i + 1 < n_levels && next_r > 0 {
                 // K_{i+1} goes to slot i + 1 (> slot: the slots in use are never overwritten).
                 let next_slot = i + 1;
@@ -443,5 +540,25 @@ fn subtract_jacobian_times(y: &mut [f64], jac: &[f64], nonzero_rows: &[[usize; 2
         if qj != 0.0 {
             axpy(-qj, &jcol[lo..hi], &mut y[lo..hi]);
         }
+    }
+}
+
+/// `qdot += K u` for an implicit `K = S Q_l [0; I]` (`dl` the decomposition of level `l`,
+/// `free` the coordinates `S` selects): `Q_l [0; u]` scattered to `free`; `scratch` of length
+/// at least `free.len()`.
+fn add_implicit(
+    dl: &LevelDecomposition,
+    free: &[usize],
+    u: &[f64],
+    scratch: &mut [f64],
+    qdot: &mut [f64],
+) {
+    let r0 = free.len();
+    let x = &mut scratch[..r0];
+    x[..r0 - u.len()].fill(0.0);
+    x[r0 - u.len()..].copy_from_slice(u);
+    dl.apply_q(x);
+    for (&j, &xj) in free.iter().zip(x.iter()) {
+        qdot[j] += xj;
     }
 }
