@@ -10,7 +10,8 @@
 //! ```
 //!
 //! `(J_i K_i)⁺` is the damped, rank-revealing pseudo-inverse of [`super::SolverSettings`]; the
-//! decomposition is a pivoted Householder QR followed by a one-sided Jacobi SVD (see
+//! decomposition is a pivoted Householder QR followed, near a singularity, by a one-sided
+//! Jacobi SVD (well-conditioned tall or sparse-profile levels use a plain QR instead; see
 //! `decomposition.rs`). `K_i` has orthonormal columns and shrinks by the rank of each level,
 //! so lower levels work on ever smaller matrices. Velocity bounds are inequalities above every
 //! level, handled by the clamping loop of `clamping.rs`.
