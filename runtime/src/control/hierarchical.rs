@@ -10,7 +10,8 @@
 //! ```
 //!
 //! `(J_i K_i)⁺` is the damped, rank-revealing pseudo-inverse of [`super::SolverSettings`]; the
-//! decomposition is a pivoted Householder QR followed by a one-sided Jacobi SVD (see
+//! decomposition is a pivoted Householder QR followed, near a singularity, by a one-sided
+//! Jacobi SVD (well-conditioned tall or sparse-profile levels use a plain QR instead; see
 //! `decomposition.rs`). `K_i` has orthonormal columns and shrinks by the rank of each level,
 //! so lower levels work on ever smaller matrices. Velocity bounds are inequalities above every
 //! level, handled by the clamping loop of `clamping.rs`.
@@ -22,6 +23,12 @@
 //! factorisation (`LevelDecomposition::constrained_solve`). That update is used only where
 //! it is exactly the undamped full-rank solve a refactorisation would make (guaranteed
 //! singular-value bounds); otherwise the pass is computed from scratch.
+//!
+//! The basis after the first level, `K_1 = K_0 Q_0 [0; I]` (`Q_0` the orthogonal factor of the
+//! first level's decomposition, on its fast path), is not formed: the next level reads it
+//! through `Q_0`'s reflectors (`J K_1`, `K_1 u`, and in updates the rows `K_1[D, :]`), and
+//! builds its own successor directly as `K_0 Q_0 [0; Q_1 [0; I]]`; it is formed only when that
+//! level is not on its fast path and has levels after it.
 //!
 //! Conventions: velocities in the tangent space (`nv`), units of the model (m/s, rad/s).
 //! All workspaces are allocated by [`HierarchicalSolver::new`]; [`HierarchicalSolver::solve`]
@@ -53,6 +60,10 @@ struct NullSpaceWorkspace {
     /// Per level, in the last full pass: the slot of its `K_i`, and its number of columns.
     level_slot: Vec<usize>,
     level_cols: Vec<usize>,
+    /// Per level, in the last full pass: `Some(l)` when its `K_i` is not in its slot but
+    /// implicit, `K_i = S Q_l [0; I]` (`S` the selection `K_0`, `Q_l` the reflectors of level
+    /// `l`, the first level, on its fast path): see `full_pass`.
+    level_implicit: Vec<Option<usize>>,
     kt: Vec<f64>,
     tq: Vec<f64>,
     y: Vec<f64>,
@@ -62,6 +73,8 @@ struct NullSpaceWorkspace {
     null_dims: Vec<usize>,
     /// The free coordinates of the last full pass, and whether it belongs to this solve.
     reference_free: Vec<bool>,
+    /// The same free coordinates, increasing: the columns of the selection `K_0`.
+    reference_free_list: Vec<usize>,
     reference_valid: bool,
     /// Update scratch: the current free set as a mask, the coordinates clamped since the full
     /// pass, `K_i[D, :]ᵀ` and its orthonormal basis `Y_i` (`r × c`).
@@ -71,6 +84,9 @@ struct NullSpaceWorkspace {
     yc: Vec<f64>,
     constraint: ConstraintScratch,
     updated_passes: usize,
+    /// Per level and column `j` (at `i nv + j`): the rows `lo..hi` of `J_i[:, j]` outside
+    /// which it is zero, found once per solve (the Jacobians do not change between passes).
+    nonzero_rows: Vec<[usize; 2]>,
 }
 
 impl HierarchicalSolver {
@@ -90,6 +106,7 @@ impl HierarchicalSolver {
                 bases: vec![0.0; n_levels.max(1) * nv * nv],
                 level_slot: vec![0; n_levels],
                 level_cols: vec![0; n_levels],
+                level_implicit: vec![None; n_levels],
                 kt: vec![0.0; nv * nv],
                 tq: vec![0.0; nv * nv],
                 y: vec![0.0; max_m],
@@ -98,6 +115,7 @@ impl HierarchicalSolver {
                 ranks: vec![0; n_levels],
                 null_dims: vec![0; n_levels],
                 reference_free: vec![false; nv],
+                reference_free_list: Vec::with_capacity(nv),
                 reference_valid: false,
                 in_free: vec![false; nv],
                 added: Vec::with_capacity(nv),
@@ -105,6 +123,7 @@ impl HierarchicalSolver {
                 yc: vec![0.0; nv * nv],
                 constraint: ConstraintScratch::new(max_m, nv),
                 updated_passes: 0,
+                nonzero_rows: vec![[0, 0]; n_levels * nv],
             },
             clamping: BoundClamping::new(nv),
         }
@@ -160,6 +179,7 @@ impl HierarchicalSolver {
         let workspace = &mut self.workspace;
         workspace.reference_valid = false;
         workspace.updated_passes = 0;
+        workspace.find_nonzero_rows(problem);
         Ok(self.clamping.run(
             &problem.bounds,
             &settings,
@@ -170,6 +190,31 @@ impl HierarchicalSolver {
 }
 
 impl NullSpaceWorkspace {
+    /// Fills `nonzero_rows` from the Jacobians of `problem`.
+    fn find_nonzero_rows(&mut self, problem: &StackProblem) {
+        let nv = self.nv;
+        for (i, level) in problem.levels.iter().enumerate() {
+            let m = level.dim();
+            let ranges = &mut self.nonzero_rows[i * nv..(i + 1) * nv];
+            if m == 0 {
+                ranges.fill([0, 0]);
+                continue;
+            }
+            for (range, col) in ranges
+                .iter_mut()
+                .zip(level.jacobian.as_slice().chunks_exact(m))
+            {
+                *range = match col.iter().position(|&x| x != 0.0) {
+                    None => [0, 0],
+                    Some(lo) => [
+                        lo,
+                        m - col.iter().rev().position(|&x| x != 0.0).unwrap_or(0),
+                    ],
+                };
+            }
+        }
+    }
+
     /// One pass of eq. (5) with the coordinates outside `free` fixed to `base`: an update of
     /// the last full pass of this solve when it applies exactly, a full pass otherwise.
     fn pass(
@@ -232,26 +277,38 @@ impl NullSpaceWorkspace {
                 continue;
             }
             let k = &self.bases[self.level_slot[i] * nv * nv..][..nv * r];
+            let implicit = self.level_implicit[i].map(|l| &self.decompositions[l]);
             // G = K_i[D, :]ᵀ (r × c), then Y_i (r × c_i) spanning it: c_i < c when levels
             // above already fix some clamped directions.
             let g = &mut self.g[..r * c];
             for (d, &j) in self.added.iter().enumerate() {
-                for a in 0..r {
-                    g[a + d * r] = k[j + a * nv];
+                if let Some(dl) = implicit {
+                    // K_i[j, :]ᵀ = (Q_lᵀ e_pos)[p_l..], pos the place of j among the free.
+                    let pos = self.reference_free_list.binary_search(&j).unwrap_or(0);
+                    let x = &mut self.scratch[..self.reference_free_list.len()];
+                    x.fill(0.0);
+                    x[pos] = 1.0;
+                    dl.apply_qt(x);
+                    g[d * r..(d + 1) * r].copy_from_slice(&x[x.len() - r..]);
+                } else {
+                    for a in 0..r {
+                        g[a + d * r] = k[j + a * nv];
+                    }
                 }
             }
             let Some(ci) = orthonormal_columns(g, r, c, &mut self.constraint, &mut self.yc) else {
                 return false;
             };
-            // rhs = ė* − J q̇ (column-major J, skipping the zero velocities).
+            // rhs = ė* − J q̇ (column-major J, skipping the zero velocities and the zero rows
+            // at either end of each column).
             let rhs = &mut self.y[..m];
             rhs.copy_from_slice(level.desired.as_slice());
-            let jac = level.jacobian.as_slice();
-            for (j, &qj) in qdot.iter().enumerate() {
-                if qj != 0.0 {
-                    axpy(-qj, &jac[j * m..(j + 1) * m], rhs);
-                }
-            }
+            subtract_jacobian_times(
+                rhs,
+                level.jacobian.as_slice(),
+                &self.nonzero_rows[i * nv..(i + 1) * nv],
+                qdot,
+            );
             let Some(rank) = self.decompositions[i].constrained_solve(
                 rhs,
                 &self.yc[..r * ci],
@@ -262,7 +319,22 @@ impl NullSpaceWorkspace {
             ) else {
                 return false;
             };
-            gemv_n_acc(qdot, k, &self.u[..r], nv, r);
+            if let Some(l) = self.level_implicit[i] {
+                add_implicit(
+                    &self.decompositions[l],
+                    &self.reference_free_list,
+                    &self.u[..r],
+                    &mut self.scratch,
+                    qdot,
+                );
+            } else if self.level_slot[i] == 0 {
+                // K_i is still the selection K_0 of the reference's free coordinates.
+                for (&j, &uc) in self.reference_free_list.iter().zip(&self.u[..r]) {
+                    qdot[j] += uc;
+                }
+            } else {
+                gemv_n_acc(qdot, k, &self.u[..r], nv, r);
+            }
             self.ranks[i] = rank;
             self.null_dims[i] = r - ci - rank;
         }
@@ -301,26 +373,28 @@ impl NullSpaceWorkspace {
         let mut slot = 0;
         let n_levels = problem.levels.len();
         let mut first = true;
+        // `Some(l)`: the current K is implicit, `S Q_l [0; I]` (not in its slot).
+        let mut implicit: Option<usize> = None;
         for (i, level) in problem.levels.iter().enumerate() {
             self.level_slot[i] = slot;
             self.level_cols[i] = r;
+            self.level_implicit[i] = implicit;
             let m = level.dim();
             if m == 0 || r == 0 {
                 self.ranks[i] = 0;
                 self.null_dims[i] = r;
                 continue;
             }
-            let decomposition = &mut self.decompositions[i];
+            let (above, rest) = self.decompositions.split_at_mut(i);
+            let decomposition = &mut rest[0];
             // J is column-major (m × nv): J[row, j] = jac[row + j m].
             let jac = level.jacobian.as_slice();
-            // y = ė* − J q̇_i, by columns, skipping the zero velocities.
+            // y = ė* − J q̇_i, by columns, skipping the zero velocities and the zero rows at
+            // either end of each column.
+            let nonzero_rows = &self.nonzero_rows[i * nv..(i + 1) * nv];
             let y = &mut self.y[..m];
             y.copy_from_slice(level.desired.as_slice());
-            for (j, &qj) in qdot.iter().enumerate() {
-                if qj != 0.0 {
-                    axpy(-qj, &jac[j * m..(j + 1) * m], y);
-                }
-            }
+            subtract_jacobian_times(y, jac, nonzero_rows, qdot);
             // A = (J K)ᵀ (r × m): a gather while K is the selection, then
             // A[:, row] = Σ_j J[row, j] Kᵀ[:, j] (j increasing), skipping the zeros of sparse
             // Jacobians; J is read by columns (contiguous), each A column receiving its terms
@@ -332,11 +406,22 @@ impl NullSpaceWorkspace {
                         a[c + row * r] = jac[row + j * m];
                     }
                 }
+            } else if let Some(l) = implicit {
+                // A[:, row] = K_iᵀ J[row, :]ᵀ = (Q_lᵀ S ᵀ J[row, :]ᵀ)[p_l..].
+                let dl = &above[l];
+                let x = &mut self.scratch[..free.len()];
+                for (row, col) in a.chunks_exact_mut(r).enumerate() {
+                    for (xc, &j) in x.iter_mut().zip(free) {
+                        *xc = jac[row + j * m];
+                    }
+                    dl.apply_qt(x);
+                    col.copy_from_slice(&x[free.len() - r..]);
+                }
             } else {
                 a.fill(0.0);
-                for (j, jcol) in jac.chunks_exact(m).enumerate().take(nv) {
+                for (j, (jcol, &[lo, hi])) in jac.chunks_exact(m).zip(nonzero_rows).enumerate() {
                     let ktj = &self.kt[j * r..(j + 1) * r];
-                    for (col, &x) in a.chunks_exact_mut(r).zip(jcol) {
+                    for (col, &x) in a[lo * r..hi * r].chunks_exact_mut(r).zip(&jcol[lo..hi]) {
                         if x != 0.0 {
                             axpy(x, ktj, col);
                         }
@@ -347,17 +432,69 @@ impl NullSpaceWorkspace {
             decomposition.solve(&self.y[..m], &mut self.u[..r]);
             let rank = decomposition.rank();
             let (head, tail) = self.bases.split_at_mut((slot + 1) * slot_len);
-            let k = &head[slot * slot_len..slot * slot_len + nv * r];
+            let k = &mut head[slot * slot_len..slot * slot_len + nv * r];
             if first {
                 for (c, &j) in free.iter().enumerate() {
                     qdot[j] += self.u[c];
                 }
+            } else if let Some(l) = implicit {
+                add_implicit(&above[l], free, &self.u[..r], &mut self.scratch, qdot);
             } else {
                 gemv_n_acc(qdot, k, &self.u[..r], nv, r);
             }
             self.ranks[i] = rank;
             let next_r = r - rank;
             self.null_dims[i] = next_r;
+            if i + 1 < n_levels && next_r > 0 && first && decomposition.is_fast() {
+                // K_{i+1} = S Q_i [0; I] stays implicit: the next level forms J K from the
+                // reflectors (cheaper than the nv × next_r product), and builds its own next
+                // basis as S Q_i [0; Q_{i+1} [0; I]], without K_{i+1} Q_{i+1} in nv rows.
+                implicit = Some(i);
+                slot = i + 1;
+                first = false;
+                r = next_r;
+                continue;
+            }
+            if let (Some(l), true) = (implicit, i + 1 < n_levels && next_r > 0) {
+                let dl = &above[l];
+                let r0 = free.len();
+                if decomposition.is_fast() {
+                    // K_{i+1} = S Q_l [0; Q_i [0; I]], into slot i + 1.
+                    let next = &mut tail[(i - slot) * slot_len..][..nv * next_r];
+                    let qt = &mut self.tq[..r * next_r];
+                    decomposition.q_tail(qt);
+                    let cols = &mut self.g[..r0 * next_r];
+                    for (col, q) in cols.chunks_exact_mut(r0).zip(qt.chunks_exact(r)) {
+                        col[..r0 - r].fill(0.0);
+                        col[r0 - r..].copy_from_slice(q);
+                    }
+                    dl.apply_q_columns(cols);
+                    next.fill(0.0);
+                    for (out, col) in next.chunks_exact_mut(nv).zip(cols.chunks_exact(r0)) {
+                        for (&j, &x) in free.iter().zip(col) {
+                            out[j] = x;
+                        }
+                    }
+                    transpose(&mut self.kt, next, nv, next_r);
+                    slot = i + 1;
+                    implicit = None;
+                    r = next_r;
+                    continue;
+                }
+                // Otherwise K_i itself, S Q_l [0; I], into its slot, for the general path
+                // below. (A last level keeps its K_i implicit: the updates handle both.)
+                let qt = &mut self.tq[..r0 * r];
+                dl.q_tail(qt);
+                k.fill(0.0);
+                for (out, col) in k.chunks_exact_mut(nv).zip(qt.chunks_exact(r0)) {
+                    for (&j, &x) in free.iter().zip(col) {
+                        out[j] = x;
+                    }
+                }
+                self.level_implicit[i] = None;
+                implicit = None;
+            }
+            let k = &*k;
             if i + 1 < n_levels && next_r > 0 {
                 // K_{i+1} goes to slot i + 1 (> slot: the slots in use are never overwritten).
                 let next_slot = i + 1;
@@ -389,6 +526,40 @@ impl NullSpaceWorkspace {
         for &j in free {
             self.reference_free[j] = true;
         }
+        self.reference_free_list.clear();
+        self.reference_free_list.extend_from_slice(free);
         self.reference_valid = true;
+    }
+}
+
+/// `y −= J q̇` for a column-major `J` (`y.len()` rows) whose column `j` is zero outside the rows
+/// `nonzero_rows[j]`, skipping the zero velocities: per entry the same operations, in the same
+/// order, as subtracting every column (the skipped terms are exact zeros).
+fn subtract_jacobian_times(y: &mut [f64], jac: &[f64], nonzero_rows: &[[usize; 2]], qdot: &[f64]) {
+    let m = y.len();
+    for ((jcol, &[lo, hi]), &qj) in jac.chunks_exact(m).zip(nonzero_rows).zip(qdot) {
+        if qj != 0.0 {
+            axpy(-qj, &jcol[lo..hi], &mut y[lo..hi]);
+        }
+    }
+}
+
+/// `qdot += K u` for an implicit `K = S Q_l [0; I]` (`dl` the decomposition of level `l`,
+/// `free` the coordinates `S` selects): `Q_l [0; u]` scattered to `free`; `scratch` of length
+/// at least `free.len()`.
+fn add_implicit(
+    dl: &LevelDecomposition,
+    free: &[usize],
+    u: &[f64],
+    scratch: &mut [f64],
+    qdot: &mut [f64],
+) {
+    let r0 = free.len();
+    let x = &mut scratch[..r0];
+    x[..r0 - u.len()].fill(0.0);
+    x[r0 - u.len()..].copy_from_slice(u);
+    dl.apply_q(x);
+    for (&j, &xj) in free.iter().zip(x.iter()) {
+        qdot[j] += xj;
     }
 }
