@@ -11,7 +11,7 @@ mod fixture;
 use agimus_runtime::artifact::{ConstraintDef, ConstraintKind, ContactDef};
 use agimus_runtime::constraints::{set_from_definitions, ConstraintSet};
 use agimus_runtime::model::{forward_kinematics, update_frame_placements, Data, Model};
-use agimus_runtime::solver::{Projector, ProjectorSettings};
+use agimus_runtime::solver::{PathProjector, PathProjectorSettings, Projector, ProjectorSettings};
 use fixture::*;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -486,4 +486,60 @@ fn talos_explicit_projection_matches_the_implicit_one() {
             phi.sqrt()
         );
     }
+}
+
+#[test]
+fn path_projection_lets_a_held_box_sweep_faster_than_the_straight_path() {
+    // The box in the UR5's hand while shoulder lift, elbow and wrist 1 (parallel axes) each
+    // turn by 0.4 rad (the box stays within its bounds): the box turns by 1.2 rad and swings
+    // at arm's length, while the
+    // straight path between the two configurations (the box left at its start pose in the
+    // end configuration) does not move it. The projected box increments are much longer
+    // than the straight path's steps; the path is continuous all the same (the box is a
+    // smooth function of the arm), and the progressive projection must not call it a jump.
+    let model = build(&ur5_system());
+    let contacts = ur5_contacts();
+    let set = set_of(&model, &contacts, &[grasp("ur5/gripper", "box/handle")]);
+    let mut data = Data::new(&model);
+    let mut projector = Projector::new(&model, &set).unwrap();
+    let mut q0 = ur5_initial(&model);
+    assert!(
+        projector
+            .project(&model, &mut data, &mut q0)
+            .unwrap()
+            .success
+    );
+    let mut q1 = q0.clone();
+    for name in [
+        "ur5/shoulder_lift_joint",
+        "ur5/elbow_joint",
+        "ur5/wrist_1_joint",
+    ] {
+        let j = model.joint(model.joint_id(name).unwrap());
+        q1[j.idx_q] += 0.4;
+    }
+    let settings = PathProjectorSettings::default();
+    let mut pp = PathProjector::new(&model, &set, settings).unwrap();
+    let path = pp.project(&model, &mut data, &q0, &q1).unwrap();
+    assert!(path.is_complete(), "{:?}", path.end);
+    let length = agimus_runtime::model::configuration::distance(&model, &q0, &q1);
+    let n = path.waypoints.len() - 1;
+    let h = length / n as f64;
+    let mut longest = 0.0_f64;
+    for (a, b) in path.waypoints.iter().zip(&path.waypoints[1..]) {
+        let step =
+            agimus_runtime::model::configuration::distance(&model, a.as_slice(), b.as_slice());
+        longest = longest.max(step);
+        let x = relative(&model, b.as_slice(), "ur5/gripper", "box/handle");
+        assert!(
+            x.approx_eq(&agimus_runtime::math::Se3::identity(), 1e-9),
+            "{x:?}"
+        );
+    }
+    // The case is the one described: whole-configuration increments beyond K · h (the old
+    // criterion would have stopped here), arm increments of h.
+    assert!(
+        longest > settings.discontinuity_factor * h,
+        "longest increment {longest}, h {h}"
+    );
 }

@@ -190,6 +190,11 @@ impl ExplicitConstraints {
         self.is_free[k]
     }
 
+    /// Per velocity coordinate, whether it is free (not set by substitution).
+    pub(crate) fn free_mask(&self) -> &[bool] {
+        &self.is_free
+    }
+
     /// The error rows of the implicit constraints (the rows of the reduced problem).
     pub(crate) fn rows(&self) -> &[usize] {
         &self.rows

@@ -13,6 +13,14 @@
 //! non-orthogonality of the Newton projection. A jump happens where the straight path
 //! crosses the boundary between two basins of the projection (a fold of the manifold seen
 //! from the path, a singularity of the constraint).
+//!
+//! The jump is measured on the coordinates the projector solves for, not on those an
+//! explicit constraint sets by substitution (a held object's pose, a locked joint): those
+//! are a continuous function of the others, so the others' continuity is the path's. Their
+//! own increments are not bounded by `K · h`: an object held at arm's length sweeps an arc
+//! much longer than the straight interpolation of its end poses, which is not a jump. (A
+//! projection that falls back to the fully implicit solve moves the other coordinates as
+//! well, and is caught there.)
 //! The set's right-hand sides are used as they are.
 
 use nalgebra::DVector;
@@ -100,6 +108,8 @@ pub struct PathProjector {
     settings: PathProjectorSettings,
     direction: DVector<f64>,
     scaled: DVector<f64>,
+    /// `p_i ⊖ p_{i-1}` (nv), for the jump.
+    increment: DVector<f64>,
     current: DVector<f64>,
     guess: DVector<f64>,
 }
@@ -132,6 +142,7 @@ impl PathProjector {
             settings,
             direction: DVector::zeros(nv),
             scaled: DVector::zeros(nv),
+            increment: DVector::zeros(nv),
             current: DVector::zeros(nq),
             guess: DVector::zeros(nq),
         })
@@ -192,7 +203,20 @@ impl PathProjector {
                 path.end = PathEnd::ProjectionFailed { t, report };
                 return Ok(path);
             }
-            let jump = distance(model, self.current.as_slice(), self.guess.as_slice());
+            difference(
+                model,
+                self.current.as_slice(),
+                self.guess.as_slice(),
+                self.increment.as_mut_slice(),
+            );
+            let jump = self
+                .increment
+                .iter()
+                .zip(self.projector.solved_coordinates())
+                .filter(|&(_, &solved)| solved)
+                .map(|(d, _)| d * d)
+                .sum::<f64>()
+                .sqrt();
             if jump > limit {
                 path.end = PathEnd::Discontinuity {
                     t,

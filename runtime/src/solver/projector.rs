@@ -219,6 +219,14 @@ impl Projector {
         Ok(())
     }
 
+    /// For every velocity coordinate, whether the Newton step solves for it (`false`: an
+    /// explicit constraint sets it by substitution, a locked joint or a held free-flying
+    /// object, a continuous function of the others on the set). All true when explicit
+    /// constraints are disabled.
+    pub(crate) fn solved_coordinates(&self) -> &[bool] {
+        self.explicit.free_mask()
+    }
+
     /// Error norm of every constraint (stacking order) at the configuration returned by the
     /// last [`Self::project`] or [`Self::evaluate`].
     pub fn residuals(&self) -> &[f64] {
