@@ -68,6 +68,10 @@ pub struct HierarchicalLeastSquares {
     b: DVector<f64>,
     /// Householder coefficients, one per column of `bt`.
     tau: Vec<f64>,
+    /// Per column of `bt`: one past its last row that may be nonzero (during a level's
+    /// factorisation), then one past the last nonzero row of its Householder vector.
+    /// Reflections act on rows up to it only: the rows below are zero in the vector.
+    extent: Vec<usize>,
     /// Column permutation of every level (indices local to the level).
     perm: Vec<usize>,
     /// Squared norms of the trailing parts of the columns (pivoting), downdated step by step.
@@ -103,6 +107,7 @@ impl HierarchicalLeastSquares {
             bt: DMatrix::zeros(nv, total),
             b: DVector::zeros(total),
             tau: vec![0.0; total],
+            extent: vec![0; total],
             perm: vec![0; total],
             norms: vec![0.0; total],
             norms_computed: vec![0.0; total],
@@ -182,8 +187,9 @@ impl HierarchicalLeastSquares {
                 if tau == 0.0 {
                     continue;
                 }
+                let end = self.extent[col];
                 for j in c1..m {
-                    apply_reflection(&mut self.bt, col, j, start + k, tau);
+                    apply_reflection(&mut self.bt, col, j, start + k, end, tau);
                 }
             }
             start += rank;
@@ -199,8 +205,9 @@ impl HierarchicalLeastSquares {
                     continue;
                 }
                 let row0 = s0 + k;
-                let u = &self.bt.as_slice()[col * nv + row0 + 1..(col + 1) * nv];
-                let z = &mut self.z.as_mut_slice()[row0..];
+                let end = self.extent[col];
+                let u = &self.bt.as_slice()[col * nv + row0 + 1..col * nv + end];
+                let z = &mut self.z.as_mut_slice()[row0..end];
                 let f = tau * (z[0] + dot(u, &z[1..]));
                 z[0] -= f;
                 axpy(-f, u, &mut z[1..]);
@@ -220,7 +227,16 @@ impl HierarchicalLeastSquares {
             self.perm[c0 + j] = j;
             self.norms[c0 + j] = tail_norm2(&self.bt, c0 + j, start);
             self.norms_computed[c0 + j] = self.norms[c0 + j];
+            let column = &self.bt.as_slice()[(c0 + j) * nv..(c0 + j + 1) * nv];
+            self.extent[c0 + j] = column[start..]
+                .iter()
+                .rposition(|&x| x != 0.0)
+                .map_or(start, |i| start + i + 1);
         }
+        // Rows below `reach` may be nonzero in the Householder vectors so far and in the
+        // columns they were applied to (sparse Jacobians: feet rows end at the leg
+        // coordinates, so the first reflections of a balance level touch few rows).
+        let mut reach = start;
         let steps = width.min(height);
         let mut first_pivot: f64 = 0.0;
         let mut rank = 0;
@@ -247,18 +263,24 @@ impl HierarchicalLeastSquares {
                 self.perm.swap(c0 + k, c0 + best);
                 self.norms.swap(c0 + k, c0 + best);
                 self.norms_computed.swap(c0 + k, c0 + best);
+                self.extent.swap(c0 + k, c0 + best);
             }
             let col = c0 + k;
             let row0 = start + k;
+            reach = reach.max(self.extent[col]).max(row0 + 1);
+            self.extent[col] = reach;
             let alpha = self.bt[(row0, col)];
-            let tail: f64 = tail_norm2(&self.bt, col, row0 + 1);
+            let tail: f64 = {
+                let x = &self.bt.as_slice()[col * nv + row0 + 1..col * nv + reach];
+                dot(x, x)
+            };
             let tau = if tail == 0.0 {
                 0.0
             } else {
                 let beta = -alpha.signum() * (alpha * alpha + tail).sqrt();
                 let beta = if alpha == 0.0 { -beta.abs() } else { beta };
                 let scale = 1.0 / (alpha - beta);
-                for i in row0 + 1..nv {
+                for i in row0 + 1..reach {
                     self.bt[(i, col)] *= scale;
                 }
                 self.bt[(row0, col)] = beta;
@@ -271,7 +293,8 @@ impl HierarchicalLeastSquares {
             // Apply to the remaining columns of the level and update their norms.
             if tau != 0.0 {
                 for j in col + 1..c1 {
-                    apply_reflection(&mut self.bt, col, j, row0, tau);
+                    apply_reflection(&mut self.bt, col, j, row0, reach, tau);
+                    self.extent[j] = self.extent[j].max(reach);
                 }
             }
             // The tail loses its first entry (now in R): downdate, recompute on cancellation.
@@ -363,15 +386,15 @@ impl HierarchicalLeastSquares {
     }
 }
 
-/// Applies `I - τ u uᵀ` (u stored in column `col` below row `row0`, `u[row0] = 1`) to the rows
-/// `row0..` of column `j > col` of `m`.
+/// Applies `I - τ u uᵀ` (u stored in column `col` on rows `row0 + 1..end`, `u[row0] = 1`,
+/// zero below `end`) to the rows `row0..end` of column `j > col` of `m`.
 #[inline]
-fn apply_reflection(m: &mut DMatrix<f64>, col: usize, j: usize, row0: usize, tau: f64) {
+fn apply_reflection(m: &mut DMatrix<f64>, col: usize, j: usize, row0: usize, end: usize, tau: f64) {
     let n = m.nrows();
-    debug_assert!(j > col);
+    debug_assert!(j > col && row0 < end && end <= n);
     let (left, right) = m.as_mut_slice().split_at_mut(j * n);
-    let u = &left[col * n + row0 + 1..(col + 1) * n];
-    let x = &mut right[row0..n];
+    let u = &left[col * n + row0 + 1..col * n + end];
+    let x = &mut right[row0..end];
     let f = tau * (x[0] + dot(u, &x[1..]));
     x[0] -= f;
     axpy(-f, u, &mut x[1..]);
@@ -449,6 +472,51 @@ mod tests {
         let w = a.clone().svd(true, true).solve(&rhs, 1e-12).unwrap();
         let expected = &v0 + &p * &w;
         assert!((&v - &expected).norm() < 1e-10, "{v} vs {expected}");
+    }
+
+    #[test]
+    fn rows_ending_early_give_the_solution_of_the_reversed_dense_problem() {
+        // A balance-like stack: level 0 has rows that end early (feet: the free-flyer and
+        // one leg), a full row (CoM) and a duplicated row (rank 5 of 6); level 1 rows end
+        // at various coordinates, level 2 is full. Reversing the coordinates makes every
+        // row end at the last one (no sparsity to exploit); the minimum-norm hierarchical
+        // solution is equivariant under the permutation, so both must agree.
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        let nv = 14;
+        let ends = [
+            4, 4, 8, 14, 8, 6, /* level 1 */ 10, 3, 12, /* level 2 */ 14, 14,
+        ];
+        let mut j = DMatrix::zeros(ends.len(), nv);
+        for (r, &e) in ends.iter().enumerate() {
+            for c in 0..e {
+                j[(r, c)] = rng.random_range(-1.0..1.0);
+            }
+        }
+        let duplicated = j.row(2).clone_owned();
+        j.row_mut(4).copy_from(&duplicated);
+        let b: Vec<f64> = (0..ends.len())
+            .map(|_| rng.random_range(-1.0..1.0))
+            .collect();
+        let mut b = b;
+        b[4] = b[2];
+        let levels = [6, 3, 2];
+        let solve = |j: &DMatrix<f64>| {
+            let mut hls = HierarchicalLeastSquares::new(nv, &levels);
+            let mut v = vec![0.0; nv];
+            hls.solve(j, &b, &[false; 14], &RankSettings::default(), &mut v);
+            (v, hls.ranks().to_vec())
+        };
+        let (v, ranks) = solve(&j);
+        let reversed = DMatrix::from_fn(ends.len(), nv, |r, c| j[(r, nv - 1 - c)]);
+        let (w, reversed_ranks) = solve(&reversed);
+        assert_eq!(ranks, vec![5, 3, 2]);
+        assert_eq!(ranks, reversed_ranks);
+        for c in 0..nv {
+            assert!((v[c] - w[nv - 1 - c]).abs() < 1e-10, "{v:?} vs {w:?}");
+        }
+        let v = DVector::from_vec(v);
+        let level0 = j.rows(0, 6) * &v - DVector::from_column_slice(&b[..6]);
+        assert!(level0.norm() < 1e-12, "{level0}");
     }
 
     #[test]
