@@ -25,7 +25,9 @@
 //! A set of *frozen* velocity coordinates (joint-limit saturation) may be given: their
 //! columns are removed from every Jacobian, so the step leaves them at zero.
 //!
-//! Cost: `O(nv · m²)` flops for `m` constraint rows in total; no heap allocation in
+//! Cost: `O(nv · m²)` flops for `m` constraint rows in total, less when Jacobian rows end
+//! early (a reflector acts only on the rows its vector can be nonzero on: up to the last
+//! nonzero row of the pivots so far); no heap allocation in
 //! [`HierarchicalLeastSquares::solve`].
 
 use nalgebra::{DMatrix, DVector};
@@ -494,10 +496,9 @@ mod tests {
         }
         let duplicated = j.row(2).clone_owned();
         j.row_mut(4).copy_from(&duplicated);
-        let b: Vec<f64> = (0..ends.len())
+        let mut b: Vec<f64> = (0..ends.len())
             .map(|_| rng.random_range(-1.0..1.0))
             .collect();
-        let mut b = b;
         b[4] = b[2];
         let levels = [6, 3, 2];
         let solve = |j: &DMatrix<f64>| {
