@@ -46,6 +46,7 @@ struct Fixture {
     model: Model,
     data: Data,
     set: ConstraintSet,
+    /// A configuration of the manifold.
     q0: Vec<f64>,
 }
 
@@ -100,11 +101,19 @@ impl Fixture {
                 },
             ),
         ];
-        let q0 = talos_initial(&model);
+        let mut q0 = talos_initial(&model);
         let mut data = Data::new(&model);
         let mut set = set_from_definitions(&model, &contacts, &defs, 1e-6).unwrap();
         set.set_rhs_from_configuration(&model, &mut data, &q0)
             .unwrap();
+        // Half-sitting has the box on the table out of the hand: its projection (the hand
+        // brought to the handle, the box placed) is the manifold configuration the starts
+        // are drawn around.
+        let report = Projector::new(&model, &set)
+            .unwrap()
+            .project(&model, &mut data, &mut q0)
+            .unwrap();
+        assert!(report.success, "half-sitting projects onto the set: {report:?}");
         Fixture {
             model,
             data,
