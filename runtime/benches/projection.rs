@@ -113,7 +113,10 @@ impl Fixture {
             .unwrap()
             .project(&model, &mut data, &mut q0)
             .unwrap();
-        assert!(report.success, "half-sitting projects onto the set: {report:?}");
+        assert!(
+            report.success,
+            "half-sitting projects onto the set: {report:?}"
+        );
         Fixture {
             model,
             data,
