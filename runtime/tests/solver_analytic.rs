@@ -284,6 +284,30 @@ fn joint_limits_are_respected() {
 }
 
 #[test]
+fn a_step_pushing_a_joint_out_slides_along_its_bound() {
+    // x + y = 1.25 from (0.5, 0, 0) with x ≤ 0.5: the minimum-norm step (0.375, 0.375, 0)
+    // would push x out; held on its bound, the step is (0, 0.75, 0) and solves the linear
+    // constraint at once. (Clamping the free step instead would leave y = 0.375 and need
+    // more steps.)
+    let model = point_robot(0.5);
+    let mut set = ConstraintSet::new(&model);
+    let l = set.add_level(1e-12);
+    set.push(
+        l,
+        Analytic::constraint("plane", Shape::Plane([1.0, 1.0, 0.0], 1.25)),
+    )
+    .unwrap();
+    let mut projector = Projector::new(&model, &set).unwrap();
+    let mut data = Data::new(&model);
+    let mut q = vec![0.5, 0.0, 0.0];
+    let report = projector.project(&model, &mut data, &mut q).unwrap();
+    assert!(report.success, "{report:?}");
+    assert_eq!(report.iterations, 1);
+    assert_eq!(q[0], 0.5);
+    assert!((q[1] - 0.75).abs() < 1e-12 && q[2] == 0.0, "{q:?}");
+}
+
+#[test]
 fn path_projector_follows_a_circle() {
     let model = point_robot(10.0);
     let mut set = ConstraintSet::new(&model);

@@ -10,7 +10,9 @@
 //! Method (a hierarchical complete orthogonal decomposition): level 0's transposed Jacobian
 //! `J_0ᵀ` is factored by Householder QR with column pivoting, `J_0ᵀ P_0 = Q_0 [R_0; 0]`,
 //! stopping at its numerical rank `r_0` (a pivot `|R_kk| ≤ rank_tolerance · max(1, |R_00|)`
-//! ends the factorisation). In the coordinates `z = Q_0ᵀ v`, the first `r_0` coordinates span
+//! ends the factorisation; the pivot is, among the columns whose trailing norm is within a
+//! factor 10 of the largest, the one whose last nonzero row comes first, so sparse rows such
+//! as a foot's are factored while the reflections still touch few rows). In the coordinates `z = Q_0ᵀ v`, the first `r_0` coordinates span
 //! the row space of `J_0`, found by a forward substitution with `R_0ᵀ`, and the other
 //! `nv - r_0` coordinates span its null space. The lower levels' transposed Jacobians are
 //! transformed by the same reflections, their targets are reduced by what the higher levels
@@ -37,6 +39,11 @@ use crate::math::dense::{axpy, dot, transpose};
 /// Fraction of a column's squared norm below which its downdated norm is recomputed
 /// (the downdate `|x|² - r²` loses all precision once it cancels to this level).
 const DOWNDATE_RECOMPUTE: f64 = 1e-4;
+
+/// A column whose trailing norm is at least this fraction of the largest one may be chosen
+/// as the pivot when it ends earlier (fewer rows to reflect); the largest column still
+/// decides the rank.
+const SPARSE_PIVOT_RATIO: f64 = 0.1;
 
 /// Settings of the rank decision and damping of [`HierarchicalLeastSquares`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -243,21 +250,35 @@ impl HierarchicalLeastSquares {
         let mut first_pivot: f64 = 0.0;
         let mut rank = 0;
         for k in 0..steps {
-            // Pivot: the trailing column of largest norm.
-            let mut best = k;
+            // The trailing column of largest norm decides the rank.
+            let mut largest = k;
             for j in k + 1..width {
-                if self.norms[c0 + j] > self.norms[c0 + best] {
-                    best = j;
+                if self.norms[c0 + j] > self.norms[c0 + largest] {
+                    largest = j;
                 }
             }
-            let pivot_norm = self.norms[c0 + best].sqrt();
+            let largest_norm2 = self.norms[c0 + largest];
             let threshold = if k == 0 {
                 tolerance
             } else {
                 tolerance * first_pivot.max(1.0)
             };
-            if pivot_norm <= threshold {
+            if largest_norm2.sqrt() <= threshold {
                 break;
+            }
+            if k == 0 {
+                first_pivot = largest_norm2.sqrt();
+            }
+            // Pivot: among the columns within `SPARSE_PIVOT_RATIO` of the largest, the one
+            // ending first (then the largest), so the reach grows as late as it can.
+            let floor = largest_norm2 * SPARSE_PIVOT_RATIO * SPARSE_PIVOT_RATIO;
+            let mut best = largest;
+            for j in k..width {
+                let (n2, e) = (self.norms[c0 + j], self.extent[c0 + j]);
+                let (best_n2, best_e) = (self.norms[c0 + best], self.extent[c0 + best]);
+                if n2 >= floor && (e < best_e || (e == best_e && n2 > best_n2)) {
+                    best = j;
+                }
             }
             if best != k {
                 self.bt.swap_columns(c0 + k, c0 + best);
@@ -289,9 +310,6 @@ impl HierarchicalLeastSquares {
                 (beta - alpha) / beta
             };
             self.tau[col] = tau;
-            if k == 0 {
-                first_pivot = self.bt[(row0, col)].abs();
-            }
             // Apply to the remaining columns of the level and update their norms.
             if tau != 0.0 {
                 for j in col + 1..c1 {
@@ -518,6 +536,42 @@ mod tests {
         let v = DVector::from_vec(v);
         let level0 = j.rows(0, 6) * &v - DVector::from_column_slice(&b[..6]);
         assert!(level0.norm() < 1e-12, "{level0}");
+    }
+
+    #[test]
+    fn a_redundant_sparse_row_is_dropped_without_ending_the_level() {
+        // Two copies of a row ending at coordinate 3 (the second off by 1e-14) and two
+        // dense rows. The sparse rows are preferred as pivots; the copy's trailing norm then
+        // falls below the threshold, but the dense rows still decide the rank: 3 of 4, and
+        // the solution is the minimum-norm one of the three independent rows.
+        let mut rng = ChaCha8Rng::seed_from_u64(10);
+        let nv = 8;
+        let mut j = DMatrix::zeros(4, nv);
+        for c in 0..3 {
+            j[(0, c)] = rng.random_range(0.5..1.0);
+        }
+        let sparse = j.row(0).clone_owned();
+        j.row_mut(1).copy_from(&sparse);
+        j[(1, 0)] += 1e-14;
+        for r in 2..4 {
+            for c in 0..nv {
+                j[(r, c)] = rng.random_range(-3.0..3.0);
+            }
+        }
+        let b = [0.4, 0.4, -0.7, 1.1];
+        let mut hls = HierarchicalLeastSquares::new(nv, &[4]);
+        let mut v = vec![0.0; nv];
+        hls.solve(&j, &b, &[false; 8], &RankSettings::default(), &mut v);
+        assert_eq!(hls.ranks(), &[3]);
+        let independent = j.select_rows(&[0, 2, 3]);
+        let target = DVector::from_row_slice(&[b[0], b[2], b[3]]);
+        let expected = independent.transpose()
+            * (&independent * independent.transpose())
+                .try_inverse()
+                .unwrap()
+            * target;
+        let v = DVector::from_vec(v);
+        assert!((&v - &expected).norm() < 1e-10, "{v} vs {expected}");
     }
 
     #[test]

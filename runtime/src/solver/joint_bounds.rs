@@ -77,6 +77,11 @@ impl JointBounds {
         self.coordinates[i].iv
     }
 
+    /// Whether bounded coordinate `i` is a scalar joint's (its row is a unit row).
+    pub(crate) fn is_scalar(&self, i: usize) -> bool {
+        matches!(self.coordinates[i].kind, Kind::Scalar)
+    }
+
     /// The configuration coordinate of bounded coordinate `i`.
     pub(crate) fn position_index(&self, i: usize) -> usize {
         self.coordinates[i].iq

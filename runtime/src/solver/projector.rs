@@ -15,10 +15,10 @@
 //!
 //! Joint limits: after each step q is clamped to the model's bounds (scalar joints,
 //! free-flyer and planar translations). A bounded coordinate on its bound that the step would
-//! push further out is held there by a row of a top priority level (its derivative along
-//! `q ⊕ v`, so a free-flyer's world translation is held, not a body velocity coordinate),
-//! and the step is solved again: the solver slides along the bound instead of stalling on
-//! it.
+//! push further out is held there and the step is solved again: the solver slides along the
+//! bound instead of stalling on it. A scalar joint is held by freezing its column; a
+//! translation by a row of a top priority level (its derivative along `q ⊕ v`, so a
+//! free-flyer's world translation is held, not a body velocity coordinate).
 //!
 //! The step is computed for the levels down to the first unsatisfied one only; the levels
 //! below wait until it is solved (they would otherwise pull the iterate off it).
@@ -81,7 +81,10 @@ pub struct Projector {
     stacked: DMatrix<f64>,
     stacked_target: DVector<f64>,
     row: Vec<f64>,
-    no_frozen: Vec<bool>,
+    /// The free column of every bounded coordinate in `bound_ids` (its first velocity
+    /// coordinate), and which free columns a step holds (scalar coordinates on a bound).
+    bound_columns: Vec<usize>,
+    frozen: Vec<bool>,
     /// Rows of every level, and whether it counts for success.
     level_rows: Vec<(usize, usize, f64, bool)>,
     /// First row of every level in the implicit rows.
@@ -153,6 +156,13 @@ impl Projector {
         }
         let hls = HierarchicalLeastSquares::new(nf, &hls_sizes[1..]);
         let nb = bound_ids.len();
+        let bound_columns = bound_ids
+            .iter()
+            .map(|&i| {
+                let k = bounds.velocity_index(i);
+                explicit.free().iter().position(|&f| f == k).unwrap_or(0)
+            })
+            .collect();
         let constraint_rows = set
             .constraint_rows()
             .into_iter()
@@ -177,7 +187,8 @@ impl Projector {
             stacked: DMatrix::zeros(nb + mi, nf),
             stacked_target: DVector::zeros(nb + mi),
             row: vec![0.0; nv],
-            no_frozen: vec![false; nf],
+            bound_columns,
+            frozen: vec![false; nf],
             bounds,
             bound_ids,
             reduced_level_start,
@@ -477,24 +488,36 @@ impl Projector {
                 .view_mut((first, 0), (mi - first, nf))
                 .fill(0.0);
         }
+        self.frozen.fill(false);
         self.hls.solve(
             &self.reduced,
             self.reduced_target.as_slice(),
-            &self.no_frozen,
+            &self.frozen,
             &self.settings.rank,
             self.step_free.as_mut_slice(),
         );
-        let mut held = false;
+        // A scalar coordinate is held by freezing its column (the same solution as a unit
+        // row on top, without the extra level); a translation by its row.
+        let (mut frozen, mut held) = (false, false);
         for (b, &i) in self.bound_ids.iter().enumerate() {
-            self.bounds.row(i, q, &mut self.row);
-            let rate: f64 = self
-                .explicit
-                .free()
-                .iter()
-                .zip(self.step_free.iter())
-                .map(|(&k, s)| self.row[k] * s)
-                .sum();
+            let c = self.bound_columns[b];
+            let rate = if self.bounds.is_scalar(i) {
+                self.step_free[c]
+            } else {
+                self.bounds.row(i, q, &mut self.row);
+                self.explicit
+                    .free()
+                    .iter()
+                    .zip(self.step_free.iter())
+                    .map(|(&k, s)| self.row[k] * s)
+                    .sum()
+            };
             if !self.bounds.pushes_out(i, rate) {
+                continue;
+            }
+            if self.bounds.is_scalar(i) {
+                self.frozen[c] = true;
+                frozen = true;
                 continue;
             }
             if !held {
@@ -504,6 +527,15 @@ impl Projector {
             for (c, &k) in self.explicit.free().iter().enumerate() {
                 self.stacked[(b, c)] = self.row[k];
             }
+        }
+        if frozen && !held {
+            self.hls.solve(
+                &self.reduced,
+                self.reduced_target.as_slice(),
+                &self.frozen,
+                &self.settings.rank,
+                self.step_free.as_mut_slice(),
+            );
         }
         if held {
             self.stacked
@@ -515,7 +547,7 @@ impl Projector {
             self.hls_bounded.solve(
                 &self.stacked,
                 self.stacked_target.as_slice(),
-                &self.no_frozen,
+                &self.frozen,
                 &self.settings.rank,
                 self.step_free.as_mut_slice(),
             );
