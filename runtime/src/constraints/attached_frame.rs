@@ -12,7 +12,7 @@
 //! Reads `data.joint_placements` only: [`crate::model::forward_kinematics`] must be up to
 //! date.
 
-use nalgebra::{DMatrix, Vector3, Vector6};
+use nalgebra::{DMatrix, Vector3};
 
 use crate::math::Se3;
 use crate::model::{Data, FrameId, JointId, JointKind, Model};
@@ -61,6 +61,9 @@ impl AttachedFrame {
     }
 
     /// Writes the local Jacobian `J_F'` (6 × nv) into `out` (every entry written).
+    ///
+    /// Each column is formed in world-aligned coordinates (a joint axis `w` through the
+    /// joint's origin `p_K` moves F' by `(w × (p_F' - p_K), w)`) and rotated into F' once.
     pub fn local_jacobian(&self, model: &Model, data: &Data, out: &mut DMatrix<f64>) {
         out.fill(0.0);
         let (mut joint, x_jf) = self.in_joint(model);
@@ -68,44 +71,53 @@ impl AttachedFrame {
             return;
         };
         let x_wf = data.joint_placements[j0.index()] * x_jf;
+        let r_fw = x_wf.rotation.transpose();
+        let p_f = x_wf.translation;
         while let Some(k) = joint {
             let jk = model.joint(k);
-            let x_fk = x_wf.inverse_mul(&data.joint_placements[k.index()]);
+            let x_wk = &data.joint_placements[k.index()];
+            let arm = p_f - x_wk.translation;
             let (column, scale) = match jk.mimic {
                 Some(m) => (model.joint(m.joint).idx_v, m.multiplier),
                 None => (jk.idx_v, 1.0),
             };
-            let mut put = |col: usize, s: Vector6<f64>| {
-                let t = x_fk.act_motion(&s);
-                for i in 0..6 {
-                    out[(i, col)] += scale * t[i];
+            let mut put = |col: usize, linear: Vector3<f64>, angular: Vector3<f64>| {
+                let (l, a) = (r_fw * linear, r_fw * angular);
+                for i in 0..3 {
+                    out[(i, col)] += scale * l[i];
+                    out[(i + 3, col)] += scale * a[i];
                 }
             };
+            let rotation = |w: Vector3<f64>| (w.cross(&arm), w);
             match jk.kind {
                 JointKind::Revolute { axis } | JointKind::Continuous { axis } => {
-                    put(column, motion(Vector3::zeros(), axis));
+                    let (l, a) = rotation(x_wk.rotation * axis);
+                    put(column, l, a);
                 }
-                JointKind::Prismatic { axis } => put(column, motion(axis, Vector3::zeros())),
+                JointKind::Prismatic { axis } => {
+                    put(column, x_wk.rotation * axis, Vector3::zeros());
+                }
                 JointKind::Planar => {
-                    put(column, motion(Vector3::x(), Vector3::zeros()));
-                    put(column + 1, motion(Vector3::y(), Vector3::zeros()));
-                    put(column + 2, motion(Vector3::zeros(), Vector3::z()));
+                    for c in 0..2 {
+                        put(
+                            column + c,
+                            x_wk.rotation.column(c).into_owned(),
+                            Vector3::zeros(),
+                        );
+                    }
+                    let (l, a) = rotation(x_wk.rotation.column(2).into_owned());
+                    put(column + 2, l, a);
                 }
                 JointKind::FreeFlyer => {
-                    for c in 0..6 {
-                        let mut s = Vector6::zeros();
-                        s[c] = 1.0;
-                        put(column + c, s);
+                    for c in 0..3 {
+                        let e = x_wk.rotation.column(c).into_owned();
+                        put(column + c, e, Vector3::zeros());
+                        let (l, a) = rotation(e);
+                        put(column + 3 + c, l, a);
                     }
                 }
             }
             joint = jk.parent;
         }
     }
-}
-
-fn motion(linear: Vector3<f64>, angular: Vector3<f64>) -> Vector6<f64> {
-    Vector6::new(
-        linear.x, linear.y, linear.z, angular.x, angular.y, angular.z,
-    )
 }

@@ -343,11 +343,20 @@ impl HierarchicalLeastSquares {
         if rank == 0 {
             return;
         }
-        // R[i][j] = bt[(start + i, c0 + j)] for j ≥ i.
-        if damping <= 0.0 && rank == width {
+        // R[i][j] = bt[(start + i, c0 + j)] for j ≥ i. Columns past the rank that are zero
+        // on the rank rows (rows of the level that were zero, e.g. a contact offset inside
+        // its polygon) add a constant to the residual: the square part decides.
+        let nv = self.nv;
+        let square = rank == width
+            || (c0 + rank..c1).all(|j| {
+                self.bt.as_slice()[j * nv + start..j * nv + start + rank]
+                    .iter()
+                    .all(|&x| x == 0.0)
+            });
+        if damping <= 0.0 && square {
             // Forward substitution with the lower-triangular R_11ᵀ: R_11ᵀ[i][k] = R_11[k][i].
             for i in 0..rank {
-                let column = &self.bt.as_slice()[(c0 + i) * self.nv + start..];
+                let column = &self.bt.as_slice()[(c0 + i) * nv + start..];
                 let s = self.b[c0 + i] - dot(&column[..i], &self.z.as_slice()[start..start + i]);
                 self.z[start + i] = s / column[i];
             }
@@ -572,6 +581,27 @@ mod tests {
             * target;
         let v = DVector::from_vec(v);
         assert!((&v - &expected).norm() < 1e-10, "{v} vs {expected}");
+    }
+
+    #[test]
+    fn a_zero_row_with_a_target_leaves_the_other_rows_exact() {
+        // Row 2 is zero (a contact offset inside its polygon) with a nonzero target: it
+        // cannot be met and does not change the minimum-norm solution of the others.
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        let nv = 6;
+        let mut j = random_matrix(&mut rng, 4, nv);
+        j.row_mut(2).fill(0.0);
+        let b = [0.3, -0.5, 2.0, 0.8];
+        let mut hls = HierarchicalLeastSquares::new(nv, &[4]);
+        let mut v = vec![0.0; nv];
+        hls.solve(&j, &b, &[false; 6], &RankSettings::default(), &mut v);
+        assert_eq!(hls.ranks(), &[3]);
+        let others = j.select_rows(&[0, 1, 3]);
+        let target = DVector::from_row_slice(&[b[0], b[1], b[3]]);
+        let expected =
+            others.transpose() * (&others * others.transpose()).try_inverse().unwrap() * target;
+        let v = DVector::from_vec(v);
+        assert!((&v - &expected).norm() < 1e-12, "{v} vs {expected}");
     }
 
     #[test]
