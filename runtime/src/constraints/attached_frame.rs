@@ -65,7 +65,8 @@ impl AttachedFrame {
     /// Each column is formed in world-aligned coordinates (a joint axis `w` through the
     /// joint's origin `p_K` moves F' by `(w × (p_F' - p_K), w)`) and rotated into F' once.
     pub fn local_jacobian(&self, model: &Model, data: &Data, out: &mut DMatrix<f64>) {
-        out.fill(0.0);
+        // A slice fill (nalgebra's `fill` walks an iterator).
+        out.as_mut_slice().fill(0.0);
         let (mut joint, x_jf) = self.in_joint(model);
         let Some(j0) = joint else {
             return;

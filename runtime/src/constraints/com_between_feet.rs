@@ -15,7 +15,9 @@
 
 use nalgebra::{DMatrixViewMut, Vector3, Vector6};
 
-use super::{AttachedFrame, ConstraintError, DifferentiableFunction, Requirements, Workspace};
+use super::{
+    zero_columns, AttachedFrame, ConstraintError, DifferentiableFunction, Requirements, Workspace,
+};
 use crate::model::{BodyId, Data, JointId, JointKind, Model};
 
 /// A robot's centre of mass over the mean of its feet; see the module doc.
@@ -128,7 +130,7 @@ impl DifferentiableFunction for ComBetweenFeet {
         workspace: &mut Workspace,
         mut jacobian: DMatrixViewMut<'_, f64>,
     ) {
-        jacobian.fill(0.0);
+        zero_columns(&mut jacobian);
         // Centre of mass.
         for j in self.joints.clone() {
             let joint = &model.joints()[j];

@@ -146,3 +146,11 @@ pub trait DifferentiableFunction: Debug + Send + Sync {
         None
     }
 }
+
+/// Sets every entry of a Jacobian block to zero, column by column (each column of a row
+/// block of a column-major matrix is contiguous; nalgebra's `fill` walks an iterator).
+pub(crate) fn zero_columns(jacobian: &mut DMatrixViewMut<'_, f64>) {
+    for k in 0..jacobian.ncols() {
+        jacobian.column_mut(k).as_mut_slice().fill(0.0);
+    }
+}

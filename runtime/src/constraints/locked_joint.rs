@@ -8,7 +8,9 @@
 
 use nalgebra::DMatrixViewMut;
 
-use super::{ConstraintError, DifferentiableFunction, ExplicitForm, Requirements, Workspace};
+use super::{
+    zero_columns, ConstraintError, DifferentiableFunction, ExplicitForm, Requirements, Workspace,
+};
 use crate::math::JointSpace;
 use crate::model::{Data, JointId, Model};
 
@@ -95,7 +97,7 @@ impl DifferentiableFunction for LockedJoint {
         mut jacobian: DMatrixViewMut<'_, f64>,
     ) {
         let (nq, nv) = (self.space.nq(), self.space.nv());
-        jacobian.fill(0.0);
+        zero_columns(&mut jacobian);
         let block = self
             .space
             .ddifference_dq1(rhs, &q[self.idx_q..self.idx_q + nq]);

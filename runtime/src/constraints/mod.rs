@@ -39,6 +39,7 @@ pub use contact_pair::{ContactPairs, SelectedPair};
 pub use contact_polygon::ContactPolygon;
 pub use error::ConstraintError;
 pub use from_definition::{from_definition, set_from_definitions};
+pub(crate) use function::zero_columns;
 pub use function::{DifferentiableFunction, ExplicitForm, Requirements, Workspace};
 pub use kinematics::{update_kinematics, update_subtree_masses};
 pub use locked_joint::LockedJoint;

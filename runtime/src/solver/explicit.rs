@@ -60,9 +60,10 @@ pub(crate) struct ExplicitConstraints {
     is_free: Vec<bool>,
     /// The error rows of the implicit constraints, ascending.
     rows: Vec<usize>,
-    /// Frame 1's local Jacobian (6 × nv) and its image `Ad(C⁻¹) J_1`.
+    /// Frame 1's local Jacobian (6 × nv).
     frame_jacobian: DMatrix<f64>,
-    chain: DMatrix<f64>,
+    /// Per implicit row, its derivative along an attached joint's body velocity.
+    through: Vec<[f64; 6]>,
 }
 
 fn joint_of(model: &Model, frame: &AttachedFrame) -> Option<JointId> {
@@ -163,6 +164,7 @@ impl ExplicitConstraints {
                 rows.extend(r);
             }
         }
+        let implicit_rows = rows.len();
         ExplicitConstraints {
             locked,
             attached,
@@ -171,7 +173,7 @@ impl ExplicitConstraints {
             is_free,
             rows,
             frame_jacobian: DMatrix::zeros(6, nv),
-            chain: DMatrix::zeros(6, nv),
+            through: vec![[0.0; 6]; implicit_rows],
         }
     }
 
@@ -261,9 +263,13 @@ impl ExplicitConstraints {
         out: &mut DMatrix<f64>,
         row0: usize,
     ) {
+        let (m, n) = (jacobian.nrows(), out.nrows());
+        let (source, target) = (jacobian.as_slice(), out.as_mut_slice());
         for (c, &k) in self.free.iter().enumerate() {
-            for (r, &row) in self.rows.iter().enumerate() {
-                out[(row0 + r, c)] = jacobian[(row, k)];
+            let from = &source[k * m..(k + 1) * m];
+            let to = &mut target[c * n + row0..c * n + row0 + self.rows.len()];
+            for (t, &row) in to.iter_mut().zip(&self.rows) {
+                *t = from[row];
             }
         }
         if self.attached.is_empty() {
@@ -278,27 +284,33 @@ impl ExplicitConstraints {
             let offset = Self::offset(a, constraint.rhs());
             a.frame1
                 .local_jacobian(model, data, &mut self.frame_jacobian);
-            for &k in &self.free {
-                let v1 = Vector6::from_iterator(self.frame_jacobian.column(k).iter().copied());
-                let vj = offset.inverse_act_motion(&v1);
-                for i in 0..6 {
-                    self.chain[(i, k)] = vj[i];
+            // The implicit rows' derivatives along the attached joint's body velocity.
+            let mut any = false;
+            for (t, &row) in self.through.iter_mut().zip(&self.rows) {
+                for (l, x) in t.iter_mut().enumerate() {
+                    *x = source[(a.idx_v + l) * m + row];
                 }
+                any |= t.iter().any(|&x| x != 0.0);
             }
-            for (r, &row) in self.rows.iter().enumerate() {
-                let mut through = [0.0; 6];
-                for (i, t) in through.iter_mut().enumerate() {
-                    *t = jacobian[(row, a.idx_v + i)];
-                }
-                if through.iter().all(|&t| t == 0.0) {
+            if !any {
+                continue;
+            }
+            let target = out.as_mut_slice();
+            for (c, &k) in self.free.iter().enumerate() {
+                let v1 =
+                    Vector6::from_column_slice(&self.frame_jacobian.as_slice()[k * 6..k * 6 + 6]);
+                if v1.iter().all(|&x| x == 0.0) {
                     continue;
                 }
-                for (c, &k) in self.free.iter().enumerate() {
-                    let mut s = 0.0;
-                    for (i, t) in through.iter().enumerate() {
-                        s += t * self.chain[(i, k)];
-                    }
-                    out[(row0 + r, c)] += s;
+                let vj = offset.inverse_act_motion(&v1);
+                let to = &mut target[c * n + row0..c * n + row0 + self.rows.len()];
+                for (x, t) in to.iter_mut().zip(&self.through) {
+                    *x += t[0] * vj[0]
+                        + t[1] * vj[1]
+                        + t[2] * vj[2]
+                        + t[3] * vj[3]
+                        + t[4] * vj[4]
+                        + t[5] * vj[5];
                 }
             }
         }
