@@ -31,6 +31,9 @@ struct Locked {
     constraint: usize,
     idx_q: usize,
     nq: usize,
+    /// The joint and the joints after it in its body (its descendants among them): the
+    /// placements its value changes.
+    downstream: std::ops::Range<usize>,
 }
 
 #[derive(Clone, Debug)]
@@ -100,6 +103,7 @@ impl ExplicitConstraints {
                         constraint: i,
                         idx_q: j.idx_q,
                         nq: j.nq,
+                        downstream: joint.index()..model.body(j.body).joints.end,
                     });
                 }
             }
@@ -210,12 +214,15 @@ impl ExplicitConstraints {
     /// Sets the explicit coordinates of `q` from the other ones. Returns whether `data`'s
     /// forward kinematics is then up to date at the new `q` (it is when an attached joint
     /// was set: its pose needed the kinematics; otherwise `data` is untouched).
+    /// `kinematics_current`: `data`'s forward kinematics is up to date at `q` as given
+    /// (then only the placements the locked joints change are recomputed).
     pub(crate) fn apply(
         &self,
         model: &Model,
         data: &mut Data,
         set: &ConstraintSet,
         q: &mut [f64],
+        kinematics_current: bool,
     ) -> bool {
         if !self.any() {
             return false;
@@ -229,7 +236,13 @@ impl ExplicitConstraints {
         if self.attached.is_empty() {
             return false;
         }
-        forward_kinematics(model, data, q);
+        if kinematics_current {
+            for l in &self.locked {
+                forward_kinematics_of_joints(model, data, q, l.downstream.clone());
+            }
+        } else {
+            forward_kinematics(model, data, q);
+        }
         let mut next = self.attached.iter().peekable();
         for (i, (_, c)) in set.constraints().enumerate() {
             if let Some(a) = next.next_if(|a| a.constraint == i) {

@@ -365,7 +365,9 @@ impl Projector {
         // A configuration already on the set is returned as it is; otherwise the explicit
         // coordinates are set first (they would move by up to the thresholds).
         if self.explicit.any() && self.assess().1.is_some() {
-            if self.explicit.apply(model, data, &self.set, q) {
+            let r = self.set.requirements();
+            let current = r.kinematics || r.center_of_mass;
+            if self.explicit.apply(model, data, &self.set, q, current) {
                 self.set
                     .evaluate_with_kinematics(model, data, q, self.error.as_mut_slice());
             } else {
@@ -572,7 +574,7 @@ impl Projector {
         }
         let trial = self.trial.as_mut_slice();
         let error = self.trial_error.as_mut_slice();
-        if self.explicit.apply(model, data, &self.set, trial) {
+        if self.explicit.apply(model, data, &self.set, trial, false) {
             self.set.evaluate_with_kinematics(model, data, trial, error);
         } else {
             self.set.evaluate(model, data, trial, error);
