@@ -25,7 +25,7 @@
 
 use nalgebra::DVector;
 
-use super::configuration_ops::{difference, distance, integrate};
+use super::configuration_ops::{difference, difference_where, distance, integrate};
 use super::{ProjectionReport, Projector, ProjectorSettings, SolverError};
 use crate::constraints::ConstraintSet;
 use crate::model::{Data, Model};
@@ -203,10 +203,12 @@ impl PathProjector {
                 path.end = PathEnd::ProjectionFailed { t, report };
                 return Ok(path);
             }
-            difference(
+            // Only the solved joints' increments count (an explicit joint's log is skipped).
+            difference_where(
                 model,
                 self.current.as_slice(),
                 self.guess.as_slice(),
+                self.projector.solved_coordinates(),
                 self.increment.as_mut_slice(),
             );
             let jump = self
