@@ -377,7 +377,8 @@ impl Projector {
         loop {
             let (phi, worst) = self.assess();
             if !phi.is_finite() {
-                return Ok(self.fail(model, data, q, iterations, FailureReason::NonFinite, best));
+                let r = FailureReason::NonFinite;
+                return Ok(self.fail(model, data, q, iterations, r, best));
             }
             if worst.is_none() {
                 return Ok(ProjectionReport {
@@ -441,7 +442,9 @@ impl Projector {
     }
 
     /// On failure: returns to the best iterate in the lexicographic order (deepest level
-    /// reached, then smallest error) and reports there.
+    /// reached, then smallest error) and reports there. `self.error` and `data` are those of
+    /// `q` except after [`FailureReason::NoDescent`] (`data` was last evaluated at a rejected
+    /// trial point): when `q` is the best, nothing else is evaluated again.
     fn fail(
         &mut self,
         model: &Model,
@@ -451,10 +454,14 @@ impl Projector {
         reason: FailureReason,
         best: Option<(usize, f64)>,
     ) -> ProjectionReport {
-        if best.is_some() && q != self.best.as_slice() {
+        let current = reason != FailureReason::NoDescent;
+        let moved = best.is_some() && q != self.best.as_slice();
+        if moved {
             q.copy_from_slice(self.best.as_slice());
         }
-        self.set.evaluate(model, data, q, self.error.as_mut_slice());
+        if moved || !current {
+            self.set.evaluate(model, data, q, self.error.as_mut_slice());
+        }
         let (phi, worst) = self.assess();
         ProjectionReport {
             success: false,
