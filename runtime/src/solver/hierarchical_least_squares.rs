@@ -97,7 +97,18 @@ pub struct HierarchicalLeastSquares {
     /// Damped solve scratch (`m_max × m_max`) and right-hand side.
     gram: DMatrix<f64>,
     rhs: DVector<f64>,
+    /// `P e_i` of the coordinates [`Self::freeze`] holds (`nv × MAX_FROZEN_UPDATE`).
+    null_images: DMatrix<f64>,
 }
+
+/// Largest number of coordinates [`HierarchicalLeastSquares::freeze`] holds by its update
+/// (more are left to a new solve).
+const MAX_FROZEN_UPDATE: usize = 4;
+
+/// Smallest `|P e_i|²` (the share of coordinate `i` in the null space, in [0, 1]) for which
+/// [`HierarchicalLeastSquares::freeze`] updates the solution (below, holding the coordinate
+/// would change the residual: a new solve decides).
+const FROZEN_UPDATE_PIVOT: f64 = 1e-6;
 
 impl HierarchicalLeastSquares {
     /// A workspace for `nv` unknowns and levels of `level_sizes[l]` rows each.
@@ -125,6 +136,7 @@ impl HierarchicalLeastSquares {
             z: DVector::zeros(nv),
             gram: DMatrix::zeros(m_max, m_max),
             rhs: DVector::zeros(m_max),
+            null_images: DMatrix::zeros(nv, MAX_FROZEN_UPDATE),
         }
     }
 
@@ -223,6 +235,85 @@ impl HierarchicalLeastSquares {
             }
         }
         v.copy_from_slice(self.z.as_slice());
+    }
+
+    /// After a [`Self::solve`] of a single level without frozen coordinates that gave `v`,
+    /// updates `v` to the solution with the coordinates `indices` frozen (held at zero), as
+    /// `solve` with them frozen would give, without factoring again. Returns false (and
+    /// leaves `v` as it is) when the update does not apply: more than one level, more than
+    /// four coordinates, or a coordinate whose freezing changes the residual (then solve
+    /// again with them frozen).
+    ///
+    /// Method: the solutions of the level are `v + N`, `N` the null space of `J` (the
+    /// trailing columns of `Q` in `Jᵀ P = Q R`), `v` orthogonal to it. With `P` the
+    /// orthogonal projector onto `N` and `E` the frozen unit vectors, the minimum-norm
+    /// solution with `Eᵀ v' = 0` is `v' = v - P E (Eᵀ P E)⁻¹ Eᵀ v`, valid when `Eᵀ P E` is
+    /// invertible (the frozen coordinates can be zeroed within `N`, at the same residual).
+    pub fn freeze(&mut self, indices: &[usize], v: &mut [f64]) -> bool {
+        let nv = self.nv;
+        let k = indices.len();
+        if self.levels() != 1 || k > MAX_FROZEN_UPDATE || v.len() != nv {
+            return false;
+        }
+        if k == 0 {
+            return true;
+        }
+        let rank = self.ranks[0];
+        for (a, &i) in indices.iter().enumerate() {
+            let w = &mut self.null_images.as_mut_slice()[a * nv..(a + 1) * nv];
+            w.fill(0.0);
+            w[i] = 1.0;
+            // Qᵀ e_i, then keep its null-space part and map it back: P e_i = Q [0; y₂].
+            for c in 0..rank {
+                reflect(&self.bt, c, c, self.extent[c], self.tau[c], w);
+            }
+            w[..rank].fill(0.0);
+            for c in (0..rank).rev() {
+                reflect(&self.bt, c, c, self.extent[c], self.tau[c], w);
+            }
+        }
+        // G = Eᵀ P E (symmetric positive semi-definite), by Cholesky.
+        let mut g = [[0.0; MAX_FROZEN_UPDATE]; MAX_FROZEN_UPDATE];
+        let images = self.null_images.as_slice();
+        for a in 0..k {
+            for b in 0..=a {
+                g[a][b] = images[b * nv + indices[a]];
+            }
+        }
+        for j in 0..k {
+            let d = g[j][j] - g[j][..j].iter().map(|x| x * x).sum::<f64>();
+            if d.is_nan() || d < FROZEN_UPDATE_PIVOT {
+                return false;
+            }
+            let d = d.sqrt();
+            g[j][j] = d;
+            for i in j + 1..k {
+                let x = g[i][j] - dot(&g[i][..j], &g[j][..j]);
+                g[i][j] = x / d;
+            }
+        }
+        let mut c = [0.0; MAX_FROZEN_UPDATE];
+        for i in 0..k {
+            let mut x = v[indices[i]];
+            for l in 0..i {
+                x -= g[i][l] * c[l];
+            }
+            c[i] = x / g[i][i];
+        }
+        for i in (0..k).rev() {
+            let mut x = c[i];
+            for l in i + 1..k {
+                x -= g[l][i] * c[l];
+            }
+            c[i] = x / g[i][i];
+        }
+        for (b, &cb) in c.iter().enumerate().take(k) {
+            axpy(-cb, &images[b * nv..(b + 1) * nv], v);
+        }
+        for &i in indices {
+            v[i] = 0.0;
+        }
+        true
     }
 
     /// Householder QR with column pivoting of the level's block on rows `start..nv`; returns
@@ -429,6 +520,21 @@ fn apply_reflection(m: &mut DMatrix<f64>, col: usize, j: usize, row0: usize, end
     axpy(-f, u, &mut x[1..]);
 }
 
+/// Applies the reflector stored in column `col` of `m` (`u[row0] = 1`, `u` on rows
+/// `row0 + 1..end`, zero below) to the vector `w` (length `m.nrows()`).
+#[inline]
+fn reflect(m: &DMatrix<f64>, col: usize, row0: usize, end: usize, tau: f64, w: &mut [f64]) {
+    if tau == 0.0 {
+        return;
+    }
+    let n = m.nrows();
+    let u = &m.as_slice()[col * n + row0 + 1..col * n + end];
+    let x = &mut w[row0..end];
+    let f = tau * (x[0] + dot(u, &x[1..]));
+    x[0] -= f;
+    axpy(-f, u, &mut x[1..]);
+}
+
 /// Squared norm of rows `row0..` of column `j` of `m`.
 #[inline]
 fn tail_norm2(m: &DMatrix<f64>, j: usize, row0: usize) -> f64 {
@@ -602,6 +708,69 @@ mod tests {
             others.transpose() * (&others * others.transpose()).try_inverse().unwrap() * target;
         let v = DVector::from_vec(v);
         assert!((&v - &expected).norm() < 1e-12, "{v} vs {expected}");
+    }
+
+    #[test]
+    fn freezing_after_a_solve_equals_solving_with_the_coordinates_frozen() {
+        let mut rng = ChaCha8Rng::seed_from_u64(12);
+        let nv = 9;
+        for case in 0..12 {
+            let m = 3 + case % 4;
+            let mut j = random_matrix(&mut rng, m, nv);
+            if case % 3 == 0 {
+                // A redundant row: rank m - 1, solved in the least-squares sense.
+                let r = j.row(0) * 2.0;
+                j.row_mut(m - 1).copy_from(&r);
+            }
+            let b: Vec<f64> = (0..m).map(|_| rng.random_range(-1.0..1.0)).collect();
+            let indices: Vec<usize> = match case % 3 {
+                0 => vec![2],
+                1 => vec![0, 5],
+                _ => vec![1, 4, 8],
+            };
+            let mut frozen = [false; 9];
+            indices.iter().for_each(|&i| frozen[i] = true);
+            let mut hls = HierarchicalLeastSquares::new(nv, &[m]);
+            let mut expected = vec![0.0; nv];
+            let settings = RankSettings::default();
+            hls.solve(&j, &b, &frozen, &settings, &mut expected);
+            let mut v = vec![0.0; nv];
+            hls.solve(&j, &b, &[false; 9], &settings, &mut v);
+            assert!(hls.freeze(&indices, &mut v), "case {case}");
+            for (x, y) in v.iter().zip(&expected) {
+                assert!((x - y).abs() < 1e-10, "case {case}: {v:?} vs {expected:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn freezing_that_would_change_the_residual_is_refused() {
+        // v = (1, 2, 0) solves x = 1, y = 2 exactly; holding x changes the residual, and with
+        // two levels the update does not apply either.
+        let j = DMatrix::from_row_slice(2, 3, &[1.0, 0.0, 0.0, 0.0, 1.0, 0.0]);
+        let mut hls = HierarchicalLeastSquares::new(3, &[2]);
+        let mut v = vec![0.0; 3];
+        hls.solve(
+            &j,
+            &[1.0, 2.0],
+            &[false; 3],
+            &RankSettings::default(),
+            &mut v,
+        );
+        let before = v.clone();
+        assert!(!hls.freeze(&[0], &mut v));
+        assert_eq!(v, before);
+        assert!(hls.freeze(&[2], &mut v), "z is free: nothing to change");
+        assert_eq!(v, before);
+        let mut two = HierarchicalLeastSquares::new(3, &[1, 1]);
+        two.solve(
+            &j,
+            &[1.0, 2.0],
+            &[false; 3],
+            &RankSettings::default(),
+            &mut v,
+        );
+        assert!(!two.freeze(&[2], &mut v));
     }
 
     #[test]

@@ -85,6 +85,7 @@ pub struct Projector {
     /// coordinate), and which free columns a step holds (scalar coordinates on a bound).
     bound_columns: Vec<usize>,
     frozen: Vec<bool>,
+    frozen_columns: Vec<usize>,
     /// Rows of every level, and whether it counts for success.
     level_rows: Vec<(usize, usize, f64, bool)>,
     /// First row of every level in the implicit rows.
@@ -189,6 +190,7 @@ impl Projector {
             row: vec![0.0; nv],
             bound_columns,
             frozen: vec![false; nf],
+            frozen_columns: Vec::with_capacity(nb),
             bounds,
             bound_ids,
             reduced_level_start,
@@ -498,6 +500,7 @@ impl Projector {
                 .fill(0.0);
         }
         self.frozen.fill(false);
+        self.frozen_columns.clear();
         self.hls.solve(
             &self.reduced,
             self.reduced_target.as_slice(),
@@ -526,6 +529,7 @@ impl Projector {
             }
             if self.bounds.is_scalar(i) {
                 self.frozen[c] = true;
+                self.frozen_columns.push(c);
                 frozen = true;
                 continue;
             }
@@ -537,7 +541,15 @@ impl Projector {
                 self.stacked[(b, c)] = self.row[k];
             }
         }
-        if frozen && !held {
+        // Held columns alone: the solution is updated within the null space of the rows
+        // when that keeps the residual (`HierarchicalLeastSquares::freeze`), else solved
+        // again with them frozen.
+        if frozen
+            && !held
+            && !self
+                .hls
+                .freeze(&self.frozen_columns, self.step_free.as_mut_slice())
+        {
             self.hls.solve(
                 &self.reduced,
                 self.reduced_target.as_slice(),
