@@ -25,7 +25,9 @@
 //! `min |R_lᵀ y - c|² + λ |y|²` of every level, which bounds the step near singularities.
 //!
 //! A set of *frozen* velocity coordinates (joint-limit saturation) may be given: their
-//! columns are removed from every Jacobian, so the step leaves them at zero.
+//! columns are removed from every Jacobian, so the step leaves them at zero. After a
+//! single-level solve, [`HierarchicalLeastSquares::freeze`] gives the same result for a few
+//! coordinates without factoring again (a correction within the null space of the rows).
 //!
 //! Cost: `O(nv · m²)` flops for `m` constraint rows in total, less when Jacobian rows end
 //! early (a reflector acts only on the rows its vector can be nonzero on: up to the last

@@ -16,7 +16,9 @@
 //! Joint limits: after each step q is clamped to the model's bounds (scalar joints,
 //! free-flyer and planar translations). A bounded coordinate on its bound that the step would
 //! push further out is held there and the step is solved again: the solver slides along the
-//! bound instead of stalling on it. A scalar joint is held by freezing its column; a
+//! bound instead of stalling on it. A scalar joint is held by freezing its column (on a
+//! single level, by [`HierarchicalLeastSquares::freeze`]'s null-space correction of the
+//! first solution when it keeps the residual); a
 //! translation by a row of a top priority level (its derivative along `q ⊕ v`, so a
 //! free-flyer's world translation is held, not a body velocity coordinate).
 //!
