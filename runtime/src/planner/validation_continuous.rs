@@ -261,7 +261,11 @@ impl ContinuousValidator {
                 let signed = pair_signed_distance(geometry, &self.geometry_data, pair);
                 // GJK stops within a relative accuracy; never trust more than the lower end.
                 let clearance = signed - signed.abs() * DISTANCE_RELATIVE_ACCURACY - pair.margin_m;
-                if clearance < 0.0 || pair_collides(geometry, &self.geometry_data, pair) {
+                // The narrow-phase collision test decides the failure's kind near contact
+                // only: a nonnegative clearance of at least the tolerance already says the pair is
+                // apart by more than its margin.
+                let near = clearance < tolerance;
+                if clearance < 0.0 || (near && pair_collides(geometry, &self.geometry_data, pair)) {
                     return failed(
                         t,
                         last_clear_sample,
@@ -270,7 +274,7 @@ impl ContinuousValidator {
                         samples,
                     );
                 }
-                if clearance < tolerance {
+                if near {
                     return failed(
                         t,
                         last_clear_sample,
