@@ -122,3 +122,12 @@ impl AttachedFrame {
         }
     }
 }
+
+/// Whether column `k` of a local Jacobian (6 × nv) is zero: coordinate `k` does not move
+/// the frame.
+#[inline]
+pub(crate) fn zero_column(jacobian: &DMatrix<f64>, k: usize) -> bool {
+    jacobian.as_slice()[6 * k..6 * k + 6]
+        .iter()
+        .all(|&x| x == 0.0)
+}

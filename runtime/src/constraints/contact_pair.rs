@@ -19,7 +19,7 @@
 
 use nalgebra::{DMatrix, Matrix3, Vector3, Vector6};
 
-use super::{AttachedFrame, ContactPolygon};
+use super::{zero_column, AttachedFrame, ContactPolygon};
 use crate::math::{log3, Se3};
 use crate::model::{Data, Model};
 
@@ -144,6 +144,9 @@ impl ContactPairs {
         ef.local_jacobian(model, data, scratch);
         let r = pair.x_eo.rotation;
         for k in 0..out.ncols() {
+            if zero_column(out, k) && zero_column(scratch, k) {
+                continue;
+            }
             let jo = Vector6::from_iterator(out.column(k).iter().copied());
             let je = Vector6::from_iterator(scratch.column(k).iter().copied());
             let twist = jo - pair.x_eo.inverse_act_motion(&je);

@@ -31,6 +31,7 @@ mod placement_complement;
 mod relative_transformation;
 mod world_pose;
 
+pub(crate) use attached_frame::zero_column;
 pub use attached_frame::AttachedFrame;
 pub use com_between_feet::ComBetweenFeet;
 pub use constraint::Constraint;

@@ -20,7 +20,9 @@
 
 use nalgebra::{DMatrixViewMut, Matrix6, Vector6};
 
-use super::{AttachedFrame, DifferentiableFunction, ExplicitForm, Requirements, Workspace};
+use super::{
+    zero_column, AttachedFrame, DifferentiableFunction, ExplicitForm, Requirements, Workspace,
+};
 use crate::math::{jlog6, log6, Se3};
 use crate::model::{Data, JointKind, Model};
 
@@ -131,6 +133,12 @@ impl DifferentiableFunction for RelativeTransformation {
         self.frame2
             .local_jacobian(model, data, &mut workspace.jacobian_b);
         for k in 0..self.nv {
+            if zero_column(&workspace.jacobian_a, k) && zero_column(&workspace.jacobian_b, k) {
+                for i in 0..self.rows().len() {
+                    jacobian[(i, k)] = 0.0;
+                }
+                continue;
+            }
             let j1 = Vector6::from_iterator(workspace.jacobian_a.column(k).iter().copied());
             let j2 = Vector6::from_iterator(workspace.jacobian_b.column(k).iter().copied());
             let twist = j2 - x_12.inverse_act_motion(&j1);

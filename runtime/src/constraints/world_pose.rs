@@ -9,7 +9,7 @@
 
 use nalgebra::{DMatrixViewMut, Vector3, Vector6};
 
-use super::{AttachedFrame, DifferentiableFunction, Requirements, Workspace};
+use super::{zero_column, AttachedFrame, DifferentiableFunction, Requirements, Workspace};
 use crate::math::{jlog6, log6, Se3};
 use crate::model::{Data, Model};
 
@@ -105,6 +105,13 @@ impl DifferentiableFunction for WorldPoses {
             let jlog = jlog6(&d);
             frame.local_jacobian(model, data, &mut workspace.jacobian_a);
             for k in 0..self.nv {
+                if zero_column(&workspace.jacobian_a, k) {
+                    // A coordinate that does not move the frame (most of them).
+                    for i in 0..6 {
+                        jacobian[(6 * f + i, k)] = 0.0;
+                    }
+                    continue;
+                }
                 for i in 0..6 {
                     let mut s = 0.0;
                     for l in 0..6 {
