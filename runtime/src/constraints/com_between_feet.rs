@@ -13,10 +13,11 @@
 //! origin, angular velocity), by `(m_K v_o + ω × s_K) / M`; a foot origin moves by
 //! `R_WF · (linear rows of J_F)`.
 
-use nalgebra::{DMatrixViewMut, Vector3, Vector6};
+use nalgebra::{DMatrixViewMut, Vector3};
 
 use super::{
-    zero_columns, AttachedFrame, ConstraintError, DifferentiableFunction, Requirements, Workspace,
+    zero_column, zero_columns, AttachedFrame, ConstraintError, DifferentiableFunction,
+    Requirements, Workspace,
 };
 use crate::model::{BodyId, Data, JointId, JointKind, Model};
 
@@ -131,7 +132,8 @@ impl DifferentiableFunction for ComBetweenFeet {
         mut jacobian: DMatrixViewMut<'_, f64>,
     ) {
         zero_columns(&mut jacobian);
-        // Centre of mass.
+        // Centre of mass: a joint axis w (world) through p_J moves the subtree's
+        // mass-weighted centre s by w × (s - m p_J) (times the multiplier of a mimic).
         for j in self.joints.clone() {
             let joint = &model.joints()[j];
             let x = &data.joint_placements[j];
@@ -140,30 +142,26 @@ impl DifferentiableFunction for ComBetweenFeet {
                 Some(mm) => (model.joint(mm.joint).idx_v, mm.multiplier),
                 None => (joint.idx_v, 1.0),
             };
-            let mut put = |col: usize, local: Vector6<f64>| {
-                let t = x.act_motion(&local);
-                let v_o = Vector3::new(t[0], t[1], t[2]);
-                let w = Vector3::new(t[3], t[4], t[5]);
-                let d = (v_o * m + w.cross(&s)) * (scale / self.mass);
-                jacobian[(0, col)] += d.x;
-                jacobian[(1, col)] += d.y;
+            let lever = s - x.translation * m;
+            let factor = scale / self.mass;
+            let mut put = |col: usize, d: Vector3<f64>| {
+                jacobian[(0, col)] += d.x * factor;
+                jacobian[(1, col)] += d.y * factor;
             };
-            let z = Vector3::zeros();
             match joint.kind {
                 JointKind::Revolute { axis } | JointKind::Continuous { axis } => {
-                    put(column, stack(z, axis))
+                    put(column, (x.rotation * axis).cross(&lever))
                 }
-                JointKind::Prismatic { axis } => put(column, stack(axis, z)),
+                JointKind::Prismatic { axis } => put(column, x.rotation * axis * m),
                 JointKind::Planar => {
-                    put(column, stack(Vector3::x(), z));
-                    put(column + 1, stack(Vector3::y(), z));
-                    put(column + 2, stack(z, Vector3::z()));
+                    put(column, x.rotation.column(0) * m);
+                    put(column + 1, x.rotation.column(1) * m);
+                    put(column + 2, x.rotation.column(2).cross(&lever));
                 }
                 JointKind::FreeFlyer => {
-                    for c in 0..6 {
-                        let mut e = Vector6::zeros();
-                        e[c] = 1.0;
-                        put(column + c, e);
+                    for c in 0..3 {
+                        put(column + c, x.rotation.column(c) * m);
+                        put(column + 3 + c, x.rotation.column(c).cross(&lever));
                     }
                 }
             }
@@ -174,6 +172,9 @@ impl DifferentiableFunction for ComBetweenFeet {
             let r = f.pose(model, data).rotation;
             f.local_jacobian(model, data, &mut workspace.jacobian_a);
             for k in 0..self.nv {
+                if zero_column(&workspace.jacobian_a, k) {
+                    continue;
+                }
                 let lin = Vector3::new(
                     workspace.jacobian_a[(0, k)],
                     workspace.jacobian_a[(1, k)],
@@ -185,10 +186,4 @@ impl DifferentiableFunction for ComBetweenFeet {
             }
         }
     }
-}
-
-fn stack(linear: Vector3<f64>, angular: Vector3<f64>) -> Vector6<f64> {
-    Vector6::new(
-        linear.x, linear.y, linear.z, angular.x, angular.y, angular.z,
-    )
 }
