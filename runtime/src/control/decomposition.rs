@@ -39,6 +39,18 @@
 //!    refactorisation would find the same rank and no damping; otherwise it declines and the
 //!    caller refactorises.
 //!
+//! 5. Complement route (`factor_complement`, tried by the caller instead of step 1), for a
+//!    level whose matrix is a selection of rows of an orthonormal basis, `M = K[S, :]` (a
+//!    posture level: `J` selects coordinates, `K` the basis of the levels above), tall or
+//!    square: with `F = K[S̄, :]` the other rows, `MᵀM = I − FᵀF` and, by Woodbury,
+//!    `(MᵀM)⁻¹ = I + Fᵀ (I − F Fᵀ)⁻¹ F`, a system of the size of `S̄` (6 for a floating base)
+//!    instead of a QR of `M`. The Cholesky factor of `I − F Fᵀ` bounds `σ_min(M)` from below
+//!    as the fast path's bound does; the route is kept only when that bound shows full column
+//!    rank, no damping and `σ_min(M)² ≥ COMPLEMENT_FLOOR`, and then `M⁺ = (MᵀM)⁻¹ Mᵀ` is the
+//!    same pseudo-inverse (to rounding); the clamped-coordinate update is the same
+//!    constrained least squares through `(MᵀM)⁻¹`. The right factor is `Q = I`, `W = I`,
+//!    there is no null space.
+//!
 //! Conventions: all buffers are column-major with leading dimension equal to the current
 //! number of rows.
 
@@ -84,6 +96,14 @@ pub(crate) struct LevelDecomposition {
     /// Fast path: the guaranteed lower bound `1 / ‖C⁻¹‖_F` on `σ_min(M)` and `‖C‖_F ≥ σ_max(M)`.
     sigma_lower: f64,
     frob: f64,
+    /// Whether the last factorisation took the complement route (step 5 of the module
+    /// documentation): then `a` keeps `Mᵀ`, `ft` holds `Fᵀ` (`r × nf`) and `g` the Cholesky
+    /// factor of `I − F Fᵀ` (`nf × nf`).
+    complement: bool,
+    nf: usize,
+    ft: Vec<f64>,
+    g: Vec<f64>,
+    tmp_f: Vec<f64>,
 }
 
 impl LevelDecomposition {
@@ -117,6 +137,11 @@ impl LevelDecomposition {
             sweeps: 0,
             sigma_lower: 0.0,
             frob: 0.0,
+            complement: false,
+            nf: 0,
+            ft: vec![0.0; max_r * max_r],
+            g: vec![0.0; max_r * max_r],
+            tmp_f: vec![0.0; max_r],
         }
     }
 
@@ -141,6 +166,12 @@ impl LevelDecomposition {
     /// is `min(m, r)` and `W = I`.
     pub(crate) fn is_fast(&self) -> bool {
         self.fast
+    }
+
+    /// Whether the last factorisation took the complement route.
+    #[cfg(test)]
+    pub(crate) fn is_complement(&self) -> bool {
+        self.complement
     }
 
     /// Singular values of the last Jacobi-path factorisation, decreasing.
@@ -174,6 +205,7 @@ impl LevelDecomposition {
 
     fn factor_route(&mut self, settings: &SolverSettings, allow_fast: bool, allow_direct: bool) {
         let (r, m, p) = (self.r, self.m, self.p);
+        self.complement = false;
         if allow_direct && m > r && self.try_tall_direct(settings) {
             return;
         }
@@ -342,6 +374,79 @@ impl LevelDecomposition {
         true
     }
 
+    /// The `r × nf` buffer where the caller writes `Fᵀ` for [`Self::factor_complement`], after
+    /// [`Self::transposed_input`] (`nf ≤` the workspace's column bound).
+    pub(crate) fn complement_input(&mut self, nf: usize) -> &mut [f64] {
+        assert!(nf <= self.max_r, "decomposition workspace too small");
+        self.nf = nf;
+        &mut self.ft[..self.r * nf]
+    }
+
+    /// Complement route (step 5 of the module documentation), for `M = K[S, :]` the rows `S`
+    /// of a matrix `K` with orthonormal columns, and `F = K[S̄, :]` (written through
+    /// [`Self::complement_input`]) the other rows: `MᵀM = I − FᵀF`, so
+    /// `(MᵀM)⁻¹ = I + Fᵀ G⁻¹ F` with `G = I − F Fᵀ` (`nf × nf`), whose eigenvalues below 1 are
+    /// the squared singular values of `M` below 1. Kept only when `M` is tall or square, the
+    /// Cholesky factor `L` of `G` gives `σ_min(M)² ≥ 1 / ‖L⁻¹‖_F²` at least
+    /// [`COMPLEMENT_FLOOR`] (so that forming `G` loses no more than a few units of rounding),
+    /// and that bound, with `‖M‖_F ≥ σ_max(M)`, shows the fast-path condition: then `M` has
+    /// full column rank, no damping applies and `M⁺ = (MᵀM)⁻¹ Mᵀ` is what the QR route would
+    /// compute, to rounding. Returns `false`, with the input `Mᵀ` untouched, otherwise.
+    pub(crate) fn factor_complement(&mut self, settings: &SolverSettings) -> bool {
+        let (m, r, nf) = (self.m, self.r, self.nf);
+        self.complement = false;
+        if r == 0 || m < r {
+            return false;
+        }
+        let ft = &self.ft[..r * nf];
+        let g = &mut self.g[..nf * nf];
+        for a in 0..nf {
+            for b in a..nf {
+                let x = dot(&ft[a * r..(a + 1) * r], &ft[b * r..(b + 1) * r]);
+                g[b + a * nf] = if a == b { 1.0 - x } else { -x };
+            }
+        }
+        if !cholesky(g, nf) {
+            return false;
+        }
+        let lambda_lower = if nf == 0 {
+            1.0
+        } else {
+            let inv2 = lower_inverse_frobenius2(g, nf, &mut self.tmp_f[..nf]);
+            if inv2.is_finite() && inv2 > 0.0 {
+                (1.0 / inv2).min(1.0)
+            } else {
+                0.0
+            }
+        };
+        if lambda_lower < COMPLEMENT_FLOOR {
+            return false;
+        }
+        let sigma_lower = lambda_lower.sqrt();
+        let a = &self.a[..r * m];
+        let frob = dot(a, a).sqrt();
+        if !undamped_full_rank(sigma_lower, frob, settings) {
+            return false;
+        }
+        self.sigma_lower = sigma_lower;
+        self.frob = frob;
+        self.complement = true;
+        self.fast = true;
+        self.tall = m > r;
+        self.rank = r;
+        self.sweeps = 0;
+        // Q = I and W = I: the right factor of this route is the identity, and there is no
+        // null space.
+        self.tau[..r].fill(0.0);
+        self.vend[..r].fill(r);
+        let w = &mut self.w[..r * r];
+        w.fill(0.0);
+        for k in 0..r {
+            w[k + k * r] = 1.0;
+        }
+        true
+    }
+
     /// Applies reflector `j` of the QR in `a` to `x` (`r`), on its rows `j..vend[j]`.
     #[inline]
     fn reflect(&self, j: usize, x: &mut [f64]) {
@@ -488,6 +593,13 @@ impl LevelDecomposition {
     /// `u (r) = M⁺ y` (damped pseudo-inverse) for `y` of length `m`.
     pub(crate) fn solve(&mut self, y: &[f64], u: &mut [f64]) {
         let (m, r, p, rank) = (self.m, self.r, self.p, self.rank);
+        if self.complement {
+            // u = (MᵀM)⁻¹ Mᵀ y.
+            let u = &mut u[..r];
+            gemv_n(u, &self.a[..r * m], &y[..m], r, m);
+            complement_inverse(&self.ft, &self.g, r, self.nf, u, &mut self.tmp_f);
+            return;
+        }
         for j in 0..m {
             self.tmp_m[j] = y[self.perm[j]];
         }
@@ -665,6 +777,12 @@ fn undamped_full_rank(sigma_lower: f64, frob: f64, settings: &SolverSettings) ->
 /// the update would lose accuracy and the caller refactorises instead.
 pub(crate) const CONSTRAINT_CONDITION_FLOOR: f64 = 1e-3;
 
+/// The least guaranteed `σ_min(M)²` the complement route ([`LevelDecomposition::factor_complement`])
+/// accepts: forming `MᵀM = I − FᵀF` costs a relative accuracy of about `ε / σ_min²`, so the
+/// route keeps to well-conditioned levels (a posture level under balance and grasps has
+/// `σ_min² ≈ 0.67`) and the QR route takes the others.
+pub(crate) const COMPLEMENT_FLOOR: f64 = 0.05;
+
 /// Size (same scale) under which a clamped direction is a structural zero: a coordinate the
 /// levels above already fix, or a level whose every direction was clamped. Such sizes are
 /// rounding errors of the orthogonal factors (`~1e-15`).
@@ -755,6 +873,9 @@ impl LevelDecomposition {
             return None;
         }
         let u = &mut u[..r];
+        if self.complement {
+            return self.complement_constrained_solve(rhs, y, c, s, u);
+        }
         let range_case = rank + c <= r;
         let column_case = self.fast && p == r;
         if !range_case && !column_case {
@@ -945,6 +1066,53 @@ impl LevelDecomposition {
             }
             Some(r - c)
         }
+    }
+}
+
+impl LevelDecomposition {
+    /// [`Self::constrained_solve`] on the complement route: `M` has full column rank `r` and
+    /// no damping applies (checked by [`Self::factor_complement`]), so `M Z` keeps full column
+    /// rank and passes the same test (`σ_min(M Z) ≥ σ_min(M)`). The minimiser of `‖M u − rhs‖`
+    /// under `Yᵀ u = 0` is `u = x − V z` with `x = (MᵀM)⁻¹ Mᵀ rhs`, `V = (MᵀM)⁻¹ Y` and
+    /// `(Yᵀ V) z = Yᵀ x` (`Yᵀ V ⪰ I`, as `MᵀM ⪯ I`); returns the rank `r − c`.
+    fn complement_constrained_solve(
+        &self,
+        rhs: &[f64],
+        y: &[f64],
+        c: usize,
+        s: &mut ConstraintScratch,
+        u: &mut [f64],
+    ) -> Option<usize> {
+        let (m, r) = (self.m, self.r);
+        let x = &mut s.x[..r];
+        gemv_n(x, &self.a[..r * m], &rhs[..m], r, m);
+        let (ft, g, nf) = (&self.ft[..], &self.g[..], self.nf);
+        let t = &mut s.col[..nf];
+        complement_inverse(ft, g, r, nf, x, t);
+        let v = &mut s.b[..r * c];
+        v.copy_from_slice(&y[..r * c]);
+        for col in v.chunks_exact_mut(r) {
+            complement_inverse(ft, g, r, nf, col, t);
+        }
+        let gram = &mut s.gram[..c * c];
+        for a in 0..c {
+            for e in 0..=a {
+                gram[a + e * c] = dot(&y[a * r..(a + 1) * r], &v[e * r..(e + 1) * r]);
+            }
+        }
+        if !cholesky(gram, c) {
+            return None;
+        }
+        let z = &mut s.z[..c];
+        for (d, zd) in z.iter_mut().enumerate() {
+            *zd = dot(&y[d * r..(d + 1) * r], x);
+        }
+        cholesky_solve(gram, c, z);
+        u.copy_from_slice(x);
+        for (d, &zd) in z.iter().enumerate() {
+            axpy(-zd, &v[d * r..(d + 1) * r], u);
+        }
+        Some(r - c)
     }
 }
 
@@ -1201,6 +1369,20 @@ fn householder_qr_profile(
             col[0] -= wv;
             axpy(-wv, v, &mut col[1..]);
         }
+    }
+}
+
+/// `x ← (MᵀM)⁻¹ x = x + Fᵀ G⁻¹ F x` on the complement route, from `ft = Fᵀ` (`r × nf`) and
+/// the Cholesky factor `g` of `G = I − F Fᵀ`; `t` is a scratch of length at least `nf`.
+fn complement_inverse(ft: &[f64], g: &[f64], r: usize, nf: usize, x: &mut [f64], t: &mut [f64]) {
+    let ft = &ft[..r * nf];
+    let t = &mut t[..nf];
+    for (ta, fa) in t.iter_mut().zip(ft.chunks_exact(r)) {
+        *ta = dot(fa, x);
+    }
+    cholesky_solve(&g[..nf * nf], nf, t);
+    for (&ta, fa) in t.iter().zip(ft.chunks_exact(r)) {
+        axpy(ta, fa, x);
     }
 }
 
@@ -1489,6 +1671,159 @@ mod tests {
         }
         // The route taken on the full-rank profiles, declined on the others.
         assert_eq!(taken, 5);
+    }
+
+    /// `M = K[sel, :]` and `Fᵀ = K[rest, :]ᵀ` of an orthonormal `K` (`n × r`), decomposed on
+    /// the complement route when `complement` (else by the pivoted QR route).
+    fn decompose_selection(
+        k: &DMatrix<f64>,
+        sel: &[usize],
+        s: &SolverSettings,
+        complement: bool,
+    ) -> (LevelDecomposition, bool) {
+        let (n, r) = k.shape();
+        let m = sel.len();
+        let rest: Vec<usize> = (0..n).filter(|j| !sel.contains(j)).collect();
+        let mut d = LevelDecomposition::new(m, n);
+        let a = d.transposed_input(m, r);
+        for (row, &j) in sel.iter().enumerate() {
+            for c in 0..r {
+                a[c + row * r] = k[(j, c)];
+            }
+        }
+        if !complement {
+            d.factor_pivoted(s);
+            return (d, false);
+        }
+        let ft = d.complement_input(rest.len());
+        for (f, &j) in rest.iter().enumerate() {
+            for c in 0..r {
+                ft[c + f * r] = k[(j, c)];
+            }
+        }
+        let taken = d.factor_complement(s);
+        if !taken {
+            d.factor(s);
+        }
+        (d, taken)
+    }
+
+    #[test]
+    fn complement_route_equals_qr_route() {
+        let mut rng = ChaCha8Rng::seed_from_u64(29);
+        let s = SolverSettings::default();
+        let mut taken = 0;
+        // (n, r, m): the Talos posture level (38, 17, 32), square, no complement, and others.
+        for &(n, r, m) in &[
+            (38, 17, 32),
+            (38, 16, 32),
+            (12, 6, 6),
+            (9, 4, 9),
+            (20, 3, 14),
+        ] {
+            for trial in 0..3 {
+                let k = random(&mut rng, n, r).qr().q();
+                let mut idx: Vec<usize> = (0..n).collect();
+                for i in (1..n).rev() {
+                    idx.swap(i, rng.random_range(0..=i));
+                }
+                // Rows in any order (trial 0 keeps the increasing order of a posture level).
+                let mut sel = idx[..m].to_vec();
+                if trial == 0 {
+                    sel.sort_unstable();
+                }
+                let (mut route, ok) = decompose_selection(&k, &sel, &s, true);
+                let (mut qr, _) = decompose_selection(&k, &sel, &s, false);
+                let mat = DMatrix::from_fn(m, r, |i, c| k[(sel[i], c)]);
+                let smin = mat.clone().svd(false, false).singular_values.min();
+                if smin * smin > 2.0 * COMPLEMENT_FLOOR * (n - m).max(1) as f64 {
+                    assert!(ok, "{n} {r} {m}: sigma_min {smin}");
+                }
+                taken += usize::from(ok);
+                assert_eq!(route.rank(), qr.rank());
+                assert!(!ok || (route.is_fast() && route.rank() == r));
+                let y = nalgebra::DVector::from_fn(m, |_, _| rng.random_range(-1.0..1.0));
+                let (mut ua, mut ub) = (vec![0.0; r], vec![0.0; r]);
+                route.solve(y.as_slice(), &mut ua);
+                qr.solve(y.as_slice(), &mut ub);
+                let expected = mat.clone().pseudo_inverse(1e-12).unwrap() * &y;
+                let scale = ub.iter().fold(1.0f64, |a, x| a.max(x.abs()));
+                for c in 0..r {
+                    let (da, db) = ((ua[c] - ub[c]).abs(), (ua[c] - expected[c]).abs());
+                    assert!(da < 1e-12 * scale, "{n} {r} {m} {ok} {smin}: {da}");
+                    assert!(!ok || db < 1e-12 * scale, "{n} {r} {m}: {db}");
+                }
+                // The clamped-direction update (column case), one to three directions.
+                let c = 1 + trial;
+                if c < r {
+                    let yc = random(&mut rng, r, c).qr().q();
+                    let mut cs = ConstraintScratch::new(m, n);
+                    let (mut ca, mut cb) = (vec![0.0; r], vec![0.0; r]);
+                    let ka = route.constrained_solve(
+                        y.as_slice(),
+                        yc.as_slice(),
+                        c,
+                        &s,
+                        &mut cs,
+                        &mut ca,
+                    );
+                    let kb =
+                        qr.constrained_solve(y.as_slice(), yc.as_slice(), c, &s, &mut cs, &mut cb);
+                    assert_eq!(ka, kb, "{n} {r} {m}");
+                    if !ok {
+                        continue;
+                    }
+                    assert_eq!(ka, Some(r - c));
+                    // Against Z (M Z)⁺ y, Z an orthonormal basis of {u : Ycᵀ u = 0}.
+                    let full = DMatrix::from_fn(r, r, |i, j| if j < c { yc[(i, j)] } else { 0.0 })
+                        + DMatrix::from_fn(
+                            r,
+                            r,
+                            |i, j| {
+                                if j >= c {
+                                    random_entry(i, j)
+                                } else {
+                                    0.0
+                                }
+                            },
+                        );
+                    let z = full.qr().q().columns(c, r - c).into_owned();
+                    let reference = &z * ((&mat * &z).pseudo_inverse(1e-12).unwrap() * &y);
+                    for i in 0..r {
+                        assert!((ca[i] - cb[i]).abs() < 1e-12 * scale, "{n} {r} {m}");
+                        assert!((ca[i] - reference[i]).abs() < 1e-12 * scale, "{n} {r} {m}");
+                    }
+                }
+            }
+        }
+        assert!(taken >= 12, "{taken}");
+        // Under the floor: a column of K mostly in the rows outside the selection, so that
+        // σ_min(M)² ≈ 0.016 (undamped, full rank: only the floor declines the route), and
+        // far under it (σ_min(M) ≈ 1e-3, damped).
+        for scale in [0.1, 1e-3] {
+            let n = 12;
+            let mut k = random(&mut rng, n, 4);
+            for i in 0..n {
+                k[(i, 0)] = if i >= 10 { 1.0 } else { scale * k[(i, 0)] };
+            }
+            let k = k.qr().q();
+            let sel: Vec<usize> = (0..10).collect();
+            let (mut route, ok) = decompose_selection(&k, &sel, &s, true);
+            assert!(!ok, "an ill-conditioned level declines the route ({scale})");
+            let (mut qr, _) = decompose_selection(&k, &sel, &s, false);
+            let y = nalgebra::DVector::from_fn(10, |_, _| rng.random_range(-1.0..1.0));
+            let (mut ua, mut ub) = (vec![0.0; 4], vec![0.0; 4]);
+            route.solve(y.as_slice(), &mut ua);
+            qr.solve(y.as_slice(), &mut ub);
+            for c in 0..4 {
+                assert!((ua[c] - ub[c]).abs() < 1e-10);
+            }
+        }
+    }
+
+    /// A fixed pseudo-random entry (to complete a basis).
+    fn random_entry(i: usize, j: usize) -> f64 {
+        ((i * 31 + j * 17) as f64 * 0.713).sin()
     }
 
     #[test]

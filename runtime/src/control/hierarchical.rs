@@ -11,8 +11,10 @@
 //!
 //! `(J_i K_i)⁺` is the damped, rank-revealing pseudo-inverse of [`super::SolverSettings`]; the
 //! decomposition is a pivoted Householder QR followed, near a singularity, by a one-sided
-//! Jacobi SVD (well-conditioned tall or sparse-profile levels use a plain QR instead; see
-//! `decomposition.rs`). `K_i` has orthonormal columns and shrinks by the rank of each level,
+//! Jacobi SVD (well-conditioned tall or sparse-profile levels use a plain QR instead, and a
+//! level whose Jacobian selects coordinates — a posture level — under an explicit basis `K_i`,
+//! tall or square, is solved through `(J_i K_i)ᵀ J_i K_i = I − FᵀF`, `F` the rows of `K_i` it
+//! does not select, when well conditioned; see `decomposition.rs`). `K_i` has orthonormal columns and shrinks by the rank of each level,
 //! so lower levels work on ever smaller matrices. Velocity bounds are inequalities above every
 //! level, handled by the clamping loop of `clamping.rs`.
 //!
@@ -87,6 +89,10 @@ struct NullSpaceWorkspace {
     /// Per level and column `j` (at `i nv + j`): the rows `lo..hi` of `J_i[:, j]` outside
     /// which it is zero, found once per solve (the Jacobians do not change between passes).
     nonzero_rows: Vec<[usize; 2]>,
+    /// Per level, found with `nonzero_rows`: whether `J_i` selects coordinates (every row a
+    /// single 1 in a column of its own, every other entry 0), as a posture level does.
+    selection: Vec<bool>,
+    row_seen: Vec<bool>,
 }
 
 impl HierarchicalSolver {
@@ -124,6 +130,8 @@ impl HierarchicalSolver {
                 constraint: ConstraintScratch::new(max_m, nv),
                 updated_passes: 0,
                 nonzero_rows: vec![[0, 0]; n_levels * nv],
+                selection: vec![false; n_levels],
+                row_seen: vec![false; max_m],
             },
             clamping: BoundClamping::new(nv),
         }
@@ -190,7 +198,7 @@ impl HierarchicalSolver {
 }
 
 impl NullSpaceWorkspace {
-    /// Fills `nonzero_rows` from the Jacobians of `problem`.
+    /// Fills `nonzero_rows` and `selection` from the Jacobians of `problem`.
     fn find_nonzero_rows(&mut self, problem: &StackProblem) {
         let nv = self.nv;
         for (i, level) in problem.levels.iter().enumerate() {
@@ -198,6 +206,7 @@ impl NullSpaceWorkspace {
             let ranges = &mut self.nonzero_rows[i * nv..(i + 1) * nv];
             if m == 0 {
                 ranges.fill([0, 0]);
+                self.selection[i] = false;
                 continue;
             }
             for (range, col) in ranges
@@ -212,6 +221,23 @@ impl NullSpaceWorkspace {
                     ],
                 };
             }
+            // A selection: each column empty or a single 1, each row hit exactly once.
+            let seen = &mut self.row_seen[..m];
+            seen.fill(false);
+            let mut hits = 0;
+            let mut selection = true;
+            for (col, &[lo, hi]) in level.jacobian.as_slice().chunks_exact(m).zip(&*ranges) {
+                if lo == hi {
+                    continue;
+                }
+                if hi != lo + 1 || col[lo] != 1.0 || seen[lo] {
+                    selection = false;
+                    break;
+                }
+                seen[lo] = true;
+                hits += 1;
+            }
+            self.selection[i] = selection && hits == m;
         }
     }
 
@@ -428,7 +454,24 @@ impl NullSpaceWorkspace {
                     }
                 }
             }
-            decomposition.factor(settings);
+            // A selection level under an explicit basis (`J K = K[S, :]`, `kt` holding `Kᵀ`):
+            // the complement route, with `Fᵀ` the columns of `Kᵀ` of the coordinates `J` does
+            // not select (the zero columns of `J`); the QR route when it declines.
+            let complement = !first && implicit.is_none() && self.selection[i] && m >= r && {
+                let nf = nonzero_rows.iter().filter(|&&[lo, hi]| lo == hi).count();
+                let ft = decomposition.complement_input(nf);
+                let cols = nonzero_rows
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, &[lo, hi])| lo == hi);
+                for (out, (j, _)) in ft.chunks_exact_mut(r).zip(cols) {
+                    out.copy_from_slice(&self.kt[j * r..(j + 1) * r]);
+                }
+                decomposition.factor_complement(settings)
+            };
+            if !complement {
+                decomposition.factor(settings);
+            }
             decomposition.solve(&self.y[..m], &mut self.u[..r]);
             let rank = decomposition.rank();
             let (head, tail) = self.bases.split_at_mut((slot + 1) * slot_len);
@@ -561,5 +604,104 @@ fn add_implicit(
     dl.apply_q(x);
     for (&j, &xj) in free.iter().zip(x.iter()) {
         qdot[j] += xj;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::control::ProjectorSolver;
+    use nalgebra::DMatrix;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// SoT_6-like sizes (nv 38): a dense balance level, a grasp, one coordinate, then a
+    /// posture level selecting the 32 coordinates after the first 6; `spoil` 1 moves the 1 of
+    /// row 1 into row 0 (a row with two ones, a zero row), 2 puts a 2 instead of a 1, 3 adds a
+    /// second nonzero to the column of row 0 (none of them is a selection).
+    fn problem(rng: &mut ChaCha8Rng, spoil: usize) -> StackProblem {
+        let (nv, dims) = (38, [14, 6, 1, 32]);
+        let mut p = StackProblem::new(&dims, nv);
+        for level in &mut p.levels {
+            level.jacobian = DMatrix::from_fn(level.dim(), nv, |_, _| rng.random_range(-1.0..1.0));
+            level.desired = DVector::from_fn(level.dim(), |_, _| rng.random_range(-1.0..1.0));
+        }
+        p.levels[2].jacobian.fill(0.0);
+        p.levels[2].jacobian[(0, 27)] = 1.0;
+        let post = &mut p.levels[3].jacobian;
+        post.fill(0.0);
+        for k in 0..32 {
+            post[(k, 6 + k)] = 1.0;
+        }
+        match spoil {
+            1 => {
+                post[(1, 7)] = 0.0;
+                post[(0, 7)] = 1.0;
+            }
+            2 => post[(5, 11)] = 2.0,
+            3 => post[(1, 6)] = 0.5,
+            _ => {}
+        }
+        p
+    }
+
+    #[test]
+    fn selection_level_takes_the_complement_route_and_matches_the_projector() {
+        let mut rng = ChaCha8Rng::seed_from_u64(909);
+        let (nv, dims) = (38, [14, 6, 1, 32]);
+        let mut updated = 0;
+        for case in 0..24 {
+            let spoil = case % 4;
+            let mut p = problem(&mut rng, spoil);
+            let settings = if case % 2 == 0 {
+                SolverSettings::undamped()
+            } else {
+                SolverSettings::default()
+            };
+            let mut s = HierarchicalSolver::new(&dims, nv, settings);
+            let mut b = ProjectorSolver::new(&dims, nv, settings);
+            let (mut q, mut qb) = (DVector::zeros(nv), DVector::zeros(nv));
+            let _ = s.solve(&p, &mut q).unwrap();
+            let _ = b.solve(&p, &mut qb).unwrap();
+            assert_eq!(
+                s.workspace.decompositions[3].is_complement(),
+                spoil == 0,
+                "case {case}"
+            );
+            assert!(
+                (&q - &qb).amax() < 1e-10,
+                "case {case}: {}",
+                (&q - &qb).amax()
+            );
+            // Clamped coordinates: the updates of the complement route.
+            let loose = q.amax() + 1.0;
+            p.bounds.lower.fill(-loose);
+            p.bounds.upper.fill(loose);
+            for _ in 0..1 + case % 4 {
+                let j = rng.random_range(0..nv);
+                let v = q[j] * rng.random_range(0.2..0.8);
+                if q[j] > 0.0 {
+                    p.bounds.upper[j] = v;
+                } else {
+                    p.bounds.lower[j] = v;
+                }
+            }
+            let report = s.solve(&p, &mut q).unwrap();
+            if spoil == 0 && s.updated_passes() > 0 {
+                updated += s.updated_passes();
+                assert!(s.workspace.decompositions[3].is_complement(), "case {case}");
+            }
+            let rb = b.solve(&p, &mut qb).unwrap();
+            assert_eq!(report, rb, "case {case}");
+            assert!(
+                (&q - &qb).amax() < 1e-10,
+                "case {case}: {}",
+                (&q - &qb).amax()
+            );
+        }
+        assert!(
+            updated >= 5,
+            "only {updated} updated passes on the complement route"
+        );
     }
 }
