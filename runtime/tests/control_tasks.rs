@@ -6,7 +6,8 @@
 mod fixture;
 
 use agimus_runtime::control::{
-    CenterOfMassTask, PostureTask, RelativePoseTask, SupportPolygon, Task, TranslationAlongAxisTask,
+    CenterOfMassTask, PostureTask, RelativePoseTask, SupportPolygon, Task, TaskOutput,
+    TranslationAlongAxisTask,
 };
 use agimus_runtime::math::{exp6, Se3};
 use agimus_runtime::model::{forward_kinematics, Data, Model};
@@ -89,6 +90,59 @@ fn center_of_mass_jacobian_matches_finite_differences() {
         let mut t = CenterOfMassTask::new(body, mask, nv);
         t.set_reference(Vector3::new(0.01, -0.02, 0.9), Vector3::zeros());
         check_jacobian(&mut Task::CenterOfMass(t), &model, &q, "centre of mass");
+    }
+}
+
+#[test]
+fn center_of_mass_task_in_a_stack_equals_the_model_functions() {
+    // `Task::evaluate` reads the kinematics the tick computed once (no forward kinematics of
+    // its own): bit for bit what the task's own evaluation, which runs forward kinematics,
+    // gives, for the body of Talos and for the whole model.
+    let (model, q, mut rng) = talos_setup(6);
+    let nv = model.nv();
+    let q_other = fixture::perturbed(&model, &q, &mut rng, 0.3);
+    for body in [model.body_id("talos"), None] {
+        let mut t = CenterOfMassTask::new(body, [true, true, true], nv);
+        t.set_reference(Vector3::new(0.01, -0.02, 0.9), Vector3::zeros());
+        let mut data = Data::new(&model);
+        let (mut e, mut ff) = ([0.0; 3], [0.0; 3]);
+        let mut j = nalgebra::DMatrix::zeros(3, nv);
+        forward_kinematics(&model, &mut data, &q_other);
+        t.evaluate(
+            &model,
+            &mut data,
+            &q,
+            &mut TaskOutput {
+                error: &mut e,
+                jacobian: j.rows_mut(0, 3),
+                feedforward: &mut ff,
+            },
+        );
+        let (mut e2, mut ff2) = ([0.0; 3], [0.0; 3]);
+        let mut j2 = nalgebra::DMatrix::zeros(3, nv);
+        forward_kinematics(&model, &mut data, &q);
+        let mut task = Task::CenterOfMass(t.clone());
+        task.evaluate(
+            &model,
+            &mut data,
+            &q,
+            &mut TaskOutput {
+                error: &mut e2,
+                jacobian: j2.rows_mut(0, 3),
+                feedforward: &mut ff2,
+            },
+        );
+        assert_eq!(e, e2, "{body:?}");
+        assert_eq!(ff, ff2, "{body:?}");
+        assert_eq!(j, j2, "{body:?}");
+        let c = match body {
+            Some(b) => agimus_runtime::model::jacobian_body_center_of_mass(
+                &model, &mut data, &q, b, &mut j2,
+            ),
+            None => agimus_runtime::model::jacobian_center_of_mass(&model, &mut data, &q, &mut j2),
+        };
+        assert_eq!(j, j2, "{body:?}");
+        assert_eq!(e[0], c.x - 0.01, "{body:?}");
     }
 }
 

@@ -481,7 +481,8 @@ impl Controller {
                     t.set_reference(x, nu);
                 }
                 (Task::CenterOfMass(t), ReferenceSource::PlannedPath) => {
-                    let c = t.compute(model, &mut self.data_ref, q_ref);
+                    // `data_ref` holds the kinematics at `q_ref` (`needs_path`).
+                    let c = t.compute_from_placements(model, &mut self.data_ref);
                     let cd = t.velocity(v_ref);
                     t.set_reference(c, cd);
                 }

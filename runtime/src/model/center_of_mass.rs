@@ -3,8 +3,9 @@
 //! Conventions: world frame, metres, kilograms. Only links moved by joints count (links of
 //! bodies fixed in the world have no influence on the configuration and are left out, as
 //! in Pinocchio). The Jacobian is 3 × nv: `ċ = J v`, v in the model's tangent convention
-//! (free-flyer velocity in the root frame). All functions run forward kinematics at `q`
-//! and do not allocate.
+//! (free-flyer velocity in the root frame). The public functions run forward kinematics at
+//! `q`; `Model::center_of_mass_jacobian_from_placements` (crate-internal) reads the
+//! placements of the last one instead (the control tick runs it once). None allocates.
 
 use std::ops::Range;
 
@@ -59,6 +60,32 @@ pub fn jacobian_body_center_of_mass<R: Dim, C: Dim, S: StorageMut<f64, R, C>>(
 ) -> Vector3<f64> {
     forward_kinematics(model, data, q);
     com_jacobian_over(model, data, model.body(body).joints.clone(), j)
+}
+
+impl Model {
+    /// Writes the Jacobian of the centre of mass of `body` (of the whole model when `None`)
+    /// into `j` (3 × nv) and returns that centre of mass, from the joint placements of the last
+    /// [`forward_kinematics`] in `data`: what [`jacobian_body_center_of_mass`] and
+    /// [`jacobian_center_of_mass`] compute after running it (the control tick runs it once).
+    ///
+    /// # Panics
+    /// If `j` is not 3 × nv.
+    pub(crate) fn center_of_mass_jacobian_from_placements<
+        R: Dim,
+        C: Dim,
+        S: StorageMut<f64, R, C>,
+    >(
+        &self,
+        data: &mut Data,
+        body: Option<BodyId>,
+        j: &mut Matrix<f64, R, C, S>,
+    ) -> Vector3<f64> {
+        let joints = match body {
+            Some(b) => self.body(b).joints.clone(),
+            None => 0..self.joints().len(),
+        };
+        com_jacobian_over(self, data, joints, j)
+    }
 }
 
 fn com_over(model: &Model, data: &mut Data, joints: Range<usize>) -> Vector3<f64> {

@@ -82,6 +82,16 @@ impl CenterOfMassTask {
         }
     }
 
+    /// As [`Self::compute`], from the joint placements of the last forward kinematics in
+    /// `data` (run at the configuration of interest).
+    pub(crate) fn compute_from_placements(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+    ) -> Vector3<f64> {
+        model.center_of_mass_jacobian_from_placements(data, self.body, &mut self.jacobian)
+    }
+
     /// `ċ = J_c v` at the last [`Self::compute`].
     pub fn velocity(&self, v: &[f64]) -> Vector3<f64> {
         let mut out = Vector3::zeros();
@@ -102,6 +112,24 @@ impl CenterOfMassTask {
         out: &mut TaskOutput<'_>,
     ) {
         let c = self.compute(model, data, q);
+        self.write(c, out);
+    }
+
+    /// As [`Self::evaluate`], from the joint placements of the last forward kinematics in
+    /// `data` (run at the current configuration, as [`super::Task::evaluate`] expects).
+    pub(crate) fn evaluate_from_placements(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        out: &mut TaskOutput<'_>,
+    ) {
+        let c = self.compute_from_placements(model, data);
+        self.write(c, out);
+    }
+
+    /// Error, Jacobian and feed-forward rows from the centre of mass `c` and the Jacobian in
+    /// the task's buffer.
+    fn write(&self, c: Vector3<f64>, out: &mut TaskOutput<'_>) {
         for (k, &r) in self.rows.iter().enumerate() {
             out.error[k] = c[r] - self.reference[r];
             out.feedforward[k] = self.reference_velocity[r];

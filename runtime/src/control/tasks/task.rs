@@ -59,7 +59,7 @@ impl Task {
     ) {
         match self {
             Task::RelativePose(t) => t.evaluate(model, data, out),
-            Task::CenterOfMass(t) => t.evaluate(model, data, q, out),
+            Task::CenterOfMass(t) => t.evaluate_from_placements(model, data, out),
             Task::Posture(t) => t.evaluate(model, q, out),
             Task::TranslationAlongAxis(t) => t.evaluate(model, data, out),
         }
