@@ -503,13 +503,7 @@ impl Projector {
         }
         self.frozen.fill(false);
         self.frozen_columns.clear();
-        self.hls.solve(
-            &self.reduced,
-            self.reduced_target.as_slice(),
-            &self.frozen,
-            &self.settings.rank,
-            self.step_free.as_mut_slice(),
-        );
+        self.solve_reduced();
         // A scalar coordinate is held by freezing its column (the same solution as a unit
         // row on top, without the extra level); a translation by its row.
         let (mut frozen, mut held) = (false, false);
@@ -552,13 +546,7 @@ impl Projector {
                 .hls
                 .freeze(&self.frozen_columns, self.step_free.as_mut_slice())
         {
-            self.hls.solve(
-                &self.reduced,
-                self.reduced_target.as_slice(),
-                &self.frozen,
-                &self.settings.rank,
-                self.step_free.as_mut_slice(),
-            );
+            self.solve_reduced();
         }
         if held {
             self.stacked
@@ -583,6 +571,17 @@ impl Projector {
         for (&k, &s) in self.explicit.free().iter().zip(self.step_free.iter()) {
             self.step[k] = s;
         }
+    }
+
+    /// The step on the free columns from the reduced problem, with the frozen columns held.
+    fn solve_reduced(&mut self) {
+        self.hls.solve(
+            &self.reduced,
+            self.reduced_target.as_slice(),
+            &self.frozen,
+            &self.settings.rank,
+            self.step_free.as_mut_slice(),
+        );
     }
 
     /// `self.trial = saturate(q ⊕ α step)` and its error in `self.trial_error`.
