@@ -218,6 +218,22 @@ fn bench_projection(c: &mut Criterion) {
     let path_starts = f.path_step_starts(0.02, 32, 12);
     let mut q = starts[0].clone();
     for (explicit, suffix) in [(true, ""), (false, "_implicit")] {
+        // No step: the evaluation at the start and the explicit substitution, the part of
+        // `talos_newton_step` that is not an iteration.
+        let no_step = ProjectorSettings {
+            max_iterations: 0,
+            explicit,
+            ..ProjectorSettings::default()
+        };
+        let mut projector = Projector::with_settings(&f.model, &f.set, no_step).unwrap();
+        let mut k = 0;
+        c.bench_function(&format!("projection/talos_start{suffix}"), |b| {
+            b.iter(|| {
+                q.copy_from_slice(&starts[k % starts.len()]);
+                k += 1;
+                black_box(projector.project(&f.model, &mut f.data, &mut q).unwrap())
+            })
+        });
         let one_step = ProjectorSettings {
             max_iterations: 1,
             explicit,

@@ -55,7 +55,7 @@
 //! number of rows.
 
 use super::SolverSettings;
-use crate::math::dense::{axpy, dot, dot4, gemm_nn, gemv_n, transpose};
+use crate::math::dense::{self, axpy, dot, gemm_nn, gemv_n, transpose};
 
 /// Workspace and result of the decomposition of one level (see the module documentation).
 #[derive(Clone, Debug)]
@@ -456,10 +456,7 @@ impl LevelDecomposition {
         }
         let r = self.r;
         let end = self.vend[j];
-        let v = &self.a[j * r + j + 1..j * r + end];
-        let wv = tau * (x[j] + dot(v, &x[j + 1..end]));
-        x[j] -= wv;
-        axpy(-wv, v, &mut x[j + 1..end]);
+        dense::reflect(&self.a[j * r + j + 1..j * r + end], tau, &mut x[j..end]);
     }
 
     /// Inverts the triangular core and checks the fast-path condition.
@@ -657,7 +654,7 @@ impl LevelDecomposition {
 
     /// Writes the columns `p..r` of `Q` (`r × (r − p)`) into `out`: each column `e_{p+c}` with
     /// the reflectors applied, `H_0 (… H_{p−1} e_{p+c})`; four columns at a time share each
-    /// reflector (their reductions interleaved by [`dot4`]), with the same operations per
+    /// reflector (their reductions interleaved by [`dense::reflect4`]), with the same operations per
     /// column as [`apply_reflector`].
     pub(crate) fn q_tail(&self, out: &mut [f64]) {
         let (r, p) = (self.r, self.p);
@@ -685,7 +682,7 @@ impl LevelDecomposition {
 
     /// Each column of `out` (`r × k`, `k = out.len() / r`) ← `Q` times it, as [`Self::apply_q`]
     /// per column; four columns at a time share each reflector (their reductions interleaved
-    /// by [`dot4`]), with the same operations per column.
+    /// by [`dense::reflect4`]), with the same operations per column.
     pub(crate) fn apply_q_columns(&self, out: &mut [f64]) {
         let (r, m, p) = (self.r, self.m, self.p);
         let a = &self.a[..r * m];
@@ -712,21 +709,16 @@ impl LevelDecomposition {
                     continue;
                 }
                 let end = self.vend[j];
-                let v = &a[j * r + j + 1..j * r + end];
-                let d = dot4(
-                    v,
+                dense::reflect4(
+                    &a[j * r + j + 1..j * r + end],
+                    tau,
                     [
-                        &c0[j + 1..end],
-                        &c1[j + 1..end],
-                        &c2[j + 1..end],
-                        &c3[j + 1..end],
+                        &mut c0[j..end],
+                        &mut c1[j..end],
+                        &mut c2[j..end],
+                        &mut c3[j..end],
                     ],
                 );
-                for (col, dk) in [&mut *c0, &mut *c1, &mut *c2, &mut *c3].into_iter().zip(d) {
-                    let wv = tau * (col[j] + dk);
-                    col[j] -= wv;
-                    axpy(-wv, v, &mut col[j + 1..end]);
-                }
             }
         }
     }
@@ -1392,10 +1384,7 @@ fn apply_reflector(a: &[f64], rows: usize, j: usize, tau: f64, x: &mut [f64]) {
     if tau == 0.0 {
         return;
     }
-    let v = &a[j * rows + j + 1..(j + 1) * rows];
-    let wv = tau * (x[j] + dot(v, &x[j + 1..rows]));
-    x[j] -= wv;
-    axpy(-wv, v, &mut x[j + 1..rows]);
+    dense::reflect(&a[j * rows + j + 1..(j + 1) * rows], tau, &mut x[j..rows]);
 }
 
 /// Two distinct columns `i < j` of a column-major matrix with `m` rows, both mutable.

@@ -66,6 +66,28 @@ pub(crate) fn dot4(a: &[f64], b: [&[f64]; 4]) -> [f64; 4] {
     out
 }
 
+/// Applies the Householder reflector `I − τ w wᵀ`, `w = [1; u]`, to `x` (`u.len() + 1`
+/// entries): `x ← x − τ (x₀ + u·x₁..) w`.
+#[inline]
+pub(crate) fn reflect(u: &[f64], tau: f64, x: &mut [f64]) {
+    let f = tau * (x[0] + dot(u, &x[1..]));
+    x[0] -= f;
+    axpy(-f, u, &mut x[1..]);
+}
+
+/// [`reflect`] applied to four vectors, bit-identical to four calls; the four reductions
+/// share the loads of `u` and are interleaved (by [`dot4`]).
+#[inline]
+pub(crate) fn reflect4(u: &[f64], tau: f64, x: [&mut [f64]; 4]) {
+    let [x0, x1, x2, x3] = x;
+    let d = dot4(u, [&x0[1..], &x1[1..], &x2[1..], &x3[1..]]);
+    for (x, dk) in [x0, x1, x2, x3].into_iter().zip(d) {
+        let f = tau * (x[0] + dk);
+        x[0] -= f;
+        axpy(-f, u, &mut x[1..]);
+    }
+}
+
 /// `y += alpha * x`.
 #[inline]
 pub(crate) fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
@@ -148,6 +170,50 @@ mod tests {
         let ey = &a * &x;
         for (p, q) in y.iter().zip(ey.as_slice()) {
             assert!((p - q).abs() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn a_reflection_keeps_the_norm_and_undoes_itself() {
+        // w = [1; u], tau = 2 / |w|^2: I - tau w w^T is an orthogonal involution that maps w
+        // to -w.
+        let u = [0.3, -1.2, 0.7, 0.05, 2.0];
+        let tau = 2.0 / (1.0 + dot(&u, &u));
+        let x0 = [0.4, 1.1, -0.6, 0.25, -2.0, 0.9];
+        let mut x = x0;
+        reflect(&u, tau, &mut x);
+        assert!((dot(&x, &x) - dot(&x0, &x0)).abs() < 1e-13);
+        reflect(&u, tau, &mut x);
+        for (a, b) in x.iter().zip(&x0) {
+            assert!((a - b).abs() < 1e-14);
+        }
+        let mut w = [1.0, 0.3, -1.2, 0.7, 0.05, 2.0];
+        reflect(&u, tau, &mut w);
+        assert!((w[0] + 1.0).abs() < 1e-14 && (w[5] + 2.0).abs() < 1e-14);
+    }
+
+    #[test]
+    fn reflect4_is_four_reflections_bit_for_bit() {
+        for n in 1..11 {
+            let col = |k: usize| -> Vec<f64> {
+                (0..n)
+                    .map(|i| ((i * 11 + k * 5) as f64 * 0.41).cos())
+                    .collect()
+            };
+            let u = col(7)[1..].to_vec();
+            let tau = 2.0 / (1.0 + dot(&u, &u));
+            let mut one: Vec<Vec<f64>> = (0..4).map(col).collect();
+            let mut four = one.clone();
+            for x in &mut one {
+                reflect(&u, tau, x);
+            }
+            let [a, b, c, d] = &mut four[..] else {
+                unreachable!()
+            };
+            reflect4(&u, tau, [a, b, c, d]);
+            for (x, y) in one.iter().flatten().zip(four.iter().flatten()) {
+                assert_eq!(x.to_bits(), y.to_bits());
+            }
         }
     }
 

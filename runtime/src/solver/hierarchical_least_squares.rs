@@ -34,9 +34,11 @@
 //! nonzero row of the pivots so far); no heap allocation in
 //! [`HierarchicalLeastSquares::solve`].
 
+use std::ops::Range;
+
 use nalgebra::{DMatrix, DVector};
 
-use crate::math::dense::{axpy, dot, transpose};
+use crate::math::dense::{self, axpy, dot, transpose};
 
 /// Fraction of a column's squared norm below which its downdated norm is recomputed
 /// (the downdate `|x|² - r²` loses all precision once it cancels to this level).
@@ -211,9 +213,7 @@ impl HierarchicalLeastSquares {
                     continue;
                 }
                 let end = self.extent[col];
-                for j in c1..m {
-                    apply_reflection(&mut self.bt, col, j, start + k, end, tau);
-                }
+                apply_reflection(&mut self.bt, col, c1..m, start + k, end, tau);
             }
             start += rank;
         }
@@ -230,10 +230,7 @@ impl HierarchicalLeastSquares {
                 let row0 = s0 + k;
                 let end = self.extent[col];
                 let u = &self.bt.as_slice()[col * nv + row0 + 1..col * nv + end];
-                let z = &mut self.z.as_mut_slice()[row0..end];
-                let f = tau * (z[0] + dot(u, &z[1..]));
-                z[0] -= f;
-                axpy(-f, u, &mut z[1..]);
+                dense::reflect(u, tau, &mut self.z.as_mut_slice()[row0..end]);
             }
         }
         v.copy_from_slice(self.z.as_slice());
@@ -405,9 +402,9 @@ impl HierarchicalLeastSquares {
             self.tau[col] = tau;
             // Apply to the remaining columns of the level and update their norms.
             if tau != 0.0 {
-                for j in col + 1..c1 {
-                    apply_reflection(&mut self.bt, col, j, row0, reach, tau);
-                    self.extent[j] = self.extent[j].max(reach);
+                apply_reflection(&mut self.bt, col, col + 1..c1, row0, reach, tau);
+                for e in &mut self.extent[col + 1..c1] {
+                    *e = (*e).max(reach);
                 }
             }
             // The tail loses its first entry (now in R): downdate, recompute on cancellation.
@@ -509,17 +506,41 @@ impl HierarchicalLeastSquares {
 }
 
 /// Applies `I - τ u uᵀ` (u stored in column `col` on rows `row0 + 1..end`, `u[row0] = 1`,
-/// zero below `end`) to the rows `row0..end` of column `j > col` of `m`.
+/// zero below `end`) to the rows `row0..end` of the columns `columns` (all after `col`) of
+/// `m`, four at a time (bit-identical to one at a time).
 #[inline]
-fn apply_reflection(m: &mut DMatrix<f64>, col: usize, j: usize, row0: usize, end: usize, tau: f64) {
+fn apply_reflection(
+    m: &mut DMatrix<f64>,
+    col: usize,
+    columns: Range<usize>,
+    row0: usize,
+    end: usize,
+    tau: f64,
+) {
     let n = m.nrows();
-    debug_assert!(j > col && row0 < end && end <= n);
-    let (left, right) = m.as_mut_slice().split_at_mut(j * n);
+    debug_assert!(columns.start > col && row0 < end && end <= n && columns.end <= m.ncols());
+    let (left, right) = m.as_mut_slice().split_at_mut(columns.start * n);
     let u = &left[col * n + row0 + 1..col * n + end];
-    let x = &mut right[row0..end];
-    let f = tau * (x[0] + dot(u, &x[1..]));
-    x[0] -= f;
-    axpy(-f, u, &mut x[1..]);
+    let mut groups = right[..columns.len() * n].chunks_exact_mut(4 * n);
+    for group in &mut groups {
+        let (a, rest) = group.split_at_mut(n);
+        let (b, rest) = rest.split_at_mut(n);
+        let (c, d) = rest.split_at_mut(n);
+        let rows = row0..end;
+        dense::reflect4(
+            u,
+            tau,
+            [
+                &mut a[rows.clone()],
+                &mut b[rows.clone()],
+                &mut c[rows.clone()],
+                &mut d[rows],
+            ],
+        );
+    }
+    for x in groups.into_remainder().chunks_exact_mut(n) {
+        dense::reflect(u, tau, &mut x[row0..end]);
+    }
 }
 
 /// Applies the reflector stored in column `col` of `m` (`u[row0] = 1`, `u` on rows
@@ -531,10 +552,7 @@ fn reflect(m: &DMatrix<f64>, col: usize, row0: usize, end: usize, tau: f64, w: &
     }
     let n = m.nrows();
     let u = &m.as_slice()[col * n + row0 + 1..col * n + end];
-    let x = &mut w[row0..end];
-    let f = tau * (x[0] + dot(u, &x[1..]));
-    x[0] -= f;
-    axpy(-f, u, &mut x[1..]);
+    dense::reflect(u, tau, &mut w[row0..end]);
 }
 
 /// Squared norm of rows `row0..` of column `j` of `m`.
