@@ -10,7 +10,7 @@ use agimus_runtime::constraints::{
     LockedJoint, Placement, PlacementComplement, RelativeTransformation, Requirements, WorldPoses,
 };
 use agimus_runtime::math::Se3;
-use agimus_runtime::model::{frame_jacobian, Data, Model, ReferenceFrame};
+use agimus_runtime::model::{frame_jacobian, Data, JointId, Model, ReferenceFrame};
 use fixture::*;
 use nalgebra::{DMatrix, Vector3};
 use rand::SeedableRng;
@@ -29,7 +29,64 @@ fn check(model: &Model, f: &dyn DifferentiableFunction, rhs: &[f64], seed: u64) 
     for s in 0..SAMPLES {
         let q = random_configuration(model, &mut rng);
         let (a, n) = jacobians(model, f, rhs, &q, EPS);
-        assert_jacobians_match(&format!("{} sample {s}", f.name()), &a, &n, TOL);
+        let what = format!("{} sample {s}", f.name());
+        assert_jacobians_match(&what, &a, &n, TOL);
+        check_dependencies(&what, model, f, rhs, &q, &n, &mut rng);
+    }
+}
+
+/// `depends_on` keeps its promise: a joint whose coordinates move the error (a nonzero
+/// finite-difference column) is declared, and moving the coordinates of a joint that is
+/// not declared leaves the error bit for bit the same.
+fn check_dependencies(
+    what: &str,
+    model: &Model,
+    f: &dyn DifferentiableFunction,
+    rhs: &[f64],
+    q: &[f64],
+    numeric: &DMatrix<f64>,
+    rng: &mut ChaCha8Rng,
+) {
+    let m = f.error_size();
+    let mut data = Data::new(model);
+    let error_at = |data: &mut Data, q: &[f64]| {
+        update_kinematics(model, data, q, f.requirements());
+        let mut e = vec![0.0; m];
+        f.error(model, data, q, rhs, &mut e);
+        e
+    };
+    let e0 = error_at(&mut data, q);
+    for (index, j) in model.joints().iter().enumerate() {
+        if j.nv == 0 {
+            continue;
+        }
+        let joint = JointId::new(index);
+        let columns = j.idx_v..j.idx_v + j.nv;
+        let moves = columns.clone().any(|k| numeric.column(k).norm() > 1e-9);
+        let declared = f.depends_on(model, joint);
+        assert!(
+            !moves || declared,
+            "{what}: {} moves it, undeclared",
+            j.name
+        );
+        if declared {
+            continue;
+        }
+        // Only this joint's coordinates change (integrating the others by zero may round).
+        let v: Vec<f64> = columns.map(|_| uniform(rng, -0.5, 0.5)).collect();
+        let mut p = q.to_vec();
+        let at = j.idx_q..j.idx_q + j.nq;
+        j.kind.space().integrate(&q[at.clone()], &v, &mut p[at]);
+        let moved = error_at(&mut data, &p);
+        let same = e0
+            .iter()
+            .zip(&moved)
+            .all(|(a, b)| a.to_bits() == b.to_bits());
+        assert!(
+            same,
+            "{what}: moving {} changed it: {e0:?} -> {moved:?}",
+            j.name
+        );
     }
 }
 
@@ -338,11 +395,15 @@ fn talos_balance_jacobians() {
         let q = random_configuration(&model, &mut rng);
         let (a, n) = jacobians(&model, &com, &[0.0; 2], &q, EPS);
         assert_jacobians_match(&format!("talos com {s}"), &a, &n, TOL);
+        let what = format!("talos com {s}");
+        check_dependencies(&what, &model, &com, &[0.0; 2], &q, &n, &mut rng);
         let rhs = [
             0.0, 0.1, 0.0, 0.0, 0.0, 0.0, 1.0, //
             0.0, -0.1, 0.0, 0.0, 0.0, 0.0, 1.0,
         ];
         let (a, n) = jacobians(&model, &poses, &rhs, &q, EPS);
         assert_jacobians_match(&format!("talos feet {s}"), &a, &n, TOL);
+        let what = format!("talos feet {s}");
+        check_dependencies(&what, &model, &poses, &rhs, &q, &n, &mut rng);
     }
 }

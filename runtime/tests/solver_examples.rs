@@ -141,6 +141,14 @@ fn run(
     for _ in 0..trials {
         let mut q = start(&mut rng);
         let report = projector.project(model, &mut data, &mut q).unwrap();
+        // The reported residuals are those of a fresh evaluation at the returned q.
+        let mut fresh = Data::new(model);
+        let mut error = vec![0.0; set.error_size()];
+        set.evaluate(model, &mut fresh, &q, &mut error);
+        for (rows, r) in set.constraint_rows().into_iter().zip(projector.residuals()) {
+            let norm = error[rows].iter().map(|e| e * e).sum::<f64>().sqrt();
+            assert!((norm - r).abs() <= 1e-12 * norm.max(1.0), "{norm} vs {r}");
+        }
         if report.success {
             rate.successes += 1;
             rate.iterations += report.iterations;
@@ -485,6 +493,23 @@ fn talos_explicit_projection_matches_the_implicit_one() {
             "from error {:.1e}: {r:?}",
             phi.sqrt()
         );
+    }
+    // A configuration of the set whose explicit coordinates alone are moved (the box out of
+    // the hand, the table off its lock) is back on the set by the substitution alone: no
+    // Newton step, the other coordinates untouched.
+    let b = model.joint(model.joint_id("box/root_joint").unwrap());
+    for _ in 0..10 {
+        let mut v = vec![0.0; model.nv()];
+        for k in 0..6 {
+            v[b.idx_v + k] = rng.random_range(-0.2..0.2);
+            v[table_joint.idx_v + k] = rng.random_range(-0.2..0.2);
+        }
+        let mut q = integrate(&model, &on, &v);
+        let r = explicit.project(&model, &mut data, &mut q).unwrap();
+        assert!(r.success && r.iterations == 0, "{r:?}");
+        let moved = |k: usize| tq.contains(&k) || (b.idx_q..b.idx_q + 7).contains(&k);
+        assert!((0..q.len()).all(|k| moved(k) || q[k] == on[k]));
+        assert!(set.is_satisfied(&model, &mut data, &q, &mut e));
     }
 }
 

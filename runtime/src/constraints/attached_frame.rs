@@ -40,6 +40,20 @@ impl AttachedFrame {
         &self.offset
     }
 
+    /// Whether the frame moves when the coordinates of `joint` change: `joint` is the frame's
+    /// joint or one of its ancestors, or the source of a mimic joint among them.
+    pub fn moves_with(&self, model: &Model, joint: JointId) -> bool {
+        let mut k = self.frame.and_then(|f| model.frame(f).parent_joint);
+        while let Some(id) = k {
+            let j = model.joint(id);
+            if id == joint || j.mimic.is_some_and(|m| m.joint == joint) {
+                return true;
+            }
+            k = j.parent;
+        }
+        false
+    }
+
     /// The joint the frame moves with, and `X_JF'`; `None` when fixed in the world (then
     /// `X_WF'` is returned).
     fn in_joint(&self, model: &Model) -> (Option<JointId>, Se3) {

@@ -104,6 +104,25 @@ impl DifferentiableFunction for ComBetweenFeet {
         self.nv
     }
 
+    fn depends_on(&self, model: &Model, joint: JointId) -> bool {
+        // The robot's joints (and mimic joints among them), the joints it hangs from, and
+        // those that move a foot.
+        let moves_mass = self.joints.clone().any(|j| {
+            j == joint.index() || model.joints()[j].mimic.is_some_and(|m| m.joint == joint)
+        });
+        let carries = self.roots.iter().any(|&r| {
+            let mut k = model.joint(r).parent;
+            while let Some(id) = k {
+                if id == joint {
+                    return true;
+                }
+                k = model.joint(id).parent;
+            }
+            false
+        });
+        moves_mass || carries || self.feet.iter().any(|f| f.moves_with(model, joint))
+    }
+
     fn requirements(&self) -> Requirements {
         Requirements {
             kinematics: true,

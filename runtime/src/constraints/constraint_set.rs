@@ -257,6 +257,41 @@ impl ConstraintSet {
         self.errors_at(model, data, q, error);
     }
 
+    /// [`Self::evaluate_with_kinematics`] for the constraints `i` (stacking order) with
+    /// `only[i]` true; the rows of the others are left as they were (a solver that changed
+    /// only coordinates they do not depend on keeps their errors). The centre-of-mass
+    /// quantities are updated when a selected constraint needs them.
+    ///
+    /// # Panics
+    /// As [`Self::evaluate`].
+    pub fn evaluate_some_with_kinematics(
+        &self,
+        model: &Model,
+        data: &mut Data,
+        q: &[f64],
+        error: &mut [f64],
+        only: &[bool],
+    ) {
+        let selected = || {
+            self.constraints()
+                .zip(only)
+                .filter(|(_, &o)| o)
+                .map(|((_, c), _)| c)
+        };
+        if selected().any(|c| c.function().requirements().center_of_mass) {
+            update_subtree_masses(model, data);
+        }
+        let mut row = 0;
+        for ((_, c), &o) in self.constraints().zip(only) {
+            let f = c.function();
+            let m = f.error_size();
+            if o {
+                f.error(model, data, q, c.rhs(), &mut error[row..row + m]);
+            }
+            row += m;
+        }
+    }
+
     /// Writes the stacked error and Jacobian (`error_size × nv`) at `q`; updates `data`.
     ///
     /// # Panics

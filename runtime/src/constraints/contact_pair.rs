@@ -21,7 +21,7 @@ use nalgebra::{DMatrix, Matrix3, Vector3, Vector6};
 
 use super::{zero_column, AttachedFrame, ContactPolygon};
 use crate::math::{log3, Se3};
-use crate::model::{Data, Model};
+use crate::model::{Data, JointId, Model};
 
 /// The object faces and supports of a placement; see the module doc.
 #[derive(Clone, Debug)]
@@ -48,6 +48,15 @@ pub struct SelectedPair {
 }
 
 impl ContactPairs {
+    /// Whether a polygon of either side moves with `joint` (see
+    /// [`AttachedFrame::moves_with`]).
+    pub fn depends_on(&self, model: &Model, joint: JointId) -> bool {
+        self.object
+            .iter()
+            .chain(&self.environment)
+            .any(|(_, f)| f.moves_with(model, joint))
+    }
+
     /// The pairs of `object` faces and `environment` supports (both non-empty; the caller
     /// checks).
     pub fn new(object: Vec<ContactPolygon>, environment: Vec<ContactPolygon>) -> ContactPairs {

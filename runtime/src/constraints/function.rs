@@ -140,6 +140,13 @@ pub trait DifferentiableFunction: Debug + Send + Sync {
         jacobian: DMatrixViewMut<'_, f64>,
     );
 
+    /// Whether `f(q)` may change when the coordinates of `joint` change and the others do
+    /// not. `false` is a promise (a solver that changes only those coordinates need not
+    /// evaluate the function again); the default, `true`, promises nothing.
+    fn depends_on(&self, _model: &Model, _joint: JointId) -> bool {
+        true
+    }
+
     /// The form in which `f(q) ⊖ rhs = 0` can be solved by substitution, if it can (by
     /// default it cannot). A solver may use it or ignore it: the zero set is the same.
     fn explicit_form(&self, _model: &Model) -> Option<ExplicitForm> {

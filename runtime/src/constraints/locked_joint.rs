@@ -68,6 +68,10 @@ impl DifferentiableFunction for LockedJoint {
         self.nv
     }
 
+    fn depends_on(&self, _model: &Model, joint: JointId) -> bool {
+        joint == self.joint
+    }
+
     fn requirements(&self) -> Requirements {
         Requirements::default()
     }

@@ -28,7 +28,7 @@ use nalgebra::{DMatrixViewMut, Vector3};
 
 use super::{ContactPairs, DifferentiableFunction, Requirements, Workspace};
 use crate::math::{jlog3, log3};
-use crate::model::{Data, Model};
+use crate::model::{Data, JointId, Model};
 
 /// An object face on a support at a gap; see the module doc.
 #[derive(Clone, Debug)]
@@ -78,6 +78,10 @@ impl DifferentiableFunction for Placement {
 
     fn nv(&self) -> usize {
         self.nv
+    }
+
+    fn depends_on(&self, model: &Model, joint: JointId) -> bool {
+        self.pairs.depends_on(model, joint)
     }
 
     fn requirements(&self) -> Requirements {

@@ -15,7 +15,7 @@ use std::f64::consts::PI;
 use nalgebra::DMatrixViewMut;
 
 use super::{ContactPairs, DifferentiableFunction, Requirements, Workspace};
-use crate::model::{Data, Model};
+use crate::model::{Data, JointId, Model};
 
 /// Position and heading of an object on its support; see the module doc.
 #[derive(Clone, Debug)]
@@ -62,6 +62,10 @@ impl DifferentiableFunction for PlacementComplement {
 
     fn nv(&self) -> usize {
         self.nv
+    }
+
+    fn depends_on(&self, model: &Model, joint: JointId) -> bool {
+        self.pairs.depends_on(model, joint)
     }
 
     fn requirements(&self) -> Requirements {

@@ -24,7 +24,7 @@ use super::{
     zero_column, AttachedFrame, DifferentiableFunction, ExplicitForm, Requirements, Workspace,
 };
 use crate::math::{jlog6, log6, Se3};
-use crate::model::{Data, JointKind, Model};
+use crate::model::{Data, JointId, JointKind, Model};
 
 /// The masked relative transformation of two frames; see the module doc.
 #[derive(Clone, Debug)]
@@ -101,6 +101,10 @@ impl DifferentiableFunction for RelativeTransformation {
 
     fn nv(&self) -> usize {
         self.nv
+    }
+
+    fn depends_on(&self, model: &Model, joint: JointId) -> bool {
+        self.frame1.moves_with(model, joint) || self.frame2.moves_with(model, joint)
     }
 
     fn requirements(&self) -> Requirements {

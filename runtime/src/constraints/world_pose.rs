@@ -11,7 +11,7 @@ use nalgebra::{DMatrixViewMut, Vector3, Vector6};
 
 use super::{zero_column, AttachedFrame, DifferentiableFunction, Requirements, Workspace};
 use crate::math::{jlog6, log6, Se3};
-use crate::model::{Data, Model};
+use crate::model::{Data, JointId, Model};
 
 /// World poses of frames held at targets; see the module doc.
 #[derive(Clone, Debug)]
@@ -56,6 +56,10 @@ impl DifferentiableFunction for WorldPoses {
 
     fn nv(&self) -> usize {
         self.nv
+    }
+
+    fn depends_on(&self, model: &Model, joint: JointId) -> bool {
+        self.frames.iter().any(|f| f.moves_with(model, joint))
     }
 
     fn requirements(&self) -> Requirements {

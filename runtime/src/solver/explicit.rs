@@ -29,6 +29,7 @@ use crate::model::{forward_kinematics, forward_kinematics_of_joints, Data, Joint
 #[derive(Clone, Debug)]
 struct Locked {
     constraint: usize,
+    joint: JointId,
     idx_q: usize,
     nq: usize,
     /// The joint and the joints after it in its body (its descendants among them): the
@@ -39,6 +40,7 @@ struct Locked {
 #[derive(Clone, Debug)]
 struct Attached {
     constraint: usize,
+    joint: JointId,
     frame1: AttachedFrame,
     /// `X_J2⁻¹`: the inverse of frame 2's placement in the joint frame.
     frame2_in_joint_inv: Se3,
@@ -57,6 +59,10 @@ pub(crate) struct ExplicitConstraints {
     attached: Vec<Attached>,
     /// Per constraint of the set (stacking order), whether it is explicit.
     is_explicit: Vec<bool>,
+    /// Per constraint of the set, whether its value may depend on an explicit coordinate
+    /// ([`crate::constraints::DifferentiableFunction::depends_on`]): only those change when
+    /// the explicit coordinates are set.
+    affected: Vec<bool>,
     /// The velocity coordinates solved for, ascending.
     free: Vec<usize>,
     /// Whether each velocity coordinate is free.
@@ -67,22 +73,6 @@ pub(crate) struct ExplicitConstraints {
     frame_jacobian: DMatrix<f64>,
     /// Per implicit row, its derivative along an attached joint's body velocity.
     through: Vec<[f64; 6]>,
-}
-
-fn joint_of(model: &Model, frame: &AttachedFrame) -> Option<JointId> {
-    frame.frame().and_then(|f| model.frame(f).parent_joint)
-}
-
-/// Whether `joint` is `frame`'s joint or one of its ancestors.
-fn moves(model: &Model, frame: &AttachedFrame, joint: JointId) -> bool {
-    let mut k = joint_of(model, frame);
-    while let Some(id) = k {
-        if id == joint {
-            return true;
-        }
-        k = model.joint(id).parent;
-    }
-    false
 }
 
 impl ExplicitConstraints {
@@ -101,6 +91,7 @@ impl ExplicitConstraints {
                     taken[joint.index()] = true;
                     locked.push(Locked {
                         constraint: i,
+                        joint: *joint,
                         idx_q: j.idx_q,
                         nq: j.nq,
                         downstream: joint.index()..model.body(j.body).joints.end,
@@ -127,7 +118,7 @@ impl ExplicitConstraints {
         let joints: Vec<JointId> = candidates.iter().map(|c| c.3).collect();
         let attached: Vec<Attached> = candidates
             .into_iter()
-            .filter(|(_, frame1, _, _)| !joints.iter().any(|&j| moves(model, frame1, j)))
+            .filter(|(_, frame1, _, _)| !joints.iter().any(|&j| frame1.moves_with(model, j)))
             .map(|(constraint, frame1, frame2, joint)| {
                 let j = model.joint(joint);
                 let in_joint = match frame2.frame() {
@@ -136,6 +127,7 @@ impl ExplicitConstraints {
                 };
                 Attached {
                     constraint,
+                    joint,
                     frame1,
                     frame2_in_joint_inv: in_joint.inverse(),
                     placement_inv: j.placement.inverse(),
@@ -169,16 +161,32 @@ impl ExplicitConstraints {
             }
         }
         let implicit_rows = rows.len();
+        let outputs: Vec<JointId> = locked
+            .iter()
+            .map(|l| l.joint)
+            .chain(attached.iter().map(|a| a.joint))
+            .collect();
+        let affected = set
+            .constraints()
+            .map(|(_, c)| outputs.iter().any(|&j| c.function().depends_on(model, j)))
+            .collect();
         ExplicitConstraints {
             locked,
             attached,
             is_explicit,
+            affected,
             free,
             is_free,
             rows,
             frame_jacobian: DMatrix::zeros(6, nv),
             through: vec![[0.0; 6]; implicit_rows],
         }
+    }
+
+    /// Per constraint of the set, whether its value may depend on an explicit coordinate
+    /// (the others keep their errors when [`Self::apply`] sets them).
+    pub(crate) fn affected(&self) -> &[bool] {
+        &self.affected
     }
 
     /// Per constraint of the set, whether it is explicit.

@@ -372,8 +372,14 @@ impl Projector {
             let r = self.set.requirements();
             let current = r.kinematics || r.center_of_mass;
             if self.explicit.apply(model, data, &self.set, q, current) {
-                self.set
-                    .evaluate_with_kinematics(model, data, q, self.error.as_mut_slice());
+                // Only the constraints that depend on the coordinates just set change.
+                self.set.evaluate_some_with_kinematics(
+                    model,
+                    data,
+                    q,
+                    self.error.as_mut_slice(),
+                    self.explicit.affected(),
+                );
             } else {
                 self.set.evaluate(model, data, q, self.error.as_mut_slice());
             }
