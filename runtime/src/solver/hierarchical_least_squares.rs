@@ -19,7 +19,9 @@
 //! already produce, and level 1 is factored on the null-space rows only, and so on. At the
 //! end the unused coordinates are zero and `v` is rebuilt by applying the reflections in
 //! reverse order. A level with more rows than its rank (redundant or conflicting rows) is
-//! solved in the least-squares sense from the normal equations of its triangular factor.
+//! solved in the least-squares sense on its triangular factor: the `k` equations past the
+//! rank enter through a `k × k` system (Woodbury), so a level with one or two dependent rows
+//! (a contact offset outside one edge of its polygon) costs little more than a square one.
 //!
 //! Optional damping `λ ≥ 0` gives the damped least-squares solution
 //! `min |R_lᵀ y - c|² + λ |y|²` of every level, which bounds the step near singularities.
@@ -101,6 +103,8 @@ pub struct HierarchicalLeastSquares {
     /// Damped solve scratch (`m_max × m_max`) and right-hand side.
     gram: DMatrix<f64>,
     rhs: DVector<f64>,
+    /// The extra equations of an overdetermined level, `R_11⁻¹ r_j` (`m_max²` entries).
+    extra: DVector<f64>,
     /// `P e_i` of the coordinates [`Self::freeze`] holds (`nv × MAX_FROZEN_UPDATE`).
     null_images: DMatrix<f64>,
 }
@@ -140,6 +144,7 @@ impl HierarchicalLeastSquares {
             z: DVector::zeros(nv),
             gram: DMatrix::zeros(m_max, m_max),
             rhs: DVector::zeros(m_max),
+            extra: DVector::zeros(m_max * m_max),
             null_images: DMatrix::zeros(nv, MAX_FROZEN_UPDATE),
         }
     }
@@ -371,8 +376,10 @@ impl HierarchicalLeastSquares {
                 }
             }
             if best != k {
-                self.bt.swap_columns(c0 + k, c0 + best);
-                self.b.swap_rows(c0 + k, c0 + best);
+                // Slice swaps (nalgebra's swap_columns goes entry by entry).
+                let (left, right) = self.bt.as_mut_slice().split_at_mut((c0 + best) * nv);
+                left[(c0 + k) * nv..(c0 + k + 1) * nv].swap_with_slice(&mut right[..nv]);
+                self.b.as_mut_slice().swap(c0 + k, c0 + best);
                 self.perm.swap(c0 + k, c0 + best);
                 self.norms.swap(c0 + k, c0 + best);
                 self.norms_computed.swap(c0 + k, c0 + best);
@@ -425,8 +432,9 @@ impl HierarchicalLeastSquares {
 
     /// Solves for the level's `rank` coordinates `y = z[start..start+rank]`: with `R_r` the
     /// first `rank` rows of the level's triangular factor (`rank × m_l`, upper trapezoidal),
-    /// `min |R_rᵀ y - c|² + λ |y|²`. Square and undamped: forward substitution; otherwise the
-    /// normal equations `(R_r R_rᵀ + λ I) y = R_r c` by Cholesky.
+    /// `min |R_rᵀ y - c|² + λ |y|²`. Undamped: forward substitution when square, else
+    /// [`Self::solve_level_overdetermined`]; damped: the normal equations
+    /// `(R_r R_rᵀ + λ I) y = R_r c` by Cholesky.
     fn solve_level(&mut self, level: usize, start: usize, rank: usize, damping: f64) {
         let (c0, c1) = (self.offsets[level], self.offsets[level + 1]);
         let width = c1 - c0;
@@ -443,12 +451,12 @@ impl HierarchicalLeastSquares {
                     .iter()
                     .all(|&x| x == 0.0)
             });
-        if damping <= 0.0 && square {
-            // Forward substitution with the lower-triangular R_11ᵀ: R_11ᵀ[i][k] = R_11[k][i].
-            for i in 0..rank {
-                let column = &self.bt.as_slice()[(c0 + i) * nv + start..];
-                let s = self.b[c0 + i] - dot(&column[..i], &self.z.as_slice()[start..start + i]);
-                self.z[start + i] = s / column[i];
+        if damping <= 0.0 {
+            if square {
+                // Forward substitution with the lower-triangular R_11ᵀ.
+                self.b_to_z(c0, start, rank);
+            } else {
+                self.solve_level_overdetermined(c0, start, rank, width);
             }
             return;
         }
@@ -459,7 +467,7 @@ impl HierarchicalLeastSquares {
                     s += self.bt[(start + i, c0 + col)] * self.bt[(start + j, c0 + col)];
                 }
                 if i == j {
-                    s += damping.max(0.0);
+                    s += damping;
                 }
                 self.gram[(i, j)] = s;
             }
@@ -469,39 +477,100 @@ impl HierarchicalLeastSquares {
             }
             self.rhs[i] = r;
         }
-        // In-place Cholesky (lower) and two triangular solves.
-        for j in 0..rank {
-            let mut d = self.gram[(j, j)];
-            for k in 0..j {
-                d -= self.gram[(j, k)].powi(2);
-            }
-            let d = d.max(f64::MIN_POSITIVE).sqrt();
-            self.gram[(j, j)] = d;
-            for i in j + 1..rank {
-                let mut s = self.gram[(i, j)];
-                for k in 0..j {
-                    s -= self.gram[(i, k)] * self.gram[(j, k)];
-                }
-                self.gram[(i, j)] = s / d;
-            }
-        }
-        for i in 0..rank {
-            let mut s = self.rhs[i];
-            for k in 0..i {
-                s -= self.gram[(i, k)] * self.rhs[k];
-            }
-            self.rhs[i] = s / self.gram[(i, i)];
-        }
-        for i in (0..rank).rev() {
-            let mut s = self.rhs[i];
-            for k in i + 1..rank {
-                s -= self.gram[(k, i)] * self.rhs[k];
-            }
-            self.rhs[i] = s / self.gram[(i, i)];
-        }
+        cholesky_solve(&mut self.gram, rank, self.rhs.as_mut_slice());
         for i in 0..rank {
             self.z[start + i] = self.rhs[i];
         }
+    }
+
+    /// `z[start..start + rank] = R_11⁻ᵀ w` by forward substitution, with `w` the level's
+    /// first `rank` targets `b[c0..c0 + rank]` (`R_11ᵀ[i][l] = R_11[l][i]`, column `c0 + i`
+    /// of `bt` on rows `start..`).
+    fn b_to_z(&mut self, c0: usize, start: usize, rank: usize) {
+        let nv = self.nv;
+        for i in 0..rank {
+            let column = &self.bt.as_slice()[(c0 + i) * nv + start..];
+            let s = self.b[c0 + i] - dot(&column[..i], &self.z.as_slice()[start..start + i]);
+            self.z[start + i] = s / column[i];
+        }
+    }
+
+    /// The undamped least-squares solve of a level with more equations than its rank:
+    /// `min |R_11ᵀ y − c_1|² + |R_12ᵀ y − c_2|²` with `R_11` (rank × rank) invertible and
+    /// `R_12` the `k = width − rank` columns past the rank. With `w = R_11ᵀ y` and
+    /// `B = R_12ᵀ R_11⁻ᵀ` (`k × rank`, its row j is `R_11⁻¹ r_j`): `w = g − Bᵀ (I + B Bᵀ)⁻¹ B g`,
+    /// `g = c_1 + Bᵀ c_2` (Woodbury on the k extra equations), then `y = R_11⁻ᵀ w`. Costs
+    /// `O(k · rank²)` instead of the normal equations' `O(width · rank²)`.
+    fn solve_level_overdetermined(&mut self, c0: usize, start: usize, rank: usize, width: usize) {
+        let nv = self.nv;
+        let k = width - rank;
+        let bt = self.bt.as_slice();
+        let extra = &mut self.extra.as_mut_slice()[..rank * k];
+        for (j, row) in extra.chunks_exact_mut(rank).enumerate() {
+            // R_11 x = r_j by back substitution, column by column of R_11.
+            let c = (c0 + rank + j) * nv + start;
+            row.copy_from_slice(&bt[c..c + rank]);
+            for l in (0..rank).rev() {
+                let column = &bt[(c0 + l) * nv + start..(c0 + l) * nv + start + l + 1];
+                row[l] /= column[l];
+                let x = row[l];
+                axpy(-x, &column[..l], &mut row[..l]);
+            }
+        }
+        // g = c_1 + Bᵀ c_2, written over c_1 (the targets of the rank equations).
+        for (j, row) in extra.chunks_exact(rank).enumerate() {
+            let c2 = self.b[c0 + rank + j];
+            axpy(c2, row, &mut self.b.as_mut_slice()[c0..c0 + rank]);
+        }
+        // s = (I + B Bᵀ)⁻¹ B g, then w = g − Bᵀ s.
+        let g = &self.b.as_slice()[c0..c0 + rank];
+        for (i, bi) in extra.chunks_exact(rank).enumerate() {
+            for (j, bj) in extra.chunks_exact(rank).enumerate().take(i + 1) {
+                self.gram[(i, j)] = dot(bi, bj) + if i == j { 1.0 } else { 0.0 };
+            }
+            self.rhs[i] = dot(bi, g);
+        }
+        cholesky_solve(&mut self.gram, k, self.rhs.as_mut_slice());
+        for (j, row) in extra.chunks_exact(rank).enumerate() {
+            let sj = self.rhs[j];
+            axpy(-sj, row, &mut self.b.as_mut_slice()[c0..c0 + rank]);
+        }
+        self.b_to_z(c0, start, rank);
+    }
+}
+
+/// Solves `G x = r` in place (`r` ← `x`) for the symmetric positive-definite `G` whose lower
+/// triangle is in the leading `n × n` block of `gram` (overwritten by its Cholesky factor; a
+/// pivot below the smallest positive number is raised to it).
+fn cholesky_solve(gram: &mut DMatrix<f64>, n: usize, r: &mut [f64]) {
+    for j in 0..n {
+        let mut d = gram[(j, j)];
+        for k in 0..j {
+            d -= gram[(j, k)].powi(2);
+        }
+        let d = d.max(f64::MIN_POSITIVE).sqrt();
+        gram[(j, j)] = d;
+        for i in j + 1..n {
+            let mut s = gram[(i, j)];
+            for k in 0..j {
+                s -= gram[(i, k)] * gram[(j, k)];
+            }
+            gram[(i, j)] = s / d;
+        }
+    }
+    for i in 0..n {
+        let mut s = r[i];
+        for k in 0..i {
+            s -= gram[(i, k)] * r[k];
+        }
+        r[i] = s / gram[(i, i)];
+    }
+    for i in (0..n).rev() {
+        let mut s = r[i];
+        for k in i + 1..n {
+            s -= gram[(k, i)] * r[k];
+        }
+        r[i] = s / gram[(i, i)];
     }
 }
 
@@ -521,24 +590,7 @@ fn apply_reflection(
     debug_assert!(columns.start > col && row0 < end && end <= n && columns.end <= m.ncols());
     let (left, right) = m.as_mut_slice().split_at_mut(columns.start * n);
     let u = &left[col * n + row0 + 1..col * n + end];
-    let mut groups = right[..columns.len() * n].chunks_exact_mut(4 * n);
-    for group in &mut groups {
-        let (a, rest) = group.split_at_mut(n);
-        let (b, rest) = rest.split_at_mut(n);
-        let (c, d) = rest.split_at_mut(n);
-        let rows = row0..end;
-        dense::reflect4(
-            u,
-            tau,
-            [
-                &mut a[rows.clone()],
-                &mut b[rows.clone()],
-                &mut c[rows.clone()],
-                &mut d[rows],
-            ],
-        );
-    }
-    for x in groups.into_remainder().chunks_exact_mut(n) {
+    for x in right[..columns.len() * n].chunks_exact_mut(n) {
         dense::reflect(u, tau, &mut x[row0..end]);
     }
 }
@@ -827,6 +879,47 @@ mod tests {
         assert_eq!(v[4], 0.0);
         let r = &j * DVector::from_vec(v) - DVector::from_row_slice(&b);
         assert!(r.norm() < 1e-12);
+    }
+
+    #[test]
+    fn conflicting_rows_give_the_minimum_norm_least_squares_solution() {
+        // Level 0: rows a0, a1, a0 + a1, a0 - 2 a1 with inconsistent targets (rank 2 of 4,
+        // two extra equations); level 1: two random rows. Reference, by SVD pseudo-inverses:
+        // v0 = J0⁺ b0, then v = v0 + (J1 N0)⁺ (b1 - J1 v0) with N0 = I - J0⁺ J0.
+        for seed in 0..5 {
+            let mut rng = ChaCha8Rng::seed_from_u64(40 + seed);
+            let nv = 7;
+            let a = random_matrix(&mut rng, 2, nv);
+            let mut j0 = DMatrix::zeros(4, nv);
+            j0.row_mut(0).copy_from(&a.row(0));
+            j0.row_mut(1).copy_from(&a.row(1));
+            j0.row_mut(2).copy_from(&(a.row(0) + a.row(1)));
+            j0.row_mut(3).copy_from(&(a.row(0) - a.row(1) * 2.0));
+            let j1 = random_matrix(&mut rng, 2, nv);
+            let b0 = DVector::from_fn(4, |_, _| rng.random_range(-1.0..1.0));
+            let b1 = DVector::from_fn(2, |_, _| rng.random_range(-1.0..1.0));
+            let pinv = |m: &DMatrix<f64>| m.clone().pseudo_inverse(1e-12).unwrap();
+            let v0 = pinv(&j0) * &b0;
+            let n0 = DMatrix::identity(nv, nv) - pinv(&j0) * &j0;
+            let expected = &v0 + pinv(&(&j1 * &n0)) * (&b1 - &j1 * &v0);
+
+            let mut stacked = DMatrix::zeros(6, nv);
+            stacked.rows_mut(0, 4).copy_from(&j0);
+            stacked.rows_mut(4, 2).copy_from(&j1);
+            let target: Vec<f64> = b0.iter().chain(b1.iter()).copied().collect();
+            let mut hls = HierarchicalLeastSquares::new(nv, &[4, 2]);
+            let mut v = vec![0.0; nv];
+            hls.solve(
+                &stacked,
+                &target,
+                &[false; 7],
+                &RankSettings::default(),
+                &mut v,
+            );
+            assert_eq!(hls.ranks(), &[2, 2]);
+            let err = (DVector::from_vec(v) - &expected).amax();
+            assert!(err < 1e-10, "seed {seed}: differs by {err:e}");
+        }
     }
 
     #[test]
