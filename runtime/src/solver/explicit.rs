@@ -73,6 +73,9 @@ pub(crate) struct ExplicitConstraints {
     frame_jacobian: DMatrix<f64>,
     /// Per implicit row, its derivative along an attached joint's body velocity.
     through: Vec<[f64; 6]>,
+    /// The implicit rows (indices into `rows`) whose `through` is nonzero (a held object
+    /// moves few constraints: the others need no chain-rule term).
+    through_rows: Vec<usize>,
 }
 
 impl ExplicitConstraints {
@@ -180,6 +183,7 @@ impl ExplicitConstraints {
             rows,
             frame_jacobian: DMatrix::zeros(6, nv),
             through: vec![[0.0; 6]; implicit_rows],
+            through_rows: Vec::with_capacity(implicit_rows),
         }
     }
 
@@ -306,14 +310,16 @@ impl ExplicitConstraints {
             a.frame1
                 .local_jacobian(model, data, &mut self.frame_jacobian);
             // The implicit rows' derivatives along the attached joint's body velocity.
-            let mut any = false;
-            for (t, &row) in self.through.iter_mut().zip(&self.rows) {
+            self.through_rows.clear();
+            for (r, (t, &row)) in self.through.iter_mut().zip(&self.rows).enumerate() {
                 for (l, x) in t.iter_mut().enumerate() {
                     *x = source[(a.idx_v + l) * m + row];
                 }
-                any |= t.iter().any(|&x| x != 0.0);
+                if t.iter().any(|&x| x != 0.0) {
+                    self.through_rows.push(r);
+                }
             }
-            if !any {
+            if self.through_rows.is_empty() {
                 continue;
             }
             let target = out.as_mut_slice();
@@ -325,8 +331,9 @@ impl ExplicitConstraints {
                 }
                 let vj = offset.inverse_act_motion(&v1);
                 let to = &mut target[c * n + row0..c * n + row0 + self.rows.len()];
-                for (x, t) in to.iter_mut().zip(&self.through) {
-                    *x += t[0] * vj[0]
+                for &r in &self.through_rows {
+                    let t = &self.through[r];
+                    to[r] += t[0] * vj[0]
                         + t[1] * vj[1]
                         + t[2] * vj[2]
                         + t[3] * vj[3]
