@@ -31,6 +31,9 @@
 //! coordinates and the remaining constraints' rows only, through the chain rule; see
 //! the `explicit` module. The result lies on the same manifold; the
 //! step is smaller and cheaper (a held object follows the hand instead of being solved for).
+//! At the start, after the substitution, only the constraints that
+//! [`crate::constraints::DifferentiableFunction::depends_on`] a substituted joint are
+//! evaluated again (balance constraints of a robot do not depend on the object it holds).
 //!
 //! Termination: success when every required level's error norm is at most its threshold;
 //! failure after `max_iterations` steps, on no descent, or on a non-finite value. On failure
