@@ -210,68 +210,49 @@ fn print_statistics(f: &mut Fixture, explicit: bool) {
     }
 }
 
+/// Benchmarks `name`: projections with `settings` from the `starts` in turn.
+fn bench_starts(
+    c: &mut Criterion,
+    name: &str,
+    f: &mut Fixture,
+    settings: ProjectorSettings,
+    starts: &[Vec<f64>],
+) {
+    let mut projector = Projector::with_settings(&f.model, &f.set, settings).unwrap();
+    let mut q = starts[0].clone();
+    let mut k = 0;
+    c.bench_function(name, |b| {
+        b.iter(|| {
+            q.copy_from_slice(&starts[k % starts.len()]);
+            k += 1;
+            black_box(projector.project(&f.model, &mut f.data, &mut q).unwrap())
+        })
+    });
+}
+
 fn bench_projection(c: &mut Criterion) {
     let mut f = Fixture::new();
     print_statistics(&mut f, true);
     print_statistics(&mut f, false);
     let starts = f.starts(0.05, 32, 11);
     let path_starts = f.path_step_starts(0.02, 32, 12);
-    let mut q = starts[0].clone();
     for (explicit, suffix) in [(true, ""), (false, "_implicit")] {
+        let settings = |max_iterations: usize| ProjectorSettings {
+            max_iterations,
+            explicit,
+            ..ProjectorSettings::default()
+        };
+        let full = ProjectorSettings::default().max_iterations;
         // No step: the evaluation at the start and the explicit substitution, the part of
         // `talos_newton_step` that is not an iteration.
-        let no_step = ProjectorSettings {
-            max_iterations: 0,
-            explicit,
-            ..ProjectorSettings::default()
-        };
-        let mut projector = Projector::with_settings(&f.model, &f.set, no_step).unwrap();
-        let mut k = 0;
-        c.bench_function(&format!("projection/talos_start{suffix}"), |b| {
-            b.iter(|| {
-                q.copy_from_slice(&starts[k % starts.len()]);
-                k += 1;
-                black_box(projector.project(&f.model, &mut f.data, &mut q).unwrap())
-            })
-        });
-        let one_step = ProjectorSettings {
-            max_iterations: 1,
-            explicit,
-            ..ProjectorSettings::default()
-        };
-        let mut projector = Projector::with_settings(&f.model, &f.set, one_step).unwrap();
-        let mut k = 0;
-        c.bench_function(&format!("projection/talos_newton_step{suffix}"), |b| {
-            b.iter(|| {
-                q.copy_from_slice(&starts[k % starts.len()]);
-                k += 1;
-                black_box(projector.project(&f.model, &mut f.data, &mut q).unwrap())
-            })
-        });
-        let full = ProjectorSettings {
-            explicit,
-            ..ProjectorSettings::default()
-        };
-        let mut projector = Projector::with_settings(&f.model, &f.set, full).unwrap();
-        let mut k = 0;
-        c.bench_function(&format!("projection/talos_full_path_step{suffix}"), |b| {
-            b.iter(|| {
-                q.copy_from_slice(&path_starts[k % path_starts.len()]);
-                k += 1;
-                black_box(projector.project(&f.model, &mut f.data, &mut q).unwrap())
-            })
-        });
-        k = 0;
-        c.bench_function(
-            &format!("projection/talos_full_near_manifold{suffix}"),
-            |b| {
-                b.iter(|| {
-                    q.copy_from_slice(&starts[k % starts.len()]);
-                    k += 1;
-                    black_box(projector.project(&f.model, &mut f.data, &mut q).unwrap())
-                })
-            },
-        );
+        let name = format!("projection/talos_start{suffix}");
+        bench_starts(c, &name, &mut f, settings(0), &starts);
+        let name = format!("projection/talos_newton_step{suffix}");
+        bench_starts(c, &name, &mut f, settings(1), &starts);
+        let name = format!("projection/talos_full_path_step{suffix}");
+        bench_starts(c, &name, &mut f, settings(full), &path_starts);
+        let name = format!("projection/talos_full_near_manifold{suffix}");
+        bench_starts(c, &name, &mut f, settings(full), &starts);
     }
 }
 
