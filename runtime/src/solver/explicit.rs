@@ -276,9 +276,10 @@ impl ExplicitConstraints {
         exp6(&xi) * a.frame2_in_joint_inv
     }
 
-    /// Writes the reduced Jacobian (implicit rows × free columns) of the full stacked Jacobian
-    /// `jacobian` (`m × nv`, `data` up to date at the configuration) into `out` at row
-    /// `row0`; see the module doc.
+    /// Writes the transpose of the reduced Jacobian (free columns × implicit rows: column t
+    /// is implicit row t) of the full stacked Jacobian `jacobian` (`m × nv`, `data` up to
+    /// date at the configuration) into `out`, as the hierarchical least squares factors it;
+    /// see the module doc.
     pub(crate) fn reduce(
         &mut self,
         model: &Model,
@@ -286,15 +287,12 @@ impl ExplicitConstraints {
         set: &ConstraintSet,
         jacobian: &DMatrix<f64>,
         out: &mut DMatrix<f64>,
-        row0: usize,
     ) {
         let (m, n) = (jacobian.nrows(), out.nrows());
         let (source, target) = (jacobian.as_slice(), out.as_mut_slice());
-        for (c, &k) in self.free.iter().enumerate() {
-            let from = &source[k * m..(k + 1) * m];
-            let to = &mut target[c * n + row0..c * n + row0 + self.rows.len()];
-            for (t, &row) in to.iter_mut().zip(&self.rows) {
-                *t = from[row];
+        for (to, &row) in target.chunks_exact_mut(n).zip(&self.rows) {
+            for (t, &k) in to.iter_mut().zip(&self.free) {
+                *t = source[k * m + row];
             }
         }
         if self.attached.is_empty() {
@@ -330,10 +328,9 @@ impl ExplicitConstraints {
                     continue;
                 }
                 let vj = offset.inverse_act_motion(&v1);
-                let to = &mut target[c * n + row0..c * n + row0 + self.rows.len()];
                 for &r in &self.through_rows {
                     let t = &self.through[r];
-                    to[r] += t[0] * vj[0]
+                    target[r * n + c] += t[0] * vj[0]
                         + t[1] * vj[1]
                         + t[2] * vj[2]
                         + t[3] * vj[3]

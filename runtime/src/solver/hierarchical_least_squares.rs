@@ -191,6 +191,36 @@ impl HierarchicalLeastSquares {
         debug_assert_eq!(target.len(), m);
         debug_assert_eq!(v.len(), nv);
         transpose(self.bt.as_mut_slice(), jacobian.as_slice(), m, nv);
+        self.solve_bt(target, frozen, settings, v);
+    }
+
+    /// [`Self::solve`] given the transposed Jacobian `jacobian_t` (`nv × m` column-major:
+    /// column r is row r of the Jacobian), which saves the transposition.
+    pub fn solve_transposed(
+        &mut self,
+        jacobian_t: &[f64],
+        target: &[f64],
+        frozen: &[bool],
+        settings: &RankSettings,
+        v: &mut [f64],
+    ) {
+        debug_assert_eq!(jacobian_t.len(), self.nv * self.rows());
+        self.bt.as_mut_slice().copy_from_slice(jacobian_t);
+        self.solve_bt(target, frozen, settings, v);
+    }
+
+    /// The solve on `bt` (the transposed Jacobian, already in place).
+    fn solve_bt(
+        &mut self,
+        target: &[f64],
+        frozen: &[bool],
+        settings: &RankSettings,
+        v: &mut [f64],
+    ) {
+        let nv = self.nv;
+        let m = self.rows();
+        debug_assert_eq!(target.len(), m);
+        debug_assert_eq!(v.len(), nv);
         for (k, _) in frozen.iter().take(nv).enumerate().filter(|(_, &f)| f) {
             for j in 0..m {
                 self.bt[(k, j)] = 0.0;
@@ -920,6 +950,23 @@ mod tests {
             let err = (DVector::from_vec(v) - &expected).amax();
             assert!(err < 1e-10, "seed {seed}: differs by {err:e}");
         }
+    }
+
+    #[test]
+    fn the_transposed_input_gives_the_same_solution_bit_for_bit() {
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        let nv = 8;
+        let j = random_matrix(&mut rng, 5, nv);
+        let b = [0.3, -0.2, 0.1, 0.7, -0.4];
+        let mut frozen = [false; 8];
+        frozen[2] = true;
+        let mut hls = HierarchicalLeastSquares::new(nv, &[3, 2]);
+        let (mut v, mut w) = (vec![0.0; nv], vec![0.0; nv]);
+        hls.solve(&j, &b, &frozen, &RankSettings::default(), &mut v);
+        let jt = j.transpose();
+        hls.solve_transposed(jt.as_slice(), &b, &frozen, &RankSettings::default(), &mut w);
+        assert!(v.iter().zip(&w).all(|(x, y)| x.to_bits() == y.to_bits()));
+        assert!(v[2].abs() < 1e-12, "{}", v[2]);
     }
 
     #[test]

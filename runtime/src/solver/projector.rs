@@ -79,8 +79,9 @@ pub struct Projector {
     bounds: JointBounds,
     /// The bounded coordinates that are not explicit (their rows are the top level).
     bound_ids: Vec<usize>,
-    /// The reduced Jacobian (implicit rows, free columns) and its target.
-    reduced: DMatrix<f64>,
+    /// The reduced Jacobian, transposed (free columns × implicit rows, as the hierarchical
+    /// least squares factors it), and its target.
+    reduced_t: DMatrix<f64>,
     reduced_target: DVector<f64>,
     /// Bound rows on top of the reduced Jacobian, for the second solve.
     stacked: DMatrix<f64>,
@@ -188,7 +189,7 @@ impl Projector {
             trial: DVector::zeros(nq),
             best: DVector::zeros(nq),
             trial_error: DVector::zeros(m),
-            reduced: DMatrix::zeros(mi, nf),
+            reduced_t: DMatrix::zeros(nf, mi),
             reduced_target: DVector::zeros(mi),
             stacked: DMatrix::zeros(nb + mi, nf),
             stacked_target: DVector::zeros(nb + mi),
@@ -493,9 +494,8 @@ impl Projector {
     fn compute_step(&mut self, model: &Model, data: &Data, q: &[f64], worst: Option<usize>) {
         let nb = self.bound_ids.len();
         let nf = self.step_free.len();
-        let mi = self.explicit.rows().len();
         self.explicit
-            .reduce(model, data, &self.set, &self.jacobian, &mut self.reduced, 0);
+            .reduce(model, data, &self.set, &self.jacobian, &mut self.reduced_t);
         for (t, &r) in self
             .reduced_target
             .as_mut_slice()
@@ -506,9 +506,7 @@ impl Projector {
         }
         if let Some(&first) = worst.and_then(|w| self.reduced_level_start.get(w + 1)) {
             self.reduced_target.as_mut_slice()[first..].fill(0.0);
-            self.reduced
-                .view_mut((first, 0), (mi - first, nf))
-                .fill(0.0);
+            self.reduced_t.as_mut_slice()[first * nf..].fill(0.0);
         }
         self.frozen.fill(false);
         self.frozen_columns.clear();
@@ -558,9 +556,11 @@ impl Projector {
             self.solve_reduced();
         }
         if held {
-            self.stacked
-                .view_mut((nb, 0), (mi, nf))
-                .copy_from(&self.reduced);
+            for (t, row) in self.reduced_t.as_slice().chunks_exact(nf).enumerate() {
+                for (c, &x) in row.iter().enumerate() {
+                    self.stacked[(nb + t, c)] = x;
+                }
+            }
             self.stacked_target.as_mut_slice()[..nb].fill(0.0);
             self.stacked_target.as_mut_slice()[nb..]
                 .copy_from_slice(self.reduced_target.as_slice());
@@ -584,8 +584,8 @@ impl Projector {
 
     /// The step on the free columns from the reduced problem, with the frozen columns held.
     fn solve_reduced(&mut self) {
-        self.hls.solve(
-            &self.reduced,
+        self.hls.solve_transposed(
+            self.reduced_t.as_slice(),
             self.reduced_target.as_slice(),
             &self.frozen,
             &self.settings.rank,
