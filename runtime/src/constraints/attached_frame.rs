@@ -98,9 +98,10 @@ impl AttachedFrame {
             };
             let mut put = |col: usize, linear: Vector3<f64>, angular: Vector3<f64>| {
                 let (l, a) = (r_fw * linear, r_fw * angular);
+                let column = &mut out.as_mut_slice()[6 * col..6 * col + 6];
                 for i in 0..3 {
-                    out[(i, col)] += scale * l[i];
-                    out[(i + 3, col)] += scale * a[i];
+                    column[i] += scale * l[i];
+                    column[i + 3] += scale * a[i];
                 }
             };
             let rotation = |w: Vector3<f64>| (w.cross(&arm), w);

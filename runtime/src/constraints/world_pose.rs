@@ -9,7 +9,9 @@
 
 use nalgebra::{DMatrixViewMut, Vector3, Vector6};
 
-use super::{zero_column, AttachedFrame, DifferentiableFunction, Requirements, Workspace};
+use super::{
+    zero_column, zero_columns, AttachedFrame, DifferentiableFunction, Requirements, Workspace,
+};
 use crate::math::{jlog6, log6, Se3};
 use crate::model::{Data, JointId, Model};
 
@@ -103,6 +105,8 @@ impl DifferentiableFunction for WorldPoses {
         workspace: &mut Workspace,
         mut jacobian: DMatrixViewMut<'_, f64>,
     ) {
+        // Most coordinates move none of the frames: their columns stay zero.
+        zero_columns(&mut jacobian);
         for (f, frame) in self.frames.iter().enumerate() {
             let target = pose_from_slice(&rhs[7 * f..7 * f + 7]);
             let d = target.inverse_mul(&frame.pose(model, data));
@@ -110,18 +114,17 @@ impl DifferentiableFunction for WorldPoses {
             frame.local_jacobian(model, data, &mut workspace.jacobian_a);
             for k in 0..self.nv {
                 if zero_column(&workspace.jacobian_a, k) {
-                    // A coordinate that does not move the frame (most of them).
-                    for i in 0..6 {
-                        jacobian[(6 * f + i, k)] = 0.0;
-                    }
                     continue;
                 }
-                for i in 0..6 {
+                let local = &workspace.jacobian_a.as_slice()[6 * k..6 * k + 6];
+                let mut column = jacobian.column_mut(k);
+                let out = &mut column.as_mut_slice()[6 * f..6 * f + 6];
+                for (i, o) in out.iter_mut().enumerate() {
                     let mut s = 0.0;
-                    for l in 0..6 {
-                        s += jlog[(i, l)] * workspace.jacobian_a[(l, k)];
+                    for (l, x) in local.iter().enumerate() {
+                        s += jlog[(i, l)] * x;
                     }
-                    jacobian[(6 * f + i, k)] = s;
+                    *o = s;
                 }
             }
         }
