@@ -9,7 +9,7 @@
 
 use nalgebra::{DMatrix, Vector3};
 
-use crate::model::{jacobian_body_center_of_mass, BodyId, Data, Model};
+use crate::model::{forward_kinematics, BodyId, Data, Model};
 
 use super::{SupportPolygon, TaskOutput};
 
@@ -76,10 +76,8 @@ impl CenterOfMassTask {
 
     /// The centre of mass and its Jacobian (left in the task's buffer) at `q`.
     pub fn compute(&mut self, model: &Model, data: &mut Data, q: &[f64]) -> Vector3<f64> {
-        match self.body {
-            Some(b) => jacobian_body_center_of_mass(model, data, q, b, &mut self.jacobian),
-            None => crate::model::jacobian_center_of_mass(model, data, q, &mut self.jacobian),
-        }
+        forward_kinematics(model, data, q);
+        self.compute_from_placements(model, data)
     }
 
     /// As [`Self::compute`], from the joint placements of the last forward kinematics in
