@@ -236,7 +236,7 @@ impl ConstraintSet {
     /// [`Self::error_size`]).
     pub fn evaluate(&self, model: &Model, data: &mut Data, q: &[f64], error: &mut [f64]) {
         update_kinematics(model, data, q, self.requirements);
-        self.errors_at(model, data, q, error);
+        self.errors_at(model, data, q, error, None);
     }
 
     /// [`Self::evaluate`] with `data`'s forward kinematics already up to date at `q` (the
@@ -254,7 +254,7 @@ impl ConstraintSet {
         if self.requirements.center_of_mass {
             update_subtree_masses(model, data);
         }
-        self.errors_at(model, data, q, error);
+        self.errors_at(model, data, q, error, None);
     }
 
     /// [`Self::evaluate_with_kinematics`] for the constraints `i` (stacking order) with
@@ -263,7 +263,7 @@ impl ConstraintSet {
     /// quantities are updated when a selected constraint needs them.
     ///
     /// # Panics
-    /// As [`Self::evaluate`].
+    /// As [`Self::evaluate`], and if `only` is shorter than the number of constraints.
     pub fn evaluate_some_with_kinematics(
         &self,
         model: &Model,
@@ -272,24 +272,14 @@ impl ConstraintSet {
         error: &mut [f64],
         only: &[bool],
     ) {
-        let selected = || {
-            self.constraints()
-                .zip(only)
-                .filter(|(_, &o)| o)
-                .map(|((_, c), _)| c)
-        };
-        if selected().any(|c| c.function().requirements().center_of_mass) {
+        let com = self
+            .constraints()
+            .zip(only)
+            .any(|((_, c), &o)| o && c.function().requirements().center_of_mass);
+        if com {
             update_subtree_masses(model, data);
         }
-        let mut row = 0;
-        for ((_, c), &o) in self.constraints().zip(only) {
-            let f = c.function();
-            let m = f.error_size();
-            if o {
-                f.error(model, data, q, c.rhs(), &mut error[row..row + m]);
-            }
-            row += m;
-        }
+        self.errors_at(model, data, q, error, Some(only));
     }
 
     /// Writes the stacked error and Jacobian (`error_size × nv`) at `q`; updates `data`.
@@ -306,7 +296,7 @@ impl ConstraintSet {
         jacobian: &mut DMatrix<f64>,
     ) {
         update_kinematics(model, data, q, self.requirements);
-        self.errors_at(model, data, q, error);
+        self.errors_at(model, data, q, error, None);
         self.jacobian(model, data, q, workspace, jacobian);
     }
 
@@ -361,12 +351,23 @@ impl ConstraintSet {
         }
     }
 
-    fn errors_at(&self, model: &Model, data: &Data, q: &[f64], error: &mut [f64]) {
+    /// The errors of the constraints `i` with `only[i]` true (all when `only` is `None`); the
+    /// rows of the others are left as they were.
+    fn errors_at(
+        &self,
+        model: &Model,
+        data: &Data,
+        q: &[f64],
+        error: &mut [f64],
+        only: Option<&[bool]>,
+    ) {
         let mut row = 0;
-        for (_, c) in self.constraints() {
+        for (i, (_, c)) in self.constraints().enumerate() {
             let f = c.function();
             let m = f.error_size();
-            f.error(model, data, q, c.rhs(), &mut error[row..row + m]);
+            if only.is_none_or(|o| o[i]) {
+                f.error(model, data, q, c.rhs(), &mut error[row..row + m]);
+            }
             row += m;
         }
     }

@@ -21,7 +21,8 @@
 use nalgebra::{DMatrixViewMut, Matrix6, Vector6};
 
 use super::{
-    zero_column, AttachedFrame, DifferentiableFunction, ExplicitForm, Requirements, Workspace,
+    zero_column, zero_columns, AttachedFrame, DifferentiableFunction, ExplicitForm, Requirements,
+    Workspace,
 };
 use crate::math::{jlog6, log6, Se3};
 use crate::model::{Data, JointId, JointKind, Model};
@@ -136,11 +137,10 @@ impl DifferentiableFunction for RelativeTransformation {
             .local_jacobian(model, data, &mut workspace.jacobian_a);
         self.frame2
             .local_jacobian(model, data, &mut workspace.jacobian_b);
+        // Coordinates that move neither frame leave their columns zero.
+        zero_columns(&mut jacobian);
         for k in 0..self.nv {
             if zero_column(&workspace.jacobian_a, k) && zero_column(&workspace.jacobian_b, k) {
-                for i in 0..self.rows().len() {
-                    jacobian[(i, k)] = 0.0;
-                }
                 continue;
             }
             let j1 = Vector6::from_iterator(workspace.jacobian_a.column(k).iter().copied());
@@ -164,15 +164,8 @@ impl DifferentiableFunction for RelativeTransformation {
             return None;
         }
         // Frame 1 must not move with the joint (it would follow itself).
-        let mut k = self
-            .frame1
-            .frame()
-            .and_then(|f| model.frame(f).parent_joint);
-        while let Some(id) = k {
-            if id == joint {
-                return None;
-            }
-            k = model.joint(id).parent;
+        if self.frame1.moves_with(model, joint) {
+            return None;
         }
         Some(ExplicitForm::Attached {
             frame1: self.frame1.clone(),

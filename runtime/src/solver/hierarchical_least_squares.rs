@@ -188,8 +188,6 @@ impl HierarchicalLeastSquares {
         let m = self.rows();
         debug_assert_eq!(jacobian.nrows(), m);
         debug_assert_eq!(jacobian.ncols(), nv);
-        debug_assert_eq!(target.len(), m);
-        debug_assert_eq!(v.len(), nv);
         transpose(self.bt.as_mut_slice(), jacobian.as_slice(), m, nv);
         self.solve_bt(target, frozen, settings, v);
     }
@@ -606,7 +604,7 @@ fn cholesky_solve(gram: &mut DMatrix<f64>, n: usize, r: &mut [f64]) {
 
 /// Applies `I - τ u uᵀ` (u stored in column `col` on rows `row0 + 1..end`, `u[row0] = 1`,
 /// zero below `end`) to the rows `row0..end` of the columns `columns` (all after `col`) of
-/// `m`, four at a time (bit-identical to one at a time).
+/// `m`.
 #[inline]
 fn apply_reflection(
     m: &mut DMatrix<f64>,

@@ -513,7 +513,7 @@ impl Projector {
         self.solve_reduced();
         // A scalar coordinate is held by freezing its column (the same solution as a unit
         // row on top, without the extra level); a translation by its row.
-        let (mut frozen, mut held) = (false, false);
+        let mut held = false;
         for (b, &i) in self.bound_ids.iter().enumerate() {
             let c = self.bound_columns[b];
             let rate = if self.bounds.is_scalar(i) {
@@ -533,7 +533,6 @@ impl Projector {
             if self.bounds.is_scalar(i) {
                 self.frozen[c] = true;
                 self.frozen_columns.push(c);
-                frozen = true;
                 continue;
             }
             if !held {
@@ -547,7 +546,7 @@ impl Projector {
         // Held columns alone: the solution is updated within the null space of the rows
         // when that keeps the residual (`HierarchicalLeastSquares::freeze`), else solved
         // again with them frozen.
-        if frozen
+        if !self.frozen_columns.is_empty()
             && !held
             && !self
                 .hls
