@@ -8,8 +8,11 @@ mod common;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
+use agimus_runtime::model::configuration::interpolate;
 use agimus_runtime::model::RootJoint;
-use agimus_runtime::planner::{ConfigurationValidator, ContinuousOptions, ContinuousValidator};
+use agimus_runtime::planner::{
+    ConfigurationValidator, ContinuousOptions, ContinuousValidator, Polyline,
+};
 use common::*;
 
 struct Counting;
@@ -63,9 +66,18 @@ fn checks_do_not_allocate_after_set_up() {
     let q0 = [0.3, -0.4, 0.5, -0.6, 0.1, 0.0, 0.0, 0.0, 1.0];
     let (s, c) = 0.4f64.sin_cos();
     let q1 = [2.0, 1.0, -0.5, 0.6, 0.15, 0.0, s, 0.0, c];
-    // Warm-up: output vectors grow once.
+    // A polyline of 21 points from q0 to q1.
+    let mut polyline = Polyline::new(m.nq());
+    let mut q = vec![0.0; m.nq()];
+    for i in 0..=20 {
+        interpolate(&m, &q0, &q1, i as f64 / 20.0, &mut q);
+        polyline.push(&q);
+    }
+    // Warm-up: output vectors grow once, the validator's per-piece scratch to the longest
+    // polyline.
     checker.distances(&m, &g, &pairs, &q0, &mut distances);
     let _ = checker.colliding_pairs(&m, &g, &pairs, &q1, &mut collisions);
+    let _ = validator.validate_polyline(&m, &g, &pairs, &polyline);
     let before = ALLOCATIONS.load(Ordering::Relaxed);
     COUNTING.with(|c| c.set(true));
     let mut outcomes = 0;
@@ -75,6 +87,8 @@ fn checks_do_not_allocate_after_set_up() {
         checker.distances(&m, &g, &pairs, &q1, &mut distances);
         let _ = checker.colliding_pairs(&m, &g, &pairs, &q1, &mut collisions);
         let result = validator.validate_segment(&m, &g, &pairs, &q0, &q1);
+        outcomes += usize::from(result.valid_until >= t);
+        let result = validator.validate_polyline(&m, &g, &pairs, &polyline);
         outcomes += usize::from(result.valid_until >= t);
     }
     COUNTING.with(|c| c.set(false));

@@ -1,6 +1,7 @@
 //! Certified continuous path validation: a thin obstacle that a 5 cm fixed-step check
-//! misses, certified vs dense sampling over random segments (seeded), held and placed
-//! objects along paths, and start configurations in collision.
+//! misses, certified vs dense sampling over random segments and polylines (seeded), held
+//! and placed objects along paths, rigidly joined bodies, and start configurations in
+//! collision.
 
 #[path = "geometry_common.rs"]
 mod common;
@@ -11,7 +12,8 @@ use agimus_runtime::geometry::{
 use agimus_runtime::model::configuration::interpolate;
 use agimus_runtime::model::{Model, RootJoint};
 use agimus_runtime::planner::{
-    ConfigurationValidator, ContinuousOptions, ContinuousValidator, PathFailureKind,
+    ConfigurationValidator, ContinuousOptions, ContinuousValidator, PathFailureKind, Polyline,
+    PolylinePath,
 };
 use common::*;
 use rand::{Rng, SeedableRng};
@@ -352,4 +354,173 @@ fn held_object_moving_with_its_gripper_is_valid_when_excluded() {
         .is_valid());
     let mut strict = ContinuousValidator::new(&m, &g, &base, ContinuousOptions::default()).unwrap();
     assert!(!strict.validate_segment(&m, &g, &base, &q0, &q1).is_valid());
+}
+
+/// A polyline of `pieces` straight pieces from `q0` through points bent away from the
+/// straight path (random offsets, seeded).
+fn bent_polyline(
+    m: &Model,
+    q0: &[f64],
+    q1: &[f64],
+    pieces: usize,
+    rng: &mut ChaCha8Rng,
+) -> Polyline {
+    let mut polyline = Polyline::new(m.nq());
+    let mut q = vec![0.0; m.nq()];
+    for i in 0..=pieces {
+        interpolate(m, q0, q1, i as f64 / pieces as f64, &mut q);
+        if i > 0 && i < pieces {
+            for v in &mut q[..4] {
+                *v += rng.random_range(-0.02..0.02);
+            }
+        }
+        polyline.push(&q);
+    }
+    polyline
+}
+
+#[test]
+fn a_polyline_is_certified_where_its_segments_are_and_with_fewer_samples() {
+    let m = arm_and_obstacle();
+    let (g, _, pairs) = geometry(&m);
+    let options = ContinuousOptions::default();
+    let mut validator = ContinuousValidator::new(&m, &g, &pairs, options).unwrap();
+    let mut checker = ConfigurationValidator::new(&m, &g);
+    let mut rng = ChaCha8Rng::seed_from_u64(17);
+    let mut q = vec![0.0; m.nq()];
+    let (mut valid, mut invalid, mut agree, mut checked) = (0, 0, 0, 0);
+    let (mut polyline_samples, mut segment_samples) = (0, 0);
+    while checked < 60 {
+        let q0 = random_q(&mut rng);
+        if checker.validate(&m, &g, &pairs, &q0).is_err() {
+            continue;
+        }
+        let q_far = random_q(&mut rng);
+        let mut q1 = vec![0.0; m.nq()];
+        interpolate(&m, &q0, &q_far, [0.2, 0.5, 1.0][checked % 3], &mut q1);
+        let polyline = bent_polyline(&m, &q0, &q1, 40, &mut rng);
+        checked += 1;
+        let result = validator.validate_polyline(&m, &g, &pairs, &polyline);
+        polyline_samples += result.samples;
+        // Segment by segment, as a reference: the first invalid segment.
+        let mut first_invalid = None;
+        for k in 1..polyline.len() {
+            let r = validator.validate_segment(
+                &m,
+                &g,
+                &pairs,
+                polyline.point(k - 1),
+                polyline.point(k),
+            );
+            segment_samples += r.samples;
+            if !r.is_valid() {
+                first_invalid = Some(k - 1);
+                break;
+            }
+        }
+        // Certified: dense sampling of the certified prefix finds no collision.
+        let path = PolylinePath {
+            polyline: &polyline,
+        };
+        let n = 4000;
+        for i in 0..n {
+            let t = i as f64 / n as f64;
+            if t >= result.valid_until {
+                break;
+            }
+            agimus_runtime::planner::ConfigurationPath::configuration(&path, &m, t, &mut q);
+            assert!(
+                checker.validate(&m, &g, &pairs, &q).is_ok(),
+                "certified up to {} but collision at t = {t}",
+                result.valid_until
+            );
+        }
+        let kept = path.points_before(result.valid_until);
+        if result.is_valid() {
+            valid += 1;
+            agree += usize::from(first_invalid.is_none());
+        } else {
+            invalid += 1;
+            assert!(kept >= 1 && kept <= polyline.len());
+            // The points kept are those of valid segments.
+            assert!(
+                first_invalid.is_some_and(|f| kept <= f + 1),
+                "kept {kept}, first invalid segment {first_invalid:?}"
+            );
+            agree += usize::from(first_invalid.is_some_and(|f| kept + 1 >= f + 1));
+        }
+    }
+    assert!(
+        valid > 10 && invalid > 10,
+        "valid {valid}, invalid {invalid}"
+    );
+    // The two answers differ only for grazing contacts (clearance within the tolerance).
+    assert!(agree >= checked - 3, "agreement {agree} of {checked}");
+    // One pass over the polyline samples less than one pass per segment.
+    assert!(
+        2 * polyline_samples < segment_samples,
+        "polyline {polyline_samples} samples, segments {segment_samples}"
+    );
+}
+
+#[test]
+fn rigidly_joined_bodies_are_checked_once_and_the_rest_along_the_path() {
+    // A hand and a cube 6 mm from it, moving as one (same free-flyer motion), toward a
+    // plate at x = 0.525 that the cube reaches at x ≈ 0.45.
+    let m = model(vec![
+        body(
+            "hand",
+            &box_urdf("hand", [0.05, 0.05, 0.05]),
+            RootJoint::Freeflyer,
+            [0.0; 3],
+        ),
+        body(
+            "cube",
+            &box_urdf("cube", [0.04, 0.04, 0.04]),
+            RootJoint::Freeflyer,
+            [0.0; 3],
+        ),
+        body(
+            "plate",
+            &box_urdf("plate", [0.002, 1.0, 1.0]),
+            RootJoint::Fixed,
+            [0.525, 0.0, 0.0],
+        ),
+    ]);
+    let (g, _, pairs) = geometry(&m);
+    let hand = m.joint_id("hand/root_joint").unwrap();
+    let cube = m.joint_id("cube/root_joint").unwrap();
+    // The cube's centre 51 mm from the hand's along x: a 6 mm gap.
+    let at = |x: f64, angle: f64| {
+        let (s, c) = (angle / 2.0).sin_cos();
+        let (cx, cy) = (angle.cos() * 0.051, angle.sin() * 0.051);
+        vec![x, 0.0, 0.0, 0.0, 0.0, s, c, x + cx, cy, 0.0, 0.0, 0.0, s, c]
+    };
+    let options = ContinuousOptions::default();
+    let mut plain = ContinuousValidator::new(&m, &g, &pairs, options).unwrap();
+    let mut rigid = ContinuousValidator::new(&m, &g, &pairs, options)
+        .unwrap()
+        .with_rigid_joints(&m, &g, &pairs, &[(Some(hand), Some(cube))]);
+    // Clear of the plate, turning by 0.5 rad: both valid, the rigid one in fewer samples.
+    let (q0, q1) = (at(-0.3, 0.0), at(0.2, 0.5));
+    let a = plain.validate_segment(&m, &g, &pairs, &q0, &q1);
+    let b = rigid.validate_segment(&m, &g, &pairs, &q0, &q1);
+    assert!(a.is_valid() && b.is_valid(), "{a:?} {b:?}");
+    assert!(
+        2 * b.samples < a.samples,
+        "rigid {} samples, plain {}",
+        b.samples,
+        a.samples
+    );
+    // Into the plate: the cube-plate pair still stops both at the same place.
+    let q2 = at(0.6, 0.0);
+    let a = plain.validate_segment(&m, &g, &pairs, &q0, &q2);
+    let b = rigid.validate_segment(&m, &g, &pairs, &q0, &q2);
+    let (fa, fb) = (a.failure.unwrap(), b.failure.unwrap());
+    let (x, y) = fb.collision.unwrap().names(&g);
+    assert!(x.starts_with("cube/") && y.starts_with("plate/"), "{x} {y}");
+    assert!(
+        (a.valid_until - b.valid_until).abs() < 1e-3,
+        "{fa:?} {fb:?}"
+    );
 }

@@ -27,7 +27,7 @@ use super::diagnostics::{DiagnosticsRecorder, Event};
 use super::roadmap::{Edge, Roadmap};
 use super::{
     ConfigurationSpace, Diagnostics, Goal, LeafProjector, ManipulationPath, PathPiece, PlanGraph,
-    PlannerSettings, PlanningProblem, Polyline, SegmentValidator, SegmentValidity, StopReason,
+    PlannerSettings, PlanningProblem, Polyline, PolylineValidity, SegmentValidator, StopReason,
 };
 
 /// Everything the planner needs of the system: configuration space, constraints and
@@ -363,17 +363,14 @@ impl<C: PlanningContext> Search<'_, C> {
     /// Truncates `path` to its collision-free prefix (whole vertices); returns whether the
     /// whole path was valid. Collisions are recorded on `t`.
     fn valid_prefix(&mut self, t: TransitionId, e: TransitionId, path: &mut Polyline) -> bool {
-        for k in 1..path.len() {
-            if let SegmentValidity::Invalid { pair, .. } =
-                self.ctx
-                    .validate_segment(e, path.point(k - 1), path.point(k))
-            {
+        match self.ctx.validate_polyline(e, path) {
+            PolylineValidity::Valid => true,
+            PolylineValidity::Invalid { valid_points, pair } => {
                 self.record_collision(t, pair);
-                path.truncate(k);
-                return false;
+                path.truncate(valid_points);
+                false
             }
         }
-        true
     }
 
     fn record_collision(&mut self, t: TransitionId, pair: Option<super::CollisionPair>) {

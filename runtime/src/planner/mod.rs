@@ -52,7 +52,7 @@ pub use plan_with_context::{plan_with_context, timed_plan, PlanReport};
 pub use polyline::Polyline;
 pub use problem::{Goal, PlanningProblem};
 pub use random_shortcut::{random_shortcut, ShortcutReport};
-pub use segment_validator::{CollisionPair, SegmentValidator, SegmentValidity};
+pub use segment_validator::{CollisionPair, PolylineValidity, SegmentValidator, SegmentValidity};
 pub use settings::PlannerSettings;
 pub use space::ConfigurationSpace;
 pub use system_context::SystemContext;
@@ -61,6 +61,6 @@ pub use validation::ConfigurationValidator;
 pub use validation_bounds::{joint_speeds, JointSpeed, MotionBounds};
 pub use validation_continuous::{
     ConfigurationPath, ContinuousOptions, ContinuousValidator, PathFailure, PathFailureKind,
-    PathValidation, StraightPath,
+    PathValidation, PolylinePath, StraightPath,
 };
 pub use validation_error::ValidationError;

@@ -11,7 +11,7 @@ use std::time::Instant;
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
-use super::{ManipulationPath, PlannerSettings, PlanningContext, Polyline, SegmentValidity};
+use super::{ManipulationPath, PlannerSettings, PlanningContext, Polyline, PolylineValidity};
 
 /// What the shortcut did.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -132,10 +132,5 @@ fn all_valid<C: PlanningContext>(
     transition: crate::graph::TransitionId,
     path: &Polyline,
 ) -> bool {
-    (1..path.len()).all(|k| {
-        matches!(
-            ctx.validate_segment(transition, path.point(k - 1), path.point(k)),
-            SegmentValidity::Valid
-        )
-    })
+    ctx.validate_polyline(transition, path) == PolylineValidity::Valid
 }

@@ -1,9 +1,12 @@
 //! [`SegmentValidator`]: what the planner needs of collision checking.
 //!
-//! A segment is the straight interpolation `q0 ⊕ t (q1 ⊖ q0)`, `t ∈ [0, 1]`. The validator
-//! is certified (continuous) or dense; either way it returns the longest valid prefix.
+//! A segment is the straight interpolation `q0 ⊕ t (q1 ⊖ q0)`, `t ∈ [0, 1]`; a polyline is
+//! a chain of segments. The validator is certified (continuous) or dense; either way it
+//! returns the longest valid prefix.
 
 use crate::graph::{StateId, TransitionId};
+
+use super::Polyline;
 
 /// The two geometries found in collision, by qualified name (`<body>/<link>`), sorted.
 #[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -46,6 +49,21 @@ pub enum SegmentValidity {
     },
 }
 
+/// Result of validating a polyline.
+#[derive(Clone, Debug, PartialEq)]
+pub enum PolylineValidity {
+    /// Every segment is collision-free.
+    Valid,
+    /// Only the first `valid_points` points (at least 1) and the segments between them are
+    /// known collision-free.
+    Invalid {
+        /// Length of the valid prefix, in points.
+        valid_points: usize,
+        /// The pair found in collision, when known.
+        pair: Option<CollisionPair>,
+    },
+}
+
 /// Collision checking of configurations and straight segments. The pairs checked depend on
 /// where the motion happens: a held object does not collide with its gripper, a placed
 /// object may touch its support.
@@ -57,6 +75,22 @@ pub trait SegmentValidator {
         q0: &[f64],
         q1: &[f64],
     ) -> SegmentValidity;
+    /// Validates the polyline `path` (at least one point) along `transition`. The default
+    /// validates its segments in turn; a certified validator may carry what it knows from
+    /// one segment to the next.
+    fn validate_polyline(&mut self, transition: TransitionId, path: &Polyline) -> PolylineValidity {
+        for k in 1..path.len() {
+            if let SegmentValidity::Invalid { pair, .. } =
+                self.validate_segment(transition, path.point(k - 1), path.point(k))
+            {
+                return PolylineValidity::Invalid {
+                    valid_points: k,
+                    pair,
+                };
+            }
+        }
+        PolylineValidity::Valid
+    }
     /// Whether a configuration of `state` is collision-free (`Err` holds a colliding pair).
     fn validate_configuration(
         &mut self,

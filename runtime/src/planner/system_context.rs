@@ -36,8 +36,8 @@ use crate::solver::{PathProjector, PathProjectorSettings, Projector, ProjectorSe
 use super::artifact_constraints::constraint_from_definition;
 use super::{
     CollisionPair, ConfigurationSpace, ConfigurationValidator, ContinuousOptions,
-    ContinuousValidator, LeafProjector, PlanFailure, PlannerSettings, Polyline, SegmentValidator,
-    SegmentValidity,
+    ContinuousValidator, LeafProjector, PlanFailure, PlannerSettings, Polyline, PolylinePath,
+    PolylineValidity, SegmentValidator, SegmentValidity,
 };
 
 /// The planning context of a compiled artifact on its model.
@@ -70,9 +70,13 @@ pub struct SystemContext<'m> {
     goal_tolerance: f64,
 }
 
-/// What decides the pair set of a place of the graph: grasps (gripper link, object) and
-/// placements (object, support body).
-type PairKey = (Vec<(String, String)>, Vec<(String, String)>);
+/// What decides the pair set of a place of the graph and how it is validated: grasps
+/// (gripper link, object), placements (object, support body), and the rigid grasps held
+/// all along (gripper link, handle link).
+type PairKey = (Vec<LinkPair>, Vec<LinkPair>, Vec<LinkPair>);
+
+/// Two names: (gripper link, object), (object, support body) or (gripper link, handle link).
+type LinkPair = (String, String);
 
 impl<'m> SystemContext<'m> {
     /// Builds the constraint sets, projectors and collision checkers of `artifact`'s graph.
@@ -143,7 +147,11 @@ impl<'m> SystemContext<'m> {
         let geometry = GeometryModel::build(model, &GeometryOptions::default())
             .map_err(|source| PlanFailure::Geometry { source })?;
         let base = CollisionPairs::base(model, &geometry);
-        let key_of = |states: &[StateId]| pair_key(artifact, graph, states);
+        let key_of = |states: &[StateId], along: Option<StateId>| {
+            let (grasps, placements) = pair_key(artifact, graph, states);
+            let rigid = along.map_or_else(Vec::new, |s| rigid_grasps(artifact, graph, s));
+            (grasps, placements, rigid)
+        };
         let mut keys: Vec<PairKey> = Vec::new();
         let mut index_of = |key: PairKey| match keys.iter().position(|k| *k == key) {
             Some(i) => i,
@@ -154,11 +162,16 @@ impl<'m> SystemContext<'m> {
         };
         let state_pairs: Vec<usize> = graph
             .states()
-            .map(|(id, _)| index_of(key_of(&[id])))
+            .map(|(id, _)| index_of(key_of(&[id], None)))
             .collect();
         let transition_pairs: Vec<usize> = graph
             .transitions()
-            .map(|(_, t)| index_of(key_of(&[t.containing_state, t.from, t.to])))
+            .map(|(_, t)| {
+                index_of(key_of(
+                    &[t.containing_state, t.from, t.to],
+                    Some(t.containing_state),
+                ))
+            })
             .collect();
         let options = ContinuousOptions {
             tolerance_m: settings.collision_tolerance_m,
@@ -166,7 +179,7 @@ impl<'m> SystemContext<'m> {
         };
         let mut pair_sets = Vec::with_capacity(keys.len());
         let mut validators = Vec::with_capacity(keys.len());
-        for (grasps, placements) in &keys {
+        for (grasps, placements, rigid) in &keys {
             let exclusions = PairExclusions {
                 excluded: grasps
                     .iter()
@@ -189,9 +202,19 @@ impl<'m> SystemContext<'m> {
             let pairs = base
                 .with_exclusions(model, &geometry, &exclusions)
                 .map_err(|source| PlanFailure::Geometry { source })?;
+            let joint_of = |link: &str| {
+                model
+                    .frame_id(link)
+                    .and_then(|f| model.frame(f).parent_joint)
+            };
+            let rigid: Vec<_> = rigid
+                .iter()
+                .map(|(gripper, handle)| (joint_of(gripper), joint_of(handle)))
+                .collect();
             validators.push(
                 ContinuousValidator::new(model, &geometry, &pairs, options)
-                    .map_err(|source| PlanFailure::Validation { source })?,
+                    .map_err(|source| PlanFailure::Validation { source })?
+                    .with_rigid_joints(model, &geometry, &pairs, &rigid),
             );
             pair_sets.push(pairs);
         }
@@ -335,7 +358,12 @@ impl<'m> SystemContext<'m> {
 /// Name prefix of the locked-joint constraints [`SystemContext`] adds for kept coordinates.
 const LOCK_PREFIX: &str = "locked ";
 
-fn pair_key(artifact: &Artifact, graph: &ConstraintGraph, states: &[StateId]) -> PairKey {
+/// The grasps (gripper link, object) and placements (object, support body) of `states`.
+fn pair_key(
+    artifact: &Artifact,
+    graph: &ConstraintGraph,
+    states: &[StateId],
+) -> (Vec<LinkPair>, Vec<LinkPair>) {
     let mut grasps = BTreeSet::new();
     let mut placements = BTreeSet::new();
     for &s in states {
@@ -378,6 +406,28 @@ fn pair_key(artifact: &Artifact, graph: &ConstraintGraph, states: &[StateId]) ->
         grasps.into_iter().collect(),
         placements.into_iter().collect(),
     )
+}
+
+/// The grasps of `state` that hold their object rigidly (every coordinate of the handle's
+/// mask constrained): (gripper link, handle link). Along a leaf of the state, the two
+/// links keep their relative pose.
+fn rigid_grasps(artifact: &Artifact, graph: &ConstraintGraph, state: StateId) -> Vec<LinkPair> {
+    let name = &graph.state(state).name;
+    let Some(def) = artifact.states.iter().find(|d| &d.name == name) else {
+        return Vec::new();
+    };
+    let mut out = BTreeSet::new();
+    for (g, handle) in def.grasps.iter().enumerate() {
+        let (Some(handle), Some(gripper)) = (handle, artifact.grippers.get(g)) else {
+            continue;
+        };
+        if let Some(h) = artifact.handles.iter().find(|h| &h.name == handle) {
+            if h.mask.iter().all(|&m| m) {
+                let _ = out.insert((gripper.link.clone(), h.link.clone()));
+            }
+        }
+    }
+    out.into_iter().collect()
 }
 
 impl ConfigurationSpace for SystemContext<'_> {
@@ -530,6 +580,26 @@ impl SegmentValidator for SystemContext<'_> {
             None => SegmentValidity::Valid,
             Some(f) => SegmentValidity::Invalid {
                 valid_until: v.valid_until,
+                pair: f.collision.map(|c| {
+                    let (a, b) = c.names(&self.geometry);
+                    CollisionPair::new(a, b)
+                }),
+            },
+        }
+    }
+
+    fn validate_polyline(&mut self, transition: TransitionId, path: &Polyline) -> PolylineValidity {
+        let k = self.transition_pairs[transition.index()];
+        let v = self.validators[k].validate_polyline(
+            self.model,
+            &self.geometry,
+            &self.pair_sets[k],
+            path,
+        );
+        match v.failure {
+            None => PolylineValidity::Valid,
+            Some(f) => PolylineValidity::Invalid {
+                valid_points: PolylinePath { polyline: path }.points_before(v.valid_until),
                 pair: f.collision.map(|c| {
                     let (a, b) = c.names(&self.geometry);
                     CollisionPair::new(a, b)

@@ -149,6 +149,51 @@ impl MotionBounds {
         Ok(MotionBounds { starts, terms })
     }
 
+    /// These bounds for paths along which the frames of the joints of each pair of `rigid`
+    /// (`None`: the world) keep their relative pose, as a held object's root and its
+    /// gripper's joint do under a rigid grasp. Joints so joined, directly or through other
+    /// pairs, move as one body: a pair of geometries hanging from such joints keeps its
+    /// distance, gets no terms (rate 0) and is checked once per path.
+    pub fn with_rigid_joints(
+        self,
+        model: &Model,
+        geometry: &GeometryModel,
+        pairs: &CollisionPairs,
+        rigid: &[(Option<JointId>, Option<JointId>)],
+    ) -> MotionBounds {
+        if rigid.is_empty() {
+            return self;
+        }
+        // Union-find over the joints, node 0 the world.
+        let mut group: Vec<usize> = (0..=model.joints().len()).collect();
+        fn root(group: &mut [usize], mut i: usize) -> usize {
+            while group[i] != i {
+                group[i] = group[group[i]];
+                i = group[i];
+            }
+            i
+        }
+        let node = |j: Option<JointId>| j.map_or(0, |j| j.index() + 1);
+        for &(a, b) in rigid {
+            let (ra, rb) = (root(&mut group, node(a)), root(&mut group, node(b)));
+            group[ra.max(rb)] = ra.min(rb);
+        }
+        let objects = geometry.objects();
+        let mut starts = Vec::with_capacity(self.starts.len());
+        let mut terms = Vec::with_capacity(self.terms.len());
+        starts.push(0);
+        for (k, pair) in pairs.pairs().iter().enumerate() {
+            let ga = root(&mut group, node(objects[pair.a.index()].parent_joint));
+            let gb = root(&mut group, node(objects[pair.b.index()].parent_joint));
+            if ga != gb {
+                let (s, e) = (self.starts[k] as usize, self.starts[k + 1] as usize);
+                terms.extend_from_slice(&self.terms[s..e]);
+            }
+            starts.push(terms.len() as u32);
+        }
+        MotionBounds { starts, terms }
+    }
+
     /// Upper bound on the rate of change of pair `pair`'s distance (m per unit t) for joint
     /// speed bounds `speeds` (one per model joint). 0 when nothing moves the pair apart.
     #[inline]

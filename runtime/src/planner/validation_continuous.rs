@@ -11,6 +11,12 @@
 //! tolerance is refused, and a path that is valid is never refused because of sampling).
 //! Pairs that no joint of the path moves apart are checked once.
 //!
+//! A path may be made of `n` pieces of equal parameter length `1/n` (a polyline: one
+//! straight segment per piece), each with its own velocity bound: a pair's interval then
+//! runs until the integral of its piecewise-constant rate reaches its clearance, so a pair
+//! far from contact is certified across many pieces by one distance query, and each
+//! configuration is sampled once instead of once per segment end.
+//!
 //! Conventions: the path parameter t ∈ [0, 1]; lengths in m; speeds per unit t.
 //! [`PathValidation::valid_until`] is the end of the certified prefix: the path is
 //! collision-free on `[0, valid_until)` (the whole of `[0, 1]` when valid).
@@ -20,23 +26,29 @@ use crate::geometry::{
     CollisionPairs, GeometryData, GeometryModel,
 };
 use crate::model::configuration::{difference, interpolate};
-use crate::model::{forward_kinematics, Data, Model};
+use crate::model::{forward_kinematics, Data, JointId, Model};
 
 use super::validation_bounds::joint_speeds;
-use super::{JointSpeed, MotionBounds, ValidationError};
+use super::{JointSpeed, MotionBounds, Polyline, ValidationError};
 
 /// Relative accuracy of the narrow-phase distances (parry's GJK stops within about 1e-7
 /// of the distance): clearances are shrunk by this fraction before computing intervals.
 const DISTANCE_RELATIVE_ACCURACY: f64 = 1e-6;
 
-/// A path `t ↦ q(t)` on `[0, 1]` with a bound on its velocity.
+/// A path `t ↦ q(t)` on `[0, 1]` made of [`pieces`](Self::pieces) pieces of equal
+/// parameter length, with a bound on its velocity on each piece.
 pub trait ConfigurationPath {
     /// Writes `q(t)` (length nq) into `out`, for `t ∈ [0, 1]`.
     fn configuration(&self, model: &Model, t: f64, out: &mut [f64]);
 
+    /// The number `n ≥ 1` of pieces; piece `i` is `t ∈ [i/n, (i+1)/n]`.
+    fn pieces(&self) -> usize {
+        1
+    }
+
     /// Writes bounds on `|dq/dt|` per velocity coordinate (length nv, tangent coordinates
-    /// as in [`crate::math::JointSpace`]) valid on the whole of `[0, 1]` into `out`.
-    fn velocity_bound(&self, model: &Model, out: &mut [f64]);
+    /// as in [`crate::math::JointSpace`]) valid on the whole of piece `piece` into `out`.
+    fn velocity_bound(&self, model: &Model, piece: usize, out: &mut [f64]);
 }
 
 /// The straight interpolation `q(t) = q0 ⊕ t (q1 ⊖ q0)` (geodesic for free-flyers), whose
@@ -54,10 +66,76 @@ impl ConfigurationPath for StraightPath<'_> {
         interpolate(model, self.q0, self.q1, t, out);
     }
 
-    fn velocity_bound(&self, model: &Model, out: &mut [f64]) {
+    fn velocity_bound(&self, model: &Model, _piece: usize, out: &mut [f64]) {
         difference(model, self.q0, self.q1, out);
         for v in out.iter_mut() {
             *v = v.abs();
+        }
+    }
+}
+
+/// A polyline as a path: its `n` straight segments are its pieces, traversed in equal
+/// parameter time (segment `i` is `t ∈ [i/n, (i+1)/n]`, its velocity `n (p_{i+1} ⊖ p_i)`).
+/// A polyline of one point is the constant path.
+#[derive(Clone, Copy, Debug)]
+pub struct PolylinePath<'a> {
+    /// The points (at least one).
+    pub polyline: &'a Polyline,
+}
+
+impl PolylinePath<'_> {
+    /// The segment holding parameter `t` and the parameter within it, in `[0, 1]`.
+    fn locate(&self, t: f64) -> (usize, f64) {
+        let n = self.pieces();
+        let s = (t * n as f64).clamp(0.0, n as f64);
+        let i = (s.floor() as usize).min(n - 1);
+        (i, s - i as f64)
+    }
+
+    /// The number of leading points of the polyline inside the open prefix `[0, t)` of the
+    /// path, at least 1 (the first point, where a path starts, is the caller's to have
+    /// checked). A point within `1e-9` of a piece of `t` counts as outside.
+    pub fn points_before(&self, t: f64) -> usize {
+        let n = self.polyline.len().saturating_sub(1);
+        let s = t * n as f64 - 1e-9;
+        (s.ceil().max(1.0) as usize).min(self.polyline.len())
+    }
+}
+
+impl ConfigurationPath for PolylinePath<'_> {
+    fn configuration(&self, model: &Model, t: f64, out: &mut [f64]) {
+        if self.polyline.len() < 2 {
+            out.copy_from_slice(self.polyline.point(0));
+            return;
+        }
+        let (i, local) = self.locate(t);
+        interpolate(
+            model,
+            self.polyline.point(i),
+            self.polyline.point(i + 1),
+            local,
+            out,
+        );
+    }
+
+    fn pieces(&self) -> usize {
+        self.polyline.len().saturating_sub(1).max(1)
+    }
+
+    fn velocity_bound(&self, model: &Model, piece: usize, out: &mut [f64]) {
+        if self.polyline.len() < 2 {
+            out.fill(0.0);
+            return;
+        }
+        let n = self.pieces() as f64;
+        difference(
+            model,
+            self.polyline.point(piece),
+            self.polyline.point(piece + 1),
+            out,
+        );
+        for v in out.iter_mut() {
+            *v = n * v.abs();
         }
     }
 }
@@ -71,10 +149,10 @@ pub struct ContinuousOptions {
     /// Most samples (forward kinematics + due pairs) per path before giving up (the path
     /// is then declared invalid at the last sample).
     pub max_samples: usize,
-    /// Fraction of the remaining path (unitless, in [0, 1]) within which a pair whose
-    /// certified interval ends is re-evaluated at the current sample rather than at a sample
-    /// of its own. 0 evaluates each pair exactly when due (most samples, fewest distance
-    /// queries).
+    /// Fraction of the remaining piece of the path (unitless, in [0, 1]) within which a
+    /// pair whose certified interval ends is re-evaluated at the current sample rather than
+    /// at a sample of its own. 0 evaluates each pair exactly when due (most samples, fewest
+    /// distance queries).
     pub lookahead: f64,
 }
 
@@ -142,9 +220,15 @@ pub struct ContinuousValidator {
     geometry_data: GeometryData,
     q: Vec<f64>,
     v_abs: Vec<f64>,
+    /// Joint speed bounds of every piece, `njoints` per piece (grown to the longest path).
+    piece_speeds: Vec<JointSpeed>,
+    /// Their maximum over the pieces.
     speeds: Vec<JointSpeed>,
+    /// Per pair, the rate bound of `speeds`: a bound on every piece.
     rates: Vec<f64>,
     next: Vec<f64>,
+    /// Per pair: `next` comes from an AABB distance (a looser bound than the exact one).
+    loose: Vec<bool>,
 }
 
 impl ContinuousValidator {
@@ -162,10 +246,26 @@ impl ContinuousValidator {
             geometry_data: GeometryData::new(geometry),
             q: vec![0.0; model.nq()],
             v_abs: vec![0.0; model.nv()],
+            piece_speeds: vec![JointSpeed::default(); model.joints().len()],
             speeds: vec![JointSpeed::default(); model.joints().len()],
             rates: vec![0.0; pairs.len()],
             next: vec![0.0; pairs.len()],
+            loose: vec![false; pairs.len()],
         })
+    }
+
+    /// This validator for paths along which the frames of the joints of each pair of
+    /// `rigid` keep their relative pose ([`MotionBounds::with_rigid_joints`]); `pairs` is
+    /// the set the validator was made for.
+    pub fn with_rigid_joints(
+        mut self,
+        model: &Model,
+        geometry: &GeometryModel,
+        pairs: &CollisionPairs,
+        rigid: &[(Option<JointId>, Option<JointId>)],
+    ) -> ContinuousValidator {
+        self.bounds = self.bounds.with_rigid_joints(model, geometry, pairs, rigid);
+        self
     }
 
     /// The options in use.
@@ -186,6 +286,87 @@ impl ContinuousValidator {
         self.validate_path(model, geometry, pairs, &StraightPath { q0, q1 })
     }
 
+    /// Validates `polyline` (at least one point) as one path of [`PolylinePath`]; the valid
+    /// prefix in points is [`PolylinePath::points_before`] of
+    /// [`PathValidation::valid_until`].
+    pub fn validate_polyline(
+        &mut self,
+        model: &Model,
+        geometry: &GeometryModel,
+        pairs: &CollisionPairs,
+        polyline: &Polyline,
+    ) -> PathValidation {
+        self.validate_path(model, geometry, pairs, &PolylinePath { polyline })
+    }
+
+    /// Evaluates pair `k`'s exact clearance at the current sample `t` and its interval; the
+    /// failure's kind and pair when it is in collision or closer than the tolerance.
+    fn evaluate_exactly(
+        &mut self,
+        geometry: &GeometryModel,
+        pairs: &CollisionPairs,
+        k: usize,
+        t: f64,
+        pieces: usize,
+    ) -> Result<(), (PathFailureKind, Collision)> {
+        let pair = &pairs.pairs()[k];
+        let collision = Collision {
+            pair: k,
+            a: pair.a,
+            b: pair.b,
+        };
+        let signed = pair_signed_distance(geometry, &self.geometry_data, pair);
+        // GJK stops within a relative accuracy; never trust more than the lower end.
+        let clearance = signed - signed.abs() * DISTANCE_RELATIVE_ACCURACY - pair.margin_m;
+        // The narrow-phase collision test decides the failure's kind near contact only: a
+        // nonnegative clearance of at least the tolerance already says the pair is apart by
+        // more than its margin.
+        let near = clearance < self.options.tolerance_m;
+        if clearance < 0.0 || (near && pair_collides(geometry, &self.geometry_data, pair)) {
+            return Err((PathFailureKind::Collision, collision));
+        }
+        if near {
+            return Err((PathFailureKind::ClearanceBelowTolerance, collision));
+        }
+        self.next[k] = self.certified_until(k, t, clearance, pieces);
+        self.loose[k] = false;
+        Ok(())
+    }
+
+    /// The parameter until which pair `pair`, of clearance `clearance ≥ 0` at `t`, is
+    /// certified: where the integral of its piecewise rate from `t` reaches the clearance;
+    /// infinite when that is past the end of the path.
+    fn certified_until(&self, pair: usize, t: f64, clearance: f64, pieces: usize) -> f64 {
+        let rate = self.rates[pair];
+        if clearance > rate * (1.0 - t) {
+            return f64::INFINITY;
+        }
+        if pieces == 1 {
+            return t + clearance / rate;
+        }
+        let nj = self.speeds.len();
+        let n = pieces as f64;
+        let mut left = clearance;
+        let mut s = t;
+        let mut i = ((t * n) as usize).min(pieces - 1);
+        loop {
+            let end = (i + 1) as f64 / n;
+            let rate = self
+                .bounds
+                .pair_rate(pair, &self.piece_speeds[i * nj..(i + 1) * nj]);
+            let span = (end - s).max(0.0);
+            if rate * span > left {
+                return s + left / rate;
+            }
+            left -= rate * span;
+            i += 1;
+            if i == pieces {
+                return f64::INFINITY;
+            }
+            s = end;
+        }
+    }
+
     /// Validates `path` for `pairs` (the same pair set the validator was made for).
     ///
     /// # Panics
@@ -202,13 +383,32 @@ impl ContinuousValidator {
             self.rates.len(),
             "validator made for another pair set"
         );
-        path.velocity_bound(model, &mut self.v_abs);
-        joint_speeds(model, &self.v_abs, &mut self.speeds);
+        let pieces = path.pieces().max(1);
+        let nj = self.speeds.len();
+        if self.piece_speeds.len() < pieces * nj {
+            self.piece_speeds.resize(pieces * nj, JointSpeed::default());
+        }
+        for i in 0..pieces {
+            path.velocity_bound(model, i, &mut self.v_abs);
+            joint_speeds(
+                model,
+                &self.v_abs,
+                &mut self.piece_speeds[i * nj..(i + 1) * nj],
+            );
+        }
+        self.speeds.copy_from_slice(&self.piece_speeds[..nj]);
+        for piece in self.piece_speeds[nj..pieces * nj].chunks_exact(nj) {
+            for (max, s) in self.speeds.iter_mut().zip(piece) {
+                max.linear = max.linear.max(s.linear);
+                max.angular = max.angular.max(s.angular);
+            }
+        }
+        let piece_length = 1.0 / pieces as f64;
         for k in 0..pairs.len() {
             self.rates[k] = self.bounds.pair_rate(k, &self.speeds);
             self.next[k] = 0.0;
+            self.loose[k] = false;
         }
-        let tolerance = self.options.tolerance_m;
         let lookahead = self.options.lookahead.clamp(0.0, 1.0);
         let mut t = 0.0;
         let mut last_clear_sample = 0.0;
@@ -227,20 +427,20 @@ impl ContinuousValidator {
             let remaining = 1.0 - t;
             // Pairs due soon are evaluated now as well: an earlier evaluation never ends
             // before the current interval does, and it saves forward-kinematics samples.
-            let due = t + lookahead * remaining;
+            let due = t + lookahead * remaining.min(piece_length);
             for (k, pair) in pairs.pairs().iter().enumerate() {
                 if self.next[k] > due {
                     continue;
                 }
                 let rate = self.rates[k];
-                let collision = Collision {
-                    pair: k,
-                    a: pair.a,
-                    b: pair.b,
-                };
                 if rate == 0.0 {
                     // Never moves relative: valid along the whole path iff valid now.
                     if pair_collides(geometry, &self.geometry_data, pair) {
+                        let collision = Collision {
+                            pair: k,
+                            a: pair.a,
+                            b: pair.b,
+                        };
                         return failed(
                             t,
                             last_clear_sample,
@@ -258,35 +458,32 @@ impl ContinuousValidator {
                     self.next[k] = f64::INFINITY;
                     continue;
                 }
-                let signed = pair_signed_distance(geometry, &self.geometry_data, pair);
-                // GJK stops within a relative accuracy; never trust more than the lower end.
-                let clearance = signed - signed.abs() * DISTANCE_RELATIVE_ACCURACY - pair.margin_m;
-                // The narrow-phase collision test decides the failure's kind near contact
-                // only: a nonnegative clearance of at least the tolerance already says the pair is
-                // apart by more than its margin.
-                let near = clearance < tolerance;
-                if clearance < 0.0 || (near && pair_collides(geometry, &self.geometry_data, pair)) {
-                    return failed(
-                        t,
-                        last_clear_sample,
-                        PathFailureKind::Collision,
-                        Some(collision),
-                        samples,
-                    );
+                if pieces > 1 && aabb_clearance > 0.0 {
+                    // Along a polyline, the AABB's interval stands until it binds.
+                    self.next[k] = self.certified_until(k, t, aabb_clearance, pieces);
+                    self.loose[k] = true;
+                    continue;
                 }
-                if near {
-                    return failed(
-                        t,
-                        last_clear_sample,
-                        PathFailureKind::ClearanceBelowTolerance,
-                        Some(collision),
-                        samples,
-                    );
+                if let Err(f) = self.evaluate_exactly(geometry, pairs, k, t, pieces) {
+                    return failed(t, last_clear_sample, f.0, Some(f.1), samples);
                 }
-                self.next[k] = t + clearance / rate;
             }
+            // The sample ends at the earliest interval end; while that interval is an AABB
+            // bound, the exact distance at this sample may move it later.
+            let t_next =
+                loop {
+                    let (k, t_next) = self.next.iter().copied().enumerate().fold(
+                        (0, f64::INFINITY),
+                        |b, (k, x)| if x < b.1 { (k, x) } else { b },
+                    );
+                    if t_next > 1.0 || !self.loose[k] {
+                        break t_next;
+                    }
+                    if let Err(f) = self.evaluate_exactly(geometry, pairs, k, t, pieces) {
+                        return failed(t, last_clear_sample, f.0, Some(f.1), samples);
+                    }
+                };
             last_clear_sample = t;
-            let t_next = self.next.iter().copied().fold(f64::INFINITY, f64::min);
             if t_next > 1.0 {
                 return PathValidation {
                     valid_until: 1.0,
