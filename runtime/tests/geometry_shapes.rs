@@ -236,3 +236,74 @@ fn issue_cuboid_distance_is_lipschitz_along_a_motion() {
     }
     assert!((at(0.569, &mut d) - 0.003134).abs() < 1e-5);
 }
+
+#[test]
+fn distance_lower_bounds_are_below_the_distance_and_within_their_gap() {
+    use agimus_runtime::geometry::{pair_distance_lower_bound, GeometryId};
+    use parry3d_f64::math::Vector;
+    use rand::{Rng, SeedableRng};
+    let robot = |name: &str, geometry: &str| {
+        format!(
+            r#"<robot name="{name}">{}</robot>"#,
+            link("base", [0.0; 3], geometry)
+        )
+    };
+    let m = model(vec![
+        body(
+            "a",
+            &robot("a", r#"<cylinder radius="0.05" length="0.3"/>"#),
+            RootJoint::Freeflyer,
+            [0.0; 3],
+        ),
+        body(
+            "b",
+            &robot("b", r#"<box size="0.2 0.05 0.1"/>"#),
+            RootJoint::Freeflyer,
+            [0.0; 3],
+        ),
+    ]);
+    let g = GeometryModel::build(&m, &GeometryOptions::default()).unwrap();
+    let mut d = GeometryData::new(&g);
+    let pair = CollisionPair {
+        a: GeometryId::new(0),
+        b: GeometryId::new(1),
+        margin_m: 0.0,
+    };
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+    let mut direction = Vector::ZERO;
+    let (mut bounded, mut overlapping) = (0, 0);
+    for _ in 0..400 {
+        let mut q = vec![0.0; m.nq()];
+        for body in 0..2 {
+            let o = 7 * body;
+            for k in 0..3 {
+                q[o + k] = rng.random_range(-0.25..0.25);
+            }
+            let quat: [f64; 4] = std::array::from_fn(|_| rng.random_range(-1.0..1.0));
+            let n = quat.iter().map(|c| c * c).sum::<f64>().sqrt();
+            for k in 0..4 {
+                q[o + 3 + k] = quat[k] / n;
+            }
+        }
+        place(&m, &g, &mut d, &q);
+        let exact = pair_signed_distance(&g, &d, &pair);
+        // Warm-started from the previous (unrelated) pose's direction: still a bound.
+        match pair_distance_lower_bound(&g, &d, &pair, 1e-2, f64::INFINITY, &mut direction) {
+            Some(lower) => {
+                bounded += 1;
+                assert!(lower <= exact * (1.0 + 1e-9) + 1e-12, "{lower} > {exact}");
+                assert!(lower >= 0.99 * exact - 1e-9, "{lower} far below {exact}");
+                // Stopped early: any bound above `enough` will do.
+                let mut dir = Vector::ZERO;
+                let early = pair_distance_lower_bound(&g, &d, &pair, 1e-2, 0.5 * exact, &mut dir)
+                    .expect("separated");
+                assert!(early >= 0.5 * exact && early <= exact * (1.0 + 1e-9) + 1e-12);
+            }
+            None => {
+                overlapping += 1;
+                assert!(exact < 1e-6, "no bound at distance {exact}");
+            }
+        }
+    }
+    assert!(bounded > 100 && overlapping > 20, "{bounded} {overlapping}");
+}

@@ -9,6 +9,8 @@
 //! its output on first use; pairs involving triangle meshes may use parry's internal
 //! traversal buffers.
 
+use parry3d_f64::math::Vector;
+use parry3d_f64::query::gjk::{CsoPoint, VoronoiSimplex};
 use parry3d_f64::query::{self, details};
 use parry3d_f64::shape::{Shape, SupportMap};
 
@@ -152,6 +154,67 @@ pub fn pair_signed_distance(
     pair: &CollisionPair,
 ) -> f64 {
     PairShapes::new(geometry, data, pair).signed_distance()
+}
+
+/// Most GJK iterations of [`pair_distance_lower_bound`].
+const LOWER_BOUND_ITERATIONS: usize = 32;
+
+/// A lower bound of a convex pair's separation distance (m) at the current placements, from
+/// GJK iterations stopped as soon as the bound exceeds `enough` or is within `relative_gap`
+/// of the distance (the upper bound GJK keeps), instead of converging to the distance (slow
+/// on curved shapes). For any unit direction `d` from the Minkowski difference `A − B`
+/// toward the origin, `−d · s(d)`, with `s(d)` the support point of `A − B` along `d`, is
+/// a lower bound of the distance; the best of the iterations is returned. `direction` (in
+/// the frame of `pair.a`) starts the iterations and receives the best direction: along a
+/// path, the previous sample's direction makes the first bound nearly tight.
+///
+/// `None` when no positive bound is found: the shapes touch or overlap (or nearly), or one
+/// is not convex; [`pair_signed_distance`] then decides.
+pub fn pair_distance_lower_bound(
+    geometry: &GeometryModel,
+    data: &GeometryData,
+    pair: &CollisionPair,
+    relative_gap: f64,
+    enough: f64,
+    direction: &mut Vector,
+) -> Option<f64> {
+    let (sa, sb, x_ab) = PairShapes::new(geometry, data, pair).convex()?;
+    let start = match direction.try_normalize() {
+        Some(d) => d,
+        None => (-x_ab.translation).try_normalize().unwrap_or(Vector::X),
+    };
+    let support = CsoPoint::from_shapes(&x_ab, sa, sb, start);
+    let mut lower = -start.dot(support.point);
+    let mut best = start;
+    let mut simplex = VoronoiSimplex::new();
+    simplex.reset(support);
+    for _ in 0..LOWER_BOUND_ITERATIONS {
+        if lower >= enough {
+            break;
+        }
+        let closest = simplex.project_origin_and_reduce();
+        let upper = closest.length();
+        if upper <= 1e-12 {
+            break;
+        }
+        if lower > 0.0 && upper - lower <= relative_gap * upper {
+            break;
+        }
+        let d = -closest / upper;
+        let support = CsoPoint::from_shapes(&x_ab, sa, sb, d);
+        let bound = -d.dot(support.point);
+        if bound > lower {
+            lower = bound;
+            best = d;
+        }
+        if !simplex.add_point(support) {
+            break;
+        }
+    }
+    (lower > 0.0).then(|| {
+        *direction = best;
+        lower
+    })
 }
 
 /// A lower bound of a pair's distance from the world AABBs (m, 0 when they overlap).

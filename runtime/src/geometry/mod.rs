@@ -29,7 +29,7 @@ mod pose_conversion;
 
 pub use collision_check::{
     all_collisions, compute_distances, first_collision, pair_aabb_distance, pair_collides,
-    pair_signed_distance, Collision, PairDistance,
+    pair_distance_lower_bound, pair_signed_distance, Collision, PairDistance,
 };
 pub use collision_pairs::{
     CollisionPair, CollisionPairs, ContactAllowance, GeometrySelector, PairExclusions,

@@ -4,7 +4,9 @@
 //! configuration) are shortcut: two points of a piece are drawn uniformly along its
 //! length, the straight path between them is projected onto the piece's leaf and
 //! validated, and it replaces the part between them only if it is strictly shorter. The
-//! path therefore never gets longer, and its sequence of transitions does not change.
+//! path therefore never gets longer, and its sequence of transitions does not change. A
+//! pair of points whose distance is not shorter than the part between them (a straight
+//! part) is not tried: no path between them would be shorter.
 
 use std::time::Instant;
 
@@ -90,6 +92,12 @@ pub fn random_shortcut<C: PlanningContext>(
         let old_length = cumulative[b] - cumulative[a];
         q1.copy_from_slice(piece.path.point(a));
         q2.copy_from_slice(piece.path.point(b));
+        // A path between the two points is no shorter than their distance: when that is
+        // not shorter than the part it would replace (a straight part, say), nothing is
+        // projected.
+        if ctx.distance(&q1, &q2) >= old_length * (1.0 - MIN_RELATIVE_GAIN) {
+            continue;
+        }
         let q_from = piece.path.point(0).to_vec();
         if !ctx.project_path(transition, &q_from, &q1, &q2, &mut projected) {
             continue;

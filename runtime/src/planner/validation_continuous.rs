@@ -21,15 +21,24 @@
 //! [`PathValidation::valid_until`] is the end of the certified prefix: the path is
 //! collision-free on `[0, valid_until)` (the whole of `[0, 1]` when valid).
 
+use parry3d_f64::math::Vector;
+
 use crate::geometry::{
-    first_collision, pair_aabb_distance, pair_collides, pair_signed_distance, Collision,
-    CollisionPairs, GeometryData, GeometryModel,
+    first_collision, pair_aabb_distance, pair_collides, pair_distance_lower_bound,
+    pair_signed_distance, Collision, CollisionPairs, GeometryData, GeometryModel,
 };
 use crate::model::configuration::{difference, interpolate};
 use crate::model::{forward_kinematics, Data, JointId, Model};
 
 use super::validation_bounds::joint_speeds;
 use super::{JointSpeed, MotionBounds, Polyline, ValidationError};
+
+/// Relative gap between the lower bound of a pair's distance and the distance at which the
+/// GJK iterations of [`pair_distance_lower_bound`] stop.
+const LOWER_BOUND_GAP: f64 = 1e-2;
+
+/// Relative rounding allowed for in a lower bound of a distance.
+const BOUND_ROUNDING: f64 = 1e-9;
 
 /// Relative accuracy of the narrow-phase distances (parry's GJK stops within about 1e-7
 /// of the distance): clearances are shrunk by this fraction before computing intervals.
@@ -229,6 +238,9 @@ pub struct ContinuousValidator {
     next: Vec<f64>,
     /// Per pair: `next` comes from an AABB distance (a looser bound than the exact one).
     loose: Vec<bool>,
+    /// Per pair: the last separating direction found (frame of the pair's first geometry),
+    /// which starts the next distance bound.
+    directions: Vec<Vector>,
 }
 
 impl ContinuousValidator {
@@ -251,6 +263,7 @@ impl ContinuousValidator {
             rates: vec![0.0; pairs.len()],
             next: vec![0.0; pairs.len()],
             loose: vec![false; pairs.len()],
+            directions: vec![Vector::ZERO; pairs.len()],
         })
     }
 
@@ -315,6 +328,23 @@ impl ContinuousValidator {
             a: pair.a,
             b: pair.b,
         };
+        // A lower bound within 1 % of the distance serves as well as the distance, and
+        // costs a few GJK iterations; near contact, the distance decides.
+        let remaining = self.rates[k] * (1.0 - t);
+        let bound = pair_distance_lower_bound(
+            geometry,
+            &self.geometry_data,
+            pair,
+            LOWER_BOUND_GAP,
+            remaining + pair.margin_m,
+            &mut self.directions[k],
+        )
+        .map(|d| d - d * BOUND_ROUNDING - pair.margin_m);
+        if let Some(clearance) = bound.filter(|&c| c >= self.options.tolerance_m) {
+            self.next[k] = self.certified_until(k, t, clearance, pieces);
+            self.loose[k] = false;
+            return Ok(());
+        }
         let signed = pair_signed_distance(geometry, &self.geometry_data, pair);
         // GJK stops within a relative accuracy; never trust more than the lower end.
         let clearance = signed - signed.abs() * DISTANCE_RELATIVE_ACCURACY - pair.margin_m;
