@@ -369,6 +369,25 @@ fn path_projector_detects_the_jump_at_a_fold() {
         assert!((w[1] - 0.5).abs() < 1e-9 && w[0] == 0.3, "{w}");
     }
     assert!(path.reached() < t_star);
+    // Visiting the points instead of collecting them: the same points, parameters and end.
+    let mut visited = Vec::new();
+    let end = pp
+        .project_each(
+            &model,
+            &mut data,
+            &[0.3, 1.0, 0.0],
+            &[0.3, -0.903, 0.0],
+            |t, q| visited.push((t, q.to_vec())),
+        )
+        .unwrap();
+    assert_eq!(end, path.end);
+    assert_eq!(visited.len(), path.waypoints.len());
+    for ((t, q), (w, s)) in visited
+        .iter()
+        .zip(path.waypoints.iter().zip(&path.parameters))
+    {
+        assert_eq!((t, q.as_slice()), (s, w.as_slice()));
+    }
 }
 
 #[test]

@@ -31,7 +31,7 @@ use crate::geometry::{
 };
 use crate::graph::{ConstraintGraph, StateId, TransitionId};
 use crate::model::{configuration, Data, Model};
-use crate::solver::{PathProjector, PathProjectorSettings, Projector, ProjectorSettings};
+use crate::solver::{PathEnd, PathProjector, PathProjectorSettings, Projector, ProjectorSettings};
 
 use super::artifact_constraints::constraint_from_definition;
 use super::{
@@ -538,13 +538,8 @@ impl LeafProjector for SystemContext<'_> {
         {
             return false;
         }
-        let Ok(path) = pp.project(self.model, &mut self.data, q0, q1) else {
-            return false;
-        };
-        for w in &path.waypoints {
-            out.push(w.as_slice());
-        }
-        path.is_complete()
+        let end = pp.project_each(self.model, &mut self.data, q0, q1, |_, q| out.push(q));
+        matches!(end, Ok(PathEnd::Complete))
     }
 
     fn leaf_residual(&mut self, transition: TransitionId, q_from: &[f64], q: &[f64]) -> f64 {

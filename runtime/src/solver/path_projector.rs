@@ -161,6 +161,30 @@ impl PathProjector {
         q0: &[f64],
         q1: &[f64],
     ) -> Result<ProjectedPath, SolverError> {
+        let mut waypoints = Vec::new();
+        let mut parameters = Vec::new();
+        let end = self.project_each(model, data, q0, q1, |t, q| {
+            waypoints.push(DVector::from_column_slice(q));
+            parameters.push(t);
+        })?;
+        Ok(ProjectedPath {
+            waypoints,
+            parameters,
+            end,
+        })
+    }
+
+    /// Projects the straight path `q0 → q1` as [`Self::project`] does, handing each
+    /// projected point of the continuous prefix to `visit` with its path parameter, in
+    /// order, instead of collecting them (nothing is allocated).
+    pub fn project_each(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        q0: &[f64],
+        q1: &[f64],
+        mut visit: impl FnMut(f64, &[f64]),
+    ) -> Result<PathEnd, SolverError> {
         for q in [q0, q1] {
             if q.len() != model.nq() {
                 return Err(SolverError::DimensionMismatch {
@@ -176,21 +200,14 @@ impl PathProjector {
         let limit = self.settings.discontinuity_factor * h;
         difference(model, q0, q1, self.direction.as_mut_slice());
 
-        let mut path = ProjectedPath {
-            waypoints: Vec::with_capacity(n + 1),
-            parameters: Vec::with_capacity(n + 1),
-            end: PathEnd::Complete,
-        };
         self.current.copy_from_slice(q0);
         let report = self
             .projector
             .project(model, data, self.current.as_mut_slice())?;
         if !report.success {
-            path.end = PathEnd::ProjectionFailed { t: 0.0, report };
-            return Ok(path);
+            return Ok(PathEnd::ProjectionFailed { t: 0.0, report });
         }
-        path.waypoints.push(self.current.clone());
-        path.parameters.push(0.0);
+        visit(0.0, self.current.as_slice());
         for i in 1..=n {
             let t = i as f64 / n as f64;
             self.scaled.copy_from(&self.direction);
@@ -200,8 +217,7 @@ impl PathProjector {
                 .projector
                 .project(model, data, self.guess.as_mut_slice())?;
             if !report.success {
-                path.end = PathEnd::ProjectionFailed { t, report };
-                return Ok(path);
+                return Ok(PathEnd::ProjectionFailed { t, report });
             }
             // Only the solved joints' increments count (an explicit joint's log is skipped).
             difference_where(
@@ -220,17 +236,15 @@ impl PathProjector {
                 .sum::<f64>()
                 .sqrt();
             if jump > limit {
-                path.end = PathEnd::Discontinuity {
+                return Ok(PathEnd::Discontinuity {
                     t,
                     distance: jump,
                     limit,
-                };
-                return Ok(path);
+                });
             }
             self.current.copy_from(&self.guess);
-            path.waypoints.push(self.current.clone());
-            path.parameters.push(t);
+            visit(t, self.current.as_slice());
         }
-        Ok(path)
+        Ok(PathEnd::Complete)
     }
 }
