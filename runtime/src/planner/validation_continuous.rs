@@ -37,6 +37,10 @@ use super::{JointSpeed, MotionBounds, Polyline, ValidationError};
 /// GJK iterations of [`pair_distance_lower_bound`] stop.
 const LOWER_BOUND_GAP: f64 = 1e-2;
 
+/// Pieces per block of a polyline: a pair's interval crosses a block in one step when the
+/// block's speed bound allows it.
+const BLOCK: usize = 8;
+
 /// Relative rounding allowed for in a lower bound of a distance.
 const BOUND_ROUNDING: f64 = 1e-9;
 
@@ -231,6 +235,8 @@ pub struct ContinuousValidator {
     v_abs: Vec<f64>,
     /// Joint speed bounds of every piece, `njoints` per piece (grown to the longest path).
     piece_speeds: Vec<JointSpeed>,
+    /// Their maximum over each block of [`BLOCK`] pieces, `njoints` per block.
+    block_speeds: Vec<JointSpeed>,
     /// Their maximum over the pieces.
     speeds: Vec<JointSpeed>,
     /// Per pair, the rate bound of `speeds`: a bound on every piece.
@@ -259,6 +265,7 @@ impl ContinuousValidator {
             q: vec![0.0; model.nq()],
             v_abs: vec![0.0; model.nv()],
             piece_speeds: vec![JointSpeed::default(); model.joints().len()],
+            block_speeds: Vec::new(),
             speeds: vec![JointSpeed::default(); model.joints().len()],
             rates: vec![0.0; pairs.len()],
             next: vec![0.0; pairs.len()],
@@ -380,6 +387,25 @@ impl ContinuousValidator {
         let mut s = t;
         let mut i = ((t * n) as usize).min(pieces - 1);
         loop {
+            // A whole block at once when its bound (the maximum speeds over its pieces)
+            // keeps the pair clear: the clearance left is then underestimated, never over.
+            if i % BLOCK == 0 && i + BLOCK <= pieces {
+                let b = i / BLOCK;
+                let rate = self
+                    .bounds
+                    .pair_rate(pair, &self.block_speeds[b * nj..(b + 1) * nj]);
+                let end = (i + BLOCK) as f64 / n;
+                let span = (end - s).max(0.0);
+                if rate * span <= left {
+                    left -= rate * span;
+                    i += BLOCK;
+                    if i == pieces {
+                        return f64::INFINITY;
+                    }
+                    s = end;
+                    continue;
+                }
+            }
             let end = (i + 1) as f64 / n;
             let rate = self
                 .bounds
@@ -426,13 +452,15 @@ impl ContinuousValidator {
                 &mut self.piece_speeds[i * nj..(i + 1) * nj],
             );
         }
-        self.speeds.copy_from_slice(&self.piece_speeds[..nj]);
-        for piece in self.piece_speeds[nj..pieces * nj].chunks_exact(nj) {
-            for (max, s) in self.speeds.iter_mut().zip(piece) {
-                max.linear = max.linear.max(s.linear);
-                max.angular = max.angular.max(s.angular);
-            }
+        let blocks = pieces / BLOCK;
+        if self.block_speeds.len() < blocks * nj {
+            self.block_speeds.resize(blocks * nj, JointSpeed::default());
         }
+        for b in 0..blocks {
+            let (block, all) = (b * nj..(b + 1) * nj, b * BLOCK * nj..(b + 1) * BLOCK * nj);
+            max_speeds(&mut self.block_speeds[block], &self.piece_speeds[all]);
+        }
+        max_speeds(&mut self.speeds, &self.piece_speeds[..pieces * nj]);
         let piece_length = 1.0 / pieces as f64;
         for k in 0..pairs.len() {
             self.rates[k] = self.bounds.pair_rate(k, &self.speeds);
@@ -532,6 +560,19 @@ impl ContinuousValidator {
                 );
             }
             t = t_next;
+        }
+    }
+}
+
+/// Writes into `max` (one per joint) the largest speeds of `speeds` (whole groups of one
+/// per joint).
+fn max_speeds(max: &mut [JointSpeed], speeds: &[JointSpeed]) {
+    let nj = max.len();
+    max.copy_from_slice(&speeds[..nj]);
+    for piece in speeds[nj..].chunks_exact(nj) {
+        for (m, s) in max.iter_mut().zip(piece) {
+            m.linear = m.linear.max(s.linear);
+            m.angular = m.angular.max(s.angular);
         }
     }
 }
