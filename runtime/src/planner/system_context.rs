@@ -17,7 +17,11 @@
 //! Pair sets: the base pairs of the model, minus the pairs (gripper link, held object) of
 //! every grasp of the transition's containing, source and target states, and with the pairs
 //! (placed object, its supports) allowed to touch by
-//! [`PlannerSettings::contact_penetration_m`] where the object is placed. Units: m, rad.
+//! [`PlannerSettings::contact_penetration_m`] where the object is placed. Along a
+//! transition whose containing state holds an object by a rigid grasp (full handle mask),
+//! the gripper link's joint and the handle link's joint keep their relative pose: the
+//! validator checks the pairs between geometries so joined once per path
+//! ([`ContinuousValidator::with_rigid_joints`]). Units: m, rad.
 
 use std::collections::BTreeSet;
 
