@@ -30,7 +30,7 @@ use rand_chacha::ChaCha8Rng;
 use crate::artifact::{Artifact, ConstraintKind};
 use crate::constraints::{Constraint, ConstraintSet, LockedJoint};
 use crate::geometry::{
-    CollisionPairs, ContactAllowance, GeometryModel, GeometryOptions, GeometrySelector,
+    Collision, CollisionPairs, ContactAllowance, GeometryModel, GeometryOptions, GeometrySelector,
     PairExclusions,
 };
 use crate::graph::{ConstraintGraph, StateId, TransitionId};
@@ -314,10 +314,7 @@ impl<'m> SystemContext<'m> {
         self.configuration_validator
             .validate(self.model, &self.geometry, pairs, q)
             .err()
-            .map(|c| {
-                let (a, b) = c.names(&self.geometry);
-                CollisionPair::new(a, b)
-            })
+            .map(|c| pair_names(&self.geometry, &c))
     }
 
     fn locked_projector(&mut self, state: StateId, locked: &[usize]) -> Option<&mut Projector> {
@@ -579,10 +576,7 @@ impl SegmentValidator for SystemContext<'_> {
             None => SegmentValidity::Valid,
             Some(f) => SegmentValidity::Invalid {
                 valid_until: v.valid_until,
-                pair: f.collision.map(|c| {
-                    let (a, b) = c.names(&self.geometry);
-                    CollisionPair::new(a, b)
-                }),
+                pair: f.collision.map(|c| pair_names(&self.geometry, &c)),
             },
         }
     }
@@ -599,10 +593,7 @@ impl SegmentValidator for SystemContext<'_> {
             None => PolylineValidity::Valid,
             Some(f) => PolylineValidity::Invalid {
                 valid_points: PolylinePath { polyline: path }.points_before(v.valid_until),
-                pair: f.collision.map(|c| {
-                    let (a, b) = c.names(&self.geometry);
-                    CollisionPair::new(a, b)
-                }),
+                pair: f.collision.map(|c| pair_names(&self.geometry, &c)),
             },
         }
     }
@@ -615,11 +606,14 @@ impl SegmentValidator for SystemContext<'_> {
         let pairs = &self.pair_sets[self.state_pairs[state.index()]];
         self.configuration_validator
             .validate(self.model, &self.geometry, pairs, q)
-            .map_err(|c| {
-                let (a, b) = c.names(&self.geometry);
-                Some(CollisionPair::new(a, b))
-            })
+            .map_err(|c| Some(pair_names(&self.geometry, &c)))
     }
+}
+
+/// The geometry names of a colliding pair.
+fn pair_names(geometry: &GeometryModel, c: &Collision) -> CollisionPair {
+    let (a, b) = c.names(geometry);
+    CollisionPair::new(a, b)
 }
 
 /// Bodies of the system that are neither a robot (a body with a gripper) nor an object of
