@@ -1,6 +1,7 @@
 //! Collision benchmarks on the example models: one configuration check of every pair of a
 //! state (Talos + box + table, box placed on the table), and certified validation of a
-//! 1 rad joint-space segment of a UR5 next to its table and box.
+//! 1 rad joint-space segment of a UR5 next to its table and box, whole and as the planner
+//! hands it over (50 points 0.02 rad apart: segment by segment, and as one polyline).
 
 use std::f64::consts::FRAC_PI_2;
 use std::hint::black_box;
@@ -11,10 +12,13 @@ use agimus_runtime::geometry::{
     PairExclusions,
 };
 use agimus_runtime::math::Pose;
+use agimus_runtime::model::configuration::interpolate;
 use agimus_runtime::model::{
     BodyDescription, Model, PackageResolver, RootJoint, SystemDescription, UrdfSource,
 };
-use agimus_runtime::planner::{ConfigurationValidator, ContinuousOptions, ContinuousValidator};
+use agimus_runtime::planner::{
+    ConfigurationValidator, ContinuousOptions, ContinuousValidator, Polyline,
+};
 use criterion::{criterion_group, criterion_main, Criterion};
 
 fn example(path: &str) -> PathBuf {
@@ -244,6 +248,44 @@ fn ur5(c: &mut Criterion) {
                 black_box(&q0),
                 black_box(&q1),
             ))
+        })
+    });
+    // The same segment as the planner's path projection hands it over: 50 points 0.02 rad
+    // apart, validated segment by segment (as before 34c9d8f) and as one polyline.
+    let mut polyline = Polyline::new(m.nq());
+    let mut q = q0.clone();
+    for i in 0..=50 {
+        interpolate(m, &q0, &q1, i as f64 / 50.0, &mut q);
+        polyline.push(&q);
+    }
+    let by_segment = |validator: &mut ContinuousValidator| {
+        (1..polyline.len())
+            .map(|k| {
+                validator.validate_segment(
+                    m,
+                    &f.geometry,
+                    &f.pairs,
+                    polyline.point(k - 1),
+                    polyline.point(k),
+                )
+            })
+            .take_while(|r| r.is_valid())
+            .map(|r| r.samples)
+            .sum::<usize>()
+    };
+    let whole = validator.validate_polyline(m, &f.geometry, &f.pairs, &polyline);
+    eprintln!(
+        "ur5 50-segment polyline: valid = {}, {} samples as one polyline, {} segment by segment",
+        whole.is_valid(),
+        whole.samples,
+        by_segment(&mut validator)
+    );
+    c.bench_function("collision/ur5/polyline_50_segments_one_by_one", |b| {
+        b.iter(|| black_box(by_segment(&mut validator)))
+    });
+    c.bench_function("collision/ur5/polyline_50_segments_as_one", |b| {
+        b.iter(|| {
+            black_box(validator.validate_polyline(m, &f.geometry, &f.pairs, black_box(&polyline)))
         })
     });
 }

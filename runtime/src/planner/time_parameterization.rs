@@ -8,8 +8,9 @@
 //! `|q'_k(s_i)| √x ≤ v_k` and `|q'_k u + q''_k x| ≤ a_k` for every joint `k` (rad/s, m/s,
 //! rad/s², m/s²). A backward pass computes the largest controllable `x` at each point
 //! (`x_N = 0`), a forward pass from `x_0 = 0` takes the largest admissible `u` that stays
-//! controllable. Both sets are intervals containing 0, found by bisection. Times follow from
-//! `Δt_i = 2 Δs_i / (√x_i + √x_{i+1})`.
+//! controllable. Both sets are intervals containing 0; the controllable one ends at the
+//! first `x` where a lower bound of `u` (affine in `x`) crosses an upper one. Times follow
+//! from `Δt_i = 2 Δs_i / (√x_i + √x_{i+1})`.
 
 use super::{ConfigurationSpace, Polyline};
 
@@ -37,8 +38,6 @@ pub struct TimingLimits<'a> {
 
 /// Intervals of at least this arc length are kept; shorter ones are merged away.
 const MIN_STEP: f64 = 1e-9;
-/// Bisection iterations for the controllable sets.
-const BISECTIONS: usize = 60;
 /// Least number of grid intervals (rest-to-rest needs at least two).
 const MIN_INTERVALS: usize = 4;
 
@@ -95,16 +94,10 @@ pub fn time_parameterize(
     };
     // Backward pass: largest controllable x at each point.
     let mut k_max = vec![0.0; n];
+    let mut bounds = AffineBounds::default();
     for i in (0..n - 1).rev() {
         let g = point(i);
-        let x_hi = g.velocity_bound();
-        let reach = |x: f64| {
-            let (lo, hi) = g.u_interval(x);
-            let lo = lo.max(-x / (2.0 * ds[i]));
-            let hi = hi.min((k_max[i + 1] - x) / (2.0 * ds[i]));
-            lo <= hi
-        };
-        k_max[i] = largest_in_interval(x_hi, reach);
+        k_max[i] = bounds.largest_controllable(&g, ds[i], k_max[i + 1]);
     }
     // Forward pass.
     let mut x = vec![0.0; n];
@@ -191,22 +184,57 @@ impl GridPoint<'_> {
     }
 }
 
-/// The largest x in `[0, x_hi]` with `ok(x)`, for a convex set containing 0.
-fn largest_in_interval(x_hi: f64, ok: impl Fn(f64) -> bool) -> f64 {
-    let mut hi = if x_hi.is_finite() { x_hi } else { 1e12 };
-    if ok(hi) {
-        return hi;
-    }
-    let mut lo = 0.0;
-    for _ in 0..BISECTIONS {
-        let mid = 0.5 * (lo + hi);
-        if ok(mid) {
-            lo = mid;
-        } else {
-            hi = mid;
+/// Largest `x` considered where the velocity limits leave it unbounded.
+const X_CAP: f64 = 1e12;
+
+/// The lower and upper bounds of `u` at one grid point, each affine in `x`:
+/// `u ≥ l₀ + l₁ x`, `u ≤ h₀ + h₁ x` (scratch reused along the grid).
+#[derive(Default)]
+struct AffineBounds {
+    lower: Vec<(f64, f64)>,
+    upper: Vec<(f64, f64)>,
+}
+
+impl AffineBounds {
+    /// The largest `x` in `[0, x_hi]` (`x_hi` the velocity bound of `g`, capped at
+    /// [`X_CAP`]) from which some admissible `u` keeps `x + 2 Δs u` in `[0, k_next]`: every
+    /// lower bound of `u` below every upper bound. Each pair holds at `x = 0` (the set
+    /// contains 0) and is affine in `x`, so it fails past one crossing point at most; the
+    /// answer is the first crossing.
+    fn largest_controllable(&mut self, g: &GridPoint, ds: f64, k_next: f64) -> f64 {
+        let x_hi = g.velocity_bound();
+        let mut best = if x_hi.is_finite() { x_hi } else { X_CAP };
+        self.lower.clear();
+        self.upper.clear();
+        // x_{i+1} = x + 2 Δs u within [0, k_next].
+        self.lower.push((0.0, -1.0 / (2.0 * ds)));
+        self.upper.push((k_next / (2.0 * ds), -1.0 / (2.0 * ds)));
+        for k in 0..g.dq.len() {
+            let (a, p, c) = (g.limits.acceleration[k], g.dq[k], g.ddq[k]);
+            if p.abs() > 1e-12 {
+                // |p u + c x| ≤ a.
+                let (u1, u2) = ((-a / p, -c / p), (a / p, -c / p));
+                let (lo, hi) = if p > 0.0 { (u1, u2) } else { (u2, u1) };
+                self.lower.push(lo);
+                self.upper.push(hi);
+            } else if c.abs() > 0.0 {
+                best = best.min(a / c.abs());
+            }
         }
+        for &(l0, l1) in &self.lower {
+            for &(h0, h1) in &self.upper {
+                // l₀ + l₁ x ≤ h₀ + h₁ x.
+                let (c0, c1) = (l0 - h0, l1 - h1);
+                if c0 > 0.0 {
+                    return 0.0;
+                }
+                if c1 > 0.0 {
+                    best = best.min(-c0 / c1);
+                }
+            }
+        }
+        best.max(0.0)
     }
-    lo
 }
 
 /// The path's points without repeats, intervals longer than `step` subdivided, and at least
@@ -238,4 +266,83 @@ fn resample(space: &impl ConfigurationSpace, path: &Polyline, step: f64) -> Poly
         out.push(b);
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    use super::{AffineBounds, GridPoint, TimingLimits, X_CAP};
+
+    /// The largest controllable x by 200 bisections of the admissibility test itself.
+    fn by_bisection(g: &GridPoint, ds: f64, k_next: f64) -> f64 {
+        let ok = |x: f64| {
+            let (lo, hi) = g.u_interval(x);
+            lo.max(-x / (2.0 * ds)) <= hi.min((k_next - x) / (2.0 * ds))
+        };
+        let x_hi = g.velocity_bound();
+        let mut hi = if x_hi.is_finite() { x_hi } else { X_CAP };
+        if ok(hi) {
+            return hi;
+        }
+        let mut lo = 0.0;
+        for _ in 0..200 {
+            let mid = 0.5 * (lo + hi);
+            if ok(mid) {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        lo
+    }
+
+    #[test]
+    fn the_controllable_bound_is_the_first_crossing_of_the_u_bounds() {
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        let mut bounds = AffineBounds::default();
+        let (mut capped, mut interior) = (0, 0);
+        for _ in 0..2000 {
+            let nv = rng.random_range(1..8);
+            let velocity: Vec<f64> = (0..nv).map(|_| rng.random_range(0.5..3.0)).collect();
+            let acceleration: Vec<f64> = (0..nv).map(|_| rng.random_range(0.5..5.0)).collect();
+            // Some coordinates still (q' = 0), some curving hard.
+            let dq: Vec<f64> = (0..nv)
+                .map(|_| {
+                    if rng.random_bool(0.2) {
+                        0.0
+                    } else {
+                        rng.random_range(-1.0..1.0)
+                    }
+                })
+                .collect();
+            let ddq: Vec<f64> = (0..nv).map(|_| rng.random_range(-20.0..20.0)).collect();
+            let limits = TimingLimits {
+                velocity: &velocity,
+                acceleration: &acceleration,
+                grid_step: 0.05,
+            };
+            let g = GridPoint {
+                dq: &dq,
+                ddq: &ddq,
+                limits: &limits,
+            };
+            let ds = rng.random_range(0.001..0.05);
+            let k_next = rng.random_range(0.0..4.0);
+            let exact = bounds.largest_controllable(&g, ds, k_next);
+            let reference = by_bisection(&g, ds, k_next);
+            assert!(
+                (exact - reference).abs() <= 1e-9 * reference.max(1.0),
+                "{exact} vs {reference}"
+            );
+            if exact == g.velocity_bound().min(X_CAP) {
+                capped += 1;
+            } else {
+                interior += 1;
+            }
+        }
+        // Both the velocity bound and the acceleration crossings decide some points.
+        assert!(capped > 100 && interior > 100, "{capped} {interior}");
+    }
 }
