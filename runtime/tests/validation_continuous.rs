@@ -447,7 +447,7 @@ fn a_polyline_is_certified_where_its_segments_are_and_with_fewer_samples() {
                 first_invalid.is_some_and(|f| kept <= f + 1),
                 "kept {kept}, first invalid segment {first_invalid:?}"
             );
-            agree += usize::from(first_invalid.is_some_and(|f| kept + 1 >= f + 1));
+            agree += usize::from(first_invalid.is_some_and(|f| kept >= f));
         }
     }
     assert!(
