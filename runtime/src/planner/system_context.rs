@@ -39,9 +39,10 @@ use crate::solver::{PathEnd, PathProjector, PathProjectorSettings, Projector, Pr
 
 use super::artifact_constraints::constraint_from_definition;
 use super::{
-    CollisionPair, ConfigurationSpace, ConfigurationValidator, ContinuousOptions,
-    ContinuousValidator, LeafProjector, PlanFailure, PlannerSettings, Polyline, PolylinePath,
-    PolylineValidity, SegmentValidator, SegmentValidity,
+    CollisionPair, ConfigurationPath, ConfigurationSpace, ConfigurationValidator,
+    ContinuousOptions, ContinuousValidator, LeafProjector, PathValidation, PlanFailure,
+    PlannerSettings, Polyline, PolylinePath, PolylineValidity, SegmentValidator, SegmentValidity,
+    StraightPath,
 };
 
 /// The planning context of a compiled artifact on its model.
@@ -557,6 +558,25 @@ impl LeafProjector for SystemContext<'_> {
     }
 }
 
+impl SystemContext<'_> {
+    /// Validates `path` on the pairs of `transition`: the result and the colliding pair's
+    /// names.
+    fn validate_on(
+        &mut self,
+        transition: TransitionId,
+        path: &dyn ConfigurationPath,
+    ) -> (PathValidation, Option<CollisionPair>) {
+        let k = self.transition_pairs[transition.index()];
+        let v =
+            self.validators[k].validate_path(self.model, &self.geometry, &self.pair_sets[k], path);
+        let pair = v
+            .failure
+            .and_then(|f| f.collision)
+            .map(|c| pair_names(&self.geometry, &c));
+        (v, pair)
+    }
+}
+
 impl SegmentValidator for SystemContext<'_> {
     fn validate_segment(
         &mut self,
@@ -564,36 +584,22 @@ impl SegmentValidator for SystemContext<'_> {
         q0: &[f64],
         q1: &[f64],
     ) -> SegmentValidity {
-        let k = self.transition_pairs[transition.index()];
-        let v = self.validators[k].validate_segment(
-            self.model,
-            &self.geometry,
-            &self.pair_sets[k],
-            q0,
-            q1,
-        );
-        match v.failure {
-            None => SegmentValidity::Valid,
-            Some(f) => SegmentValidity::Invalid {
+        match self.validate_on(transition, &StraightPath { q0, q1 }) {
+            (v, _) if v.is_valid() => SegmentValidity::Valid,
+            (v, pair) => SegmentValidity::Invalid {
                 valid_until: v.valid_until,
-                pair: f.collision.map(|c| pair_names(&self.geometry, &c)),
+                pair,
             },
         }
     }
 
     fn validate_polyline(&mut self, transition: TransitionId, path: &Polyline) -> PolylineValidity {
-        let k = self.transition_pairs[transition.index()];
-        let v = self.validators[k].validate_polyline(
-            self.model,
-            &self.geometry,
-            &self.pair_sets[k],
-            path,
-        );
-        match v.failure {
-            None => PolylineValidity::Valid,
-            Some(f) => PolylineValidity::Invalid {
-                valid_points: PolylinePath { polyline: path }.points_before(v.valid_until),
-                pair: f.collision.map(|c| pair_names(&self.geometry, &c)),
+        let polyline = PolylinePath { polyline: path };
+        match self.validate_on(transition, &polyline) {
+            (v, _) if v.is_valid() => PolylineValidity::Valid,
+            (v, pair) => PolylineValidity::Invalid {
+                valid_points: polyline.points_before(v.valid_until),
+                pair,
             },
         }
     }
