@@ -10,7 +10,7 @@ use agimus_runtime::geometry::{
     CollisionPairs, ContactAllowance, GeometryModel, GeometrySelector, PairExclusions,
 };
 use agimus_runtime::model::configuration::interpolate;
-use agimus_runtime::model::{Model, RootJoint};
+use agimus_runtime::model::{BodyDescription, Model, RootJoint};
 use agimus_runtime::planner::{
     ConfigurationValidator, ContinuousOptions, ContinuousValidator, PathFailureKind, Polyline,
     PolylinePath,
@@ -21,20 +21,22 @@ use rand_chacha::ChaCha8Rng;
 
 /// A free-flying 1 cm cube and a 2 mm thick plate (x in [0.524, 0.526]).
 fn cube_and_plate() -> Model {
-    model(vec![
-        body(
-            "cube",
-            &box_urdf("cube", [0.01, 0.01, 0.01]),
-            RootJoint::Freeflyer,
-            [0.0; 3],
-        ),
-        body(
-            "plate",
-            &box_urdf("plate", [0.002, 1.0, 1.0]),
-            RootJoint::Fixed,
-            [0.525, 0.0, 0.0],
-        ),
-    ])
+    model(vec![free_box("cube", [0.01, 0.01, 0.01]), plate()])
+}
+
+/// A free-flying box body of `size` (m).
+fn free_box(name: &str, size: [f64; 3]) -> BodyDescription {
+    body(name, &box_urdf(name, size), RootJoint::Freeflyer, [0.0; 3])
+}
+
+/// A fixed 2 mm thick plate, x in [0.524, 0.526].
+fn plate() -> BodyDescription {
+    body(
+        "plate",
+        &box_urdf("plate", [0.002, 1.0, 1.0]),
+        RootJoint::Fixed,
+        [0.525, 0.0, 0.0],
+    )
 }
 
 fn cube_at(x: f64) -> Vec<f64> {
@@ -147,6 +149,33 @@ fn arm_and_obstacle() -> Model {
     ])
 }
 
+/// The arm, obstacle and cube with their pairs, a certified validator (default options) and
+/// a configuration checker.
+struct ArmScene {
+    m: Model,
+    g: GeometryModel,
+    pairs: CollisionPairs,
+    options: ContinuousOptions,
+    validator: ContinuousValidator,
+    checker: ConfigurationValidator,
+}
+
+fn arm_scene() -> ArmScene {
+    let m = arm_and_obstacle();
+    let (g, _, pairs) = geometry(&m);
+    let options = ContinuousOptions::default();
+    let validator = ContinuousValidator::new(&m, &g, &pairs, options).unwrap();
+    let checker = ConfigurationValidator::new(&m, &g);
+    ArmScene {
+        m,
+        g,
+        pairs,
+        options,
+        validator,
+        checker,
+    }
+}
+
 /// A random configuration of the arm + cube system: arm joints in [-3, 3] rad, the cube in
 /// a 1.6 m box around the arm at the arm's height, any orientation.
 fn random_q(rng: &mut ChaCha8Rng) -> Vec<f64> {
@@ -170,11 +199,14 @@ fn random_q(rng: &mut ChaCha8Rng) -> Vec<f64> {
 
 #[test]
 fn certified_never_accepts_what_dense_sampling_rejects() {
-    let m = arm_and_obstacle();
-    let (g, _, pairs) = geometry(&m);
-    let mut validator =
-        ContinuousValidator::new(&m, &g, &pairs, ContinuousOptions::default()).unwrap();
-    let mut checker = ConfigurationValidator::new(&m, &g);
+    let ArmScene {
+        m,
+        g,
+        pairs,
+        mut validator,
+        mut checker,
+        ..
+    } = arm_scene();
     let mut rng = ChaCha8Rng::seed_from_u64(5);
     let mut q = vec![0.0; m.nq()];
     let (mut valid, mut invalid, mut checked) = (0, 0, 0);
@@ -227,11 +259,14 @@ fn certified_never_accepts_what_dense_sampling_rejects() {
 fn certified_rejections_are_real_near_contacts() {
     // When the certified check rejects a segment, the configuration at the failure is
     // within the tolerance of contact (or in collision): check with distances.
-    let m = arm_and_obstacle();
-    let (g, _, pairs) = geometry(&m);
-    let options = ContinuousOptions::default();
-    let mut validator = ContinuousValidator::new(&m, &g, &pairs, options).unwrap();
-    let mut checker = ConfigurationValidator::new(&m, &g);
+    let ArmScene {
+        m,
+        g,
+        pairs,
+        options,
+        mut validator,
+        mut checker,
+    } = arm_scene();
     let mut rng = ChaCha8Rng::seed_from_u64(11);
     let mut q = vec![0.0; m.nq()];
     let mut distances = Vec::new();
@@ -381,11 +416,14 @@ fn bent_polyline(
 
 #[test]
 fn a_polyline_is_certified_where_its_segments_are_and_with_fewer_samples() {
-    let m = arm_and_obstacle();
-    let (g, _, pairs) = geometry(&m);
-    let options = ContinuousOptions::default();
-    let mut validator = ContinuousValidator::new(&m, &g, &pairs, options).unwrap();
-    let mut checker = ConfigurationValidator::new(&m, &g);
+    let ArmScene {
+        m,
+        g,
+        pairs,
+        mut validator,
+        mut checker,
+        ..
+    } = arm_scene();
     let mut rng = ChaCha8Rng::seed_from_u64(17);
     let mut q = vec![0.0; m.nq()];
     let (mut valid, mut invalid, mut agree, mut checked) = (0, 0, 0, 0);
@@ -468,24 +506,9 @@ fn rigidly_joined_bodies_are_checked_once_and_the_rest_along_the_path() {
     // A hand and a cube 6 mm from it, moving as one (same free-flyer motion), toward a
     // plate at x = 0.525 that the cube reaches at x ≈ 0.45.
     let m = model(vec![
-        body(
-            "hand",
-            &box_urdf("hand", [0.05, 0.05, 0.05]),
-            RootJoint::Freeflyer,
-            [0.0; 3],
-        ),
-        body(
-            "cube",
-            &box_urdf("cube", [0.04, 0.04, 0.04]),
-            RootJoint::Freeflyer,
-            [0.0; 3],
-        ),
-        body(
-            "plate",
-            &box_urdf("plate", [0.002, 1.0, 1.0]),
-            RootJoint::Fixed,
-            [0.525, 0.0, 0.0],
-        ),
+        free_box("hand", [0.05, 0.05, 0.05]),
+        free_box("cube", [0.04, 0.04, 0.04]),
+        plate(),
     ]);
     let (g, _, pairs) = geometry(&m);
     let hand = m.joint_id("hand/root_joint").unwrap();
