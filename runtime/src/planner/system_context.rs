@@ -207,14 +207,12 @@ impl<'m> SystemContext<'m> {
             let pairs = base
                 .with_exclusions(model, &geometry, &exclusions)
                 .map_err(|source| PlanFailure::Geometry { source })?;
-            let joint_of = |link: &str| {
-                model
-                    .frame_id(link)
-                    .and_then(|f| model.frame(f).parent_joint)
-            };
+            // A link's joint (`Some(None)`: the world); a grasp naming a link the model
+            // lacks joins nothing.
+            let joint_of = |link: &str| model.frame_id(link).map(|f| model.frame(f).parent_joint);
             let rigid: Vec<_> = rigid
                 .iter()
-                .map(|(gripper, handle)| (joint_of(gripper), joint_of(handle)))
+                .filter_map(|(gripper, handle)| Some((joint_of(gripper)?, joint_of(handle)?)))
                 .collect();
             validators.push(
                 ContinuousValidator::new(model, &geometry, &pairs, options)
