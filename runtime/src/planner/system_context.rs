@@ -27,7 +27,7 @@ use std::collections::BTreeSet;
 
 use rand_chacha::ChaCha8Rng;
 
-use crate::artifact::{Artifact, ConstraintKind};
+use crate::artifact::{Artifact, ConstraintKind, GripperDef, HandleDef, StateDef};
 use crate::constraints::{Constraint, ConstraintSet, LockedJoint};
 use crate::geometry::{
     Collision, CollisionPairs, ContactAllowance, GeometryModel, GeometryOptions, GeometrySelector,
@@ -371,13 +371,8 @@ fn pair_key(
         let Some(def) = artifact.states.iter().find(|d| &d.name == name) else {
             continue;
         };
-        for (g, handle) in def.grasps.iter().enumerate() {
-            let (Some(handle), Some(gripper)) = (handle, artifact.grippers.get(g)) else {
-                continue;
-            };
-            if let Some(h) = artifact.handles.iter().find(|h| &h.name == handle) {
-                let _ = grasps.insert((gripper.link.clone(), h.object.clone()));
-            }
+        for (gripper, h) in state_grasps(artifact, def) {
+            let _ = grasps.insert((gripper.link.clone(), h.object.clone()));
         }
         for c in &def.constraints {
             let Some(cd) = artifact.constraints.iter().find(|d| &d.name == c) else {
@@ -416,18 +411,24 @@ fn rigid_grasps(artifact: &Artifact, graph: &ConstraintGraph, state: StateId) ->
     let Some(def) = artifact.states.iter().find(|d| &d.name == name) else {
         return Vec::new();
     };
-    let mut out = BTreeSet::new();
-    for (g, handle) in def.grasps.iter().enumerate() {
-        let (Some(handle), Some(gripper)) = (handle, artifact.grippers.get(g)) else {
-            continue;
-        };
-        if let Some(h) = artifact.handles.iter().find(|h| &h.name == handle) {
-            if h.mask.iter().all(|&m| m) {
-                let _ = out.insert((gripper.link.clone(), h.link.clone()));
-            }
-        }
-    }
+    let out: BTreeSet<LinkPair> = state_grasps(artifact, def)
+        .filter(|(_, h)| h.mask.iter().all(|&m| m))
+        .map(|(gripper, h)| (gripper.link.clone(), h.link.clone()))
+        .collect();
     out.into_iter().collect()
+}
+
+/// The grasps of a state's definition: (gripper, handle held), those the artifact defines.
+fn state_grasps<'a>(
+    artifact: &'a Artifact,
+    def: &'a StateDef,
+) -> impl Iterator<Item = (&'a GripperDef, &'a HandleDef)> + 'a {
+    def.grasps.iter().enumerate().filter_map(|(g, handle)| {
+        let gripper = artifact.grippers.get(g)?;
+        let handle = handle.as_ref()?;
+        let h = artifact.handles.iter().find(|h| &h.name == handle)?;
+        Some((gripper, h))
+    })
 }
 
 impl ConfigurationSpace for SystemContext<'_> {
