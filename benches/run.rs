@@ -1,67 +1,110 @@
-//! `agimus run` benchmark over 20 seeds per example (seeded noisy starts: the resting
-//! objects moved up to 1 cm and 0.1 rad, encoder and marker noise): success rate, the final
-//! object error, and the median wall time per stage (estimation, planning, execution, whole
-//! run; simulated time excluded since the simulation runs faster than real time).
+//! `agimus run` benchmark: every example × fault over 20 seeds, as `agimus run --seed S
+//! --inject F` runs them (seeded start perturbation of 1 cm / 0.1 rad, sensor noise), printed
+//! as a table: successes, median re-plans, median wall time of the whole run, and the
+//! medians of each run's controller tick time (median and p99, µs).
 //!
 //! Run: `cargo bench --bench run` (optionally `AGIMUS_BENCH_EXAMPLES=ur5-pick-place`,
-//! `AGIMUS_BENCH_SEEDS=20`). Targets: UR5 20/20 and the whole run under 1 s; Talos box flip
-//! at least 19/20.
+//! `AGIMUS_BENCH_FAULTS=none,slip:3`, `AGIMUS_BENCH_SEEDS=20`, `AGIMUS_BENCH_VERBOSE=1` for a
+//! line per run). Targets: see the README's execution section.
 
 use std::sync::Arc;
 
 use agimus_runtime::exec::system::{run_artifact, RunOptions};
-use agimus_runtime::exec::NoObserver;
+use agimus_runtime::exec::{FaultSet, NoObserver};
 
 mod common;
 
 use common::{env_number, examples, load_example, median};
 
+const FAULTS: &str = "none,calibration:0.02,noise:0.005,bias:0.01,slip:3,miss-grasp:1";
+
 fn main() {
     let seeds: u64 = env_number("SEEDS", 20);
+    let verbose = env_number("VERBOSE", 0u32) > 0;
+    let faults: Vec<String> = std::env::var("AGIMUS_BENCH_FAULTS")
+        .unwrap_or_else(|_| FAULTS.to_owned())
+        .split(',')
+        .filter(|s| !s.is_empty())
+        .map(str::to_owned)
+        .collect();
+    let mut table = Vec::new();
     for name in &examples() {
         let name = name.as_str();
         let Some((artifact, model)) = load_example(name) else {
             continue;
         };
         let model = Arc::new(model);
-        let (mut est, mut plan, mut exec, mut total) = (vec![], vec![], vec![], vec![]);
-        let (mut solved, mut replans, mut worst_m, mut worst_deg) = (0, 0, 0.0f64, 0.0f64);
-        for seed in 0..seeds {
-            let options = RunOptions {
-                seed,
-                start_offset_m: 0.01,
-                start_yaw_rad: 0.1,
-                ..RunOptions::default()
-            };
-            let report = match run_artifact(&artifact, model.clone(), &options, &mut NoObserver) {
-                Ok(r) => r,
-                Err(e) => {
-                    println!("{name} seed {seed}: cannot start: {e}");
-                    continue;
+        for fault in &faults {
+            let set = if fault == "none" {
+                FaultSet::default()
+            } else {
+                match FaultSet::parse(std::slice::from_ref(fault)) {
+                    Ok(s) => s,
+                    Err(e) => {
+                        println!("{fault}: {e}");
+                        continue;
+                    }
                 }
             };
-            println!("{name} seed {seed}: {}", report.summary());
-            if report.success {
-                solved += 1;
-                for e in &report.final_errors {
-                    worst_m = worst_m.max(e.position_m);
-                    worst_deg = worst_deg.max(e.rotation_deg);
+            let (mut solved, mut replans, mut wall) = (0, vec![], vec![]);
+            let (mut tick_median, mut tick_p99) = (vec![], vec![]);
+            let mut failed = Vec::new();
+            for seed in 0..seeds {
+                let options = RunOptions {
+                    seed,
+                    faults: set.clone(),
+                    start_offset_m: 0.01,
+                    start_yaw_rad: 0.1,
+                    ..RunOptions::default()
+                };
+                let report = match run_artifact(&artifact, model.clone(), &options, &mut NoObserver)
+                {
+                    Ok(r) => r,
+                    Err(e) => {
+                        println!("{name} {fault} seed {seed}: cannot start: {e}");
+                        failed.push(seed);
+                        continue;
+                    }
+                };
+                if verbose {
+                    println!("{name} {fault} seed {seed}: {}", report.summary());
+                }
+                if report.success {
+                    solved += 1;
+                } else {
+                    failed.push(seed);
+                }
+                replans.push(report.replans as f64);
+                wall.push(report.timings.total_s);
+                if let Some(t) = &report.execution.tick_time_us {
+                    tick_median.push(t.median);
+                    tick_p99.push(t.p99);
                 }
             }
-            replans += report.replans;
-            est.push(report.timings.estimation_s);
-            plan.push(report.timings.planning_s);
-            exec.push(report.timings.execution_s);
-            total.push(report.timings.total_s);
+            let row = format!(
+                "| {name} | {fault} | {solved}/{seeds} | {:.0} | {:.3} s | {:.1} / {:.1} µs | {} |",
+                median(&mut replans),
+                median(&mut wall),
+                median(&mut tick_median),
+                median(&mut tick_p99),
+                if failed.is_empty() {
+                    "—".to_owned()
+                } else {
+                    failed
+                        .iter()
+                        .map(u64::to_string)
+                        .collect::<Vec<_>>()
+                        .join(" ")
+                }
+            );
+            println!("{row}");
+            table.push(row);
         }
-        println!(
-            "{name}: {solved}/{seeds} succeeded, {replans} re-plans in all, worst final error {:.4} m / {:.2} deg; median wall: estimation {:.4} s, planning {:.3} s, execution {:.3} s, whole run {:.3} s",
-            worst_m,
-            worst_deg,
-            median(&mut est),
-            median(&mut plan),
-            median(&mut exec),
-            median(&mut total)
-        );
+    }
+    println!();
+    println!("| example | fault | succeeded | median re-plans | median wall | tick median / p99 | failed seeds |");
+    println!("|---|---|---|---|---|---|---|");
+    for row in &table {
+        println!("{row}");
     }
 }

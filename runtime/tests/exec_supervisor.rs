@@ -1,6 +1,7 @@
-//! The supervisor on the gantry: nominal run, calibration offset corrected at pregrasp,
-//! slip detected after the next mode change and recovered, missed grasp recovered, and an
-//! impossible goal reported as a failure.
+//! The supervisor on the gantry (with a posture-tracking test double as executor): nominal
+//! run, calibration offset corrected at pregrasp or after a failed approach, slip detected
+//! after the next mode change and recovered, missed grasp recovered, and an impossible goal
+//! reported as a failure.
 
 mod exec_support;
 
@@ -41,8 +42,21 @@ fn nominal_run_reaches_the_goal() {
 }
 
 #[test]
-fn calibration_offset_is_corrected_at_pregrasp() {
-    let (report, _) = run_gantry_quiet(&start(), &default_goal(), &["calibration:0.02"], 2);
+fn calibration_offset_beyond_the_capture_range_is_corrected_at_pregrasp() {
+    // The test double does not servo: with a capture range under the 2 cm offset, the
+    // pregrasp check corrects the calibration and re-plans before the approach.
+    let settings = SupervisorSettings {
+        pregrasp_capture_m: 0.005,
+        ..SupervisorSettings::default()
+    };
+    let (report, _) = run_gantry(
+        &start(),
+        &default_goal(),
+        &["calibration:0.02"],
+        2,
+        settings,
+        &mut NoObserver,
+    );
     assert!(
         report.success,
         "{}\n{:#?}",
@@ -61,34 +75,25 @@ fn calibration_offset_is_corrected_at_pregrasp() {
 }
 
 #[test]
-fn calibration_offset_without_correction_misses_every_grasp() {
-    // Same fault, but a pregrasp tolerance so large the supervisor never corrects: every
-    // grasp misses (no contact), re-planning alone cannot help, and the budget runs out.
-    let settings = SupervisorSettings {
-        pregrasp_position_m: 1.0,
-        ..SupervisorSettings::default()
-    };
-    let (report, _) = run_gantry(
-        &start(),
-        &default_goal(),
-        &["calibration:0.02"],
-        2,
-        settings,
-        &mut NoObserver,
+fn a_failed_approach_corrects_the_calibration_and_replans() {
+    // Inside the capture range the pregrasp check lets the approach go; without a servo the
+    // grasp misses, the contact times out, and the supervisor corrects the gripper's
+    // calibration from its marker before re-planning.
+    let (report, _) = run_gantry_quiet(&start(), &default_goal(), &["calibration:0.02"], 2);
+    assert!(
+        report.success,
+        "{}\n{:#?}",
+        report.summary(),
+        report.failures
     );
-    assert!(!report.success);
-    assert!(report.calibrations.is_empty());
-    assert_eq!(report.replans, settings.max_replans);
-    assert!(report
-        .failures
-        .iter()
-        .take(4)
-        .all(|f| f.kind == FailureKind::ControllerFailed && f.recovered));
-    assert_eq!(
-        report.failures.last().unwrap().kind,
-        FailureKind::ControllerFailed
-    );
-    assert!(report.stopped.as_deref().unwrap().contains("budget"));
+    assert_eq!(report.failures[0].kind, FailureKind::ControllerFailed);
+    assert_eq!(report.failures[0].segment, Some(1));
+    assert!(report.failures[0].recovered);
+    assert_eq!(report.calibrations.len(), 1);
+    let c = &report.calibrations[0].translation;
+    let norm = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
+    assert!((norm - 0.02).abs() < 0.003, "estimated correction {norm}");
+    assert_eq!(report.replans, 1);
 }
 
 #[test]

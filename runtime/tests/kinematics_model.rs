@@ -501,6 +501,17 @@ fn example_models_build_with_their_srdfs() {
             let m = Model::build(&system(vec![b]), &PackageResolver::new())
                 .unwrap_or_else(|e| panic!("{}: {e}", path.display()));
             assert!(m.nq() >= 7);
+            // Every joint's child link, the free-flyer root's included, moves with it.
+            for (k, j) in m.joints().iter().enumerate() {
+                let parent = m.frame(j.child_link).parent_joint;
+                assert_eq!(
+                    parent.map(|p| p.index()),
+                    Some(k),
+                    "{}: child link of `{}`",
+                    path.display(),
+                    j.name
+                );
+            }
             built += 1;
         }
     }

@@ -132,23 +132,37 @@ pub fn generate_controllers(ir: &TaskIr, graph: &Graph) -> ControllerSet {
         let start = gen.open();
         if let Some((gripper, handle)) = t.grasp {
             match step {
-                StepKind::Approach => gen
-                    .set
-                    .tasks
-                    .push(TaskSpec::GripperClose { gripper, handle }),
-                StepKind::Release => gen
-                    .set
-                    .tasks
-                    .push(TaskSpec::GripperOpen { gripper, handle }),
-                StepKind::Lift | StepKind::Lower => gen.set.tasks.push(TaskSpec::ContactNormal {
-                    gripper,
-                    handle,
-                    away: step == StepKind::Lift,
-                }),
+                StepKind::Approach => {
+                    gen.set.tasks.push(TaskSpec::Approach { gripper, handle });
+                    gen.set
+                        .tasks
+                        .push(TaskSpec::GripperClose { gripper, handle });
+                }
+                StepKind::Release => {
+                    gen.set.tasks.push(TaskSpec::Retreat { gripper, handle });
+                    gen.set
+                        .tasks
+                        .push(TaskSpec::GripperOpen { gripper, handle });
+                }
+                StepKind::Lift | StepKind::Lower => {
+                    // The measured object pose first; the motion along the support normal,
+                    // which the pose already contains, below it.
+                    gen.set.tasks.push(TaskSpec::ObjectPose { gripper, handle });
+                    gen.close(start);
+                    let normal = gen.open();
+                    gen.set.tasks.push(TaskSpec::ContactNormal {
+                        gripper,
+                        handle,
+                        away: step == StepKind::Lift,
+                    });
+                    gen.close(normal);
+                }
                 _ => {}
             }
         }
-        gen.close(start);
+        if !matches!(step, StepKind::Lift | StepKind::Lower) || t.grasp.is_none() {
+            gen.close(start);
+        }
         // 4. Posture.
         let start = gen.open();
         gen.set.tasks.push(TaskSpec::Posture);

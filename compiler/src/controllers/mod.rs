@@ -7,9 +7,13 @@
 //! 2. the grasps held along the segment (those of the transition's containing state), in
 //!    one level: per object, its first holder (gripper order) keeps its pose relative to
 //!    the handle; every further holder keeps its pose relative to the first holder;
-//! 3. the step's own task: close the gripper until contact (pregrasp -> grasp), open it
-//!    until the contact breaks and record the object pose in the hand (release), move along
-//!    the support normal (intersec <-> preplace); nothing for the other steps;
+//! 3. the step's own task: on the approach (pregrasp -> grasp) a visual servo of the gripper
+//!    onto the handle (its relative pose measured by the camera) and the gripper closing
+//!    until contact; on a release, open the gripper until the contact breaks and record the
+//!    object pose in the hand, the gripper kept on the handle, then backing off from it
+//!    along the planned path (relative to the handle); on a lift or lower (intersec <-> preplace) the measured pose
+//!    of the carried object along its planned path, then, one level below, the motion along
+//!    the support normal; nothing for the other steps;
 //! 4. posture: track the planned configuration.
 //!
 //! Stacks are stored compactly ([`TaskSpec`] ids in shared pools); [`ControllerSettings`]

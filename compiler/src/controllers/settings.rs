@@ -8,6 +8,11 @@ pub struct ControllerSettings {
     pub balance_gain: f64,
     /// Gain of the held-grasp relative-pose tasks (1/s).
     pub grasp_gain: f64,
+    /// Gain of the measured tasks: the approach servo and the carried object's pose (1/s).
+    pub servo_gain: f64,
+    /// Error norm under which a measured task is done (m / rad; the measurement is filtered,
+    /// its noise sets this floor).
+    pub servo_threshold: f64,
     /// Gain of the gripper close/open tasks (1/s).
     pub gripper_gain: f64,
     /// Gain of the lift/lower tasks along the support normal (1/s).
@@ -31,13 +36,15 @@ impl Default for ControllerSettings {
         ControllerSettings {
             balance_gain: 10.0,
             grasp_gain: 5.0,
+            servo_gain: 10.0,
+            servo_threshold: 3e-3,
             gripper_gain: 2.0,
             contact_normal_gain: 5.0,
             posture_gain: 1.0,
             error_threshold: 1e-3,
             contact_force_n: 5.0,
             release_force_n: 0.5,
-            gripper_speed: 0.05,
+            gripper_speed: 0.5,
             timeout_s: 10.0,
         }
     }

@@ -28,6 +28,30 @@ pub enum TaskSpec {
         /// The first holder of the same object, when this gripper is not it.
         relative_to: Option<GripperId>,
     },
+    /// Bring the gripper onto the handle along the planned approach, its pose relative to
+    /// the handle measured by the camera (a visual servo).
+    Approach {
+        /// Gripper.
+        gripper: GripperId,
+        /// Handle.
+        handle: HandleId,
+    },
+    /// The pose of the object of `handle`, carried by `gripper`, along its planned path,
+    /// measured by the camera (lifting it off or putting it down on its support).
+    ObjectPose {
+        /// Gripper carrying the object.
+        gripper: GripperId,
+        /// Handle held (names the object).
+        handle: HandleId,
+    },
+    /// Leave the handle along the planned retreat, relative to the handle (a release keeps
+    /// the gripper on the placed object while it opens, then backs off from it).
+    Retreat {
+        /// Gripper.
+        gripper: GripperId,
+        /// Handle.
+        handle: HandleId,
+    },
     /// Close the gripper on the handle until contact.
     GripperClose {
         /// Gripper.

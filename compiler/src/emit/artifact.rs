@@ -174,6 +174,10 @@ pub(crate) fn task_def(task: &TaskIr, s: &ControllerSettings, spec: TaskSpec) ->
         error_threshold: s.error_threshold,
         timeout_s: s.timeout_s,
     };
+    let servo_end = EndCondition::PathEnd {
+        error_threshold: s.servo_threshold,
+        timeout_s: s.timeout_s,
+    };
     match spec {
         TaskSpec::CenterOfMass { balance } => {
             let b = &task.balance[balance as usize];
@@ -227,6 +231,54 @@ pub(crate) fn task_def(task: &TaskIr, s: &ControllerSettings, spec: TaskSpec) ->
                 gain: s.grasp_gain,
                 end: EndCondition::Persistent,
                 reference: Reference::PlannedPath,
+            }
+        }
+        TaskSpec::Approach { gripper, handle } => {
+            let g = &task.grippers[gripper.index()].name;
+            let h = &task.handles[handle.index()];
+            TaskDef {
+                name: format!("{g} approaches {}", h.name),
+                task: TaskKind::RelativePose {
+                    frame: g.clone(),
+                    relative_to: h.name.clone(),
+                    mask: h.mask,
+                    gripper: g.clone(),
+                    handle: h.name.clone(),
+                },
+                gain: s.servo_gain,
+                end: servo_end,
+                reference: Reference::Measured,
+            }
+        }
+        TaskSpec::Retreat { gripper, handle } => {
+            let g = &task.grippers[gripper.index()].name;
+            let h = &task.handles[handle.index()];
+            TaskDef {
+                name: format!("{g} retreats from {}", h.name),
+                task: TaskKind::RelativePose {
+                    frame: g.clone(),
+                    relative_to: h.name.clone(),
+                    mask: h.mask,
+                    gripper: g.clone(),
+                    handle: h.name.clone(),
+                },
+                gain: s.grasp_gain,
+                end: path_end,
+                reference: Reference::PlannedPath,
+            }
+        }
+        TaskSpec::ObjectPose { gripper, handle } => {
+            let h = &task.handles[handle.index()];
+            TaskDef {
+                name: format!("{} pose", h.object),
+                task: TaskKind::ObjectPose {
+                    object: h.object.clone(),
+                    gripper: task.grippers[gripper.index()].name.clone(),
+                    mask: [true; 6],
+                },
+                gain: s.servo_gain,
+                end: servo_end,
+                reference: Reference::Measured,
             }
         }
         TaskSpec::GripperClose { gripper, handle } => {
@@ -292,7 +344,7 @@ pub(crate) fn task_def(task: &TaskIr, s: &ControllerSettings, spec: TaskSpec) ->
                     away,
                 },
                 gain: s.contact_normal_gain,
-                end: path_end,
+                end: EndCondition::Persistent,
                 reference: Reference::PlannedPath,
             }
         }

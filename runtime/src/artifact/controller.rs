@@ -72,6 +72,10 @@ pub enum Reference {
     PlannedPath,
     /// The task's value at the start of the segment, held fixed.
     SegmentStart,
+    /// The planned path gives the task's reference, as [`Reference::PlannedPath`]; its current
+    /// value is measured by the camera (markers on the grippers and the objects, filtered),
+    /// not computed from the believed configuration: a position-based visual servo.
+    Measured,
     /// A force to reach (N), the gripper closing or opening at `speed` (joint units/s).
     Force {
         /// Target force (N).
@@ -149,6 +153,16 @@ pub enum TaskKind {
         distance_m: f64,
         /// `true` = away from the support, `false` = toward it.
         away: bool,
+    },
+    /// Pose of a held object's root frame in the world (rows selected by `mask`), moved by
+    /// the gripper carrying it: lifting it off, or putting it down on, its support.
+    ObjectPose {
+        /// Object moved.
+        object: String,
+        /// Gripper carrying it.
+        gripper: String,
+        /// Rows of (x, y, z, rx, ry, rz).
+        mask: [bool; 6],
     },
     /// Posture: track the planned configuration of the robots' joints.
     Posture {

@@ -1,6 +1,9 @@
 //! [`BoundClamping`]: velocity bounds as inequalities on top of an equality hierarchy, by an
 //! active-set clamping loop.
 //!
+//! Coordinates the stack does not actuate (objects, fingers driven by the gripper) are
+//! *fixed*: clamped at zero velocity from the first pass on.
+//!
 //! Method: solve the hierarchy with the set `C` of clamped coordinates fixed at their bound
 //! (they form an implicit top level `q̇_C = bound_C`, and the hierarchy acts only on the free
 //! coordinates, i.e. its first null-space basis `K_0` selects them). If a free coordinate
@@ -34,6 +37,8 @@ use super::{SolverSettings, VelocityBounds};
 /// The active set and clamped values of the loop; preallocated for `nv` coordinates.
 #[derive(Clone, Debug)]
 pub(crate) struct BoundClamping {
+    /// Coordinates held at zero velocity in every pass (not actuated by the stack).
+    fixed: Vec<bool>,
     clamped: Vec<bool>,
     /// Velocity of every coordinate before the hierarchy acts: the bound for clamped
     /// coordinates, zero for free ones.
@@ -45,7 +50,7 @@ pub(crate) struct BoundClamping {
 /// What the clamping loop did during one solve.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct SolveReport {
-    /// Number of velocity coordinates held on a bound.
+    /// Number of velocity coordinates held on a bound (the fixed ones not counted).
     pub clamped: usize,
     /// Number of passes through the hierarchy (1 when no bound is active).
     pub passes: usize,
@@ -54,11 +59,23 @@ pub struct SolveReport {
 impl BoundClamping {
     pub(crate) fn new(nv: usize) -> Self {
         BoundClamping {
+            fixed: vec![false; nv],
             clamped: vec![false; nv],
             base: vec![0.0; nv],
             free: Vec::with_capacity(nv),
             n_clamped: 0,
         }
+    }
+
+    /// Holds the coordinates where `fixed` is true at zero velocity in every later solve
+    /// (length nv): they start clamped at 0 and are never free.
+    pub(crate) fn set_fixed(&mut self, fixed: &[bool]) {
+        self.fixed.copy_from_slice(fixed);
+    }
+
+    /// The coordinates held at zero velocity.
+    pub(crate) fn fixed(&self) -> &[bool] {
+        &self.fixed
     }
 
     /// Runs the loop: `pass(free, base, qdot)` must write into `qdot` the hierarchy's solution
@@ -74,9 +91,10 @@ impl BoundClamping {
         F: FnMut(&[usize], &[f64], &mut [f64]),
     {
         let nv = self.clamped.len();
-        self.clamped.fill(false);
+        self.clamped.copy_from_slice(&self.fixed);
         self.base.fill(0.0);
-        self.n_clamped = 0;
+        let n_fixed = self.fixed.iter().filter(|&&f| f).count();
+        self.n_clamped = n_fixed;
         let mut passes = 0;
         loop {
             self.free.clear();
@@ -110,7 +128,7 @@ impl BoundClamping {
             }
         }
         SolveReport {
-            clamped: self.n_clamped,
+            clamped: self.n_clamped - n_fixed,
             passes,
         }
     }

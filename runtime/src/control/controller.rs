@@ -15,12 +15,22 @@
 //! joint limits hold during the window too. With a window of 0 the new stack acts at once.
 //!
 //! **End conditions** (from the artifact, [`EndCondition`]): `PathEnd` is met when the
-//! reference path is finished and the task's error norm is under its threshold (times out
-//! `timeout_s` after the path end); `Contact` / `ContactBreak` are met, and latched, when the
-//! contact force of the task's gripper (given by the simulation in [`References`]) rises
+//! reference path is finished and the task's error norm is under its threshold — or, for a
+//! posture tracking the path, once it has settled where the levels above hold it — and times
+//! out `timeout_s` after the path end; `Contact` / `ContactBreak` are met, and latched, when
+//! the contact force of the task's gripper (given by the simulation in [`References`]) rises
 //! above / falls below the threshold (time out `timeout_s` after the start). A controller
-//! with a contact task is done when its contact tasks are; otherwise when the path is
-//! finished and every `PathEnd` task is met. `Persistent` tasks never block.
+//! that closes a gripper is done at contact; otherwise when its contacts are broken, the path
+//! is finished and every `PathEnd` task is met. `Persistent` tasks never block.
+//!
+//! **Phases of a segment.** A closing finger waits until the path is finished and every
+//! `MeasuredPath` task with a `PathEnd` condition is met (approach, then close); while a
+//! contact-break task has not broken its contact, [`Controller::holds_path`] asks the caller
+//! to hold the reference at the path's start (open, then retreat).
+//!
+//! **Held objects and fixed coordinates.** Coordinates the stack does not actuate are fixed at
+//! zero velocity ([`Controller::set_fixed_coordinates`]); an object a gripper holds enters the
+//! task Jacobians through the gripper ([`Attachment`]).
 //!
 //! Conventions: time in s, velocities in the tangent space (nv), forces in N. Nothing in
 //! [`Controller::step`] allocates.
@@ -31,9 +41,10 @@ use crate::artifact::EndCondition;
 use crate::math::Se3;
 use crate::model::{forward_kinematics, frame_placement, Data, FrameId, Model};
 
+use super::attachment::Attachments;
 use super::{
-    set_joint_limit_bounds, ControlError, HierarchicalSolver, SolveReport, SolverSettings,
-    StackProblem, SupportPolygon, Task, TaskOutput,
+    set_joint_limit_bounds, Attachment, ControlError, HierarchicalSolver, SolveReport,
+    SolverSettings, StackProblem, SupportPolygon, Task, TaskOutput,
 };
 
 /// Where a task's reference comes from, each tick.
@@ -43,6 +54,11 @@ pub enum ReferenceSource {
     /// The planned path: the task's value and velocity at the reference configuration and
     /// velocity of [`References`].
     PlannedPath,
+    /// The planned path, as [`Self::PlannedPath`], for a task whose current value is
+    /// measured: the caller writes the measured poses into the configuration it passes (a
+    /// visual servo). A finger closing in the same controller waits until every such task
+    /// with a `PathEnd` condition is met.
+    MeasuredPath,
     /// The task's value at the start of the segment, held.
     SegmentStart,
     /// Whatever was set on the task before the controller started (fixed placement).
@@ -63,6 +79,31 @@ pub enum ReferenceSource {
         /// Target displacement (m).
         target_m: f64,
     },
+}
+
+/// What a gripper's fingers are doing under a controller (see [`Controller::finger_phase`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FingerPhase {
+    /// A closing task waits for the path to end (and its servo tasks to converge).
+    WaitingToClose,
+    /// Closing until contact.
+    Closing,
+    /// Closed on contact: the grip is held.
+    Contact,
+    /// Opening until the contact breaks.
+    Opening,
+    /// Open: the contact broke.
+    Released,
+}
+
+impl ReferenceSource {
+    /// Whether the reference is sampled from the planned path (planned or measured).
+    pub fn follows_path(&self) -> bool {
+        matches!(
+            self,
+            ReferenceSource::PlannedPath | ReferenceSource::MeasuredPath
+        )
+    }
 }
 
 /// One task of a controller with its gain, end condition and reference source.
@@ -107,6 +148,10 @@ pub struct ControllerSettings {
     pub foot_half_extents_m: [f64; 2],
     /// Margin kept inside the support polygon (m). Default 0.02.
     pub support_margin_m: f64,
+    /// Window over which a posture task that tracks the planned path is found settled after
+    /// the path end (s): its error decayed at less than half its gain over the window, the
+    /// levels above holding it (e.g. a servo corrected from measurements). Default 0.1 s.
+    pub settle_window_s: f64,
 }
 
 impl Default for ControllerSettings {
@@ -117,6 +162,7 @@ impl Default for ControllerSettings {
             blend_window_s: 0.05,
             foot_half_extents_m: [0.1, 0.065],
             support_margin_m: 0.02,
+            settle_window_s: 0.1,
         }
     }
 }
@@ -150,6 +196,12 @@ pub struct StepReport {
 struct TaskState {
     error_norm: f64,
     latched: bool,
+    /// A `PathEnd` condition holds at the last tick.
+    met: bool,
+    /// Posture settling: the error at the start of the current window, and that start (s).
+    window_error: f64,
+    window_start: Option<f64>,
+    settled: bool,
 }
 
 /// A runnable stack of tasks (see the module documentation).
@@ -173,6 +225,10 @@ pub struct Controller {
     record_frames: Vec<Option<(FrameId, FrameId)>>,
     error_buf: Vec<f64>,
     ff_buf: Vec<f64>,
+    attachments: Attachments,
+    fixed: Vec<bool>,
+    closing_allowed: bool,
+    frame_offsets: Vec<(FrameId, Se3)>,
 }
 
 impl Controller {
@@ -237,7 +293,80 @@ impl Controller {
             record_frames,
             error_buf: vec![0.0; max_dim],
             ff_buf: vec![0.0; max_dim],
+            attachments: Attachments::new(nv, 4),
+            fixed: vec![false; nv],
+            closing_allowed: false,
+            frame_offsets: Vec::with_capacity(4),
         })
+    }
+
+    /// Holds the velocity coordinates where `fixed` is true (nv) at zero: the coordinates
+    /// this stack does not actuate (objects, environment bodies, fingers a gripper drives).
+    pub fn set_fixed_coordinates(&mut self, fixed: &[bool]) -> Result<(), ControlError> {
+        check_len("fixed coordinates", fixed.len(), self.fixed.len())?;
+        self.fixed.copy_from_slice(fixed);
+        self.solver.set_fixed_coordinates(fixed)
+    }
+
+    /// The objects held rigidly by a frame from now on (see [`Attachment`]); their
+    /// coordinates should be fixed. Allocates only past four attachments.
+    pub fn set_attachments(&mut self, attachments: &[Attachment]) {
+        self.attachments.set(attachments);
+    }
+
+    /// The attachments in use.
+    pub fn attachments(&self) -> &[Attachment] {
+        self.attachments.list()
+    }
+
+    /// Places frame `frame` at `offset` after its model frame in the current value of every
+    /// relative-pose task that involves it (a calibration offset measured by the camera; see
+    /// [`super::RelativePoseTask`]). Planned references keep the model frame.
+    pub fn set_frame_offset(&mut self, frame: FrameId, offset: Se3) {
+        match self.frame_offsets.iter_mut().find(|(f, _)| *f == frame) {
+            Some(entry) => entry.1 = offset,
+            None => self.frame_offsets.push((frame, offset)),
+        }
+        let offsets = &self.frame_offsets;
+        let of = |f: Option<FrameId>| {
+            f.and_then(|f| offsets.iter().find(|(g, _)| *g == f))
+                .map_or(Se3::identity(), |e| e.1)
+        };
+        for task in self.levels.iter_mut().flatten() {
+            if let Task::RelativePose(t) = &mut task.task {
+                if t.frame() == frame || t.relative_to() == Some(frame) {
+                    t.set_offsets(of(Some(t.frame())), of(t.relative_to()));
+                }
+            }
+        }
+    }
+
+    /// Whether the reference path is held at its start: a contact-break task has not broken
+    /// its contact yet (a release opens the gripper before the motion).
+    pub fn holds_path(&self) -> bool {
+        self.tasks()
+            .zip(&self.states)
+            .any(|(t, s)| matches!(t.end, EndCondition::ContactBreak { .. }) && !s.latched)
+    }
+
+    /// What the fingers of gripper `gripper` (index in [`Self::grippers`]) are doing.
+    pub fn finger_phase(&self, gripper: usize) -> Option<FingerPhase> {
+        self.tasks()
+            .zip(&self.states)
+            .find_map(|(t, s)| match t.reference {
+                ReferenceSource::Finger {
+                    gripper: g,
+                    closing,
+                    ..
+                } if g == gripper => Some(match (closing, s.latched) {
+                    (true, true) => FingerPhase::Contact,
+                    (true, false) if self.closing_allowed => FingerPhase::Closing,
+                    (true, false) => FingerPhase::WaitingToClose,
+                    (false, false) => FingerPhase::Opening,
+                    (false, true) => FingerPhase::Released,
+                }),
+                _ => None,
+            })
     }
 
     /// Controller name (the transition it executes).
@@ -342,7 +471,7 @@ impl Controller {
                 }
                 Task::RelativePose(t) => {
                     if task.reference == ReferenceSource::SegmentStart {
-                        let x = t.placement(model, data);
+                        let x = t.current_placement(model, data);
                         t.set_reference(x, Vector6::zeros());
                     }
                 }
@@ -409,6 +538,7 @@ impl Controller {
         }
         self.update_references(model, references, dt)?;
         forward_kinematics(model, data, q);
+        self.attachments.update(model, data);
         let mut index = 0;
         let (error_buf, ff_buf) = (&mut self.error_buf, &mut self.ff_buf);
         for (level, rows) in self.levels.iter_mut().zip(self.problem.levels.iter_mut()) {
@@ -430,6 +560,8 @@ impl Controller {
                 row += dim;
                 index += 1;
             }
+            let m = rows.jacobian.nrows();
+            self.attachments.fold(rows.jacobian.as_mut_slice(), m);
         }
         set_joint_limit_bounds(
             model,
@@ -446,7 +578,11 @@ impl Controller {
         };
         for i in 0..qdot.len() {
             let v = blend * self.qdot_new[i] + (1.0 - blend) * self.qdot_prev[i];
-            qdot[i] = v.clamp(self.problem.bounds.lower[i], self.problem.bounds.upper[i]);
+            qdot[i] = if self.fixed[i] {
+                0.0
+            } else {
+                v.clamp(self.problem.bounds.lower[i], self.problem.bounds.upper[i])
+            };
         }
         let status = self.end_status(model, data, t, references);
         Ok(StepReport {
@@ -466,7 +602,7 @@ impl Controller {
             .levels
             .iter()
             .flatten()
-            .any(|t| t.reference == ReferenceSource::PlannedPath);
+            .any(|t| t.reference.follows_path());
         if needs_path {
             forward_kinematics(model, &mut self.data_ref, references.configuration);
         }
@@ -475,21 +611,21 @@ impl Controller {
         for (index, task) in self.levels.iter_mut().flatten().enumerate() {
             let latched = self.states[index].latched;
             match (&mut task.task, &task.reference) {
-                (Task::RelativePose(t), ReferenceSource::PlannedPath) => {
+                (Task::RelativePose(t), r) if r.follows_path() => {
                     let x = t.placement(model, &mut self.data_ref);
                     let nu = t.relative_velocity(model, &mut self.data_ref, v_ref);
                     t.set_reference(x, nu);
                 }
-                (Task::CenterOfMass(t), ReferenceSource::PlannedPath) => {
+                (Task::CenterOfMass(t), r) if r.follows_path() => {
                     // `data_ref` holds the kinematics at `q_ref` (`needs_path`).
                     let c = t.compute_from_placements(model, &mut self.data_ref);
                     let cd = t.velocity(v_ref);
                     t.set_reference(c, cd);
                 }
-                (Task::Posture(t), ReferenceSource::PlannedPath) => {
+                (Task::Posture(t), r) if r.follows_path() => {
                     t.set_reference(q_ref, v_ref);
                 }
-                (Task::TranslationAlongAxis(t), ReferenceSource::PlannedPath) => {
+                (Task::TranslationAlongAxis(t), r) if r.follows_path() => {
                     let s = t.displacement(model, &mut self.data_ref);
                     let rate = t.rate(model, &mut self.data_ref, v_ref);
                     t.set_reference(s, rate);
@@ -509,7 +645,7 @@ impl Controller {
                         let iq = joint.idx_q;
                         let (lo, hi) = (model.lower_limits()[iq], model.upper_limits()[iq]);
                         let (reference, velocity) = t.reference_mut();
-                        if latched {
+                        if latched || (*closing && !self.closing_allowed) {
                             velocity[r] = 0.0;
                             continue;
                         }
@@ -543,10 +679,11 @@ impl Controller {
         t: f64,
         references: &References<'_>,
     ) -> ControllerStatus {
-        let mut has_contact = false;
+        let mut closes = false;
         let mut contacts_met = true;
         let mut path_tasks_met = true;
         let mut timed_out = None;
+        let window = self.settings.settle_window_s;
         for (index, task) in self.levels.iter().flatten().enumerate() {
             let state = &mut self.states[index];
             let gripper = match task.reference {
@@ -562,8 +699,29 @@ impl Controller {
                     error_threshold,
                     timeout_s,
                 } => {
-                    let met = references.path_finished && state.error_norm <= error_threshold;
-                    if !met {
+                    if references.path_finished
+                        && matches!(task.task, Task::Posture(_))
+                        && task.reference.follows_path()
+                    {
+                        // Settled: over the last window the error decayed at less than half
+                        // the task's gain (the levels above hold it where it is).
+                        match state.window_start {
+                            Some(t0) if t - t0 >= window => {
+                                let decay = (-0.5 * task.gain_per_s * (t - t0)).exp();
+                                state.settled = state.error_norm > state.window_error * decay;
+                                state.window_error = state.error_norm;
+                                state.window_start = Some(t);
+                            }
+                            Some(_) => {}
+                            None => {
+                                state.window_error = state.error_norm;
+                                state.window_start = Some(t);
+                            }
+                        }
+                    }
+                    state.met = references.path_finished
+                        && (state.error_norm <= error_threshold || state.settled);
+                    if !state.met {
                         path_tasks_met = false;
                         if let Some(t_end) = self.t_path_end {
                             if t - t_end > timeout_s && timed_out.is_none() {
@@ -576,7 +734,7 @@ impl Controller {
                     force_threshold_n,
                     timeout_s,
                 } => {
-                    has_contact = true;
+                    closes = true;
                     if !state.latched && force >= force_threshold_n {
                         state.latched = true;
                     }
@@ -591,7 +749,6 @@ impl Controller {
                     force_threshold_n,
                     timeout_s,
                 } => {
-                    has_contact = true;
                     if !state.latched && force < force_threshold_n {
                         state.latched = true;
                         if let Some(Some((g, o))) = self.record_frames.get(index) {
@@ -609,14 +766,24 @@ impl Controller {
                 }
             }
         }
+        // Fingers close once the path is finished and every measured task has converged.
+        self.closing_allowed = references.path_finished
+            && self
+                .levels
+                .iter()
+                .flatten()
+                .zip(&self.states)
+                .all(|(task, state)| {
+                    task.reference != ReferenceSource::MeasuredPath
+                        || !matches!(task.end, EndCondition::PathEnd { .. })
+                        || state.met
+                });
         if let Some(task) = timed_out {
             return ControllerStatus::TimedOut { task };
         }
-        let done = if has_contact {
-            contacts_met
-        } else {
-            references.path_finished && path_tasks_met
-        };
+        // Closing on contact is the last phase of its segment (the path was finished before
+        // the fingers moved); after a contact break the path is still to be tracked.
+        let done = contacts_met && (closes || (references.path_finished && path_tasks_met));
         if done {
             ControllerStatus::Done
         } else {

@@ -15,9 +15,13 @@
 //!   [`TranslationAlongAxisTask`] of the gripper frame along the world normal of the first
 //!   support polygon; it tracks the planned path, or goes to `±distance_m` from its start
 //!   with another reference;
+//! - `ObjectPose { object, mask }` → [`RelativePoseTask`] of the object's root frame in the
+//!   world; the object is held, so it moves through its carrier (an attachment, set by the
+//!   caller);
 //! - `Posture { robots }` → [`PostureTask`] on every joint of those robots but their roots.
 //!
-//! Reference sources: `PlannedPath` and `SegmentStart` map one to one; `Force` drives the
+//! Reference sources: `PlannedPath`, `SegmentStart` and `Measured` (→ `MeasuredPath`) map one
+//! to one; `Force` drives the
 //! finger joints (see [`ReferenceSource::Finger`]). Names are qualified `<body>/<name>`; a
 //! frame given unqualified is also looked up under the task's robot.
 
@@ -48,6 +52,15 @@ fn joint(model: &Model, name: &str) -> Result<JointId, ControlError> {
         })
 }
 
+/// The frame of an object's root joint (`<object>/root_joint`, a free-flyer).
+fn object_root_frame(model: &Model, object: &str) -> Result<FrameId, ControlError> {
+    let name = format!("{object}/root_joint");
+    let root = model
+        .joint_id(&name)
+        .ok_or(ControlError::UnknownJoint { name })?;
+    Ok(model.joint(root).child_link)
+}
+
 impl Controller {
     /// Builds the controller of `definition`, resolving its names in `model` and, for
     /// grippers, objects and contact surfaces, in `artifact`.
@@ -67,6 +80,7 @@ impl Controller {
             for def in level {
                 let mut source = match &def.reference {
                     Reference::PlannedPath => ReferenceSource::PlannedPath,
+                    Reference::Measured => ReferenceSource::MeasuredPath,
                     Reference::SegmentStart => ReferenceSource::SegmentStart,
                     Reference::Force { .. } => ReferenceSource::SegmentStart,
                 };
@@ -104,6 +118,10 @@ impl Controller {
                         let fb = frame(model, relative_to, None)?;
                         Task::RelativePose(RelativePoseTask::new(fa, Some(fb), *mask, nv))
                     }
+                    TaskKind::ObjectPose { object, mask, .. } => {
+                        let root = object_root_frame(model, object)?;
+                        Task::RelativePose(RelativePoseTask::new(root, None, *mask, nv))
+                    }
                     TaskKind::GripperClose {
                         gripper, joints, ..
                     }
@@ -133,12 +151,7 @@ impl Controller {
                         };
                         if let TaskKind::GripperOpen { object, .. } = &def.task {
                             let g = frame(model, gripper, None)?;
-                            let root = model.joint_id(&format!("{object}/root_joint")).ok_or_else(
-                                || ControlError::UnknownJoint {
-                                    name: format!("{object}/root_joint"),
-                                },
-                            )?;
-                            recorded = Some((g, model.joint(root).child_link));
+                            recorded = Some((g, object_root_frame(model, object)?));
                         }
                         Task::Posture(PostureTask::new(model, &ids))
                     }
@@ -188,12 +201,13 @@ impl Controller {
                     TaskKind::Posture { robots } => {
                         let mut ids = Vec::new();
                         for r in robots {
-                            if model.body_id(r).is_none() {
-                                return Err(ControlError::UnknownBody { name: r.clone() });
-                            }
-                            let prefix = format!("{r}/");
-                            for (i, j) in model.joints().iter().enumerate() {
-                                if j.name.starts_with(&prefix) && j.parent.is_some() {
+                            let body = model
+                                .body_id(r)
+                                .map(|b| model.body(b))
+                                .ok_or_else(|| ControlError::UnknownBody { name: r.clone() })?;
+                            // Every joint of the robot but its root (free-flyer or planar).
+                            for i in body.joints.clone() {
+                                if Some(JointId::new(i)) != body.root_joint {
                                     ids.push(JointId::new(i));
                                 }
                             }

@@ -152,6 +152,25 @@ impl HierarchicalSolver {
         self.workspace.nv
     }
 
+    /// Holds the coordinates where `fixed` is true (length nv) at zero velocity in every later
+    /// solve: the levels act on the other coordinates only (`K_0` selects them).
+    pub fn set_fixed_coordinates(&mut self, fixed: &[bool]) -> Result<(), ControlError> {
+        if fixed.len() != self.workspace.nv {
+            return Err(ControlError::VectorSize {
+                what: "fixed coordinates",
+                found: fixed.len(),
+                expected: self.workspace.nv,
+            });
+        }
+        self.clamping.set_fixed(fixed);
+        Ok(())
+    }
+
+    /// The coordinates held at zero velocity (see [`Self::set_fixed_coordinates`]).
+    pub fn fixed_coordinates(&self) -> &[bool] {
+        self.clamping.fixed()
+    }
+
     /// Rank of level `level` in the last solve (its `J_i K_i`).
     pub fn level_rank(&self, level: usize) -> usize {
         self.workspace.ranks[level]

@@ -10,6 +10,7 @@
 //! the highest priority. Nothing here allocates once set up: every workspace is sized at
 //! construction.
 
+mod attachment;
 mod clamping;
 mod controller;
 mod controller_build;
@@ -22,10 +23,11 @@ mod settings;
 mod stack_problem;
 mod tasks;
 
+pub use attachment::Attachment;
 pub use clamping::SolveReport;
 pub use controller::{
-    Controller, ControllerSettings, ControllerStatus, ReferenceSource, References, StackTask,
-    StepReport,
+    Controller, ControllerSettings, ControllerStatus, FingerPhase, ReferenceSource, References,
+    StackTask, StepReport,
 };
 pub use error::ControlError;
 pub use hierarchical::HierarchicalSolver;

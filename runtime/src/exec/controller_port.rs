@@ -1,19 +1,21 @@
 //! [`ControllerPort`]: the controller executing one plan segment, tick by tick.
 //!
-//! The supervisor starts the controller of each segment with [`ControllerPort::begin`]
-//! (found by the segment's controller name, which is its transition name), then calls
-//! [`ControllerPort::step`] every control period with the believed configuration and the
-//! gripper force sensors; the controller returns the joint velocity, the gripper commands,
-//! its task errors and whether it is done (its end conditions hold: error under threshold
-//! at the end of the path, contact made, contact broken) or failed (a time-out).
+//! The supervisor calls [`ControllerPort::begin_plan`] before the first segment of every plan
+//! (the robot stands still after estimation and planning), starts the controller of each
+//! segment with [`ControllerPort::begin`] (found by the segment's controller name, which is
+//! its transition name), then calls [`ControllerPort::step`] every control period with the
+//! encoders, the gripper force sensors and, at the camera rate, a camera frame; the
+//! controller returns the joint velocity, the gripper commands, its task errors and whether
+//! it is done (its end conditions hold: error under threshold at the end of the path, contact
+//! made, contact broken) or failed (a time-out).
 //!
 //! Conventions: velocities in the tangent space (nv), SI units, `t_s` is the time since the
 //! segment started (s), task errors in each task's units (m and rad mixed, N for force
-//! tasks), `NaN` for a task whose error is not available.
+//! tasks), one finite error per task.
 
 use nalgebra::DVector;
 
-use super::{ExecError, GripperCommand};
+use super::{CameraFrame, ExecError, ExecutorStatistics, GripperCommand};
 use crate::math::Se3;
 use crate::planner::PlanSegment;
 
@@ -22,10 +24,13 @@ use crate::planner::PlanSegment;
 pub struct ControlInput<'a> {
     /// Time since the segment started (s).
     pub t_s: f64,
-    /// Believed configuration (encoders for the robots; objects as planned).
+    /// The encoders: the robots' coordinates are meaningful; the controller keeps its own
+    /// belief of the objects and fixtures.
     pub q: &'a [f64],
     /// Grip forces (N), scene gripper order.
     pub forces: &'a [f64],
+    /// A camera frame, at the ticks one arrives.
+    pub camera: Option<&'a CameraFrame>,
 }
 
 /// What the controller writes at one tick.
@@ -69,6 +74,10 @@ pub enum ControlStatus {
 
 /// A controller for the segments of a plan.
 pub trait ControllerPort {
+    /// What executes the segments (for the run report).
+    fn name(&self) -> &str;
+    /// A new plan starts: forget what the last segments left (velocity, held objects).
+    fn begin_plan(&mut self);
     /// Starts executing `segment` (executed-segment `index`) from believed configuration `q`.
     fn begin(&mut self, index: usize, segment: &PlanSegment, q: &[f64]) -> Result<(), ExecError>;
     /// The names of the tasks of the current segment's controller.
@@ -77,4 +86,6 @@ pub trait ControllerPort {
     fn step(&mut self, input: &ControlInput<'_>, out: &mut ControlOutput) -> ControlStatus;
     /// Corrects the model's placement of gripper `gripper` (`X_WG := X_WG · correction`).
     fn apply_calibration(&mut self, gripper: &str, correction: &Se3);
+    /// What the executor measured over the run so far (tick times, balance, limits).
+    fn statistics(&self) -> ExecutorStatistics;
 }

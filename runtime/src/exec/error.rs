@@ -51,6 +51,15 @@ pub enum ExecError {
         /// Why.
         reason: &'static str,
     },
+    /// A controller of the artifact cannot be built or run.
+    #[error("controller `{controller}`: {source}")]
+    Control {
+        /// Controller name.
+        controller: String,
+        /// The control layer's error.
+        #[source]
+        source: crate::control::ControlError,
+    },
     /// A controller named by a plan segment does not exist.
     #[error("no controller `{controller}` for segment {segment}")]
     UnknownController {

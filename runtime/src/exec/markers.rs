@@ -30,6 +30,8 @@ pub struct SensorSettings {
     pub encoder_sigma: f64,
     /// Camera frames averaged by one measurement.
     pub frames: usize,
+    /// Rate of the camera frames the controllers receive while they execute (Hz).
+    pub camera_rate_hz: f64,
 }
 
 impl Default for SensorSettings {
@@ -40,6 +42,7 @@ impl Default for SensorSettings {
             marker_bias_m: 0.0,
             encoder_sigma: 1e-4,
             frames: 10,
+            camera_rate_hz: 30.0,
         }
     }
 }
@@ -76,6 +79,19 @@ pub struct Measurements {
     pub closures: Vec<f64>,
     /// Grip forces (N), scene order.
     pub forces: Vec<f64>,
+}
+
+/// One camera frame: a single (unaveraged) reading of every marker, what a servo filters.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct CameraFrame {
+    /// Simulated time of the frame (s).
+    pub t_s: f64,
+    /// Object markers, scene order.
+    pub objects: Vec<Se3>,
+    /// Fixture markers, scene order.
+    pub fixtures: Vec<Se3>,
+    /// End-effector markers, scene gripper order.
+    pub grippers: Vec<Se3>,
 }
 
 /// The simulated sensors.
@@ -133,6 +149,33 @@ impl MarkerSensor {
             *r = self.read_marker(x);
         }
         average_poses(&readings[..n])
+    }
+
+    /// Writes one camera frame of `world` into `frame` (resized once to the scene; no
+    /// allocation after the first frame).
+    pub fn camera_frame(&mut self, world: &mut SimWorld, frame: &mut CameraFrame) {
+        let scene = world.scene();
+        let (no, nf, ng) = (
+            scene.objects.len(),
+            scene.fixtures.len(),
+            scene.grippers.len(),
+        );
+        frame.t_s = world.time();
+        frame.objects.resize(no, Se3::identity());
+        frame.fixtures.resize(nf, Se3::identity());
+        frame.grippers.resize(ng, Se3::identity());
+        for i in 0..no {
+            let x = world.object_pose(i);
+            frame.objects[i] = self.read_marker(&x);
+        }
+        for i in 0..nf {
+            let x = world.fixture_pose(i);
+            frame.fixtures[i] = self.read_marker(&x);
+        }
+        for i in 0..ng {
+            let x = world.gripper_pose(i);
+            frame.grippers[i] = self.read_marker(&x);
+        }
     }
 
     /// Reads every sensor of `world`.

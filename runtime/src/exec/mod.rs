@@ -23,12 +23,13 @@ mod plan_sampling;
 mod planner_port;
 mod projector_port;
 mod report;
+mod run_monitor;
 mod scene;
 mod sim_world;
+mod stack_executor;
 mod state_table;
 mod supervisor;
 pub mod system;
-mod tracking_controller;
 
 pub use config_layout::{ConfigLayout, JointSlot};
 pub use contact_polygon::{rotation_between, settle, ContactPolygon, SettleTolerances, Settlement};
@@ -39,14 +40,15 @@ pub use fault::{Fault, FaultSet};
 pub use kinematics_port::{
     free_flyer_pose, set_free_flyer_pose, BodyRoot, KinematicsPort, ScalarJoint,
 };
-pub use markers::{average_poses, MarkerSensor, Measurements, SensorSettings};
+pub use markers::{average_poses, CameraFrame, MarkerSensor, Measurements, SensorSettings};
 pub use observer::{ExecObserver, Fanout, NoObserver, TickRecord};
 pub use plan_sampling::{sample_segment, segment_duration, segment_end};
 pub use planner_port::{PlanRequest, PlannerPort, PlanningFailure};
 pub use projector_port::{GeometricProjector, ProjectionOutcome, ProjectorPort};
 pub use report::{
-    CalibrationRecord, EstimateSummary, FailureKind, FailureRecord, ObjectPoseError, RunReport,
-    Stage, StageTimings,
+    CalibrationRecord, EstimateSummary, ExecutionSummary, ExecutorStatistics, FailureKind,
+    FailureRecord, ObjectPoseError, RunReport, SegmentSummary, Stage, StageTimings, TaskErrorMax,
+    TickTimes,
 };
 pub use scene::{
     grasp_error, FrameRef, Scene, SceneFixture, SceneGripper, SceneHandle, SceneObject,
@@ -55,6 +57,6 @@ pub use scene::{
 pub use sim_world::{
     GripperCommand, ObjectStatus, SimWorld, WorldEvent, WorldEventKind, WorldSettings,
 };
+pub use stack_executor::{ExecutorSettings, StackExecutor};
 pub use state_table::{StateEntry, StateTable, TransitionEntry};
 pub use supervisor::{pose_error, GoalPoses, Supervisor, SupervisorSettings};
-pub use tracking_controller::{TrackingController, TrackingSettings};

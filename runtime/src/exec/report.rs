@@ -111,6 +111,70 @@ pub struct EstimateSummary {
     pub corrections: Vec<BodyCorrection>,
 }
 
+/// Wall time of the controller ticks (µs).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+pub struct TickTimes {
+    /// Number of ticks.
+    pub ticks: u64,
+    /// Median (µs).
+    pub median: f64,
+    /// 99th percentile (µs).
+    pub p99: f64,
+    /// Largest (µs).
+    pub max: f64,
+}
+
+/// What the executor measured over a run, on the true robot configuration.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct ExecutorStatistics {
+    /// Wall time of one tick of the controller (reference sampling, belief, stack solve).
+    pub tick_time_us: Option<TickTimes>,
+    /// Largest distance of a balancing robot's foot from where it stood at the start (m);
+    /// `None` without a balancing robot.
+    pub max_foot_drift_m: Option<f64>,
+    /// Smallest signed distance of a balancing robot's centre of mass (x, y) to the edges of
+    /// the support polygon of its feet (m, positive inside); `None` without one.
+    pub min_com_margin_m: Option<f64>,
+    /// Largest excursion of a robot joint beyond its position limits (rad or m; 0 = none).
+    pub max_joint_limit_violation: f64,
+}
+
+/// The largest error of one task over a segment.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TaskErrorMax {
+    /// Task name.
+    pub task: String,
+    /// Largest error norm (the task's units).
+    pub max_error: f64,
+}
+
+/// One executed segment, summarised.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct SegmentSummary {
+    /// Executed-segment index.
+    pub index: usize,
+    /// Transition (its controller has the same name).
+    pub transition: String,
+    /// Simulated time it started and ended (s).
+    pub start_s: f64,
+    /// End (s).
+    pub end_s: f64,
+    /// Largest error of every task of its controller.
+    pub tasks: Vec<TaskErrorMax>,
+}
+
+/// How the segments were executed.
+#[derive(Clone, Debug, Default, PartialEq, Serialize)]
+pub struct ExecutionSummary {
+    /// The executor (`"stack of tasks"`: each segment by its transition's compiled stack).
+    pub executor: String,
+    /// What the executor measured.
+    #[serde(flatten)]
+    pub statistics: ExecutorStatistics,
+    /// Every executed segment.
+    pub segments: Vec<SegmentSummary>,
+}
+
 /// The report of a run.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct RunReport {
@@ -136,6 +200,8 @@ pub struct RunReport {
     pub estimates: Vec<EstimateSummary>,
     /// Calibration corrections applied.
     pub calibrations: Vec<CalibrationRecord>,
+    /// How the segments were executed.
+    pub execution: ExecutionSummary,
     /// Where the run stopped, when it did not succeed.
     pub stopped: Option<String>,
     /// Injected faults that never acted (their segment held or closed nothing), as written

@@ -16,17 +16,16 @@
 //! configuration given to controllers is the encoders for the robots and the plan's
 //! reference for objects and fixtures.
 
-use std::ops::Range;
 use std::time::Instant;
 
 use nalgebra::DVector;
 
 use super::{
-    free_flyer_pose, sample_segment, segment_duration, segment_end, CalibrationRecord,
-    ControlInput, ControlOutput, ControlStatus, ControllerPort, EstimateSummary, Estimator,
-    ExecError, ExecObserver, FailureKind, FailureRecord, MarkerSensor, Measurements,
-    ObjectPoseError, PlanRequest, PlannerPort, ProjectorPort, RunReport, SimWorld, Stage,
-    TickRecord,
+    free_flyer_pose, segment_duration, segment_end, CalibrationRecord, CameraFrame, ControlInput,
+    ControlOutput, ControlStatus, ControllerPort, EstimateSummary, Estimator, ExecError,
+    ExecObserver, FailureKind, FailureRecord, MarkerSensor, Measurements, ObjectPoseError,
+    PlanRequest, PlannerPort, ProjectorPort, RunReport, SegmentSummary, SimWorld, Stage,
+    TaskErrorMax, TickRecord,
 };
 use crate::artifact::{Artifact, WaypointKind};
 use crate::math::{log3, Se3};
@@ -41,8 +40,9 @@ pub struct SupervisorSettings {
     pub check_position_m: f64,
     /// Largest object rotation deviation from the plan after a mode change (rad).
     pub check_rotation_rad: f64,
-    /// Largest gripper-handle deviation at pregrasp before a calibration correction (m).
-    pub pregrasp_position_m: f64,
+    /// Largest gripper-handle deviation at pregrasp the approach servo absorbs (m); beyond
+    /// it the calibration is corrected and the task re-planned.
+    pub pregrasp_capture_m: f64,
     /// Goal position tolerance (m).
     pub goal_position_m: f64,
     /// Goal rotation tolerance (rad).
@@ -57,7 +57,7 @@ impl Default for SupervisorSettings {
             max_replans: 4,
             check_position_m: 0.015,
             check_rotation_rad: 0.1,
-            pregrasp_position_m: 0.005,
+            pregrasp_capture_m: 0.04,
             goal_position_m: 0.01,
             goal_rotation_rad: 2f64.to_radians(),
             max_overrun_s: 30.0,
@@ -126,14 +126,13 @@ enum Outcome {
 }
 
 struct Loop {
-    belief: DVector<f64>,
-    q_plan: DVector<f64>,
-    v_plan: DVector<f64>,
     out: ControlOutput,
     forces: Vec<f64>,
     objects: Vec<Se3>,
     object_names: Vec<String>,
-    passive: Vec<Range<usize>>,
+    camera: CameraFrame,
+    next_camera_s: f64,
+    task_max: Vec<f64>,
     events_seen: usize,
     segment: usize,
 }
@@ -144,27 +143,20 @@ impl Supervisor<'_> {
     pub fn run(&mut self) -> RunReport {
         let started = Instant::now();
         let mut report = RunReport::default();
-        let nq = self.world.q().len();
         let nv = self.world.kinematics().layout().nv();
         let scene = self.world.scene();
-        let passive = scene
-            .objects
-            .iter()
-            .map(|o| o.idx_q..o.idx_q + 7)
-            .chain(scene.fixtures.iter().map(|f| f.idx_q..f.idx_q + 7))
-            .collect();
         let mut lp = Loop {
-            belief: DVector::zeros(nq),
-            q_plan: DVector::zeros(nq),
-            v_plan: DVector::zeros(nv),
             out: ControlOutput::new(nv, scene.grippers.len()),
             forces: vec![0.0; scene.grippers.len()],
             objects: vec![Se3::identity(); scene.objects.len()],
             object_names: scene.objects.iter().map(|o| o.name.clone()).collect(),
-            passive,
+            camera: CameraFrame::default(),
+            next_camera_s: 0.0,
+            task_max: Vec::new(),
             events_seen: 0,
             segment: 0,
         };
+        report.execution.executor = self.controller.name().to_string();
         let mut attempt = 0;
         loop {
             // Estimation.
@@ -279,6 +271,7 @@ impl Supervisor<'_> {
             }
             report.replans += 1;
         }
+        report.execution.statistics = self.controller.statistics();
         report.simulated_time_s = self.world.time();
         report.final_errors = self.final_errors();
         report.faults_without_effect = self.world.faults_without_effect();
@@ -312,13 +305,14 @@ impl Supervisor<'_> {
     }
 
     fn execute(&mut self, plan: &Plan, lp: &mut Loop, report: &mut RunReport) -> Outcome {
+        self.controller.begin_plan();
+        let camera_period = 1.0 / self.sensor.settings().camera_rate_hz.max(1e-3);
         for seg in &plan.segments {
             let index = lp.segment;
             lp.segment += 1;
             let duration = segment_duration(seg);
             self.world.begin_segment(index, duration);
-            self.update_belief(seg, 0.0, lp);
-            if let Err(e) = self.controller.begin(index, seg, lp.belief.as_slice()) {
+            if let Err(e) = self.controller.begin(index, seg, self.world.q().as_slice()) {
                 self.fail(
                     report,
                     Stage::Execution,
@@ -332,26 +326,34 @@ impl Supervisor<'_> {
                 return Outcome::Stop;
             }
             let names: Vec<String> = self.controller.task_names().to_vec();
+            lp.task_max.clear();
+            lp.task_max.resize(names.len(), 0.0);
             self.observer.on_segment_start(index, seg, &names);
             let controller_name = seg
                 .controller
                 .clone()
                 .unwrap_or_else(|| seg.transition.clone());
             let t_start = self.world.time();
-            let mut path_time = 0.0;
             let status = loop {
                 let t = self.world.time() - t_start;
-                self.update_belief(seg, path_time, lp);
                 for (g, f) in lp.forces.iter_mut().enumerate() {
                     *f = self.world.gripper_force(g);
                 }
+                let camera = self.world.time() >= lp.next_camera_s;
+                if camera {
+                    self.sensor.camera_frame(self.world, &mut lp.camera);
+                    lp.next_camera_s = self.world.time() + camera_period;
+                }
                 let input = ControlInput {
                     t_s: t,
-                    q: lp.belief.as_slice(),
+                    q: self.world.q().as_slice(),
                     forces: &lp.forces,
+                    camera: camera.then_some(&lp.camera),
                 };
                 let mut status = self.controller.step(&input, &mut lp.out);
-                path_time = lp.out.path_time_s;
+                for (m, e) in lp.task_max.iter_mut().zip(&lp.out.task_errors) {
+                    *m = m.max(*e);
+                }
                 self.world.step(lp.out.v.as_slice(), &lp.out.grippers);
                 self.forward_events(lp);
                 for (oi, x) in lp.objects.iter_mut().enumerate() {
@@ -382,8 +384,30 @@ impl Supervisor<'_> {
             };
             report.segments_executed += 1;
             report.executed_transitions.push(seg.transition.clone());
+            report.execution.segments.push(SegmentSummary {
+                index,
+                transition: seg.transition.clone(),
+                start_s: t_start,
+                end_s: self.world.time(),
+                tasks: names
+                    .iter()
+                    .zip(&lp.task_max)
+                    .map(|(task, &max_error)| TaskErrorMax {
+                        task: task.clone(),
+                        max_error,
+                    })
+                    .collect(),
+            });
             self.observer.on_segment_end(index, seg, &status);
             if let ControlStatus::Failed { reason } = status {
+                if self.is_approach(seg) {
+                    // The servo did not bring the gripper onto the handle in time: correct
+                    // the gripper's calibration from its marker before re-planning.
+                    let m = self.sensor.measure(self.world);
+                    if let Some(g) = self.approach_gripper(seg) {
+                        self.calibrate(g, &m, report);
+                    }
+                }
                 return self.mismatch(report, index, seg, FailureKind::ControllerFailed, reason);
             }
             push_state(report, &seg.to_state);
@@ -429,21 +453,6 @@ impl Supervisor<'_> {
         }
     }
 
-    fn update_belief(&mut self, seg: &PlanSegment, path_time: f64, lp: &mut Loop) {
-        lp.belief.copy_from(self.world.q());
-        let kin = self.estimator.kinematics();
-        sample_segment(
-            kin.layout(),
-            seg,
-            path_time,
-            lp.q_plan.as_mut_slice(),
-            lp.v_plan.as_mut_slice(),
-        );
-        for r in &lp.passive {
-            lp.belief.as_mut_slice()[r.clone()].copy_from_slice(&lp.q_plan.as_slice()[r.clone()]);
-        }
-    }
-
     fn forward_events(&mut self, lp: &mut Loop) {
         let events = self.world.events();
         for e in &events[lp.events_seen..] {
@@ -452,16 +461,35 @@ impl Supervisor<'_> {
         lp.events_seen = events.len();
     }
 
-    /// Why the measured objects are not where the plan's end of `seg` puts them, if so.
+    /// Why the measured objects are not where the plan's end of `seg` puts them, if so: an
+    /// object held at the segment's end is compared in its gripper's frame (the box in the
+    /// hand, wherever the hand is), the others in the world (the box on the table).
     fn plan_deviation(&mut self, seg: &PlanSegment, m: &Measurements) -> Option<String> {
-        let q_end = segment_end(seg)?;
-        let scene = self.estimator.scene();
+        let q_end = DVector::from_column_slice(segment_end(seg)?);
+        let to = self.estimator.states().get(&seg.to_state)?.grasps.clone();
+        let scene = self.estimator.scene().clone();
         for (oi, o) in scene.objects.iter().enumerate() {
-            let planned = free_flyer_pose(q_end, o.idx_q, &o.base);
-            let (p, r) = pose_error(&planned, &m.objects[oi]);
+            let planned = free_flyer_pose(q_end.as_slice(), o.idx_q, &o.base);
+            let holder = to
+                .iter()
+                .position(|h| h.is_some_and(|h| scene.handles[h].object == oi));
+            let (p, r, frame) = match holder {
+                Some(g) => {
+                    let x_wg = self.estimator.gripper_pose(q_end.as_slice(), g);
+                    let (p, r) = pose_error(
+                        &x_wg.inverse_mul(&planned),
+                        &m.grippers[g].inverse_mul(&m.objects[oi]),
+                    );
+                    (p, r, format!("in `{}`", scene.grippers[g].name))
+                }
+                None => {
+                    let (p, r) = pose_error(&planned, &m.objects[oi]);
+                    (p, r, "in the world".to_string())
+                }
+            };
             if p > self.settings.check_position_m || r > self.settings.check_rotation_rad {
                 return Some(format!(
-                    "after `{}`, object `{}` is {:.3} m and {:.1} deg from where the plan puts it (tolerance {} m, {:.1} deg)",
+                    "after `{}`, object `{}` is {:.3} m and {:.1} deg from where the plan puts it {frame} (tolerance {} m, {:.1} deg)",
                     seg.transition,
                     o.name,
                     p,
@@ -474,6 +502,48 @@ impl Supervisor<'_> {
         None
     }
 
+    /// Whether `seg` brings a gripper from its pregrasp onto the handle.
+    fn is_approach(&self, seg: &PlanSegment) -> bool {
+        let states = self.estimator.states();
+        states
+            .get(&seg.from_state)
+            .is_some_and(|s| s.waypoint == Some(WaypointKind::Pregrasp))
+            && states
+                .get(&seg.to_state)
+                .is_some_and(|s| s.waypoint != Some(WaypointKind::Pregrasp))
+    }
+
+    /// The gripper whose grasp `seg`'s transition changes.
+    fn approach_gripper(&self, seg: &PlanSegment) -> Option<usize> {
+        self.estimator.states().transition(&seg.transition)?.gripper
+    }
+
+    /// Applies the calibration correction of gripper `g` that its end-effector marker shows
+    /// to the estimator, projector, planner and controller, and records it.
+    fn calibrate(&mut self, g: usize, m: &Measurements, report: &mut RunReport) -> Se3 {
+        let gripper_name = self.estimator.scene().grippers[g].name.clone();
+        let correction = self.estimator.gripper_correction(m, g);
+        self.estimator.apply_calibration(&gripper_name, &correction);
+        self.projector.apply_calibration(&gripper_name, &correction);
+        self.planner.apply_calibration(&gripper_name, &correction);
+        self.controller
+            .apply_calibration(&gripper_name, &correction);
+        report.calibrations.push(CalibrationRecord {
+            t_s: self.world.time(),
+            gripper: gripper_name,
+            translation: [
+                correction.translation.x,
+                correction.translation.y,
+                correction.translation.z,
+            ],
+            rotation_rad: log3(&correction.rotation).norm(),
+        });
+        correction
+    }
+
+    /// At a pregrasp waypoint: when the measured gripper-handle relative pose is further from
+    /// the planned one than the approach servo can absorb, correct the calibration and
+    /// re-plan.
     fn pregrasp_check(
         &mut self,
         seg: &PlanSegment,
@@ -492,35 +562,20 @@ impl Supervisor<'_> {
         let scene = self.estimator.scene();
         let handle = scene.handles[h].clone();
         let object = scene.objects[handle.object].clone();
-        let gripper_name = scene.grippers[g].name.clone();
         let x_wg_plan = self.estimator.gripper_pose(q_end.as_slice(), g);
         let x_wh_plan = object.pose(q_end.as_slice()) * handle.x_oh;
         let planned = x_wg_plan.inverse_mul(&x_wh_plan);
         let measured = m.grippers[g].inverse_mul(&(m.objects[handle.object] * handle.x_oh));
         let deviation = (planned.translation - measured.translation).norm();
-        if deviation <= self.settings.pregrasp_position_m {
+        if deviation <= self.settings.pregrasp_capture_m {
             return None;
         }
-        let correction = self.estimator.gripper_correction(m, g);
-        self.estimator.apply_calibration(&gripper_name, &correction);
-        self.projector.apply_calibration(&gripper_name, &correction);
-        self.planner.apply_calibration(&gripper_name, &correction);
-        self.controller
-            .apply_calibration(&gripper_name, &correction);
-        report.calibrations.push(CalibrationRecord {
-            t_s: self.world.time(),
-            gripper: gripper_name.clone(),
-            translation: [
-                correction.translation.x,
-                correction.translation.y,
-                correction.translation.z,
-            ],
-            rotation_rad: log3(&correction.rotation).norm(),
-        });
+        let gripper_name = self.estimator.scene().grippers[g].name.clone();
+        let correction = self.calibrate(g, m, report);
         let reason = format!(
-            "at pregrasp, `{gripper_name}` is {deviation:.4} m from where the model puts it relative to `{}` (tolerance {} m): applied a calibration correction of {:.4} m",
+            "at pregrasp, `{gripper_name}` is {deviation:.4} m from where the model puts it relative to `{}` (more than the {} m the approach servo absorbs): applied a calibration correction of {:.4} m",
             handle.name,
-            self.settings.pregrasp_position_m,
+            self.settings.pregrasp_capture_m,
             correction.translation.norm()
         );
         Some(self.mismatch(report, index, seg, FailureKind::CalibrationMismatch, reason))

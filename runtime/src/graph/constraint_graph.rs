@@ -2,8 +2,8 @@
 
 use std::collections::HashMap;
 
-use super::{ConstraintId, ControllerId, GraphError, StateId, TransitionId};
-use crate::artifact::{Artifact, ControllerDef, TransitionKind};
+use super::{ConstraintId, ControllerId, GraphError, GripperId, HandleId, StateId, TransitionId};
+use crate::artifact::{Artifact, ControllerDef, TransitionKind, WaypointKind};
 
 /// A state, with its constraints resolved.
 #[derive(Clone, Debug, PartialEq)]
@@ -14,6 +14,10 @@ pub struct State {
     pub constraints: Vec<ConstraintId>,
     /// Whether it is a waypoint state.
     pub is_waypoint: bool,
+    /// For a waypoint state, which waypoint of its transition.
+    pub waypoint: Option<WaypointKind>,
+    /// For each gripper (by [`GripperId`] index), the handle whose grasp holds.
+    pub grasps: Vec<Option<HandleId>>,
     /// Transitions leaving it, in artifact order.
     pub outgoing: Vec<TransitionId>,
 }
@@ -43,6 +47,8 @@ pub struct Transition {
     pub level_set: Option<(Vec<ConstraintId>, Vec<ConstraintId>)>,
     /// Its controller (`None` for waypoint transitions).
     pub controller: Option<ControllerId>,
+    /// The grasp it adds or removes (grasp and release transitions and their steps).
+    pub grasp: Option<(GripperId, HandleId)>,
 }
 
 /// The constraint graph of an artifact, indexed for the planner and the supervisor.
@@ -56,6 +62,11 @@ pub struct ConstraintGraph {
     transition_by_name: HashMap<String, TransitionId>,
     controller_by_name: HashMap<String, ControllerId>,
     constraint_by_name: HashMap<String, ConstraintId>,
+    grippers: Vec<String>,
+    handles: Vec<String>,
+    gripper_by_name: HashMap<String, GripperId>,
+    handle_by_name: HashMap<String, HandleId>,
+    state_by_grasps: HashMap<Vec<Option<HandleId>>, StateId>,
 }
 
 fn index_names<'a, Id: Copy>(
@@ -119,13 +130,44 @@ impl ConstraintGraph {
                 .map(|n| resolve(&constraint_by_name, "constraint", referrer, n))
                 .collect::<Result<Vec<_>, _>>()
         };
+        let gripper_by_name = index_names(
+            "gripper",
+            artifact.grippers.iter().map(|g| &g.name),
+            GripperId::from_index,
+        )?;
+        let handle_by_name = index_names(
+            "handle",
+            artifact.handles.iter().map(|h| &h.name),
+            HandleId::from_index,
+        )?;
         let mut states = Vec::with_capacity(artifact.states.len());
-        for s in &artifact.states {
+        let mut state_by_grasps = HashMap::new();
+        for (i, s) in artifact.states.iter().enumerate() {
             let referrer = || format!("state `{}`", s.name);
+            let mut grasps = vec![None; artifact.grippers.len()];
+            for (g, h) in s.grasps.iter().enumerate() {
+                if let Some(h) = h {
+                    let slot = grasps
+                        .get_mut(g)
+                        .ok_or_else(|| GraphError::UnknownReference {
+                            referrer: referrer(),
+                            what: "gripper",
+                            name: format!("#{g}"),
+                        })?;
+                    *slot = Some(resolve(&handle_by_name, "handle", referrer, h)?);
+                }
+            }
+            if !s.is_waypoint {
+                state_by_grasps
+                    .entry(grasps.clone())
+                    .or_insert(StateId::from_index(i));
+            }
             states.push(State {
                 name: s.name.clone(),
                 constraints: constraints_of(&s.constraints, &referrer)?,
                 is_waypoint: s.is_waypoint,
+                waypoint: s.waypoint.as_ref().map(|w| w.kind),
+                grasps,
                 outgoing: Vec::new(),
             });
         }
@@ -151,6 +193,13 @@ impl ConstraintGraph {
                 Some(c) => Some(resolve(&controller_by_name, "controller", referrer, c)?),
                 None => None,
             };
+            let grasp = match (&t.gripper, &t.handle) {
+                (Some(g), Some(h)) => Some((
+                    resolve(&gripper_by_name, "gripper", referrer, g)?,
+                    resolve(&handle_by_name, "handle", referrer, h)?,
+                )),
+                _ => None,
+            };
             states[from.index()]
                 .outgoing
                 .push(TransitionId::from_index(i));
@@ -166,6 +215,7 @@ impl ConstraintGraph {
                 path_constraints: constraints_of(&t.path_constraints, &referrer)?,
                 level_set,
                 controller,
+                grasp,
             });
         }
         for c in &artifact.controllers {
@@ -185,7 +235,38 @@ impl ConstraintGraph {
             transition_by_name,
             controller_by_name,
             constraint_by_name,
+            grippers: artifact.grippers.iter().map(|g| g.name.clone()).collect(),
+            handles: artifact.handles.iter().map(|h| h.name.clone()).collect(),
+            gripper_by_name,
+            handle_by_name,
+            state_by_grasps,
         })
+    }
+
+    /// Gripper names, by [`GripperId`] index.
+    pub fn grippers(&self) -> &[String] {
+        &self.grippers
+    }
+
+    /// Handle names, by [`HandleId`] index.
+    pub fn handles(&self) -> &[String] {
+        &self.handles
+    }
+
+    /// The gripper of that name.
+    pub fn gripper_by_name(&self, name: &str) -> Option<GripperId> {
+        self.gripper_by_name.get(name).copied()
+    }
+
+    /// The handle of that name.
+    pub fn handle_by_name(&self, name: &str) -> Option<HandleId> {
+        self.handle_by_name.get(name).copied()
+    }
+
+    /// The state (not a waypoint) whose grasps are `grasps` (one entry per gripper), if
+    /// the graph has it: what the estimator recognises from the measured grasps.
+    pub fn state_with_grasps(&self, grasps: &[Option<HandleId>]) -> Option<StateId> {
+        self.state_by_grasps.get(grasps).copied()
     }
 
     /// Number of states.

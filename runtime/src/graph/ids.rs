@@ -35,3 +35,11 @@ typed_id!(
     /// A named constraint of a [`super::ConstraintGraph`].
     ConstraintId
 );
+typed_id!(
+    /// A gripper of a [`super::ConstraintGraph`] (artifact order).
+    GripperId
+);
+typed_id!(
+    /// A handle of a [`super::ConstraintGraph`] (artifact order).
+    HandleId
+);

@@ -1,7 +1,7 @@
 //! The runtime constraint graph, built once from an [`crate::artifact::Artifact`].
 //!
 //! Names become typed ids ([`StateId`], [`TransitionId`], [`ControllerId`],
-//! [`ConstraintId`]) at load time; every reference of the artifact is checked then, so
+//! [`ConstraintId`], [`GripperId`], [`HandleId`]) at load time; every reference of the artifact is checked then, so
 //! lookups afterwards cannot fail. A transition and its controller are found by name in
 //! constant time (hash maps name -> id).
 
@@ -11,4 +11,4 @@ mod ids;
 
 pub use constraint_graph::{ConstraintGraph, State, Transition};
 pub use error::GraphError;
-pub use ids::{ConstraintId, ControllerId, StateId, TransitionId};
+pub use ids::{ConstraintId, ControllerId, GripperId, HandleId, StateId, TransitionId};

@@ -367,6 +367,9 @@ impl Builder<'_> {
             }
         };
         let root_link = self.visit(&mut walk, roots[0], root_joint, root_placement)?;
+        if let Some(j) = root_joint {
+            self.joints[j.index()].child_link = root_link;
+        }
         self.resolve_joints(&mut walk, first_joint)?;
 
         // Extra frames.

@@ -31,6 +31,16 @@ pub fn body_center_of_mass(
     com_over(model, data, model.body(body).joints.clone())
 }
 
+/// The centre of mass of one body from the joint placements of the last forward kinematics in
+/// `data` (run at the configuration of interest).
+pub fn body_center_of_mass_from_placements(
+    model: &Model,
+    data: &mut Data,
+    body: BodyId,
+) -> Vector3<f64> {
+    com_over(model, data, model.body(body).joints.clone())
+}
+
 /// Writes the Jacobian of the whole model's centre of mass into `j` (3 × nv) and returns
 /// the centre of mass.
 ///

@@ -32,7 +32,8 @@ mod system;
 
 pub use build::{BuildOptions, MeshPolicy};
 pub use center_of_mass::{
-    body_center_of_mass, center_of_mass, jacobian_body_center_of_mass, jacobian_center_of_mass,
+    body_center_of_mass, body_center_of_mass_from_placements, center_of_mass,
+    jacobian_body_center_of_mass, jacobian_center_of_mass,
 };
 pub use data::Data;
 pub use error::ModelError;

@@ -181,12 +181,14 @@ pub fn gripper_at_handle(x_wo: &Se3, clearance: f64) -> Se3 {
 }
 
 pub mod graph;
+pub mod tracking;
 
 use agimus_runtime::exec::{
     Estimator, EstimatorSettings, ExecObserver, FaultSet, GeometricProjector, GoalPoses,
     MarkerSensor, NoObserver, RunReport, SensorSettings, SimWorld, Supervisor, SupervisorSettings,
-    TrackingController, TrackingSettings, WorldSettings,
+    WorldSettings,
 };
+use tracking::{TrackingController, TrackingSettings};
 
 /// Runs the gantry pick-and-place from `start` to `goal` with `faults`, seeded.
 pub fn run_gantry(

@@ -4,9 +4,8 @@
 //! Wiring: the true world runs on the model (plus the calibration fault); the estimator,
 //! projector, planner and controller believe the model (and the corrections the supervisor
 //! applies). Projection of the estimate is closed-form ([`GeometricProjector`]: full grasps
-//! and placements); planning is `crate::planner` over the artifact; segments are executed by
-//! [`TrackingController`] (posture tracking of the planned path with the artifact's end
-//! conditions and gripper actions). The start can be perturbed: every object resting on a
+//! and placements); planning is `crate::planner` over the artifact; every segment is executed
+//! by its transition's compiled stack of tasks ([`StackExecutor`]). The start can be perturbed: every object resting on a
 //! support is moved by a seeded random offset in the support plane (up to
 //! `start_offset_m`) and yaw (up to `start_yaw_rad`), then settled.
 //!
@@ -21,10 +20,9 @@ use rand_chacha::ChaCha8Rng;
 
 use super::super::output::RecorderOptions;
 use super::super::{
-    set_free_flyer_pose, Estimator, EstimatorSettings, ExecError, ExecObserver, FaultSet,
-    GeometricProjector, GoalPoses, MarkerSensor, RunReport, Scene, SensorSettings, SimWorld,
-    StateTable, Supervisor, SupervisorSettings, TrackingController, TrackingSettings,
-    WorldSettings,
+    set_free_flyer_pose, Estimator, EstimatorSettings, ExecError, ExecObserver, ExecutorSettings,
+    FaultSet, GeometricProjector, GoalPoses, MarkerSensor, RunReport, Scene, SensorSettings,
+    SimWorld, StackExecutor, StateTable, Supervisor, SupervisorSettings, WorldSettings,
 };
 use super::{ModelKinematics, SystemPlanner};
 use crate::artifact::Artifact;
@@ -48,8 +46,8 @@ pub struct RunOptions {
     pub world: WorldSettings,
     /// Sensor noise (defaults overridden by the `noise:`/`bias:` faults when `None`).
     pub sensors: Option<SensorSettings>,
-    /// Tracking controller settings.
-    pub tracking: TrackingSettings,
+    /// Executor settings (controllers, gripper closure, control period).
+    pub executor: ExecutorSettings,
     /// Largest start offset of resting objects in their support plane (m).
     pub start_offset_m: f64,
     /// Largest start yaw of resting objects about the support normal (rad).
@@ -65,7 +63,7 @@ impl Default for RunOptions {
             supervisor: SupervisorSettings::default(),
             world: WorldSettings::default(),
             sensors: None,
-            tracking: TrackingSettings::default(),
+            executor: ExecutorSettings::default(),
             start_offset_m: 0.0,
             start_yaw_rad: 0.0,
         }
@@ -106,8 +104,7 @@ pub fn run_artifact(
         states.clone(),
         EstimatorSettings::default(),
     );
-    let mut projector =
-        GeometricProjector::new(Box::new(kin.clone()), scene.clone(), states.clone());
+    let mut projector = GeometricProjector::new(Box::new(kin.clone()), scene.clone(), states);
     let mut planner = SystemPlanner::new(
         model.clone(),
         artifact.clone(),
@@ -115,13 +112,11 @@ pub fn run_artifact(
         options.planner.clone(),
         options.seed,
     );
-    let mut controller = TrackingController::new(
-        artifact.controllers.clone(),
-        Box::new(kin),
-        scene,
-        states,
-        options.tracking,
-    );
+    let executor = ExecutorSettings {
+        dt_s: options.world.dt_s,
+        ..options.executor
+    };
+    let mut controller = StackExecutor::new(artifact, model.clone(), scene, executor)?;
     let goal = GoalPoses::from_artifact(artifact, &estimator)?;
     let report = Supervisor {
         world: &mut world,

@@ -13,18 +13,20 @@
 //! errors are computed from the believed kinematics; balance and contact-normal tasks,
 //! which posture tracking does not regulate separately, report `NaN`.
 //!
-//! This is the fall-back executor when the task-space controllers of `crate::control` are
-//! not wired; it shares their port, [`ControllerPort`]. Conventions as in that port.
+//! A test double of the executor for the supervisor tests on the hand-written gantry (which
+//! has no `Model` for the compiled stacks to run on); `agimus run` executes with
+//! `StackExecutor`. Conventions as in [`ControllerPort`].
 
 use nalgebra::DVector;
 
-use super::{
+use agimus_runtime::artifact::{ControllerDef, EndCondition, StepKind, TaskKind};
+use agimus_runtime::exec::{
     grasp_error, sample_segment, segment_duration, ConfigLayout, ControlInput, ControlOutput,
-    ControlStatus, ControllerPort, ExecError, GripperCommand, KinematicsPort, Scene, StateTable,
+    ControlStatus, ControllerPort, ExecError, ExecutorStatistics, GripperCommand, KinematicsPort,
+    Scene, StateTable,
 };
-use crate::artifact::{ControllerDef, EndCondition, StepKind, TaskKind};
-use crate::math::Se3;
-use crate::planner::PlanSegment;
+use agimus_runtime::math::Se3;
+use agimus_runtime::planner::PlanSegment;
 
 /// Parameters of the tracking controller.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -132,6 +134,16 @@ impl TrackingController {
 }
 
 impl ControllerPort for TrackingController {
+    fn name(&self) -> &str {
+        "posture tracking (test double)"
+    }
+
+    fn begin_plan(&mut self) {}
+
+    fn statistics(&self) -> ExecutorStatistics {
+        ExecutorStatistics::default()
+    }
+
     fn begin(&mut self, index: usize, segment: &PlanSegment, _q: &[f64]) -> Result<(), ExecError> {
         let name = segment
             .controller
