@@ -28,6 +28,13 @@ pub enum Command {
     /// Explain the graph: why a grasp combination is absent, the transitions of a state,
     /// the controller stack of a transition.
     Explain(ExplainArgs),
+    /// Print the constraint graph of a task; `--format json` writes a canonical, diffable
+    /// description (states, transitions, waypoints, constraint names; no models or hashes)
+    /// to keep as a golden file.
+    Graph(GraphArgs),
+    /// Compare the graph of a task with a description (from `agimus graph --format json`
+    /// or HPP's graph export); prints the differences, exit status 1 when they differ.
+    DiffGraph(DiffGraphArgs),
     /// Plan the problem of a task or artifact (Manipulation-RRT, random shortcut, time
     /// parameterisation); writes plan.json, or the per-transition diagnostics when no plan
     /// is found (exit status 1).
@@ -54,10 +61,20 @@ pub enum Format {
 /// Options shared by every command that reads a task file.
 #[derive(Debug, Args)]
 pub struct TaskInput {
-    /// Extra directories searched for `package://NAME/...` URIs (after ROS_PACKAGE_PATH and
+    /// Extra directories searched for `package://NAME/...` URIs (before ROS_PACKAGE_PATH and
     /// AMENT_PREFIX_PATH). May be repeated.
     #[arg(long = "package-path", value_name = "DIR")]
     pub package_paths: Vec<PathBuf>,
+}
+
+impl TaskInput {
+    /// The package resolver: the `--package-path` directories, then the environment's.
+    pub fn resolver(&self) -> agimus_runtime::model::PackageResolver {
+        self.package_paths.iter().fold(
+            agimus_runtime::model::PackageResolver::from_env(),
+            |r, p| r.with_package_path(p.clone()),
+        )
+    }
 }
 
 /// `agimus check`.
@@ -129,6 +146,31 @@ pub struct ExplainArgs {
     pub input: TaskInput,
 }
 
+/// `agimus graph`.
+#[derive(Debug, Args)]
+pub struct GraphArgs {
+    /// The task file (it is compiled in memory).
+    pub task: PathBuf,
+    /// Output format: `json` is the canonical description.
+    #[arg(long, value_enum, default_value_t)]
+    pub format: Format,
+    #[command(flatten)]
+    pub input: TaskInput,
+}
+
+/// `agimus diff-graph`.
+#[derive(Debug, Args)]
+pub struct DiffGraphArgs {
+    /// The expected graph: a JSON description written by `agimus graph --format json`, or
+    /// HPP's graph export (states with `numerical_constraints`, transitions with `from`,
+    /// `to`, `weight`, ...).
+    pub expected: PathBuf,
+    /// The task file whose graph is compared (it is compiled in memory).
+    pub task: PathBuf,
+    #[command(flatten)]
+    pub input: TaskInput,
+}
+
 /// `agimus model`.
 #[derive(Debug, Args)]
 pub struct ModelArgs {
@@ -175,9 +217,10 @@ pub struct PlanArgs {
     /// Wall-clock budget of the search (s).
     #[arg(long, value_name = "SECONDS", default_value_t = 60.0)]
     pub budget: f64,
-    /// Iteration budget of the search.
-    #[arg(long, value_name = "N", default_value_t = 5000)]
-    pub max_iterations: usize,
+    /// Iteration budget of the search (default: the task's `planner.max_iterations`, else
+    /// 5000).
+    #[arg(long, value_name = "N")]
+    pub max_iterations: Option<usize>,
     /// No progress spinner.
     #[arg(short, long)]
     pub quiet: bool,

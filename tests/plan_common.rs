@@ -35,7 +35,8 @@ pub fn example(name: &str) -> Example {
     };
     let compiled = compile(&task, &CompileOptions::default()).expect("compiles");
     let artifact = to_artifact(&compiled).expect("emits");
-    let model = Model::build(&artifact.system, &PackageResolver::new()).expect("model");
+    let model =
+        agimus_runtime::artifact::build_model(&artifact, &PackageResolver::new()).expect("model");
     let graph = ConstraintGraph::from_artifact(&artifact).expect("graph");
     Example {
         artifact,

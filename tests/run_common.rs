@@ -26,7 +26,8 @@ pub fn example(name: &str) -> (Artifact, Arc<Model>) {
     };
     let compiled = compile(&task, &CompileOptions::default()).expect("compiles");
     let artifact = to_artifact(&compiled).expect("emits");
-    let model = Model::build(&artifact.system, &PackageResolver::new()).expect("model");
+    let model =
+        agimus_runtime::artifact::build_model(&artifact, &PackageResolver::new()).expect("model");
     (artifact, Arc::new(model))
 }
 

@@ -22,7 +22,8 @@ pub fn load_example(name: &str) -> Option<(Artifact, Model)> {
     };
     let compiled = compile(&task, &CompileOptions::default()).expect("compiles");
     let artifact = to_artifact(&compiled).expect("emits");
-    let model = Model::build(&artifact.system, &PackageResolver::new()).expect("model");
+    let model =
+        agimus_runtime::artifact::build_model(&artifact, &PackageResolver::new()).expect("model");
     Some((artifact, model))
 }
 

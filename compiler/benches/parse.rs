@@ -22,6 +22,7 @@ fn bench_load(c: &mut Criterion) {
     let options = LoadOptions {
         package_paths: Vec::new(),
         use_environment: false,
+        xacro: None,
     };
     c.bench_function("spec_load_talos", |b| {
         b.iter(|| {

@@ -136,20 +136,66 @@ pub fn explain_absent(task: &TaskIr, vector: &[u16]) -> Result<Absence, FactoryE
     })
 }
 
+/// A name the task does not know, with the closest known ones.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+pub struct UnknownName {
+    /// `"gripper"`, `"handle"`, `"state"` or `"transition"`.
+    pub kind: &'static str,
+    /// The name as given.
+    pub name: String,
+    /// The closest known names, best first (at most three).
+    pub suggestions: Vec<String>,
+}
+
+impl UnknownName {
+    /// `name` of `kind`, unknown among `known`.
+    pub fn new<'a>(
+        kind: &'static str,
+        name: &str,
+        known: impl IntoIterator<Item = &'a str>,
+    ) -> Self {
+        UnknownName {
+            kind,
+            name: name.to_owned(),
+            suggestions: crate::spec::closest_names(name, known),
+        }
+    }
+}
+
+impl fmt::Display for UnknownName {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "no {} named `{}`", self.kind, self.name)?;
+        if !self.suggestions.is_empty() {
+            let list: Vec<String> = self.suggestions.iter().map(|c| format!("`{c}`")).collect();
+            write!(f, "; did you mean {}?", list.join(", "))?;
+        }
+        Ok(())
+    }
+}
+
+impl std::error::Error for UnknownName {}
+
 /// Parses `(gripper, handle)` pairs into a grasp vector; `None` names the unknown name.
-pub fn grasp_vector(task: &TaskIr, pairs: &[(&str, &str)]) -> Result<Vec<u16>, String> {
+pub fn grasp_vector(task: &TaskIr, pairs: &[(&str, &str)]) -> Result<Vec<u16>, UnknownName> {
     let mut v = vec![NO_HANDLE; task.grippers.len()];
     for (g, h) in pairs {
         let gi = task
             .grippers
             .iter()
             .position(|x| x.name == *g)
-            .ok_or_else(|| (*g).to_owned())?;
+            .ok_or_else(|| {
+                UnknownName::new("gripper", g, task.grippers.iter().map(|x| x.name.as_str()))
+            })?;
+        if h.is_empty() {
+            continue; // holds nothing
+        }
         let hi = task
             .handles
             .iter()
             .position(|x| x.name == *h)
-            .ok_or_else(|| (*h).to_owned())?;
+            .ok_or_else(|| {
+                UnknownName::new("handle", h, task.handles.iter().map(|x| x.name.as_str()))
+            })?;
         v[gi] = hi as u16;
     }
     Ok(v)

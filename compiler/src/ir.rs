@@ -33,6 +33,59 @@ pub struct TaskIr {
     pub settings: GraphSettings,
     /// Initial configuration and goal.
     pub problem: ProblemIr,
+    /// Joints held at a value everywhere (`<robot>/<joint>`, value in rad or m).
+    pub locked_joints: Vec<(String, f64)>,
+    /// Position bounds replacing the URDF limits (`<robot>/<joint>`, lower, upper).
+    pub joint_bounds: Vec<(String, f64, f64)>,
+    /// Planner settings the task sets (the others keep the planner's defaults).
+    pub planner: PlannerIr,
+    /// The collision mesh files the bodies' URDFs name (embedded in the artifact).
+    pub meshes: Vec<MeshIr>,
+}
+
+impl TaskIr {
+    /// The collision meshes as a model-builder store (resolved files): the model built with
+    /// it is the one the artifact, which embeds them, builds.
+    pub fn mesh_store(&self) -> agimus_runtime::model::MeshStore {
+        mesh_store_of(&self.meshes)
+    }
+}
+
+/// The model-builder store of resolved mesh files.
+pub(crate) fn mesh_store_of(meshes: &[MeshIr]) -> agimus_runtime::model::MeshStore {
+    let mut store = agimus_runtime::model::MeshStore::new();
+    for m in meshes {
+        store.insert(
+            &m.body,
+            &m.uri,
+            agimus_runtime::model::MeshSource::File(m.path.clone()),
+        );
+    }
+    store
+}
+
+/// Planner settings written in the task; `None` = the planner's default.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct PlannerIr {
+    /// Error threshold of every projection.
+    pub error_threshold: Option<f64>,
+    /// Newton iterations of one projection.
+    pub max_projection_iterations: Option<usize>,
+    /// Manipulation-RRT iterations.
+    pub max_iterations: Option<usize>,
+    /// Step of the progressive path projection.
+    pub path_projection_step: Option<f64>,
+}
+
+/// A collision mesh file named by a body's URDF.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MeshIr {
+    /// Body name.
+    pub body: String,
+    /// The file name as the URDF writes it (`package://...`, relative, `file://`).
+    pub uri: String,
+    /// Where it was found.
+    pub path: std::path::PathBuf,
 }
 
 /// A gripper: a frame on a robot link whose x axis is the approach direction.
@@ -40,7 +93,7 @@ pub struct TaskIr {
 pub struct GripperIr {
     /// `<robot>/<gripper>`.
     pub name: String,
-    /// Robot name.
+    /// The body carrying it: a robot, or an object (a magnet of an assembly).
     pub robot: String,
     /// `<robot>/<link>`.
     pub link: String,
@@ -122,6 +175,9 @@ pub struct GraphSettings {
     pub preplacement_distance: f64,
     /// Gap kept between an object placed and its support (m); HPP's default 1e-4.
     pub placement_margin: f64,
+    /// Hold the placement complement between the intersection and preplacement waypoints
+    /// (HPP's `setPreplaceGuide`); default false.
+    pub preplace_guide: bool,
 }
 
 impl Default for GraphSettings {
@@ -129,6 +185,7 @@ impl Default for GraphSettings {
         GraphSettings {
             preplacement_distance: 0.05,
             placement_margin: 1e-4,
+            preplace_guide: false,
         }
     }
 }

@@ -10,6 +10,7 @@ pub mod controllers;
 pub mod emit;
 pub mod explain;
 pub mod factory;
+pub mod graph_file;
 pub mod ir;
 pub mod prune;
 pub mod spec;

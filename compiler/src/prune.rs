@@ -23,7 +23,7 @@ use std::collections::BTreeMap;
 
 use agimus_runtime::artifact::{Feasibility, PruningReport, StateFeasibility};
 use agimus_runtime::graph::{ConstraintGraph, StateId};
-use agimus_runtime::model::{Model, PackageResolver};
+use agimus_runtime::model::PackageResolver;
 use agimus_runtime::planner::{
     initial_configuration, ConfigurationSpace, LeafProjector, PlanFailure, PlannerSettings,
     SegmentValidator, SystemContext,
@@ -82,7 +82,7 @@ pub fn prune_auto(
 ) -> Result<Compiled, PruneError> {
     let unpruned = compile_ir(task, options)?;
     let artifact = to_artifact(&unpruned)?;
-    let model = Model::build(&artifact.system, &PackageResolver::from_env())
+    let model = agimus_runtime::artifact::build_model(&artifact, &PackageResolver::from_env())
         .map_err(|e| PruneError::Model(e.to_string()))?;
     let graph =
         ConstraintGraph::from_artifact(&artifact).map_err(|e| PruneError::Setup(e.to_string()))?;

@@ -148,9 +148,10 @@ fn rules_refusing_free_are_an_error() {
 }
 
 #[test]
-fn unreachable_allowed_vectors_are_left_out() {
+fn allowed_vectors_behind_refused_ones_are_states_as_in_hpp() {
     // Only free and the two-grasp vector are allowed: the one-grasp vectors in between are
-    // refused, so the two-grasp vector is unreachable.
+    // refused. HPP's factory explores every vector, so the two-grasp vector is a state (with
+    // its loop only: no allowed neighbour differs from it by one grasp).
     let mut ir = fixtures::talos_no_rules();
     ir.rules = Some(vec![
         agimus_compiler::ir::RuleIr {
@@ -166,9 +167,15 @@ fn unreachable_allowed_vectors_are_left_out() {
         },
     ]);
     let g = build_graph(&ir).unwrap();
-    assert_eq!(g.grasp_state_count(), 1);
+    assert_eq!(g.grasp_state_count(), 2);
+    let both = "talos/left_gripper grasps box/handle1 : talos/right_gripper grasps box/handle3";
+    let s = g.find_state(both).expect("the two-grasp state");
+    let touching: Vec<&str> = (0..g.transitions.len())
+        .map(|i| agimus_compiler::factory::TransitionId(i as u32))
+        .filter(|&t| g.transition(t).from == s || g.transition(t).to == s)
+        .map(|t| g.transition_name(t))
+        .collect();
+    assert_eq!(touching, ["Loop | 0-0:1-2"]);
     let a = agimus_compiler::explain::explain_absent(&ir, &[0, 2]).unwrap();
-    let text = a.to_string();
-    assert!(text.contains("unreachable from `free`"), "{text}");
-    assert!(text.contains("no rule applies"), "{text}");
+    assert!(a.to_string().contains("it is a state of the graph"), "{a}");
 }

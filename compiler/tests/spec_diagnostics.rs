@@ -36,6 +36,7 @@ fn options() -> LoadOptions {
     LoadOptions {
         package_paths: vec!["tests/in/packages".into()],
         use_environment: false,
+        xacro: None,
     }
 }
 

@@ -111,6 +111,7 @@ fn check(text: &str) {
     let options = LoadOptions {
         package_paths: Vec::new(),
         use_environment: false,
+        xacro: None,
     };
     let diagnostics = match load_source(&source, &options) {
         Ok((_, warnings)) => warnings,

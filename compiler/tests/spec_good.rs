@@ -9,6 +9,7 @@ fn options() -> LoadOptions {
     LoadOptions {
         package_paths: Vec::new(),
         use_environment: false,
+        xacro: None,
     }
 }
 
@@ -64,7 +65,10 @@ fn good_task_builds_the_expected_ir() {
         ir.grippers[0].possible_handles.as_deref(),
         Some(&["box/side".to_string(), "box/top".to_string()][..])
     );
-    assert_eq!(hand.possible_handles, None);
+    assert_eq!(
+        hand.possible_handles.as_deref(),
+        Some(&["box/side".to_string(), "box/top".to_string()][..])
+    );
 
     let h: Vec<&str> = ir.handles.iter().map(|h| h.name.as_str()).collect();
     assert_eq!(h, vec!["box/side", "box/top"]);

@@ -1,14 +1,16 @@
 //! The input of `agimus plan` and `agimus run`: a task file (compiled first, its artifact
 //! written into the output directory) or a compiled artifact (`artifact.json`, or the
-//! directory holding it).
+//! directory holding it). The model is built from the artifact's embedded texts and
+//! collision meshes; a mesh it does not embed resolves through `--package-path`,
+//! `ROS_PACKAGE_PATH` and `AMENT_PREFIX_PATH`, as for `check` and `compile`.
 
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
 use agimus_compiler::emit::{write_artifact, EmitOptions};
 use agimus_compiler::{compile, CompileOptions};
-use agimus_runtime::artifact::{load_artifact, Artifact};
-use agimus_runtime::model::{Model, PackageResolver};
+use agimus_runtime::artifact::{build_model, load_artifact, Artifact};
+use agimus_runtime::model::Model;
 
 use crate::cli::{Format, TaskInput};
 use crate::commands::check::load_task;
@@ -70,7 +72,14 @@ pub fn load_input(
             artifact_path.display()
         ))
     })?;
-    let model = Model::build(&artifact.system, &PackageResolver::new()).map_err(|e| {
+    let goal = &artifact.problem.goal;
+    if goal.joints.is_empty() && goal.poses.is_empty() && artifact.problem.goal_state.is_none() {
+        return Err(Failure::Error(format!(
+            "`{}` has no goal to plan for: give the task file a `problem:` section with a `goal:` (grasps, joint values or body poses); `check` and `compile` accept a task without one",
+            input.display()
+        )));
+    }
+    let model = build_model(&artifact, &task_input.resolver()).map_err(|e| {
         Failure::Error(format!(
             "cannot build the model of `{}`: {e}",
             artifact_path.display()

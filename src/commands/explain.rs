@@ -1,8 +1,13 @@
 //! `agimus explain TASK (--grasps ... | --state ... | --transition ...)`.
+//!
+//! A name the task does not know is an error with the closest known names; under
+//! `--format json` the error is a JSON document on stdout too (`{"error": {...}}`), so a
+//! script reading stdout always gets JSON.
 
-use agimus_compiler::explain::{explain_absent, explain_state, explain_transition, grasp_vector};
+use agimus_compiler::explain::{
+    explain_absent, explain_state, explain_transition, grasp_vector, UnknownName,
+};
 use agimus_compiler::factory::{StateId, TransitionId};
-use agimus_compiler::spec::closest_names;
 use agimus_compiler::{compile, CompileOptions};
 use serde::Serialize;
 
@@ -22,79 +27,96 @@ fn print<T: Serialize + std::fmt::Display>(value: &T, format: Format) -> Result<
     Ok(())
 }
 
-fn unknown(kind: &str, name: &str, known: impl IntoIterator<Item = String>) -> Failure {
-    let known: Vec<String> = known.into_iter().collect();
-    let close = closest_names(name, known.iter().map(String::as_str));
-    let hint = if close.is_empty() {
-        String::new()
-    } else {
-        format!(
-            "; did you mean {}?",
-            close
-                .iter()
-                .map(|c| format!("`{c}`"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        )
-    };
-    Failure::Error(format!("no {kind} named `{name}`{hint}"))
+/// An error of `explain`, as text on stderr or, under `--format json`, as JSON on stdout.
+fn error(format: Format, kind: &str, message: String, unknown: Option<&UnknownName>) -> Failure {
+    if format == Format::Text {
+        return Failure::Error(message);
+    }
+    let doc = serde_json::json!({
+        "error": {
+            "kind": kind,
+            "message": message,
+            "name": unknown.map(|u| u.name.clone()),
+            "suggestions": unknown.map(|u| u.suggestions.clone()).unwrap_or_default(),
+        }
+    });
+    println!(
+        "{}",
+        serde_json::to_string_pretty(&doc).unwrap_or_else(|_| doc.to_string())
+    );
+    eprintln!("agimus: error: {message}");
+    Failure::InvalidInput
+}
+
+fn unknown_error(format: Format, unknown: &UnknownName) -> Failure {
+    error(
+        format,
+        &format!("unknown_{}", unknown.kind),
+        unknown.to_string(),
+        Some(unknown),
+    )
 }
 
 /// Runs `agimus explain`.
 pub fn run(args: &ExplainArgs) -> Result<(), Failure> {
+    let format = args.format;
     if args.grasps.is_none() && args.state.is_none() && args.transition.is_none() {
-        return Err(Failure::Error(
+        return Err(error(
+            format,
+            "nothing_to_explain",
             "say what to explain: --grasps GRIPPER=HANDLE,..., --state NAME or --transition NAME"
                 .into(),
+            None,
         ));
     }
     let task = load_task(&args.task, &args.input, Format::Text)?;
     if let Some(text) = &args.grasps {
         let mut pairs = Vec::new();
         for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-            let (g, h) = item.split_once('=').ok_or_else(|| {
-                Failure::Error(format!("`{item}` is not GRIPPER=HANDLE (in --grasps)"))
-            })?;
+            let Some((g, h)) = item.split_once('=') else {
+                return Err(error(
+                    format,
+                    "invalid_grasps",
+                    format!("`{item}` is not GRIPPER=HANDLE (in --grasps)"),
+                    None,
+                ));
+            };
             pairs.push((g.trim(), h.trim()));
         }
-        let vector = grasp_vector(task.get(), &pairs).map_err(Failure::Error)?;
-        let absence =
-            explain_absent(task.get(), &vector).map_err(|e| Failure::Error(e.to_string()))?;
-        print(&absence, args.format)?;
+        let vector = grasp_vector(task.get(), &pairs).map_err(|u| unknown_error(format, &u))?;
+        let absence = explain_absent(task.get(), &vector)
+            .map_err(|e| error(format, "factory", e.to_string(), None))?;
+        print(&absence, format)?;
     }
     if args.state.is_none() && args.transition.is_none() {
         return Ok(());
     }
-    let compiled = compile(&task, &CompileOptions::default())
-        .map_err(|e| Failure::Error(format!("cannot compile `{}`: {e}", args.task.display())))?;
-    let names = || {
-        compiled
-            .graph
-            .states
-            .iter()
-            .enumerate()
-            .map(|(i, _)| compiled.graph.state_name(StateId(i as u32)).to_string())
-            .collect::<Vec<_>>()
-    };
+    let compiled = compile(&task, &CompileOptions::default()).map_err(|e| {
+        error(
+            format,
+            "compile",
+            format!("cannot compile `{}`: {e}", args.task.display()),
+            None,
+        )
+    })?;
+    let graph = &compiled.graph;
     if let Some(name) = &args.state {
-        let report =
-            explain_state(&compiled, name).ok_or_else(|| unknown("state", name, names()))?;
-        print(&report, args.format)?;
+        let report = explain_state(&compiled, name).ok_or_else(|| {
+            let names: Vec<&str> = (0..graph.states.len())
+                .map(|i| graph.state_name(StateId(i as u32)))
+                .collect();
+            unknown_error(format, &UnknownName::new("state", name, names))
+        })?;
+        print(&report, format)?;
     }
     if let Some(name) = &args.transition {
         let report = explain_transition(&compiled, name).ok_or_else(|| {
-            unknown(
-                "transition",
-                name,
-                compiled.graph.transitions.iter().enumerate().map(|(i, _)| {
-                    compiled
-                        .graph
-                        .transition_name(TransitionId(i as u32))
-                        .to_string()
-                }),
-            )
+            let names: Vec<&str> = (0..graph.transitions.len())
+                .map(|i| graph.transition_name(TransitionId(i as u32)))
+                .collect();
+            unknown_error(format, &UnknownName::new("transition", name, names))
         })?;
-        print(&report, args.format)?;
+        print(&report, format)?;
     }
     Ok(())
 }

@@ -3,7 +3,9 @@
 pub mod artifact_input;
 pub mod check;
 pub mod compile;
+pub mod diff_graph;
 pub mod explain;
+pub mod graph;
 pub mod model;
 pub mod plan;
 pub mod run;

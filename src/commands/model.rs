@@ -4,12 +4,12 @@ use std::path::Path;
 
 use agimus_runtime::math::Pose;
 use agimus_runtime::model::{
-    configuration_from_named, forward_kinematics, update_frame_placements, BodyDescription, Data,
-    FrameKind, JointKind, Model, PackageResolver, RootJoint, SystemDescription, UrdfSource,
+    configuration_from_named, forward_kinematics, update_frame_placements, BodyDescription,
+    BuildOptions, Data, FrameKind, JointKind, Model, RootJoint, SystemDescription, UrdfSource,
 };
 use serde::Serialize;
 
-use crate::cli::{Format, ModelArgs, RootJointArg, TaskInput};
+use crate::cli::{Format, ModelArgs, RootJointArg};
 use crate::commands::check::load_task;
 use crate::Failure;
 
@@ -48,15 +48,6 @@ struct ModelReport {
     frames: Vec<FrameRow>,
     #[serde(skip_serializing_if = "Option::is_none")]
     configuration: Option<(String, Vec<f64>)>,
-}
-
-fn resolver(input: &TaskInput) -> PackageResolver {
-    input
-        .package_paths
-        .iter()
-        .fold(PackageResolver::from_env(), |r, p| {
-            r.with_package_path(p.clone())
-        })
 }
 
 fn kind_name(kind: &JointKind) -> &'static str {
@@ -123,8 +114,13 @@ pub fn run(args: &ModelArgs) -> Result<(), Failure> {
     );
     let (model, task) = if is_task {
         let task = load_task(&args.file, &args.input, Format::Text)?.into_inner();
-        let model = Model::build(&task.system, &resolver(&args.input))
-            .map_err(|e| Failure::Error(e.to_string()))?;
+        let model = Model::build_with_meshes(
+            &task.system,
+            &args.input.resolver(),
+            &BuildOptions::default(),
+            &task.mesh_store(),
+        )
+        .map_err(|e| Failure::Error(e.to_string()))?;
         (model, Some(task))
     } else {
         (urdf_model(&args.file, args)?, None)
@@ -216,7 +212,7 @@ fn urdf_model(path: &Path, args: &ModelArgs) -> Result<Model, Failure> {
             translation_bounds: None,
         }],
     };
-    Model::build(&system, &resolver(&args.input)).map_err(|e| Failure::Error(e.to_string()))
+    Model::build(&system, &args.input.resolver()).map_err(|e| Failure::Error(e.to_string()))
 }
 
 fn print_text(r: &ModelReport) {

@@ -34,11 +34,11 @@ pub fn run(args: &PlanArgs) -> Result<(), Failure> {
     let loaded = load_input(&args.input, &args.task_input, &args.output)?;
     let graph = ConstraintGraph::from_artifact(&loaded.artifact)
         .map_err(|e| Failure::Error(format!("the artifact's graph is invalid: {e}")))?;
-    let settings = PlannerSettings {
-        time_budget: Duration::from_secs_f64(args.budget),
-        max_iterations: args.max_iterations,
-        ..PlannerSettings::default()
-    };
+    let mut settings = PlannerSettings::for_artifact(&loaded.artifact.planner);
+    settings.time_budget = Duration::from_secs_f64(args.budget);
+    if let Some(n) = args.max_iterations {
+        settings.max_iterations = n;
+    }
     let spinner = if args.format == Format::Text && !args.quiet {
         ProgressBar::new_spinner()
     } else {

@@ -9,7 +9,7 @@ use agimus_runtime::exec::system::{recorder_options, run_artifact, RunOptions};
 use agimus_runtime::exec::{
     ControlStatus, ExecObserver, FailureRecord, Fanout, FaultSet, RunReport, Stage,
 };
-use agimus_runtime::planner::{Plan, PlanSegment};
+use agimus_runtime::planner::{Plan, PlanSegment, PlannerSettings};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::cli::{Format, RunArgs};
@@ -29,6 +29,7 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
         ..RunOptions::default()
     };
     options.supervisor.max_replans = args.max_replans;
+    options.planner = PlannerSettings::for_artifact(&loaded.artifact.planner);
     options.planner.time_budget = Duration::from_secs_f64(args.plan_budget);
     let mut recorder_opts = recorder_options(&loaded.artifact, &loaded.model);
     recorder_opts.graph_svg = loaded.graph_svg.clone();

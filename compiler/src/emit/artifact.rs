@@ -3,17 +3,18 @@
 //!
 //! Self-contained: every URDF given as a file is read and embedded as text
 //! ([`UrdfSource::Text`]), SRDFs are already text; the sha256 of each embedded text is
-//! recorded and checked by the runtime on load. Meshes referenced by the URDFs are not
-//! embedded. Deterministic: lists follow the task's declaration order and the factory's
+//! recorded and checked by the runtime on load. The collision meshes the URDFs use are
+//! embedded too (base64, with their sha256), so the artifact runs without the packages.
+//! Deterministic: lists follow the task's declaration order and the factory's
 //! creation order, and JSON maps keep insertion order.
 
 use std::path::{Path, PathBuf};
 
 use agimus_runtime::artifact::{
     model_hashes, Artifact, ConfigurationDef, ConstraintDef, ConstraintKind, ContactDef,
-    ControllerDef, EndCondition, GripperDef, HandleDef, LevelSetDef, ObjectDef, ProblemDef,
-    Reference, RuleStatistics, RuleVerdictCount, StateDef, TaskDef, TaskKind, TransitionDef,
-    WaypointDef, FORMAT_VERSION,
+    ControllerDef, EndCondition, GripperDef, HandleDef, JointBoundsDef, LevelSetDef,
+    LockedJointDef, MeshDef, ObjectDef, PlannerDef, ProblemDef, Reference, RuleStatistics,
+    RuleVerdictCount, StateDef, TaskDef, TaskKind, TransitionDef, WaypointDef, FORMAT_VERSION,
 };
 use agimus_runtime::model::UrdfSource;
 
@@ -409,12 +410,45 @@ pub fn to_artifact(compiled: &Compiled) -> Result<Artifact, EmitError> {
         }
     }
     let model_hashes = model_hashes(&system);
+    let mut meshes = Vec::with_capacity(task.meshes.len());
+    for m in &task.meshes {
+        let bytes = std::fs::read(&m.path).map_err(|source| EmitError::ReadModel {
+            body: m.body.clone(),
+            path: m.path.clone(),
+            source,
+        })?;
+        meshes.push(MeshDef::new(&m.body, &m.uri, &bytes));
+    }
     let summary = &compiled.summary;
     Ok(Artifact {
         format_version: FORMAT_VERSION,
         name: task.name.clone(),
         system,
         model_hashes,
+        meshes,
+        locked_joints: task
+            .locked_joints
+            .iter()
+            .map(|(joint, value)| LockedJointDef {
+                joint: joint.clone(),
+                value: *value,
+            })
+            .collect(),
+        joint_bounds: task
+            .joint_bounds
+            .iter()
+            .map(|(joint, lower, upper)| JointBoundsDef {
+                joint: joint.clone(),
+                lower: *lower,
+                upper: *upper,
+            })
+            .collect(),
+        planner: PlannerDef {
+            error_threshold: task.planner.error_threshold,
+            max_projection_iterations: task.planner.max_projection_iterations,
+            max_iterations: task.planner.max_iterations,
+            path_projection_step: task.planner.path_projection_step,
+        },
         grippers: task
             .grippers
             .iter()

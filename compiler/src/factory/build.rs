@@ -14,7 +14,9 @@
 //!   weight 1, contained in S, with sub-transitions `_01 _12 ...` / `... _21 _10`, weight -1;
 //!   the first `M = 2` sub-transitions (up to the grasp) lie in S with S's foliation, the
 //!   others in S' with S''s foliation; `_12`/`_21` also carry the new grasp's complement; every
-//!   sub-transition but the first of its chain is short.
+//!   sub-transition but the first of its chain is short. With `preplace_guide` (HPP's
+//!   `setPreplaceGuide`), the intersection-preplacement sub-transitions also carry the
+//!   object's placement complement.
 //! - where S and S' are both foliated, level-set transitions `"<fwd>_ls"` (and `"<bwd>_ls"`
 //!   when o rests), weight 10, whose first sub-transition is a level-set sub-transition
 //!   (`_01_ls`, `_43_ls`) with condition/parameter constraints as HPP sets them.
@@ -403,6 +405,11 @@ impl<'a> Builder<'a> {
         let n_waypoints = pregrasp as usize + intersec as usize + preplace as usize;
         let n_sub = n_waypoints + 1;
         let crossed = sf.foliation.len > 0 && st.foliation.len > 0;
+        // HPP's `preplaceGuide`: the placement complement also holds from the intersection
+        // to the preplacement waypoint.
+        let guide = (ir.settings.preplace_guide && intersec && preplace)
+            .then(|| table.placement_complement(ir, o));
+        let guided_step = pregrasp as usize + intersec as usize;
         let gripper = &ir.grippers[g.index()].name;
         let handle = &ir.handles[h.index()].name;
 
@@ -577,18 +584,22 @@ impl<'a> Builder<'a> {
             } else {
                 (st.state, st.foliation)
             };
-            let path = if i == 1 && gcc.is_some() {
-                self.list.clear();
-                self.list
-                    .extend_from_slice(&self.g.constraint_pool[base.range()]);
-                if let Some(c) = gcc {
+            let extra = match (i, gcc, guide) {
+                (1, Some(c), _) => Some(c),
+                (k, _, Some(c)) if k == guided_step => Some(c),
+                _ => None,
+            };
+            let path = match extra {
+                Some(c) => {
+                    self.list.clear();
+                    self.list
+                        .extend_from_slice(&self.g.constraint_pool[base.range()]);
                     if !self.list.contains(&c) {
                         self.list.push(c);
                     }
+                    self.push_list()
                 }
-                self.push_list()
-            } else {
-                base
+                None => base,
             };
             self.scratch.clear();
             self.scratch.push_str(self.g.names.get(fwd_name));

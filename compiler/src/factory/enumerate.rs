@@ -1,11 +1,15 @@
-//! [`enumerate_grasps`]: the grasp vectors reachable from `free`, one grasp at a time.
+//! [`enumerate_grasps`]: the grasp vectors the rules allow, and the grasp edges between them.
 //!
-//! Breadth-first from `free`: from every kept vector, for every gripper holding nothing
-//! (in gripper order) and every handle nobody holds (in handle order), the vector with that
-//! grasp added is judged by the [`RuleSet`]; allowed vectors are kept (once) and the grasp
-//! edge recorded, refused ones are recorded with their verdict and not expanded. A handle is
-//! therefore never held by two grippers, and every kept vector is reachable from `free`
-//! through kept vectors.
+//! As HPP's factory, every grasp vector (no handle held twice) is a state when the
+//! [`RuleSet`] allows it, whether or not it is reachable through allowed vectors; a grasp
+//! edge joins two kept vectors that differ by one grasp. Breadth-first from `free`, in two
+//! phases so that the common case keeps its order: first from every kept vector, for every
+//! gripper holding nothing (in gripper order) and every handle nobody holds (in handle
+//! order), the vector with that grasp added is judged; allowed vectors are kept (once) and
+//! the edge recorded, refused ones are recorded with their verdict (the statistics of what
+//! the rules removed). Then the search goes on through the refused vectors, in discovery
+//! order, for allowed vectors beyond them (an assembly sequence whose states all name every
+//! gripper: `"^$"` for the empty ones): those are kept and expanded as well.
 
 use std::collections::HashMap;
 
@@ -105,8 +109,26 @@ pub fn enumerate_grasps(
     let mut held = vec![false; handles];
     let mut next = vec![NO_HANDLE; grippers];
     let mut cursor = 0usize;
-    while cursor < out.verdicts.len() {
-        next.copy_from_slice(out.vector(cursor));
+    // Phase 2: refused vectors to search beyond (their own list, so that the statistics
+    // count only the vectors one grasp from a kept one).
+    let mut beyond: Vec<u16> = Vec::new();
+    let mut beyond_cursor = 0usize;
+    let mut phase_one = true;
+    loop {
+        let from_kept = cursor < out.verdicts.len();
+        if !from_kept {
+            if phase_one {
+                beyond.extend_from_slice(&out.refused_vectors);
+                phase_one = false;
+            }
+            if beyond_cursor * grippers >= beyond.len() {
+                break;
+            }
+            next.copy_from_slice(&beyond[beyond_cursor * grippers..(beyond_cursor + 1) * grippers]);
+            beyond_cursor += 1;
+        } else {
+            next.copy_from_slice(out.vector(cursor));
+        }
         held.fill(false);
         for &h in &next {
             if h != NO_HANDLE {
@@ -132,15 +154,19 @@ pub fn enumerate_grasps(
                             out.verdicts.push(verdict);
                             Some(index)
                         } else {
-                            out.refused_vectors.extend_from_slice(&next);
-                            out.refused_verdicts.push(verdict);
+                            if phase_one {
+                                out.refused_vectors.extend_from_slice(&next);
+                                out.refused_verdicts.push(verdict);
+                            } else {
+                                beyond.extend_from_slice(&next);
+                            }
                             None
                         };
                         let _ = seen.insert(next.clone().into_boxed_slice(), index);
                         index
                     }
                 };
-                if let Some(to) = to {
+                if let (true, Some(to)) = (from_kept, to) {
                     out.edges.push(GraspEdge {
                         from: cursor as u32,
                         to,
@@ -151,7 +177,9 @@ pub fn enumerate_grasps(
             }
             next[g] = NO_HANDLE;
         }
-        cursor += 1;
+        if from_kept {
+            cursor += 1;
+        }
     }
     Ok(out)
 }

@@ -60,6 +60,10 @@ impl TaskIrBuilder {
                 balance: Vec::new(),
                 settings: GraphSettings::default(),
                 problem: ProblemIr::default(),
+                locked_joints: Vec::new(),
+                joint_bounds: Vec::new(),
+                planner: crate::ir::PlannerIr::default(),
+                meshes: Vec::new(),
             },
         }
     }

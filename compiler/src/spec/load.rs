@@ -30,6 +30,9 @@ pub fn load(path: &Path, options: &LoadOptions) -> LoadResult {
 
 /// Loads a task file already in memory (`source.path()` locates the relative model paths).
 pub fn load_source(source: &SourceFile, options: &LoadOptions) -> LoadResult {
+    if let Some(d) = xml_instead_of_task(source) {
+        return Err(vec![d]);
+    }
     let (file, mut diagnostics, root) = parse_source(source);
     let (Some(file), Some(root)) = (file, root) else {
         sort(&mut diagnostics);
@@ -52,6 +55,42 @@ pub fn parse_task(source: &SourceFile) -> (Option<TaskFile>, Vec<Diagnostic>) {
     let (file, mut diagnostics, _) = parse_source(source);
     sort(&mut diagnostics);
     (file, diagnostics)
+}
+
+/// The error for a robot description (URDF, SRDF, xacro: XML) given where a task file is
+/// expected, instead of the YAML syntax error it would give.
+fn xml_instead_of_task(source: &SourceFile) -> Option<Diagnostic> {
+    let text = source.text().trim_start_matches('\u{feff}').trim_start();
+    if !text.starts_with('<') {
+        return None;
+    }
+    let root = roxmltree::Document::parse(text)
+        .ok()
+        .map(|d| d.root_element().tag_name().name().to_owned());
+    let what = match root.as_deref() {
+        Some("robot") => {
+            let ext = source
+                .path()
+                .extension()
+                .and_then(|e| e.to_str())
+                .unwrap_or("");
+            match ext {
+                "srdf" => "an SRDF (a robot's semantic description)",
+                "xacro" => "a xacro robot description",
+                _ => "a URDF (a robot description)",
+            }
+        }
+        _ => "an XML document",
+    };
+    Some(
+        Diagnostic::error(
+            Code::YamlSyntax,
+            format!("`{}` is {what}, not a task file", source.path().display()),
+        )
+        .with_label("XML, not YAML")
+        .with_help("a task file is YAML that names its models (`robots: {r: {urdf: FILE}}`); `agimus model FILE` prints a URDF's joints and frames")
+        .located(source, Some(super::source::Span::new(0, 0))),
+    )
 }
 
 fn parse_source(

@@ -130,6 +130,7 @@ mod suggest;
 mod task_file;
 mod tolerant;
 mod validate;
+mod xacro;
 mod yaml;
 
 pub use diagnostic::{render_plain, Code, Diagnostic, Severity};

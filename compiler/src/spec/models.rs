@@ -53,6 +53,8 @@ pub struct UrdfInfo {
     pub links: Vec<String>,
     /// Joints, in file order.
     pub joints: Vec<UrdfJoint>,
+    /// Mesh file names of the `<collision>` geometries, as written, first use order, once.
+    pub collision_meshes: Vec<String>,
 }
 
 impl UrdfInfo {
@@ -65,11 +67,6 @@ impl UrdfInfo {
     pub fn joint(&self, name: &str) -> Option<&UrdfJoint> {
         self.joints.iter().find(|j| j.name == name)
     }
-}
-
-/// Whether a text is a xacro file (uses the xacro namespace or `xacro:` elements).
-pub fn is_xacro(text: &str) -> bool {
-    text.contains("xmlns:xacro") || text.contains("<xacro:")
 }
 
 /// Reads link and joint names (and limits) of a URDF text.
@@ -88,6 +85,17 @@ pub fn read_urdf(text: &str) -> Result<UrdfInfo, String> {
             "link" => {
                 let name = node.attribute("name").ok_or("a <link> has no name")?;
                 info.links.push(name.to_string());
+                let meshes = node
+                    .children()
+                    .filter(|c| c.has_tag_name("collision"))
+                    .flat_map(|c| c.descendants())
+                    .filter(|m| m.has_tag_name("mesh"))
+                    .filter_map(|m| m.attribute("filename"));
+                for file in meshes {
+                    if !info.collision_meshes.iter().any(|f| f == file) {
+                        info.collision_meshes.push(file.to_string());
+                    }
+                }
             }
             "joint" => {
                 let name = node.attribute("name").ok_or("a <joint> has no name")?;
@@ -160,6 +168,10 @@ pub struct SrdfHandle {
     pub clearance: f64,
     /// Mask (x, y, z, rx, ry, rz).
     pub mask: [bool; 6],
+    /// `<mask_complement>`, when written.
+    pub mask_complement: Option<[bool; 6]>,
+    /// `approaching_direction`, when written.
+    pub approaching_direction: Option<[f64; 3]>,
     /// Line of the element in the SRDF (1-based).
     pub line: u32,
 }
@@ -223,6 +235,8 @@ pub fn read_srdf(text: &str) -> Result<SrdfInfo, String> {
             link: h.link,
             clearance: h.clearance,
             mask: h.mask,
+            mask_complement: h.mask_complement,
+            approaching_direction: h.approaching_direction,
             line: h.position.line,
         });
     }
@@ -299,9 +313,7 @@ mod tests {
           <joint name="j" type="revolute"><parent link="a"/><child link="b"/><limit lower="-1" upper="2" effort="1" velocity="1"/></joint></robot>"#;
         let info = read_urdf(urdf).unwrap();
         assert_eq!(info.links, vec!["a", "b"]);
+        assert!(info.collision_meshes.is_empty());
         assert_eq!(info.joint("j").unwrap().limits, Some((-1.0, 2.0)));
-        assert!(is_xacro(
-            r#"<robot xmlns:xacro="http://www.ros.org/wiki/xacro">"#
-        ));
     }
 }

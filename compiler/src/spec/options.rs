@@ -17,6 +17,9 @@ pub struct LoadOptions {
     pub package_paths: Vec<PathBuf>,
     /// Also search `ROS_PACKAGE_PATH` and `AMENT_PREFIX_PATH`.
     pub use_environment: bool,
+    /// The program that expands xacro files (default `xacro`, looked up on `PATH`);
+    /// `None` refuses xacro files as when the program is not installed.
+    pub xacro: Option<PathBuf>,
 }
 
 impl Default for LoadOptions {
@@ -24,6 +27,7 @@ impl Default for LoadOptions {
         LoadOptions {
             package_paths: Vec::new(),
             use_environment: true,
+            xacro: Some(PathBuf::from("xacro")),
         }
     }
 }

@@ -40,9 +40,18 @@ pub struct TaskFile {
     /// Grasp rules, first applicable decides; absent = every grasp combination allowed.
     #[serde(default)]
     pub rules: Option<Tolerant<Vec<Tolerant<RuleSpec>>>>,
+    /// The grippers of the graph, qualified (`r0/gripper`, `cylinder0/magnet0`), in this
+    /// order (HPP's `factory.setGrippers`): the order fixes the state names. Default: every
+    /// gripper, bodies in declaration order.
+    #[serde(default)]
+    pub grippers: Option<Vec<String>>,
     /// Numeric settings of the constraint graph.
     #[serde(default)]
     pub settings: Option<Tolerant<SettingsSpec>>,
+    /// Settings of the planner (HPP's `setErrorThreshold`, `setMaxIterProjection`,
+    /// `setMaxIterPathPlanning`, the progressive projector's step).
+    #[serde(default)]
+    pub planner: Option<Tolerant<PlannerSpec>>,
     /// Initial configuration and goal.
     #[serde(default)]
     pub problem: Option<Tolerant<ProblemSpec>>,
@@ -89,10 +98,19 @@ pub struct RobotSpec {
     /// Static balance (humanoids): the feet that stay on the ground.
     #[serde(default)]
     pub balance: Option<BalanceSpec>,
-    /// gripper -> handle patterns (full-match regexes) it may hold; grippers not listed may
-    /// hold any handle (HPP's `setPossibleGrasps`).
+    /// gripper -> handle patterns (full-match regexes) it may hold (HPP's
+    /// `setPossibleGrasps`); as in HPP, once any robot has `possible_grasps`, a gripper
+    /// listed nowhere holds nothing.
     #[serde(default)]
     pub possible_grasps: Option<NamedMap<Vec<String>>>,
+    /// 1-dof joints held at a value in every state and transition (HPP's
+    /// `createLockedJoint` added to the graph): joint -> value (rad or m).
+    #[serde(default)]
+    pub locked_joints: Option<NamedMap<f64>>,
+    /// New position bounds of 1-dof joints (HPP's `setJointBounds`): joint -> [lower,
+    /// upper] (rad or m), replacing the URDF limits.
+    #[serde(default)]
+    pub joint_bounds: Option<NamedMap<[f64; 2]>>,
 }
 
 /// A gripper: a frame on a robot link; its x axis is the approach direction.
@@ -144,6 +162,21 @@ pub struct ObjectSpec {
     /// Contact surfaces, by name (more may come from the SRDF).
     #[serde(default)]
     pub contacts: Option<NamedMap<ContactSpec>>,
+    /// Grippers carried by the object (magnets of an assembly), by name (more may come from
+    /// the SRDF's `<gripper>` elements).
+    #[serde(default)]
+    pub grippers: Option<NamedMap<GripperSpec>>,
+    /// New masks of handles (YAML or SRDF ones), HPP's `handle.setMask`: handle ->
+    /// (x, y, z, rx, ry, rz) flags.
+    #[serde(default)]
+    pub handle_masks: Option<NamedMap<[MaskFlag; 6]>>,
+    /// The handles to use, in this order (YAML or SRDF names; HPP's `handlesPerObject`);
+    /// default: all, YAML ones first.
+    #[serde(default)]
+    pub use_handles: Option<Vec<String>>,
+    /// The contact surfaces to use, in this order (HPP's `contactsPerObject`); default: all.
+    #[serde(default)]
+    pub use_contacts: Option<Vec<String>>,
 }
 
 /// A handle: a frame on an object link; its x axis points where a gripper approaches from.
@@ -157,9 +190,33 @@ pub struct HandleSpec {
     pub pose: Option<PoseSpec>,
     /// Distance (m) kept along the approach axis at pregrasp.
     pub clearance: f64,
-    /// Constrained coordinates (x, y, z, rx, ry, rz) of the grasp, 0 or 1 (default all 1).
+    /// Constrained coordinates (x, y, z, rx, ry, rz) of the grasp, 0/1 or false/true
+    /// (default all constrained).
     #[serde(default)]
-    pub mask: Option<[u8; 6]>,
+    pub mask: Option<[MaskFlag; 6]>,
+}
+
+/// One flag of a handle mask: `1`/`0` or `true`/`false` (HPP scripts write Python
+/// booleans, `[True, True, True, False, True, True]`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize, JsonSchema)]
+#[serde(untagged)]
+pub enum MaskFlag {
+    /// `true` (constrained) or `false` (free).
+    Bool(bool),
+    /// `1` (constrained) or `0` (free).
+    Int(u8),
+}
+
+impl MaskFlag {
+    /// The flag, `None` for an integer other than 0 and 1.
+    pub fn value(self) -> Option<bool> {
+        match self {
+            MaskFlag::Bool(b) => Some(b),
+            MaskFlag::Int(0) => Some(false),
+            MaskFlag::Int(1) => Some(true),
+            MaskFlag::Int(_) => None,
+        }
+    }
 }
 
 /// A contact surface: a convex planar polygon on a link.
@@ -195,6 +252,10 @@ pub struct EnvironmentSpec {
     /// Contact surfaces, by name (more may come from the SRDF).
     #[serde(default)]
     pub contacts: Option<NamedMap<ContactSpec>>,
+    /// The contact surfaces to use, in this order (HPP's `environmentContacts`); default:
+    /// all.
+    #[serde(default)]
+    pub use_contacts: Option<Vec<String>>,
 }
 
 /// A grasp rule.
@@ -218,6 +279,44 @@ pub struct SettingsSpec {
     /// Gap kept between a placed object and its support (m, >= 0; default 1e-4).
     #[serde(default)]
     pub placement_margin: Option<f64>,
+    /// Also hold the placement complement (x, y, yaw on the support) between the
+    /// intersection and preplacement waypoints (HPP's `setPreplaceGuide`; default false).
+    #[serde(default)]
+    pub preplace_guide: Option<bool>,
+    /// URDF `<mimic>` joints: `follow` their leader (default) or `independent` (HPP and
+    /// Pinocchio ignore `<mimic>`: each joint is a coordinate of its own).
+    #[serde(default)]
+    pub mimic_joints: Option<MimicJoints>,
+}
+
+/// What `<mimic>` tags of the URDFs mean.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Deserialize, JsonSchema)]
+#[serde(rename_all = "lowercase")]
+pub enum MimicJoints {
+    /// A mimic joint follows its leader (`q = multiplier * q_leader + offset`).
+    #[default]
+    Follow,
+    /// Every joint is independent (the `<mimic>` tags are dropped).
+    Independent,
+}
+
+/// Planner settings.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PlannerSpec {
+    /// Error threshold of every projection (> 0; m and rad mixed; default 1e-4).
+    #[serde(default)]
+    pub error_threshold: Option<f64>,
+    /// Newton iterations of one projection (>= 1; default 40).
+    #[serde(default)]
+    pub max_projection_iterations: Option<usize>,
+    /// Manipulation-RRT iterations before giving up (>= 1; default 5000).
+    #[serde(default)]
+    pub max_iterations: Option<usize>,
+    /// Step of the progressive path projection (configuration-space distance, > 0;
+    /// default 0.02).
+    #[serde(default)]
+    pub path_projection_step: Option<f64>,
 }
 
 /// The problem to solve.

@@ -14,8 +14,8 @@ use agimus_runtime::model::{
 };
 
 use super::diagnostic::{Code, Diagnostic};
-use super::models::{is_xacro, read_srdf, read_urdf, SrdfInfo, UrdfInfo};
-use super::options::{resolve_with, LoadOptions, Unresolved};
+use super::models::{read_srdf, read_urdf, SrdfInfo, UrdfInfo};
+use super::options::LoadOptions;
 use super::path::DocPath;
 use super::polygon::{check_polygon, PolygonProblem};
 use super::pose::{pose_from_spec, PoseProblem};
@@ -26,6 +26,14 @@ use super::task_file::*;
 use super::tolerant::{NamedMap, Tolerant};
 use super::yaml::Node;
 use crate::ir::*;
+
+mod handle_masks;
+mod joints;
+mod meshes;
+mod model_files;
+mod patterns;
+mod planner;
+mod selection;
 
 /// Numbers of YAML and SRDF definitions that differ by less than this are equal.
 const SAME_TOLERANCE: f64 = 1e-9;
@@ -47,6 +55,8 @@ struct Body<'t> {
     base_pose: Pose,
     translation_bounds: Option<[[f64; 2]; 3]>,
     urdf_path: Option<PathBuf>,
+    /// The URDF text to use instead of the file's (xacro output, `<mimic>` tags dropped).
+    urdf_text: Option<String>,
     /// `None` when the URDF could not be read (the error is reported).
     urdf: Option<UrdfInfo>,
     srdf_text: Option<String>,
@@ -71,6 +81,8 @@ struct Checker<'a> {
     root: &'a Node,
     dir: PathBuf,
     resolver: PackageResolver,
+    /// The xacro program, if any.
+    xacro: Option<PathBuf>,
     diagnostics: Vec<Diagnostic>,
 }
 
@@ -89,107 +101,6 @@ impl<'a> Checker<'a> {
             d.with_path(path.to_string())
                 .located(self.source, Some(span)),
         );
-    }
-
-    /// Resolves, reads and checks a model file named at `path`.
-    fn read_model_file(
-        &mut self,
-        uri: &str,
-        what: &str,
-        path: &DocPath,
-    ) -> Option<(PathBuf, String)> {
-        if uri.ends_with(".xacro") {
-            self.report(
-                Diagnostic::error(
-                    Code::XacroFile,
-                    format!("`{uri}` is a xacro file, not a plain {what}"),
-                )
-                .with_label("xacro")
-                .with_help(format!(
-                    "run xacro first (`xacro {uri} > {}`) and name the generated file",
-                    uri.trim_end_matches(".xacro")
-                        .trim_end_matches(".urdf")
-                        .to_string()
-                        + ".urdf"
-                )),
-                path,
-            );
-            return None;
-        }
-        let file = match resolve_with(&self.resolver, uri, &self.dir) {
-            Ok(f) => f,
-            Err(Unresolved::Package { package, searched }) => {
-                let searched: Vec<String> =
-                    searched.iter().map(|p| p.display().to_string()).collect();
-                let help = if searched.is_empty() {
-                    "no package directory is configured: pass --package-path or set ROS_PACKAGE_PATH / AMENT_PREFIX_PATH".to_string()
-                } else {
-                    format!("searched: {}; pass --package-path or set ROS_PACKAGE_PATH / AMENT_PREFIX_PATH", searched.join(", "))
-                };
-                self.report(
-                    Diagnostic::error(
-                        Code::UnresolvedPackage,
-                        format!("package `{package}` of `{uri}` not found"),
-                    )
-                    .with_label("unresolved package")
-                    .with_help(help),
-                    path,
-                );
-                return None;
-            }
-            Err(Unresolved::Unsupported) => {
-                self.report(
-                    Diagnostic::error(
-                        Code::InvalidValue,
-                        format!("`{uri}` is not a file path, `file://` or `package://` URI"),
-                    )
-                    .with_label("unsupported URI"),
-                    path,
-                );
-                return None;
-            }
-        };
-        let text = match std::fs::read_to_string(&file) {
-            Ok(t) => t,
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
-                self.report(
-                    Diagnostic::error(
-                        Code::MissingFile,
-                        format!("{what} file `{uri}` does not exist"),
-                    )
-                    .with_label("no such file")
-                    .with_help(format!(
-                        "looked for {} (relative paths are relative to the task file)",
-                        file.display()
-                    )),
-                    path,
-                );
-                return None;
-            }
-            Err(e) => {
-                self.report(
-                    Diagnostic::error(Code::Io, format!("cannot read {what} file `{uri}`: {e}"))
-                        .with_label("unreadable"),
-                    path,
-                );
-                return None;
-            }
-        };
-        if is_xacro(&text) {
-            self.report(
-                Diagnostic::error(
-                    Code::XacroFile,
-                    format!("`{uri}` is a xacro file, not a plain {what}"),
-                )
-                .with_label("uses xacro")
-                .with_help(format!(
-                    "run xacro first (`xacro {uri} > out.urdf`) and name the generated file"
-                )),
-                path,
-            );
-            return None;
-        }
-        Some((file, text))
     }
 
     fn pose(&mut self, spec: Option<&PoseSpec>, path: &DocPath) -> Option<Pose> {
@@ -485,6 +396,7 @@ pub fn validate(
         root,
         dir,
         resolver: options.resolver(),
+        xacro: options.xacro.clone(),
         diagnostics: Vec::new(),
     };
     let top = DocPath::root();
@@ -645,7 +557,7 @@ pub fn validate(
             let mut g_out = Vec::new();
             let mut h_out = Vec::new();
             if let Some(r) = body.robot {
-                g_out = collect_grippers(&mut c, body, r, &mut frames);
+                g_out = collect_grippers(&mut c, body, r.grippers.as_ref(), &mut frames);
                 if let Some(bal) = &r.balance {
                     let path = body.path.key("balance").key("feet");
                     if bal.feet.is_empty() {
@@ -675,13 +587,39 @@ pub fn validate(
                 }
             }
             if let Some(o) = body.object {
+                g_out = collect_grippers(&mut c, body, o.grippers.as_ref(), &mut frames);
                 h_out = collect_handles(&mut c, body, o, &mut frames);
+                c.apply_handle_masks(body, o.handle_masks.as_ref(), &mut h_out);
+                let before: Vec<String> = h_out.iter().map(|h| h.name.clone()).collect();
+                h_out = c.select(
+                    body,
+                    o.use_handles.as_deref(),
+                    "use_handles",
+                    "handle",
+                    h_out,
+                    |h: &HandleIr| &h.name,
+                );
+                drop_unused_frames(body, &mut frames, &before, h_out.iter().map(|h| &h.name));
             }
             let contact_specs = body
                 .object
                 .and_then(|o| o.contacts.as_ref())
                 .or(body.environment.and_then(|e| e.contacts.as_ref()));
             let contacts = collect_contacts(&mut c, body, contact_specs, &mut frames);
+            let use_contacts = body
+                .object
+                .and_then(|o| o.use_contacts.as_deref())
+                .or(body.environment.and_then(|e| e.use_contacts.as_deref()));
+            let before: Vec<String> = contacts.iter().map(|k| k.name.clone()).collect();
+            let contacts = c.select(
+                body,
+                use_contacts,
+                "use_contacts",
+                "contact",
+                contacts,
+                |k: &ContactIr| &k.name,
+            );
+            drop_unused_frames(body, &mut frames, &before, contacts.iter().map(|k| &k.name));
             (frames, g_out, h_out, contacts)
         };
         // Extra frames: unique per body, distinct from link names.
@@ -729,25 +667,41 @@ pub fn validate(
     let mut gripper_names: Vec<String> = Vec::new();
     let mut handle_names: Vec<String> = Vec::new();
     for body in &bodies {
-        let yaml: Vec<&str> = match (body.robot, body.object) {
-            (Some(r), _) => r.grippers.as_ref().map_or(vec![], |g| g.names().collect()),
-            (_, Some(o)) => o.handles.as_ref().map_or(vec![], |h| h.names().collect()),
-            _ => continue,
-        };
-        let srdf: Vec<&str> = match (&body.srdf, body.kind) {
-            (Some(s), BodyKind::Robot) => s.grippers.iter().map(|g| g.name.as_str()).collect(),
-            (Some(s), BodyKind::Object) => s.handles.iter().map(|h| h.name.as_str()).collect(),
+        let yaml_grippers: Vec<&str> = body
+            .robot
+            .and_then(|r| r.grippers.as_ref())
+            .or(body.object.and_then(|o| o.grippers.as_ref()))
+            .map_or(vec![], |g| g.names().collect());
+        let srdf_grippers: Vec<&str> = match (&body.srdf, body.kind) {
+            (Some(s), BodyKind::Robot | BodyKind::Object) => {
+                s.grippers.iter().map(|g| g.name.as_str()).collect()
+            }
             _ => vec![],
         };
-        let out = if body.kind == BodyKind::Robot {
-            &mut gripper_names
-        } else {
-            &mut handle_names
+        for n in yaml_grippers
+            .iter()
+            .chain(srdf_grippers.iter().filter(|n| !yaml_grippers.contains(n)))
+        {
+            gripper_names.push(format!("{}/{n}", body.name));
+        }
+        let Some(o) = body.object else {
+            continue;
         };
-        for n in yaml.iter().chain(srdf.iter().filter(|n| !yaml.contains(n))) {
-            out.push(format!("{}/{n}", body.name));
+        let yaml: Vec<&str> = o.handles.as_ref().map_or(vec![], |h| h.names().collect());
+        let srdf: Vec<&str> = body.srdf.as_ref().map_or(vec![], |s| {
+            s.handles.iter().map(|h| h.name.as_str()).collect()
+        });
+        match &o.use_handles {
+            Some(used) => handle_names.extend(used.iter().map(|n| format!("{}/{n}", body.name))),
+            None => {
+                for n in yaml.iter().chain(srdf.iter().filter(|n| !yaml.contains(n))) {
+                    handle_names.push(format!("{}/{n}", body.name));
+                }
+            }
         }
     }
+    let grippers = c.order_grippers(file.grippers.as_deref(), grippers, &mut gripper_names);
+    let mut grippers = grippers;
 
     // possible_grasps
     for body in &bodies {
@@ -782,7 +736,9 @@ pub fn validate(
                     Ok(re) => {
                         let m = matching(&re, &handle_names);
                         if m.is_empty() {
-                            c.report(no_match("handle", p, &handle_names), &ppath);
+                            if let Some(d) = patterns::no_match("handle", p, &handle_names) {
+                                c.report(d, &ppath);
+                            }
                         }
                         for h in m {
                             if !allowed.iter().any(|a| a == h) {
@@ -799,6 +755,19 @@ pub fn validate(
                 .cloned()
                 .collect();
             grippers[gi].possible_handles = Some(allowed);
+        }
+    }
+
+    // As HPP (`grasps.get(gripper, [])`): once possible grasps are given, a gripper that no
+    // `possible_grasps` lists holds nothing.
+    if bodies
+        .iter()
+        .any(|b| b.robot.is_some_and(|r| r.possible_grasps.is_some()))
+    {
+        for g in &mut grippers {
+            if g.possible_handles.is_none() {
+                g.possible_handles = Some(Vec::new());
+            }
         }
     }
 
@@ -822,6 +791,9 @@ pub fn validate(
                 );
             }
         }
+        if let Some(g) = s.preplace_guide {
+            settings.preplace_guide = g;
+        }
         if let Some(m) = s.placement_margin {
             if m.is_finite() && m >= 0.0 {
                 settings.placement_margin = m;
@@ -837,6 +809,16 @@ pub fn validate(
             }
         }
     }
+
+    if let Some(choice) = valid(&file.settings).and_then(|s| s.mimic_joints) {
+        if choice == MimicJoints::Independent {
+            for body in &mut bodies {
+                joints::drop_mimic_tags(body);
+            }
+        }
+    }
+    let planner = planner::planner_settings(&mut c, valid(&file.planner));
+    let (locked_joints, joint_bounds) = joints::locks_and_bounds(&mut c, &bodies);
 
     // Problem
     let mut problem = ProblemIr::default();
@@ -875,6 +857,10 @@ pub fn validate(
         }
     }
 
+    joints::apply_locks(&mut c, &mut problem, &locked_joints);
+    joints::check_start_bounds(&mut c, &bodies, &problem, &joint_bounds);
+    let meshes = meshes::collision_meshes(&c, &bodies);
+
     if c.diagnostics.iter().any(Diagnostic::is_error) {
         return (None, c.diagnostics);
     }
@@ -887,7 +873,10 @@ pub fn validate(
             .into_iter()
             .map(|b| BodyDescription {
                 name: b.name,
-                urdf: UrdfSource::File(b.urdf_path.unwrap_or_default()),
+                urdf: match b.urdf_text {
+                    Some(text) => UrdfSource::Text(text),
+                    None => UrdfSource::File(b.urdf_path.unwrap_or_default()),
+                },
                 srdf: b.srdf_text,
                 root_joint: b.root_joint,
                 base_pose: b.base_pose,
@@ -898,7 +887,9 @@ pub fn validate(
     };
     // The runtime must accept the system as well (one root link per URDF, supported
     // joints, meshes that exist, ...): build its model once.
-    if let Err(e) = Model::build_with_options(&system, &c.resolver, &BuildOptions::default()) {
+    let store = crate::ir::mesh_store_of(&meshes);
+    if let Err(e) = Model::build_with_meshes(&system, &c.resolver, &BuildOptions::default(), &store)
+    {
         let (code, body) = model_error_place(&e);
         let path = body
             .and_then(|b| seen_paths.iter().find(|(n, _)| *n == b))
@@ -921,8 +912,30 @@ pub fn validate(
         balance,
         settings,
         problem,
+        locked_joints,
+        joint_bounds,
+        planner,
+        meshes,
     };
     (Some(ir), c.diagnostics)
+}
+
+/// Removes the extra frames of the items (`before`, qualified names) that a `use_...` list
+/// left out (`kept`): an unused SRDF contact may share its name with a link, as HPP allows.
+fn drop_unused_frames<'k>(
+    body: &Body<'_>,
+    frames: &mut Vec<(ExtraFrame, Origin)>,
+    before: &[String],
+    kept: impl Iterator<Item = &'k String>,
+) {
+    let kept: Vec<&String> = kept.collect();
+    let prefix = format!("{}/", body.name);
+    let dropped: Vec<&str> = before
+        .iter()
+        .filter(|n| !kept.contains(n))
+        .map(|n| n.strip_prefix(&prefix).unwrap_or(n))
+        .collect();
+    frames.retain(|(f, _)| !dropped.contains(&f.name.as_str()));
 }
 
 /// The code of a model-build error and the body it is about, when it names one.
@@ -960,28 +973,6 @@ fn regex_error(pattern: &str, error: &str) -> Diagnostic {
     .with_help(
         "patterns are regular expressions matched against whole qualified names, e.g. `box/h[12]`",
     )
-}
-
-fn no_match(what: &str, pattern: &str, names: &[String]) -> Diagnostic {
-    let suggestions = closest_names(pattern, names.iter().map(String::as_str));
-    Diagnostic::warning(
-        Code::PatternMatchesNothing,
-        format!("pattern `{pattern}` matches no {what}"),
-    )
-    .with_label("matches nothing")
-    .with_help(format!(
-        "patterns match whole qualified names ({what}s: {})",
-        if names.is_empty() {
-            "none".to_string()
-        } else {
-            names
-                .iter()
-                .map(|n| format!("`{n}`"))
-                .collect::<Vec<_>>()
-                .join(", ")
-        }
-    ))
-    .with_suggestions(suggestions)
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -1037,6 +1028,7 @@ fn load_body<'t>(
         base_pose,
         translation_bounds,
         urdf_path: None,
+        urdf_text: None,
         urdf: None,
         srdf_text: None,
         srdf: None,
@@ -1046,8 +1038,8 @@ fn load_body<'t>(
         extra_frames: Vec::new(),
     };
     let urdf_path = path.key("urdf");
-    if let Some((file, text)) = c.read_model_file(urdf, "URDF", &urdf_path) {
-        match read_urdf(&text) {
+    if let Some(model_file) = c.read_model_file(urdf, "URDF", &urdf_path) {
+        match read_urdf(&model_file.text) {
             Ok(info) => body.urdf = Some(info),
             Err(e) => c.report(
                 Diagnostic::error(
@@ -1058,11 +1050,15 @@ fn load_body<'t>(
                 &urdf_path,
             ),
         }
-        body.urdf_path = Some(file);
+        body.urdf_path = Some(model_file.path);
+        if model_file.expanded {
+            body.urdf_text = Some(model_file.text);
+        }
     }
     if let Some(srdf) = srdf {
         let srdf_path = path.key("srdf");
-        if let Some((_, text)) = c.read_model_file(srdf, "SRDF", &srdf_path) {
+        if let Some(model_file) = c.read_model_file(srdf, "SRDF", &srdf_path) {
+            let text = model_file.text;
             match read_srdf(&text) {
                 Ok(info) => body.srdf = Some(info),
                 Err(e) => c.report(
@@ -1083,12 +1079,12 @@ fn load_body<'t>(
 fn collect_grippers(
     c: &mut Checker<'_>,
     body: &Body<'_>,
-    robot: &RobotSpec,
+    yaml: Option<&NamedMap<GripperSpec>>,
     frames: &mut Vec<(ExtraFrame, Origin)>,
 ) -> Vec<GripperIr> {
     let mut out = Vec::new();
     let empty = NamedMap::default();
-    let yaml = robot.grippers.as_ref().unwrap_or(&empty);
+    let yaml = yaml.unwrap_or(&empty);
     let srdf: &[super::models::SrdfGripper] = body.srdf.as_ref().map_or(&[], |s| &s.grippers);
     for (gname, g) in yaml.iter() {
         let path = body.path.key("grippers").key(gname);
@@ -1252,22 +1248,9 @@ fn collect_handles(
         ok &= c.clearance(h.clearance, &path.key("clearance"));
         let mut mask = [true; 6];
         if let Some(m) = h.mask {
-            for (i, v) in m.iter().enumerate() {
-                match v {
-                    0 => mask[i] = false,
-                    1 => {}
-                    other => {
-                        c.report(
-                            Diagnostic::error(
-                                Code::InvalidValue,
-                                format!("mask entries are 0 or 1, found {other}"),
-                            )
-                            .with_label("not 0 or 1"),
-                            &path.key("mask").index(i),
-                        );
-                        ok = false;
-                    }
-                }
+            match c.mask(&m, &path.key("mask")) {
+                Some(m) => mask = m,
+                None => ok = false,
             }
         }
         let Some(pose) = c.pose(h.pose.as_ref(), &path.key("pose")) else {
@@ -1327,6 +1310,10 @@ fn collect_handles(
             );
             continue;
         }
+        if let Some(d) = handle_extras_problem(s) {
+            c.srdf_problem(body, d);
+            continue;
+        }
         let Ok((q, _)) = super::pose::normalise_quaternion(s.pose.quat_xyzw) else {
             c.srdf_problem(
                 body,
@@ -1363,6 +1350,44 @@ fn collect_handles(
         });
     }
     out
+}
+
+/// The error for what HPP's `<handle>` may say and agimus does not express: an
+/// `approaching_direction` other than x, a `<mask_complement>` other than the mask's
+/// negation.
+fn handle_extras_problem(s: &super::models::SrdfHandle) -> Option<Diagnostic> {
+    if let Some(d) = s.approaching_direction {
+        let n = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        if !(n > 0.0 && (d[0] / n - 1.0).abs() < 1e-9) {
+            return Some(
+                Diagnostic::error(
+                    Code::InvalidSrdf,
+                    format!(
+                        "handle `{}` of the SRDF (line {}) approaches along ({} {} {}); agimus approaches every handle along its x axis",
+                        s.name, s.line, d[0], d[1], d[2]
+                    ),
+                )
+                .with_label("in this SRDF")
+                .with_help("rotate the handle frame so that its x axis is the approach direction, and drop `approaching_direction`"),
+            );
+        }
+    }
+    if let Some(mc) = s.mask_complement {
+        if (0..6).any(|k| mc[k] == s.mask[k]) {
+            return Some(
+                Diagnostic::error(
+                    Code::InvalidSrdf,
+                    format!(
+                        "handle `{}` of the SRDF (line {}) has a <mask_complement> that is not the negation of its <mask>; agimus's grasp complement is always the negation",
+                        s.name, s.line
+                    ),
+                )
+                .with_label("in this SRDF")
+                .with_help("drop <mask_complement> (or write the negation of the mask)"),
+            );
+        }
+    }
+    None
 }
 
 fn collect_contacts(
@@ -1481,7 +1506,9 @@ fn check_rules(
             match full_match_regex(gp) {
                 Err(e) => c.report_key(regex_error(gp, &e), &kpath),
                 Ok(re) if matching(&re, grippers).is_empty() => {
-                    c.report_key(no_match("gripper", gp, grippers), &kpath)
+                    if let Some(d) = patterns::no_match("gripper", gp, grippers) {
+                        c.report_key(d, &kpath);
+                    }
                 }
                 Ok(_) => {}
             }
@@ -1489,7 +1516,9 @@ fn check_rules(
                 match full_match_regex(hp) {
                     Err(e) => c.report(regex_error(hp, &e), &kpath),
                     Ok(re) if matching(&re, handles).is_empty() => {
-                        c.report(no_match("handle", hp, handles), &kpath)
+                        if let Some(d) = patterns::no_match("handle", hp, handles) {
+                            c.report(d, &kpath);
+                        }
                     }
                     Ok(_) => {}
                 }

@@ -11,6 +11,7 @@ robots:
       pinch: {link: fore_link, pose: {xyz: [0, 0, 0.3], quat_xyzw: [0, 0, 0, 1]}, clearance: 0.01}
     possible_grasps:
       pinch: ["box/.*"]
+      hand: ["box/.*"]
 objects:
   box:
     urdf: models/box.urdf

@@ -3,8 +3,9 @@
 use serde::{Deserialize, Serialize};
 
 use super::{
-    ConstraintDef, ContactDef, ControllerDef, GripperDef, HandleDef, ObjectDef, ProblemDef,
-    RuleStatistics, StateDef, TransitionDef,
+    ConstraintDef, ContactDef, ControllerDef, GripperDef, HandleDef, JointBoundsDef,
+    LockedJointDef, MeshDef, ObjectDef, PlannerDef, ProblemDef, RuleStatistics, StateDef,
+    TransitionDef,
 };
 use crate::model::SystemDescription;
 
@@ -37,11 +38,23 @@ pub struct Artifact {
     /// Task name.
     pub name: String,
     /// The bodies, with their URDF embedded as [`crate::model::UrdfSource::Text`] and their
-    /// SRDF text, so the artifact is self-contained (mesh files the URDFs reference are not
-    /// embedded: they resolve as in the URDF).
+    /// SRDF text, so the artifact is self-contained (with [`Artifact::meshes`]; build the
+    /// model with [`super::build_model`]).
     pub system: SystemDescription,
     /// sha256 of every embedded model text, in body order (URDF then SRDF).
     pub model_hashes: Vec<ModelHash>,
+    /// The collision mesh files the URDFs use, embedded (each with its sha256).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub meshes: Vec<MeshDef>,
+    /// Joints locked at a value (in every state and transition).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub locked_joints: Vec<LockedJointDef>,
+    /// Joint bounds replacing the URDF limits.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub joint_bounds: Vec<JointBoundsDef>,
+    /// Planner settings the task sets.
+    #[serde(default, skip_serializing_if = "PlannerDef::is_empty")]
+    pub planner: PlannerDef,
     /// Grippers, in task declaration order (the order of grasp vectors).
     pub grippers: Vec<GripperDef>,
     /// Handles, objects in declaration order, each object's handles in order.

@@ -48,4 +48,24 @@ pub enum ArtifactError {
         /// `"urdf"` or `"srdf"`.
         file: String,
     },
+    /// An embedded mesh's bytes are not valid base64.
+    #[error("embedded mesh `{uri}` of body `{body}` is not valid base64")]
+    MeshEncoding {
+        /// Body.
+        body: String,
+        /// The mesh file name as its URDF writes it.
+        uri: String,
+    },
+    /// The artifact's system model cannot be built.
+    #[error("the model of the artifact cannot be built: {source}")]
+    Model {
+        /// Cause.
+        source: crate::model::ModelError,
+    },
+    /// A joint bound or locked joint names no joint of the model.
+    #[error("the artifact bounds or locks joint `{joint}`, which its model does not have")]
+    UnknownJoint {
+        /// Qualified joint name.
+        joint: String,
+    },
 }

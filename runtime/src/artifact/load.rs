@@ -10,7 +10,12 @@ use crate::model::{SystemDescription, UrdfSource};
 
 /// Lower-case hex sha256 of a text's UTF-8 bytes.
 pub fn sha256_hex(text: &str) -> String {
-    let digest = Sha256::digest(text.as_bytes());
+    sha256_bytes_hex(text.as_bytes())
+}
+
+/// Lower-case hex sha256 of bytes.
+pub fn sha256_bytes_hex(bytes: &[u8]) -> String {
+    let digest = Sha256::digest(bytes);
     let mut out = String::with_capacity(64);
     for byte in digest {
         use std::fmt::Write;
@@ -74,6 +79,9 @@ pub fn load_artifact(path: &Path) -> Result<Artifact, ArtifactError> {
 }
 
 fn check_hashes(artifact: &Artifact) -> Result<(), ArtifactError> {
+    for mesh in &artifact.meshes {
+        let _ = mesh.bytes()?;
+    }
     let actual = model_hashes(&artifact.system);
     for recorded in &artifact.model_hashes {
         let Some(found) = actual

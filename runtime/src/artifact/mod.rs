@@ -15,24 +15,29 @@
 //! Versioning: [`FORMAT_VERSION`] is bumped whenever a field changes meaning or a required
 //! field is added; [`load_artifact`] refuses any other version.
 
+mod base64;
 mod constraint;
 mod controller;
 mod document;
+mod embedded_mesh;
 mod error;
 mod graph_def;
 mod load;
 mod problem;
 mod pruning;
 mod scene;
+mod setup;
 
 pub use constraint::{ConstraintDef, ConstraintKind};
 pub use controller::{ControllerDef, EndCondition, Reference, StepKind, TaskDef, TaskKind};
 pub use document::{Artifact, ModelHash, FORMAT_VERSION};
+pub use embedded_mesh::{build_model, mesh_store, MeshDef};
 pub use error::ArtifactError;
 pub use graph_def::{
     LevelSetDef, StateDef, TransitionDef, TransitionKind, WaypointDef, WaypointKind,
 };
-pub use load::{artifact_from_json, load_artifact, model_hashes, sha256_hex};
+pub use load::{artifact_from_json, load_artifact, model_hashes, sha256_bytes_hex, sha256_hex};
 pub use problem::{ConfigurationDef, ProblemDef, RuleStatistics, RuleVerdictCount};
 pub use pruning::{Feasibility, PruningReport, StateFeasibility};
 pub use scene::{ContactDef, GripperDef, HandleDef, ObjectDef};
+pub use setup::{JointBoundsDef, LockedJointDef, PlannerDef};

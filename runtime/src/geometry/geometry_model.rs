@@ -10,8 +10,8 @@ use std::collections::HashMap;
 
 use super::collision_shape::MeshShapeFailure;
 use super::{
-    load_mesh, shape_pose_from_se3, CollisionShape, GeometryError, GeometryId, GeometryObject,
-    MeshCollisionMode,
+    load_mesh, load_mesh_bytes, shape_pose_from_se3, CollisionShape, GeometryError, GeometryId,
+    GeometryObject, MeshCollisionMode,
 };
 use crate::model::{GeometryShape, JointId, Model};
 
@@ -53,6 +53,48 @@ fn positive(
     }
 }
 
+fn check_scale(scale: &[f64; 3], link: &str, geometry: &str) -> Result<(), GeometryError> {
+    for (k, field) in ["scale.x", "scale.y", "scale.z"].into_iter().enumerate() {
+        if !scale[k].is_finite() || scale[k] == 0.0 {
+            return Err(GeometryError::InvalidDimension {
+                link: link.to_string(),
+                geometry: geometry.to_string(),
+                field,
+                value_m: scale[k],
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The collision shape of a loaded mesh, in the link's (or the default) mesh mode.
+fn mesh_shape(
+    mesh: &super::TriangleMesh,
+    options: &GeometryOptions,
+    link: &str,
+    geometry: &str,
+    path: &std::path::Path,
+) -> Result<CollisionShape, GeometryError> {
+    let mode = options
+        .link_mesh_modes
+        .get(link)
+        .copied()
+        .unwrap_or(options.mesh_mode);
+    CollisionShape::from_mesh(mesh, mode).map_err(|failure| match failure {
+        MeshShapeFailure::DegenerateHull => GeometryError::DegenerateHull {
+            link: link.to_string(),
+            geometry: geometry.to_string(),
+            path: path.to_path_buf(),
+        },
+        MeshShapeFailure::TriMesh(source) => GeometryError::TriMesh {
+            link: link.to_string(),
+            geometry: geometry.to_string(),
+            path: path.to_path_buf(),
+            source,
+        },
+    })
+}
+
 impl GeometryModel {
     /// Loads the shapes of every collision geometry of `model` (meshes read from disk).
     pub fn build(model: &Model, options: &GeometryOptions) -> Result<GeometryModel, GeometryError> {
@@ -88,40 +130,27 @@ impl GeometryModel {
                     positive(*half_length, "half_length", link_name, name, true)?,
                 ),
                 GeometryShape::Mesh { path, scale } => {
-                    for (k, field) in ["scale.x", "scale.y", "scale.z"].into_iter().enumerate() {
-                        if !scale[k].is_finite() || scale[k] == 0.0 {
-                            return Err(GeometryError::InvalidDimension {
-                                link: link_name.to_string(),
-                                geometry: name.to_string(),
-                                field,
-                                value_m: scale[k],
-                            });
-                        }
-                    }
+                    check_scale(scale, link_name, name)?;
                     let mesh = load_mesh(path, *scale).map_err(|source| GeometryError::Mesh {
                         link: link_name.to_string(),
                         geometry: name.to_string(),
                         source,
                     })?;
-                    let mode = options
-                        .link_mesh_modes
-                        .get(link_name)
-                        .copied()
-                        .unwrap_or(options.mesh_mode);
                     mesh_path = Some(path.clone());
-                    CollisionShape::from_mesh(&mesh, mode).map_err(|failure| match failure {
-                        MeshShapeFailure::DegenerateHull => GeometryError::DegenerateHull {
+                    mesh_shape(&mesh, options, link_name, name, path)?
+                }
+                GeometryShape::EmbeddedMesh { uri, data, scale } => {
+                    check_scale(scale, link_name, name)?;
+                    let path = std::path::PathBuf::from(uri);
+                    let mesh = load_mesh_bytes(&path, data, *scale).map_err(|source| {
+                        GeometryError::Mesh {
                             link: link_name.to_string(),
                             geometry: name.to_string(),
-                            path: path.clone(),
-                        },
-                        MeshShapeFailure::TriMesh(source) => GeometryError::TriMesh {
-                            link: link_name.to_string(),
-                            geometry: name.to_string(),
-                            path: path.clone(),
                             source,
-                        },
-                    })?
+                        }
+                    })?;
+                    mesh_path = Some(path.clone());
+                    mesh_shape(&mesh, options, link_name, name, &path)?
                 }
                 // A shape kind added to the model later and not handled here: refuse it
                 // with a clear error rather than ignore it.

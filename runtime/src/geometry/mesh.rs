@@ -77,23 +77,48 @@ impl TriangleMesh {
 /// All objects of an OBJ file and all geometry instances of a COLLADA scene are merged into
 /// one mesh (COLLADA node transforms and `<unit meter>` are applied).
 pub fn load_mesh(path: &Path, scale: [f64; 3]) -> Result<TriangleMesh, MeshError> {
-    let extension = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .unwrap_or("")
-        .to_ascii_lowercase();
-    let mut mesh = match extension.as_str() {
+    let mut mesh = match extension(path).as_str() {
         "stl" => super::mesh_stl::read_stl_file(path)?,
         "obj" => super::mesh_obj::read_obj_file(path)?,
         "dae" => super::mesh_dae::read_dae_file(path)?,
-        _ => {
+        other => {
             return Err(MeshError::UnsupportedFormat {
                 path: path.to_path_buf(),
-                extension,
+                extension: other.to_owned(),
             })
         }
     };
     mesh.scale(scale);
     mesh.validate(path)?;
     Ok(mesh)
+}
+
+/// Like [`load_mesh`], for a file's content already in memory; `name` (the file name as
+/// a URDF writes it) picks the reader by its extension and names the mesh in errors.
+pub fn load_mesh_bytes(
+    name: &Path,
+    bytes: &[u8],
+    scale: [f64; 3],
+) -> Result<TriangleMesh, MeshError> {
+    let mut mesh = match extension(name).as_str() {
+        "stl" => super::mesh_stl::read_stl(name, bytes)?,
+        "obj" => super::mesh_obj::read_obj(name, bytes)?,
+        "dae" => super::mesh_dae::read_dae(name, bytes)?,
+        other => {
+            return Err(MeshError::UnsupportedFormat {
+                path: name.to_path_buf(),
+                extension: other.to_owned(),
+            })
+        }
+    };
+    mesh.scale(scale);
+    mesh.validate(name)?;
+    Ok(mesh)
+}
+
+fn extension(path: &Path) -> String {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .unwrap_or("")
+        .to_ascii_lowercase()
 }

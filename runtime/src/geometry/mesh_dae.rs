@@ -52,11 +52,20 @@ fn transform_point(m: &Mat4, p: [f64; 3]) -> [f64; 3] {
 
 /// Reads a COLLADA file.
 pub(crate) fn read_dae_file(path: &Path) -> Result<TriangleMesh, MeshError> {
-    let text = std::fs::read_to_string(path).map_err(|source| MeshError::Io {
+    let bytes = std::fs::read(path).map_err(|source| MeshError::Io {
         path: path.to_path_buf(),
         source,
     })?;
-    let doc = Document::parse(&text).map_err(|source| MeshError::DaeXml {
+    read_dae(path, &bytes)
+}
+
+/// Reads COLLADA content (`path` names it in errors).
+pub(crate) fn read_dae(path: &Path, bytes: &[u8]) -> Result<TriangleMesh, MeshError> {
+    let text = std::str::from_utf8(bytes).map_err(|e| MeshError::Io {
+        path: path.to_path_buf(),
+        source: std::io::Error::new(std::io::ErrorKind::InvalidData, e),
+    })?;
+    let doc = Document::parse(text).map_err(|source| MeshError::DaeXml {
         path: path.to_path_buf(),
         source,
     })?;

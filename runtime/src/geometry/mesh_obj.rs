@@ -11,11 +11,16 @@ use super::mesh::TriangleMesh;
 
 /// Reads an OBJ file and merges its models.
 pub(crate) fn read_obj_file(path: &Path) -> Result<TriangleMesh, MeshError> {
-    let file = std::fs::File::open(path).map_err(|source| MeshError::Io {
+    let bytes = std::fs::read(path).map_err(|source| MeshError::Io {
         path: path.to_path_buf(),
         source,
     })?;
-    let mut reader = std::io::BufReader::new(file);
+    read_obj(path, &bytes)
+}
+
+/// Reads OBJ content (`path` names it in errors) and merges its models.
+pub(crate) fn read_obj(path: &Path, bytes: &[u8]) -> Result<TriangleMesh, MeshError> {
+    let mut reader = std::io::Cursor::new(bytes);
     let options = tobj::LoadOptions {
         triangulate: true,
         single_index: true,

@@ -10,11 +10,16 @@ use super::mesh::TriangleMesh;
 
 /// Reads an STL file, ASCII or binary (detected from its content).
 pub(crate) fn read_stl_file(path: &Path) -> Result<TriangleMesh, MeshError> {
-    let file = std::fs::File::open(path).map_err(|source| MeshError::Io {
+    let bytes = std::fs::read(path).map_err(|source| MeshError::Io {
         path: path.to_path_buf(),
         source,
     })?;
-    let mut reader = std::io::BufReader::new(file);
+    read_stl(path, &bytes)
+}
+
+/// Reads STL content (`path` names it in errors).
+pub(crate) fn read_stl(path: &Path, bytes: &[u8]) -> Result<TriangleMesh, MeshError> {
+    let mut reader = std::io::Cursor::new(bytes);
     let indexed = stl_io::read_stl(&mut reader).map_err(|source| MeshError::Stl {
         path: path.to_path_buf(),
         source,

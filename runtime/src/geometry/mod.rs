@@ -40,5 +40,5 @@ pub use geometry_data::GeometryData;
 pub use geometry_id::GeometryId;
 pub use geometry_model::{GeometryModel, GeometryOptions};
 pub use geometry_object::GeometryObject;
-pub use mesh::{load_mesh, TriangleMesh};
+pub use mesh::{load_mesh, load_mesh_bytes, TriangleMesh};
 pub use pose_conversion::{shape_pose_from_se3, ShapePose};

@@ -17,6 +17,8 @@ use std::path::{Path, PathBuf};
 
 use nalgebra::{DVector, Matrix3, Vector3};
 
+use super::mesh_store::{MeshSource, MeshStore};
+use super::xacro::is_xacro;
 use super::{
     parse_srdf, Body, BodyDescription, BodyId, Frame, FrameId, FrameKind, Geometry, GeometryShape,
     Inertia, Joint, JointGroup, JointId, JointKind, Mimic, Model, ModelError, ModelWarning,
@@ -58,9 +60,23 @@ impl Model {
         resolver: &PackageResolver,
         options: &BuildOptions,
     ) -> Result<Model, ModelError> {
+        Model::build_with_meshes(system, resolver, options, &MeshStore::new())
+    }
+
+    /// Builds the model of `system`, taking the meshes `meshes` knows from it (embedded
+    /// bytes or resolved files) and the others through `resolver`. When `meshes` holds
+    /// embedded bytes (an artifact), a visual mesh that resolves nowhere is kept as written
+    /// (artifacts embed only the collision meshes).
+    pub fn build_with_meshes(
+        system: &SystemDescription,
+        resolver: &PackageResolver,
+        options: &BuildOptions,
+        meshes: &MeshStore,
+    ) -> Result<Model, ModelError> {
         let mut b = Builder {
             resolver,
             options,
+            meshes,
             joints: Vec::new(),
             frames: Vec::new(),
             bodies: Vec::new(),
@@ -112,6 +128,7 @@ impl Model {
 struct Builder<'a> {
     resolver: &'a PackageResolver,
     options: &'a BuildOptions,
+    meshes: &'a MeshStore,
     joints: Vec<Joint>,
     frames: Vec<Frame>,
     bodies: Vec<Body>,
@@ -150,27 +167,6 @@ struct Walk<'u> {
     /// Local URDF joint name -> its joint (None for a fixed joint).
     local_joints: HashMap<String, Option<JointId>>,
     mass: f64,
-}
-
-/// A xacro file: named `*.xacro`, or using xacro (an element in the xacro namespace, or a
-/// `${...}` substitution in an attribute). Expanded URDFs often keep the `xmlns:xacro`
-/// declaration (and `${...}` in comments); those are plain URDF.
-fn is_xacro(path: Option<&Path>, text: &str) -> bool {
-    if path.is_some_and(|p| p.extension().is_some_and(|e| e == "xacro")) {
-        return true;
-    }
-    if !text.contains("xmlns:xacro") {
-        return false;
-    }
-    let Ok(doc) = roxmltree::Document::parse(text) else {
-        return false;
-    };
-    doc.descendants().filter(|n| n.is_element()).any(|n| {
-        n.tag_name()
-            .namespace()
-            .is_some_and(|ns| ns.contains("xacro"))
-            || n.attributes().any(|a| a.value().contains("${"))
-    })
 }
 
 fn valid_pose(pose: &Pose, name: &str) -> Result<Se3, ModelError> {
@@ -506,11 +502,11 @@ impl Builder<'_> {
 
         // Geometries.
         for (k, c) in link.collision.iter().enumerate() {
-            let g = self.geometry(walk, &name, frame_id, k, &c.origin, &c.geometry)?;
+            let g = self.geometry(walk, &name, frame_id, k, &c.origin, &c.geometry, false)?;
             self.collision.push(g);
         }
         for (k, v) in link.visual.iter().enumerate() {
-            let g = self.geometry(walk, &name, frame_id, k, &v.origin, &v.geometry)?;
+            let g = self.geometry(walk, &name, frame_id, k, &v.origin, &v.geometry, true)?;
             self.visual.push(g);
         }
 
@@ -629,6 +625,7 @@ impl Builder<'_> {
         Ok(frame_id)
     }
 
+    #[allow(clippy::too_many_arguments)]
     fn geometry(
         &self,
         walk: &Walk,
@@ -637,6 +634,7 @@ impl Builder<'_> {
         k: usize,
         origin: &urdf_rs::Pose,
         geometry: &urdf_rs::Geometry,
+        visual: bool,
     ) -> Result<Geometry, ModelError> {
         let shape = match geometry {
             urdf_rs::Geometry::Box { size } => GeometryShape::Box {
@@ -652,10 +650,42 @@ impl Builder<'_> {
             },
             urdf_rs::Geometry::Sphere { radius } => GeometryShape::Sphere { radius: *radius },
             urdf_rs::Geometry::Mesh { filename, scale } => {
+                let scale = scale.map(|s| s.0).unwrap_or([1.0, 1.0, 1.0]);
+                match self.meshes.get(walk.body_name, filename) {
+                    Some(MeshSource::Bytes(data)) => {
+                        return Ok(Geometry {
+                            name: format!("{link_name}/{k}"),
+                            frame,
+                            placement: urdf_pose(origin),
+                            shape: GeometryShape::EmbeddedMesh {
+                                uri: filename.clone(),
+                                data: data.clone(),
+                                scale,
+                            },
+                        })
+                    }
+                    Some(MeshSource::File(path)) => {
+                        return Ok(Geometry {
+                            name: format!("{link_name}/{k}"),
+                            frame,
+                            placement: urdf_pose(origin),
+                            shape: GeometryShape::Mesh {
+                                path: path.clone(),
+                                scale,
+                            },
+                        })
+                    }
+                    None => {}
+                }
                 let resolved = self
                     .resolver
                     .resolve_relative_to(filename, walk.base_dir.as_deref());
-                let path = match (self.options.mesh_policy, resolved) {
+                let policy = if visual && self.meshes.has_bytes() {
+                    MeshPolicy::Describe
+                } else {
+                    self.options.mesh_policy
+                };
+                let path = match (policy, resolved) {
                     (MeshPolicy::Require, Err(e)) => return Err(e),
                     (MeshPolicy::Require, Ok(p)) => {
                         if !p.is_file() {
@@ -670,10 +700,7 @@ impl Builder<'_> {
                     (MeshPolicy::Describe, Ok(p)) => p,
                     (MeshPolicy::Describe, Err(_)) => PathBuf::from(filename),
                 };
-                GeometryShape::Mesh {
-                    path,
-                    scale: scale.map(|s| s.0).unwrap_or([1.0, 1.0, 1.0]),
-                }
+                GeometryShape::Mesh { path, scale }
             }
         };
         Ok(Geometry {

@@ -47,6 +47,16 @@ pub enum GeometryShape {
         /// Scale factors along x, y, z applied to the mesh vertices.
         scale: [f64; 3],
     },
+    /// A triangle mesh whose file content came with the model (an artifact's embedded
+    /// collision mesh; not parsed here).
+    EmbeddedMesh {
+        /// The file name as the URDF writes it (its extension picks the reader).
+        uri: String,
+        /// The file's bytes.
+        data: std::sync::Arc<[u8]>,
+        /// Scale factors along x, y, z applied to the mesh vertices.
+        scale: [f64; 3],
+    },
 }
 
 /// A geometry attached to a link frame.

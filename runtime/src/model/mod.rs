@@ -22,6 +22,7 @@ mod inertia;
 mod jacobian;
 mod joint;
 mod limits;
+mod mesh_store;
 #[allow(clippy::module_inception)]
 mod model;
 mod named_configuration;
@@ -29,6 +30,7 @@ mod package;
 mod reference_frame;
 pub mod srdf;
 mod system;
+mod xacro;
 
 pub use build::{BuildOptions, MeshPolicy};
 pub use center_of_mass::{
@@ -45,6 +47,7 @@ pub use inertia::Inertia;
 pub use jacobian::{compute_frame_jacobian, frame_jacobian};
 pub use joint::{Joint, JointKind, Mimic};
 pub use limits::{saturate, within_limits};
+pub use mesh_store::{MeshSource, MeshStore};
 pub use model::{Body, JointGroup, Model, ModelWarning};
 pub use named_configuration::{configuration_from_named, NamedConfigurationError};
 pub use package::PackageResolver;
@@ -54,3 +57,4 @@ pub use srdf::{
     SrdfGripper, SrdfGroup, SrdfHandle, SrdfPosition,
 };
 pub use system::{BodyDescription, ExtraFrame, RootJoint, SystemDescription, UrdfSource};
+pub use xacro::is_xacro;

@@ -5,12 +5,17 @@
 //! `x y z qx qy qz qw`), and HPP's `<gripper>`, `<handle>` and `<contact>`. Other elements
 //! are ignored. Names are the body's local URDF names (no `<body>/` prefix).
 //!
-//! Conventions of the HPP elements: a `<position>` given as text is `x y z qw qx qy qz`
-//! (scalar FIRST); given as attributes it is `xyz="x y z"` with `xyzw="qx qy qz qw"`
-//! (scalar last) or `rpy="roll pitch yaw"`. The placement is that of the gripper/handle
-//! frame in its link frame, `X_LG`, in metres. A handle `<mask>` has 6 flags
-//! (x y z rx ry rz; 1 = constrained). A `<contact>` lists `<point>` xyz triples in the link
-//! frame and `<shape>` polygons `n i0 .. i(n-1)` (possibly several in one `<shape>`).
+//! Conventions of the HPP elements, every form HPP's SRDF reader accepts: a `<position>`
+//! given as text is `x y z qw qx qy qz` (scalar FIRST); given as attributes it is
+//! `xyz="x y z"` (default 0) with at most one rotation, `wxyz="qw qx qy qz"`,
+//! `xyzw="qx qy qz qw"` (scalar last) or `rpy="roll pitch yaw"` (default identity);
+//! quaternions are normalised. HPP's older element names `<local_position>` (handles) and
+//! `<handle_position_in_joint>` (grippers) are read as `<position>`. The placement is that
+//! of the gripper/handle frame in its link frame, `X_LG`, in metres. A handle `<mask>` has
+//! 6 flags (x y z rx ry rz; 1 = constrained); `<mask_complement>` and
+//! `approaching_direction` are read and reported to the caller. A `<contact>` lists
+//! `<point>` xyz triples in the link frame and `<shape>` polygons `n i0 .. i(n-1)`
+//! (possibly several in one `<shape>`), or HPP's older `<triangle>` index triples.
 //! Every item keeps its [`SrdfPosition`] so callers can report it.
 
 use nalgebra::Vector3;
@@ -120,6 +125,11 @@ pub struct SrdfHandle {
     pub clearance: f64,
     /// Constrained degrees of freedom (x y z rx ry rz); all true when absent.
     pub mask: [bool; 6],
+    /// `<mask_complement>`: the degrees of freedom the grasp complement holds, when written
+    /// (HPP's default is the negation of `mask`).
+    pub mask_complement: Option<[bool; 6]>,
+    /// `approaching_direction` (handle frame), when written (HPP's default is x).
+    pub approaching_direction: Option<[f64; 3]>,
     /// Where it is.
     pub position: SrdfPosition,
 }
@@ -180,7 +190,7 @@ pub fn parse_srdf(text: &str) -> Result<Srdf, ModelError> {
             "gripper" => srdf.grippers.push(SrdfGripper {
                 name: ctx.attr(node, "name")?.to_owned(),
                 link: ctx.child_link(node)?,
-                placement: ctx.placement(node)?,
+                placement: ctx.placement(node, "handle_position_in_joint")?,
                 clearance: ctx.clearance(node)?,
                 joints: elements(node, "joint")
                     .map(|j| ctx.attr(j, "name").map(str::to_owned))
@@ -190,9 +200,11 @@ pub fn parse_srdf(text: &str) -> Result<Srdf, ModelError> {
             "handle" => srdf.handles.push(SrdfHandle {
                 name: ctx.attr(node, "name")?.to_owned(),
                 link: ctx.child_link(node)?,
-                placement: ctx.placement(node)?,
+                placement: ctx.placement(node, "local_position")?,
                 clearance: ctx.clearance(node)?,
-                mask: ctx.mask(node)?,
+                mask: ctx.flags(node, "mask")?.unwrap_or([true; 6]),
+                mask_complement: ctx.flags(node, "mask_complement")?,
+                approaching_direction: ctx.direction(node)?,
                 position: ctx.pos(node),
             }),
             "contact" => srdf.contacts.push(ctx.contact(node)?),
@@ -304,37 +316,79 @@ impl<'a, 'i> Ctx<'a, 'i> {
         }
     }
 
-    /// `<position>`: text `x y z qw qx qy qz`, or attributes `xyz` with `xyzw` or `rpy`.
-    fn placement(&self, node: Node) -> Result<Se3, ModelError> {
-        let Some(pos) = elements(node, "position").next() else {
+    /// The placement of a gripper or handle: its `<position>` child (HPP's older names
+    /// `<handle_position_in_joint>` for grippers and `<local_position>` for handles are read
+    /// too); identity when there is none.
+    fn placement(&self, node: Node, legacy: &'static str) -> Result<Se3, ModelError> {
+        let mut positions = elements(node, "position");
+        let Some(pos) = positions.next().or_else(|| elements(node, legacy).next()) else {
             return Ok(Se3::identity());
         };
-        if let Some(xyz) = pos.attribute("xyz") {
-            let t = self.exactly(pos, self.numbers(pos, xyz)?, 3, "3 values (xyz, m)")?;
-            let t = Vector3::new(t[0], t[1], t[2]);
-            if let Some(q) = pos.attribute("xyzw") {
-                let q =
-                    self.exactly(pos, self.numbers(pos, q)?, 4, "4 values (xyzw quaternion)")?;
-                return self.checked(
-                    pos,
-                    Se3::from_quaternion_xyzw([q[0], q[1], q[2], q[3]], t),
-                    [q[0], q[1], q[2], q[3]],
-                );
-            }
-            if let Some(r) = pos.attribute("rpy") {
-                let r = self.exactly(pos, self.numbers(pos, r)?, 3, "3 values (rpy, rad)")?;
-                return Ok(Se3::from_rpy(r[0], r[1], r[2], t));
-            }
-            return Ok(Se3::from_translation(t));
+        if positions.next().is_some() {
+            let p = self.pos(node);
+            return Err(ModelError::SrdfValueCount {
+                element: node.tag_name().name().to_owned(),
+                expected: "exactly one <position>",
+                found: 2,
+                line: p.line,
+                column: p.column,
+            });
         }
-        let v = self.numbers(pos, pos.text().unwrap_or(""))?;
-        let v = self.exactly(pos, v, 7, "7 values (x y z qw qx qy qz, scalar first)")?;
-        let q = [v[4], v[5], v[6], v[3]];
-        self.checked(
-            pos,
-            Se3::from_quaternion_xyzw(q, Vector3::new(v[0], v[1], v[2])),
-            q,
-        )
+        self.position(pos)
+    }
+
+    /// A `<position>` element, in every form HPP reads: text `x y z qw qx qy qz` (scalar
+    /// first), or attributes `xyz="x y z"` (default 0) with at most one of `rpy="r p y"`,
+    /// `wxyz="qw qx qy qz"` and `xyzw="qx qy qz qw"` (default identity). Quaternions are
+    /// normalised, as HPP does.
+    fn position(&self, pos: Node) -> Result<Se3, ModelError> {
+        let text = pos.text().unwrap_or("");
+        if !text.trim().is_empty() {
+            let v = self.numbers(pos, text)?;
+            let v = self.exactly(pos, v, 7, "7 values (x y z qw qx qy qz, scalar first)")?;
+            let q = [v[4], v[5], v[6], v[3]];
+            return self.checked(
+                pos,
+                Se3::from_quaternion_xyzw(q, Vector3::new(v[0], v[1], v[2])),
+                q,
+            );
+        }
+        let t = match pos.attribute("xyz") {
+            Some(xyz) => {
+                let t = self.exactly(pos, self.numbers(pos, xyz)?, 3, "3 values (xyz, m)")?;
+                Vector3::new(t[0], t[1], t[2])
+            }
+            None => Vector3::zeros(),
+        };
+        let rotations: Vec<&str> = ["rpy", "wxyz", "xyzw"]
+            .into_iter()
+            .filter(|a| pos.attribute(*a).is_some())
+            .collect();
+        if rotations.len() > 1 {
+            let p = self.pos(pos);
+            return Err(ModelError::SrdfValueCount {
+                element: "position".to_owned(),
+                expected: "at most one of the rotation attributes rpy, wxyz, xyzw",
+                found: rotations.len(),
+                line: p.line,
+                column: p.column,
+            });
+        }
+        if let Some(r) = pos.attribute("rpy") {
+            let r = self.exactly(pos, self.numbers(pos, r)?, 3, "3 values (rpy, rad)")?;
+            return Ok(Se3::from_rpy(r[0], r[1], r[2], t));
+        }
+        if let Some(q) = pos.attribute("wxyz") {
+            let q = self.exactly(pos, self.numbers(pos, q)?, 4, "4 values (wxyz quaternion)")?;
+            let q = [q[1], q[2], q[3], q[0]];
+            return self.checked(pos, Se3::from_quaternion_xyzw(q, t), q);
+        }
+        if let Some(q) = pos.attribute("xyzw") {
+            let q = self.exactly(pos, self.numbers(pos, q)?, 4, "4 values (xyzw quaternion)")?;
+            let q = [q[0], q[1], q[2], q[3]];
+            return self.checked(pos, Se3::from_quaternion_xyzw(q, t), q);
+        }
+        Ok(Se3::from_translation(t))
     }
 
     fn checked(&self, node: Node, x: Se3, q: [f64; 4]) -> Result<Se3, ModelError> {
@@ -352,9 +406,10 @@ impl<'a, 'i> Ctx<'a, 'i> {
         }
     }
 
-    fn mask(&self, node: Node) -> Result<[bool; 6], ModelError> {
-        let Some(m) = elements(node, "mask").next() else {
-            return Ok([true; 6]);
+    /// Six flags (x y z rx ry rz) of the first `<tag>` child (`1`/`0`, `true`/`false`).
+    fn flags(&self, node: Node, tag: &'static str) -> Result<Option<[bool; 6]>, ModelError> {
+        let Some(m) = elements(node, tag).next() else {
+            return Ok(None);
         };
         let text = m.text().unwrap_or("");
         let mut flags = Vec::new();
@@ -365,7 +420,7 @@ impl<'a, 'i> Ctx<'a, 'i> {
                 _ => {
                     let p = self.pos(m);
                     return Err(ModelError::SrdfInvalidNumber {
-                        element: "mask".to_owned(),
+                        element: tag.to_owned(),
                         text: t.to_owned(),
                         line: p.line,
                         column: p.column,
@@ -376,7 +431,7 @@ impl<'a, 'i> Ctx<'a, 'i> {
         if flags.len() != 6 {
             let p = self.pos(m);
             return Err(ModelError::SrdfValueCount {
-                element: "mask".to_owned(),
+                element: tag.to_owned(),
                 expected: "6 flags (x y z rx ry rz)",
                 found: flags.len(),
                 line: p.line,
@@ -385,7 +440,16 @@ impl<'a, 'i> Ctx<'a, 'i> {
         }
         let mut out = [true; 6];
         out.copy_from_slice(&flags);
-        Ok(out)
+        Ok(Some(out))
+    }
+
+    /// The `approaching_direction="x y z"` attribute of a handle, if written.
+    fn direction(&self, node: Node) -> Result<Option<[f64; 3]>, ModelError> {
+        let Some(text) = node.attribute("approaching_direction") else {
+            return Ok(None);
+        };
+        let v = self.exactly(node, self.numbers(node, text)?, 3, "3 values (direction)")?;
+        Ok(Some([v[0], v[1], v[2]]))
     }
 
     fn group(&self, node: Node) -> Result<SrdfGroup, ModelError> {
@@ -482,6 +546,38 @@ impl<'a, 'i> Ctx<'a, 'i> {
                 k += 1 + n;
             }
         }
+        if shapes.is_empty() {
+            // HPP's older form: `<triangle>` index triples.
+            for tnode in elements(node, "triangle") {
+                let values = self.numbers(tnode, tnode.text().unwrap_or(""))?;
+                let p = self.pos(tnode);
+                if values.len() % 3 != 0 || values.is_empty() {
+                    return Err(ModelError::SrdfValueCount {
+                        element: "triangle".to_owned(),
+                        expected: "index triples i0 i1 i2",
+                        found: values.len(),
+                        line: p.line,
+                        column: p.column,
+                    });
+                }
+                for tri in values.chunks_exact(3) {
+                    let mut poly = Vec::with_capacity(3);
+                    for &i in tri {
+                        if i.fract() != 0.0 || i < 0.0 || i as usize >= points.len() {
+                            return Err(ModelError::SrdfContactIndex {
+                                contact: name.clone(),
+                                index: i.max(0.0) as usize,
+                                points: points.len(),
+                                line: p.line,
+                                column: p.column,
+                            });
+                        }
+                        poly.push(i as usize);
+                    }
+                    shapes.push(poly);
+                }
+            }
+        }
         Ok(SrdfContact {
             name,
             link,
@@ -489,5 +585,75 @@ impl<'a, 'i> Ctx<'a, 'i> {
             shapes,
             position: self.pos(node),
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::parse_srdf;
+    use crate::math::Se3;
+    use nalgebra::Vector3;
+
+    fn handle_placement(position: &str) -> Se3 {
+        let text = format!(
+            r#"<robot name="box"><handle name="h" clearance="0.01">{position}<link name="base_link"/></handle></robot>"#
+        );
+        parse_srdf(&text).expect("valid SRDF").handles[0].placement
+    }
+
+    fn close(a: &Se3, b: &Se3) -> bool {
+        (a.translation - b.translation).norm() < 1e-12 && (a.rotation - b.rotation).norm() < 1e-12
+    }
+
+    #[test]
+    fn reads_every_position_form_hpp_reads() {
+        // 90 degrees about z, in each notation.
+        let c = std::f64::consts::FRAC_1_SQRT_2;
+        let expected = Se3::from_quaternion_xyzw([0.0, 0.0, c, c], Vector3::new(1.0, 2.0, 3.0));
+        for form in [
+            format!("<position>1 2 3 {c} 0 0 {c}</position>"),
+            format!(r#"<position xyz="1 2 3" wxyz="{c} 0 0 {c}"/>"#),
+            format!(r#"<position xyz="1 2 3" xyzw="0 0 {c} {c}"/>"#),
+            r#"<position xyz="1 2 3" rpy="0 0 1.5707963267948966"/>"#.to_string(),
+            // HPP normalises: a non-unit quaternion gives the same rotation.
+            r#"<position xyz="1 2 3" wxyz="2 0 0 2"/>"#.to_string(),
+            format!("<local_position>1 2 3 {c} 0 0 {c}</local_position>"),
+        ] {
+            assert!(close(&handle_placement(&form), &expected), "{form}");
+        }
+        // A rotation without a translation, and nothing at all.
+        let rotation_only = handle_placement(&format!(r#"<position wxyz="{c} 0 0 {c}"/>"#));
+        assert!(close(
+            &rotation_only,
+            &Se3::from_quaternion_xyzw([0.0, 0.0, c, c], Vector3::zeros())
+        ));
+        assert!(close(&handle_placement(""), &Se3::identity()));
+    }
+
+    #[test]
+    fn refuses_two_rotations_and_reads_hpp_handle_extras() {
+        let text = r#"<robot name="b"><handle name="h"><position xyz="0 0 0" rpy="0 0 0" wxyz="1 0 0 0"/><link name="l"/></handle></robot>"#;
+        let e = parse_srdf(text).unwrap_err().to_string();
+        assert!(e.contains("rpy, wxyz, xyzw"), "{e}");
+        let text = r#"<robot name="b"><handle name="h" approaching_direction="0 0 1"><position>0 0 0 1 0 0 0</position><link name="l"/>
+            <mask>1 1 1 0 0 0</mask><mask_complement>0 0 0 1 1 0</mask_complement></handle></robot>"#;
+        let h = &parse_srdf(text).unwrap().handles[0];
+        assert_eq!(h.mask, [true, true, true, false, false, false]);
+        assert_eq!(
+            h.mask_complement,
+            Some([false, false, false, true, true, false])
+        );
+        assert_eq!(h.approaching_direction, Some([0.0, 0.0, 1.0]));
+    }
+
+    #[test]
+    fn reads_triangle_contacts_and_gripper_legacy_position() {
+        let text = r#"<robot name="b">
+          <contact name="c"><link name="l"/><point>0 0 0 1 0 0 0 1 0 1 1 0</point><triangle>0 1 2 1 3 2</triangle></contact>
+          <gripper name="g"><handle_position_in_joint>0 0 0.1 1 0 0 0</handle_position_in_joint><link name="l"/></gripper>
+        </robot>"#;
+        let s = parse_srdf(text).unwrap();
+        assert_eq!(s.contacts[0].shapes, vec![vec![0, 1, 2], vec![1, 3, 2]]);
+        assert!((s.grippers[0].placement.translation - Vector3::new(0.0, 0.0, 0.1)).norm() < 1e-12);
     }
 }

@@ -6,6 +6,8 @@
 
 use std::time::Duration;
 
+use crate::artifact::PlannerDef;
+
 /// Settings of [`super::plan`] and of the layers it drives.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlannerSettings {
@@ -79,5 +81,46 @@ impl Default for PlannerSettings {
             settle_distance: 0.1,
             goal_tolerance: 0.02,
         }
+    }
+}
+
+impl PlannerSettings {
+    /// The defaults, with what the task set in its artifact ([`PlannerDef`]) in their place.
+    pub fn for_artifact(def: &PlannerDef) -> PlannerSettings {
+        let mut s = PlannerSettings::default();
+        if let Some(v) = def.error_threshold {
+            s.error_threshold = v;
+        }
+        if let Some(v) = def.max_projection_iterations {
+            s.projection_iterations = v;
+        }
+        if let Some(v) = def.max_iterations {
+            s.max_iterations = v;
+        }
+        if let Some(v) = def.path_projection_step {
+            s.path_projection_step = v;
+        }
+        s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{PlannerDef, PlannerSettings};
+
+    #[test]
+    fn an_artifact_setting_replaces_the_default_and_only_it() {
+        let def = PlannerDef {
+            error_threshold: Some(1e-3),
+            max_projection_iterations: Some(20),
+            ..PlannerDef::default()
+        };
+        let s = PlannerSettings::for_artifact(&def);
+        assert_eq!(s.error_threshold, 1e-3);
+        assert_eq!(s.projection_iterations, 20);
+        let d = PlannerSettings::default();
+        assert_eq!(s.max_iterations, d.max_iterations);
+        assert_eq!(s.path_projection_step, d.path_projection_step);
+        assert_eq!(PlannerSettings::for_artifact(&PlannerDef::default()), d);
     }
 }

@@ -51,9 +51,10 @@ impl SystemPlanner {
     }
 }
 
-/// Rebuilds the model of `artifact`'s system (meshes optional: the models are embedded).
+/// Rebuilds the model of `artifact`'s system (its models and collision meshes are
+/// embedded).
 pub(crate) fn rebuild_model(artifact: &Artifact) -> Option<Model> {
-    Model::build(&artifact.system, &PackageResolver::from_env()).ok()
+    crate::artifact::build_model(artifact, &PackageResolver::from_env()).ok()
 }
 
 impl PlannerPort for SystemPlanner {
