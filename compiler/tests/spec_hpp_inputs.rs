@@ -293,3 +293,32 @@ fn rule_patterns_hpp_prefixes_warn_and_the_empty_hand_is_quiet() {
     assert!(hpp.iter().any(|w| w.message.contains("`ur5/gripper`")));
     assert!(hpp.iter().any(|w| w.message.contains("`box/handle`")));
 }
+
+#[test]
+fn talos_with_only_the_left_gripper_listed_has_hpps_graph() {
+    // The Talos example without its rules, `possible_grasps` naming the left gripper and two
+    // handles: HPP's factory gives 9 states and 23 transitions (the right gripper holds
+    // nothing); when an unlisted gripper could hold anything, it was 43 and 145.
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/talos-box-flip");
+    let text = std::fs::read_to_string(dir.join("task.yaml")).unwrap();
+    let rules = text.find("\nrules:").expect("the example has rules");
+    let after = text[rules + 1..]
+        .find("\n\n")
+        .map_or(text.len(), |k| rules + 1 + k);
+    let edited = format!("{}{}", &text[..rules], &text[after..])
+        .replace("models/", &format!("{}/models/", dir.display()))
+        .replacen(
+            "    balance:",
+            "    possible_grasps: {left_gripper: [\"box/h[12]\"]}\n    balance:",
+            1,
+        );
+    let out = std::env::temp_dir().join(format!("agimus-talos-pg-{}", std::process::id()));
+    std::fs::create_dir_all(&out).unwrap();
+    let path = out.join("task.yaml");
+    std::fs::write(&path, edited).unwrap();
+    let (task, _) = load(&path, &options()).expect("loads");
+    let compiled = compile(&task, &CompileOptions::default()).unwrap();
+    assert_eq!(compiled.graph.states.len(), 9);
+    assert_eq!(compiled.graph.transitions.len(), 23);
+    let _ = std::fs::remove_dir_all(&out);
+}

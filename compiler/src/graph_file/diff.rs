@@ -112,65 +112,71 @@ fn transition_changes(e: &TransitionDescription, a: &TransitionDescription) -> V
     out
 }
 
+/// Matches `expected` and `actual` items by name: the names missing from `actual`, the
+/// names extra in it, and the changes of matched items.
+#[allow(clippy::type_complexity)]
+fn match_by_name<T>(
+    kind: &'static str,
+    expected: &[T],
+    actual: &[T],
+    name: impl Fn(&T) -> &str,
+    changes: impl Fn(&T, &T) -> Vec<String>,
+) -> (
+    Vec<String>,
+    Vec<String>,
+    Vec<(&'static str, String, Vec<String>)>,
+) {
+    let e: BTreeMap<&str, &T> = expected.iter().map(|x| (name(x), x)).collect();
+    let a: BTreeMap<&str, &T> = actual.iter().map(|x| (name(x), x)).collect();
+    let mut missing = Vec::new();
+    let mut changed = Vec::new();
+    for (n, ex) in &e {
+        match a.get(n) {
+            None => missing.push((*n).to_owned()),
+            Some(ax) => {
+                let c = changes(ex, ax);
+                if !c.is_empty() {
+                    changed.push((kind, (*n).to_owned(), c));
+                }
+            }
+        }
+    }
+    let extra = a
+        .keys()
+        .filter(|n| !e.contains_key(*n))
+        .map(|n| (*n).to_owned())
+        .collect();
+    (missing, extra, changed)
+}
+
 /// Compares `actual` against `expected`.
 pub fn diff(expected: &GraphDescription, actual: &GraphDescription) -> GraphDiff {
-    let mut d = GraphDiff {
+    let (missing_states, extra_states, mut changed) = match_by_name(
+        "state",
+        &expected.states,
+        &actual.states,
+        |s: &StateDescription| s.name.as_str(),
+        state_changes,
+    );
+    let (missing_transitions, extra_transitions, changed_transitions) = match_by_name(
+        "transition",
+        &expected.transitions,
+        &actual.transitions,
+        |t: &TransitionDescription| t.name.as_str(),
+        transition_changes,
+    );
+    changed.extend(changed_transitions);
+    GraphDiff {
+        missing_states,
+        extra_states,
+        missing_transitions,
+        extra_transitions,
+        changed,
         counts: (
             (expected.states.len(), actual.states.len()),
             (expected.transitions.len(), actual.transitions.len()),
         ),
-        ..GraphDiff::default()
-    };
-    let es: BTreeMap<&str, &StateDescription> = expected
-        .states
-        .iter()
-        .map(|s| (s.name.as_str(), s))
-        .collect();
-    let as_: BTreeMap<&str, &StateDescription> =
-        actual.states.iter().map(|s| (s.name.as_str(), s)).collect();
-    for (name, e) in &es {
-        match as_.get(name) {
-            None => d.missing_states.push((*name).to_owned()),
-            Some(a) => {
-                let c = state_changes(e, a);
-                if !c.is_empty() {
-                    d.changed.push(("state", (*name).to_owned(), c));
-                }
-            }
-        }
     }
-    d.extra_states = as_
-        .keys()
-        .filter(|n| !es.contains_key(*n))
-        .map(|n| (*n).to_owned())
-        .collect();
-    let et: BTreeMap<&str, &TransitionDescription> = expected
-        .transitions
-        .iter()
-        .map(|t| (t.name.as_str(), t))
-        .collect();
-    let at: BTreeMap<&str, &TransitionDescription> = actual
-        .transitions
-        .iter()
-        .map(|t| (t.name.as_str(), t))
-        .collect();
-    for (name, e) in &et {
-        match at.get(name) {
-            None => d.missing_transitions.push((*name).to_owned()),
-            Some(a) => {
-                let c = transition_changes(e, a);
-                if !c.is_empty() {
-                    d.changed.push(("transition", (*name).to_owned(), c));
-                }
-            }
-        }
-    }
-    d.extra_transitions = at
-        .keys()
-        .filter(|n| !et.contains_key(*n))
-        .map(|n| (*n).to_owned())
-        .collect();
-    d
 }
 
 impl fmt::Display for GraphDiff {

@@ -529,20 +529,7 @@ impl<'a, 'i> Ctx<'a, 'i> {
                     return Err(count_error);
                 }
                 let n = n as usize;
-                let mut poly = Vec::with_capacity(n);
-                for &i in &values[k + 1..k + 1 + n] {
-                    if i.fract() != 0.0 || i < 0.0 || i as usize >= points.len() {
-                        return Err(ModelError::SrdfContactIndex {
-                            contact: name.clone(),
-                            index: i.max(0.0) as usize,
-                            points: points.len(),
-                            line: p.line,
-                            column: p.column,
-                        });
-                    }
-                    poly.push(i as usize);
-                }
-                shapes.push(poly);
+                shapes.push(polygon(&values[k + 1..k + 1 + n], &name, points.len(), p)?);
                 k += 1 + n;
             }
         }
@@ -561,20 +548,7 @@ impl<'a, 'i> Ctx<'a, 'i> {
                     });
                 }
                 for tri in values.chunks_exact(3) {
-                    let mut poly = Vec::with_capacity(3);
-                    for &i in tri {
-                        if i.fract() != 0.0 || i < 0.0 || i as usize >= points.len() {
-                            return Err(ModelError::SrdfContactIndex {
-                                contact: name.clone(),
-                                index: i.max(0.0) as usize,
-                                points: points.len(),
-                                line: p.line,
-                                column: p.column,
-                            });
-                        }
-                        poly.push(i as usize);
-                    }
-                    shapes.push(poly);
+                    shapes.push(polygon(tri, &name, points.len(), p)?);
                 }
             }
         }
@@ -586,6 +560,31 @@ impl<'a, 'i> Ctx<'a, 'i> {
             position: self.pos(node),
         })
     }
+}
+
+/// The point indices of one contact polygon, each checked to name one of `points` points.
+fn polygon(
+    indices: &[f64],
+    contact: &str,
+    points: usize,
+    at: SrdfPosition,
+) -> Result<Vec<usize>, ModelError> {
+    indices
+        .iter()
+        .map(|&i| {
+            if i.fract() != 0.0 || i < 0.0 || i as usize >= points {
+                Err(ModelError::SrdfContactIndex {
+                    contact: contact.to_owned(),
+                    index: i.max(0.0) as usize,
+                    points,
+                    line: at.line,
+                    column: at.column,
+                })
+            } else {
+                Ok(i as usize)
+            }
+        })
+        .collect()
 }
 
 #[cfg(test)]
