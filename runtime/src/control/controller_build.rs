@@ -18,7 +18,8 @@
 //! - `ObjectPose { object, mask }` → [`RelativePoseTask`] of the object's root frame in the
 //!   world; the object is held, so it moves through its carrier (an attachment, set by the
 //!   caller);
-//! - `Posture { robots }` → [`PostureTask`] on every joint of those robots but their roots.
+//! - `Posture { robots }` → [`PostureTask`] on every joint of those robots but their roots and
+//!   the finger joints of the artifact's grippers.
 //!
 //! Reference sources: `PlannedPath`, `SegmentStart` and `Measured` (→ `MeasuredPath`) map one
 //! to one; `Force` drives the
@@ -71,6 +72,12 @@ impl Controller {
         settings: ControllerSettings,
     ) -> Result<Controller, ControlError> {
         let nv = model.nv();
+        let fingers: Vec<JointId> = artifact
+            .grippers
+            .iter()
+            .flat_map(|g| &g.joints)
+            .filter_map(|j| model.joint_id(j))
+            .collect();
         let mut grippers: Vec<String> = Vec::new();
         let mut feet_of_com = Vec::new();
         let mut record = Vec::new();
@@ -205,10 +212,12 @@ impl Controller {
                                 .body_id(r)
                                 .map(|b| model.body(b))
                                 .ok_or_else(|| ControlError::UnknownBody { name: r.clone() })?;
-                            // Every joint of the robot but its root (free-flyer or planar).
+                            // Every joint of the robot but its root (free-flyer or planar)
+                            // and the fingers, which the gripper tasks drive.
                             for i in body.joints.clone() {
-                                if Some(JointId::new(i)) != body.root_joint {
-                                    ids.push(JointId::new(i));
+                                let id = JointId::new(i);
+                                if Some(id) != body.root_joint && !fingers.contains(&id) {
+                                    ids.push(id);
                                 }
                             }
                         }

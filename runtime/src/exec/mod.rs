@@ -47,8 +47,8 @@ pub use planner_port::{PlanRequest, PlannerPort, PlanningFailure};
 pub use projector_port::{GeometricProjector, ProjectionOutcome, ProjectorPort};
 pub use report::{
     CalibrationRecord, EstimateSummary, ExecutionSummary, ExecutorStatistics, FailureKind,
-    FailureRecord, ObjectPoseError, RunReport, SegmentSummary, Stage, StageTimings, TaskErrorMax,
-    TickTimes,
+    FailureRecord, GraspRecord, ObjectPoseError, RunReport, SegmentSummary, Stage, StageTimings,
+    TaskErrorMax, TickTimes,
 };
 pub use scene::{
     grasp_error, FrameRef, Scene, SceneFixture, SceneGripper, SceneHandle, SceneObject,

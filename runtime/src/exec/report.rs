@@ -100,6 +100,21 @@ pub struct CalibrationRecord {
     pub rotation_rad: f64,
 }
 
+/// A grasp the world saw close, with its true error (what a test of the approach reads).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct GraspRecord {
+    /// Simulated time (s).
+    pub t_s: f64,
+    /// Gripper.
+    pub gripper: String,
+    /// Handle.
+    pub handle: String,
+    /// Distance of the gripper frame from the handle frame at closure (m).
+    pub error_m: f64,
+    /// Angle between them (rad).
+    pub error_rad: f64,
+}
+
 /// One estimate of the run, summarised.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct EstimateSummary {
@@ -200,6 +215,8 @@ pub struct RunReport {
     pub estimates: Vec<EstimateSummary>,
     /// Calibration corrections applied.
     pub calibrations: Vec<CalibrationRecord>,
+    /// Grasps closed, with their errors.
+    pub grasps: Vec<GraspRecord>,
     /// How the segments were executed.
     pub execution: ExecutionSummary,
     /// Where the run stopped, when it did not succeed.

@@ -115,6 +115,10 @@ pub enum WorldEventKind {
         gripper: String,
         /// Handle name.
         handle: String,
+        /// Distance of the true gripper frame from the handle frame at closure (m).
+        error_m: f64,
+        /// Angle between them (rad).
+        error_rad: f64,
     },
     /// A gripper opened and let go of a handle.
     Released {
@@ -414,7 +418,9 @@ impl SimWorld {
             GripperCommand::Close { speed } => {
                 let step = speed.abs() * dt;
                 if self.grippers[gi].holding.is_some() {
-                    self.grippers[gi].squeeze = (self.grippers[gi].squeeze + step).min(1.0);
+                    // Squeezing stops where the grip force reaches its limit.
+                    let full = self.settings.max_force_n / self.settings.stiffness_n;
+                    self.grippers[gi].squeeze = (self.grippers[gi].squeeze + step).min(full);
                     return;
                 }
                 let before = self.grippers[gi].closure;
@@ -487,6 +493,10 @@ impl SimWorld {
 
     fn grasp(&mut self, gi: usize, hi: usize) {
         let oi = self.scene.handles[hi].object;
+        let h = &self.scene.handles[hi];
+        let x_wh = self.scene.objects[oi].pose(self.q.as_slice()) * h.x_oh;
+        let mask = h.mask;
+        let (error_m, error_rad) = grasp_error(&self.gripper_pose(gi), &x_wh, &mask);
         self.grippers[gi].holding = Some(hi);
         self.grippers[gi].squeeze = 0.0;
         if !matches!(self.objects[oi].status, ObjectStatus::Held { .. }) {
@@ -498,6 +508,8 @@ impl SimWorld {
         self.push(WorldEventKind::Grasped {
             gripper: self.scene.grippers[gi].name.clone(),
             handle: self.scene.handles[hi].name.clone(),
+            error_m,
+            error_rad,
         });
     }
 

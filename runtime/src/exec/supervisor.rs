@@ -23,9 +23,9 @@ use nalgebra::DVector;
 use super::{
     free_flyer_pose, segment_duration, segment_end, CalibrationRecord, CameraFrame, ControlInput,
     ControlOutput, ControlStatus, ControllerPort, EstimateSummary, Estimator, ExecError,
-    ExecObserver, FailureKind, FailureRecord, MarkerSensor, Measurements, ObjectPoseError,
-    PlanRequest, PlannerPort, ProjectorPort, RunReport, SegmentSummary, SimWorld, Stage,
-    TaskErrorMax, TickRecord,
+    ExecObserver, FailureKind, FailureRecord, GraspRecord, MarkerSensor, Measurements,
+    ObjectPoseError, PlanRequest, PlannerPort, ProjectorPort, RunReport, SegmentSummary, SimWorld,
+    Stage, TaskErrorMax, TickRecord, WorldEventKind,
 };
 use crate::artifact::{Artifact, WaypointKind};
 use crate::math::{log3, Se3};
@@ -355,7 +355,7 @@ impl Supervisor<'_> {
                     *m = m.max(*e);
                 }
                 self.world.step(lp.out.v.as_slice(), &lp.out.grippers);
-                self.forward_events(lp);
+                self.forward_events(lp, report);
                 for (oi, x) in lp.objects.iter_mut().enumerate() {
                     *x = self.world.object_pose(oi);
                 }
@@ -453,10 +453,25 @@ impl Supervisor<'_> {
         }
     }
 
-    fn forward_events(&mut self, lp: &mut Loop) {
+    fn forward_events(&mut self, lp: &mut Loop, report: &mut RunReport) {
         let events = self.world.events();
         for e in &events[lp.events_seen..] {
             self.observer.on_world_event(e);
+            if let WorldEventKind::Grasped {
+                gripper,
+                handle,
+                error_m,
+                error_rad,
+            } = &e.kind
+            {
+                report.grasps.push(GraspRecord {
+                    t_s: e.t_s,
+                    gripper: gripper.clone(),
+                    handle: handle.clone(),
+                    error_m: *error_m,
+                    error_rad: *error_rad,
+                });
+            }
         }
         lp.events_seen = events.len();
     }
