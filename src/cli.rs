@@ -1,6 +1,12 @@
 //! Command-line arguments (clap derive). Each subcommand's `--help` is its user manual.
+//!
+//! Values are checked here, before any file is touched: durations are finite and positive,
+//! distances and angles finite and non-negative, counts of tries at least 1; negative
+//! numbers reach these checks (`--budget -1` is refused as negative, not taken for an
+//! option). A bad value exits with status 2.
 
 use std::path::PathBuf;
+use std::time::Duration;
 
 use clap::{Args, Parser, Subcommand, ValueEnum};
 
@@ -87,8 +93,9 @@ pub struct CompileArgs {
     /// Seed of `--prune auto`.
     #[arg(long, value_name = "N", default_value_t = 0)]
     pub prune_seed: u64,
-    /// Projections tried per state by `--prune auto` before it is declared infeasible.
-    #[arg(long, value_name = "N", default_value_t = 200)]
+    /// Projections tried per state by `--prune auto` before it is declared infeasible
+    /// (at least 1).
+    #[arg(long, value_name = "N", default_value = "200", value_parser = at_least_one)]
     pub prune_tries: usize,
     /// Format of the summary printed on stdout.
     #[arg(long, value_enum, default_value_t)]
@@ -114,8 +121,8 @@ pub struct ExplainArgs {
     pub task: PathBuf,
     /// Why is this grasp combination absent (or present)? Written `GRIPPER=HANDLE,...`,
     /// e.g. `talos/left_gripper=box/h1,talos/right_gripper=box/h2`.
-    #[arg(long, value_name = "GRASPS")]
-    pub grasps: Option<String>,
+    #[arg(long, value_name = "GRASPS", value_parser = grasp_pairs)]
+    pub grasps: Option<GraspPairs>,
     /// List the transitions into and out of this state (its full name).
     #[arg(long, value_name = "STATE")]
     pub state: Option<String>,
@@ -172,11 +179,11 @@ pub struct PlanArgs {
     /// Seed of the planner's random processes (same seed, same plan).
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Wall-clock budget of the search (s).
-    #[arg(long, value_name = "SECONDS", default_value_t = 60.0)]
-    pub budget: f64,
-    /// Iteration budget of the search.
-    #[arg(long, value_name = "N", default_value_t = 5000)]
+    /// Wall-clock budget of the search (s, finite and positive).
+    #[arg(long, value_name = "SECONDS", default_value = "60", value_parser = positive_seconds, allow_negative_numbers = true)]
+    pub budget: Duration,
+    /// Iteration budget of the search (at least 1).
+    #[arg(long, value_name = "N", default_value = "5000", value_parser = at_least_one)]
     pub max_iterations: usize,
     /// No progress spinner.
     #[arg(short, long)]
@@ -206,18 +213,19 @@ pub struct RunArgs {
     /// slips during executed segment K), `miss-grasp:K` (the grasp of segment K misses).
     #[arg(long, value_name = "FAULT")]
     pub inject: Vec<String>,
-    /// Largest random offset of the resting objects' start poses in their support plane (m).
-    #[arg(long, value_name = "M", default_value_t = 0.01)]
+    /// Largest random offset of the resting objects' start poses in their support plane (m,
+    /// finite, >= 0).
+    #[arg(long, value_name = "M", default_value = "0.01", value_parser = non_negative, allow_negative_numbers = true)]
     pub start_offset: f64,
-    /// Largest random yaw of the resting objects' start poses (rad).
-    #[arg(long, value_name = "RAD", default_value_t = 0.1)]
+    /// Largest random yaw of the resting objects' start poses (rad, finite, >= 0).
+    #[arg(long, value_name = "RAD", default_value = "0.1", value_parser = non_negative, allow_negative_numbers = true)]
     pub start_yaw: f64,
     /// Largest number of re-plans after a failure.
     #[arg(long, value_name = "N", default_value_t = 4)]
     pub max_replans: usize,
-    /// Wall-clock budget of each planning request (s).
-    #[arg(long, value_name = "SECONDS", default_value_t = 60.0)]
-    pub plan_budget: f64,
+    /// Wall-clock budget of each planning request (s, finite and positive).
+    #[arg(long, value_name = "SECONDS", default_value = "60", value_parser = positive_seconds, allow_negative_numbers = true)]
+    pub plan_budget: Duration,
     /// No progress bars.
     #[arg(short, long)]
     pub quiet: bool,
@@ -226,4 +234,117 @@ pub struct RunArgs {
     pub format: Format,
     #[command(flatten)]
     pub task_input: TaskInput,
+}
+
+/// The longest accepted time budget: a year (s).
+const MAX_SECONDS: f64 = 365.0 * 24.0 * 3600.0;
+
+/// A finite, positive number of seconds of at most a year.
+fn positive_seconds(text: &str) -> Result<Duration, String> {
+    let x: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{text}` is not a number of seconds"))?;
+    if !x.is_finite() || x <= 0.0 {
+        return Err(format!(
+            "`{text}` is not a positive finite number of seconds"
+        ));
+    }
+    if x > MAX_SECONDS {
+        return Err(format!(
+            "`{text}` s is more than a year; give at most {MAX_SECONDS} s"
+        ));
+    }
+    Ok(Duration::from_secs_f64(x))
+}
+
+/// A finite number >= 0.
+fn non_negative(text: &str) -> Result<f64, String> {
+    let x: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{text}` is not a number"))?;
+    if !x.is_finite() || x < 0.0 {
+        return Err(format!("`{text}` is not a finite number >= 0"));
+    }
+    Ok(x)
+}
+
+/// A count of at least 1.
+fn at_least_one(text: &str) -> Result<usize, String> {
+    let n: usize = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{text}` is not a whole number"))?;
+    if n == 0 {
+        return Err("0 would try nothing; give at least 1".into());
+    }
+    Ok(n)
+}
+
+/// `GRIPPER=HANDLE` pairs of `explain --grasps`, in the order written.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct GraspPairs(pub Vec<(String, String)>);
+
+/// Parses `GRIPPER=HANDLE,...`: each item has one `=` with a name on each side.
+fn grasp_pairs(text: &str) -> Result<GraspPairs, String> {
+    let mut pairs = Vec::new();
+    for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
+        let mut parts = item.split('=').map(str::trim);
+        match (parts.next(), parts.next(), parts.next()) {
+            (Some(g), Some(h), None) if !g.is_empty() && !h.is_empty() => {
+                pairs.push((g.to_owned(), h.to_owned()));
+            }
+            _ => {
+                return Err(format!(
+                    "`{item}` is not GRIPPER=HANDLE (one `=` between two qualified names, e.g. `ur5/gripper=box/handle`)"
+                ))
+            }
+        }
+    }
+    if pairs.is_empty() {
+        return Err("give at least one GRIPPER=HANDLE pair".into());
+    }
+    Ok(GraspPairs(pairs))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn durations_must_be_finite_and_positive() {
+        assert_eq!(positive_seconds("1.5"), Ok(Duration::from_millis(1500)));
+        for bad in ["-1", "0", "nan", "inf", "-inf", "1e300", "x", ""] {
+            assert!(positive_seconds(bad).is_err(), "{bad}");
+        }
+        assert!(non_negative("nan").is_err() && non_negative("-0.1").is_err());
+        assert_eq!(non_negative("0"), Ok(0.0));
+        assert!(at_least_one("0").is_err() && at_least_one("-1").is_err());
+    }
+
+    #[test]
+    fn grasp_pairs_need_one_equal_sign_between_names() {
+        assert_eq!(
+            grasp_pairs("ur5/gripper=box/handle, a/b = c/d").unwrap().0,
+            vec![
+                ("ur5/gripper".to_owned(), "box/handle".to_owned()),
+                ("a/b".to_owned(), "c/d".to_owned())
+            ]
+        );
+        for bad in ["a=b=c", "ur5/gripper=", "=box/h", "abc", ","] {
+            let e = grasp_pairs(bad).unwrap_err();
+            assert!(!e.is_empty(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn a_negative_budget_is_refused_as_negative() {
+        use clap::Parser;
+        let e = Cli::try_parse_from(["agimus", "plan", "t.yaml", "-o", "out", "--budget", "-1"])
+            .unwrap_err();
+        let text = e.to_string();
+        assert!(text.contains("positive"), "{text}");
+        assert_eq!(e.exit_code(), 2);
+    }
 }

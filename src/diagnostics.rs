@@ -8,6 +8,8 @@ use miette::{GraphicalReportHandler, GraphicalTheme};
 use serde::Serialize;
 
 use crate::cli::Format;
+use crate::output::{errln, errprint, outln};
+use crate::Failure;
 
 /// The JSON form of a check: `{"valid": bool, "errors": n, "warnings": n, "diagnostics": [...]}`.
 #[derive(Serialize)]
@@ -20,7 +22,12 @@ struct Report<'a> {
 }
 
 /// Prints `diagnostics` about `file` in `format`; `valid` says whether the task loaded.
-pub fn print(file: &std::path::Path, diagnostics: &[Diagnostic], valid: bool, format: Format) {
+pub fn print(
+    file: &std::path::Path,
+    diagnostics: &[Diagnostic],
+    valid: bool,
+    format: Format,
+) -> Result<(), Failure> {
     match format {
         Format::Json => {
             let errors = diagnostics.iter().filter(|d| d.is_error()).count();
@@ -32,13 +39,13 @@ pub fn print(file: &std::path::Path, diagnostics: &[Diagnostic], valid: bool, fo
                 diagnostics,
             };
             match serde_json::to_string_pretty(&report) {
-                Ok(text) => println!("{text}"),
-                Err(e) => eprintln!("agimus: cannot write the diagnostics as JSON: {e}"),
+                Ok(text) => outln!("{text}"),
+                Err(e) => errln!("agimus: cannot write the diagnostics as JSON: {e}"),
             }
         }
         Format::Text => {
             if diagnostics.is_empty() {
-                return;
+                return Ok(());
             }
             if std::io::stderr().is_terminal() {
                 let handler = GraphicalReportHandler::new_themed(GraphicalTheme::unicode());
@@ -49,10 +56,11 @@ pub fn print(file: &std::path::Path, diagnostics: &[Diagnostic], valid: bool, fo
                     }
                     out.push('\n');
                 }
-                eprint!("{out}");
+                errprint!("{out}");
             } else {
-                eprint!("{}", render_plain(diagnostics));
+                errprint!("{}", render_plain(diagnostics));
             }
         }
     }
+    Ok(())
 }

@@ -2,17 +2,21 @@
 //! progress; every computation lives in `agimus-compiler` and `agimus-runtime`.
 //!
 //! Exit status: 0 on success, 1 when a task or run fails, 2 on invalid input (a task file
-//! with errors, bad arguments, unreadable files).
+//! with errors, bad arguments, unreadable files, an output directory in use), 128 + N when
+//! stopped by signal N (130 for SIGINT, 143 for SIGTERM) after finishing the outputs.
 
 mod cli;
 mod commands;
 mod diagnostics;
+mod output;
+mod signals;
 
 use std::process::ExitCode;
 
 use clap::Parser;
 
 use crate::cli::{Cli, Command};
+use crate::output::errln;
 
 /// Why a command did not succeed, mapped to the exit status.
 #[derive(Debug)]
@@ -51,16 +55,24 @@ fn main() -> ExitCode {
         Command::Plan(args) => commands::plan::run(args),
         Command::Run(args) => commands::run::run(args),
     };
-    match result {
-        Ok(()) => ExitCode::SUCCESS,
-        Err(Failure::InvalidInput) => ExitCode::from(2),
+    let status = match result {
+        Ok(()) => 0,
+        Err(Failure::InvalidInput) => 2,
         Err(Failure::Failed(message)) => {
-            eprintln!("agimus: {message}");
-            ExitCode::from(1)
+            errln!("agimus: {message}");
+            1
         }
         Err(Failure::Error(message)) => {
-            eprintln!("agimus: error: {message}");
-            ExitCode::from(2)
+            errln!("agimus: error: {message}");
+            2
         }
+    };
+    match signals::received() {
+        // Stopped by a signal: the outputs are finished; the status says which signal.
+        Some(signal) => {
+            errln!("agimus: stopped by signal {signal}");
+            ExitCode::from(u8::try_from(128 + signal).unwrap_or(u8::MAX))
+        }
+        None => ExitCode::from(status),
     }
 }

@@ -6,7 +6,8 @@
 //!
 //! Layers, bottom to top (each only uses the ones before it):
 //! `math` -> `model` -> `geometry` -> `constraints` -> `solver` -> `artifact` / `graph` ->
-//! `planner` -> `control` -> `exec`.
+//! `planner` -> `control` -> `exec`; `files` (bounded reads, atomic writes, directory
+//! locks) and `stop` (a shared stop request) serve them all.
 //!
 //! Conventions, stated once for the whole crate: SI units (m, rad, s, kg, N), angles in
 //! radians, quaternions stored as (x, y, z, w), frames named `<owner>/<name>`, placements
@@ -18,9 +19,11 @@ pub mod artifact;
 pub mod constraints;
 pub mod control;
 pub mod exec;
+pub mod files;
 pub mod geometry;
 pub mod graph;
 pub mod math;
 pub mod model;
 pub mod planner;
 pub mod solver;
+pub mod stop;

@@ -241,7 +241,10 @@ fn errors_name_the_file() {
     let dir = temp_dir("errors");
     let missing = dir.join("missing.stl");
     let err = load_mesh(&missing, [1.0; 3]).unwrap_err();
-    assert!(matches!(err, MeshError::Io { .. }));
+    assert!(
+        matches!(&err, MeshError::Read(e) if e.is_not_found()),
+        "{err}"
+    );
     assert!(err.to_string().contains("missing.stl"));
 
     let unsupported = dir.join("part.ply");

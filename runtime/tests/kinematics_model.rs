@@ -451,7 +451,10 @@ fn malformed_inputs_are_errors() {
         &PackageResolver::new(),
     )
     .unwrap_err();
-    assert!(matches!(missing, ModelError::Io { .. }));
+    assert!(
+        matches!(&missing, ModelError::Read(e) if e.is_not_found()),
+        "{missing}"
+    );
 }
 
 #[test]

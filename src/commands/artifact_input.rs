@@ -12,6 +12,7 @@ use agimus_runtime::model::{Model, PackageResolver};
 
 use crate::cli::{Format, TaskInput};
 use crate::commands::check::load_task;
+use crate::output::errln;
 use crate::Failure;
 
 /// A loaded artifact with its model and the graph drawing beside it, if any.
@@ -26,12 +27,22 @@ pub struct LoadedArtifact {
     pub graph_svg: Option<String>,
 }
 
-/// Whether `path` names a task file (by its extension).
-fn is_task_file(path: &Path) -> bool {
-    matches!(
-        path.extension().and_then(|e| e.to_str()),
-        Some("yaml" | "yml")
-    )
+/// Whether `path` names a task file (by its extension, in any case: `task.YAML` too).
+pub fn is_task_file(path: &Path) -> bool {
+    path.extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("yaml") || e.eq_ignore_ascii_case("yml"))
+}
+
+/// The artifact file an input names, when it names one (not a task file).
+pub fn artifact_file(input: &Path) -> Option<PathBuf> {
+    if is_task_file(input) {
+        None
+    } else if input.is_dir() {
+        Some(input.join("artifact.json"))
+    } else {
+        Some(input.to_path_buf())
+    }
 }
 
 /// Loads the artifact named by `input`; a task file is compiled and its artifact written
@@ -48,7 +59,7 @@ pub fn load_input(
             .map_err(|e| Failure::Error(format!("cannot compile `{}`: {e}", input.display())))?;
         let files = write_artifact(&compiled, output, &EmitOptions::default())
             .map_err(|e| Failure::Error(e.to_string()))?;
-        eprintln!(
+        errln!(
             "compiled {}: {}",
             input.display(),
             compiled
@@ -59,10 +70,8 @@ pub fn load_input(
                 .unwrap_or_default()
         );
         files.artifact
-    } else if input.is_dir() {
-        input.join("artifact.json")
     } else {
-        input.to_path_buf()
+        artifact_file(input).unwrap_or_else(|| input.to_path_buf())
     };
     let artifact = load_artifact(&artifact_path).map_err(|e| {
         Failure::Error(format!(

@@ -6,6 +6,7 @@ use agimus_compiler::ir::{TaskIr, Validated};
 use agimus_compiler::spec::{self, LoadOptions};
 
 use crate::cli::{CheckArgs, Format, TaskInput};
+use crate::output::outln;
 use crate::{diagnostics, Failure};
 
 /// Runs `agimus check`.
@@ -13,7 +14,7 @@ pub fn run(args: &CheckArgs) -> Result<(), Failure> {
     let task = load_task(&args.task, &args.input, args.format)?;
     if args.format == Format::Text {
         let ir = task.get();
-        println!(
+        outln!(
             "{}: valid task `{}`: {} bodies, {} gripper(s), {} object(s), {} handle(s), {} rule(s)",
             args.task.display(),
             ir.name,
@@ -42,11 +43,11 @@ pub fn load_task(
     };
     match spec::load(path, &options) {
         Ok((task, warnings)) => {
-            diagnostics::print(path, &warnings, true, format);
+            diagnostics::print(path, &warnings, true, format)?;
             Ok(task)
         }
         Err(errors) => {
-            diagnostics::print(path, &errors, false, format);
+            diagnostics::print(path, &errors, false, format)?;
             Err(Failure::InvalidInput)
         }
     }

@@ -8,6 +8,8 @@ use serde::Serialize;
 
 use crate::cli::{CompileArgs, Format, PruneMode};
 use crate::commands::check::load_task;
+use crate::commands::output_dir::OutputDir;
+use crate::output::outln;
 use crate::Failure;
 
 #[derive(Serialize)]
@@ -36,17 +38,18 @@ pub fn run(args: &CompileArgs) -> Result<(), Failure> {
             prune_auto(task.get(), &CompileOptions::default(), &settings).map_err(|e| cannot(&e))?
         }
     };
-    let files = write_artifact(&compiled, &args.output, &EmitOptions::default())
+    let out = OutputDir::claim(&args.output, None)?;
+    let files = write_artifact(&compiled, out.path(), &EmitOptions::default())
         .map_err(|e| Failure::Error(e.to_string()))?;
     match args.format {
         Format::Text => {
             if let Some(report) = &compiled.pruning {
-                print_pruning(report);
+                print_pruning(report)?;
             }
-            println!("{}", compiled.summary);
-            println!("wrote {}", files.artifact.display());
+            outln!("{}", compiled.summary);
+            outln!("wrote {}", files.artifact.display());
             for path in files.dot.iter().chain(files.svg.iter()) {
-                println!("wrote {}", path.display());
+                outln!("wrote {}", path.display());
             }
         }
         Format::Json => {
@@ -59,7 +62,7 @@ pub fn run(args: &CompileArgs) -> Result<(), Failure> {
             };
             let text = serde_json::to_string_pretty(&output)
                 .map_err(|e| Failure::Error(format!("cannot write the summary as JSON: {e}")))?;
-            println!("{text}");
+            outln!("{text}");
         }
     }
     Ok(())
@@ -67,8 +70,8 @@ pub fn run(args: &CompileArgs) -> Result<(), Failure> {
 
 /// The evidence of `--prune auto`: one line per state, the removed ones with the pairs that
 /// collided most.
-fn print_pruning(report: &PruningReport) {
-    println!(
+fn print_pruning(report: &PruningReport) -> Result<(), Failure> {
+    outln!(
         "automatic pruning (seed {}, up to {} projections per state): {} of {} grasp states removed",
         report.seed,
         report.tries_per_state,
@@ -77,24 +80,29 @@ fn print_pruning(report: &PruningReport) {
     );
     for s in &report.states {
         match s.verdict {
-            Feasibility::Feasible => println!(
+            Feasibility::Feasible => outln!(
                 "  kept     {}  (collision-free after {} tries)",
-                s.state, s.tries
+                s.state,
+                s.tries
             ),
             Feasibility::Infeasible => {
-                println!(
+                outln!(
                     "  REMOVED  {}  ({} tries: {} projections failed, {} in collision)",
-                    s.state, s.tries, s.projection_failures, s.collisions
+                    s.state,
+                    s.tries,
+                    s.projection_failures,
+                    s.collisions
                 );
                 for (pair, n) in &s.colliding_pairs {
-                    println!("             {n:4} x {pair}");
+                    outln!("             {n:4} x {pair}");
                 }
             }
-            Feasibility::ImpliedInfeasible => println!(
+            Feasibility::ImpliedInfeasible => outln!(
                 "  REMOVED  {}  (holds the grasps of `{}`)",
                 s.state,
                 s.implied_by.as_deref().unwrap_or("?")
             ),
         }
     }
+    Ok(())
 }

@@ -8,12 +8,13 @@ use serde::Serialize;
 
 use crate::cli::{ExplainArgs, Format};
 use crate::commands::check::load_task;
+use crate::output::outln;
 use crate::Failure;
 
 fn print<T: Serialize + std::fmt::Display>(value: &T, format: Format) -> Result<(), Failure> {
     match format {
-        Format::Text => println!("{value}"),
-        Format::Json => println!(
+        Format::Text => outln!("{value}"),
+        Format::Json => outln!(
             "{}",
             serde_json::to_string_pretty(value)
                 .map_err(|e| Failure::Error(format!("cannot write JSON: {e}")))?
@@ -49,15 +50,27 @@ pub fn run(args: &ExplainArgs) -> Result<(), Failure> {
         ));
     }
     let task = load_task(&args.task, &args.input, Format::Text)?;
-    if let Some(text) = &args.grasps {
+    if let Some(grasps) = &args.grasps {
+        let ir = task.get();
         let mut pairs = Vec::new();
-        for item in text.split(',').map(str::trim).filter(|s| !s.is_empty()) {
-            let (g, h) = item.split_once('=').ok_or_else(|| {
-                Failure::Error(format!("`{item}` is not GRIPPER=HANDLE (in --grasps)"))
-            })?;
-            pairs.push((g.trim(), h.trim()));
+        for (g, h) in &grasps.0 {
+            if !ir.grippers.iter().any(|x| &x.name == g) {
+                return Err(unknown(
+                    "gripper",
+                    g,
+                    ir.grippers.iter().map(|x| x.name.clone()),
+                ));
+            }
+            if !ir.handles.iter().any(|x| &x.name == h) {
+                return Err(unknown(
+                    "handle",
+                    h,
+                    ir.handles.iter().map(|x| x.name.clone()),
+                ));
+            }
+            pairs.push((g.as_str(), h.as_str()));
         }
-        let vector = grasp_vector(task.get(), &pairs).map_err(Failure::Error)?;
+        let vector = grasp_vector(ir, &pairs).map_err(Failure::Error)?;
         let absence =
             explain_absent(task.get(), &vector).map_err(|e| Failure::Error(e.to_string()))?;
         print(&absence, args.format)?;

@@ -5,5 +5,6 @@ pub mod check;
 pub mod compile;
 pub mod explain;
 pub mod model;
+pub mod output_dir;
 pub mod plan;
 pub mod run;

@@ -11,6 +11,7 @@ use serde::Serialize;
 
 use crate::cli::{Format, ModelArgs, RootJointArg, TaskInput};
 use crate::commands::check::load_task;
+use crate::output::outln;
 use crate::Failure;
 
 #[derive(Serialize)]
@@ -117,10 +118,7 @@ fn named_configuration(
 
 /// Runs `agimus model`.
 pub fn run(args: &ModelArgs) -> Result<(), Failure> {
-    let is_task = matches!(
-        args.file.extension().and_then(|e| e.to_str()),
-        Some("yaml") | Some("yml")
-    );
+    let is_task = crate::commands::artifact_input::is_task_file(&args.file);
     let (model, task) = if is_task {
         let task = load_task(&args.file, &args.input, Format::Text)?.into_inner();
         let model = Model::build(&task.system, &resolver(&args.input))
@@ -185,12 +183,12 @@ pub fn run(args: &ModelArgs) -> Result<(), Failure> {
         report.configuration = Some((name.clone(), q));
     }
     match args.format {
-        Format::Json => println!(
+        Format::Json => outln!(
             "{}",
             serde_json::to_string_pretty(&report)
                 .map_err(|e| Failure::Error(format!("cannot write JSON: {e}")))?
         ),
-        Format::Text => print_text(&report),
+        Format::Text => print_text(&report)?,
     }
     Ok(())
 }
@@ -219,15 +217,15 @@ fn urdf_model(path: &Path, args: &ModelArgs) -> Result<Model, Failure> {
     Model::build(&system, &resolver(&args.input)).map_err(|e| Failure::Error(e.to_string()))
 }
 
-fn print_text(r: &ModelReport) {
-    println!(
+fn print_text(r: &ModelReport) -> Result<(), Failure> {
+    outln!(
         "nq = {}, nv = {}, mass = {:.3} kg, bodies: {}",
         r.nq,
         r.nv,
         r.total_mass_kg,
         r.bodies.join(", ")
     );
-    println!("\njoints ({}):", r.joints.len());
+    outln!("\njoints ({}):", r.joints.len());
     for j in &r.joints {
         let limits: Vec<String> = j
             .lower
@@ -235,7 +233,7 @@ fn print_text(r: &ModelReport) {
             .zip(&j.upper)
             .map(|(l, u)| format!("[{l:.4}, {u:.4}]"))
             .collect();
-        println!(
+        outln!(
             "  {:<40} {:<10} q[{}..{}] v[{}..{}] {}{}",
             j.name,
             j.kind,
@@ -250,17 +248,17 @@ fn print_text(r: &ModelReport) {
                 .unwrap_or_default()
         );
     }
-    println!("\nframes ({}):", r.frames.len());
+    outln!("\nframes ({}):", r.frames.len());
     for f in &r.frames {
         match &f.pose {
             Some(p) => {
-                println!(
+                outln!(
                 "  {:<48} {:<5} xyz [{:.6}, {:.6}, {:.6}] quat_xyzw [{:.6}, {:.6}, {:.6}, {:.6}]",
                 f.name, f.kind, p.xyz[0], p.xyz[1], p.xyz[2], p.quat_xyzw[0], p.quat_xyzw[1],
                 p.quat_xyzw[2], p.quat_xyzw[3]
             )
             }
-            None => println!(
+            None => outln!(
                 "  {:<48} {:<5} on {}",
                 f.name,
                 f.kind,
@@ -268,4 +266,5 @@ fn print_text(r: &ModelReport) {
             ),
         }
     }
+    Ok(())
 }

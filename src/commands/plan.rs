@@ -4,13 +4,16 @@
 
 use std::time::Duration;
 
+use agimus_runtime::files::write_atomic;
 use agimus_runtime::graph::ConstraintGraph;
 use agimus_runtime::planner::{plan_artifact, Diagnostics, PlanFailure, PlannerSettings};
 use indicatif::ProgressBar;
 use serde::Serialize;
 
 use crate::cli::{Format, PlanArgs};
-use crate::commands::artifact_input::load_input;
+use crate::commands::artifact_input::{artifact_file, load_input};
+use crate::commands::output_dir::OutputDir;
+use crate::output::outln;
 use crate::Failure;
 
 #[derive(Serialize)]
@@ -31,12 +34,14 @@ struct Output<'a> {
 
 /// Runs `agimus plan`.
 pub fn run(args: &PlanArgs) -> Result<(), Failure> {
-    let loaded = load_input(&args.input, &args.task_input, &args.output)?;
+    let out = OutputDir::claim(&args.output, artifact_file(&args.input).as_deref())?;
+    let loaded = load_input(&args.input, &args.task_input, out.path())?;
     let graph = ConstraintGraph::from_artifact(&loaded.artifact)
         .map_err(|e| Failure::Error(format!("the artifact's graph is invalid: {e}")))?;
     let settings = PlannerSettings {
-        time_budget: Duration::from_secs_f64(args.budget),
+        time_budget: args.budget,
         max_iterations: args.max_iterations,
+        stop: crate::signals::install(),
         ..PlannerSettings::default()
     };
     let spinner = if args.format == Format::Text && !args.quiet {
@@ -54,31 +59,29 @@ pub fn run(args: &PlanArgs) -> Result<(), Failure> {
         args.seed,
     );
     spinner.finish_and_clear();
-    std::fs::create_dir_all(&args.output)
-        .map_err(|e| Failure::Error(format!("cannot create `{}`: {e}", args.output.display())))?;
-    let diagnostics_path = args.output.join("diagnostics.json");
+    let diagnostics_path = out.path().join("diagnostics.json");
     let write = |path: &std::path::Path, text: &str| {
-        std::fs::write(path, text)
+        write_atomic(path, text.as_bytes())
             .map_err(|e| Failure::Error(format!("cannot write `{}`: {e}", path.display())))
     };
     match result {
         Ok(report) => {
             let plan_path = report
                 .plan
-                .write_to_dir(&args.output)
+                .write_to_dir(out.path())
                 .map_err(|e| Failure::Error(format!("cannot write plan.json: {e}")))?;
             write(&diagnostics_path, &report.diagnostics.to_json())?;
             let s = &report.plan.statistics;
             match args.format {
                 Format::Text => {
                     if let Some(settled) = &report.settled {
-                        println!(
+                        outln!(
                             "the start satisfied no state exactly: settled onto `{}` (moved by {:.2e} in configuration distance)",
                             graph.state(settled.state).name,
                             settled.distance
                         );
                     }
-                    println!(
+                    outln!(
                         "plan found: {} segment(s), {:.2} s; search {:.1} ms ({} iterations, {} nodes), shortcut {:.1} ms (length {:.3} -> {:.3}), timing {:.1} ms",
                         report.plan.segments.len(),
                         report.plan.duration_s,
@@ -91,7 +94,7 @@ pub fn run(args: &PlanArgs) -> Result<(), Failure> {
                         report.timing_time.as_secs_f64() * 1e3,
                     );
                     for seg in &report.plan.segments {
-                        println!(
+                        outln!(
                             "  {:8.3} .. {:8.3} s  {}  [{}]",
                             seg.start_time_s,
                             seg.end_time_s,
@@ -99,8 +102,8 @@ pub fn run(args: &PlanArgs) -> Result<(), Failure> {
                             seg.controller.as_deref().unwrap_or("-")
                         );
                     }
-                    println!("wrote {}", plan_path.display());
-                    println!("wrote {}", diagnostics_path.display());
+                    outln!("wrote {}", plan_path.display());
+                    outln!("wrote {}", diagnostics_path.display());
                 }
                 Format::Json => {
                     let out = Output {
@@ -119,7 +122,7 @@ pub fn run(args: &PlanArgs) -> Result<(), Failure> {
                     let text = serde_json::to_string_pretty(&out).map_err(|e| {
                         Failure::Error(format!("cannot write the summary as JSON: {e}"))
                     })?;
-                    println!("{text}");
+                    outln!("{text}");
                 }
             }
             Ok(())
@@ -127,28 +130,30 @@ pub fn run(args: &PlanArgs) -> Result<(), Failure> {
         Err(PlanFailure::NotFound { diagnostics }) => {
             write(&diagnostics_path, &diagnostics.to_json())?;
             if args.format == Format::Text {
-                print_diagnostics(&diagnostics);
+                print_diagnostics(&diagnostics)?;
             } else {
-                println!("{}", diagnostics.to_json());
+                outln!("{}", diagnostics.to_json());
             }
             Err(Failure::Failed(format!(
                 "no plan found; diagnostics written to `{}`",
                 diagnostics_path.display()
             )))
         }
-        Err(e) => Err(Failure::Failed(format!("cannot plan: {e}"))),
+        // The problem itself is unusable (a start in collision or on no state): invalid input.
+        Err(e) => Err(Failure::Error(format!("cannot plan: {e}"))),
     }
 }
 
 /// The "why can't it plan?" table (the diagnostics' own rendering: every transition with
 /// its counts and the pairs that collided most), then the transitions that never succeeded.
-fn print_diagnostics(d: &Diagnostics) {
-    print!("{d}");
+fn print_diagnostics(d: &Diagnostics) -> Result<(), Failure> {
+    outln!("{}", d.to_string().trim_end());
     let failing: Vec<&str> = d
         .failing_transitions()
         .map(|t| t.transition.as_str())
         .collect();
     if !failing.is_empty() {
-        println!("never succeeded: {}", failing.join(", "));
+        outln!("never succeeded: {}", failing.join(", "));
     }
+    Ok(())
 }

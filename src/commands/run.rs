@@ -13,14 +13,17 @@ use agimus_runtime::planner::{Plan, PlanSegment};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::cli::{Format, RunArgs};
-use crate::commands::artifact_input::load_input;
+use crate::commands::artifact_input::{artifact_file, load_input};
+use crate::commands::output_dir::OutputDir;
+use crate::output::outln;
 use crate::Failure;
 
 /// Runs `agimus run`.
 pub fn run(args: &RunArgs) -> Result<(), Failure> {
     let faults = FaultSet::parse(&args.inject)
         .map_err(|e| Failure::Error(format!("invalid --inject: {e}")))?;
-    let loaded = load_input(&args.input, &args.task_input, &args.output)?;
+    let out = OutputDir::claim(&args.output, artifact_file(&args.input).as_deref())?;
+    let loaded = load_input(&args.input, &args.task_input, out.path())?;
     let mut options = RunOptions {
         seed: args.seed,
         faults,
@@ -29,10 +32,11 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
         ..RunOptions::default()
     };
     options.supervisor.max_replans = args.max_replans;
-    options.planner.time_budget = Duration::from_secs_f64(args.plan_budget);
+    options.planner.time_budget = args.plan_budget;
+    options.planner.stop = crate::signals::install();
     let mut recorder_opts = recorder_options(&loaded.artifact, &loaded.model);
     recorder_opts.graph_svg = loaded.graph_svg.clone();
-    let mut recorder = RunRecorder::create(&args.output, recorder_opts)
+    let mut recorder = RunRecorder::create(out.path(), recorder_opts)
         .map_err(|e| Failure::Error(e.to_string()))?;
     let mut progress = Progress::new(args.format == Format::Text && !args.quiet);
     let report = {
@@ -45,7 +49,8 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
     progress.finish();
     let write_error = recorder.take_error();
     drop(recorder);
-    let report = report.map_err(|e| Failure::Failed(format!("the run could not start: {e}")))?;
+    // A run that cannot start has an unusable artifact or problem: invalid input.
+    let report = report.map_err(|e| Failure::Error(format!("the run could not start: {e}")))?;
     if let Some(e) = write_error {
         return Err(Failure::Error(format!(
             "the run's outputs in `{}` are incomplete: {e}",
@@ -75,19 +80,19 @@ fn print_report(
 ) -> Result<(), Failure> {
     match args.format {
         Format::Text => {
-            println!("artifact: {}", artifact.display());
-            println!("{}", report.summary());
-            println!(
+            outln!("artifact: {}", artifact.display());
+            outln!("{}", report.summary());
+            outln!(
                 "path through the graph: {}",
                 report.visited_states.join(" -> ")
             );
             for f in &report.failures {
-                println!("{}", describe_failure(f));
+                outln!("{}", describe_failure(f));
             }
             for f in &report.faults_without_effect {
-                println!("note: the injected fault `{f}` had no effect (its segment held or closed nothing)");
+                outln!("note: the injected fault `{f}` had no effect (its segment held or closed nothing)");
             }
-            println!(
+            outln!(
                 "wrote {0}/plan.json, {0}/trajectory.csv, {0}/run.mcap, {0}/report.json, {0}/report.html",
                 args.output.display()
             );
@@ -95,7 +100,7 @@ fn print_report(
         Format::Json => {
             let text = serde_json::to_string_pretty(report)
                 .map_err(|e| Failure::Error(format!("cannot write the report as JSON: {e}")))?;
-            println!("{text}");
+            outln!("{text}");
         }
     }
     Ok(())

@@ -400,11 +400,13 @@ pub fn to_artifact(compiled: &Compiled) -> Result<Artifact, EmitError> {
     let mut system = task.system.clone();
     for body in &mut system.bodies {
         if let UrdfSource::File(path) = &body.urdf {
-            let text = std::fs::read_to_string(path).map_err(|source| EmitError::ReadModel {
-                body: body.name.clone(),
-                path: path.clone(),
-                source,
-            })?;
+            let text =
+                agimus_runtime::files::read_text(path, agimus_runtime::files::InputKind::Model)
+                    .map_err(|source| EmitError::ReadModel {
+                        body: body.name.clone(),
+                        path: path.clone(),
+                        source,
+                    })?;
             body.urdf = UrdfSource::Text(text);
         }
     }
@@ -509,9 +511,11 @@ pub fn artifact_json(artifact: &Artifact) -> Result<String, EmitError> {
 }
 
 fn write(path: PathBuf, text: &str) -> Result<PathBuf, EmitError> {
-    std::fs::write(&path, text).map_err(|source| EmitError::Write {
-        path: path.clone(),
-        source,
+    agimus_runtime::files::write_atomic(&path, text.as_bytes()).map_err(|source| {
+        EmitError::Write {
+            path: path.clone(),
+            source,
+        }
     })?;
     Ok(path)
 }

@@ -47,7 +47,7 @@ pub enum EmitError {
         /// File.
         path: PathBuf,
         /// Cause.
-        source: std::io::Error,
+        source: agimus_runtime::files::ReadError,
     },
     /// An output file could not be written.
     #[error("cannot write {path}: {source}")]

@@ -479,9 +479,17 @@ impl<'de> de::Deserializer<'de> for NodeDeserializer<'de, '_, '_> {
 
     fn deserialize_tuple<V: Visitor<'de>>(
         self,
-        _len: usize,
+        len: usize,
         visitor: V,
     ) -> Result<V::Value, DeError> {
+        // Fixed-size arrays (`xyz`, quaternions, polygon points, bound rows): serde reads
+        // the first `len` items and would drop the others silently.
+        if let Value::Seq(items) = &self.node.value {
+            if items.len() > len {
+                let r = Err(de::Error::invalid_length(items.len(), &visitor));
+                return self.finish(r);
+            }
+        }
         self.deserialize_seq(visitor)
     }
 

@@ -2,6 +2,8 @@
 
 use std::path::Path;
 
+use agimus_runtime::files::{read_text, InputKind, ReadError};
+
 use super::de::{from_node, Context};
 use super::diagnostic::{Code, Diagnostic};
 use super::options::LoadOptions;
@@ -18,13 +20,27 @@ pub type LoadResult = Result<(Validated<TaskIr>, Vec<Diagnostic>), Vec<Diagnosti
 /// Loads the task file at `path`: reads it, parses the YAML, checks the format and the
 /// models it names, and builds the IR.
 pub fn load(path: &Path, options: &LoadOptions) -> LoadResult {
-    match std::fs::read_to_string(path) {
-        Ok(text) => load_source(&SourceFile::new(path, text), options),
-        Err(e) => Err(vec![Diagnostic::error(
-            Code::Io,
-            format!("cannot read the task file `{}`: {e}", path.display()),
-        )
-        .in_file(path)]),
+    match read_task_file(path) {
+        Ok(source) => load_source(&source, options),
+        Err(d) => Err(vec![*d]),
+    }
+}
+
+/// Reads a task file within its bounds (a regular file of at most 64 MiB of UTF-8 text; a
+/// byte-order mark is dropped), or the diagnostic saying why it cannot be read.
+pub fn read_task_file(path: &Path) -> Result<SourceFile, Box<Diagnostic>> {
+    match read_text(path, InputKind::Task) {
+        Ok(text) => Ok(SourceFile::new(path, text)),
+        Err(e) => {
+            let mut d = Diagnostic::error(Code::Io, format!("cannot read the task file: {e}"))
+                .with_help(e.hint())
+                .in_file(path);
+            if let ReadError::NotUtf8 { line, column, .. } = e {
+                d.line = Some(line);
+                d.column = Some(column);
+            }
+            Err(Box::new(d))
+        }
     }
 }
 

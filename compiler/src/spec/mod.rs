@@ -133,7 +133,7 @@ mod validate;
 mod yaml;
 
 pub use diagnostic::{render_plain, Code, Diagnostic, Severity};
-pub use load::{load, load_source, parse_task, LoadResult};
+pub use load::{load, load_source, parse_task, read_task_file, LoadResult};
 pub use options::{LoadOptions, Unresolved};
 pub use path::{DocPath, Segment};
 pub use polygon::{check_polygon, PolygonProblem};

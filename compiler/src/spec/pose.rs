@@ -82,11 +82,19 @@ pub fn normalise_quaternion(q: [f64; 4]) -> Result<([f64; 4], Option<PoseProblem
     if q.iter().any(|v| !v.is_finite()) {
         return Err(PoseProblem::NotFinite);
     }
-    let norm = q.iter().map(|v| v * v).sum::<f64>().sqrt();
+    // Scaled by the largest component first: squaring 1e200 overflows to infinity (and
+    // 1e-200 underflows to zero), which would turn the unit quaternion into zeros.
+    let scale = q.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    if scale == 0.0 {
+        return Err(PoseProblem::ZeroQuaternion);
+    }
+    let scaled = q.map(|v| v / scale);
+    let norm = scale * scaled.iter().map(|v| v * v).sum::<f64>().sqrt();
     if norm < 1e-9 {
         return Err(PoseProblem::ZeroQuaternion);
     }
-    let unit = q.map(|v| v / norm);
+    let unit_norm = scaled.iter().map(|v| v * v).sum::<f64>().sqrt();
+    let unit = scaled.map(|v| v / unit_norm);
     let warning =
         ((norm - 1.0).abs() > QUATERNION_NORM_TOLERANCE).then_some(PoseProblem::NonUnit { norm });
     Ok((unit, warning))
@@ -146,5 +154,20 @@ mod tests {
             ..Default::default()
         };
         assert_eq!(pose_from_spec(&both).1, vec![PoseProblem::BothRotations]);
+    }
+
+    #[test]
+    fn huge_and_tiny_quaternions_normalise_without_overflow() {
+        let (q, warning) = normalise_quaternion([0.0, 0.0, 0.0, 1e200]).unwrap();
+        assert_eq!(q, [0.0, 0.0, 0.0, 1.0]);
+        assert!(matches!(warning, Some(PoseProblem::NonUnit { norm }) if norm == 1e200));
+        let (q, _) = normalise_quaternion([1e300, 1e300, 0.0, 0.0]).unwrap();
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        assert!(close(q, [h, h, 0.0, 0.0]), "{q:?}");
+        // Tiny but not zero in any sense a file means: refused as zero.
+        assert_eq!(
+            normalise_quaternion([0.0, 0.0, 1e-200, 0.0]),
+            Err(PoseProblem::ZeroQuaternion)
+        );
     }
 }

@@ -43,7 +43,7 @@ pub struct SourceFile {
     path: PathBuf,
     text: Arc<str>,
     /// Byte offset of the start of every line.
-    line_starts: Vec<usize>,
+    line_starts: Arc<[usize]>,
 }
 
 impl SourceFile {
@@ -55,7 +55,7 @@ impl SourceFile {
         SourceFile {
             path: path.into(),
             text,
-            line_starts,
+            line_starts: line_starts.into(),
         }
     }
 
@@ -72,6 +72,11 @@ impl SourceFile {
     /// The text, shared.
     pub fn shared_text(&self) -> Arc<str> {
         self.text.clone()
+    }
+
+    /// The byte offsets of the line starts, shared.
+    pub(crate) fn shared_line_starts(&self) -> Arc<[usize]> {
+        self.line_starts.clone()
     }
 
     /// Clamps a byte offset into the text and onto a character boundary (moving back).
@@ -105,11 +110,16 @@ impl SourceFile {
         let Some(&start) = self.line_starts.get(line0) else {
             return self.text.len();
         };
-        let rest = &self.text[start..];
-        let line_end = rest.find('\n').unwrap_or(rest.len());
-        let line = &rest[..line_end];
-        let within = line.char_indices().nth(col0).map_or(line.len(), |(i, _)| i);
-        start + within
+        // Walks the line's first `col0` characters only (not the whole line): the parser
+        // asks for many places on one long line.
+        let mut at = start;
+        for c in self.text[start..].chars().take(col0) {
+            if c == '\n' {
+                break;
+            }
+            at += c.len_utf8();
+        }
+        at
     }
 
     /// The text of a span (clamped).

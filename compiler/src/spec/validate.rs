@@ -7,6 +7,7 @@
 
 use std::path::{Path, PathBuf};
 
+use agimus_runtime::files::{read_text, InputKind};
 use agimus_runtime::math::Pose;
 use agimus_runtime::model::{
     BodyDescription, BuildOptions, ExtraFrame, Model, ModelError, PackageResolver, RootJoint,
@@ -149,9 +150,9 @@ impl<'a> Checker<'a> {
                 return None;
             }
         };
-        let text = match std::fs::read_to_string(&file) {
+        let text = match read_text(&file, InputKind::Model) {
             Ok(t) => t,
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            Err(e) if e.is_not_found() => {
                 self.report(
                     Diagnostic::error(
                         Code::MissingFile,
@@ -169,7 +170,8 @@ impl<'a> Checker<'a> {
             Err(e) => {
                 self.report(
                     Diagnostic::error(Code::Io, format!("cannot read {what} file `{uri}`: {e}"))
-                        .with_label("unreadable"),
+                        .with_label("unreadable")
+                        .with_help(e.hint()),
                     path,
                 );
                 return None;

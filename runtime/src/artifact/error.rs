@@ -1,19 +1,12 @@
 //! [`ArtifactError`]: why an artifact could not be read.
 
-use std::path::PathBuf;
-
 /// Errors of reading an artifact.
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum ArtifactError {
-    /// The file could not be read.
-    #[error("cannot read artifact {path}: {source}")]
-    Io {
-        /// File.
-        path: PathBuf,
-        /// Cause.
-        source: std::io::Error,
-    },
+    /// The file is not a regular file, is over its size bound, or is not UTF-8.
+    #[error(transparent)]
+    Read(#[from] crate::files::ReadError),
     /// The document is not valid JSON of the artifact format.
     #[error("artifact is not a valid document: {source}")]
     Json {

@@ -66,10 +66,7 @@ pub fn artifact_from_json(text: &str) -> Result<Artifact, ArtifactError> {
 
 /// Reads and parses an artifact file (see [`artifact_from_json`]).
 pub fn load_artifact(path: &Path) -> Result<Artifact, ArtifactError> {
-    let text = std::fs::read_to_string(path).map_err(|source| ArtifactError::Io {
-        path: path.to_owned(),
-        source,
-    })?;
+    let text = crate::files::read_text(path, crate::files::InputKind::Artifact)?;
     artifact_from_json(&text)
 }
 

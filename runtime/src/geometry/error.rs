@@ -53,15 +53,9 @@ pub enum DaeProblem {
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum MeshError {
-    /// The file could not be opened or read.
-    #[error("cannot read mesh file `{}`", path.display())]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// The system error.
-        #[source]
-        source: std::io::Error,
-    },
+    /// The file is not a regular file, is over its size bound, or is not UTF-8.
+    #[error(transparent)]
+    Read(#[from] crate::files::ReadError),
     /// The file extension is not one of `stl`, `obj`, `dae` (case-insensitive).
     #[error("mesh file `{}` has unsupported extension `{extension}` (supported: stl, obj, dae)", path.display())]
     UnsupportedFormat {

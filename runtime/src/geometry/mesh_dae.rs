@@ -52,10 +52,7 @@ fn transform_point(m: &Mat4, p: [f64; 3]) -> [f64; 3] {
 
 /// Reads a COLLADA file.
 pub(crate) fn read_dae_file(path: &Path) -> Result<TriangleMesh, MeshError> {
-    let text = std::fs::read_to_string(path).map_err(|source| MeshError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = crate::files::read_text(path, crate::files::InputKind::Mesh)?;
     let doc = Document::parse(&text).map_err(|source| MeshError::DaeXml {
         path: path.to_path_buf(),
         source,

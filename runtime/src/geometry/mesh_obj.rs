@@ -11,10 +11,7 @@ use super::mesh::TriangleMesh;
 
 /// Reads an OBJ file and merges its models.
 pub(crate) fn read_obj_file(path: &Path) -> Result<TriangleMesh, MeshError> {
-    let file = std::fs::File::open(path).map_err(|source| MeshError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let (file, _) = crate::files::open_regular(path, crate::files::InputKind::Mesh)?;
     let mut reader = std::io::BufReader::new(file);
     let options = tobj::LoadOptions {
         triangulate: true,

@@ -10,10 +10,7 @@ use super::mesh::TriangleMesh;
 
 /// Reads an STL file, ASCII or binary (detected from its content).
 pub(crate) fn read_stl_file(path: &Path) -> Result<TriangleMesh, MeshError> {
-    let file = std::fs::File::open(path).map_err(|source| MeshError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let (file, _) = crate::files::open_regular(path, crate::files::InputKind::Mesh)?;
     let mut reader = std::io::BufReader::new(file);
     let indexed = stl_io::read_stl(&mut reader).map_err(|source| MeshError::Stl {
         path: path.to_path_buf(),

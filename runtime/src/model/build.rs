@@ -138,6 +138,23 @@ struct Pending {
     mimic: Option<urdf_rs::Mimic>,
 }
 
+/// One step of the tree walk: a link to add, or a joint from a link to its child.
+enum Step {
+    /// Add link `li` under `parent` at `x_jl`; `from_joint` is the joint it is the child of.
+    Link {
+        li: usize,
+        parent: Option<JointId>,
+        x_jl: Se3,
+        from_joint: Option<JointId>,
+    },
+    /// Add URDF joint `ci`, whose parent link is placed `x_jl` in `parent`.
+    Joint {
+        ci: usize,
+        parent: Option<JointId>,
+        x_jl: Se3,
+    },
+}
+
 /// The state of one body's tree walk.
 struct Walk<'u> {
     body: BodyId,
@@ -205,10 +222,7 @@ impl Builder<'_> {
                         origin: path.display().to_string(),
                     });
                 }
-                let text = std::fs::read_to_string(path).map_err(|source| ModelError::Io {
-                    path: path.clone(),
-                    source,
-                })?;
+                let text = crate::files::read_text(path, crate::files::InputKind::Model)?;
                 (
                     text,
                     path.parent().map(Path::to_path_buf),
@@ -366,7 +380,24 @@ impl Builder<'_> {
                 (Some(id), Se3::identity())
             }
         };
+        let frames_before = self.frames.len();
         let root_link = self.visit(&mut walk, roots[0], root_joint, root_placement)?;
+        if self.frames.len() - frames_before < robot.links.len() {
+            // Every frame of this body is named `<body>/<link>`.
+            let reached: BTreeSet<&str> = self.frames[frames_before..]
+                .iter()
+                .map(|f| &f.name[desc.name.len() + 1..])
+                .collect();
+            return Err(ModelError::JointCycle {
+                body: desc.name.clone(),
+                links: robot
+                    .links
+                    .iter()
+                    .map(|l| l.name.clone())
+                    .filter(|n| !reached.contains(n.as_str()))
+                    .collect(),
+            });
+        }
         self.resolve_joints(&mut walk, first_joint)?;
 
         // Extra frames.
@@ -464,8 +495,10 @@ impl Builder<'_> {
         Ok(id)
     }
 
-    /// Adds the frame of link `li` (placed `x_jl` in `parent`), its inertia and geometries,
-    /// then its subtree. Returns the link's frame.
+    /// Adds the subtree of link `li` (placed `x_jl` in `parent`): every link's frame,
+    /// inertia and geometries, every joint, depth first, the child joints of a link in the
+    /// order of `walk.children`. Returns the frame of `li`. The walk keeps its own stack (a
+    /// chain of thousands of links must not overflow the thread's stack).
     fn visit(
         &mut self,
         walk: &mut Walk,
@@ -474,7 +507,166 @@ impl Builder<'_> {
         x_jl: Se3,
     ) -> Result<FrameId, ModelError> {
         let robot = walk.robot;
-        let link = &robot.links[li];
+        let first_frame = FrameId::new(self.frames.len());
+        let mut stack = vec![Step::Link {
+            li,
+            parent,
+            x_jl,
+            from_joint: None,
+        }];
+        while let Some(step) = stack.pop() {
+            match step {
+                Step::Link {
+                    li,
+                    parent,
+                    x_jl,
+                    from_joint,
+                } => {
+                    let frame = self.add_link(walk, li, parent, x_jl)?;
+                    if let Some(j) = from_joint {
+                        self.joints[j.index()].child_link = frame;
+                    }
+                    // Reversed: the first child joint is popped (walked) first.
+                    for &ci in walk.children[li].iter().rev() {
+                        stack.push(Step::Joint { ci, parent, x_jl });
+                    }
+                }
+                Step::Joint { ci, parent, x_jl } => {
+                    let uj = &robot.joints[ci];
+                    let child = walk.link_index[uj.child.link.as_str()];
+                    let x = x_jl * urdf_pose(&uj.origin);
+                    let body_name = walk.body_name;
+                    let jname = format!("{body_name}/{}", uj.name);
+                    let axis = || {
+                        let a = Vector3::from(uj.axis.xyz.0);
+                        let n = a.norm();
+                        if n > 1e-12 && n.is_finite() {
+                            Ok(a / n)
+                        } else {
+                            Err(ModelError::ZeroAxis {
+                                body: body_name.to_owned(),
+                                joint: uj.name.clone(),
+                            })
+                        }
+                    };
+                    let lim = &uj.limit;
+                    let scalar = |lower: f64, upper: f64| Pending {
+                        lower: vec![lower],
+                        upper: vec![upper],
+                        velocity: unknown_to_infinity(lim.velocity),
+                        effort: unknown_to_infinity(lim.effort),
+                        mimic: uj.mimic.clone(),
+                    };
+                    let (kind, pending) = match uj.joint_type {
+                        urdf_rs::JointType::Fixed => {
+                            let _ = walk.local_joints.insert(uj.name.clone(), None);
+                            stack.push(Step::Link {
+                                li: child,
+                                parent,
+                                x_jl: x,
+                                from_joint: None,
+                            });
+                            continue;
+                        }
+                        urdf_rs::JointType::Revolute => (
+                            JointKind::Revolute { axis: axis()? },
+                            scalar(lim.lower, lim.upper),
+                        ),
+                        urdf_rs::JointType::Continuous => (
+                            JointKind::Continuous { axis: axis()? },
+                            scalar(f64::NEG_INFINITY, f64::INFINITY),
+                        ),
+                        urdf_rs::JointType::Prismatic => (
+                            JointKind::Prismatic { axis: axis()? },
+                            scalar(lim.lower, lim.upper),
+                        ),
+                        urdf_rs::JointType::Floating => (
+                            JointKind::FreeFlyer,
+                            Pending {
+                                lower: vec![
+                                    f64::NEG_INFINITY,
+                                    f64::NEG_INFINITY,
+                                    f64::NEG_INFINITY,
+                                    -1.0,
+                                    -1.0,
+                                    -1.0,
+                                    -1.0,
+                                ],
+                                upper: vec![
+                                    f64::INFINITY,
+                                    f64::INFINITY,
+                                    f64::INFINITY,
+                                    1.0,
+                                    1.0,
+                                    1.0,
+                                    1.0,
+                                ],
+                                velocity: f64::INFINITY,
+                                effort: f64::INFINITY,
+                                mimic: None,
+                            },
+                        ),
+                        urdf_rs::JointType::Planar => {
+                            let a = axis()?;
+                            if (a - Vector3::z()).norm() > 1e-9 {
+                                return Err(ModelError::UnsupportedJoint {
+                                body: body_name.to_owned(),
+                                joint: uj.name.clone(),
+                                kind: "planar".to_owned(),
+                                hint: "planar joints must have axis 0 0 1; rotate the joint origin instead",
+                            });
+                            }
+                            (
+                                JointKind::Planar,
+                                Pending {
+                                    lower: vec![f64::NEG_INFINITY, f64::NEG_INFINITY, -1.0, -1.0],
+                                    upper: vec![f64::INFINITY, f64::INFINITY, 1.0, 1.0],
+                                    velocity: f64::INFINITY,
+                                    effort: f64::INFINITY,
+                                    mimic: None,
+                                },
+                            )
+                        }
+                        urdf_rs::JointType::Spherical => {
+                            return Err(ModelError::UnsupportedJoint {
+                                body: body_name.to_owned(),
+                                joint: uj.name.clone(),
+                                kind: "spherical".to_owned(),
+                                hint: "use three revolute joints",
+                            })
+                        }
+                    };
+                    if pending.lower[0] > pending.upper[0] {
+                        return Err(ModelError::InvalidLimits {
+                            joint: jname,
+                            lower: pending.lower[0],
+                            upper: pending.upper[0],
+                        });
+                    }
+                    let id = self.push_joint(walk, jname, kind, parent, x, pending)?;
+                    let _ = walk.local_joints.insert(uj.name.clone(), Some(id));
+                    stack.push(Step::Link {
+                        li: child,
+                        parent: Some(id),
+                        x_jl: Se3::identity(),
+                        from_joint: Some(id),
+                    });
+                }
+            }
+        }
+        Ok(first_frame)
+    }
+
+    /// Adds the frame of link `li` (placed `x_jl` in `parent`), its inertia (merged into
+    /// the parent joint's body) and its geometries. Returns the link's frame.
+    fn add_link(
+        &mut self,
+        walk: &mut Walk,
+        li: usize,
+        parent: Option<JointId>,
+        x_jl: Se3,
+    ) -> Result<FrameId, ModelError> {
+        let link = &walk.robot.links[li];
         let name = format!("{}/{}", walk.body_name, link.name);
         let frame_id = FrameId::new(self.frames.len());
         self.push_frame(Frame {
@@ -486,7 +678,6 @@ impl Builder<'_> {
             body: walk.body,
         })?;
 
-        // Inertia, merged into the parent joint's body.
         let inertial = &link.inertial;
         let i = &inertial.inertia;
         let r = urdf_pose(&inertial.origin);
@@ -504,7 +695,6 @@ impl Builder<'_> {
             joint.inertia = joint.inertia.merged(&local.transformed(&x_jl));
         }
 
-        // Geometries.
         for (k, c) in link.collision.iter().enumerate() {
             let g = self.geometry(walk, &name, frame_id, k, &c.origin, &c.geometry)?;
             self.collision.push(g);
@@ -512,119 +702,6 @@ impl Builder<'_> {
         for (k, v) in link.visual.iter().enumerate() {
             let g = self.geometry(walk, &name, frame_id, k, &v.origin, &v.geometry)?;
             self.visual.push(g);
-        }
-
-        for ci in walk.children[li].clone() {
-            let uj = &robot.joints[ci];
-            let child = walk.link_index[uj.child.link.as_str()];
-            let x = x_jl * urdf_pose(&uj.origin);
-            let body_name = walk.body_name;
-            let jname = format!("{body_name}/{}", uj.name);
-            let axis = || {
-                let a = Vector3::from(uj.axis.xyz.0);
-                let n = a.norm();
-                if n > 1e-12 && n.is_finite() {
-                    Ok(a / n)
-                } else {
-                    Err(ModelError::ZeroAxis {
-                        body: body_name.to_owned(),
-                        joint: uj.name.clone(),
-                    })
-                }
-            };
-            let lim = &uj.limit;
-            let scalar = |lower: f64, upper: f64| Pending {
-                lower: vec![lower],
-                upper: vec![upper],
-                velocity: unknown_to_infinity(lim.velocity),
-                effort: unknown_to_infinity(lim.effort),
-                mimic: uj.mimic.clone(),
-            };
-            let (kind, pending) = match uj.joint_type {
-                urdf_rs::JointType::Fixed => {
-                    let _ = walk.local_joints.insert(uj.name.clone(), None);
-                    self.visit(walk, child, parent, x)?;
-                    continue;
-                }
-                urdf_rs::JointType::Revolute => (
-                    JointKind::Revolute { axis: axis()? },
-                    scalar(lim.lower, lim.upper),
-                ),
-                urdf_rs::JointType::Continuous => (
-                    JointKind::Continuous { axis: axis()? },
-                    scalar(f64::NEG_INFINITY, f64::INFINITY),
-                ),
-                urdf_rs::JointType::Prismatic => (
-                    JointKind::Prismatic { axis: axis()? },
-                    scalar(lim.lower, lim.upper),
-                ),
-                urdf_rs::JointType::Floating => (
-                    JointKind::FreeFlyer,
-                    Pending {
-                        lower: vec![
-                            f64::NEG_INFINITY,
-                            f64::NEG_INFINITY,
-                            f64::NEG_INFINITY,
-                            -1.0,
-                            -1.0,
-                            -1.0,
-                            -1.0,
-                        ],
-                        upper: vec![
-                            f64::INFINITY,
-                            f64::INFINITY,
-                            f64::INFINITY,
-                            1.0,
-                            1.0,
-                            1.0,
-                            1.0,
-                        ],
-                        velocity: f64::INFINITY,
-                        effort: f64::INFINITY,
-                        mimic: None,
-                    },
-                ),
-                urdf_rs::JointType::Planar => {
-                    let a = axis()?;
-                    if (a - Vector3::z()).norm() > 1e-9 {
-                        return Err(ModelError::UnsupportedJoint {
-                            body: body_name.to_owned(),
-                            joint: uj.name.clone(),
-                            kind: "planar".to_owned(),
-                            hint: "planar joints must have axis 0 0 1; rotate the joint origin instead",
-                        });
-                    }
-                    (
-                        JointKind::Planar,
-                        Pending {
-                            lower: vec![f64::NEG_INFINITY, f64::NEG_INFINITY, -1.0, -1.0],
-                            upper: vec![f64::INFINITY, f64::INFINITY, 1.0, 1.0],
-                            velocity: f64::INFINITY,
-                            effort: f64::INFINITY,
-                            mimic: None,
-                        },
-                    )
-                }
-                urdf_rs::JointType::Spherical => {
-                    return Err(ModelError::UnsupportedJoint {
-                        body: body_name.to_owned(),
-                        joint: uj.name.clone(),
-                        kind: "spherical".to_owned(),
-                        hint: "use three revolute joints",
-                    })
-                }
-            };
-            if pending.lower[0] > pending.upper[0] {
-                return Err(ModelError::InvalidLimits {
-                    joint: jname,
-                    lower: pending.lower[0],
-                    upper: pending.upper[0],
-                });
-            }
-            let id = self.push_joint(walk, jname, kind, parent, x, pending)?;
-            let _ = walk.local_joints.insert(uj.name.clone(), Some(id));
-            let child_frame = self.visit(walk, child, Some(id), Se3::identity())?;
-            self.joints[id.index()].child_link = child_frame;
         }
         Ok(frame_id)
     }

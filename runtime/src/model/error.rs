@@ -9,14 +9,9 @@ use std::path::PathBuf;
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum ModelError {
-    /// A file could not be read.
-    #[error("cannot read `{path}`: {source}")]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// The cause.
-        source: std::io::Error,
-    },
+    /// The file is not a regular file, is over its size bound, or is not UTF-8.
+    #[error(transparent)]
+    Read(#[from] crate::files::ReadError),
     /// A URDF is a xacro file.
     #[error("the URDF of body `{body}` ({origin}) is a xacro file: run xacro first to expand it to a plain URDF")]
     Xacro {
@@ -40,6 +35,14 @@ pub enum ModelError {
         body: String,
         /// The links without a parent joint.
         roots: Vec<String>,
+    },
+    /// Links that the tree walk from the root never reaches: their joints form a cycle.
+    #[error("in body `{body}`, the joints between links [{}] form a cycle (a URDF is a tree)", links.join(", "))]
+    JointCycle {
+        /// The body.
+        body: String,
+        /// The links on or below the cycle.
+        links: Vec<String>,
     },
     /// A link is the child of two joints.
     #[error(

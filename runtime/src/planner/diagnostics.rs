@@ -28,6 +28,8 @@ pub enum StopReason {
     TimeBudget,
     /// No goal configuration could be sampled.
     NoGoalConfiguration,
+    /// The search was asked to stop ([`super::PlannerSettings::stop`]).
+    Stopped,
 }
 
 /// A colliding pair and how often it stopped a path.
@@ -185,6 +187,7 @@ impl fmt::Display for StopReason {
             StopReason::IterationBudget => "iteration budget spent",
             StopReason::TimeBudget => "time budget spent",
             StopReason::NoGoalConfiguration => "no goal configuration could be sampled",
+            StopReason::Stopped => "stopped on request (a signal)",
         })
     }
 }

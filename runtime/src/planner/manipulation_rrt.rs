@@ -92,6 +92,10 @@ pub fn manipulation_rrt<C: PlanningContext>(
                 reason = StopReason::TimeBudget;
                 break;
             }
+            if settings.stop.is_raised() {
+                reason = StopReason::Stopped;
+                break;
+            }
             iterations += 1;
             search.ctx.random_configuration(rng, &mut q_rand);
             for root in search.roadmap.component_roots() {

@@ -102,7 +102,7 @@ impl Plan {
     pub fn write_to_dir(&self, dir: &Path) -> std::io::Result<std::path::PathBuf> {
         std::fs::create_dir_all(dir)?;
         let file = dir.join("plan.json");
-        std::fs::write(&file, self.to_json())?;
+        crate::files::write_atomic(&file, self.to_json().as_bytes())?;
         Ok(file)
     }
 

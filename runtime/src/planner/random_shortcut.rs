@@ -57,7 +57,7 @@ pub fn random_shortcut<C: PlanningContext>(
     let mut lengths: Vec<f64> = path.pieces.iter().map(|p| p.path.length(ctx)).collect();
     let mut cumulatives: Vec<Option<Vec<f64>>> = vec![None; path.pieces.len()];
     for _ in 0..settings.shortcut_iterations {
-        if start.elapsed() >= settings.shortcut_time_budget {
+        if start.elapsed() >= settings.shortcut_time_budget || settings.stop.is_raised() {
             break;
         }
         let total: f64 = lengths.iter().sum();

@@ -6,6 +6,8 @@
 
 use std::time::Duration;
 
+use crate::stop::StopFlag;
+
 /// Settings of [`super::plan`] and of the layers it drives.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlannerSettings {
@@ -54,6 +56,9 @@ pub struct PlannerSettings {
     /// Largest deviation (m or rad per coordinate) of a partial goal's given coordinates when
     /// they admit no exact projection ([`super::Goal::Partial`]); 0 keeps them exact.
     pub goal_tolerance: f64,
+    /// A request to stop: the search and the shortcut end at their next iteration when it
+    /// is raised (the search with [`super::StopReason::Stopped`]).
+    pub stop: StopFlag,
 }
 
 impl Default for PlannerSettings {
@@ -78,6 +83,7 @@ impl Default for PlannerSettings {
             contact_penetration_m: 1e-3,
             settle_distance: 0.1,
             goal_tolerance: 0.02,
+            stop: StopFlag::default(),
         }
     }
 }

@@ -5,18 +5,19 @@
 //! `every` ticks), `/object_poses` (`{t_s, objects: [{name, xyz, quat_xyzw}]}`, same rate),
 //! `/controller` (one message per controller switch: `{t_s, segment, controller,
 //! transition, from_state, to_state}`), `/events` (world events and failures:
-//! `{t_s, kind, text}`). Log times are simulated nanoseconds. Chunks are flushed at every
-//! controller switch and the file is finished (summary written) when the run ends or the
-//! log is dropped, so a run stopped early leaves a valid file.
+//! `{t_s, kind, text}`). Log times are simulated nanoseconds. The log is written into a
+//! temporary file beside `run.mcap` and renamed over it once finished (summary and footer
+//! written) when the run ends or the log is dropped: `run.mcap` is always a complete file,
+//! also after a run stopped early.
 
 use std::collections::BTreeMap;
-use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 
 use serde::Serialize;
 
 use super::super::{ExecError, TickRecord};
+use crate::files::AtomicFile;
 
 const JOINT_SCHEMA: &str = r#"{"type":"object","properties":{"t_s":{"type":"number"},"position":{"type":"array","items":{"type":"number"}}},"required":["t_s","position"]}"#;
 const POSES_SCHEMA: &str = r#"{"type":"object","properties":{"t_s":{"type":"number"},"objects":{"type":"array","items":{"type":"object","properties":{"name":{"type":"string"},"xyz":{"type":"array","items":{"type":"number"}},"quat_xyzw":{"type":"array","items":{"type":"number"}}}}}},"required":["t_s","objects"]}"#;
@@ -77,7 +78,7 @@ struct EventMsg<'a> {
 
 /// The MCAP writer.
 pub struct McapLog {
-    writer: Option<mcap::Writer<BufWriter<File>>>,
+    writer: Option<mcap::Writer<BufWriter<AtomicFile>>>,
     path: PathBuf,
     channels: [u16; 4],
     sequence: u32,
@@ -93,7 +94,7 @@ impl McapLog {
             path: path.to_path_buf(),
             message: e.to_string(),
         };
-        let file = File::create(path).map_err(|source| ExecError::Io {
+        let file = AtomicFile::create(path).map_err(|source| ExecError::Io {
             path: path.to_path_buf(),
             source,
         })?;
@@ -228,15 +229,24 @@ impl McapLog {
         self.sequence
     }
 
-    /// Writes the summary and closes the file (idempotent).
+    /// Writes the summary and the footer and renames the file into place (idempotent).
     pub fn finish(&mut self) -> Result<(), ExecError> {
-        if let Some(mut w) = self.writer.take() {
-            w.finish().map_err(|e| ExecError::Mcap {
-                path: self.path.clone(),
-                message: e.to_string(),
-            })?;
-        }
-        Ok(())
+        let Some(mut w) = self.writer.take() else {
+            return Ok(());
+        };
+        let _ = w.finish().map_err(|e| ExecError::Mcap {
+            path: self.path.clone(),
+            message: e.to_string(),
+        })?;
+        let io = |source| ExecError::Io {
+            path: self.path.clone(),
+            source,
+        };
+        let mut file = w
+            .into_inner()
+            .into_inner()
+            .map_err(|e| io(e.into_error()))?;
+        file.commit().map_err(io)
     }
 }
 

@@ -2,7 +2,8 @@
 //! `trajectory.csv`, `run.mcap`, `plan.json` (the latest plan; earlier ones as
 //! `plan.<attempt>.json`), and at the end `report.json` and `report.html`. If the run is
 //! interrupted (the recorder is dropped before the run finished), the CSV and MCAP are
-//! closed properly and the report page says where the run stopped.
+//! closed properly and the report page says where the run stopped. Every file is written
+//! atomically ([`crate::files`]): a reader sees a complete file or none.
 //!
 //! Write errors do not stop the run: the first one is kept ([`RunRecorder::take_error`]).
 
@@ -131,7 +132,8 @@ impl RunRecorder {
 
     fn write_file(&mut self, name: &str, text: &str) {
         let path = self.dir.join(name);
-        let r = std::fs::write(&path, text).map_err(|source| ExecError::Io { path, source });
+        let r = crate::files::write_atomic(&path, text.as_bytes())
+            .map_err(|source| ExecError::Io { path, source });
         self.keep(r);
     }
 
@@ -249,7 +251,7 @@ impl ExecObserver for RunRecorder {
     fn on_finish(&mut self, report: &RunReport) {
         self.page.report = report.clone();
         self.page.finished = true;
-        let r = self.csv.flush();
+        let r = self.csv.finish();
         self.keep(r);
         let r = self.mcap.finish();
         self.keep(r);
@@ -269,7 +271,7 @@ impl Drop for RunRecorder {
         if self.page.finished {
             return;
         }
-        let _ = self.csv.flush();
+        let _ = self.csv.finish();
         let _ = self.mcap.finish();
         let at = self
             .page

@@ -2,19 +2,21 @@
 //!
 //! Columns: `time_s, segment, controller, <q names...>, task_errors`; the last column is
 //! `name=value` pairs separated by `;` (each controller has its own tasks), quoted. Rows are
-//! written as the run goes and the file is flushed at every segment end, so a run stopped
-//! early leaves a valid CSV. Conventions: SI units, quaternions x y z w, task errors in the
-//! tasks' units (`nan` when unavailable).
+//! written as the run goes into a temporary file beside `trajectory.csv`, renamed over it
+//! when the writer is finished or dropped ([`crate::files::AtomicFile`]): a reader never
+//! sees a file cut mid-line, and a run stopped early leaves a valid CSV of what it did.
+//! Conventions: SI units, quaternions x y z w, task errors in the tasks' units (`nan` when
+//! unavailable).
 
-use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 use super::super::{ExecError, TickRecord};
+use crate::files::AtomicFile;
 
 /// The CSV writer.
 pub struct TrajectoryCsv {
-    out: BufWriter<File>,
+    out: BufWriter<AtomicFile>,
     path: PathBuf,
     every: usize,
     ticks: usize,
@@ -32,7 +34,7 @@ impl TrajectoryCsv {
             path: path.to_path_buf(),
             source,
         };
-        let mut out = BufWriter::new(File::create(path).map_err(io)?);
+        let mut out = BufWriter::new(AtomicFile::create(path).map_err(io)?);
         write!(out, "time_s,segment,controller").map_err(io)?;
         for n in q_names {
             write!(out, ",{}", csv_field(n)).map_err(io)?;
@@ -87,9 +89,18 @@ impl TrajectoryCsv {
         Ok(())
     }
 
-    /// Flushes to disk.
+    /// Flushes the rows written so far into the temporary file.
     pub fn flush(&mut self) -> Result<(), ExecError> {
         self.out.flush().map_err(|source| ExecError::Io {
+            path: self.path.clone(),
+            source,
+        })
+    }
+
+    /// Flushes and renames the file into place (idempotent; later rows are refused).
+    pub fn finish(&mut self) -> Result<(), ExecError> {
+        self.flush()?;
+        self.out.get_mut().commit().map_err(|source| ExecError::Io {
             path: self.path.clone(),
             source,
         })
