@@ -66,10 +66,16 @@ pub fn manipulation_rrt<C: PlanningContext>(
     let init = search
         .roadmap
         .add_node(problem.q_init.clone(), problem.init_state);
-    search.add_goals(&problem.goal, rng);
+    search.add_goals(&problem.goal, rng, start);
     let mut iterations = 0;
     let mut reason = if search.goals.is_empty() {
-        StopReason::NoGoalConfiguration
+        if settings.stop.is_raised() {
+            StopReason::Stopped
+        } else if start.elapsed() >= settings.time_budget {
+            StopReason::TimeBudget
+        } else {
+            StopReason::NoGoalConfiguration
+        }
     } else {
         StopReason::IterationBudget
     };
@@ -158,7 +164,9 @@ impl<C: PlanningContext> Search<'_, C> {
         self.recorder.record(t.index(), name, event);
     }
 
-    fn add_goals(&mut self, goal: &Goal, rng: &mut ChaCha8Rng) {
+    /// Samples the goal configurations; the sampling counts against the time budget and
+    /// stops on a stop request.
+    fn add_goals(&mut self, goal: &Goal, rng: &mut ChaCha8Rng, start: Instant) {
         match goal {
             Goal::Configuration { q, state } => {
                 if self.ctx.validate_configuration(*state, q).is_ok() {
@@ -183,7 +191,10 @@ impl<C: PlanningContext> Search<'_, C> {
                     usize::MAX
                 };
                 for attempt in 0..self.settings.goal_sample_attempts {
-                    if self.goals.len() >= self.settings.goal_samples {
+                    if self.goals.len() >= self.settings.goal_samples
+                        || start.elapsed() >= self.settings.time_budget
+                        || self.settings.stop.is_raised()
+                    {
                         break;
                     }
                     let relaxed = self.goals.is_empty() && attempt >= relax_after;

@@ -9,6 +9,7 @@
 
 // Manipulation planner (issue 6).
 mod artifact_constraints;
+mod bounded_cache;
 mod diagnostics;
 mod error;
 mod leaf_projector;

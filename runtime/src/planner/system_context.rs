@@ -38,9 +38,11 @@ use crate::model::{configuration, Data, Model};
 use crate::solver::{PathEnd, PathProjector, PathProjectorSettings, Projector, ProjectorSettings};
 
 use super::artifact_constraints::constraint_from_definition;
+use super::bounded_cache::BoundedCache;
 use super::{
     CollisionPair, ConfigurationPath, ConfigurationSpace, ConfigurationValidator,
-    ContinuousOptions, ContinuousValidator, LeafProjector, PathValidation, PlanFailure,
+    ContinuousOptions, ContinuousValidator, LeafProjector, PathFailure, PathFailureKind,
+    PathValidation, PlanFailure,
     PlannerSettings, Polyline, PolylinePath, PolylineValidity, SegmentValidator, SegmentValidity,
     StraightPath,
 };
@@ -48,21 +50,28 @@ use super::{
 /// The planning context of a compiled artifact on its model.
 pub struct SystemContext<'m> {
     model: &'m Model,
-    geometry: GeometryModel,
     data: Data,
     velocity: Vec<f64>,
-    projector_settings: ProjectorSettings,
-    state_sets: Vec<ConstraintSet>,
-    state_projectors: Vec<Projector>,
-    target_projectors: Vec<Projector>,
-    leaf_projectors: Vec<PathProjector>,
+    /// What the constraint sets are made of.
+    sets: SetBuilder<'m>,
+    /// The set of each state, of each transition's target, of each transition's leaf.
+    state_set: Vec<usize>,
+    target_set: Vec<usize>,
+    leaf_set: Vec<usize>,
+    /// Projectors of the states' sets (their right-hand sides stay the initial ones).
+    state_projectors: BoundedCache<Projector>,
+    /// Projectors of the targets' sets (right-hand sides set before every use).
+    target_projectors: BoundedCache<Projector>,
+    /// Path projectors of the leaves' sets (right-hand sides set before every use).
+    path_projectors: BoundedCache<PathProjector>,
     locked_projectors: Vec<(StateId, Vec<usize>, Projector)>,
-    pair_sets: Vec<CollisionPairs>,
-    validators: Vec<ContinuousValidator>,
+    /// What the pair sets are made of.
+    pairs: PairBuilder,
+    /// Pair set and validator of each pair key, built on first use.
+    validators: BoundedCache<(CollisionPairs, ContinuousValidator)>,
     configuration_validator: ConfigurationValidator,
     transition_pairs: Vec<usize>,
     state_pairs: Vec<usize>,
-    q_init: Vec<f64>,
     /// Sampling bounds: the model's, except the coordinates of environment bodies, which
     /// are pinned to their initial values.
     sample_lower: Vec<f64>,
@@ -73,6 +82,149 @@ pub struct SystemContext<'m> {
     settle_distance: f64,
     /// [`PlannerSettings::goal_tolerance`].
     goal_tolerance: f64,
+}
+
+/// What the constraint sets of a context are made of: the artifact's constraints, the
+/// environment locks, and each distinct set as sorted constraint indices.
+struct SetBuilder<'m> {
+    model: &'m Model,
+    constraints: Vec<Constraint>,
+    environment: Vec<Constraint>,
+    error_threshold: f64,
+    set_ids: Vec<Vec<usize>>,
+    q_init: Vec<f64>,
+    projector_settings: ProjectorSettings,
+    path_settings: PathProjectorSettings,
+}
+
+impl SetBuilder<'_> {
+    /// Set `id`: its constraints and the environment locks on one level, right-hand sides
+    /// from the initial configuration.
+    fn set(&self, data: &mut Data, id: usize) -> Result<ConstraintSet, PlanFailure> {
+        let model = self.model;
+        let mut set = ConstraintSet::new(model);
+        let level = set.add_level(self.error_threshold);
+        for &i in &self.set_ids[id] {
+            set.push(level, self.constraints[i].clone())
+                .map_err(|source| PlanFailure::Constraints { source })?;
+        }
+        for lock in &self.environment {
+            set.push(level, lock.clone())
+                .map_err(|source| PlanFailure::Constraints { source })?;
+        }
+        set.set_rhs_from_configuration(model, data, &self.q_init)
+            .map_err(|source| PlanFailure::Constraints { source })?;
+        Ok(set)
+    }
+
+    /// The projector of set `id` in `cache` (built if not kept).
+    fn projector<'c>(
+        &self,
+        cache: &'c mut BoundedCache<Projector>,
+        data: &mut Data,
+        id: usize,
+    ) -> Option<&'c mut Projector> {
+        cache
+            .get_or_try_build(id, || {
+                let set = self.set(data, id).map_err(|_| ())?;
+                Projector::with_settings(self.model, &set, self.projector_settings).map_err(|_| ())
+            })
+            .ok()
+    }
+
+    /// The path projector of set `id` in `cache` (built if not kept).
+    fn path_projector<'c>(
+        &self,
+        cache: &'c mut BoundedCache<PathProjector>,
+        data: &mut Data,
+        id: usize,
+    ) -> Option<&'c mut PathProjector> {
+        cache
+            .get_or_try_build(id, || {
+                let set = self.set(data, id).map_err(|_| ())?;
+                PathProjector::new(self.model, &set, self.path_settings).map_err(|_| ())
+            })
+            .ok()
+    }
+}
+
+/// What the pair sets of a context are made of: the geometry, the model's base pairs and
+/// each distinct pair key.
+struct PairBuilder {
+    geometry: GeometryModel,
+    base: CollisionPairs,
+    keys: Vec<PairKey>,
+    options: ContinuousOptions,
+    contact_penetration_m: f64,
+}
+
+impl PairBuilder {
+    /// The pair set of key `k` and its validator.
+    fn build(
+        &self,
+        model: &Model,
+        k: usize,
+    ) -> Result<(CollisionPairs, ContinuousValidator), PlanFailure> {
+        let (grasps, placements, rigid) = &self.keys[k];
+        let exclusions = PairExclusions {
+            excluded: grasps
+                .iter()
+                .map(|(link, object)| {
+                    (
+                        GeometrySelector::Link(link.clone()),
+                        GeometrySelector::Body(object.clone()),
+                    )
+                })
+                .collect(),
+            contacts: placements
+                .iter()
+                .map(|(object, support)| ContactAllowance {
+                    a: GeometrySelector::Body(object.clone()),
+                    b: GeometrySelector::Body(support.clone()),
+                    allowed_penetration_m: self.contact_penetration_m,
+                })
+                .collect(),
+        };
+        let pairs = self
+            .base
+            .with_exclusions(model, &self.geometry, &exclusions)
+            .map_err(|source| PlanFailure::Geometry { source })?;
+        // A link's joint (`Some(None)`: the world); a grasp naming a link the model lacks
+        // joins nothing.
+        let joint_of = |link: &str| model.frame_id(link).map(|f| model.frame(f).parent_joint);
+        let rigid: Vec<_> = rigid
+            .iter()
+            .filter_map(|(gripper, handle)| Some((joint_of(gripper)?, joint_of(handle)?)))
+            .collect();
+        let validator = ContinuousValidator::new(model, &self.geometry, &pairs, self.options)
+            .map_err(|source| PlanFailure::Validation { source })?
+            .with_rigid_joints(model, &self.geometry, &pairs, &rigid);
+        Ok((pairs, validator))
+    }
+
+    /// The pair set and validator of key `k` in `cache` (built if not kept).
+    fn validator<'c>(
+        &self,
+        model: &Model,
+        cache: &'c mut BoundedCache<(CollisionPairs, ContinuousValidator)>,
+        k: usize,
+    ) -> Option<&'c mut (CollisionPairs, ContinuousValidator)> {
+        cache.get_or_try_build(k, || self.build(model, k)).ok()
+    }
+}
+
+/// Memory the projectors of a context may take (bytes, estimated from their matrices).
+const PROJECTOR_BUDGET_BYTES: usize = 192 << 20;
+/// Memory the collision validators of a context may take (bytes, estimated).
+const VALIDATOR_BUDGET_BYTES: usize = 64 << 20;
+/// Fewest values each cache keeps, whatever their size.
+const MIN_CACHED: usize = 8;
+/// Most values each cache keeps (a graph of the bundled examples fits in it).
+const MAX_CACHED: usize = 1024;
+
+/// How many values of `bytes` each fit in `budget`, within [`MIN_CACHED`, `MAX_CACHED`].
+fn capacity(budget: usize, bytes: usize) -> usize {
+    (budget / bytes.max(1)).clamp(MIN_CACHED, MAX_CACHED)
 }
 
 /// What decides the pair set of a place of the graph and how it is validated: grasps
@@ -104,51 +256,61 @@ impl<'m> SystemContext<'m> {
             max_iterations: settings.projection_iterations,
             ..ProjectorSettings::default()
         };
-        let make_set = |data: &mut Data, ids: &mut dyn Iterator<Item = usize>| {
-            let mut set = ConstraintSet::new(model);
-            let level = set.add_level(settings.error_threshold);
-            let mut seen = BTreeSet::new();
-            for i in ids {
-                if seen.insert(i) {
-                    set.push(level, constraints[i].clone())
-                        .map_err(|source| PlanFailure::Constraints { source })?;
-                }
-            }
-            for lock in &environment {
-                set.push(level, lock.clone())
-                    .map_err(|source| PlanFailure::Constraints { source })?;
-            }
-            set.set_rhs_from_configuration(model, data, q_init)
-                .map_err(|source| PlanFailure::Constraints { source })?;
-            Ok::<_, PlanFailure>(set)
-        };
-        let state_ids = |s: StateId| graph.state(s).constraints.iter().map(|c| c.index());
-        let mut state_sets = Vec::with_capacity(graph.state_count());
-        for (id, _) in graph.states() {
-            state_sets.push(make_set(&mut data, &mut state_ids(id))?);
-        }
-        let solver = |e| PlanFailure::Solver { source: e };
-        let state_projectors = state_sets
-            .iter()
-            .map(|s| Projector::with_settings(model, s, projector_settings))
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(solver)?;
         let path_settings = PathProjectorSettings {
             step: settings.path_projection_step,
             projector: projector_settings,
             ..PathProjectorSettings::default()
         };
-        let mut target_projectors = Vec::with_capacity(graph.transition_count());
-        let mut leaf_projectors = Vec::with_capacity(graph.transition_count());
+        // The distinct sets: a state's constraints; a transition's target state's and its
+        // path constraints; its containing state's and its path constraints (each in the
+        // order written, without repeats: the order of the rows is the set's).
+        let mut set_ids: Vec<Vec<usize>> = Vec::new();
+        let mut set_index: std::collections::HashMap<Vec<usize>, usize> = Default::default();
+        let mut intern = |ids: &mut dyn Iterator<Item = usize>| {
+            let mut seen = BTreeSet::new();
+            let key: Vec<usize> = ids.filter(|&i| seen.insert(i)).collect();
+            *set_index.entry(key.clone()).or_insert_with(|| {
+                set_ids.push(key);
+                set_ids.len() - 1
+            })
+        };
+        let state_ids = |s: StateId| graph.state(s).constraints.iter().map(|c| c.index());
+        let state_set: Vec<usize> = graph
+            .states()
+            .map(|(id, _)| intern(&mut state_ids(id)))
+            .collect();
+        let mut target_set = Vec::with_capacity(graph.transition_count());
+        let mut leaf_set = Vec::with_capacity(graph.transition_count());
         for (_, t) in graph.transitions() {
             let path = t.path_constraints.iter().map(|c| c.index());
-            let target = make_set(&mut data, &mut state_ids(t.to).chain(path.clone()))?;
-            let leaf = make_set(&mut data, &mut state_ids(t.containing_state).chain(path))?;
-            target_projectors.push(
-                Projector::with_settings(model, &target, projector_settings).map_err(solver)?,
-            );
-            leaf_projectors.push(PathProjector::new(model, &leaf, path_settings).map_err(solver)?);
+            target_set.push(intern(&mut state_ids(t.to).chain(path.clone())));
+            leaf_set.push(intern(&mut state_ids(t.containing_state).chain(path)));
         }
+        let sets = SetBuilder {
+            model,
+            constraints,
+            environment,
+            error_threshold: settings.error_threshold,
+            set_ids,
+            q_init: q_init.to_vec(),
+            projector_settings,
+            path_settings,
+        };
+        // Every set is built once here, so that a bad one fails now, not in the search;
+        // the largest sizes the caches.
+        let mut rows_max = 0;
+        for id in 0..sets.set_ids.len() {
+            let set = sets.set(&mut data, id)?;
+            rows_max = rows_max.max(set.level_sizes().iter().sum::<usize>());
+            if id == 0 {
+                let _ = Projector::with_settings(model, &set, projector_settings)
+                    .map_err(|source| PlanFailure::Solver { source })?;
+            }
+        }
+        // A projector holds about a dozen row-by-velocity matrices (Jacobian, reduced and
+        // stacked systems, factors, with a copy for its implicit fallback).
+        let projector_bytes = 12 * 8 * (rows_max + model.nq()) * (model.nv() + 1);
+        let projector_capacity = capacity(PROJECTOR_BUDGET_BYTES / 3, projector_bytes);
         let geometry = GeometryModel::build(model, &GeometryOptions::default())
             .map_err(|source| PlanFailure::Geometry { source })?;
         let base = CollisionPairs::base(model, &geometry);
@@ -158,12 +320,12 @@ impl<'m> SystemContext<'m> {
             (grasps, placements, rigid)
         };
         let mut keys: Vec<PairKey> = Vec::new();
-        let mut index_of = |key: PairKey| match keys.iter().position(|k| *k == key) {
-            Some(i) => i,
-            None => {
+        let mut key_index: std::collections::HashMap<PairKey, usize> = Default::default();
+        let mut index_of = |key: PairKey| {
+            *key_index.entry(key.clone()).or_insert_with(|| {
                 keys.push(key);
                 keys.len() - 1
-            }
+            })
         };
         let state_pairs: Vec<usize> = graph
             .states()
@@ -178,49 +340,23 @@ impl<'m> SystemContext<'m> {
                 ))
             })
             .collect();
-        let options = ContinuousOptions {
-            tolerance_m: settings.collision_tolerance_m,
-            ..ContinuousOptions::default()
+        let pairs = PairBuilder {
+            geometry,
+            base,
+            keys,
+            options: ContinuousOptions {
+                tolerance_m: settings.collision_tolerance_m,
+                ..ContinuousOptions::default()
+            },
+            contact_penetration_m: settings.contact_penetration_m,
         };
-        let mut pair_sets = Vec::with_capacity(keys.len());
-        let mut validators = Vec::with_capacity(keys.len());
-        for (grasps, placements, rigid) in &keys {
-            let exclusions = PairExclusions {
-                excluded: grasps
-                    .iter()
-                    .map(|(link, object)| {
-                        (
-                            GeometrySelector::Link(link.clone()),
-                            GeometrySelector::Body(object.clone()),
-                        )
-                    })
-                    .collect(),
-                contacts: placements
-                    .iter()
-                    .map(|(object, support)| ContactAllowance {
-                        a: GeometrySelector::Body(object.clone()),
-                        b: GeometrySelector::Body(support.clone()),
-                        allowed_penetration_m: settings.contact_penetration_m,
-                    })
-                    .collect(),
-            };
-            let pairs = base
-                .with_exclusions(model, &geometry, &exclusions)
-                .map_err(|source| PlanFailure::Geometry { source })?;
-            // A link's joint (`Some(None)`: the world); a grasp naming a link the model
-            // lacks joins nothing.
-            let joint_of = |link: &str| model.frame_id(link).map(|f| model.frame(f).parent_joint);
-            let rigid: Vec<_> = rigid
-                .iter()
-                .filter_map(|(gripper, handle)| Some((joint_of(gripper)?, joint_of(handle)?)))
-                .collect();
-            validators.push(
-                ContinuousValidator::new(model, &geometry, &pairs, options)
-                    .map_err(|source| PlanFailure::Validation { source })?
-                    .with_rigid_joints(model, &geometry, &pairs, &rigid),
-            );
-            pair_sets.push(pairs);
+        // Each key's validator is built once here (a bad one fails now), then dropped.
+        for k in 0..pairs.keys.len() {
+            let _ = pairs.build(model, k)?;
         }
+        // A validator keeps a few numbers per pair and a copy of the model's data.
+        let validator_bytes = 96 * pairs.base.len() + 64 * (model.nq() + pairs.geometry.len());
+        let validator_capacity = capacity(VALIDATOR_BUDGET_BYTES, validator_bytes);
         let environment_q: Vec<std::ops::Range<usize>> = environment_bodies(model, artifact)
             .map(|b| b.q_range.clone())
             .collect();
@@ -240,23 +376,24 @@ impl<'m> SystemContext<'m> {
             &mut probe,
         )
         .map_err(|source| PlanFailure::Sampling { source })?;
+        let n_sets = sets.set_ids.len();
         Ok(SystemContext {
             model,
-            configuration_validator: ConfigurationValidator::new(model, &geometry),
-            geometry,
+            configuration_validator: ConfigurationValidator::new(model, &pairs.geometry),
             data,
             velocity: model.velocity_limits().as_slice().to_vec(),
-            projector_settings,
-            state_sets,
-            state_projectors,
-            target_projectors,
-            leaf_projectors,
+            sets,
+            state_set,
+            target_set,
+            leaf_set,
+            state_projectors: BoundedCache::new(n_sets, projector_capacity),
+            target_projectors: BoundedCache::new(n_sets, projector_capacity),
+            path_projectors: BoundedCache::new(n_sets, projector_capacity),
             locked_projectors: Vec::new(),
-            pair_sets,
-            validators,
+            validators: BoundedCache::new(pairs.keys.len(), validator_capacity),
+            pairs,
             transition_pairs,
             state_pairs,
-            q_init: q_init.to_vec(),
             sample_lower,
             sample_upper,
             environment_q,
@@ -284,23 +421,30 @@ impl<'m> SystemContext<'m> {
 
     /// The collision geometry.
     pub fn geometry(&self) -> &GeometryModel {
-        &self.geometry
+        &self.pairs.geometry
     }
 
-    /// The pairs checked along `transition`.
-    pub fn transition_pairs(&self, transition: TransitionId) -> &CollisionPairs {
-        &self.pair_sets[self.transition_pairs[transition.index()]]
-    }
-
-    /// The pairs checked for configurations of `state`.
-    pub fn state_pairs(&self, state: StateId) -> &CollisionPairs {
-        &self.pair_sets[self.state_pairs[state.index()]]
+    /// Projectors and validators built so far (a dropped one built again counts twice):
+    /// how often the bounded caches had to build.
+    pub fn built_checkers(&self) -> (usize, usize, usize) {
+        (
+            self.state_projectors.builds() + self.target_projectors.builds(),
+            self.path_projectors.builds(),
+            self.validators.builds(),
+        )
     }
 
     /// Whether `q` lies on every constraint of `state` (initial right-hand sides).
     pub fn in_state(&mut self, state: StateId, q: &[f64]) -> bool {
-        let p = &mut self.state_projectors[state.index()];
-        matches!(p.evaluate(self.model, &mut self.data, q), Ok((_, None)))
+        let id = self.state_set[state.index()];
+        let model = self.sets.model;
+        match self
+            .sets
+            .projector(&mut self.state_projectors, &mut self.data, id)
+        {
+            Some(p) => matches!(p.evaluate(model, &mut self.data, q), Ok((_, None))),
+            None => false,
+        }
     }
 
     /// A collision-free check of one configuration on the pairs of `transition`.
@@ -309,11 +453,18 @@ impl<'m> SystemContext<'m> {
         transition: TransitionId,
         q: &[f64],
     ) -> Option<CollisionPair> {
-        let pairs = &self.pair_sets[self.transition_pairs[transition.index()]];
+        let k = self.transition_pairs[transition.index()];
+        self.configuration_on_key(k, q).err().flatten()
+    }
+
+    /// Checks one configuration on the pairs of key `k`.
+    fn configuration_on_key(&mut self, k: usize, q: &[f64]) -> Result<(), Option<CollisionPair>> {
+        let Some((pairs, _)) = self.pairs.validator(self.model, &mut self.validators, k) else {
+            return Err(None);
+        };
         self.configuration_validator
-            .validate(self.model, &self.geometry, pairs, q)
-            .err()
-            .map(|c| pair_names(&self.geometry, &c))
+            .validate(self.sets.model, &self.pairs.geometry, pairs, q)
+            .map_err(|c| Some(pair_names(&self.pairs.geometry, &c)))
     }
 
     fn locked_projector(&mut self, state: StateId, locked: &[usize]) -> Option<&mut Projector> {
@@ -324,8 +475,11 @@ impl<'m> SystemContext<'m> {
         let pos = match pos {
             Some(p) => p,
             None => {
-                let mut set = self.state_sets[state.index()].clone();
-                let level = set.add_level(self.state_sets[state.index()].levels()[0].threshold);
+                let mut set = self
+                    .sets
+                    .set(&mut self.data, self.state_set[state.index()])
+                    .ok()?;
+                let level = set.add_level(set.levels()[0].threshold);
                 let level = if set.levels()[0].constraints.is_empty() {
                     level
                 } else {
@@ -346,7 +500,8 @@ impl<'m> SystemContext<'m> {
                     set.push(level, Constraint::parametric(std::sync::Arc::new(f)))
                         .ok()?;
                 }
-                let p = Projector::with_settings(self.model, &set, self.projector_settings).ok()?;
+                let p = Projector::with_settings(self.model, &set, self.sets.projector_settings)
+                    .ok()?;
                 self.locked_projectors.push((state, locked.to_vec(), p));
                 self.locked_projectors.len() - 1
             }
@@ -451,10 +606,10 @@ impl ConfigurationSpace for SystemContext<'_> {
         )
         .is_err()
         {
-            out.copy_from_slice(&self.q_init);
+            out.copy_from_slice(&self.sets.q_init);
         }
         for r in &self.environment_q {
-            out[r.clone()].copy_from_slice(&self.q_init[r.clone()]);
+            out[r.clone()].copy_from_slice(&self.sets.q_init[r.clone()]);
         }
     }
 
@@ -477,7 +632,13 @@ impl ConfigurationSpace for SystemContext<'_> {
 
 impl LeafProjector for SystemContext<'_> {
     fn project_target(&mut self, transition: TransitionId, q_from: &[f64], q: &mut [f64]) -> bool {
-        let p = &mut self.target_projectors[transition.index()];
+        let id = self.target_set[transition.index()];
+        let Some(p) = self
+            .sets
+            .projector(&mut self.target_projectors, &mut self.data, id)
+        else {
+            return false;
+        };
         if p.set_rhs_from_configuration(self.model, &mut self.data, q_from)
             .is_err()
         {
@@ -489,7 +650,7 @@ impl LeafProjector for SystemContext<'_> {
     fn project_state(&mut self, state: StateId, locked: &[usize], q: &mut [f64]) -> bool {
         let model = self.model;
         let mut data = Data::new(model);
-        let q_start = self.q_init.clone();
+        let q_start = self.sets.q_init.clone();
         let Some(p) = self.locked_projector(state, locked) else {
             return false;
         };
@@ -513,7 +674,14 @@ impl LeafProjector for SystemContext<'_> {
     }
 
     fn on_leaf(&mut self, transition: TransitionId, q_from: &[f64], q: &[f64]) -> bool {
-        let p = self.leaf_projectors[transition.index()].projector_mut();
+        let id = self.leaf_set[transition.index()];
+        let Some(pp) = self
+            .sets
+            .path_projector(&mut self.path_projectors, &mut self.data, id)
+        else {
+            return false;
+        };
+        let p = pp.projector_mut();
         if p.set_rhs_from_configuration(self.model, &mut self.data, q_from)
             .is_err()
         {
@@ -531,7 +699,13 @@ impl LeafProjector for SystemContext<'_> {
         out: &mut Polyline,
     ) -> bool {
         out.clear();
-        let pp = &mut self.leaf_projectors[transition.index()];
+        let id = self.leaf_set[transition.index()];
+        let Some(pp) = self
+            .sets
+            .path_projector(&mut self.path_projectors, &mut self.data, id)
+        else {
+            return false;
+        };
         if pp
             .projector_mut()
             .set_rhs_from_configuration(self.model, &mut self.data, q_from)
@@ -544,7 +718,14 @@ impl LeafProjector for SystemContext<'_> {
     }
 
     fn leaf_residual(&mut self, transition: TransitionId, q_from: &[f64], q: &[f64]) -> f64 {
-        let p = self.leaf_projectors[transition.index()].projector_mut();
+        let id = self.leaf_set[transition.index()];
+        let Some(pp) = self
+            .sets
+            .path_projector(&mut self.path_projectors, &mut self.data, id)
+        else {
+            return f64::INFINITY;
+        };
+        let p = pp.projector_mut();
         if p.set_rhs_from_configuration(self.model, &mut self.data, q_from)
             .is_err()
         {
@@ -566,12 +747,28 @@ impl SystemContext<'_> {
         path: &dyn ConfigurationPath,
     ) -> (PathValidation, Option<CollisionPair>) {
         let k = self.transition_pairs[transition.index()];
-        let v =
-            self.validators[k].validate_path(self.model, &self.geometry, &self.pair_sets[k], path);
+        let geometry = &self.pairs.geometry;
+        let Some((pairs, validator)) = self.pairs.validator(self.model, &mut self.validators, k)
+        else {
+            // Not reached: every validator was built once in `new`.
+            let failure = PathFailure {
+                t: 0.0,
+                kind: PathFailureKind::SampleLimit,
+                collision: None,
+            };
+            let v = PathValidation {
+                valid_until: 0.0,
+                last_clear_sample: 0.0,
+                failure: Some(failure),
+                samples: 0,
+            };
+            return (v, None);
+        };
+        let v = validator.validate_path(self.model, geometry, pairs, path);
         let pair = v
             .failure
             .and_then(|f| f.collision)
-            .map(|c| pair_names(&self.geometry, &c));
+            .map(|c| pair_names(geometry, &c));
         (v, pair)
     }
 }
@@ -608,10 +805,8 @@ impl SegmentValidator for SystemContext<'_> {
         state: StateId,
         q: &[f64],
     ) -> Result<(), Option<CollisionPair>> {
-        let pairs = &self.pair_sets[self.state_pairs[state.index()]];
-        self.configuration_validator
-            .validate(self.model, &self.geometry, pairs, q)
-            .map_err(|c| Some(pair_names(&self.geometry, &c)))
+        let k = self.state_pairs[state.index()];
+        self.configuration_on_key(k, q)
     }
 }
 
