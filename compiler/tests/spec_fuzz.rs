@@ -1,6 +1,6 @@
 //! Mutated and truncated task files never panic: loading yields either success or
-//! diagnostics whose spans lie within the source, on character boundaries, and whose
-//! line/column agree with the span start.
+//! diagnostics whose spans lie within the source, on character boundaries, whose
+//! line/column agree with the span start, and which each carry a hint.
 
 use std::path::Path;
 
@@ -51,8 +51,35 @@ fn edit() -> impl Strategy<Value = Edit> {
         (
             0usize..2000,
             prop::sample::select(vec![
-                ":", "- ", "{", "}", "[", "]", "\"", "'", "&a ", "*a", "\t", "é", "\n", " #",
-                "---\n", "? ", "!!str ", ",",
+                ":",
+                "- ",
+                "{",
+                "}",
+                "[",
+                "]",
+                "\"",
+                "'",
+                "&a ",
+                "*a",
+                "\t",
+                "é",
+                "\n",
+                " #",
+                "---\n",
+                "? ",
+                "!!str ",
+                ",",
+                "\u{0}",
+                "\u{1b}[1m",
+                "\u{7f}",
+                "nan",
+                "1e300",
+                ".inf",
+                "-1",
+                "&b [*b, *b]",
+                "*b",
+                "\"\\x07\"",
+                "\u{feff}",
             ])
         )
             .prop_map(|(at, t)| Edit::InsertText {
@@ -142,6 +169,10 @@ fn check(text: &str) {
             "{d:?}"
         );
         assert!(!text[line_start..span.start].contains('\n'), "{d:?}");
+        assert!(
+            d.help.as_deref().is_some_and(|h| !h.is_empty()),
+            "diagnostic without a hint: {d:?}"
+        );
     }
     let _ = agimus_compiler::spec::render_plain(&diagnostics);
 }

@@ -33,7 +33,7 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
     };
     options.supervisor.max_replans = args.max_replans;
     options.planner.time_budget = args.plan_budget;
-    options.planner.stop = crate::signals::install();
+    options.stop = crate::signals::install();
     let mut recorder_opts = recorder_options(&loaded.artifact, &loaded.model);
     recorder_opts.graph_svg = loaded.graph_svg.clone();
     let mut recorder = RunRecorder::create(out.path(), recorder_opts)

@@ -116,6 +116,8 @@ codes! {
     NonPlanarPolygon => "non_planar_polygon", "put every point of the polygon in one plane",
     /// A contact polygon that is not convex.
     NonConvexPolygon => "non_convex_polygon", "list the corners of a convex polygon in order around it",
+    /// A contact polygon whose points turn clockwise seen from outside its body.
+    ClockwisePolygon => "clockwise_polygon", "list the points counter-clockwise seen from outside the body (reverse their order)",
     /// A quaternion that is not of unit norm (it is normalised).
     NonUnitQuaternion => "non_unit_quaternion", "write a unit quaternion (x, y, z, w)",
     /// A joint value outside the joint's limits.

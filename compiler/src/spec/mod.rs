@@ -107,7 +107,8 @@
 //! `unknown_body`, `unknown_gripper`, `unknown_handle`, `unknown_group_state`,
 //! `duplicate_name`, `conflicting_definition`, `redundant_definition` (warning),
 //! `invalid_regex`, `pattern_matches_nothing` (warning), `degenerate_polygon`,
-//! `non_planar_polygon`, `non_convex_polygon`, `non_unit_quaternion` (warning),
+//! `non_planar_polygon`, `non_convex_polygon`, `clockwise_polygon`, `non_unit_quaternion`
+//! (warning),
 //! `out_of_limits`.
 //!
 //! To report everything at once, deserialization records every unknown key (and skips it),

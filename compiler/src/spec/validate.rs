@@ -8,6 +8,7 @@
 use std::path::{Path, PathBuf};
 
 use agimus_runtime::files::{read_text, InputKind};
+use agimus_runtime::geometry::{GeometryError, GeometryModel, GeometryOptions};
 use agimus_runtime::math::Pose;
 use agimus_runtime::model::{
     BodyDescription, BuildOptions, ExtraFrame, Model, ModelError, PackageResolver, RootJoint,
@@ -222,7 +223,14 @@ impl<'a> Checker<'a> {
                 PoseProblem::NonUnit { norm } => self.report(
                     Diagnostic::warning(
                         Code::NonUnitQuaternion,
-                        format!("quaternion of norm {norm} is not unit; it is normalised"),
+                        format!(
+                            "quaternion of norm {} is not unit; it is normalised",
+                            if (1e-6..1e6).contains(&norm) {
+                                format!("{norm}")
+                            } else {
+                                format!("{norm:e}")
+                            }
+                        ),
                     )
                     .with_label("not unit")
                     .with_help("write a unit quaternion (x, y, z, w)"),
@@ -325,6 +333,32 @@ impl<'a> Checker<'a> {
     }
 
     /// Reports a problem of an SRDF-defined item at the body's `srdf` key.
+    /// Whether an SRDF gripper's or handle's clearance is a distance >= 0 (else an error).
+    fn srdf_clearance(
+        &mut self,
+        body: &Body<'_>,
+        what: &str,
+        name: &str,
+        line: u32,
+        clearance: f64,
+    ) -> bool {
+        if clearance.is_finite() && clearance >= 0.0 {
+            return true;
+        }
+        self.srdf_problem(
+            body,
+            Diagnostic::error(
+                Code::InvalidSrdf,
+                format!(
+                    "{what} `{name}` of the SRDF (line {line}) has clearance {clearance}: a clearance is a distance >= 0 (m)"
+                ),
+            )
+            .with_label("in this SRDF")
+            .with_help("write clearance=\"0.05\" (m) or another non-negative distance"),
+        );
+        false
+    }
+
     fn srdf_problem(&mut self, body: &Body<'_>, d: Diagnostic) {
         let path = body.path.key("srdf");
         self.report(d, &path);
@@ -876,6 +910,7 @@ pub fn validate(
             }
         }
     }
+    check_problem(&mut c, &bodies, file.problem.as_ref(), &problem);
 
     if c.diagnostics.iter().any(Diagnostic::is_error) {
         return (None, c.diagnostics);
@@ -900,16 +935,69 @@ pub fn validate(
     };
     // The runtime must accept the system as well (one root link per URDF, supported
     // joints, meshes that exist, ...): build its model once.
-    if let Err(e) = Model::build_with_options(&system, &c.resolver, &BuildOptions::default()) {
-        let (code, body) = model_error_place(&e);
-        let path = body
-            .and_then(|b| seen_paths.iter().find(|(n, _)| *n == b))
-            .map_or_else(DocPath::root, |(_, p)| p.key("urdf"));
+    let urdf_of = |body: Option<&str>| {
+        body.and_then(|b| seen_paths.iter().find(|(n, _)| *n == b))
+            .map_or_else(DocPath::root, |(_, p)| p.key("urdf"))
+    };
+    let model = match Model::build_with_options(&system, &c.resolver, &BuildOptions::default()) {
+        Ok(model) => model,
+        Err(e) => {
+            let (code, body) = model_error_place(&e);
+            c.report(
+                Diagnostic::error(code, format!("the system model cannot be built: {e}"))
+                    .with_label("while building this model"),
+                &urdf_of(body),
+            );
+            return (None, c.diagnostics);
+        }
+    };
+    // And its collision geometry (meshes that load, shapes of positive size), which
+    // `plan` and `run` build.
+    if let Err(e) = GeometryModel::build(&model, &GeometryOptions::default()) {
+        let body = geometry_error_body(&e);
         c.report(
-            Diagnostic::error(code, format!("the system model cannot be built: {e}"))
-                .with_label("while building this model"),
+            Diagnostic::error(
+                Code::InvalidUrdf,
+                format!(
+                    "the collision geometry cannot be built: {}",
+                    error_chain(&e)
+                ),
+            )
+            .with_label("while building this model's collision geometry")
+            .with_help("use STL, OBJ or DAE meshes that load, and shapes of positive size"),
+            &urdf_of(body),
+        );
+        return (None, c.diagnostics);
+    }
+    let contacts = objects
+        .iter()
+        .flat_map(|o| o.contacts.iter())
+        .chain(environment_contacts.iter());
+    for contact in contacts {
+        if !normal_points_into_body(&model, contact) {
+            continue;
+        }
+        let local = contact.name.split_once('/').map_or("", |(_, n)| n);
+        let path = seen_paths
+            .iter()
+            .find(|(n, _)| *n == contact.owner)
+            .map_or_else(DocPath::root, |(_, p)| {
+                p.key("contacts").key(local).key("polygon")
+            });
+        c.report(
+            Diagnostic::error(
+                Code::ClockwisePolygon,
+                format!(
+                    "contact `{}`: its points turn clockwise seen from outside, so its normal points into `{}`",
+                    contact.name, contact.owner
+                ),
+            )
+            .with_label("clockwise")
+            .with_help("list the points counter-clockwise seen from outside the body (reverse their order): the outward normal is (p1 - p0) x (p2 - p1)"),
             &path,
         );
+    }
+    if c.diagnostics.iter().any(Diagnostic::is_error) {
         return (None, c.diagnostics);
     }
     let ir = TaskIr {
@@ -927,6 +1015,138 @@ pub fn validate(
     (Some(ir), c.diagnostics)
 }
 
+/// What `plan` and `run` need of a problem, when there is one (a task without a problem
+/// compiles): an initial configuration with a pose of every object, poses within their
+/// bodies' translation bounds.
+fn check_problem(
+    c: &mut Checker<'_>,
+    bodies: &[Body<'_>],
+    written: Option<&Tolerant<ProblemSpec>>,
+    problem: &ProblemIr,
+) {
+    let Some(spec) = written.and_then(Tolerant::valid) else {
+        return;
+    };
+    let ppath = DocPath::root().key("problem");
+    // An initial section that failed to parse was reported already.
+    if spec.initial.is_none() || valid(&spec.initial).is_some() {
+        let at = if spec.initial.is_some() {
+            ppath.key("initial")
+        } else {
+            ppath.clone()
+        };
+        for body in bodies.iter().filter(|b| b.kind == BodyKind::Object) {
+            if !problem.initial.poses.iter().any(|(n, _)| *n == body.name) {
+                c.report(
+                    Diagnostic::error(
+                        Code::MissingField,
+                        format!("the initial configuration gives no pose of object `{}`", body.name),
+                    )
+                    .with_label("its pose is missing")
+                    .with_help(format!(
+                        "add `{}: {{xyz: [x, y, z]}}` under `poses`: an object starts resting on a support",
+                        body.name
+                    )),
+                    &at,
+                );
+            }
+        }
+    }
+    for (which, config) in [("initial", &problem.initial), ("goal", &problem.goal)] {
+        for (name, pose) in &config.poses {
+            let Some(body) = bodies.iter().find(|b| b.name == *name) else {
+                continue;
+            };
+            let Some(bounds) = body
+                .translation_bounds
+                .filter(|_| body.root_joint != RootJoint::Fixed)
+            else {
+                continue;
+            };
+            let axes = if body.root_joint == RootJoint::Planar {
+                2
+            } else {
+                3
+            };
+            if let Some(k) =
+                (0..axes).find(|&k| !(bounds[k][0]..=bounds[k][1]).contains(&pose.xyz[k]))
+            {
+                c.report(
+                    Diagnostic::error(
+                        Code::InvalidValue,
+                        format!(
+                            "the {which} pose of `{name}` has {} = {} m, outside its translation bounds [{}, {}]",
+                            ["x", "y", "z"][k], pose.xyz[k], bounds[k][0], bounds[k][1]
+                        ),
+                    )
+                    .with_label("out of bounds")
+                    .with_help(format!(
+                        "move the pose inside the bounds, or widen `objects.{name}.translation_bounds`"
+                    )),
+                    &ppath.key(which).key("poses").key(name.as_str()),
+                );
+            }
+        }
+    }
+}
+
+/// Whether a contact polygon's normal ((p1 - p0) x (p2 - p1), by Newell's sum) points
+/// into its link's collision geometry: every geometry centre of the link lies in front of
+/// the polygon's plane. A link without collision geometry says nothing.
+fn normal_points_into_body(model: &Model, contact: &ContactIr) -> bool {
+    let Some(frame) = model.frame_id(&contact.link) else {
+        return false;
+    };
+    let p = &contact.points;
+    if p.len() < 3 {
+        return false;
+    }
+    let mut n = [0.0; 3];
+    let mut centroid = [0.0; 3];
+    for i in 0..p.len() {
+        let (a, b) = (p[i], p[(i + 1) % p.len()]);
+        n[0] += (a[1] - b[1]) * (a[2] + b[2]);
+        n[1] += (a[2] - b[2]) * (a[0] + b[0]);
+        n[2] += (a[0] - b[0]) * (a[1] + b[1]);
+        for k in 0..3 {
+            centroid[k] += a[k] / p.len() as f64;
+        }
+    }
+    let mut centres = model
+        .collision_geometries()
+        .iter()
+        .filter(|g| g.frame == frame)
+        .map(|g| g.placement.translation)
+        .peekable();
+    centres.peek().is_some()
+        && centres.all(|g| (0..3).map(|k| n[k] * (g[k] - centroid[k])).sum::<f64>() > 1e-12)
+}
+
+/// An error and its sources, joined by ": ".
+fn error_chain(e: &dyn std::error::Error) -> String {
+    let mut text = e.to_string();
+    let mut source = e.source();
+    while let Some(s) = source {
+        text.push_str(": ");
+        text.push_str(&s.to_string());
+        source = s.source();
+    }
+    text
+}
+
+/// The body a collision-geometry error is about (its link is named `<body>/<link>`).
+fn geometry_error_body(e: &GeometryError) -> Option<&str> {
+    let link = match e {
+        GeometryError::Mesh { link, .. }
+        | GeometryError::DegenerateHull { link, .. }
+        | GeometryError::TriMesh { link, .. }
+        | GeometryError::InvalidDimension { link, .. }
+        | GeometryError::UnsupportedShape { link, .. } => link.as_str(),
+        _ => return None,
+    };
+    link.split_once('/').map(|(b, _)| b)
+}
+
 /// The code of a model-build error and the body it is about, when it names one.
 fn model_error_place(e: &ModelError) -> (Code, Option<&str>) {
     match e {
@@ -942,7 +1162,10 @@ fn model_error_place(e: &ModelError) -> (Code, Option<&str>) {
         | ModelError::UnknownMimickedJoint { body, .. }
         | ModelError::InvalidMimic { body, .. }
         | ModelError::ZeroAxis { body, .. }
+        | ModelError::InvalidNumber { body, .. }
+        | ModelError::JointCycle { body, .. }
         | ModelError::UnsupportedJoint { body, .. } => (Code::InvalidUrdf, Some(body)),
+        ModelError::Read(_) => (Code::Io, None),
         _ => (Code::InvalidUrdf, None),
     }
 }
@@ -1007,14 +1230,17 @@ fn load_body<'t>(
     if let Some(tb) = translation_bounds {
         if tb
             .iter()
-            .any(|[lo, hi]| lo.is_nan() || hi.is_nan() || lo > hi)
+            .any(|[lo, hi]| !lo.is_finite() || !hi.is_finite() || lo > hi)
         {
             c.report(
                 Diagnostic::error(
                     Code::InvalidValue,
-                    "translation bounds must be [min, max] with min <= max",
+                    "translation bounds must be finite [min, max] (m) with min <= max",
                 )
-                .with_label("empty interval"),
+                .with_label("empty or unbounded interval")
+                .with_help(
+                    "bound each axis by the workspace, e.g. [[0.2, 0.9], [-0.6, 0.6], [-0.1, 1.0]]",
+                ),
                 &path.key("translation_bounds"),
             );
         }
@@ -1188,6 +1414,7 @@ fn collect_grippers(
                 ok = false;
             }
         }
+        ok &= c.srdf_clearance(body, "gripper", &s.name, s.line, s.clearance);
         match super::pose::normalise_quaternion(s.pose.quat_xyzw) {
             Ok((q, _)) if ok => {
                 let pose = Pose {
@@ -1271,6 +1498,20 @@ fn collect_handles(
                     }
                 }
             }
+            if ok && mask.iter().all(|&m| !m) {
+                c.report(
+                    Diagnostic::error(
+                        Code::InvalidValue,
+                        "a mask of zeros constrains nothing: the gripper would hold nothing",
+                    )
+                    .with_label("every entry 0")
+                    .with_help(
+                        "keep at least one of x y z rx ry rz (1); all six hold the object rigidly",
+                    ),
+                    &path.key("mask"),
+                );
+                ok = false;
+            }
         }
         let Some(pose) = c.pose(h.pose.as_ref(), &path.key("pose")) else {
             continue;
@@ -1326,6 +1567,24 @@ fn collect_handles(
                 )
                 .with_label("in this SRDF")
                 .with_suggestions(suggestions),
+            );
+            continue;
+        }
+        if !c.srdf_clearance(body, "handle", &s.name, s.line, s.clearance) {
+            continue;
+        }
+        if !s.mask.iter().any(|&m| m) {
+            c.srdf_problem(
+                body,
+                Diagnostic::error(
+                    Code::InvalidSrdf,
+                    format!(
+                        "handle `{}` of the SRDF (line {}) has a mask of zeros: it constrains nothing",
+                        s.name, s.line
+                    ),
+                )
+                .with_label("in this SRDF")
+                .with_help("a handle mask keeps at least one of x y z rx ry rz (1)"),
             );
             continue;
         }
@@ -1472,10 +1731,12 @@ fn check_rules(
 ) -> Option<Vec<RuleIr>> {
     let rules = valid(&file.rules)?;
     let mut out = Vec::new();
+    let mut written_at = Vec::new();
     for (i, rule) in rules.iter().enumerate() {
         let Some(rule) = rule.valid() else {
             continue;
         };
+        written_at.push(i);
         let path = DocPath::root().key("rules").index(i).key("grasps");
         let mut pairs = Vec::new();
         for (gp, hp) in rule.grasps.iter() {
@@ -1503,7 +1764,51 @@ fn check_rules(
             allow: rule.allow,
         });
     }
+    if !out.is_empty() && !c.diagnostics.iter().any(Diagnostic::is_error) {
+        check_free_allowed(c, &out, &written_at, grippers);
+    }
     (!out.is_empty()).then_some(out)
+}
+
+/// The state where no gripper holds anything (`free`) is where every problem starts: the
+/// rules must keep it (the first rule that applies to it allows it).
+fn check_free_allowed(
+    c: &mut Checker<'_>,
+    rules: &[RuleIr],
+    written_at: &[usize],
+    grippers: &[String],
+) {
+    let matches =
+        |pattern: &str, name: &str| full_match_regex(pattern).is_ok_and(|re| re.is_match(name));
+    // A rule applies to `free` when every pattern pair that selects a gripper accepts
+    // "holds nothing".
+    let first = rules.iter().position(|r| {
+        r.grasps
+            .iter()
+            .all(|(gp, hp)| !grippers.iter().any(|g| matches(gp, g)) || matches(hp, ""))
+    });
+    let hint = "put a rule allowing it first, e.g. `- {grasps: {\".*\": \"\"}, allow: true}`";
+    match first {
+        Some(i) if !rules[i].allow => c.report(
+            Diagnostic::error(
+                Code::InvalidValue,
+                "this rule refuses the state where no gripper holds anything (`free`), where the problem starts",
+            )
+            .with_label("refuses `free`")
+            .with_help(hint),
+            &DocPath::root().key("rules").index(written_at[i]),
+        ),
+        Some(_) => {}
+        None => c.report(
+            Diagnostic::error(
+                Code::InvalidValue,
+                "no rule applies to the state where no gripper holds anything (`free`), so it is refused; the problem starts there",
+            )
+            .with_label("no rule allows `free`")
+            .with_help(hint),
+            &DocPath::root().key("rules"),
+        ),
+    }
 }
 
 fn configuration(

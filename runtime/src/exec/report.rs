@@ -42,6 +42,8 @@ pub enum FailureKind {
     GoalNotReached,
     /// The re-planning budget is used up.
     ReplanBudgetExhausted,
+    /// A stop was asked (SIGINT or SIGTERM): the run ended at the next tick or stage.
+    Stopped,
 }
 
 /// One failure seen during the run.

@@ -31,6 +31,7 @@ use super::{
 use crate::artifact::{Artifact, WaypointKind};
 use crate::math::{log3, Se3};
 use crate::planner::{Plan, PlanSegment};
+use crate::stop::StopFlag;
 
 /// Tolerances and budgets of the supervisor.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -117,6 +118,8 @@ pub struct Supervisor<'a> {
     pub settings: SupervisorSettings,
     /// The goal.
     pub goal: GoalPoses,
+    /// A stop request, checked once per control tick and once per stage.
+    pub stop: StopFlag,
 }
 
 enum Outcome {
@@ -167,6 +170,9 @@ impl Supervisor<'_> {
         };
         let mut attempt = 0;
         loop {
+            if self.stopped(&mut report, Stage::Estimation, None, "before") {
+                break;
+            }
             // Estimation.
             self.observer.on_stage(Stage::Estimation, attempt);
             let t0 = Instant::now();
@@ -200,6 +206,9 @@ impl Supervisor<'_> {
                 corrections: estimate.corrections.clone(),
             });
             push_state(&mut report, &estimate.state);
+            if self.stopped(&mut report, Stage::Planning, None, "before") {
+                break;
+            }
             // Planning.
             self.observer.on_stage(Stage::Planning, attempt);
             let t0 = Instant::now();
@@ -211,6 +220,9 @@ impl Supervisor<'_> {
             report.timings.planning_s += t0.elapsed().as_secs_f64();
             attempt += 1;
             let plan = match plan {
+                Ok(_) | Err(_) if self.stopped(&mut report, Stage::Planning, None, "during") => {
+                    break
+                }
                 Ok(p) => p,
                 Err(f) => {
                     let reason = format!("no plan from state `{}`: {}", estimate.state, f.reason);
@@ -285,6 +297,37 @@ impl Supervisor<'_> {
         report.timings.total_s = started.elapsed().as_secs_f64();
         self.observer.on_finish(&report);
         report
+    }
+
+    /// Whether a stop was asked; if so, records it (a failure of kind
+    /// [`FailureKind::Stopped`] and the report's `stopped`: "stopped by signal at t = …").
+    fn stopped(
+        &mut self,
+        report: &mut RunReport,
+        stage: Stage,
+        segment: Option<(usize, &str)>,
+        when: &str,
+    ) -> bool {
+        if !self.stop.is_raised() {
+            return false;
+        }
+        let t = self.world.time();
+        let during = match segment {
+            Some((index, transition)) => format!("{when} segment {index} (`{transition}`)"),
+            None => format!("{when} {}", format!("{stage:?}").to_lowercase()),
+        };
+        let reason = format!("stopped by signal at t = {t:.3} s, {during}");
+        self.fail(
+            report,
+            stage,
+            segment.map(|(i, _)| i),
+            segment.map(|(_, t)| t),
+            FailureKind::Stopped,
+            reason.clone(),
+            false,
+        );
+        report.stopped = Some(reason);
+        true
     }
 
     #[allow(clippy::too_many_arguments)]
@@ -378,6 +421,18 @@ impl Supervisor<'_> {
                 }
                 if status != ControlStatus::Running {
                     break status;
+                }
+                if self.stopped(
+                    report,
+                    Stage::Execution,
+                    Some((index, &seg.transition)),
+                    "during",
+                ) {
+                    let status = ControlStatus::Failed {
+                        reason: "stopped by signal".into(),
+                    };
+                    self.observer.on_segment_end(index, seg, &status);
+                    return Outcome::Stop;
                 }
             };
             report.segments_executed += 1;

@@ -200,6 +200,47 @@ fn valid_pose(pose: &Pose, name: &str) -> Result<Se3, ModelError> {
     Ok(Se3::from_pose(pose))
 }
 
+/// The numbers of a URDF pose, checked finite.
+fn checked_pose(p: &urdf_rs::Pose, body: &str, element: &str) -> Result<Se3, ModelError> {
+    check_finite(p.xyz.0.iter().chain(p.rpy.0.iter()), body, || {
+        format!("{element} origin")
+    })?;
+    Ok(urdf_pose(p))
+}
+
+/// An error naming `element` unless every value is finite.
+fn check_finite<'a>(
+    values: impl IntoIterator<Item = &'a f64>,
+    body: &str,
+    element: impl FnOnce() -> String,
+) -> Result<(), ModelError> {
+    if values.into_iter().all(|v| v.is_finite()) {
+        return Ok(());
+    }
+    Err(ModelError::InvalidNumber {
+        body: body.to_owned(),
+        element: element(),
+        reason: "not finite",
+    })
+}
+
+/// An error naming `element` unless every value is finite and >= 0.
+fn check_size<'a>(
+    values: impl IntoIterator<Item = &'a f64> + Clone,
+    body: &str,
+    element: impl Fn() -> String,
+) -> Result<(), ModelError> {
+    check_finite(values.clone(), body, &element)?;
+    if values.into_iter().all(|&v| v >= 0.0) {
+        return Ok(());
+    }
+    Err(ModelError::InvalidNumber {
+        body: body.to_owned(),
+        element: element(),
+        reason: "negative",
+    })
+}
+
 fn urdf_pose(p: &urdf_rs::Pose) -> Se3 {
     Se3::from_rpy(p.rpy[0], p.rpy[1], p.rpy[2], Vector3::from(p.xyz.0))
 }
@@ -534,8 +575,17 @@ impl Builder<'_> {
                 Step::Joint { ci, parent, x_jl } => {
                     let uj = &robot.joints[ci];
                     let child = walk.link_index[uj.child.link.as_str()];
-                    let x = x_jl * urdf_pose(&uj.origin);
                     let body_name = walk.body_name;
+                    let element = || format!("joint `{}`", uj.name);
+                    let x = x_jl * checked_pose(&uj.origin, body_name, &element())?;
+                    if matches!(
+                        uj.joint_type,
+                        urdf_rs::JointType::Revolute | urdf_rs::JointType::Prismatic
+                    ) {
+                        check_finite([&uj.limit.lower, &uj.limit.upper], body_name, || {
+                            format!("{} limit", element())
+                        })?;
+                    }
                     let jname = format!("{body_name}/{}", uj.name);
                     let axis = || {
                         let a = Vector3::from(uj.axis.xyz.0);
@@ -680,7 +730,17 @@ impl Builder<'_> {
 
         let inertial = &link.inertial;
         let i = &inertial.inertia;
-        let r = urdf_pose(&inertial.origin);
+        let body_name = walk.body_name;
+        let element = format!("link `{}`", link.name);
+        let r = checked_pose(&inertial.origin, body_name, &format!("{element} inertial"))?;
+        check_size([&inertial.mass.value], body_name, || {
+            format!("{element} mass")
+        })?;
+        check_finite(
+            [&i.ixx, &i.ixy, &i.ixz, &i.iyy, &i.iyz, &i.izz],
+            body_name,
+            || format!("{element} inertia"),
+        )?;
         let local = Inertia {
             mass: inertial.mass.value,
             com: Vector3::zeros(),
@@ -715,6 +775,23 @@ impl Builder<'_> {
         origin: &urdf_rs::Pose,
         geometry: &urdf_rs::Geometry,
     ) -> Result<Geometry, ModelError> {
+        let body = walk.body_name;
+        let element = || format!("link `{link_name}` geometry {k}");
+        let placement = checked_pose(origin, body, &element())?;
+        let size = || format!("{} size", element());
+        match geometry {
+            urdf_rs::Geometry::Box { size: s } => check_size(s.0.iter(), body, size)?,
+            urdf_rs::Geometry::Cylinder { radius, length }
+            | urdf_rs::Geometry::Capsule { radius, length } => {
+                check_size([radius, length], body, size)?
+            }
+            urdf_rs::Geometry::Sphere { radius } => check_size([radius], body, size)?,
+            urdf_rs::Geometry::Mesh { scale, .. } => {
+                if let Some(s) = scale {
+                    check_finite(s.0.iter(), body, size)?;
+                }
+            }
+        }
         let shape = match geometry {
             urdf_rs::Geometry::Box { size } => GeometryShape::Box {
                 half_extents: [0.5 * size[0], 0.5 * size[1], 0.5 * size[2]],
@@ -756,7 +833,7 @@ impl Builder<'_> {
         Ok(Geometry {
             name: format!("{link_name}/{k}"),
             frame,
-            placement: urdf_pose(origin),
+            placement,
             shape,
         })
     }

@@ -36,6 +36,16 @@ pub enum ModelError {
         /// The links without a parent joint.
         roots: Vec<String>,
     },
+    /// A number of a URDF that is not finite (or a size, mass or limit out of its range).
+    #[error("in body `{body}`, {element} has an invalid number: {reason}")]
+    InvalidNumber {
+        /// The body.
+        body: String,
+        /// The element, e.g. "joint `elbow` origin", "link `base` collision 0 size".
+        element: String,
+        /// What is wrong ("not finite", "negative").
+        reason: &'static str,
+    },
     /// Links that the tree walk from the root never reaches: their joints form a cycle.
     #[error("in body `{body}`, the joints between links [{}] form a cycle (a URDF is a tree)", links.join(", "))]
     JointCycle {

@@ -66,6 +66,15 @@ pub fn manipulation_rrt<C: PlanningContext>(
     let init = search
         .roadmap
         .add_node(problem.q_init.clone(), problem.init_state);
+    // A goal the start already meets (`goal: {}`, or the start's own values) needs no
+    // motion: the path is empty.
+    if goal_met_at_start(search.ctx, problem) {
+        let diagnostics = search.diagnostics(StopReason::Solved, 0, start);
+        return Ok(SearchResult {
+            path: ManipulationPath { pieces: Vec::new() },
+            diagnostics,
+        });
+    }
     search.add_goals(&problem.goal, rng, start);
     let mut iterations = 0;
     let mut reason = if search.goals.is_empty() {
@@ -131,6 +140,26 @@ pub fn manipulation_rrt<C: PlanningContext>(
     match path {
         Some(path) => Ok(SearchResult { path, diagnostics }),
         None => Err(Box::new(diagnostics)),
+    }
+}
+
+/// How close (configuration distance, or m / rad per given coordinate) the start must be to
+/// a goal to meet it without moving.
+const GOAL_MET_DISTANCE: f64 = 1e-9;
+
+/// Whether the start configuration already is a goal configuration.
+fn goal_met_at_start<C: PlanningContext>(ctx: &C, problem: &PlanningProblem) -> bool {
+    let q = &problem.q_init;
+    match &problem.goal {
+        Goal::Configuration { q: goal, state } => {
+            *state == problem.init_state && ctx.distance(q, goal) <= GOAL_MET_DISTANCE
+        }
+        Goal::Partial { state, values, .. } => {
+            *state == problem.init_state
+                && values
+                    .iter()
+                    .all(|&(i, v)| q.get(i).is_some_and(|x| (x - v).abs() <= GOAL_MET_DISTANCE))
+        }
     }
 }
 

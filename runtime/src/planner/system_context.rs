@@ -42,9 +42,8 @@ use super::bounded_cache::BoundedCache;
 use super::{
     CollisionPair, ConfigurationPath, ConfigurationSpace, ConfigurationValidator,
     ContinuousOptions, ContinuousValidator, LeafProjector, PathFailure, PathFailureKind,
-    PathValidation, PlanFailure,
-    PlannerSettings, Polyline, PolylinePath, PolylineValidity, SegmentValidator, SegmentValidity,
-    StraightPath,
+    PathValidation, PlanFailure, PlannerSettings, Polyline, PolylinePath, PolylineValidity,
+    SegmentValidator, SegmentValidity, StraightPath,
 };
 
 /// The planning context of a compiled artifact on its model.

@@ -242,6 +242,7 @@ pub fn run_gantry(
         goal: GoalPoses {
             objects: vec![(0, *goal)],
         },
+        stop: agimus_runtime::stop::StopFlag::default(),
     }
     .run();
     (report, world)

@@ -32,6 +32,7 @@ use crate::graph::ConstraintGraph;
 use crate::math::{JointSpace, Se3};
 use crate::model::Model;
 use crate::planner::{initial_configuration, PlannerSettings};
+use crate::stop::StopFlag;
 
 /// Options of a run.
 #[derive(Clone, Debug)]
@@ -54,6 +55,9 @@ pub struct RunOptions {
     pub start_offset_m: f64,
     /// Largest start yaw of resting objects about the support normal (rad).
     pub start_yaw_rad: f64,
+    /// A stop request (SIGINT / SIGTERM): the planner and the supervisor honour it, the
+    /// report says where the run stopped.
+    pub stop: StopFlag,
 }
 
 impl Default for RunOptions {
@@ -67,6 +71,7 @@ impl Default for RunOptions {
             sensors: None,
             tracking: TrackingSettings::default(),
             start_offset_m: 0.0,
+            stop: StopFlag::default(),
             start_yaw_rad: 0.0,
         }
     }
@@ -108,11 +113,15 @@ pub fn run_artifact(
     );
     let mut projector =
         GeometricProjector::new(Box::new(kin.clone()), scene.clone(), states.clone());
+    let planner_settings = PlannerSettings {
+        stop: options.stop.clone(),
+        ..options.planner.clone()
+    };
     let mut planner = SystemPlanner::new(
         model.clone(),
         artifact.clone(),
         graph,
-        options.planner.clone(),
+        planner_settings,
         options.seed,
     );
     let mut controller = TrackingController::new(
@@ -133,6 +142,7 @@ pub fn run_artifact(
         observer,
         settings: options.supervisor,
         goal,
+        stop: options.stop.clone(),
     }
     .run();
     Ok(report)
