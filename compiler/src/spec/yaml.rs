@@ -25,6 +25,9 @@ use super::diagnostic::{Code, Diagnostic};
 use super::path::{DocPath, Segment};
 use super::source::{SourceFile, Span};
 
+/// Entries from which a mapping keeps an index of its keys.
+const INDEXED_MAP: usize = 16;
+
 /// Deepest nesting of collections accepted (a task file needs about 6).
 pub const MAX_DEPTH: usize = 64;
 
@@ -263,8 +266,9 @@ enum Frame {
         anchor: usize,
         nodes_before: usize,
         entries: Vec<Entry>,
-        /// Key text -> its entry, to find duplicates in constant time.
-        keys: HashMap<String, usize>,
+        /// Key text -> its entry, to find duplicates in constant time; made once the
+        /// mapping has [`INDEXED_MAP`] entries (a small one is searched).
+        keys: Option<HashMap<String, usize>>,
         /// A key read, waiting for its value.
         pending: Option<(String, Span)>,
     },
@@ -398,7 +402,7 @@ impl Builder<'_> {
                 anchor,
                 nodes_before: self.nodes,
                 entries: Vec::new(),
-                keys: HashMap::new(),
+                keys: None,
                 pending: None,
             }),
             Event::SequenceEnd | Event::MappingEnd => {
@@ -475,7 +479,10 @@ impl Builder<'_> {
                 keys,
                 pending: Some((key, _)),
                 ..
-            }) => keys.get(key).map(|&i| entries[i].key_span),
+            }) => match keys {
+                Some(index) => index.get(key).map(|&i| entries[i].key_span),
+                None => entries.iter().find(|e| e.key == *key).map(|e| e.key_span),
+            },
             _ => None,
         };
         if let Some(first) = duplicate {
@@ -512,7 +519,17 @@ impl Builder<'_> {
                     *pending = Some((key, node.span));
                 }
                 Some((key, key_span)) => {
-                    let _ = keys.insert(key.clone(), entries.len());
+                    if let Some(index) = keys {
+                        let _ = index.insert(key.clone(), entries.len());
+                    } else if entries.len() + 1 >= INDEXED_MAP {
+                        let mut index: HashMap<String, usize> = entries
+                            .iter()
+                            .enumerate()
+                            .map(|(i, e)| (e.key.clone(), i))
+                            .collect();
+                        let _ = index.insert(key.clone(), entries.len());
+                        *keys = Some(index);
+                    }
                     entries.push(Entry {
                         key,
                         key_span,
@@ -629,6 +646,54 @@ mod tests {
                 plain: true
             }
         );
+    }
+
+    #[test]
+    fn duplicates_are_found_in_large_mappings_too() {
+        let mut text = String::new();
+        for i in 0..40 {
+            text.push_str(&format!("k{i}: {i}\n"));
+        }
+        text.push_str("k3: again\nk39: again\n");
+        let (root, diags) = parse(&text);
+        assert_eq!(diags.len(), 2, "{diags:?}");
+        assert!(diags.iter().all(|d| d.code == Code::DuplicateKey));
+        let Value::Map(entries) = &root.value else {
+            panic!("a mapping")
+        };
+        assert_eq!(entries.len(), 40);
+    }
+
+    #[test]
+    fn hostile_structures_are_bounded() {
+        let src = SourceFile::new("t.yaml", format!("a: {}{}\n", "[".repeat(100), "]".repeat(100)));
+        let err = parse_yaml(&src, &mut Vec::new()).unwrap_err();
+        assert!(err.message.contains("nest deeper"), "{}", err.message);
+        let mut bomb = String::from("a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n");
+        for i in 1..8 {
+            let p = i - 1;
+            bomb.push_str(&format!("a{i}: &a{i} [*a{p}, *a{p}, *a{p}, *a{p}, *a{p}, *a{p}, *a{p}, *a{p}, *a{p}, *a{p}]\n"));
+        }
+        let err = parse_yaml(&SourceFile::new("t.yaml", bomb), &mut Vec::new()).unwrap_err();
+        assert!(err.message.contains("alias bomb"), "{}", err.message);
+        for (text, what) in [("a: 1\0b: 2\n", "U+0000"), ("a: \"x\\u001by\"\n", "U+001B")] {
+            let err = parse_yaml(&SourceFile::new("t.yaml", text), &mut Vec::new()).unwrap_err();
+            assert!(err.message.contains(what), "{}", err.message);
+            assert!(err.help.is_some());
+        }
+    }
+
+    #[test]
+    fn markers_on_one_long_line_map_to_their_bytes() {
+        let mut text = String::from("q: [");
+        for i in 0..5000 {
+            text.push_str(&format!("{i}é, "));
+        }
+        text.push_str("0]\n");
+        let (root, _) = parse(&text);
+        let (span, found) = root.locate(&DocPath::root().key("q").index(4321), false);
+        assert!(found);
+        assert_eq!(&text[span.start..span.end], "4321é");
     }
 
     #[test]
