@@ -85,7 +85,11 @@ fn bad_time_budgets_are_refused_before_anything_is_written() {
         assert!(!text(&out.stderr).contains("panicked"));
         let out = agimus(&["plan", UR5, "-o", out_dir, "--budget", budget]);
         assert_eq!(code(&out), Some(2), "{budget}");
-        assert!(!text(&out.stderr).contains("-- -1"), "{}", text(&out.stderr));
+        assert!(
+            !text(&out.stderr).contains("-- -1"),
+            "{}",
+            text(&out.stderr)
+        );
         let out = agimus(&["run", UR5, "-o", out_dir, "--plan-budget", budget]);
         assert_eq!(code(&out), Some(2), "{budget}");
     }
@@ -93,7 +97,16 @@ fn bad_time_budgets_are_refused_before_anything_is_written() {
         let out = agimus(&["run", UR5, "-o", out_dir, "--start-offset", value]);
         assert_eq!(code(&out), Some(2), "{value}");
     }
-    let out = agimus(&["compile", UR5, "-o", out_dir, "--prune", "auto", "--prune-tries", "0"]);
+    let out = agimus(&[
+        "compile",
+        UR5,
+        "-o",
+        out_dir,
+        "--prune",
+        "auto",
+        "--prune-tries",
+        "0",
+    ]);
     assert_eq!(code(&out), Some(2));
     assert_eq!(
         std::fs::read_to_string(dir.join("artifact.json")).unwrap(),
@@ -128,7 +141,11 @@ fn explain_grasps_must_be_gripper_equals_handle() {
     ] {
         let out = agimus(&["explain", UR5, "--grasps", value]);
         assert_eq!(code(&out), Some(2), "{value}");
-        assert!(text(&out.stderr).contains(says), "{value}: {}", text(&out.stderr));
+        assert!(
+            text(&out.stderr).contains(says),
+            "{value}: {}",
+            text(&out.stderr)
+        );
     }
 }
 
@@ -142,7 +159,7 @@ fn a_long_urdf_chain_builds_without_recursion() {
     }
     for i in 0..n - 1 {
         urdf.push_str(&format!(
-            "<joint name=\"j{i}\" type=\"revolute\"><parent link=\"l{i}\"/><child link=\"l{}\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\"/></joint>",
+            "<joint name=\"j{i}\" type=\"revolute\"><parent link=\"l{i}\"/><child link=\"l{}\"/><axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" velocity=\"1\" effort=\"1\"/></joint>",
             i + 1
         ));
     }
@@ -161,18 +178,32 @@ fn special_files_as_models_are_refused_at_once() {
     let fifo = dir.join("pipe.urdf");
     let made = Command::new("mkfifo").arg(&fifo).status();
     let fifo_ok = made.map(|s| s.success()).unwrap_or(false);
-    assert!(fifo_ok || std::env::var_os("CI").is_none(), "mkfifo is needed");
+    assert!(
+        fifo_ok || std::env::var_os("CI").is_none(),
+        "mkfifo is needed"
+    );
     for (name, urdf) in [("zero", "/dev/zero"), ("fifo", "pipe.urdf"), ("dir", "/")] {
         if name == "fifo" && !fifo_ok {
             continue;
         }
         let task = dir.join(format!("{name}.yaml"));
-        std::fs::write(&task, format!("version: 1\nrobots:\n  r: {{urdf: {urdf}}}\n")).unwrap();
+        std::fs::write(
+            &task,
+            format!("version: 1\nrobots:\n  r: {{urdf: {urdf}}}\n"),
+        )
+        .unwrap();
         let started = Instant::now();
         let out = agimus_in(&dir, &["check", task.to_str().unwrap()]);
-        assert!(started.elapsed() < Duration::from_secs(20), "{name} blocked");
+        assert!(
+            started.elapsed() < Duration::from_secs(20),
+            "{name} blocked"
+        );
         assert_eq!(code(&out), Some(2), "{name}");
-        assert!(text(&out.stderr).contains("not a regular file"), "{name}: {}", text(&out.stderr));
+        assert!(
+            text(&out.stderr).contains("not a regular file"),
+            "{name}: {}",
+            text(&out.stderr)
+        );
     }
 }
 
@@ -181,45 +212,79 @@ fn accepted_then_failing_inputs_are_refused_by_check() {
     let cases: Vec<(&str, Box<dyn Fn(&str) -> String>, &str)> = vec![
         (
             "infinite-bounds",
-            Box::new(|t| t.replace("[[0.2, 0.9], [-0.6, 0.6], [-0.1, 1.0]]", "[[0.2, .inf], [-0.6, 0.6], [-0.1, 1.0]]")),
+            Box::new(|t| {
+                t.replace(
+                    "[[0.2, 0.9], [-0.6, 0.6], [-0.1, 1.0]]",
+                    "[[0.2, .inf], [-0.6, 0.6], [-0.1, 1.0]]",
+                )
+            }),
             "translation bounds must be finite",
         ),
         (
             "long-xyz",
-            Box::new(|t| t.replace("{xyz: [0.5, -0.2, 0.0201], quat_xyzw: [0, 0, 0, 1]}", "{xyz: [0.5, -0.2, 0.0201, 7], quat_xyzw: [0, 0, 0, 1]}")),
+            Box::new(|t| {
+                t.replace(
+                    "{xyz: [0.5, -0.2, 0.0201], quat_xyzw: [0, 0, 0, 1]}",
+                    "{xyz: [0.5, -0.2, 0.0201, 7], quat_xyzw: [0, 0, 0, 1]}",
+                )
+            }),
             "found 4 elements",
         ),
         (
             "long-quaternion",
-            Box::new(|t| t.replace("{xyz: [0.5, -0.2, 0.0201], quat_xyzw: [0, 0, 0, 1]}", "{xyz: [0.5, -0.2, 0.0201], quat_xyzw: [0, 0, 0, 1, 0]}")),
+            Box::new(|t| {
+                t.replace(
+                    "{xyz: [0.5, -0.2, 0.0201], quat_xyzw: [0, 0, 0, 1]}",
+                    "{xyz: [0.5, -0.2, 0.0201], quat_xyzw: [0, 0, 0, 1, 0]}",
+                )
+            }),
             "found 5 elements",
         ),
         (
             "zero-mask",
-            Box::new(|t| t.replace("        clearance: 0.05\n", "        clearance: 0.05\n        mask: [0, 0, 0, 0, 0, 0]\n")),
+            Box::new(|t| {
+                t.replace(
+                    "        clearance: 0.05\n",
+                    "        clearance: 0.05\n        mask: [0, 0, 0, 0, 0, 0]\n",
+                )
+            }),
             "mask of zeros",
         ),
         (
             "rules-refuse-free",
-            Box::new(|t| t.replace("environment:\n", "rules:\n  - {grasps: {\"ur5/gripper\": \"box/handle\"}, allow: true}\nenvironment:\n")),
+            Box::new(|t| {
+                t.replace("environment:\n", "rules:\n  - {grasps: {\"ur5/gripper\": \"box/handle\"}, allow: true}\nenvironment:\n")
+            }),
             "no rule applies to the state where no gripper holds anything",
         ),
         (
             "clockwise-contact",
-            Box::new(|t| t.replace(
+            Box::new(|t| {
+                t.replace(
                 "[[-0.02, -0.02, -0.02], [-0.02, 0.02, -0.02], [0.02, 0.02, -0.02], [0.02, -0.02, -0.02]]",
                 "[[0.02, -0.02, -0.02], [0.02, 0.02, -0.02], [-0.02, 0.02, -0.02], [-0.02, -0.02, -0.02]]",
-            )),
+            )
+            }),
             "clockwise",
         ),
         (
             "missing-initial-pose",
-            Box::new(|t| t.replace("      box: {xyz: [0.5, -0.2, 0.0201], quat_xyzw: [0, 0, 0, 1]}   # pose A\n", "      {}\n")),
+            Box::new(|t| {
+                t.replace(
+                    "      box: {xyz: [0.5, -0.2, 0.0201], quat_xyzw: [0, 0, 0, 1]}   # pose A\n",
+                    "      {}\n",
+                )
+            }),
             "gives no pose of object `box`",
         ),
         (
             "start-outside-bounds",
-            Box::new(|t| t.replace("{xyz: [0.5, -0.2, 0.0201], quat_xyzw: [0, 0, 0, 1]}   # pose A", "{xyz: [0.95, -0.2, 0.0201], quat_xyzw: [0, 0, 0, 1]}")),
+            Box::new(|t| {
+                t.replace(
+                    "{xyz: [0.5, -0.2, 0.0201], quat_xyzw: [0, 0, 0, 1]}   # pose A",
+                    "{xyz: [0.95, -0.2, 0.0201], quat_xyzw: [0, 0, 0, 1]}",
+                )
+            }),
             "outside its translation bounds",
         ),
         (
@@ -238,10 +303,19 @@ fn accepted_then_failing_inputs_are_refused_by_check() {
 #[test]
 fn models_with_bad_numbers_are_refused_by_check() {
     let dir = scratch("bad-urdf");
-    let task = ur5_with(&dir, |t| t.replace("name: ur5-pick-place", "name: bad-urdf"));
+    let task = ur5_with(&dir, |t| {
+        t.replace("name: ur5-pick-place", "name: bad-urdf")
+    });
     let box_urdf = dir.join("models/box.urdf");
     let urdf = std::fs::read_to_string(&box_urdf).unwrap();
-    std::fs::write(&box_urdf, urdf.replace("<box size=\"0.04 0.04 0.04\"/></geometry>\n    </collision>", "<box size=\"0.04 nan 0.04\"/></geometry>\n    </collision>")).unwrap();
+    std::fs::write(
+        &box_urdf,
+        urdf.replace(
+            "<box size=\"0.04 0.04 0.04\"/></geometry>\n    </collision>",
+            "<box size=\"0.04 nan 0.04\"/></geometry>\n    </collision>",
+        ),
+    )
+    .unwrap();
     refused(&task, "invalid number");
     let srdf = dir.join("models/ur5.srdf");
     let text0 = std::fs::read_to_string(&srdf).unwrap();
@@ -259,15 +333,26 @@ fn models_with_bad_numbers_are_refused_by_check() {
 fn a_huge_quaternion_normalises_to_a_unit_one() {
     let dir = scratch("quat");
     let task = ur5_with(&dir, |t| {
-        t.replace("{xyz: [0.5, -0.2, 0.0201], quat_xyzw: [0, 0, 0, 1]}   # pose A", "{xyz: [0.5, -0.2, 0.0201], quat_xyzw: [0, 0, 0, 1e200]}")
+        t.replace(
+            "{xyz: [0.5, -0.2, 0.0201], quat_xyzw: [0, 0, 0, 1]}   # pose A",
+            "{xyz: [0.5, -0.2, 0.0201], quat_xyzw: [0, 0, 0, 1e200]}",
+        )
     });
-    let out = agimus(&["compile", task.to_str().unwrap(), "-o", dir.join("out").to_str().unwrap()]);
+    let out = agimus(&[
+        "compile",
+        task.to_str().unwrap(),
+        "-o",
+        dir.join("out").to_str().unwrap(),
+    ]);
     assert_eq!(code(&out), Some(0), "{}", text(&out.stderr));
     assert!(text(&out.stderr).contains("1e200"), "{}", text(&out.stderr));
     let artifact = std::fs::read_to_string(dir.join("out/artifact.json")).unwrap();
     let doc: serde_json::Value = serde_json::from_str(&artifact).unwrap();
     let found = doc.to_string();
-    assert!(!found.contains("[0.0,0.0,0.0,0.0]"), "a zero quaternion was written");
+    assert!(
+        !found.contains("[0.0,0.0,0.0,0.0]"),
+        "a zero quaternion was written"
+    );
 }
 
 #[test]
@@ -278,12 +363,22 @@ fn odd_files_say_where_they_are_broken() {
     assert_eq!(code(&out), Some(2));
     let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let d = &report["diagnostics"][0];
-    assert!(d["message"].as_str().unwrap().contains("not UTF-8"), "{d:#}");
-    assert_eq!((d["line"].as_u64(), d["column"].as_u64()), (Some(2), Some(10)));
+    assert!(
+        d["message"].as_str().unwrap().contains("not UTF-8"),
+        "{d:#}"
+    );
+    assert_eq!(
+        (d["line"].as_u64(), d["column"].as_u64()),
+        (Some(2), Some(10))
+    );
     std::fs::write(dir.join("nul.yaml"), b"version: 1\nname: x\0\nrobots: {}\n").unwrap();
     let out = agimus_in(&dir, &["check", "nul.yaml"]);
     assert_eq!(code(&out), Some(2));
-    assert!(text(&out.stderr).contains("U+0000"), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stderr).contains("U+0000"),
+        "{}",
+        text(&out.stderr)
+    );
     // A byte-order mark is fine, and `.YAML` is a task file.
     let task = std::fs::read(root().join(UR5)).unwrap();
     let ex = root().join("examples/ur5-pick-place");
@@ -299,7 +394,13 @@ fn an_output_directory_holds_one_run() {
     let dir = scratch("one-run");
     let out_dir = dir.join("out");
     std::fs::create_dir_all(&out_dir).unwrap();
-    for stale in ["plan.json", "plan.1.json", "plan.2.json", "report.json", "trajectory.csv"] {
+    for stale in [
+        "plan.json",
+        "plan.1.json",
+        "plan.2.json",
+        "report.json",
+        "trajectory.csv",
+    ] {
         std::fs::write(out_dir.join(stale), "stale").unwrap();
     }
     std::fs::write(out_dir.join("notes.txt"), "mine").unwrap();
@@ -314,13 +415,24 @@ fn an_output_directory_holds_one_run() {
         .map(|e| e.unwrap().file_name().into_string().unwrap())
         .collect();
     left.sort();
-    assert_eq!(left, ["artifact.json", "graph.dot", "graph.svg", "notes.txt"]);
+    assert_eq!(
+        left,
+        ["artifact.json", "graph.dot", "graph.svg", "notes.txt"]
+    );
     assert_eq!(std::fs::read_to_string(&victim).unwrap(), "precious");
     // A second writer is refused while the lock is held (here: by this test's process).
-    std::fs::write(out_dir.join(".agimus.lock"), format!("{}\n", std::process::id())).unwrap();
+    std::fs::write(
+        out_dir.join(".agimus.lock"),
+        format!("{}\n", std::process::id()),
+    )
+    .unwrap();
     let out = agimus(&["compile", UR5, "-o", out_dir.to_str().unwrap()]);
     assert_eq!(code(&out), Some(2));
-    assert!(text(&out.stderr).contains("being written by another agimus"), "{}", text(&out.stderr));
+    assert!(
+        text(&out.stderr).contains("being written by another agimus"),
+        "{}",
+        text(&out.stderr)
+    );
     std::fs::remove_file(out_dir.join(".agimus.lock")).unwrap();
 }
 
@@ -332,11 +444,21 @@ fn a_goal_the_start_meets_plans_no_motion() {
         format!("{}  goal: {{}}\n", &t[..at])
     });
     let out_dir = dir.join("out");
-    let out = agimus(&["plan", task.to_str().unwrap(), "-o", out_dir.to_str().unwrap(), "-q"]);
+    let out = agimus(&[
+        "plan",
+        task.to_str().unwrap(),
+        "-o",
+        out_dir.to_str().unwrap(),
+        "-q",
+    ]);
     assert_eq!(code(&out), Some(0), "{}", text(&out.stderr));
     let plan: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out_dir.join("plan.json")).unwrap()).unwrap();
-    assert_eq!(plan["segments"].as_array().map(Vec::len), Some(0), "{plan:#}");
+    assert_eq!(
+        plan["segments"].as_array().map(Vec::len),
+        Some(0),
+        "{plan:#}"
+    );
 }
 
 #[cfg(unix)]
@@ -356,7 +478,9 @@ fn signals_stop_a_run_and_finish_its_outputs() {
             .unwrap();
         // Once the artifact is written the run is under way.
         let started = Instant::now();
-        while !out_dir.join("artifact.json").exists() && started.elapsed() < Duration::from_secs(120) {
+        while !out_dir.join("artifact.json").exists()
+            && started.elapsed() < Duration::from_secs(120)
+        {
             std::thread::sleep(Duration::from_millis(20));
         }
         std::thread::sleep(Duration::from_millis(300));
@@ -369,7 +493,10 @@ fn signals_stop_a_run_and_finish_its_outputs() {
                 .unwrap();
         assert_eq!(report["success"], false);
         let stopped = report["stopped"].as_str().unwrap();
-        assert!(stopped.starts_with("stopped by signal at t = "), "{stopped}");
+        assert!(
+            stopped.starts_with("stopped by signal at t = "),
+            "{stopped}"
+        );
         let html = std::fs::read_to_string(out_dir.join("report.html")).unwrap();
         assert!(html.contains("stopped by signal"));
         let mcap = std::fs::read(out_dir.join("run.mcap")).unwrap();
@@ -379,4 +506,29 @@ fn signals_stop_a_run_and_finish_its_outputs() {
         assert!(csv.ends_with('\n'));
         assert!(csv.lines().all(|l| l.split(',').count() >= columns - 1));
     }
+}
+
+#[test]
+fn a_model_with_a_mimic_joint_runs() {
+    let dir = scratch("mimic");
+    let task = ur5_with(&dir, |t| {
+        t.replace("name: ur5-pick-place", "name: ur5-mimic")
+    });
+    let urdf_path = dir.join("models/ur5.urdf");
+    let urdf = std::fs::read_to_string(&urdf_path).unwrap();
+    let fingers = r#"  <link name="finger_a"/>
+  <link name="finger_b"/>
+  <joint name="finger_a_joint" type="prismatic"><parent link="tool0"/><child link="finger_a"/><axis xyz="0 1 0"/><limit lower="0" upper="0.04" velocity="0.1" effort="10"/></joint>
+  <joint name="finger_b_joint" type="prismatic"><parent link="tool0"/><child link="finger_b"/><axis xyz="0 -1 0"/><limit lower="0" upper="0.04" velocity="0.1" effort="10"/><mimic joint="finger_a_joint"/></joint>
+</robot>"#;
+    std::fs::write(&urdf_path, urdf.replace("</robot>", fingers)).unwrap();
+    let out_dir = dir.join("out");
+    let out = agimus(&[
+        "run",
+        task.to_str().unwrap(),
+        "-q",
+        "-o",
+        out_dir.to_str().unwrap(),
+    ]);
+    assert_eq!(code(&out), Some(0), "{}", text(&out.stderr));
 }

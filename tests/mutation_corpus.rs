@@ -51,6 +51,8 @@ enum Outcome {
 struct Run {
     outcome: Outcome,
     stderr: String,
+    /// What it printed on stdout (`--format json` diagnostics go there).
+    stdout: String,
 }
 
 fn agimus(args: &[&str], dir: &Path) -> Run {
@@ -58,16 +60,19 @@ fn agimus(args: &[&str], dir: &Path) -> Run {
         .args(args)
         .current_dir(dir)
         .stdin(Stdio::null())
-        .stdout(Stdio::null())
+        .stdout(Stdio::piped())
         .stderr(Stdio::piped())
         .spawn()
         .expect("the agimus binary starts");
-    let mut stderr = child.stderr.take().expect("piped stderr");
-    let reader = std::thread::spawn(move || {
-        let mut text = Vec::new();
-        let _ = stderr.read_to_end(&mut text);
-        String::from_utf8_lossy(&text).into_owned()
-    });
+    let read_all = |mut stream: Box<dyn Read + Send>| {
+        std::thread::spawn(move || {
+            let mut text = Vec::new();
+            let _ = stream.read_to_end(&mut text);
+            String::from_utf8_lossy(&text).into_owned()
+        })
+    };
+    let out_reader = read_all(Box::new(child.stdout.take().expect("piped stdout")));
+    let reader = read_all(Box::new(child.stderr.take().expect("piped stderr")));
     let start = Instant::now();
     let status = loop {
         if let Some(status) = child.try_wait().expect("wait") {
@@ -81,6 +86,7 @@ fn agimus(args: &[&str], dir: &Path) -> Run {
         std::thread::sleep(Duration::from_millis(5));
     };
     let stderr = reader.join().unwrap_or_default();
+    let stdout = out_reader.join().unwrap_or_default();
     let outcome = match status {
         None => Outcome::Hang,
         Some(s) => match s.code() {
@@ -95,7 +101,11 @@ fn agimus(args: &[&str], dir: &Path) -> Run {
             }
         },
     };
-    Run { outcome, stderr }
+    Run {
+        outcome,
+        stderr,
+        stdout,
+    }
 }
 
 fn scratch(name: &str) -> PathBuf {
@@ -200,7 +210,7 @@ fn mutate(text: &str, rng: &mut Rng) -> Vec<u8> {
                     .find([',', ']', '}', ' '])
                     .map_or(line.len(), |e| s + e);
                 let mut l = line.clone();
-                l.replace_range(s..end, rng.pick(NUMBERS));
+                l.replace_range(s..end, *rng.pick(NUMBERS));
                 lines[i] = l;
             }
         }
@@ -302,7 +312,7 @@ impl Tally {
             Outcome::Status(1) => self.failed += 1,
             Outcome::Status(2) => {
                 self.invalid += 1;
-                if run.stderr.trim().is_empty() {
+                if run.stderr.trim().is_empty() && !run.stdout.contains("\"help\"") {
                     self.bad.push(format!("{what}: exit 2 without a message"));
                 }
             }

@@ -1028,29 +1028,52 @@ fn check_problem(
         return;
     };
     let ppath = DocPath::root().key("problem");
-    // An initial section that failed to parse was reported already.
-    if spec.initial.is_none() || valid(&spec.initial).is_some() {
-        let at = if spec.initial.is_some() {
-            ppath.key("initial")
-        } else {
-            ppath.clone()
-        };
-        for body in bodies.iter().filter(|b| b.kind == BodyKind::Object) {
-            if !problem.initial.poses.iter().any(|(n, _)| *n == body.name) {
-                c.report(
-                    Diagnostic::error(
-                        Code::MissingField,
-                        format!("the initial configuration gives no pose of object `{}`", body.name),
-                    )
-                    .with_label("its pose is missing")
-                    .with_help(format!(
-                        "add `{}: {{xyz: [x, y, z]}}` under `poses`: an object starts resting on a support",
-                        body.name
-                    )),
-                    &at,
-                );
+    let objects: Vec<&str> = bodies
+        .iter()
+        .filter(|b| b.kind == BodyKind::Object)
+        .map(|b| b.name.as_str())
+        .collect();
+    match &spec.initial {
+        None if !objects.is_empty() => c.report(
+            Diagnostic::error(
+                Code::MissingField,
+                format!(
+                    "the problem has no `initial` configuration: `plan` and `run` need the start pose of {}",
+                    objects.iter().map(|o| format!("`{o}`")).collect::<Vec<_>>().join(", ")
+                ),
+            )
+            .with_label("no initial configuration")
+            .with_help("add `initial: {poses: {<object>: {xyz: [x, y, z]}}}`: where every object starts"),
+            &ppath,
+        ),
+        // An initial section that failed to parse, or that names an unknown body, was
+        // reported already: no follow-on error.
+        Some(init) => {
+            let written_names_known = init.valid().is_some_and(|i| {
+                i.poses
+                    .as_ref()
+                    .is_none_or(|p| p.iter().all(|(n, _)| bodies.iter().any(|b| b.name == n)))
+            });
+            if written_names_known {
+                for object in &objects {
+                    if problem.initial.poses.iter().any(|(n, _)| n == object) {
+                        continue;
+                    }
+                    c.report(
+                        Diagnostic::error(
+                            Code::MissingField,
+                            format!("the initial configuration gives no pose of object `{object}`"),
+                        )
+                        .with_label("its pose is missing")
+                        .with_help(format!(
+                            "add `{object}: {{xyz: [x, y, z]}}` under `poses`: an object starts resting on a support"
+                        )),
+                        &ppath.key("initial"),
+                    );
+                }
             }
         }
+        None => {}
     }
     for (which, config) in [("initial", &problem.initial), ("goal", &problem.goal)] {
         for (name, pose) in &config.poses {

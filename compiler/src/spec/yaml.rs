@@ -666,7 +666,10 @@ mod tests {
 
     #[test]
     fn hostile_structures_are_bounded() {
-        let src = SourceFile::new("t.yaml", format!("a: {}{}\n", "[".repeat(100), "]".repeat(100)));
+        let src = SourceFile::new(
+            "t.yaml",
+            format!("a: {}{}\n", "[".repeat(100), "]".repeat(100)),
+        );
         let err = parse_yaml(&src, &mut Vec::new()).unwrap_err();
         assert!(err.message.contains("nest deeper"), "{}", err.message);
         let mut bomb = String::from("a0: &a0 [x, x, x, x, x, x, x, x, x, x]\n");

@@ -4,5 +4,5 @@ robots:
 objects:
   box: {urdf: models/box.urdf, srdf: models/box.srdf}
 rules:
-  - {grasps: {arm/hnd: box/top}, allow: false}
+  - {grasps: {arm/hnd: box/top}, allow: true}
   - {grasps: {"arm/.*": "box/tpo"}, allow: true}

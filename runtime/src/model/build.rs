@@ -138,6 +138,28 @@ struct Pending {
     mimic: Option<urdf_rs::Mimic>,
 }
 
+/// Bounds of a free-flyer's coordinates (x y z qx qy qz qw): the translation unbounded
+/// unless the body gives translation bounds, the quaternion's components in [-1, 1].
+const FREE_FLYER_LOWER: [f64; 7] = [
+    f64::NEG_INFINITY,
+    f64::NEG_INFINITY,
+    f64::NEG_INFINITY,
+    -1.0,
+    -1.0,
+    -1.0,
+    -1.0,
+];
+/// See [`FREE_FLYER_LOWER`].
+const FREE_FLYER_UPPER: [f64; 7] = [
+    f64::INFINITY,
+    f64::INFINITY,
+    f64::INFINITY,
+    1.0,
+    1.0,
+    1.0,
+    1.0,
+];
+
 /// One step of the tree walk: a link to add, or a joint from a link to its child.
 enum Step {
     /// Add link `li` under `parent` at `x_jl`; `from_joint` is the joint it is the child of.
@@ -356,24 +378,8 @@ impl Builder<'_> {
                 let b = desc.translation_bounds;
                 let (lower, upper) = match kind {
                     JointKind::FreeFlyer => {
-                        let mut lo = vec![
-                            f64::NEG_INFINITY,
-                            f64::NEG_INFINITY,
-                            f64::NEG_INFINITY,
-                            -1.0,
-                            -1.0,
-                            -1.0,
-                            -1.0,
-                        ];
-                        let mut hi = vec![
-                            f64::INFINITY,
-                            f64::INFINITY,
-                            f64::INFINITY,
-                            1.0,
-                            1.0,
-                            1.0,
-                            1.0,
-                        ];
+                        let mut lo = FREE_FLYER_LOWER.to_vec();
+                        let mut hi = FREE_FLYER_UPPER.to_vec();
                         if let Some(b) = b {
                             for k in 0..3 {
                                 lo[k] = b[k][0];
@@ -633,24 +639,8 @@ impl Builder<'_> {
                         urdf_rs::JointType::Floating => (
                             JointKind::FreeFlyer,
                             Pending {
-                                lower: vec![
-                                    f64::NEG_INFINITY,
-                                    f64::NEG_INFINITY,
-                                    f64::NEG_INFINITY,
-                                    -1.0,
-                                    -1.0,
-                                    -1.0,
-                                    -1.0,
-                                ],
-                                upper: vec![
-                                    f64::INFINITY,
-                                    f64::INFINITY,
-                                    f64::INFINITY,
-                                    1.0,
-                                    1.0,
-                                    1.0,
-                                    1.0,
-                                ],
+                                lower: FREE_FLYER_LOWER.to_vec(),
+                                upper: FREE_FLYER_UPPER.to_vec(),
                                 velocity: f64::INFINITY,
                                 effort: f64::INFINITY,
                                 mimic: None,

@@ -41,10 +41,12 @@ impl<V> BoundedCache<V> {
         self.clock += 1;
         self.used[id] = self.clock;
         if self.slots[id].is_none() {
+            // Built first: a failed build drops nothing.
+            let value = build()?;
             if self.live >= self.capacity {
                 self.drop_least_recent(id);
             }
-            self.slots[id] = Some(build()?);
+            self.slots[id] = Some(value);
             self.live += 1;
             self.builds += 1;
         }
@@ -74,7 +76,7 @@ mod tests {
     #[test]
     fn keeps_at_most_capacity_and_drops_the_least_recent() {
         let mut c: BoundedCache<usize> = BoundedCache::new(4, 2);
-        let mut build = |i: usize| move || Ok::<usize, ()>(i * 10);
+        let build = |i: usize| move || Ok::<usize, ()>(i * 10);
         assert_eq!(*c.get_or_try_build(0, build(0)).unwrap(), 0);
         assert_eq!(*c.get_or_try_build(1, build(1)).unwrap(), 10);
         let _ = c.get_or_try_build(0, build(0)).unwrap(); // 0 is now the most recent

@@ -214,12 +214,10 @@ pub fn planning_problem(
             .filter(|&k| given[k])
             .map(|k| (k, q_goal[k]))
             .collect();
-        let movable: Vec<&str> = artifact
-            .grippers
-            .iter()
-            .map(|g| g.robot.as_str())
-            .chain(artifact.objects.iter().map(|o| o.name.as_str()))
-            .collect();
+        // Robots start their goal samples at random; objects and the environment at their
+        // initial poses (an object the goal does not name most likely stays where it is;
+        // a random pose of each of many objects made every projection fail).
+        let movable: Vec<&str> = artifact.grippers.iter().map(|g| g.robot.as_str()).collect();
         let mut guesses = Vec::new();
         for b in model.bodies() {
             if movable.contains(&b.name.as_str()) {

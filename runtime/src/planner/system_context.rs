@@ -116,6 +116,21 @@ impl SetBuilder<'_> {
         Ok(set)
     }
 
+    /// The value made by `make` of set `id` in `cache` (built if not kept).
+    fn cached<'c, V>(
+        &self,
+        cache: &'c mut BoundedCache<V>,
+        data: &mut Data,
+        id: usize,
+        make: impl FnOnce(&ConstraintSet) -> Option<V>,
+    ) -> Option<&'c mut V> {
+        cache
+            .get_or_try_build(id, || {
+                self.set(data, id).ok().and_then(|s| make(&s)).ok_or(())
+            })
+            .ok()
+    }
+
     /// The projector of set `id` in `cache` (built if not kept).
     fn projector<'c>(
         &self,
@@ -123,12 +138,9 @@ impl SetBuilder<'_> {
         data: &mut Data,
         id: usize,
     ) -> Option<&'c mut Projector> {
-        cache
-            .get_or_try_build(id, || {
-                let set = self.set(data, id).map_err(|_| ())?;
-                Projector::with_settings(self.model, &set, self.projector_settings).map_err(|_| ())
-            })
-            .ok()
+        self.cached(cache, data, id, |set| {
+            Projector::with_settings(self.model, set, self.projector_settings).ok()
+        })
     }
 
     /// The path projector of set `id` in `cache` (built if not kept).
@@ -138,12 +150,9 @@ impl SetBuilder<'_> {
         data: &mut Data,
         id: usize,
     ) -> Option<&'c mut PathProjector> {
-        cache
-            .get_or_try_build(id, || {
-                let set = self.set(data, id).map_err(|_| ())?;
-                PathProjector::new(self.model, &set, self.path_settings).map_err(|_| ())
-            })
-            .ok()
+        self.cached(cache, data, id, |set| {
+            PathProjector::new(self.model, set, self.path_settings).ok()
+        })
     }
 }
 
