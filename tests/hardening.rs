@@ -207,9 +207,12 @@ fn special_files_as_models_are_refused_at_once() {
     }
 }
 
+/// An edit of a task file's text.
+type Edit = Box<dyn Fn(&str) -> String>;
+
 #[test]
 fn accepted_then_failing_inputs_are_refused_by_check() {
-    let cases: Vec<(&str, Box<dyn Fn(&str) -> String>, &str)> = vec![
+    let cases: Vec<(&str, Edit, &str)> = vec![
         (
             "infinite-bounds",
             Box::new(|t| {

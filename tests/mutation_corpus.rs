@@ -210,7 +210,8 @@ fn mutate(text: &str, rng: &mut Rng) -> Vec<u8> {
                     .find([',', ']', '}', ' '])
                     .map_or(line.len(), |e| s + e);
                 let mut l = line.clone();
-                l.replace_range(s..end, *rng.pick(NUMBERS));
+                let value: &&str = rng.pick(NUMBERS);
+                l.replace_range(s..end, value);
                 lines[i] = l;
             }
         }

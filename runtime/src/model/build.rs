@@ -1,4 +1,5 @@
-//! [`Model::build`]: the URDF (and SRDF) builder of the system model.
+//! [`Model::build`]: the URDF (and SRDF) builder of the system model. (Longer than most
+//! files: the tree walk, its number checks and the SRDF application are one builder.)
 //!
 //! Each body's URDF is parsed with urdf-rs and walked depth first from its root link, the
 //! child joints of a link in increasing name order (Pinocchio's order). Fixed joints are

@@ -22,6 +22,11 @@
 //! the gripper link's joint and the handle link's joint keep their relative pose: the
 //! validator checks the pairs between geometries so joined once per path
 //! ([`ContinuousValidator::with_rigid_joints`]). Units: m, rad.
+//!
+//! Projectors and validators are built on first use from their descriptions
+//! (`SetBuilder`, `PairBuilder`) and kept in bounded caches. (Longer than most files:
+//! the context, the builders of what it caches and its trait implementations are one
+//! concept and read together.)
 
 use std::collections::BTreeSet;
 
