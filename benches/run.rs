@@ -76,7 +76,7 @@ fn main() {
                 }
                 replans.push(report.replans as f64);
                 wall.push(report.timings.total_s);
-                if let Some(t) = &report.execution.tick_time_us {
+                if let Some(t) = &report.execution.statistics.tick_time_us {
                     tick_median.push(t.median);
                     tick_p99.push(t.p99);
                 }

@@ -7,5 +7,6 @@ pub mod diff_graph;
 pub mod explain;
 pub mod graph;
 pub mod model;
+pub mod output_dir;
 pub mod plan;
 pub mod run;

@@ -453,22 +453,26 @@ pub fn to_artifact(compiled: &Compiled) -> Result<Artifact, EmitError> {
     let mut system = task.system.clone();
     for body in &mut system.bodies {
         if let UrdfSource::File(path) = &body.urdf {
-            let text = std::fs::read_to_string(path).map_err(|source| EmitError::ReadModel {
-                body: body.name.clone(),
-                path: path.clone(),
-                source,
-            })?;
+            let text =
+                agimus_runtime::files::read_text(path, agimus_runtime::files::InputKind::Model)
+                    .map_err(|source| EmitError::ReadModel {
+                        body: body.name.clone(),
+                        path: path.clone(),
+                        source,
+                    })?;
             body.urdf = UrdfSource::Text(text);
         }
     }
     let model_hashes = model_hashes(&system);
     let mut meshes = Vec::with_capacity(task.meshes.len());
     for m in &task.meshes {
-        let bytes = std::fs::read(&m.path).map_err(|source| EmitError::ReadModel {
-            body: m.body.clone(),
-            path: m.path.clone(),
-            source,
-        })?;
+        let bytes =
+            agimus_runtime::files::read_bytes(&m.path, agimus_runtime::files::InputKind::Mesh)
+                .map_err(|source| EmitError::ReadModel {
+                    body: m.body.clone(),
+                    path: m.path.clone(),
+                    source,
+                })?;
         meshes.push(MeshDef::new(&m.body, &m.uri, &bytes));
     }
     let summary = &compiled.summary;
@@ -595,9 +599,11 @@ pub fn artifact_json(artifact: &Artifact) -> Result<String, EmitError> {
 }
 
 fn write(path: PathBuf, text: &str) -> Result<PathBuf, EmitError> {
-    std::fs::write(&path, text).map_err(|source| EmitError::Write {
-        path: path.clone(),
-        source,
+    agimus_runtime::files::write_atomic(&path, text.as_bytes()).map_err(|source| {
+        EmitError::Write {
+            path: path.clone(),
+            source,
+        }
     })?;
     Ok(path)
 }

@@ -107,7 +107,8 @@
 //! `unknown_body`, `unknown_gripper`, `unknown_handle`, `unknown_group_state`,
 //! `duplicate_name`, `conflicting_definition`, `redundant_definition` (warning),
 //! `invalid_regex`, `pattern_matches_nothing` (warning), `degenerate_polygon`,
-//! `non_planar_polygon`, `non_convex_polygon`, `non_unit_quaternion` (warning),
+//! `non_planar_polygon`, `non_convex_polygon`, `clockwise_polygon`, `non_unit_quaternion`
+//! (warning),
 //! `out_of_limits`.
 //!
 //! To report everything at once, deserialization records every unknown key (and skips it),
@@ -134,7 +135,7 @@ mod xacro;
 mod yaml;
 
 pub use diagnostic::{render_plain, Code, Diagnostic, Severity};
-pub use load::{load, load_source, parse_task, LoadResult};
+pub use load::{load, load_source, parse_task, read_task_file, LoadResult};
 pub use options::{LoadOptions, Unresolved};
 pub use path::{DocPath, Segment};
 pub use polygon::{check_polygon, PolygonProblem};

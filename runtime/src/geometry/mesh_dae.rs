@@ -52,20 +52,14 @@ fn transform_point(m: &Mat4, p: [f64; 3]) -> [f64; 3] {
 
 /// Reads a COLLADA file.
 pub(crate) fn read_dae_file(path: &Path) -> Result<TriangleMesh, MeshError> {
-    let bytes = std::fs::read(path).map_err(|source| MeshError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let bytes = crate::files::read_bytes(path, crate::files::InputKind::Mesh)?;
     read_dae(path, &bytes)
 }
 
 /// Reads COLLADA content (`path` names it in errors).
 pub(crate) fn read_dae(path: &Path, bytes: &[u8]) -> Result<TriangleMesh, MeshError> {
-    let text = std::str::from_utf8(bytes).map_err(|e| MeshError::Io {
-        path: path.to_path_buf(),
-        source: std::io::Error::new(std::io::ErrorKind::InvalidData, e),
-    })?;
-    let doc = Document::parse(text).map_err(|source| MeshError::DaeXml {
+    let text = crate::files::text_from_bytes(path, bytes.to_vec())?;
+    let doc = Document::parse(&text).map_err(|source| MeshError::DaeXml {
         path: path.to_path_buf(),
         source,
     })?;

@@ -11,10 +11,7 @@ use super::mesh::TriangleMesh;
 
 /// Reads an OBJ file and merges its models.
 pub(crate) fn read_obj_file(path: &Path) -> Result<TriangleMesh, MeshError> {
-    let bytes = std::fs::read(path).map_err(|source| MeshError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let bytes = crate::files::read_bytes(path, crate::files::InputKind::Mesh)?;
     read_obj(path, &bytes)
 }
 

@@ -10,10 +10,7 @@ use super::mesh::TriangleMesh;
 
 /// Reads an STL file, ASCII or binary (detected from its content).
 pub(crate) fn read_stl_file(path: &Path) -> Result<TriangleMesh, MeshError> {
-    let bytes = std::fs::read(path).map_err(|source| MeshError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let bytes = crate::files::read_bytes(path, crate::files::InputKind::Mesh)?;
     read_stl(path, &bytes)
 }
 

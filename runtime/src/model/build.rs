@@ -1,4 +1,5 @@
-//! [`Model::build`]: the URDF (and SRDF) builder of the system model.
+//! [`Model::build`]: the URDF (and SRDF) builder of the system model. (Longer than most
+//! files: the tree walk, its number checks and the SRDF application are one builder.)
 //!
 //! Each body's URDF is parsed with urdf-rs and walked depth first from its root link, the
 //! child joints of a link in increasing name order (Pinocchio's order). Fixed joints are
@@ -155,6 +156,45 @@ struct Pending {
     mimic: Option<urdf_rs::Mimic>,
 }
 
+/// Bounds of a free-flyer's coordinates (x y z qx qy qz qw): the translation unbounded
+/// unless the body gives translation bounds, the quaternion's components in [-1, 1].
+const FREE_FLYER_LOWER: [f64; 7] = [
+    f64::NEG_INFINITY,
+    f64::NEG_INFINITY,
+    f64::NEG_INFINITY,
+    -1.0,
+    -1.0,
+    -1.0,
+    -1.0,
+];
+/// See [`FREE_FLYER_LOWER`].
+const FREE_FLYER_UPPER: [f64; 7] = [
+    f64::INFINITY,
+    f64::INFINITY,
+    f64::INFINITY,
+    1.0,
+    1.0,
+    1.0,
+    1.0,
+];
+
+/// One step of the tree walk: a link to add, or a joint from a link to its child.
+enum Step {
+    /// Add link `li` under `parent` at `x_jl`; `from_joint` is the joint it is the child of.
+    Link {
+        li: usize,
+        parent: Option<JointId>,
+        x_jl: Se3,
+        from_joint: Option<JointId>,
+    },
+    /// Add URDF joint `ci`, whose parent link is placed `x_jl` in `parent`.
+    Joint {
+        ci: usize,
+        parent: Option<JointId>,
+        x_jl: Se3,
+    },
+}
+
 /// The state of one body's tree walk.
 struct Walk<'u> {
     body: BodyId,
@@ -179,6 +219,47 @@ fn valid_pose(pose: &Pose, name: &str) -> Result<Se3, ModelError> {
     Ok(Se3::from_pose(pose))
 }
 
+/// The numbers of a URDF pose, checked finite.
+fn checked_pose(p: &urdf_rs::Pose, body: &str, element: &str) -> Result<Se3, ModelError> {
+    check_finite(p.xyz.0.iter().chain(p.rpy.0.iter()), body, || {
+        format!("{element} origin")
+    })?;
+    Ok(urdf_pose(p))
+}
+
+/// An error naming `element` unless every value is finite.
+fn check_finite<'a>(
+    values: impl IntoIterator<Item = &'a f64>,
+    body: &str,
+    element: impl FnOnce() -> String,
+) -> Result<(), ModelError> {
+    if values.into_iter().all(|v| v.is_finite()) {
+        return Ok(());
+    }
+    Err(ModelError::InvalidNumber {
+        body: body.to_owned(),
+        element: element(),
+        reason: "not finite",
+    })
+}
+
+/// An error naming `element` unless every value is finite and >= 0.
+fn check_size<'a>(
+    values: impl IntoIterator<Item = &'a f64> + Clone,
+    body: &str,
+    element: impl Fn() -> String,
+) -> Result<(), ModelError> {
+    check_finite(values.clone(), body, &element)?;
+    if values.into_iter().all(|&v| v >= 0.0) {
+        return Ok(());
+    }
+    Err(ModelError::InvalidNumber {
+        body: body.to_owned(),
+        element: element(),
+        reason: "negative",
+    })
+}
+
 fn urdf_pose(p: &urdf_rs::Pose) -> Se3 {
     Se3::from_rpy(p.rpy[0], p.rpy[1], p.rpy[2], Vector3::from(p.xyz.0))
 }
@@ -201,10 +282,7 @@ impl Builder<'_> {
                         origin: path.display().to_string(),
                     });
                 }
-                let text = std::fs::read_to_string(path).map_err(|source| ModelError::Io {
-                    path: path.clone(),
-                    source,
-                })?;
+                let text = crate::files::read_text(path, crate::files::InputKind::Model)?;
                 (
                     text,
                     path.parent().map(Path::to_path_buf),
@@ -297,24 +375,8 @@ impl Builder<'_> {
                 let b = desc.translation_bounds;
                 let (lower, upper) = match kind {
                     JointKind::FreeFlyer => {
-                        let mut lo = vec![
-                            f64::NEG_INFINITY,
-                            f64::NEG_INFINITY,
-                            f64::NEG_INFINITY,
-                            -1.0,
-                            -1.0,
-                            -1.0,
-                            -1.0,
-                        ];
-                        let mut hi = vec![
-                            f64::INFINITY,
-                            f64::INFINITY,
-                            f64::INFINITY,
-                            1.0,
-                            1.0,
-                            1.0,
-                            1.0,
-                        ];
+                        let mut lo = FREE_FLYER_LOWER.to_vec();
+                        let mut hi = FREE_FLYER_UPPER.to_vec();
                         if let Some(b) = b {
                             for k in 0..3 {
                                 lo[k] = b[k][0];
@@ -362,9 +424,26 @@ impl Builder<'_> {
                 (Some(id), Se3::identity())
             }
         };
+        let frames_before = self.frames.len();
         let root_link = self.visit(&mut walk, roots[0], root_joint, root_placement)?;
         if let Some(j) = root_joint {
             self.joints[j.index()].child_link = root_link;
+        }
+        if self.frames.len() - frames_before < robot.links.len() {
+            // Every frame of this body is named `<body>/<link>`.
+            let reached: BTreeSet<&str> = self.frames[frames_before..]
+                .iter()
+                .map(|f| &f.name[desc.name.len() + 1..])
+                .collect();
+            return Err(ModelError::JointCycle {
+                body: desc.name.clone(),
+                links: robot
+                    .links
+                    .iter()
+                    .map(|l| l.name.clone())
+                    .filter(|n| !reached.contains(n.as_str()))
+                    .collect(),
+            });
         }
         self.resolve_joints(&mut walk, first_joint)?;
 
@@ -463,8 +542,10 @@ impl Builder<'_> {
         Ok(id)
     }
 
-    /// Adds the frame of link `li` (placed `x_jl` in `parent`), its inertia and geometries,
-    /// then its subtree. Returns the link's frame.
+    /// Adds the subtree of link `li` (placed `x_jl` in `parent`): every link's frame,
+    /// inertia and geometries, every joint, depth first, the child joints of a link in the
+    /// order of `walk.children`. Returns the frame of `li`. The walk keeps its own stack (a
+    /// chain of thousands of links must not overflow the thread's stack).
     fn visit(
         &mut self,
         walk: &mut Walk,
@@ -473,7 +554,159 @@ impl Builder<'_> {
         x_jl: Se3,
     ) -> Result<FrameId, ModelError> {
         let robot = walk.robot;
-        let link = &robot.links[li];
+        let first_frame = FrameId::new(self.frames.len());
+        let mut stack = vec![Step::Link {
+            li,
+            parent,
+            x_jl,
+            from_joint: None,
+        }];
+        while let Some(step) = stack.pop() {
+            match step {
+                Step::Link {
+                    li,
+                    parent,
+                    x_jl,
+                    from_joint,
+                } => {
+                    let frame = self.add_link(walk, li, parent, x_jl)?;
+                    if let Some(j) = from_joint {
+                        self.joints[j.index()].child_link = frame;
+                    }
+                    // Reversed: the first child joint is popped (walked) first.
+                    for &ci in walk.children[li].iter().rev() {
+                        stack.push(Step::Joint { ci, parent, x_jl });
+                    }
+                }
+                Step::Joint { ci, parent, x_jl } => {
+                    let uj = &robot.joints[ci];
+                    let child = walk.link_index[uj.child.link.as_str()];
+                    let body_name = walk.body_name;
+                    let element = || format!("joint `{}`", uj.name);
+                    let x = x_jl * checked_pose(&uj.origin, body_name, &element())?;
+                    if matches!(
+                        uj.joint_type,
+                        urdf_rs::JointType::Revolute | urdf_rs::JointType::Prismatic
+                    ) {
+                        check_finite([&uj.limit.lower, &uj.limit.upper], body_name, || {
+                            format!("{} limit", element())
+                        })?;
+                    }
+                    let jname = format!("{body_name}/{}", uj.name);
+                    let axis = || {
+                        let a = Vector3::from(uj.axis.xyz.0);
+                        let n = a.norm();
+                        if n > 1e-12 && n.is_finite() {
+                            Ok(a / n)
+                        } else {
+                            Err(ModelError::ZeroAxis {
+                                body: body_name.to_owned(),
+                                joint: uj.name.clone(),
+                            })
+                        }
+                    };
+                    let lim = &uj.limit;
+                    let scalar = |lower: f64, upper: f64| Pending {
+                        lower: vec![lower],
+                        upper: vec![upper],
+                        velocity: unknown_to_infinity(lim.velocity),
+                        effort: unknown_to_infinity(lim.effort),
+                        mimic: uj.mimic.clone(),
+                    };
+                    let (kind, pending) = match uj.joint_type {
+                        urdf_rs::JointType::Fixed => {
+                            let _ = walk.local_joints.insert(uj.name.clone(), None);
+                            stack.push(Step::Link {
+                                li: child,
+                                parent,
+                                x_jl: x,
+                                from_joint: None,
+                            });
+                            continue;
+                        }
+                        urdf_rs::JointType::Revolute => (
+                            JointKind::Revolute { axis: axis()? },
+                            scalar(lim.lower, lim.upper),
+                        ),
+                        urdf_rs::JointType::Continuous => (
+                            JointKind::Continuous { axis: axis()? },
+                            scalar(f64::NEG_INFINITY, f64::INFINITY),
+                        ),
+                        urdf_rs::JointType::Prismatic => (
+                            JointKind::Prismatic { axis: axis()? },
+                            scalar(lim.lower, lim.upper),
+                        ),
+                        urdf_rs::JointType::Floating => (
+                            JointKind::FreeFlyer,
+                            Pending {
+                                lower: FREE_FLYER_LOWER.to_vec(),
+                                upper: FREE_FLYER_UPPER.to_vec(),
+                                velocity: f64::INFINITY,
+                                effort: f64::INFINITY,
+                                mimic: None,
+                            },
+                        ),
+                        urdf_rs::JointType::Planar => {
+                            let a = axis()?;
+                            if (a - Vector3::z()).norm() > 1e-9 {
+                                return Err(ModelError::UnsupportedJoint {
+                                body: body_name.to_owned(),
+                                joint: uj.name.clone(),
+                                kind: "planar".to_owned(),
+                                hint: "planar joints must have axis 0 0 1; rotate the joint origin instead",
+                            });
+                            }
+                            (
+                                JointKind::Planar,
+                                Pending {
+                                    lower: vec![f64::NEG_INFINITY, f64::NEG_INFINITY, -1.0, -1.0],
+                                    upper: vec![f64::INFINITY, f64::INFINITY, 1.0, 1.0],
+                                    velocity: f64::INFINITY,
+                                    effort: f64::INFINITY,
+                                    mimic: None,
+                                },
+                            )
+                        }
+                        urdf_rs::JointType::Spherical => {
+                            return Err(ModelError::UnsupportedJoint {
+                                body: body_name.to_owned(),
+                                joint: uj.name.clone(),
+                                kind: "spherical".to_owned(),
+                                hint: "use three revolute joints",
+                            })
+                        }
+                    };
+                    if pending.lower[0] > pending.upper[0] {
+                        return Err(ModelError::InvalidLimits {
+                            joint: jname,
+                            lower: pending.lower[0],
+                            upper: pending.upper[0],
+                        });
+                    }
+                    let id = self.push_joint(walk, jname, kind, parent, x, pending)?;
+                    let _ = walk.local_joints.insert(uj.name.clone(), Some(id));
+                    stack.push(Step::Link {
+                        li: child,
+                        parent: Some(id),
+                        x_jl: Se3::identity(),
+                        from_joint: Some(id),
+                    });
+                }
+            }
+        }
+        Ok(first_frame)
+    }
+
+    /// Adds the frame of link `li` (placed `x_jl` in `parent`), its inertia (merged into
+    /// the parent joint's body) and its geometries. Returns the link's frame.
+    fn add_link(
+        &mut self,
+        walk: &mut Walk,
+        li: usize,
+        parent: Option<JointId>,
+        x_jl: Se3,
+    ) -> Result<FrameId, ModelError> {
+        let link = &walk.robot.links[li];
         let name = format!("{}/{}", walk.body_name, link.name);
         let frame_id = FrameId::new(self.frames.len());
         self.push_frame(Frame {
@@ -485,10 +718,19 @@ impl Builder<'_> {
             body: walk.body,
         })?;
 
-        // Inertia, merged into the parent joint's body.
         let inertial = &link.inertial;
         let i = &inertial.inertia;
-        let r = urdf_pose(&inertial.origin);
+        let body_name = walk.body_name;
+        let element = format!("link `{}`", link.name);
+        let r = checked_pose(&inertial.origin, body_name, &format!("{element} inertial"))?;
+        check_size([&inertial.mass.value], body_name, || {
+            format!("{element} mass")
+        })?;
+        check_finite(
+            [&i.ixx, &i.ixy, &i.ixz, &i.iyy, &i.iyz, &i.izz],
+            body_name,
+            || format!("{element} inertia"),
+        )?;
         let local = Inertia {
             mass: inertial.mass.value,
             com: Vector3::zeros(),
@@ -503,7 +745,6 @@ impl Builder<'_> {
             joint.inertia = joint.inertia.merged(&local.transformed(&x_jl));
         }
 
-        // Geometries.
         for (k, c) in link.collision.iter().enumerate() {
             let g = self.geometry(walk, &name, frame_id, k, &c.origin, &c.geometry, false)?;
             self.collision.push(g);
@@ -511,119 +752,6 @@ impl Builder<'_> {
         for (k, v) in link.visual.iter().enumerate() {
             let g = self.geometry(walk, &name, frame_id, k, &v.origin, &v.geometry, true)?;
             self.visual.push(g);
-        }
-
-        for ci in walk.children[li].clone() {
-            let uj = &robot.joints[ci];
-            let child = walk.link_index[uj.child.link.as_str()];
-            let x = x_jl * urdf_pose(&uj.origin);
-            let body_name = walk.body_name;
-            let jname = format!("{body_name}/{}", uj.name);
-            let axis = || {
-                let a = Vector3::from(uj.axis.xyz.0);
-                let n = a.norm();
-                if n > 1e-12 && n.is_finite() {
-                    Ok(a / n)
-                } else {
-                    Err(ModelError::ZeroAxis {
-                        body: body_name.to_owned(),
-                        joint: uj.name.clone(),
-                    })
-                }
-            };
-            let lim = &uj.limit;
-            let scalar = |lower: f64, upper: f64| Pending {
-                lower: vec![lower],
-                upper: vec![upper],
-                velocity: unknown_to_infinity(lim.velocity),
-                effort: unknown_to_infinity(lim.effort),
-                mimic: uj.mimic.clone(),
-            };
-            let (kind, pending) = match uj.joint_type {
-                urdf_rs::JointType::Fixed => {
-                    let _ = walk.local_joints.insert(uj.name.clone(), None);
-                    self.visit(walk, child, parent, x)?;
-                    continue;
-                }
-                urdf_rs::JointType::Revolute => (
-                    JointKind::Revolute { axis: axis()? },
-                    scalar(lim.lower, lim.upper),
-                ),
-                urdf_rs::JointType::Continuous => (
-                    JointKind::Continuous { axis: axis()? },
-                    scalar(f64::NEG_INFINITY, f64::INFINITY),
-                ),
-                urdf_rs::JointType::Prismatic => (
-                    JointKind::Prismatic { axis: axis()? },
-                    scalar(lim.lower, lim.upper),
-                ),
-                urdf_rs::JointType::Floating => (
-                    JointKind::FreeFlyer,
-                    Pending {
-                        lower: vec![
-                            f64::NEG_INFINITY,
-                            f64::NEG_INFINITY,
-                            f64::NEG_INFINITY,
-                            -1.0,
-                            -1.0,
-                            -1.0,
-                            -1.0,
-                        ],
-                        upper: vec![
-                            f64::INFINITY,
-                            f64::INFINITY,
-                            f64::INFINITY,
-                            1.0,
-                            1.0,
-                            1.0,
-                            1.0,
-                        ],
-                        velocity: f64::INFINITY,
-                        effort: f64::INFINITY,
-                        mimic: None,
-                    },
-                ),
-                urdf_rs::JointType::Planar => {
-                    let a = axis()?;
-                    if (a - Vector3::z()).norm() > 1e-9 {
-                        return Err(ModelError::UnsupportedJoint {
-                            body: body_name.to_owned(),
-                            joint: uj.name.clone(),
-                            kind: "planar".to_owned(),
-                            hint: "planar joints must have axis 0 0 1; rotate the joint origin instead",
-                        });
-                    }
-                    (
-                        JointKind::Planar,
-                        Pending {
-                            lower: vec![f64::NEG_INFINITY, f64::NEG_INFINITY, -1.0, -1.0],
-                            upper: vec![f64::INFINITY, f64::INFINITY, 1.0, 1.0],
-                            velocity: f64::INFINITY,
-                            effort: f64::INFINITY,
-                            mimic: None,
-                        },
-                    )
-                }
-                urdf_rs::JointType::Spherical => {
-                    return Err(ModelError::UnsupportedJoint {
-                        body: body_name.to_owned(),
-                        joint: uj.name.clone(),
-                        kind: "spherical".to_owned(),
-                        hint: "use three revolute joints",
-                    })
-                }
-            };
-            if pending.lower[0] > pending.upper[0] {
-                return Err(ModelError::InvalidLimits {
-                    joint: jname,
-                    lower: pending.lower[0],
-                    upper: pending.upper[0],
-                });
-            }
-            let id = self.push_joint(walk, jname, kind, parent, x, pending)?;
-            let _ = walk.local_joints.insert(uj.name.clone(), Some(id));
-            let child_frame = self.visit(walk, child, Some(id), Se3::identity())?;
-            self.joints[id.index()].child_link = child_frame;
         }
         Ok(frame_id)
     }
@@ -639,6 +767,23 @@ impl Builder<'_> {
         geometry: &urdf_rs::Geometry,
         visual: bool,
     ) -> Result<Geometry, ModelError> {
+        let body = walk.body_name;
+        let element = || format!("link `{link_name}` geometry {k}");
+        let placement = checked_pose(origin, body, &element())?;
+        let size = || format!("{} size", element());
+        match geometry {
+            urdf_rs::Geometry::Box { size: s } => check_size(s.0.iter(), body, size)?,
+            urdf_rs::Geometry::Cylinder { radius, length }
+            | urdf_rs::Geometry::Capsule { radius, length } => {
+                check_size([radius, length], body, size)?
+            }
+            urdf_rs::Geometry::Sphere { radius } => check_size([radius], body, size)?,
+            urdf_rs::Geometry::Mesh { scale, .. } => {
+                if let Some(s) = scale {
+                    check_finite(s.0.iter(), body, size)?;
+                }
+            }
+        }
         let shape = match geometry {
             urdf_rs::Geometry::Box { size } => GeometryShape::Box {
                 half_extents: [0.5 * size[0], 0.5 * size[1], 0.5 * size[2]],
@@ -709,7 +854,7 @@ impl Builder<'_> {
         Ok(Geometry {
             name: format!("{link_name}/{k}"),
             frame,
-            placement: urdf_pose(origin),
+            placement,
             shape,
         })
     }

@@ -66,10 +66,25 @@ pub fn manipulation_rrt<C: PlanningContext>(
     let init = search
         .roadmap
         .add_node(problem.q_init.clone(), problem.init_state);
-    search.add_goals(&problem.goal, rng);
+    // A goal the start already meets (`goal: {}`, or the start's own values) needs no
+    // motion: the path is empty.
+    if goal_met_at_start(search.ctx, problem) {
+        let diagnostics = search.diagnostics(StopReason::Solved, 0, start);
+        return Ok(SearchResult {
+            path: ManipulationPath { pieces: Vec::new() },
+            diagnostics,
+        });
+    }
+    search.add_goals(&problem.goal, rng, start);
     let mut iterations = 0;
     let mut reason = if search.goals.is_empty() {
-        StopReason::NoGoalConfiguration
+        if settings.stop.is_raised() {
+            StopReason::Stopped
+        } else if start.elapsed() >= settings.time_budget {
+            StopReason::TimeBudget
+        } else {
+            StopReason::NoGoalConfiguration
+        }
     } else {
         StopReason::IterationBudget
     };
@@ -90,6 +105,10 @@ pub fn manipulation_rrt<C: PlanningContext>(
             }
             if start.elapsed() >= settings.time_budget {
                 reason = StopReason::TimeBudget;
+                break;
+            }
+            if settings.stop.is_raised() {
+                reason = StopReason::Stopped;
                 break;
             }
             iterations += 1;
@@ -124,6 +143,26 @@ pub fn manipulation_rrt<C: PlanningContext>(
     }
 }
 
+/// How close (configuration distance, or m / rad per given coordinate) the start must be to
+/// a goal to meet it without moving.
+const GOAL_MET_DISTANCE: f64 = 1e-9;
+
+/// Whether the start configuration already is a goal configuration.
+fn goal_met_at_start<C: PlanningContext>(ctx: &C, problem: &PlanningProblem) -> bool {
+    let q = &problem.q_init;
+    match &problem.goal {
+        Goal::Configuration { q: goal, state } => {
+            *state == problem.init_state && ctx.distance(q, goal) <= GOAL_MET_DISTANCE
+        }
+        Goal::Partial { state, values, .. } => {
+            *state == problem.init_state
+                && values
+                    .iter()
+                    .all(|&(i, v)| q.get(i).is_some_and(|x| (x - v).abs() <= GOAL_MET_DISTANCE))
+        }
+    }
+}
+
 /// Where [`Search::project_toward`] retries a projection that did not converge: fractions
 /// of the way from the configuration extended from to the sample.
 const RETRY_FRACTIONS: [f64; 2] = [0.5, 0.2];
@@ -154,7 +193,9 @@ impl<C: PlanningContext> Search<'_, C> {
         self.recorder.record(t.index(), name, event);
     }
 
-    fn add_goals(&mut self, goal: &Goal, rng: &mut ChaCha8Rng) {
+    /// Samples the goal configurations; the sampling counts against the time budget and
+    /// stops on a stop request.
+    fn add_goals(&mut self, goal: &Goal, rng: &mut ChaCha8Rng, start: Instant) {
         match goal {
             Goal::Configuration { q, state } => {
                 if self.ctx.validate_configuration(*state, q).is_ok() {
@@ -179,7 +220,10 @@ impl<C: PlanningContext> Search<'_, C> {
                     usize::MAX
                 };
                 for attempt in 0..self.settings.goal_sample_attempts {
-                    if self.goals.len() >= self.settings.goal_samples {
+                    if self.goals.len() >= self.settings.goal_samples
+                        || start.elapsed() >= self.settings.time_budget
+                        || self.settings.stop.is_raised()
+                    {
                         break;
                     }
                     let relaxed = self.goals.is_empty() && attempt >= relax_after;

@@ -10,6 +10,7 @@
 
 use std::path::PathBuf;
 
+use agimus_runtime::files::{read_text, InputKind};
 use agimus_runtime::model::is_xacro;
 
 use super::super::xacro::{expand, XacroFailure};
@@ -68,9 +69,9 @@ impl Checker<'_> {
                 return None;
             }
         };
-        let text = match std::fs::read_to_string(&file) {
+        let text = match read_text(&file, InputKind::Model) {
             Ok(t) => t,
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            Err(e) if e.is_not_found() => {
                 self.report(
                     Diagnostic::error(
                         Code::MissingFile,
@@ -88,7 +89,8 @@ impl Checker<'_> {
             Err(e) => {
                 self.report(
                     Diagnostic::error(Code::Io, format!("cannot read {what} file `{uri}`: {e}"))
-                        .with_label("unreadable"),
+                        .with_label("unreadable")
+                        .with_help(e.hint()),
                     path,
                 );
                 return None;

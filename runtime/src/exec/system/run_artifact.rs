@@ -30,6 +30,7 @@ use crate::graph::ConstraintGraph;
 use crate::math::{JointSpace, Se3};
 use crate::model::Model;
 use crate::planner::{initial_configuration, PlannerSettings};
+use crate::stop::StopFlag;
 
 /// Options of a run.
 #[derive(Clone, Debug)]
@@ -52,6 +53,9 @@ pub struct RunOptions {
     pub start_offset_m: f64,
     /// Largest start yaw of resting objects about the support normal (rad).
     pub start_yaw_rad: f64,
+    /// A stop request (SIGINT / SIGTERM): the planner and the supervisor honour it, the
+    /// report says where the run stopped.
+    pub stop: StopFlag,
 }
 
 impl Default for RunOptions {
@@ -65,6 +69,7 @@ impl Default for RunOptions {
             sensors: None,
             executor: ExecutorSettings::default(),
             start_offset_m: 0.0,
+            stop: StopFlag::default(),
             start_yaw_rad: 0.0,
         }
     }
@@ -105,11 +110,15 @@ pub fn run_artifact(
         EstimatorSettings::default(),
     );
     let mut projector = GeometricProjector::new(Box::new(kin.clone()), scene.clone(), states);
+    let planner_settings = PlannerSettings {
+        stop: options.stop.clone(),
+        ..options.planner.clone()
+    };
     let mut planner = SystemPlanner::new(
         model.clone(),
         artifact.clone(),
         graph,
-        options.planner.clone(),
+        planner_settings,
         options.seed,
     );
     let executor = ExecutorSettings {
@@ -128,6 +137,7 @@ pub fn run_artifact(
         observer,
         settings: options.supervisor,
         goal,
+        stop: options.stop.clone(),
     }
     .run();
     Ok(report)
