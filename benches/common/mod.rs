@@ -16,9 +16,21 @@ pub fn load_example(name: &str) -> Option<(Artifact, Model)> {
         .join("examples")
         .join(name)
         .join("task.yaml");
-    let Ok((task, _)) = load(&path, &LoadOptions::default()) else {
-        println!("{name}: cannot load the task");
-        return None;
+    load_task(name, &path, &LoadOptions::default())
+}
+
+/// The task file at `path` compiled with `options`, and its model; `None` (with a message
+/// naming `name`) when it does not load.
+pub fn load_task(name: &str, path: &Path, options: &LoadOptions) -> Option<(Artifact, Model)> {
+    let (task, _) = match load(path, options) {
+        Ok(ok) => ok,
+        Err(diagnostics) => {
+            println!(
+                "{name}: cannot load the task\n{}",
+                agimus_compiler::spec::render_plain(&diagnostics)
+            );
+            return None;
+        }
     };
     let compiled = compile(&task, &CompileOptions::default()).expect("compiles");
     let artifact = to_artifact(&compiled).expect("emits");

@@ -46,6 +46,8 @@ environment:
     use_contacts: [pancake_table_table_top]
 rules:
   - {grasps: {".*": ".*"}, allow: true}
+settings:
+  mimic_joints: independent          # HPP (Pinocchio) ignores <mimic>: the fingers are locked one by one
 planner:
   error_threshold: 1.0e-3
   max_projection_iterations: 40

@@ -40,9 +40,16 @@ pub fn share() -> Option<PathBuf> {
     found
 }
 
-/// `../shared/hpp-suite` (the hpp_tutorial package), beside the repository.
+/// `../shared/hpp-suite` (the hpp_tutorial package), beside the repository (this file also
+/// serves the benchmarks of the root package: the repository is the ancestor of the crate
+/// that holds `Cargo.lock`).
 pub fn hpp_suite() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared/hpp-suite")
+    let crate_dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let root = crate_dir
+        .ancestors()
+        .find(|p| p.join("Cargo.lock").is_file())
+        .unwrap_or(crate_dir);
+    root.join("../shared/hpp-suite")
 }
 
 /// Load options that find the PyPI packages and hpp_tutorial, and nothing from the
