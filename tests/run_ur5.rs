@@ -1,28 +1,55 @@
-//! End to end: the UR5 pick-and-place runs in the simulated world from seeded noisy starts;
-//! it succeeds with the box within 1 cm and 2° of its goal, and survives a 2 cm calibration
-//! offset (detected at pregrasp and corrected), a slip and a missed grasp (both re-planned).
+//! End to end: the UR5 pick-and-place runs in the simulated world from seeded noisy starts,
+//! every segment executed by its compiled stack of tasks; it succeeds with the box within
+//! 1 cm and 2° of its goal, absorbs a 2 cm calibration offset by its visual servo (no
+//! re-plan, the gripper within 2 mm of the handle when it closes), and survives a slip and
+//! a missed grasp (both re-planned).
 
 mod run_common;
 
+use agimus_runtime::exec::NoObserver;
 use run_common::*;
 
 #[test]
 fn ur5_succeeds_from_a_noisy_start() {
-    let report = run("ur5-pick-place", &[], 1, None);
+    let (artifact, model) = example("ur5-pick-place");
+    let mut watch = HeldObjectWatch::new(&artifact, model.clone());
+    let report = run_with(&artifact, model, &[], 1, &mut watch);
     println!("{}", report.summary());
     assert_success(&report);
     assert_eq!(report.exit_code(), 0);
+    assert_executed_by_the_compiled_stacks(&artifact, &report);
+    assert!(
+        watch.max_slip_m < 1e-3,
+        "the box moved {} m in the hand",
+        watch.max_slip_m
+    );
 }
 
 #[test]
-fn ur5_recovers_from_a_2_cm_calibration_offset() {
-    let report = run("ur5-pick-place", &["calibration:0.02"], 1, None);
-    assert_success(&report);
-    assert!(
-        !report.calibrations.is_empty(),
-        "the offset was never detected: {}",
-        report.summary()
-    );
+fn ur5_absorbs_a_2_cm_calibration_offset_by_its_servo() {
+    let (artifact, model) = example("ur5-pick-place");
+    for seed in 0..5 {
+        let report = run_with(
+            &artifact,
+            model.clone(),
+            &["calibration:0.02"],
+            seed,
+            &mut NoObserver,
+        );
+        assert_success(&report);
+        assert_eq!(report.replans, 0, "seed {seed}: {}", report.summary());
+        assert!(report.calibrations.is_empty(), "seed {seed}");
+        assert!(!report.grasps.is_empty(), "seed {seed}: no grasp");
+        for g in &report.grasps {
+            assert!(
+                g.error_m < 2e-3,
+                "seed {seed}: `{}` closed {} m from `{}`",
+                g.gripper,
+                g.error_m,
+                g.handle
+            );
+        }
+    }
 }
 
 #[test]

@@ -8,7 +8,7 @@
 
 use agimus_compiler::factory::fixtures;
 use agimus_compiler::{compile_ir, CompileOptions};
-use agimus_runtime::artifact::{EndCondition, StepKind, TaskKind};
+use agimus_runtime::artifact::{EndCondition, Reference, StepKind, TaskDef, TaskKind};
 
 fn levels(compiled: &agimus_compiler::Compiled, transition: &str) -> Vec<Vec<String>> {
     let t = compiled
@@ -37,12 +37,16 @@ fn balance() -> Vec<String> {
 #[test]
 fn paper_fig4_sot5_and_sot6() {
     let compiled = compile_ir(&fixtures::talos_box_flip(), &CompileOptions::default()).unwrap();
-    // SoT_5: CoM, RF, LF ≻ τ_l ≻ posture.
+    // SoT_5: CoM, RF, LF ≻ τ_l ≻ posture, the step's level with the visual servo of the
+    // approach (the paper's stated future work) beside the contact task.
     assert_eq!(
         levels(&compiled, "talos/left_gripper > box/handle1 | f_12"),
         vec![
             balance(),
-            vec!["talos/left_gripper closes on box/handle1".to_owned()],
+            vec![
+                "talos/left_gripper approaches box/handle1".to_owned(),
+                "talos/left_gripper closes on box/handle1".to_owned()
+            ],
             vec!["posture".to_owned()],
         ]
     );
@@ -53,7 +57,10 @@ fn paper_fig4_sot5_and_sot6() {
         vec![
             balance(),
             vec!["talos/right_gripper holds box/handle4".to_owned()],
-            vec!["talos/left_gripper closes on box/handle1".to_owned()],
+            vec![
+                "talos/left_gripper approaches box/handle1".to_owned(),
+                "talos/left_gripper closes on box/handle1".to_owned()
+            ],
             vec!["posture".to_owned()],
         ]
     );
@@ -69,8 +76,13 @@ fn paper_fig4_sot5_and_sot6() {
         TaskKind::RelativePose { frame, relative_to, .. }
             if frame == "talos/right_gripper" && relative_to == "box/handle4"
     ));
+    assert!(matches!(
+        &c.levels[2][0],
+        TaskDef { task: TaskKind::RelativePose { frame, relative_to, .. }, reference: Reference::Measured, .. }
+            if frame == "talos/left_gripper" && relative_to == "box/handle1"
+    ));
     assert!(
-        matches!(c.levels[2][0].end, EndCondition::Contact { force_threshold_n, .. } if force_threshold_n > 0.0)
+        matches!(c.levels[2][1].end, EndCondition::Contact { force_threshold_n, .. } if force_threshold_n > 0.0)
     );
 }
 
@@ -86,13 +98,20 @@ fn resting_object_chain_steps() {
         (
             "ur5/gripper > box/handle | f_12",
             StepKind::Approach,
-            vec![vec!["ur5/gripper closes on box/handle"], vec!["posture"]],
+            vec![
+                vec![
+                    "ur5/gripper approaches box/handle",
+                    "ur5/gripper closes on box/handle",
+                ],
+                vec!["posture"],
+            ],
         ),
         (
             "ur5/gripper > box/handle | f_23",
             StepKind::Lift,
             vec![
                 vec!["ur5/gripper holds box/handle"],
+                vec!["box pose"],
                 vec!["box lift"],
                 vec!["posture"],
             ],
@@ -112,6 +131,7 @@ fn resting_object_chain_steps() {
             StepKind::Lower,
             vec![
                 vec!["ur5/gripper holds box/handle"],
+                vec!["box pose"],
                 vec!["box lower"],
                 vec!["posture"],
             ],
@@ -119,7 +139,13 @@ fn resting_object_chain_steps() {
         (
             "ur5/gripper < box/handle | 0-0_21",
             StepKind::Release,
-            vec![vec!["ur5/gripper releases box/handle"], vec!["posture"]],
+            vec![
+                vec![
+                    "ur5/gripper retreats from box/handle",
+                    "ur5/gripper releases box/handle",
+                ],
+                vec!["posture"],
+            ],
         ),
         (
             "ur5/gripper < box/handle | 0-0_10",

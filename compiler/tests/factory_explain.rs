@@ -69,7 +69,9 @@ fn state_and_transition_reports() {
         "{text}"
     );
     assert!(
-        text.contains("3. talos/left_gripper closes on box/handle1"),
+        text.contains(
+            "3. talos/left_gripper approaches box/handle1, talos/left_gripper closes on box/handle1"
+        ),
         "{text}"
     );
     let parent = explain_transition(&compiled, "talos/left_gripper > box/handle1 | 1-3").unwrap();

@@ -193,10 +193,11 @@ fn sot6_from_its_definition_runs_until_the_contact_event() {
         }
         q = fixture::integrated(&model, &q, (&qdot * 1e-3).as_slice());
     }
-    // The finger closed toward its lower limit at about 0.3 rad/s for 0.25 s.
+    // The finger waited for the path to end (tick 100), then closed toward its lower limit
+    // at about 0.3 rad/s until the contact at tick 250.
     let closed = q0[finger] - q[finger];
     assert!(
-        closed > 0.05 && closed < 0.08,
+        closed > 0.035 && closed < 0.055,
         "finger closed by {closed} rad"
     );
     // The feet did not move.

@@ -554,7 +554,8 @@ fn gripper_close_ends_on_the_contact_event_or_times_out() {
     let idx = model.joint(g[0]).idx_q;
     let mut data = Data::new(&model);
     let mut qdot = DVector::zeros(nv);
-    // Contact at tick 200: done then, the finger having closed by about 0.4 rad/s × 0.2 s.
+    // The path is finished: the finger closes at once. Contact at tick 200: done then, the
+    // finger having closed by about 0.4 rad/s × 0.2 s.
     let mut c = make();
     let mut q = q0.clone();
     let mut done_at = None;
@@ -563,7 +564,7 @@ fn gripper_close_ends_on_the_contact_event_or_times_out() {
         let refs = References {
             configuration: &q0,
             velocity: &zeros,
-            path_finished: false,
+            path_finished: true,
             contact_forces_n: &[force],
         };
         let r = c
@@ -587,7 +588,7 @@ fn gripper_close_ends_on_the_contact_event_or_times_out() {
         let refs = References {
             configuration: &q0,
             velocity: &zeros,
-            path_finished: false,
+            path_finished: true,
             contact_forces_n: &[0.0],
         };
         status = c

@@ -81,8 +81,15 @@ pub fn load_input(
             artifact_path.display()
         ))
     })?;
-    let goal = &artifact.problem.goal;
-    if goal.joints.is_empty() && goal.poses.is_empty() && artifact.problem.goal_state.is_none() {
+    // A task without a `problem:` section has nothing to start from nor to reach; an empty
+    // `goal: {}` beside an initial configuration is met where the run starts.
+    let (initial, goal) = (&artifact.problem.initial, &artifact.problem.goal);
+    if goal.joints.is_empty()
+        && goal.poses.is_empty()
+        && artifact.problem.goal_state.is_none()
+        && initial.joints.is_empty()
+        && initial.poses.is_empty()
+    {
         return Err(Failure::Error(format!(
             "`{}` has no goal to plan for: give the task file a `problem:` section with a `goal:` (grasps, joint values or body poses); `check` and `compile` accept a task without one",
             input.display()

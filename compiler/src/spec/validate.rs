@@ -1502,20 +1502,6 @@ fn collect_handles(
                 Some(m) => mask = m,
                 None => ok = false,
             }
-            if ok && mask.iter().all(|&m| !m) {
-                c.report(
-                    Diagnostic::error(
-                        Code::InvalidValue,
-                        "a mask of zeros constrains nothing: the gripper would hold nothing",
-                    )
-                    .with_label("every entry 0")
-                    .with_help(
-                        "keep at least one of x y z rx ry rz (1); all six hold the object rigidly",
-                    ),
-                    &path.key("mask"),
-                );
-                ok = false;
-            }
         }
         let Some(pose) = c.pose(h.pose.as_ref(), &path.key("pose")) else {
             continue;

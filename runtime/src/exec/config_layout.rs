@@ -44,6 +44,18 @@ impl ConfigLayout {
         ConfigLayout { slots, nq, nv }
     }
 
+    /// The configuration space of `model`: its joints in order, mimic joints left out (a
+    /// mimic joint has no coordinates of its own: its value follows its leader's).
+    pub fn of_model(model: &crate::model::Model) -> ConfigLayout {
+        let spaces: Vec<JointSpace> = model
+            .joints()
+            .iter()
+            .filter(|j| j.mimic.is_none())
+            .map(|j| j.kind.space())
+            .collect();
+        ConfigLayout::new(&spaces)
+    }
+
     /// Number of configuration coordinates.
     pub fn nq(&self) -> usize {
         self.nq

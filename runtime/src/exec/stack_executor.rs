@@ -215,8 +215,7 @@ impl StackExecutor {
         if model.nq() > start {
             robot_q.push(start..model.nq());
         }
-        let spaces: Vec<_> = model.joints().iter().map(|j| j.kind.space()).collect();
-        let layout = ConfigLayout::new(&spaces);
+        let layout = ConfigLayout::of_model(&model);
         Ok(StackExecutor {
             data: Data::new(&model),
             controllers: vec![None; artifact.controllers.len()],

@@ -38,11 +38,11 @@ impl Checker<'_> {
             self.report(
                 Diagnostic::error(
                     Code::InvalidValue,
-                    "a mask constrains at least one coordinate",
+                    "a mask of zeros constrains nothing: the gripper would hold nothing",
                 )
-                .with_label("all free")
+                .with_label("every entry 0")
                 .with_help(
-                    "a grasp that constrains nothing is not a grasp: drop the handle instead",
+                    "keep at least one of x y z rx ry rz (1); all six hold the object rigidly",
                 ),
                 path,
             );

@@ -24,6 +24,10 @@ pub struct TaskOutput<'a> {
 }
 
 /// A task of a stack.
+///
+/// Stored by value: a stack is built once per segment and evaluated every tick, so the size
+/// of the largest variant costs nothing while a box would add an indirection to the hot loop.
+#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug)]
 #[non_exhaustive]
 pub enum Task {

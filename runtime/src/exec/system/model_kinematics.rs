@@ -21,14 +21,7 @@ pub struct ModelKinematics {
 impl ModelKinematics {
     /// Kinematics over `model`.
     pub fn new(model: Arc<Model>) -> ModelKinematics {
-        // A mimic joint has no coordinates of its own (its value follows its leader's).
-        let spaces: Vec<JointSpace> = model
-            .joints()
-            .iter()
-            .filter(|j| j.mimic.is_none())
-            .map(|j| j.kind.space())
-            .collect();
-        let layout = ConfigLayout::new(&spaces);
+        let layout = ConfigLayout::of_model(&model);
         ModelKinematics {
             data: Data::new(&model),
             layout,
