@@ -83,6 +83,9 @@ fn print_report(
         Format::Text => {
             outln!("artifact: {}", artifact.display());
             outln!("{}", report.summary());
+            if report.execution.statistics.tick_time_us.is_some() {
+                outln!("{}", report.execution.summary());
+            }
             outln!(
                 "path through the graph: {}",
                 report.visited_states.join(" -> ")

@@ -229,6 +229,36 @@ pub struct RunReport {
     pub faults_without_effect: Vec<String>,
 }
 
+impl ExecutionSummary {
+    /// One line: the executor, its tick times and, on humanoids, balance.
+    pub fn summary(&self) -> String {
+        let mut s = format!("executed by: {}", self.executor);
+        let st = &self.statistics;
+        if let Some(t) = &st.tick_time_us {
+            s += &format!(
+                ", {} ticks (median {:.1} µs, p99 {:.1} µs, max {:.1} µs)",
+                t.ticks, t.median, t.p99, t.max
+            );
+        }
+        if let Some(d) = st.max_foot_drift_m {
+            s += &format!("; feet drifted at most {:.3} mm", d * 1e3);
+        }
+        if let Some(m) = st.min_com_margin_m {
+            s += &format!(
+                "; centre of mass at least {:.1} mm inside the support polygon",
+                m * 1e3
+            );
+        }
+        if st.max_joint_limit_violation > 0.0 {
+            s += &format!(
+                "; joint limits exceeded by up to {:.2e}",
+                st.max_joint_limit_violation
+            );
+        }
+        s
+    }
+}
+
 impl RunReport {
     /// The CLI exit status: 0 when the task succeeded, 1 otherwise.
     pub fn exit_code(&self) -> i32 {
