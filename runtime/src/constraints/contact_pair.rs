@@ -43,7 +43,7 @@ pub struct SelectedPair {
     /// zero when it is inside.
     pub outside: [f64; 2],
     /// Derivative of `outside` with respect to the projection of O's origin (row-major,
-    /// unitless); see [`ContactPolygon::outside_offset_with_derivative`].
+    /// unitless); see [`crate::geometry::ConvexPolygon::outside_offset_with_derivative`].
     pub outside_derivative: [[f64; 2]; 2],
 }
 
@@ -67,14 +67,14 @@ impl ContactPairs {
         let object = object
             .into_iter()
             .map(|p| {
-                let f = AttachedFrame::new(Some(p.frame), p.placement * flip);
+                let f = AttachedFrame::new(Some(p.frame), p.polygon.placement * flip);
                 (p, f)
             })
             .collect();
         let environment = environment
             .into_iter()
             .map(|p| {
-                let f = AttachedFrame::new(Some(p.frame), p.placement);
+                let f = AttachedFrame::new(Some(p.frame), p.polygon.placement);
                 (p, f)
             })
             .collect();
@@ -103,7 +103,8 @@ impl ContactPairs {
             for (j, (ep, ef)) in self.environment.iter().enumerate() {
                 let x_eo = ef.pose(model, data).inverse_mul(&x_wo);
                 let p = x_eo.translation;
-                let (outside, outside_derivative) = ep.outside_offset_with_derivative([p.x, p.y]);
+                let (outside, outside_derivative) =
+                    ep.polygon.outside_offset_with_derivative([p.x, p.y]);
                 let pair = SelectedPair {
                     object: i,
                     environment: j,

@@ -43,7 +43,7 @@ pub enum ExecError {
         /// The expected length.
         expected: usize,
     },
-    /// A contact polygon is degenerate (fewer than 3 points or zero normal).
+    /// A contact polygon is degenerate (see [`crate::geometry::ConvexPolygon::new`]).
     #[error("contact polygon `{contact}` is degenerate: {reason}")]
     DegeneratePolygon {
         /// The contact name.

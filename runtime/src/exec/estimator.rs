@@ -15,10 +15,10 @@ use nalgebra::DVector;
 use serde::Serialize;
 
 use super::{
-    free_flyer_pose, grasp_error, set_free_flyer_pose, settle, ContactPolygon, ExecError,
-    KinematicsPort, Measurements, ProjectionOutcome, ProjectorPort, Scene, SettleTolerances,
-    StateTable,
+    free_flyer_pose, grasp_error, rest_on_support, set_free_flyer_pose, ExecError, KinematicsPort,
+    Measurements, ProjectionOutcome, ProjectorPort, RestingTolerances, Scene, StateTable,
 };
+use crate::geometry::ConvexPolygon;
 use crate::math::{log3, Se3};
 
 /// Tolerances of the state recognition.
@@ -32,7 +32,7 @@ pub struct EstimatorSettings {
     pub held_rotation_tolerance_rad: f64,
     /// How far from a support an object not held may be measured and still count as
     /// resting on it.
-    pub resting: SettleTolerances,
+    pub resting: RestingTolerances,
 }
 
 impl Default for EstimatorSettings {
@@ -41,7 +41,7 @@ impl Default for EstimatorSettings {
             holding_force_n: 0.5,
             held_position_tolerance_m: 0.04,
             held_rotation_tolerance_rad: 0.35,
-            resting: SettleTolerances {
+            resting: RestingTolerances {
                 max_drop_m: 0.03,
                 max_penetration_m: 0.03,
                 max_tilt_rad: 0.35,
@@ -86,7 +86,7 @@ pub struct Estimator {
     scene: Scene,
     states: StateTable,
     settings: EstimatorSettings,
-    supports: Vec<ContactPolygon>,
+    supports: Vec<ConvexPolygon>,
 }
 
 impl Estimator {
@@ -187,7 +187,7 @@ impl Estimator {
                 continue;
             }
             let x_wo = obj.pose(q_measured.as_slice());
-            if settle(&x_wo, &obj.faces, &supports, &self.settings.resting).is_none() {
+            if rest_on_support(&x_wo, &obj.faces, &supports, &self.settings.resting).is_none() {
                 problem = Some(format!(
                     "object `{}` is neither held nor resting on a support (measured at x {:.3} y {:.3} z {:.3} m)",
                     obj.name, x_wo.translation.x, x_wo.translation.y, x_wo.translation.z

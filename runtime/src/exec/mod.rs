@@ -10,7 +10,6 @@
 //! start of the run, the control period 1 ms unless configured otherwise.
 
 mod config_layout;
-mod contact_polygon;
 mod controller_port;
 mod error;
 mod estimator;
@@ -23,6 +22,7 @@ mod plan_sampling;
 mod planner_port;
 mod projector_port;
 mod report;
+mod resting;
 mod run_monitor;
 mod scene;
 mod sim_world;
@@ -32,7 +32,6 @@ mod supervisor;
 pub mod system;
 
 pub use config_layout::{ConfigLayout, JointSlot};
-pub use contact_polygon::{rotation_between, settle, ContactPolygon, SettleTolerances, Settlement};
 pub use controller_port::{ControlInput, ControlOutput, ControlStatus, ControllerPort};
 pub use error::ExecError;
 pub use estimator::{describe_grasps, BodyCorrection, Estimate, Estimator, EstimatorSettings};
@@ -50,6 +49,7 @@ pub use report::{
     FailureRecord, GraspRecord, ObjectPoseError, RunReport, SegmentSummary, Stage, StageTimings,
     TaskErrorMax, TickTimes,
 };
+pub use resting::{rest_on_support, rotation_between, RestingPlace, RestingTolerances};
 pub use scene::{
     grasp_error, FrameRef, Scene, SceneFixture, SceneGripper, SceneHandle, SceneObject,
     SceneSupport,

@@ -10,9 +10,10 @@
 use nalgebra::DVector;
 
 use super::{
-    set_free_flyer_pose, settle, ContactPolygon, ExecError, KinematicsPort, Scene,
-    SettleTolerances, StateTable,
+    rest_on_support, set_free_flyer_pose, ExecError, KinematicsPort, RestingTolerances, Scene,
+    StateTable,
 };
+use crate::geometry::ConvexPolygon;
 use crate::math::Se3;
 
 /// The result of a projection.
@@ -36,13 +37,13 @@ pub trait ProjectorPort {
 }
 
 /// Closed-form projector: held objects are put on their gripper (full grasp), the others
-/// are settled onto the support under them.
+/// are rested on the support under them ([`rest_on_support`]).
 pub struct GeometricProjector {
     kin: Box<dyn KinematicsPort>,
     scene: Scene,
     states: StateTable,
-    tolerances: SettleTolerances,
-    supports: Vec<ContactPolygon>,
+    tolerances: RestingTolerances,
+    supports: Vec<ConvexPolygon>,
 }
 
 impl GeometricProjector {
@@ -53,7 +54,7 @@ impl GeometricProjector {
             kin,
             scene,
             states,
-            tolerances: SettleTolerances {
+            tolerances: RestingTolerances {
                 max_drop_m: 0.05,
                 max_penetration_m: 0.05,
                 max_tilt_rad: 0.35,
@@ -104,7 +105,7 @@ impl ProjectorPort for GeometricProjector {
                 continue;
             }
             let x_wo = obj.pose(q);
-            match settle(&x_wo, &obj.faces, &supports, &self.tolerances) {
+            match rest_on_support(&x_wo, &obj.faces, &supports, &self.tolerances) {
                 Some(s) => set_free_flyer_pose(q, obj.idx_q, &obj.base, &s.pose),
                 None => {
                     converged = false;

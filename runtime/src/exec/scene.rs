@@ -5,10 +5,9 @@
 //! (`X_WF = X_W,frame · offset`); object handles and faces are expressed in the object root
 //! frame (`X_OH`, polygons in O), supports in their link frame; lengths in metres.
 
-use nalgebra::Vector3;
-
-use super::{free_flyer_pose, ContactPolygon, ExecError, KinematicsPort, ScalarJoint};
+use super::{free_flyer_pose, ExecError, KinematicsPort, ScalarJoint};
 use crate::artifact::Artifact;
+use crate::geometry::ConvexPolygon;
 use crate::math::Se3;
 
 /// A model frame followed by a fixed placement.
@@ -93,7 +92,7 @@ pub struct SceneObject {
     /// Base placement of its root joint.
     pub base: Se3,
     /// Its contact faces in the object root frame.
-    pub faces: Vec<ContactPolygon>,
+    pub faces: Vec<ConvexPolygon>,
     /// Names of the faces.
     pub face_names: Vec<String>,
 }
@@ -115,7 +114,7 @@ pub struct SceneSupport {
     /// The link frame.
     pub frame: FrameRef,
     /// The polygon in the link frame.
-    pub polygon: ContactPolygon,
+    pub polygon: ConvexPolygon,
 }
 
 /// An environment body whose pose is estimated (free-flyer root, e.g. a table).
@@ -215,7 +214,11 @@ impl Scene {
         let mut supports = Vec::new();
         let mut fixtures: Vec<SceneFixture> = Vec::new();
         for c in &artifact.contacts {
-            let polygon = ContactPolygon::new(&c.name, &c.points, c.normal)?;
+            let polygon =
+                ConvexPolygon::new(&c.points).map_err(|e| ExecError::DegeneratePolygon {
+                    contact: c.name.clone(),
+                    reason: e.reason,
+                })?;
             let frame = FrameRef::resolve(
                 kin,
                 &format!("{}/{}", c.owner, c.link),
@@ -277,16 +280,11 @@ impl Scene {
         &self,
         kin: &mut dyn KinematicsPort,
         q: &[f64],
-        out: &mut Vec<ContactPolygon>,
+        out: &mut Vec<ConvexPolygon>,
     ) {
-        out.resize(
-            self.supports.len(),
-            ContactPolygon {
-                points: Vec::new(),
-                normal: Vector3::z(),
-                centre: Vector3::zeros(),
-            },
-        );
+        if out.len() != self.supports.len() {
+            *out = self.supports.iter().map(|s| s.polygon.clone()).collect();
+        }
         for (s, o) in self.supports.iter().zip(out.iter_mut()) {
             let x = s.frame.placement(kin, q);
             s.polygon.transform_into(&x, o);

@@ -6,7 +6,7 @@
 //! closes on one of its handles with the gripper frame within tolerance of the handle frame
 //! (that is the contact event a gripper-close task waits for), follows it rigidly while held,
 //! and when released settles onto the support polygon below it (snapped flat within
-//! [`SettleTolerances`]) or falls to the floor.
+//! [`RestingTolerances`]) or falls to the floor.
 //!
 //! A gripper's closure is a number in [0, 1] (0 open, 1 closed) moved by a
 //! [`GripperCommand`]; finger joints, when the gripper has some, follow it linearly from
@@ -27,9 +27,10 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::{
-    grasp_error, set_free_flyer_pose, settle, ContactPolygon, ExecError, Fault, FaultSet,
-    KinematicsPort, Scene, SettleTolerances,
+    grasp_error, rest_on_support, set_free_flyer_pose, ExecError, Fault, FaultSet, KinematicsPort,
+    RestingTolerances, Scene,
 };
+use crate::geometry::ConvexPolygon;
 use crate::math::Se3;
 
 /// What a gripper's fingers are told to do.
@@ -65,7 +66,7 @@ pub struct WorldSettings {
     /// Largest grip force (N).
     pub max_force_n: f64,
     /// Settling tolerances of released objects.
-    pub settle: SettleTolerances,
+    pub settle: RestingTolerances,
     /// Height of the floor a falling object ends on (m).
     pub floor_z_m: f64,
 }
@@ -79,7 +80,7 @@ impl Default for WorldSettings {
             contact_closure: 0.6,
             stiffness_n: 400.0,
             max_force_n: 40.0,
-            settle: SettleTolerances::default(),
+            settle: RestingTolerances::default(),
             floor_z_m: 0.0,
         }
     }
@@ -193,7 +194,7 @@ pub struct SimWorld {
     calibration: Vec<Se3>,
     grippers: Vec<GripperSim>,
     objects: Vec<ObjectSim>,
-    supports: Vec<ContactPolygon>,
+    supports: Vec<ConvexPolygon>,
     segment: Option<(usize, f64, f64)>,
     slipped: bool,
     events: Vec<WorldEvent>,
@@ -598,7 +599,7 @@ impl SimWorld {
         self.scene
             .world_supports(self.kin.as_mut(), self.q.as_slice(), &mut supports);
         let faces = &self.scene.objects[oi].faces;
-        let result = settle(&x_wo, faces, &supports, &self.settings.settle);
+        let result = rest_on_support(&x_wo, faces, &supports, &self.settings.settle);
         self.supports = supports;
         let obj = &self.scene.objects[oi];
         match result {

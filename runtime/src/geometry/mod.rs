@@ -1,5 +1,6 @@
 //! Collision geometry: meshes, shapes, the geometry of a model, collision pairs and
-//! configuration collision checking.
+//! configuration collision checking; and [`ConvexPolygon`], the planar contact polygon the
+//! placement constraints and the execution layer share.
 //!
 //! Conventions: SI units (m); a placement `X_AB` maps coordinates in frame B to coordinates
 //! in frame A; `W` is the world frame, `J` a joint frame, `L` a link frame, `G` a geometry
@@ -16,6 +17,7 @@
 mod collision_check;
 mod collision_pairs;
 mod collision_shape;
+mod convex_polygon;
 mod error;
 mod geometry_data;
 mod geometry_id;
@@ -35,6 +37,7 @@ pub use collision_pairs::{
     CollisionPair, CollisionPairs, ContactAllowance, GeometrySelector, PairExclusions,
 };
 pub use collision_shape::{CollisionShape, MeshCollisionMode};
+pub use convex_polygon::{ConvexPolygon, DegeneratePolygon};
 pub use error::{DaeProblem, GeometryError, MeshError};
 pub use geometry_data::GeometryData;
 pub use geometry_id::GeometryId;

@@ -45,7 +45,8 @@ pub use leaf_projector::LeafProjector;
 pub use manipulation_path::{ManipulationPath, PathPiece};
 pub use manipulation_rrt::{manipulation_rrt, PlanningContext, SearchResult};
 pub use plan_artifact::{
-    initial_configuration, plan, plan_artifact, planning_problem, settle, state_of, Settled,
+    initial_configuration, plan, plan_artifact, planning_problem, project_onto_nearest_state,
+    state_of, Settled,
 };
 pub use plan_graph::{PlanGraph, PlanGraphBuilder, PlanState, PlanTransition};
 pub use plan_output::{Plan, PlanSample, PlanSegment, PlanStatistics, PLAN_FORMAT_VERSION};

@@ -93,8 +93,10 @@ pub struct Settled {
 
 /// Projects `q`, which satisfies no state, onto the non-waypoint state nearest to it: the
 /// projection that moves it least, within `max_distance` (ties go to the more constrained
-/// state). `None` when no state is that near.
-pub fn settle(
+/// state). `None` when no state is that near. (A projection of the whole configuration onto
+/// a state's constraints, not the resting of an object's face on a support of
+/// `crate::exec::rest_on_support`.)
+pub fn project_onto_nearest_state(
     ctx: &mut SystemContext<'_>,
     graph: &ConstraintGraph,
     q: &[f64],
@@ -144,7 +146,7 @@ pub fn planning_problem(
     let (init_state, settled) = match state_of(ctx, graph, q_given) {
         Some(s) => (s, None),
         None => {
-            let s = settle(ctx, graph, q_given, ctx.settle_distance())
+            let s = project_onto_nearest_state(ctx, graph, q_given, ctx.settle_distance())
                 .ok_or(PlanFailure::NoState { what: "initial" })?;
             (s.state, Some(s))
         }
@@ -185,7 +187,7 @@ pub fn planning_problem(
         } else if nominal.as_slice() == q_given {
             settled.as_ref().map(|s| s.q.clone())
         } else {
-            settle(ctx, graph, &nominal, ctx.settle_distance()).map(|s| s.q)
+            project_onto_nearest_state(ctx, graph, &nominal, ctx.settle_distance()).map(|s| s.q)
         };
         if let Some(reference) = reference {
             for k in 0..model.nq() {

@@ -7,9 +7,10 @@
 #![allow(dead_code)]
 
 use agimus_runtime::exec::{
-    BodyRoot, ConfigLayout, ContactPolygon, FrameRef, KinematicsPort, ScalarJoint, Scene,
-    SceneGripper, SceneHandle, SceneObject, SceneSupport,
+    BodyRoot, ConfigLayout, FrameRef, KinematicsPort, ScalarJoint, Scene, SceneGripper,
+    SceneHandle, SceneObject, SceneSupport,
 };
+use agimus_runtime::geometry::ConvexPolygon;
 use agimus_runtime::math::{JointSpace, Se3};
 use nalgebra::Vector3;
 
@@ -89,32 +90,29 @@ pub fn x_oh() -> Se3 {
     Se3::from_rpy(0.0, std::f64::consts::FRAC_PI_2, 0.0, Vector3::zeros())
 }
 
-fn square(z: f64, half: f64, nz: f64) -> ContactPolygon {
-    ContactPolygon::new(
-        "face",
-        &[
-            [-half, -half, z],
-            [half, -half, z],
-            [half, half, z],
-            [-half, half, z],
-        ],
-        [0.0, 0.0, nz],
-    )
-    .unwrap()
+/// A square face at height `z`, outward normal +z (`up`) or -z (vertices counter-clockwise
+/// seen from outside).
+fn square(z: f64, half: f64, up: bool) -> ConvexPolygon {
+    let mut points = [
+        [-half, -half, z],
+        [half, -half, z],
+        [half, half, z],
+        [-half, half, z],
+    ];
+    if !up {
+        points.reverse();
+    }
+    ConvexPolygon::new(&points).unwrap()
 }
 
 /// The scene of the mechanism.
 pub fn scene() -> Scene {
-    let table = ContactPolygon::new(
-        "table/top",
-        &[
-            [0.0, -0.5, 0.0],
-            [1.0, -0.5, 0.0],
-            [1.0, 0.5, 0.0],
-            [0.0, 0.5, 0.0],
-        ],
-        [0.0, 0.0, 1.0],
-    )
+    let table = ConvexPolygon::new(&[
+        [0.0, -0.5, 0.0],
+        [1.0, -0.5, 0.0],
+        [1.0, 0.5, 0.0],
+        [0.0, 0.5, 0.0],
+    ])
     .unwrap();
     Scene {
         grippers: vec![SceneGripper {
@@ -140,7 +138,7 @@ pub fn scene() -> Scene {
             name: "box".into(),
             idx_q: 8,
             base: Se3::identity(),
-            faces: vec![square(-HALF, HALF, -1.0), square(HALF, HALF, 1.0)],
+            faces: vec![square(-HALF, HALF, false), square(HALF, HALF, true)],
             face_names: vec!["box/bottom".into(), "box/top".into()],
         }],
         supports: vec![SceneSupport {

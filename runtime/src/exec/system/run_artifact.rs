@@ -20,9 +20,10 @@ use rand_chacha::ChaCha8Rng;
 
 use super::super::output::RecorderOptions;
 use super::super::{
-    set_free_flyer_pose, Estimator, EstimatorSettings, ExecError, ExecObserver, ExecutorSettings,
-    FaultSet, GeometricProjector, GoalPoses, MarkerSensor, RunReport, Scene, SensorSettings,
-    SimWorld, StackExecutor, StateTable, Supervisor, SupervisorSettings, WorldSettings,
+    rest_on_support, set_free_flyer_pose, Estimator, EstimatorSettings, ExecError, ExecObserver,
+    ExecutorSettings, FaultSet, GeometricProjector, GoalPoses, MarkerSensor, RunReport, Scene,
+    SensorSettings, SimWorld, StackExecutor, StateTable, Supervisor, SupervisorSettings,
+    WorldSettings,
 };
 use super::{ModelKinematics, SystemPlanner};
 use crate::artifact::Artifact;
@@ -153,11 +154,10 @@ fn perturb_start(scene: &Scene, kin: &mut ModelKinematics, q: &mut [f64], option
     scene.world_supports(kin, q, &mut supports);
     for obj in &scene.objects {
         let x_wo = obj.pose(q);
-        let Some(s) = super::super::settle(&x_wo, &obj.faces, &supports, &Default::default())
-        else {
+        let Some(s) = rest_on_support(&x_wo, &obj.faces, &supports, &Default::default()) else {
             continue;
         };
-        let n = supports[s.support].normal;
+        let n = supports[s.support].normal();
         let helper = if n.x.abs() < 0.9 {
             Vector3::x()
         } else {
