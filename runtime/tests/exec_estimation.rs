@@ -1,7 +1,8 @@
 //! State estimation: a noisy, biased box pose is projected onto the table (z = table top +
 //! half height, flat), the held state is recognised from the grip force and the
 //! gripper-handle distance, a fallen box matches no state, and the end-effector marker
-//! recovers a calibration offset.
+//! recovers a calibration offset; a scene whose grippers or handles are not the graph's is
+//! refused.
 
 mod exec_support;
 
@@ -33,10 +34,11 @@ fn setup(
     let est = Estimator::new(
         Box::new(Gantry::new()),
         scene(),
-        states(),
+        graph(),
         EstimatorSettings::default(),
-    );
-    let proj = GeometricProjector::new(Box::new(Gantry::new()), scene(), states());
+    )
+    .unwrap();
+    let proj = GeometricProjector::new(Box::new(Gantry::new()), scene(), graph()).unwrap();
     (world, sensor, est, proj)
 }
 
@@ -136,4 +138,28 @@ fn end_effector_marker_recovers_the_calibration_offset() {
     est.apply_calibration("robot/gripper", &c);
     let believed = est.gripper_pose(m.encoders.as_slice(), 0);
     assert!((believed.translation - world.gripper_pose(0).translation).norm() < 0.002);
+}
+
+#[test]
+fn a_scene_that_is_not_the_graphs_is_refused() {
+    let mut renamed = scene();
+    renamed.handles[0].name = "box/lid".into();
+    let refused = |r: Result<(), ExecError>| match r {
+        Err(e @ ExecError::GraphMismatch { .. }) => e.to_string(),
+        other => panic!("expected a mismatch, got {other:?}"),
+    };
+    let e = refused(
+        Estimator::new(
+            Box::new(Gantry::new()),
+            renamed.clone(),
+            graph(),
+            EstimatorSettings::default(),
+        )
+        .map(|_| ()),
+    );
+    assert!(
+        e.contains("handles (box/lid)") && e.contains("(box/handle)"),
+        "{e}"
+    );
+    refused(GeometricProjector::new(Box::new(Gantry::new()), renamed, graph()).map(|_| ()));
 }

@@ -35,10 +35,9 @@ fn options() -> RecorderOptions {
             .iter()
             .map(|s| format!("box/root_joint/{s}")),
     );
-    let states = states()
-        .states
-        .iter()
-        .map(|s| (s.name.clone(), s.waypoint.is_some()))
+    let states = graph()
+        .states()
+        .map(|(_, s)| (s.name.clone(), s.is_waypoint))
         .collect();
     RecorderOptions::new("gantry pick-and-place", names, vec![0, 1, 2, 7], states)
 }

@@ -80,6 +80,16 @@ pub enum ExecError {
         /// Why (which object is neither held nor resting).
         reason: String,
     },
+    /// The scene's grippers or handles are not the graph's, in its order.
+    #[error("the scene's {what} ({scene}) are not the constraint graph's ({graph})")]
+    GraphMismatch {
+        /// `grippers` or `handles`.
+        what: &'static str,
+        /// The scene's names, in order.
+        scene: String,
+        /// The graph's names, in order.
+        graph: String,
+    },
     /// The artifact's graph does not resolve.
     #[error("the artifact's constraint graph is invalid: {source}")]
     Graph {

@@ -16,9 +16,10 @@ use serde::Serialize;
 
 use super::{
     free_flyer_pose, grasp_error, rest_on_support, set_free_flyer_pose, ExecError, KinematicsPort,
-    Measurements, ProjectionOutcome, ProjectorPort, RestingTolerances, Scene, StateTable,
+    Measurements, ProjectionOutcome, ProjectorPort, RestingTolerances, Scene,
 };
 use crate::geometry::ConvexPolygon;
+use crate::graph::{ConstraintGraph, HandleId};
 use crate::math::{log3, Se3};
 
 /// Tolerances of the state recognition.
@@ -84,26 +85,29 @@ pub struct Estimate {
 pub struct Estimator {
     kin: Box<dyn KinematicsPort>,
     scene: Scene,
-    states: StateTable,
+    graph: ConstraintGraph,
     settings: EstimatorSettings,
     supports: Vec<ConvexPolygon>,
 }
 
 impl Estimator {
-    /// An estimator believing the model `kin` and the gripper frames of `scene`.
+    /// An estimator believing the model `kin` and the gripper frames of `scene`, recognising
+    /// the states of `graph` (whose grippers and handles are the scene's,
+    /// [`Scene::check_graph`]).
     pub fn new(
         kin: Box<dyn KinematicsPort>,
         scene: Scene,
-        states: StateTable,
+        graph: ConstraintGraph,
         settings: EstimatorSettings,
-    ) -> Estimator {
-        Estimator {
+    ) -> Result<Estimator, ExecError> {
+        scene.check_graph(&graph)?;
+        Ok(Estimator {
             kin,
             scene,
-            states,
+            graph,
             settings,
             supports: Vec::new(),
-        }
+        })
     }
 
     /// The scene as believed (gripper frames include the calibration corrections).
@@ -116,9 +120,9 @@ impl Estimator {
         self.kin.as_mut()
     }
 
-    /// The states of the graph.
-    pub fn states(&self) -> &StateTable {
-        &self.states
+    /// The constraint graph.
+    pub fn graph(&self) -> &ConstraintGraph {
+        &self.graph
     }
 
     /// The believed pose of gripper `gi` at configuration `q`.
@@ -199,9 +203,12 @@ impl Estimator {
         if let Some(reason) = problem {
             return Err(ExecError::NoMatchingState { reason });
         }
+        let held: Vec<Option<HandleId>> =
+            grasps.iter().map(|h| h.map(HandleId::from_index)).collect();
         let state = self
-            .states
-            .recognize(&grasps)
+            .graph
+            .state_with_grasps(&held)
+            .map(|s| self.graph.state(s))
             .ok_or_else(|| ExecError::NoMatchingState {
                 reason: format!(
                     "the grasps held ({}) form no state of the graph",

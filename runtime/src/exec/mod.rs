@@ -27,7 +27,6 @@ mod run_monitor;
 mod scene;
 mod sim_world;
 mod stack_executor;
-mod state_table;
 mod supervisor;
 pub mod system;
 
@@ -51,12 +50,11 @@ pub use report::{
 };
 pub use resting::{rest_on_support, rotation_between, RestingPlace, RestingTolerances};
 pub use scene::{
-    grasp_error, FrameRef, Scene, SceneFixture, SceneGripper, SceneHandle, SceneObject,
-    SceneSupport,
+    grasp_error, state_grasps, transition_grasp, FrameRef, Scene, SceneFixture, SceneGripper,
+    SceneHandle, SceneObject, SceneSupport,
 };
 pub use sim_world::{
     GripperCommand, ObjectStatus, SimWorld, WorldEvent, WorldEventKind, WorldSettings,
 };
 pub use stack_executor::{ExecutorSettings, StackExecutor};
-pub use state_table::{StateEntry, StateTable, TransitionEntry};
 pub use supervisor::{pose_error, GoalPoses, Supervisor, SupervisorSettings};

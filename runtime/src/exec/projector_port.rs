@@ -10,10 +10,11 @@
 use nalgebra::DVector;
 
 use super::{
-    rest_on_support, set_free_flyer_pose, ExecError, KinematicsPort, RestingTolerances, Scene,
-    StateTable,
+    rest_on_support, set_free_flyer_pose, state_grasps, ExecError, KinematicsPort,
+    RestingTolerances, Scene,
 };
 use crate::geometry::ConvexPolygon;
+use crate::graph::ConstraintGraph;
 use crate::math::Se3;
 
 /// The result of a projection.
@@ -41,38 +42,40 @@ pub trait ProjectorPort {
 pub struct GeometricProjector {
     kin: Box<dyn KinematicsPort>,
     scene: Scene,
-    states: StateTable,
+    graph: ConstraintGraph,
     tolerances: RestingTolerances,
     supports: Vec<ConvexPolygon>,
 }
 
 impl GeometricProjector {
     /// A projector over `scene` (its gripper frames define where grippers are believed to
-    /// be), with the graph states `states`.
-    pub fn new(kin: Box<dyn KinematicsPort>, scene: Scene, states: StateTable) -> Self {
-        GeometricProjector {
+    /// be), onto the states of `graph` (whose grippers and handles are the scene's,
+    /// [`Scene::check_graph`]).
+    pub fn new(
+        kin: Box<dyn KinematicsPort>,
+        scene: Scene,
+        graph: ConstraintGraph,
+    ) -> Result<Self, ExecError> {
+        scene.check_graph(&graph)?;
+        Ok(GeometricProjector {
             kin,
             scene,
-            states,
+            graph,
             tolerances: RestingTolerances {
                 max_drop_m: 0.05,
                 max_penetration_m: 0.05,
                 max_tilt_rad: 0.35,
             },
             supports: Vec::new(),
-        }
+        })
     }
 }
 
 impl ProjectorPort for GeometricProjector {
     fn project(&mut self, q: &mut [f64], state: &str) -> Result<ProjectionOutcome, ExecError> {
-        let entry = self
-            .states
-            .get(state)
-            .ok_or_else(|| ExecError::UnknownState {
-                state: state.to_string(),
-            })?
-            .clone();
+        let grasps = state_grasps(&self.graph, state).ok_or_else(|| ExecError::UnknownState {
+            state: state.to_string(),
+        })?;
         let nq = self.kin.layout().nq();
         if q.len() != nq {
             return Err(ExecError::DimensionMismatch {
@@ -82,7 +85,7 @@ impl ProjectorPort for GeometricProjector {
             });
         }
         let mut held = vec![false; self.scene.objects.len()];
-        for (g, h) in entry.grasps.iter().enumerate() {
+        for (g, h) in grasps.iter().enumerate() {
             let Some(h) = *h else { continue };
             let handle = &self.scene.handles[h];
             if held[handle.object] {

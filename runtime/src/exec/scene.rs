@@ -1,6 +1,10 @@
 //! [`Scene`]: the grippers, objects, handles and supports of a system, resolved once
 //! against a [`KinematicsPort`] so the simulation and the estimator work with indices.
 //!
+//! Its grippers and handles are the graph's, in the graph's (artifact) order: scene gripper
+//! `g` is [`GripperId`] `g`, scene handle `h` is [`HandleId`] `h` ([`Scene::check_graph`]);
+//! grasp vectors here hold scene handle indices, one entry per scene gripper.
+//!
 //! Conventions: a frame reference is a model frame and a fixed placement after it
 //! (`X_WF = X_W,frame · offset`); object handles and faces are expressed in the object root
 //! frame (`X_OH`, polygons in O), supports in their link frame; lengths in metres.
@@ -8,6 +12,7 @@
 use super::{free_flyer_pose, ExecError, KinematicsPort, ScalarJoint};
 use crate::artifact::Artifact;
 use crate::geometry::ConvexPolygon;
+use crate::graph::{ConstraintGraph, GripperId, HandleId};
 use crate::math::Se3;
 
 /// A model frame followed by a fixed placement.
@@ -260,6 +265,32 @@ impl Scene {
         })
     }
 
+    /// Checks that the scene's grippers and handles are `graph`'s, in its order, so that
+    /// scene indices are the graph's [`GripperId`] and [`HandleId`] indices.
+    pub fn check_graph(&self, graph: &ConstraintGraph) -> Result<(), ExecError> {
+        let check = |what: &'static str, scene: Vec<&str>, graph: &[String]| {
+            if scene.len() == graph.len() && scene.iter().zip(graph).all(|(a, b)| *a == b) {
+                Ok(())
+            } else {
+                Err(ExecError::GraphMismatch {
+                    what,
+                    scene: scene.join(", "),
+                    graph: graph.join(", "),
+                })
+            }
+        };
+        check(
+            "grippers",
+            self.grippers.iter().map(|g| g.name.as_str()).collect(),
+            graph.grippers(),
+        )?;
+        check(
+            "handles",
+            self.handles.iter().map(|h| h.name.as_str()).collect(),
+            graph.handles(),
+        )
+    }
+
     /// The index of a gripper by name.
     pub fn gripper_index(&self, name: &str) -> Option<usize> {
         self.grippers.iter().position(|g| g.name == name)
@@ -290,6 +321,26 @@ impl Scene {
             s.polygon.transform_into(&x, o);
         }
     }
+}
+
+/// The grasps of `graph`'s state `name` as a scene grasp vector (see the module doc);
+/// `None` when the graph has no such state.
+pub fn state_grasps(graph: &ConstraintGraph, name: &str) -> Option<Vec<Option<usize>>> {
+    let state = graph.state(graph.state_by_name(name)?);
+    Some(
+        state
+            .grasps
+            .iter()
+            .map(|h| h.map(HandleId::index))
+            .collect(),
+    )
+}
+
+/// The (gripper, handle) scene indices of the grasp `graph`'s transition `name` adds or
+/// removes; `None` for a transition that changes no grasp or is not in the graph.
+pub fn transition_grasp(graph: &ConstraintGraph, name: &str) -> Option<(usize, usize)> {
+    let (g, h): (GripperId, HandleId) = graph.transition(graph.transition_by_name(name)?).grasp?;
+    Some((g.index(), h.index()))
 }
 
 /// The grasp error of gripper frame `x_wg` on handle frame `x_wh`: (norm of the handle

@@ -21,11 +21,11 @@ use std::time::Instant;
 use nalgebra::DVector;
 
 use super::{
-    free_flyer_pose, segment_duration, segment_end, CalibrationRecord, CameraFrame, ControlInput,
-    ControlOutput, ControlStatus, ControllerPort, EstimateSummary, Estimator, ExecError,
-    ExecObserver, FailureKind, FailureRecord, GraspRecord, MarkerSensor, Measurements,
-    ObjectPoseError, PlanRequest, PlannerPort, ProjectorPort, RunReport, SegmentSummary, SimWorld,
-    Stage, TaskErrorMax, TickRecord, WorldEventKind,
+    free_flyer_pose, segment_duration, segment_end, state_grasps, transition_grasp,
+    CalibrationRecord, CameraFrame, ControlInput, ControlOutput, ControlStatus, ControllerPort,
+    EstimateSummary, Estimator, ExecError, ExecObserver, FailureKind, FailureRecord, GraspRecord,
+    MarkerSensor, Measurements, ObjectPoseError, PlanRequest, PlannerPort, ProjectorPort,
+    RunReport, SegmentSummary, SimWorld, Stage, TaskErrorMax, TickRecord, WorldEventKind,
 };
 use crate::artifact::{Artifact, WaypointKind};
 use crate::math::{log3, Se3};
@@ -536,7 +536,7 @@ impl Supervisor<'_> {
     /// hand, wherever the hand is), the others in the world (the box on the table).
     fn plan_deviation(&mut self, seg: &PlanSegment, m: &Measurements) -> Option<String> {
         let q_end = DVector::from_column_slice(segment_end(seg)?);
-        let to = self.estimator.states().get(&seg.to_state)?.grasps.clone();
+        let to = state_grasps(self.estimator.graph(), &seg.to_state)?;
         let scene = self.estimator.scene().clone();
         for (oi, o) in scene.objects.iter().enumerate() {
             let planned = free_flyer_pose(q_end.as_slice(), o.idx_q, &o.base);
@@ -574,18 +574,15 @@ impl Supervisor<'_> {
 
     /// Whether `seg` brings a gripper from its pregrasp onto the handle.
     fn is_approach(&self, seg: &PlanSegment) -> bool {
-        let states = self.estimator.states();
-        states
-            .get(&seg.from_state)
-            .is_some_and(|s| s.waypoint == Some(WaypointKind::Pregrasp))
-            && states
-                .get(&seg.to_state)
-                .is_some_and(|s| s.waypoint != Some(WaypointKind::Pregrasp))
+        let graph = self.estimator.graph();
+        let waypoint = |name: &str| graph.state_by_name(name).map(|s| graph.state(s).waypoint);
+        waypoint(&seg.from_state) == Some(Some(WaypointKind::Pregrasp))
+            && waypoint(&seg.to_state).is_some_and(|w| w != Some(WaypointKind::Pregrasp))
     }
 
     /// The gripper whose grasp `seg`'s transition changes.
     fn approach_gripper(&self, seg: &PlanSegment) -> Option<usize> {
-        self.estimator.states().transition(&seg.transition)?.gripper
+        transition_grasp(self.estimator.graph(), &seg.transition).map(|(g, _)| g)
     }
 
     /// Applies the calibration correction of gripper `g` that its end-effector marker shows
@@ -621,13 +618,12 @@ impl Supervisor<'_> {
         m: &Measurements,
         report: &mut RunReport,
     ) -> Option<Outcome> {
-        let states = self.estimator.states();
-        let to = states.get(&seg.to_state)?;
+        let graph = self.estimator.graph();
+        let to = graph.state(graph.state_by_name(&seg.to_state)?);
         if to.waypoint != Some(WaypointKind::Pregrasp) {
             return None;
         }
-        let entry = states.transition(&seg.transition)?;
-        let (g, h) = (entry.gripper?, entry.handle?);
+        let (g, h) = transition_grasp(graph, &seg.transition)?;
         let q_end = DVector::from_column_slice(segment_end(seg)?);
         let scene = self.estimator.scene();
         let handle = scene.handles[h].clone();

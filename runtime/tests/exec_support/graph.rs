@@ -3,13 +3,14 @@
 //! Manipulation-RRT: pick from where the box is, carry at 10 cm, place at the goal.
 
 use agimus_runtime::artifact::{
-    ControllerDef, EndCondition, Reference, StepKind, TaskDef, TaskKind, WaypointKind,
+    Artifact, ControllerDef, EndCondition, GripperDef, HandleDef, ProblemDef, Reference,
+    RuleStatistics, StateDef, StepKind, TaskDef, TaskKind, TransitionDef, TransitionKind,
+    WaypointDef, WaypointKind, FORMAT_VERSION,
 };
-use agimus_runtime::exec::{
-    ConfigLayout, PlanRequest, PlannerPort, PlanningFailure, StateEntry, StateTable,
-    TransitionEntry,
-};
-use agimus_runtime::math::{JointSpace, Se3};
+use agimus_runtime::exec::{ConfigLayout, PlanRequest, PlannerPort, PlanningFailure};
+use agimus_runtime::graph::ConstraintGraph;
+use agimus_runtime::math::{JointSpace, Pose, Se3};
+use agimus_runtime::model::SystemDescription;
 use agimus_runtime::planner::{Plan, PlanSample, PlanSegment, PlanStatistics, PLAN_FORMAT_VERSION};
 use nalgebra::Vector3;
 
@@ -24,46 +25,98 @@ fn wp(kind: &str) -> String {
     format!("{EDGE}_{kind}")
 }
 
-pub fn states() -> StateTable {
-    let st = |name: &str, grasp: bool, waypoint| StateEntry {
-        name: name.to_string(),
-        grasps: vec![grasp.then_some(0)],
-        waypoint,
+/// The gantry's artifact, as far as its constraint graph goes: the gripper, the handle, the
+/// states and transitions of one grasp (HPP names) and their controllers.
+pub fn artifact() -> Artifact {
+    let state = |name: &str, grasp: bool, waypoint: Option<(&str, WaypointKind)>| StateDef {
+        name: name.into(),
+        grasps: vec![grasp.then(|| "box/handle".to_string())],
+        constraints: vec![],
+        is_waypoint: waypoint.is_some(),
+        waypoint: waypoint.map(|(transition, kind)| WaypointDef {
+            transition: transition.into(),
+            kind,
+        }),
     };
-    let mut transitions = vec![];
-    for name in [
-        format!("{EDGE}_01"),
-        format!("{EDGE}_12"),
-        format!("{EDGE}_23"),
-        format!("{EDGE}_34"),
-        format!("{BACK}_43"),
-        format!("{BACK}_32"),
-        format!("{BACK}_21"),
-        format!("{BACK}_10"),
-    ] {
-        transitions.push(TransitionEntry {
+    let (pregrasp, intersec, preplace) = (wp("pregrasp"), wp("intersec"), wp("preplace"));
+    let transition =
+        |name: String, from: &str, to: &str, containing: &str, grasp: bool| TransitionDef {
+            kind: if grasp {
+                TransitionKind::Step
+            } else {
+                TransitionKind::Loop
+            },
+            from: from.into(),
+            to: to.into(),
+            weight: 1,
+            containing_state: containing.into(),
+            short: false,
+            waypoints: vec![],
+            path_constraints: vec![],
+            level_set: None,
+            gripper: grasp.then(|| "robot/gripper".to_string()),
+            handle: grasp.then(|| "box/handle".to_string()),
+            controller: Some(name.clone()),
             name,
-            gripper: Some(0),
-            handle: Some(0),
-        });
-    }
-    for name in ["Loop | f", "Loop | 0-0"] {
-        transitions.push(TransitionEntry {
-            name: name.into(),
-            gripper: None,
-            handle: None,
-        });
-    }
-    StateTable {
+        };
+    let transitions = vec![
+        transition(format!("{EDGE}_01"), FREE, &pregrasp, FREE, true),
+        transition(format!("{EDGE}_12"), &pregrasp, &intersec, FREE, true),
+        transition(format!("{EDGE}_23"), &intersec, &preplace, GRASP, true),
+        transition(format!("{EDGE}_34"), &preplace, GRASP, GRASP, true),
+        transition(format!("{BACK}_43"), GRASP, &preplace, GRASP, true),
+        transition(format!("{BACK}_32"), &preplace, &intersec, GRASP, true),
+        transition(format!("{BACK}_21"), &intersec, &pregrasp, FREE, true),
+        transition(format!("{BACK}_10"), &pregrasp, FREE, FREE, true),
+        transition("Loop | f".into(), FREE, FREE, FREE, false),
+        transition("Loop | 0-0".into(), GRASP, GRASP, GRASP, false),
+    ];
+    Artifact {
+        format_version: FORMAT_VERSION,
+        name: "gantry pick-and-place".into(),
+        system: SystemDescription { bodies: vec![] },
+        model_hashes: vec![],
+        meshes: vec![],
+        locked_joints: vec![],
+        joint_bounds: vec![],
+        planner: Default::default(),
+        grippers: vec![GripperDef {
+            name: "robot/gripper".into(),
+            robot: "robot".into(),
+            link: "tool".into(),
+            placement: Pose::IDENTITY,
+            clearance_m: 0.05,
+            joints: vec!["robot/finger".into()],
+        }],
+        handles: vec![HandleDef {
+            name: "box/handle".into(),
+            object: "box".into(),
+            link: "base_link".into(),
+            placement: Pose::from_se3(&x_oh()),
+            clearance_m: 0.05,
+            mask: [true; 6],
+        }],
+        objects: vec![],
+        contacts: vec![],
+        constraints: vec![],
         states: vec![
-            st(FREE, false, None),
-            st(GRASP, true, None),
-            st(&wp("pregrasp"), false, Some(WaypointKind::Pregrasp)),
-            st(&wp("intersec"), true, Some(WaypointKind::Intersec)),
-            st(&wp("preplace"), true, Some(WaypointKind::Preplace)),
+            state(FREE, false, None),
+            state(GRASP, true, None),
+            state(&pregrasp, false, Some((EDGE, WaypointKind::Pregrasp))),
+            state(&intersec, true, Some((EDGE, WaypointKind::Intersec))),
+            state(&preplace, true, Some((EDGE, WaypointKind::Preplace))),
         ],
         transitions,
+        controllers: controllers(),
+        problem: ProblemDef::default(),
+        rule_statistics: RuleStatistics::default(),
+        pruning: None,
     }
+}
+
+/// The gantry's constraint graph, built from [`artifact`] as `agimus run` builds it.
+pub fn graph() -> ConstraintGraph {
+    ConstraintGraph::from_artifact(&artifact()).expect("the gantry's graph resolves")
 }
 
 fn task(name: &str, task: TaskKind, end: EndCondition) -> TaskDef {

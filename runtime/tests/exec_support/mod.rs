@@ -218,16 +218,18 @@ pub fn run_gantry(
     let mut estimator = Estimator::new(
         Box::new(Gantry::new()),
         scene(),
-        graph::states(),
+        graph::graph(),
         EstimatorSettings::default(),
-    );
-    let mut projector = GeometricProjector::new(Box::new(Gantry::new()), scene(), graph::states());
+    )
+    .unwrap();
+    let mut projector =
+        GeometricProjector::new(Box::new(Gantry::new()), scene(), graph::graph()).unwrap();
     let mut planner = graph::LinePlanner::new(*goal);
     let mut controller = TrackingController::new(
         graph::controllers(),
         Box::new(Gantry::new()),
         scene(),
-        graph::states(),
+        graph::graph(),
         TrackingSettings::default(),
     );
     let report = Supervisor {

@@ -21,10 +21,11 @@ use nalgebra::DVector;
 
 use agimus_runtime::artifact::{ControllerDef, EndCondition, StepKind, TaskKind};
 use agimus_runtime::exec::{
-    grasp_error, sample_segment, segment_duration, ConfigLayout, ControlInput, ControlOutput,
-    ControlStatus, ControllerPort, ExecError, ExecutorStatistics, GripperCommand, KinematicsPort,
-    Scene, StateTable,
+    grasp_error, sample_segment, segment_duration, state_grasps, ConfigLayout, ControlInput,
+    ControlOutput, ControlStatus, ControllerPort, ExecError, ExecutorStatistics, GripperCommand,
+    KinematicsPort, Scene,
 };
+use agimus_runtime::graph::ConstraintGraph;
 use agimus_runtime::math::Se3;
 use agimus_runtime::planner::PlanSegment;
 
@@ -56,7 +57,7 @@ impl Default for TrackingSettings {
 pub struct TrackingController {
     kin: Box<dyn KinematicsPort>,
     scene: Scene,
-    states: StateTable,
+    graph: ConstraintGraph,
     controllers: Vec<ControllerDef>,
     settings: TrackingSettings,
     active: usize,
@@ -79,7 +80,7 @@ impl TrackingController {
         controllers: Vec<ControllerDef>,
         kin: Box<dyn KinematicsPort>,
         scene: Scene,
-        states: StateTable,
+        graph: ConstraintGraph,
         settings: TrackingSettings,
     ) -> TrackingController {
         let layout = kin.layout().clone();
@@ -104,7 +105,7 @@ impl TrackingController {
             dq: DVector::zeros(layout.nv()),
             kin,
             scene,
-            states,
+            graph,
             controllers,
             settings,
             active: 0,
@@ -164,10 +165,7 @@ impl ControllerPort for TrackingController {
             .flatten()
             .map(|t| t.name.clone())
             .collect();
-        self.from_grasps = self
-            .states
-            .get(&segment.from_state)
-            .map(|s| s.grasps.clone())
+        self.from_grasps = state_grasps(&self.graph, &segment.from_state)
             .unwrap_or_else(|| vec![None; self.scene.grippers.len()]);
         // The grippers this controller opens, with their contact-break thresholds.
         self.opening = self.controllers[self.active]

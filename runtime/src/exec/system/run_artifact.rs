@@ -22,8 +22,7 @@ use super::super::output::RecorderOptions;
 use super::super::{
     rest_on_support, set_free_flyer_pose, Estimator, EstimatorSettings, ExecError, ExecObserver,
     ExecutorSettings, FaultSet, GeometricProjector, GoalPoses, MarkerSensor, RunReport, Scene,
-    SensorSettings, SimWorld, StackExecutor, StateTable, Supervisor, SupervisorSettings,
-    WorldSettings,
+    SensorSettings, SimWorld, StackExecutor, Supervisor, SupervisorSettings, WorldSettings,
 };
 use super::{ModelKinematics, SystemPlanner};
 use crate::artifact::Artifact;
@@ -91,7 +90,6 @@ pub fn run_artifact(
     let mut kin = ModelKinematics::new(model.clone());
     let scene = Scene::from_artifact(artifact, &mut kin, &q0)?;
     perturb_start(&scene, &mut kin, &mut q0, options);
-    let states = StateTable::from_artifact(artifact, &scene)?;
     let mut world = SimWorld::new(
         Box::new(kin.clone()),
         scene.clone(),
@@ -107,10 +105,11 @@ pub fn run_artifact(
     let mut estimator = Estimator::new(
         Box::new(kin.clone()),
         scene.clone(),
-        states.clone(),
+        graph.clone(),
         EstimatorSettings::default(),
-    );
-    let mut projector = GeometricProjector::new(Box::new(kin.clone()), scene.clone(), states);
+    )?;
+    let mut projector =
+        GeometricProjector::new(Box::new(kin.clone()), scene.clone(), graph.clone())?;
     let planner_settings = PlannerSettings {
         stop: options.stop.clone(),
         ..options.planner.clone()
