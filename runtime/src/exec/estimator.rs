@@ -1,7 +1,8 @@
 //! [`Estimator`]: the initial-state estimation of the paper (§III).
 //!
 //! From one [`Measurements`] snapshot: the robot configuration from the encoders, the
-//! objects' and fixtures' (table's) poses from their markers; the current state of the graph
+//! objects' poses from their markers, the fixtures' (table's) from every sighting of their
+//! markers since the start (they do not move; [`Estimator::observe_fixtures`]); the current state of the graph
 //! from which grasps hold (grip force present and the handle within tolerance of the
 //! gripper frame the model predicts); then the configuration is projected onto that state's
 //! constraints (the box lies on the table, a held box sits in the hand) and the correction
@@ -14,6 +15,7 @@
 use nalgebra::DVector;
 use serde::Serialize;
 
+use super::pose_filter::PoseFilter;
 use super::{
     free_flyer_pose, grasp_error, set_free_flyer_pose, settle, ContactPolygon, ExecError,
     KinematicsPort, Measurements, ProjectionOutcome, ProjectorPort, Scene, SettleTolerances,
@@ -87,6 +89,8 @@ pub struct Estimator {
     states: StateTable,
     settings: EstimatorSettings,
     supports: Vec<ContactPolygon>,
+    /// Every marker pose of each fixture seen so far, filtered (fixtures are static).
+    fixture_filters: Vec<PoseFilter>,
 }
 
 impl Estimator {
@@ -103,6 +107,7 @@ impl Estimator {
             states,
             settings,
             supports: Vec::new(),
+            fixture_filters: Vec::new(),
         }
     }
 
@@ -128,15 +133,32 @@ impl Estimator {
             .placement(self.kin.as_mut(), q)
     }
 
+    /// Adds one sighting of every fixture (`poses[i]`: fixture `i`'s marker, as a camera
+    /// frame or a measurement gives it). Fixtures do not move, so every sighting since the
+    /// start refines their estimate.
+    pub fn observe_fixtures(&mut self, poses: &[Se3]) {
+        self.fixture_filters
+            .resize(poses.len(), PoseFilter::default());
+        for (f, x) in self.fixture_filters.iter_mut().zip(poses) {
+            f.add(x);
+        }
+    }
+
     /// The configuration the measurements give, before any projection: encoders for the
-    /// robots, markers for objects and fixtures.
+    /// robots, markers for objects, every sighting of the fixtures so far (the markers of
+    /// `m` when there is none).
     pub fn measured_configuration(&self, m: &Measurements) -> DVector<f64> {
         let mut q = m.encoders.clone();
         for (o, x) in self.scene.objects.iter().zip(&m.objects) {
             set_free_flyer_pose(q.as_mut_slice(), o.idx_q, &o.base, x);
         }
-        for (f, x) in self.scene.fixtures.iter().zip(&m.fixtures) {
-            set_free_flyer_pose(q.as_mut_slice(), f.idx_q, &f.base, x);
+        for (i, (f, x)) in self.scene.fixtures.iter().zip(&m.fixtures).enumerate() {
+            let x = self
+                .fixture_filters
+                .get(i)
+                .and_then(|filter| filter.x)
+                .unwrap_or(*x);
+            set_free_flyer_pose(q.as_mut_slice(), f.idx_q, &f.base, &x);
         }
         q
     }
@@ -171,6 +193,7 @@ impl Estimator {
         m: &Measurements,
         projector: &mut dyn ProjectorPort,
     ) -> Result<Estimate, ExecError> {
+        self.observe_fixtures(&m.fixtures);
         let q_measured = self.measured_configuration(m);
         let grasps = self.recognize_grasps(m, q_measured.as_slice());
         // Every object not held must rest on a support.

@@ -21,6 +21,7 @@ mod observer;
 pub mod output;
 mod plan_sampling;
 mod planner_port;
+mod pose_filter;
 mod projector_port;
 mod report;
 mod run_monitor;

@@ -31,6 +31,7 @@ use std::time::Instant;
 
 use nalgebra::DVector;
 
+use super::pose_filter::PoseFilter;
 use super::run_monitor::RunMonitor;
 use super::{
     sample_segment, segment_duration, set_free_flyer_pose, ConfigLayout, ControlInput,
@@ -42,7 +43,7 @@ use crate::control::{
     Attachment, Controller, ControllerSettings, ControllerStatus, FingerPhase, References,
 };
 use crate::graph::{ConstraintGraph, HandleId};
-use crate::math::{exp3, log3, Se3};
+use crate::math::Se3;
 use crate::model::{forward_kinematics, frame_placement, Data, FrameId, Model};
 use crate::planner::PlanSegment;
 
@@ -76,44 +77,9 @@ enum Belief {
     Carried { gripper: usize, x_fo: Se3 },
 }
 
-/// Filter of a pose measured at the camera rate: the running mean of its samples (the
-/// pose is static: an object at rest, or rigid in the hand) — translation averaged,
-/// rotation moved along the geodesic by `1/n` — until `n` reaches `1 / MIN_GAIN`, then an
-/// exponential filter of that gain, which follows a slow drift (a camera bias seen from a
-/// turning gripper). A filter can start from a prior worth `n` samples.
-#[derive(Clone, Copy, Debug, Default)]
-struct PoseFilter {
-    n: usize,
-    x: Option<Se3>,
-}
-
-/// Gain of the filter once past its first `1 / MIN_GAIN` samples.
-const MIN_GAIN: f64 = 0.02;
-
 /// Weight (in samples) of an estimate a filter starts from at the start of a plan (the
 /// estimator averages that many frames).
 const PRIOR_SAMPLES: usize = 10;
-
-impl PoseFilter {
-    /// A filter starting at `x`, worth `n` samples.
-    fn with_prior(x: Se3, n: usize) -> Self {
-        PoseFilter { n, x: Some(x) }
-    }
-
-    fn add(&mut self, sample: &Se3) -> Se3 {
-        self.n += 1;
-        let gain = (1.0 / self.n as f64).max(MIN_GAIN);
-        let x = match self.x {
-            None => *sample,
-            Some(x) => Se3::new(
-                x.rotation * exp3(&(log3(&x.rotation.tr_mul(&sample.rotation)) * gain)),
-                x.translation + (sample.translation - x.translation) * gain,
-            ),
-        };
-        self.x = Some(x);
-        x
-    }
-}
 
 /// The controllers of an artifact, executing plan segments (see the module documentation).
 pub struct StackExecutor {

@@ -50,6 +50,10 @@ pub struct SupervisorSettings {
     pub goal_rotation_rad: f64,
     /// Longest a segment may run past its planned duration (s).
     pub max_overrun_s: f64,
+    /// How long the camera looks at the scene before the first estimate (s): the fixtures'
+    /// estimate averages those frames (a table tilted by marker noise can leave the goal on
+    /// no state).
+    pub initial_look_s: f64,
 }
 
 impl Default for SupervisorSettings {
@@ -62,6 +66,7 @@ impl Default for SupervisorSettings {
             goal_position_m: 0.01,
             goal_rotation_rad: 2f64.to_radians(),
             max_overrun_s: 30.0,
+            initial_look_s: 2.0,
         }
     }
 }
@@ -168,6 +173,9 @@ impl Supervisor<'_> {
             // Estimation.
             self.observer.on_stage(Stage::Estimation, attempt);
             let t0 = Instant::now();
+            if attempt == 0 {
+                self.look_at_the_scene();
+            }
             let m = self.sensor.measure(self.world);
             let estimate = self.estimator.estimate(&m, self.projector);
             report.timings.estimation_s += t0.elapsed().as_secs_f64();
@@ -385,6 +393,7 @@ impl Supervisor<'_> {
                 let camera = self.world.time() >= lp.next_camera_s;
                 if camera {
                     self.sensor.camera_frame(self.world, &mut lp.camera);
+                    self.estimator.observe_fixtures(&lp.camera.fixtures);
                     lp.next_camera_s = self.world.time() + camera_period;
                 }
                 let input = ControlInput {
@@ -590,6 +599,18 @@ impl Supervisor<'_> {
 
     /// Applies the calibration correction of gripper `g` that its end-effector marker shows
     /// to the estimator, projector, planner and controller, and records it.
+    /// The camera frames of `initial_look_s` of the still scene, to the estimator's
+    /// fixtures (the frames are read at once: the world does not move meanwhile).
+    fn look_at_the_scene(&mut self) {
+        let rate = self.sensor.settings().camera_rate_hz;
+        let frames = (self.settings.initial_look_s * rate).round().max(0.0) as usize;
+        let mut frame = CameraFrame::default();
+        for _ in 0..frames {
+            self.sensor.camera_frame(self.world, &mut frame);
+            self.estimator.observe_fixtures(&frame.fixtures);
+        }
+    }
+
     fn calibrate(&mut self, g: usize, m: &Measurements, report: &mut RunReport) -> Se3 {
         let gripper_name = self.estimator.scene().grippers[g].name.clone();
         let correction = self.estimator.gripper_correction(m, g);

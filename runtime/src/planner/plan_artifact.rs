@@ -170,28 +170,22 @@ pub fn planning_problem(
             *g = true;
         }
     }
-    // "Back to the start posture": a goal value equal to the problem's initial one takes the
-    // value of the initial configuration settled onto its state (the same across re-plans
-    // from anywhere, since it depends on the problem only).
+    // The problem's own start, on its state or settled onto the nearest one: the same across
+    // re-plans from anywhere, since it depends on the problem only.
     let nominal = initial_configuration(model, artifact)?;
-    if given
-        .iter()
-        .zip(&q_goal)
-        .zip(&nominal)
-        .any(|((&g, a), b)| g && a == b)
-    {
-        let reference = if state_of(ctx, graph, &nominal).is_some() {
-            None
-        } else if nominal.as_slice() == q_given {
-            settled.as_ref().map(|s| s.q.clone())
-        } else {
-            settle(ctx, graph, &nominal, ctx.settle_distance()).map(|s| s.q)
-        };
-        if let Some(reference) = reference {
-            for k in 0..model.nq() {
-                if given[k] && q_goal[k] == nominal[k] {
-                    q_goal[k] = reference[k];
-                }
+    let nominal_settled = if nominal.as_slice() == q_given {
+        Some((init_state, settled.as_ref().map(|s| s.q.clone())))
+    } else if let Some(state) = state_of(ctx, graph, &nominal) {
+        Some((state, None))
+    } else {
+        settle(ctx, graph, &nominal, ctx.settle_distance()).map(|s| (s.state, Some(s.q)))
+    };
+    // "Back to the start posture": a goal value equal to the problem's initial one takes the
+    // value of that settled start.
+    if let Some((_, Some(reference))) = &nominal_settled {
+        for k in 0..model.nq() {
+            if given[k] && q_goal[k] == nominal[k] {
+                q_goal[k] = reference[k];
             }
         }
     }
@@ -229,8 +223,12 @@ pub fn planning_problem(
                 }
             }
         }
+        // A partial goal lies in the state the problem starts in (not the state a re-plan
+        // starts from: a re-plan while holding the box still ends with the box put down).
         Goal::Partial {
-            state: named_state.unwrap_or(init_state),
+            state: named_state
+                .or(nominal_settled.map(|(state, _)| state))
+                .unwrap_or(init_state),
             values,
             guesses,
             tolerance: ctx.goal_tolerance(),
