@@ -322,3 +322,39 @@ fn talos_with_only_the_left_gripper_listed_has_hpps_graph() {
     assert_eq!(compiled.graph.transitions.len(), 23);
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn a_misspelt_link_of_a_disabled_pair_is_a_warning_with_the_srdf_line() {
+    let srdf = std::fs::read_to_string(models().join("ur5.srdf"))
+        .unwrap()
+        .replace(
+            "link2=\"wrist_2_link\" reason=\"Never\"",
+            "link2=\"wrist_2_linkk\" reason=\"Never\"",
+        );
+    let line = srdf
+        .lines()
+        .position(|l| l.contains("wrist_2_linkk"))
+        .unwrap()
+        + 1;
+    let dir = std::env::temp_dir().join(format!("agimus-srdf-pair-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let srdf_path = dir.join("ur5.srdf");
+    std::fs::write(&srdf_path, srdf).unwrap();
+    let path = ur5("srdf-pair", |t| {
+        t.replacen(
+            &format!("{}/ur5.srdf", models().display()),
+            &srdf_path.display().to_string(),
+            1,
+        )
+    });
+    let (_, warnings) = load(&path, &options()).expect("a warning, not an error");
+    let pair: Vec<&Diagnostic> = warnings
+        .iter()
+        .filter(|w| w.code == Code::UnknownLink)
+        .collect();
+    assert_eq!(pair.len(), 1, "{warnings:?}");
+    let w = pair[0];
+    assert!(w.message.contains(&format!("line {line}")), "{w:?}");
+    assert!(w.message.contains("`wrist_2_linkk`"), "{w:?}");
+    assert!(w.suggestions.iter().any(|s| s == "wrist_2_link"), "{w:?}");
+}

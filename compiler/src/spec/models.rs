@@ -199,9 +199,20 @@ pub struct SrdfGroupState {
     pub joints: Vec<(String, Vec<f64>)>,
 }
 
+/// A `<disable_collisions>` pair of an SRDF, with its line.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SrdfDisabledPair {
+    /// The two link names, as written.
+    pub links: [String; 2],
+    /// Line of the element (1-based).
+    pub line: u32,
+}
+
 /// What an SRDF holds that the task needs.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct SrdfInfo {
+    /// Link pairs never checked for collision.
+    pub disabled_pairs: Vec<SrdfDisabledPair>,
     /// Grippers.
     pub grippers: Vec<SrdfGripper>,
     /// Handles.
@@ -272,6 +283,12 @@ pub fn read_srdf(text: &str) -> Result<SrdfInfo, String> {
         info.group_states.push(SrdfGroupState {
             name: s.name,
             joints: s.joints.into_iter().map(|j| (j.joint, j.values)).collect(),
+        });
+    }
+    for d in srdf.disabled_collisions {
+        info.disabled_pairs.push(SrdfDisabledPair {
+            links: [d.link1, d.link2],
+            line: d.position.line,
         });
     }
     Ok(info)

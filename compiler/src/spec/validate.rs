@@ -35,6 +35,7 @@ mod model_files;
 mod patterns;
 mod planner;
 mod selection;
+mod srdf_pairs;
 
 /// Numbers of YAML and SRDF definitions that differ by less than this are equal.
 const SAME_TOLERANCE: f64 = 1e-9;
@@ -1309,7 +1310,10 @@ fn load_body<'t>(
         if let Some(model_file) = c.read_model_file(srdf, "SRDF", &srdf_path) {
             let text = model_file.text;
             match read_srdf(&text) {
-                Ok(info) => body.srdf = Some(info),
+                Ok(info) => {
+                    srdf_pairs::check_link_names(c, &body, &info);
+                    body.srdf = Some(info);
+                }
                 Err(e) => c.report(
                     Diagnostic::error(
                         Code::InvalidSrdf,

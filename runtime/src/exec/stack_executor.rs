@@ -33,18 +33,19 @@ use nalgebra::DVector;
 
 use super::pose_filter::PoseFilter;
 use super::run_monitor::RunMonitor;
+use super::system::apply_gripper_correction;
 use super::{
     sample_segment, segment_duration, set_free_flyer_pose, ConfigLayout, ControlInput,
     ControlOutput, ControlStatus, ControllerPort, ExecError, ExecutorStatistics, GripperCommand,
     Scene,
 };
-use crate::artifact::{Artifact, ControllerDef, Reference, StepKind, TaskKind};
+use crate::artifact::{build_model, Artifact, ControllerDef, Reference, StepKind, TaskKind};
 use crate::control::{
     Attachment, Controller, ControllerSettings, ControllerStatus, FingerPhase, References,
 };
 use crate::graph::{ConstraintGraph, HandleId};
 use crate::math::Se3;
-use crate::model::{forward_kinematics, frame_placement, Data, FrameId, Model};
+use crate::model::{forward_kinematics, frame_placement, Data, FrameId, Model, PackageResolver};
 use crate::planner::PlanSegment;
 
 /// Parameters of the executor.
@@ -476,9 +477,24 @@ impl ControllerPort for StackExecutor {
         status
     }
 
-    /// Nothing to do: the executor measures every gripper's offset from its marker itself,
-    /// at the camera rate.
-    fn apply_calibration(&mut self, _gripper: &str, _correction: &Se3) {}
+    /// The planner plans with the corrected gripper frame from now on, and the planned
+    /// relative poses the servo follows are evaluated in this executor's model: it takes the
+    /// same correction (the camera's measured offset of that gripper is re-expressed from
+    /// the corrected frame, so the correction is not counted twice).
+    fn apply_calibration(&mut self, gripper: &str, correction: &Se3) {
+        if !apply_gripper_correction(&mut self.artifact, gripper, correction) {
+            return;
+        }
+        let Ok(model) = build_model(&self.artifact, &PackageResolver::from_env()) else {
+            return;
+        };
+        self.model = Arc::new(model);
+        self.data = Data::new(&self.model);
+        if let Some(g) = self.scene.gripper_index(gripper) {
+            let filter = &mut self.gripper_offsets[g];
+            filter.x = filter.x.map(|x| correction.inverse() * x);
+        }
+    }
 
     fn statistics(&self) -> ExecutorStatistics {
         self.monitor.statistics()
