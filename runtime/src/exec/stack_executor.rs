@@ -31,19 +31,21 @@ use std::time::Instant;
 
 use nalgebra::DVector;
 
+use super::pose_filter::PoseFilter;
 use super::run_monitor::RunMonitor;
+use super::system::apply_gripper_correction;
 use super::{
     sample_segment, segment_duration, set_free_flyer_pose, ConfigLayout, ControlInput,
     ControlOutput, ControlStatus, ControllerPort, ExecError, ExecutorStatistics, GripperCommand,
     Scene,
 };
-use crate::artifact::{Artifact, ControllerDef, Reference, StepKind, TaskKind};
+use crate::artifact::{build_model, Artifact, ControllerDef, Reference, StepKind, TaskKind};
 use crate::control::{
     Attachment, Controller, ControllerSettings, ControllerStatus, FingerPhase, References,
 };
 use crate::graph::{ConstraintGraph, HandleId};
-use crate::math::{exp3, log3, Se3};
-use crate::model::{forward_kinematics, frame_placement, Data, FrameId, Model};
+use crate::math::Se3;
+use crate::model::{forward_kinematics, frame_placement, Data, FrameId, Model, PackageResolver};
 use crate::planner::PlanSegment;
 
 /// Parameters of the executor.
@@ -76,44 +78,9 @@ enum Belief {
     Carried { gripper: usize, x_fo: Se3 },
 }
 
-/// Filter of a pose measured at the camera rate: the running mean of its samples (the
-/// pose is static: an object at rest, or rigid in the hand) — translation averaged,
-/// rotation moved along the geodesic by `1/n` — until `n` reaches `1 / MIN_GAIN`, then an
-/// exponential filter of that gain, which follows a slow drift (a camera bias seen from a
-/// turning gripper). A filter can start from a prior worth `n` samples.
-#[derive(Clone, Copy, Debug, Default)]
-struct PoseFilter {
-    n: usize,
-    x: Option<Se3>,
-}
-
-/// Gain of the filter once past its first `1 / MIN_GAIN` samples.
-const MIN_GAIN: f64 = 0.02;
-
 /// Weight (in samples) of an estimate a filter starts from at the start of a plan (the
 /// estimator averages that many frames).
 const PRIOR_SAMPLES: usize = 10;
-
-impl PoseFilter {
-    /// A filter starting at `x`, worth `n` samples.
-    fn with_prior(x: Se3, n: usize) -> Self {
-        PoseFilter { n, x: Some(x) }
-    }
-
-    fn add(&mut self, sample: &Se3) -> Se3 {
-        self.n += 1;
-        let gain = (1.0 / self.n as f64).max(MIN_GAIN);
-        let x = match self.x {
-            None => *sample,
-            Some(x) => Se3::new(
-                x.rotation * exp3(&(log3(&x.rotation.tr_mul(&sample.rotation)) * gain)),
-                x.translation + (sample.translation - x.translation) * gain,
-            ),
-        };
-        self.x = Some(x);
-        x
-    }
-}
 
 /// The controllers of an artifact, executing plan segments (see the module documentation).
 pub struct StackExecutor {
@@ -510,9 +477,24 @@ impl ControllerPort for StackExecutor {
         status
     }
 
-    /// Nothing to do: the executor measures every gripper's offset from its marker itself,
-    /// at the camera rate.
-    fn apply_calibration(&mut self, _gripper: &str, _correction: &Se3) {}
+    /// The planner plans with the corrected gripper frame from now on, and the planned
+    /// relative poses the servo follows are evaluated in this executor's model: it takes the
+    /// same correction (the camera's measured offset of that gripper is re-expressed from
+    /// the corrected frame, so the correction is not counted twice).
+    fn apply_calibration(&mut self, gripper: &str, correction: &Se3) {
+        if !apply_gripper_correction(&mut self.artifact, gripper, correction) {
+            return;
+        }
+        let Ok(model) = build_model(&self.artifact, &PackageResolver::from_env()) else {
+            return;
+        };
+        self.model = Arc::new(model);
+        self.data = Data::new(&self.model);
+        if let Some(g) = self.scene.gripper_index(gripper) {
+            let filter = &mut self.gripper_offsets[g];
+            filter.x = filter.x.map(|x| correction.inverse() * x);
+        }
+    }
 
     fn statistics(&self) -> ExecutorStatistics {
         self.monitor.statistics()
