@@ -3,44 +3,13 @@
 //! Each test works in its own directory under `CARGO_TARGET_TMPDIR`.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
-fn agimus(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_agimus"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the agimus binary runs")
-}
+mod cli_common;
+
+use cli_common::{agimus, edited_ur5, text};
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join("cli")
-        .join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
-}
-
-/// A copy of the UR5 example whose task file has `edit` applied, in `dir`.
-fn edited_ur5(dir: &Path, edit: impl Fn(&str) -> String) -> PathBuf {
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/ur5-pick-place");
-    let models = dir.join("models");
-    std::fs::create_dir_all(&models).unwrap();
-    for entry in std::fs::read_dir(src.join("models")).unwrap() {
-        let entry = entry.unwrap();
-        std::fs::copy(entry.path(), models.join(entry.file_name())).unwrap();
-    }
-    let task = std::fs::read_to_string(src.join("task.yaml")).unwrap();
-    let edited = edit(&task);
-    assert_ne!(edited, task, "the edit changed nothing");
-    let path = dir.join("task.yaml");
-    std::fs::write(&path, edited).unwrap();
-    path
+    cli_common::scratch_in("cli", name)
 }
 
 /// The UR5 example with its goal on the table (clear of its edges) but 0.92 m from the arm's

@@ -4,33 +4,14 @@
 //! `explain`, and graph golden files (`graph`, `diff-graph`).
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
 
-fn agimus_in(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_agimus"))
-        .args(args)
-        .current_dir(dir)
-        .env_remove("ROS_PACKAGE_PATH")
-        .env_remove("AMENT_PREFIX_PATH")
-        .output()
-        .expect("the agimus binary runs")
-}
+mod cli_common;
 
-fn agimus(args: &[&str]) -> Output {
-    agimus_in(Path::new(env!("CARGO_MANIFEST_DIR")), args)
-}
+use cli_common::{agimus, agimus_in, text};
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join("cli-inputs")
-        .join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
+    cli_common::scratch_in("cli-inputs", name)
 }
 
 /// The share folder of the PyPI models, or `None` (a failure under `CI=true`).

@@ -6,55 +6,16 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-fn agimus_in(dir: &Path, args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_agimus"))
-        .args(args)
-        .current_dir(dir)
-        .stdin(Stdio::null())
-        .output()
-        .expect("the agimus binary runs")
-}
+mod cli_common;
 
-fn root() -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-}
-
-fn agimus(args: &[&str]) -> Output {
-    agimus_in(&root(), args)
-}
+use cli_common::{agimus, agimus_in, edited_ur5, root, text};
 
 fn scratch(name: &str) -> PathBuf {
-    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
-        .join("hardening")
-        .join(name);
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
-
-fn text(bytes: &[u8]) -> String {
-    String::from_utf8_lossy(bytes).into_owned()
+    cli_common::scratch_in("hardening", name)
 }
 
 fn code(out: &Output) -> Option<i32> {
     out.status.code()
-}
-
-/// A copy of the UR5 example with `edit` applied to its task file (and its models).
-fn ur5_with(dir: &Path, edit: impl Fn(&str) -> String) -> PathBuf {
-    let src = root().join("examples/ur5-pick-place");
-    let models = dir.join("models");
-    std::fs::create_dir_all(&models).unwrap();
-    for entry in std::fs::read_dir(src.join("models")).unwrap() {
-        let entry = entry.unwrap();
-        std::fs::copy(entry.path(), models.join(entry.file_name())).unwrap();
-    }
-    let task = std::fs::read_to_string(src.join("task.yaml")).unwrap();
-    let edited = edit(&task);
-    assert_ne!(edited, task, "the edit changed nothing");
-    let path = dir.join("task.yaml");
-    std::fs::write(&path, edited).unwrap();
-    path
 }
 
 const UR5: &str = "examples/ur5-pick-place/task.yaml";
@@ -298,7 +259,7 @@ fn accepted_then_failing_inputs_are_refused_by_check() {
     ];
     for (name, edit, says) in cases {
         let dir = scratch(&format!("refused-{name}"));
-        let task = ur5_with(&dir, edit);
+        let task = edited_ur5(&dir, edit);
         refused(&task, says);
     }
 }
@@ -306,7 +267,7 @@ fn accepted_then_failing_inputs_are_refused_by_check() {
 #[test]
 fn models_with_bad_numbers_are_refused_by_check() {
     let dir = scratch("bad-urdf");
-    let task = ur5_with(&dir, |t| {
+    let task = edited_ur5(&dir, |t| {
         t.replace("name: ur5-pick-place", "name: bad-urdf")
     });
     let box_urdf = dir.join("models/box.urdf");
@@ -335,7 +296,7 @@ fn models_with_bad_numbers_are_refused_by_check() {
 #[test]
 fn a_huge_quaternion_normalises_to_a_unit_one() {
     let dir = scratch("quat");
-    let task = ur5_with(&dir, |t| {
+    let task = edited_ur5(&dir, |t| {
         t.replace(
             "{xyz: [0.5, -0.2, 0.0201], quat_xyzw: [0, 0, 0, 1]}   # pose A",
             "{xyz: [0.5, -0.2, 0.0201], quat_xyzw: [0, 0, 0, 1e200]}",
@@ -442,7 +403,7 @@ fn an_output_directory_holds_one_run() {
 #[test]
 fn a_goal_the_start_meets_plans_no_motion() {
     let dir = scratch("goal-at-start");
-    let task = ur5_with(&dir, |t| {
+    let task = edited_ur5(&dir, |t| {
         let at = t.find("  goal:").unwrap();
         format!("{}  goal: {{}}\n", &t[..at])
     });
@@ -514,7 +475,7 @@ fn signals_stop_a_run_and_finish_its_outputs() {
 #[test]
 fn a_model_with_a_mimic_joint_runs() {
     let dir = scratch("mimic");
-    let task = ur5_with(&dir, |t| {
+    let task = edited_ur5(&dir, |t| {
         t.replace("name: ur5-pick-place", "name: ur5-mimic")
     });
     let urdf_path = dir.join("models/ur5.urdf");
