@@ -1,5 +1,7 @@
 //! Validation: a deserialized [`TaskFile`] checked against its models and turned into the
-//! [`TaskIr`], with every problem found reported as a [`Diagnostic`].
+//! [`TaskIr`], with every problem found reported as a [`Diagnostic`]. (Longer than most
+//! files: the checks of bodies, grippers, handles and contacts share one `Checker` and one
+//! reporting order; each construct that stands alone has its file in `validate/`.)
 //!
 //! Checks run as far as they can: a body whose URDF cannot be read is skipped by the link
 //! and joint checks (its own error is reported), an invalid item of a map is skipped (its

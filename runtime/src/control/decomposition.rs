@@ -1,6 +1,8 @@
 //! [`LevelDecomposition`]: the rank-revealing decomposition of one level's matrix
 //! `M = J_i K_i` (`m × r`), computed on preallocated buffers, with its damped pseudo-inverse
-//! and the orthonormal basis of its null space.
+//! and the orthonormal basis of its null space. (Longer than most files: its routes — the
+//! fast paths, the pivoted factorisation, the complement route — share one workspace and
+//! one form of the result, and their tests compare them with each other.)
 //!
 //! Method (no allocation after construction), with `p = min(m, r)`:
 //! 1. Householder QR with column pivoting of `A = Mᵀ` (`r × m`): `A Π = Q R`, so

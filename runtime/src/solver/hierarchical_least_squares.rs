@@ -1,5 +1,7 @@
 //! [`HierarchicalLeastSquares`]: the Newton step of a prioritised set of linearised
 //! constraints, by nested rank-revealing QR decompositions (allocation-free once built).
+//! (Longer than most files: the nested factorisation, its bound freezing and the
+//! dependent-rows solve work on one workspace and are read together.)
 //!
 //! Problem: given levels `l = 0, 1, ..` (0 = highest priority) with Jacobians `J_l`
 //! (`m_l × nv`) and targets `b_l` (`m_l`), find `v ∈ ℝ^nv` that solves `J_0 v = b_0` in the
