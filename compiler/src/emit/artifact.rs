@@ -23,7 +23,7 @@ use crate::controllers::{ControllerSettings, TaskSpec};
 use crate::factory::{
     FactoryConstraint, Graph, PoolRange, StateId, StateKind, TransitionId, NO_HANDLE,
 };
-use crate::ir::{ContactIr, TaskIr};
+use crate::ir::{ContactIr, HandleIr, TaskIr};
 
 /// What [`write_artifact`] writes besides `artifact.json`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -170,6 +170,18 @@ fn robots(task: &TaskIr) -> Vec<String> {
 }
 
 /// The artifact task of a [`TaskSpec`].
+/// The pose of gripper `g` relative to `relative_to` (the handle `h`, or the gripper holding
+/// its object), on the handle's mask: the task of holding, approaching and leaving `h`.
+fn gripper_on_handle(g: &str, h: &HandleIr, relative_to: String) -> TaskKind {
+    TaskKind::RelativePose {
+        frame: g.to_owned(),
+        relative_to,
+        mask: h.mask,
+        gripper: g.to_owned(),
+        handle: h.name.clone(),
+    }
+}
+
 pub(crate) fn task_def(task: &TaskIr, s: &ControllerSettings, spec: TaskSpec) -> TaskDef {
     let path_end = EndCondition::PathEnd {
         error_threshold: s.error_threshold,
@@ -222,13 +234,7 @@ pub(crate) fn task_def(task: &TaskIr, s: &ControllerSettings, spec: TaskSpec) ->
             };
             TaskDef {
                 name,
-                task: TaskKind::RelativePose {
-                    frame: g.clone(),
-                    relative_to: relative,
-                    mask: h.mask,
-                    gripper: g.clone(),
-                    handle: h.name.clone(),
-                },
+                task: gripper_on_handle(g, h, relative),
                 gain: s.grasp_gain,
                 end: EndCondition::Persistent,
                 reference: Reference::PlannedPath,
@@ -239,13 +245,7 @@ pub(crate) fn task_def(task: &TaskIr, s: &ControllerSettings, spec: TaskSpec) ->
             let h = &task.handles[handle.index()];
             TaskDef {
                 name: format!("{g} approaches {}", h.name),
-                task: TaskKind::RelativePose {
-                    frame: g.clone(),
-                    relative_to: h.name.clone(),
-                    mask: h.mask,
-                    gripper: g.clone(),
-                    handle: h.name.clone(),
-                },
+                task: gripper_on_handle(g, h, h.name.clone()),
                 gain: s.servo_gain,
                 end: servo_end,
                 reference: Reference::Measured,
@@ -256,13 +256,7 @@ pub(crate) fn task_def(task: &TaskIr, s: &ControllerSettings, spec: TaskSpec) ->
             let h = &task.handles[handle.index()];
             TaskDef {
                 name: format!("{g} retreats from {}", h.name),
-                task: TaskKind::RelativePose {
-                    frame: g.clone(),
-                    relative_to: h.name.clone(),
-                    mask: h.mask,
-                    gripper: g.clone(),
-                    handle: h.name.clone(),
-                },
+                task: gripper_on_handle(g, h, h.name.clone()),
                 gain: s.grasp_gain,
                 end: path_end,
                 reference: Reference::PlannedPath,

@@ -33,19 +33,19 @@ use nalgebra::DVector;
 
 use super::pose_filter::PoseFilter;
 use super::run_monitor::RunMonitor;
-use super::system::apply_gripper_correction;
+use super::system::corrected_model;
 use super::{
     sample_segment, segment_duration, set_free_flyer_pose, ConfigLayout, ControlInput,
     ControlOutput, ControlStatus, ControllerPort, ExecError, ExecutorStatistics, GripperCommand,
     Scene,
 };
-use crate::artifact::{build_model, Artifact, ControllerDef, Reference, StepKind, TaskKind};
+use crate::artifact::{Artifact, ControllerDef, Reference, StepKind, TaskKind};
 use crate::control::{
     Attachment, Controller, ControllerSettings, ControllerStatus, FingerPhase, References,
 };
 use crate::graph::{ConstraintGraph, HandleId};
 use crate::math::Se3;
-use crate::model::{forward_kinematics, frame_placement, Data, FrameId, Model, PackageResolver};
+use crate::model::{forward_kinematics, frame_placement, Data, FrameId, Model};
 use crate::planner::PlanSegment;
 
 /// Parameters of the executor.
@@ -482,10 +482,7 @@ impl ControllerPort for StackExecutor {
     /// same correction (the camera's measured offset of that gripper is re-expressed from
     /// the corrected frame, so the correction is not counted twice).
     fn apply_calibration(&mut self, gripper: &str, correction: &Se3) {
-        if !apply_gripper_correction(&mut self.artifact, gripper, correction) {
-            return;
-        }
-        let Ok(model) = build_model(&self.artifact, &PackageResolver::from_env()) else {
+        let Some(model) = corrected_model(&mut self.artifact, gripper, correction) else {
             return;
         };
         self.model = Arc::new(model);

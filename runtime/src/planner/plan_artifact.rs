@@ -174,8 +174,17 @@ pub fn planning_problem(
     }
     // The problem's own start, on its state or settled onto the nearest one: the same across
     // re-plans from anywhere, since it depends on the problem only.
+    // Needed by goal values equal to the start's, and by a partial goal without a named state.
     let nominal = initial_configuration(model, artifact)?;
-    let nominal_settled = if nominal.as_slice() == q_given {
+    let needed = given
+        .iter()
+        .zip(&q_goal)
+        .zip(&nominal)
+        .any(|((&g, a), b)| g && a == b)
+        || (artifact.problem.goal_state.is_none() && !given.iter().all(|&g| g));
+    let nominal_settled = if !needed {
+        None
+    } else if nominal.as_slice() == q_given {
         Some((init_state, settled.as_ref().map(|s| s.q.clone())))
     } else if let Some(state) = state_of(ctx, graph, &nominal) {
         Some((state, None))

@@ -5,8 +5,9 @@
 //!
 //! Conventions: `C` is expressed in the gripper frame (`X_WG_true ≈ X_WG_model · C`).
 
-use crate::artifact::Artifact;
+use crate::artifact::{build_model, Artifact};
 use crate::math::Se3;
+use crate::model::{Model, PackageResolver};
 
 /// Applies `correction` to gripper `gripper` of `artifact`; returns whether it exists.
 pub fn apply_gripper_correction(artifact: &mut Artifact, gripper: &str, correction: &Se3) -> bool {
@@ -30,4 +31,14 @@ pub fn apply_gripper_correction(artifact: &mut Artifact, gripper: &str, correcti
         }
     }
     true
+}
+
+/// Applies `correction` to gripper `gripper` of `artifact` and rebuilds the artifact's model
+/// (its models and collision meshes are embedded); `None` when there is no such gripper or
+/// the model does not build.
+pub fn corrected_model(artifact: &mut Artifact, gripper: &str, correction: &Se3) -> Option<Model> {
+    if !apply_gripper_correction(artifact, gripper, correction) {
+        return None;
+    }
+    build_model(artifact, &PackageResolver::from_env()).ok()
 }

@@ -8,7 +8,7 @@ mod model_kinematics;
 mod run_artifact;
 mod system_planner;
 
-pub use calibration::apply_gripper_correction;
+pub use calibration::{apply_gripper_correction, corrected_model};
 pub use model_kinematics::ModelKinematics;
 pub use run_artifact::{recorder_options, run_artifact, RunOptions};
 pub use system_planner::SystemPlanner;

@@ -9,11 +9,11 @@
 use std::sync::Arc;
 
 use super::super::{PlanRequest, PlannerPort, PlanningFailure};
-use super::apply_gripper_correction;
+use super::corrected_model;
 use crate::artifact::Artifact;
 use crate::graph::ConstraintGraph;
 use crate::math::Se3;
-use crate::model::{Model, PackageResolver};
+use crate::model::Model;
 use crate::planner::{
     plan_with_context, planning_problem, Plan, PlanGraph, PlannerSettings, SystemContext,
 };
@@ -49,12 +49,6 @@ impl SystemPlanner {
     pub fn artifact(&self) -> &Artifact {
         &self.artifact
     }
-}
-
-/// Rebuilds the model of `artifact`'s system (its models and collision meshes are
-/// embedded).
-pub(crate) fn rebuild_model(artifact: &Artifact) -> Option<Model> {
-    crate::artifact::build_model(artifact, &PackageResolver::from_env()).ok()
 }
 
 impl PlannerPort for SystemPlanner {
@@ -96,10 +90,8 @@ impl PlannerPort for SystemPlanner {
     }
 
     fn apply_calibration(&mut self, gripper: &str, correction: &Se3) {
-        if apply_gripper_correction(&mut self.artifact, gripper, correction) {
-            if let Some(m) = rebuild_model(&self.artifact) {
-                self.model = Arc::new(m);
-            }
+        if let Some(m) = corrected_model(&mut self.artifact, gripper, correction) {
+            self.model = Arc::new(m);
         }
     }
 }
