@@ -64,6 +64,18 @@ pub enum Format {
     Json,
 }
 
+/// The simulated world `agimus run` executes in.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, ValueEnum)]
+pub enum World {
+    /// Rigid-body dynamics of the objects: grasps can break, released objects fall and
+    /// settle on whatever face physics gives, robot links push objects.
+    #[default]
+    Physical,
+    /// Objects attached rigidly to the hand and snapped onto the support below on release
+    /// (faster; nothing is pushed, tips over or falls off).
+    Kinematic,
+}
+
 /// Options shared by every command that reads a task file.
 #[derive(Debug, Args)]
 pub struct TaskInput {
@@ -266,6 +278,9 @@ pub struct RunArgs {
     /// Largest number of re-plans after a failure.
     #[arg(long, value_name = "N", default_value_t = 4)]
     pub max_replans: usize,
+    /// The simulated world.
+    #[arg(long, value_enum, default_value_t)]
+    pub world: World,
     /// Wall-clock budget of each planning request (s, finite and positive).
     #[arg(long, value_name = "SECONDS", default_value = "60", value_parser = positive_seconds, allow_negative_numbers = true)]
     pub plan_budget: Duration,

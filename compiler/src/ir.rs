@@ -148,6 +148,8 @@ pub struct ObjectIr {
     pub handles: Vec<usize>,
     /// Contact surfaces of the object, by which it may rest on an environment contact.
     pub contacts: Vec<ContactIr>,
+    /// Its physical parameters, as the task sets them.
+    pub physics: Option<agimus_runtime::artifact::ObjectPhysics>,
 }
 
 /// A grasp rule: patterns are full-match regular expressions; `""` = holds nothing.

@@ -5,14 +5,14 @@
 use std::time::Duration;
 
 use agimus_runtime::exec::output::RunRecorder;
-use agimus_runtime::exec::system::{recorder_options, run_artifact, RunOptions};
+use agimus_runtime::exec::system::{recorder_options, run_artifact, RunOptions, WorldKind};
 use agimus_runtime::exec::{
     ControlStatus, ExecObserver, FailureRecord, Fanout, FaultSet, RunReport, Stage,
 };
 use agimus_runtime::planner::{Plan, PlanSegment, PlannerSettings};
 use indicatif::{ProgressBar, ProgressStyle};
 
-use crate::cli::{Format, RunArgs};
+use crate::cli::{Format, RunArgs, World};
 use crate::commands::artifact_input::{artifact_file, load_input};
 use crate::commands::output_dir::OutputDir;
 use crate::output::outln;
@@ -32,6 +32,10 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
         ..RunOptions::default()
     };
     options.supervisor.max_replans = args.max_replans;
+    options.world_kind = match args.world {
+        World::Physical => WorldKind::Physical,
+        World::Kinematic => WorldKind::Kinematic,
+    };
     options.planner = PlannerSettings::for_artifact(&loaded.artifact.planner);
     options.planner.time_budget = args.plan_budget;
     options.stop = crate::signals::install();

@@ -534,6 +534,7 @@ pub fn to_artifact(compiled: &Compiled) -> Result<Artifact, EmitError> {
                     .map(|&i| task.handles[i].name.clone())
                     .collect(),
                 contacts: o.contacts.iter().map(|c| c.name.clone()).collect(),
+                physics: o.physics.clone(),
             })
             .collect(),
         contacts: task

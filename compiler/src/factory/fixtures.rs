@@ -103,6 +103,7 @@ impl TaskIrBuilder {
             name: name.to_owned(),
             handles: Vec::new(),
             contacts: Vec::new(),
+            physics: None,
         });
         self
     }

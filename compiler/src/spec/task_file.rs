@@ -177,6 +177,26 @@ pub struct ObjectSpec {
     /// The contact surfaces to use, in this order (HPP's `contactsPerObject`); default: all.
     #[serde(default)]
     pub use_contacts: Option<Vec<String>>,
+    /// How the object behaves in the simulated world (`agimus run`); absent keys take the
+    /// simulation's defaults (friction 0.6, restitution 0, grasps break at 20 times the
+    /// object's weight).
+    #[serde(default)]
+    pub physics: Option<PhysicsSpec>,
+}
+
+/// The physical parameters of an object in the simulated world.
+#[derive(Clone, Debug, PartialEq, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct PhysicsSpec {
+    /// Coulomb friction coefficient with whatever it touches (>= 0).
+    #[serde(default)]
+    pub friction: Option<f64>,
+    /// Restitution, in [0, 1] (0: no bounce).
+    #[serde(default)]
+    pub restitution: Option<f64>,
+    /// Force (N) at which the grasp of a gripper breaks and the object slips (> 0).
+    #[serde(default)]
+    pub grasp_break_force: Option<f64>,
 }
 
 /// A handle: a frame on an object link; its x axis points where a gripper approaches from.

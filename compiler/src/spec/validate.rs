@@ -35,6 +35,7 @@ mod joints;
 mod meshes;
 mod model_files;
 mod patterns;
+mod physics;
 mod planner;
 mod selection;
 mod srdf_pairs;
@@ -688,10 +689,15 @@ pub fn validate(
             BodyKind::Object => {
                 let first = handles.len();
                 handles.extend(body_handles);
+                let physics = body
+                    .object
+                    .and_then(|o| o.physics.as_ref())
+                    .and_then(|p| c.physics(p, &body.path.key("physics")));
                 objects.push(ObjectIr {
                     name: body.name.clone(),
                     handles: (first..handles.len()).collect(),
                     contacts,
+                    physics,
                 });
             }
             BodyKind::Environment => environment_contacts.extend(contacts),

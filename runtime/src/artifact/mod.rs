@@ -39,5 +39,5 @@ pub use graph_def::{
 pub use load::{artifact_from_json, load_artifact, model_hashes, sha256_bytes_hex, sha256_hex};
 pub use problem::{ConfigurationDef, ProblemDef, RuleStatistics, RuleVerdictCount};
 pub use pruning::{Feasibility, PruningReport, StateFeasibility};
-pub use scene::{ContactDef, GripperDef, HandleDef, ObjectDef};
+pub use scene::{ContactDef, GripperDef, HandleDef, ObjectDef, ObjectPhysics};
 pub use setup::{JointBoundsDef, LockedJointDef, PlannerDef};

@@ -69,4 +69,23 @@ pub struct ObjectDef {
     pub handles: Vec<String>,
     /// Its contact surfaces (`<object>/<contact>`).
     pub contacts: Vec<String>,
+    /// Its physical parameters, as the task sets them (absent: the simulation's defaults).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub physics: Option<ObjectPhysics>,
+}
+
+/// The physical parameters a task sets for an object; each absent one takes the simulated
+/// world's default.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize, schemars::JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct ObjectPhysics {
+    /// Coulomb friction coefficient (>= 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub friction: Option<f64>,
+    /// Restitution in [0, 1] (0: no bounce).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub restitution: Option<f64>,
+    /// Linear force at which a grasp of the object breaks (N, > 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub grasp_break_force_n: Option<f64>,
 }

@@ -104,6 +104,21 @@ pub enum ExecError {
         #[source]
         source: Box<crate::planner::PlanFailure>,
     },
+    /// An object has a moving part: the physical world simulates rigid objects only.
+    #[error("object `{object}` has a moving part (geometry `{geometry}`): the physical world simulates rigid objects only (use `--world kinematic`)")]
+    ArticulatedObject {
+        /// The object.
+        object: String,
+        /// A geometry that its root joint does not carry.
+        geometry: String,
+    },
+    /// The collision geometry of the physical world could not be built.
+    #[error("cannot build the physical world's geometry: {source}")]
+    Geometry {
+        /// The cause.
+        #[source]
+        source: crate::geometry::GeometryError,
+    },
     /// An output file could not be written.
     #[error("cannot write `{path}`: {source}")]
     Io {

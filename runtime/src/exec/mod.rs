@@ -16,8 +16,10 @@ mod estimator;
 mod fault;
 mod kinematics_port;
 mod markers;
+mod object_monitor;
 mod observer;
 pub mod output;
+mod physics;
 mod plan_sampling;
 mod planner_port;
 mod pose_filter;
@@ -40,7 +42,9 @@ pub use kinematics_port::{
     free_flyer_pose, set_free_flyer_pose, BodyRoot, KinematicsPort, ScalarJoint,
 };
 pub use markers::{average_poses, CameraFrame, MarkerSensor, Measurements, SensorSettings};
+pub use object_monitor::{MonitorSettings, ObjectMonitor};
 pub use observer::{ExecObserver, Fanout, NoObserver, TickRecord};
+pub use physics::{BodyMaterial, PhysicsScene, PhysicsSettings};
 pub use plan_sampling::{sample_segment, segment_duration, segment_end};
 pub use planner_port::{PlanRequest, PlannerPort, PlanningFailure};
 pub use projector_port::{GeometricProjector, ProjectionOutcome, ProjectorPort};

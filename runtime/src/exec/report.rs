@@ -44,6 +44,16 @@ pub enum FailureKind {
     ReplanBudgetExhausted,
     /// A stop was asked (SIGINT or SIGTERM): the run ended at the next tick or stage.
     Stopped,
+    /// A held object slipped out of the hand (its grasp broke).
+    ObjectDropped,
+    /// An object came to rest off every support (on the floor).
+    ObjectFell,
+    /// A released object came to rest turned over.
+    ObjectTipped,
+    /// A resting object was moved by an unplanned contact.
+    ObjectDisturbed,
+    /// A robot link penetrates the environment beyond the threshold.
+    RobotContact,
 }
 
 /// One failure seen during the run.

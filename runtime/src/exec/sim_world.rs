@@ -1,12 +1,18 @@
-//! [`SimWorld`]: the kinematic simulation the supervisor executes in.
+//! [`SimWorld`]: the simulation the supervisor executes in.
 //!
-//! The robot follows the commanded joint velocities exactly (kinematic simulation,
-//! integrated on the configuration manifold, free-flyers included, at `dt`, 1 kHz by
-//! default). Objects are not actuated: an object is attached to a gripper when the gripper
-//! closes on one of its handles with the gripper frame within tolerance of the handle frame
-//! (that is the contact event a gripper-close task waits for), follows it rigidly while held,
-//! and when released settles onto the support polygon below it (snapped flat within
-//! [`RestingTolerances`]) or falls to the floor.
+//! The robot follows the commanded joint velocities exactly (the paper's kinematic
+//! Stack-of-Tasks: integrated on the configuration manifold, free-flyers included, at `dt`,
+//! 1 kHz by default). Objects are not actuated. A gripper grasps when it closes on one of
+//! its handles with the gripper frame within tolerance of the handle frame (that is the
+//! contact event a gripper-close task waits for).
+//!
+//! Two worlds: the *physical* one (with a [`PhysicsScene`], the default of `agimus run`)
+//! simulates the objects' rigid-body dynamics: a grasp is a fixed joint with a break force,
+//! a released object falls and settles on whatever face physics gives, robot links push
+//! objects; [`ObjectMonitor`] turns what the dynamics does into events (settled, fell,
+//! tipped, disturbed). The *kinematic* one attaches a grasped object rigidly and, on
+//! release, snaps it onto the support polygon below it (within [`RestingTolerances`]) or
+//! drops it to the floor.
 //!
 //! A gripper's closure is a number in [0, 1] (0 open, 1 closed) moved by a
 //! [`GripperCommand`]; finger joints, when the gripper has some, follow it linearly from
@@ -17,8 +23,9 @@
 //!
 //! Faults ([`FaultSet`]): a calibration offset makes every gripper's true frame
 //! `X_WG_true = X_WG_model(q) · C_g` with `C_g` a seeded translation of the given norm;
-//! `slip:<k>` drops whatever is held halfway through executed segment k; `miss-grasp:<k>`
-//! makes the fingers close on nothing during segment k.
+//! `slip:<k>` drops whatever is held halfway through executed segment k (physically: the
+//! grasps' break force falls below the object's weight); `miss-grasp:<k>` makes the fingers
+//! close on nothing during segment k.
 //!
 //! Conventions: SI units; poses `X_WF`; quaternions (x, y, z, w); time in seconds.
 
@@ -26,9 +33,10 @@ use nalgebra::{DVector, Vector3};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+use super::object_monitor::{MonitorSettings, ObjectMonitor};
 use super::{
     grasp_error, rest_on_support, set_free_flyer_pose, ExecError, Fault, FaultSet, KinematicsPort,
-    RestingTolerances, Scene,
+    PhysicsScene, RestingTolerances, Scene,
 };
 use crate::geometry::ConvexPolygon;
 use crate::math::Se3;
@@ -69,6 +77,8 @@ pub struct WorldSettings {
     pub settle: RestingTolerances,
     /// Height of the floor a falling object ends on (m).
     pub floor_z_m: f64,
+    /// What the physical world calls settled, tipped and disturbed.
+    pub monitor: MonitorSettings,
 }
 
 impl Default for WorldSettings {
@@ -82,6 +92,7 @@ impl Default for WorldSettings {
             max_force_n: 40.0,
             settle: RestingTolerances::default(),
             floor_z_m: 0.0,
+            monitor: MonitorSettings::default(),
         }
     }
 }
@@ -105,6 +116,8 @@ pub enum ObjectStatus {
     Fallen,
     /// Neither held nor on a support, and not falling (an object with no face).
     Floating,
+    /// Falling, sliding or tumbling (physical world only).
+    Moving,
 }
 
 /// Something that happened in the world.
@@ -154,6 +167,41 @@ pub enum WorldEventKind {
         /// Object name.
         object: String,
     },
+    /// A released object came to rest turned over (its up direction moved by more than the
+    /// monitor's tip angle since it left the hand).
+    Tipped {
+        /// Object name.
+        object: String,
+        /// Angle between its up direction at release and at rest (rad).
+        tilt_rad: f64,
+    },
+    /// A resting object was moved by an unplanned contact.
+    Disturbed {
+        /// Object name.
+        object: String,
+        /// How far it moved from where it rested (m).
+        moved_m: f64,
+    },
+    /// A robot link penetrates the environment.
+    RobotContact {
+        /// Deepest penetration (m).
+        depth_m: f64,
+    },
+}
+
+impl WorldEventKind {
+    /// Whether the event is a failure the supervisor must react to at once (the plan no
+    /// longer describes the world).
+    pub fn is_failure(&self) -> bool {
+        matches!(
+            self,
+            WorldEventKind::Slipped { .. }
+                | WorldEventKind::Fell { .. }
+                | WorldEventKind::Tipped { .. }
+                | WorldEventKind::Disturbed { .. }
+                | WorldEventKind::RobotContact { .. }
+        )
+    }
 }
 
 /// A timestamped world event.
@@ -182,6 +230,10 @@ struct ObjectSim {
 
 /// The simulated world: the true configuration and contact state.
 pub struct SimWorld {
+    physics: Option<PhysicsScene>,
+    monitors: Vec<ObjectMonitor>,
+    broken: Vec<(usize, usize)>,
+    robot_contact_reported: bool,
     kin: Box<dyn KinematicsPort>,
     scene: Scene,
     settings: WorldSettings,
@@ -265,7 +317,12 @@ impl SimWorld {
             .iter()
             .map(|f| !matches!(f, Fault::Slip { .. } | Fault::MissGrasp { .. }))
             .collect();
+        let monitors = vec![ObjectMonitor::default(); scene.objects.len()];
         let mut world = SimWorld {
+            physics: None,
+            monitors,
+            broken: Vec::new(),
+            robot_contact_reported: false,
             kin,
             scene,
             settings,
@@ -290,6 +347,28 @@ impl SimWorld {
         }
         world.events.clear();
         Ok(world)
+    }
+
+    /// This world with rigid-body dynamics (built on [`SimWorld::q`], the objects settled).
+    pub fn with_physics(mut self, physics: PhysicsScene) -> SimWorld {
+        let q = self.q.clone();
+        for (oi, m) in self.monitors.iter_mut().enumerate() {
+            m.rested_at(self.scene.objects[oi].pose(q.as_slice()));
+        }
+        self.physics = Some(physics);
+        self
+    }
+
+    /// Whether objects follow rigid-body dynamics.
+    pub fn is_physical(&self) -> bool {
+        self.physics.is_some()
+    }
+
+    /// Whether every object is held or at rest (always true in the kinematic world).
+    pub fn objects_at_rest(&self) -> bool {
+        self.objects
+            .iter()
+            .all(|o| !matches!(o.status, ObjectStatus::Moving))
     }
 
     /// The scene.
@@ -379,6 +458,7 @@ impl SimWorld {
     pub fn begin_segment(&mut self, index: usize, duration_s: f64) {
         self.segment = Some((index, self.t, duration_s.max(2.0 * self.settings.dt_s)));
         self.slipped = false;
+        self.robot_contact_reported = false;
     }
 
     /// Advances by one step: robot velocity `v` (length nv, tangent coordinates; the
@@ -404,7 +484,95 @@ impl SimWorld {
         }
         self.maybe_slip();
         self.write_fingers();
-        self.follow_grippers();
+        if self.physics.is_some() {
+            self.step_physics();
+        } else {
+            self.follow_grippers();
+        }
+    }
+
+    /// The dynamics of one step, then what the monitors make of it.
+    fn step_physics(&mut self) {
+        let Some(physics) = self.physics.as_mut() else {
+            return;
+        };
+        let mut broken = std::mem::take(&mut self.broken);
+        physics.step(self.q.as_mut_slice(), self.settings.dt_s, &mut broken);
+        for &(gi, _) in &broken {
+            if self.grippers[gi].holding.is_some() {
+                self.release(gi, true);
+            }
+        }
+        self.broken = broken;
+        let settings = self.settings.monitor;
+        let tick = (self.t / self.settings.dt_s).round() as u64;
+        if tick % settings.check_every_ticks.max(1) != 0 {
+            return;
+        }
+        for oi in 0..self.objects.len() {
+            if matches!(self.objects[oi].status, ObjectStatus::Held { .. }) {
+                continue;
+            }
+            let x_wo = self.object_pose(oi);
+            let still = self.physics.as_ref().is_some_and(|p| {
+                p.object_at_rest(oi, settings.rest_speed_mps, settings.rest_rate_rad_s)
+            });
+            let moving = matches!(self.objects[oi].status, ObjectStatus::Moving);
+            if moving {
+                if self.monitors[oi].still_for(still, settings.rest_checks) {
+                    self.come_to_rest(oi, &x_wo);
+                }
+            } else if let Some(moved_m) = self.monitors[oi].disturbance(&x_wo, &settings) {
+                self.objects[oi].status = ObjectStatus::Moving;
+                self.monitors[oi].left_rest(&x_wo);
+                let object = self.scene.objects[oi].name.clone();
+                self.push(WorldEventKind::Disturbed { object, moved_m });
+            }
+        }
+        if !self.robot_contact_reported {
+            let depth_m = self
+                .physics
+                .as_ref()
+                .map_or(0.0, |p| p.robot_environment_penetration());
+            if depth_m > settings.robot_contact_depth_m {
+                self.robot_contact_reported = true;
+                self.push(WorldEventKind::RobotContact { depth_m });
+            }
+        }
+    }
+
+    /// Object `oi` stopped moving at `x_wo`: on a support, on the floor, or tipped.
+    fn come_to_rest(&mut self, oi: usize, x_wo: &Se3) {
+        let mut supports = std::mem::take(&mut self.supports);
+        self.scene
+            .world_supports(self.kin.as_mut(), self.q.as_slice(), &mut supports);
+        let tolerances = self.settings.monitor.resting;
+        let result = rest_on_support(x_wo, &self.scene.objects[oi].faces, &supports, &tolerances);
+        self.supports = supports;
+        let object = self.scene.objects[oi].name.clone();
+        let tilt = self.monitors[oi].tilt_since_release(x_wo);
+        self.monitors[oi].rested_at(*x_wo);
+        match result {
+            Some(s) => {
+                self.objects[oi].status = ObjectStatus::Resting {
+                    support: s.support,
+                    face: s.face,
+                };
+                let support = self.scene.supports[s.support].name.clone();
+                self.push(WorldEventKind::Settled {
+                    object: object.clone(),
+                    support,
+                    drop_m: self.monitors[oi].drop_since_release(x_wo),
+                });
+                if let Some(tilt_rad) = tilt.filter(|&t| t > self.settings.monitor.tip_rad) {
+                    self.push(WorldEventKind::Tipped { object, tilt_rad });
+                }
+            }
+            None => {
+                self.objects[oi].status = ObjectStatus::Fallen;
+                self.push(WorldEventKind::Fell { object });
+            }
+        }
     }
 
     fn segment_index(&self) -> Option<usize> {
@@ -506,6 +674,9 @@ impl SimWorld {
             self.objects[oi].status = ObjectStatus::Held { gripper: gi };
             self.objects[oi].x_go = x_wg.inverse_mul(&x_wo);
         }
+        if let Some(p) = self.physics.as_mut() {
+            p.attach(gi, oi);
+        }
         self.push(WorldEventKind::Grasped {
             gripper: self.scene.grippers[gi].name.clone(),
             handle: self.scene.handles[hi].name.clone(),
@@ -520,6 +691,9 @@ impl SimWorld {
             return;
         };
         self.grippers[gi].squeeze = 0.0;
+        if let Some(p) = self.physics.as_mut() {
+            p.detach(gi);
+        }
         let oi = self.scene.handles[hi].object;
         let kind = if slipped {
             WorldEventKind::Slipped {
@@ -549,6 +723,11 @@ impl SimWorld {
                 self.objects[oi].status = ObjectStatus::Held { gripper: g2 };
                 self.objects[oi].x_go = x_wg.inverse_mul(&x_wo);
             }
+            None if self.physics.is_some() => {
+                let x_wo = self.object_pose(oi);
+                self.objects[oi].status = ObjectStatus::Moving;
+                self.monitors[oi].left_hand(&x_wo);
+            }
             None => self.settle_object(oi),
         }
     }
@@ -562,10 +741,16 @@ impl SimWorld {
         }
         self.slipped = true;
         let mut released = false;
-        for gi in 0..self.grippers.len() {
-            if self.grippers[gi].holding.is_some() {
-                self.release(gi, true);
-                released = true;
+        if let Some(p) = self.physics.as_mut() {
+            // The grasps now break under the object's weight: it falls in the next steps.
+            p.weaken_grasps();
+            released = self.grippers.iter().any(|g| g.holding.is_some());
+        } else {
+            for gi in 0..self.grippers.len() {
+                if self.grippers[gi].holding.is_some() {
+                    self.release(gi, true);
+                    released = true;
+                }
             }
         }
         if released {

@@ -24,8 +24,9 @@ use super::{
     free_flyer_pose, segment_duration, segment_end, state_grasps, transition_grasp,
     CalibrationRecord, CameraFrame, ControlInput, ControlOutput, ControlStatus, ControllerPort,
     EstimateSummary, Estimator, ExecError, ExecObserver, FailureKind, FailureRecord, GraspRecord,
-    MarkerSensor, Measurements, ObjectPoseError, PlanRequest, PlannerPort, ProjectorPort,
-    RunReport, SegmentSummary, SimWorld, Stage, TaskErrorMax, TickRecord, WorldEventKind,
+    GripperCommand, MarkerSensor, Measurements, ObjectPoseError, PlanRequest, PlannerPort,
+    ProjectorPort, RunReport, SegmentSummary, SimWorld, Stage, TaskErrorMax, TickRecord,
+    WorldEventKind,
 };
 use crate::artifact::{Artifact, WaypointKind};
 use crate::math::{log3, Se3};
@@ -54,6 +55,9 @@ pub struct SupervisorSettings {
     /// estimate averages those frames (a table tilted by marker noise can leave the goal on
     /// no state).
     pub initial_look_s: f64,
+    /// Longest wait, after a physical failure (a slip, a fall), for the objects to come to
+    /// rest before the world is estimated again (s).
+    pub settle_wait_s: f64,
 }
 
 impl Default for SupervisorSettings {
@@ -67,6 +71,7 @@ impl Default for SupervisorSettings {
             goal_rotation_rad: 2f64.to_radians(),
             max_overrun_s: 30.0,
             initial_look_s: 2.0,
+            settle_wait_s: 3.0,
         }
     }
 }
@@ -143,6 +148,8 @@ struct Loop {
     task_max: Vec<f64>,
     events_seen: usize,
     segment: usize,
+    /// The first failure the world reported during the current segment.
+    world_failure: Option<(FailureKind, String)>,
 }
 
 impl Supervisor<'_> {
@@ -163,6 +170,7 @@ impl Supervisor<'_> {
             task_max: Vec::new(),
             events_seen: 0,
             segment: 0,
+            world_failure: None,
         };
         report.execution.executor = self.controller.name().to_string();
         let mut attempt = 0;
@@ -385,6 +393,7 @@ impl Supervisor<'_> {
                 .clone()
                 .unwrap_or_else(|| seg.transition.clone());
             let t_start = self.world.time();
+            lp.world_failure = None;
             let status = loop {
                 let t = self.world.time() - t_start;
                 for (g, f) in lp.forces.iter_mut().enumerate() {
@@ -422,6 +431,11 @@ impl Supervisor<'_> {
                     object_names: &lp.object_names,
                     forces: &lp.forces,
                 });
+                if let (ControlStatus::Running, Some((_, reason))) = (&status, &lp.world_failure) {
+                    status = ControlStatus::Failed {
+                        reason: reason.clone(),
+                    };
+                }
                 if status == ControlStatus::Running && t > duration + self.settings.max_overrun_s {
                     status = ControlStatus::Failed {
                         reason: format!(
@@ -463,6 +477,12 @@ impl Supervisor<'_> {
                     .collect(),
             });
             self.observer.on_segment_end(index, seg, &status);
+            if let Some((kind, reason)) = lp.world_failure.take() {
+                // The plan no longer describes the world: wait for it to come to rest, then
+                // estimate it again.
+                self.hold_still(index, lp);
+                return self.mismatch(report, index, seg, kind, reason);
+            }
             if let ControlStatus::Failed { reason } = status {
                 if self.is_approach(seg) {
                     // The servo did not bring the gripper onto the handle in time: correct
@@ -517,10 +537,49 @@ impl Supervisor<'_> {
         }
     }
 
+    /// Holds the robot still (zero velocity, grippers as they are) until the objects are at
+    /// rest or `settle_wait_s` has passed; the ticks are recorded as controller `hold`.
+    fn hold_still(&mut self, index: usize, lp: &mut Loop) {
+        let t_end = self.world.time() + self.settings.settle_wait_s;
+        lp.out.v.fill(0.0);
+        lp.out.grippers.fill(GripperCommand::Hold);
+        while !self.world.objects_at_rest() && self.world.time() < t_end {
+            if self.stop.is_raised() {
+                return;
+            }
+            self.world.step(lp.out.v.as_slice(), &lp.out.grippers);
+            let events = self.world.events();
+            for e in &events[lp.events_seen..] {
+                self.observer.on_world_event(e);
+            }
+            lp.events_seen = events.len();
+            for (oi, x) in lp.objects.iter_mut().enumerate() {
+                *x = self.world.object_pose(oi);
+            }
+            for (g, f) in lp.forces.iter_mut().enumerate() {
+                *f = self.world.gripper_force(g);
+            }
+            self.observer.on_tick(&TickRecord {
+                t_s: self.world.time(),
+                segment: index,
+                controller: "hold",
+                q: self.world.q().as_slice(),
+                task_errors: &[],
+                task_names: &[],
+                objects: &lp.objects,
+                object_names: &lp.object_names,
+                forces: &lp.forces,
+            });
+        }
+    }
+
     fn forward_events(&mut self, lp: &mut Loop, report: &mut RunReport) {
         let events = self.world.events();
         for e in &events[lp.events_seen..] {
             self.observer.on_world_event(e);
+            if lp.world_failure.is_none() && e.kind.is_failure() {
+                lp.world_failure = Some(world_failure(&e.kind));
+            }
             if let WorldEventKind::Grasped {
                 gripper,
                 handle,
@@ -699,6 +758,39 @@ impl Supervisor<'_> {
                 }
             })
             .collect()
+    }
+}
+
+/// The failure kind and reason of a world event that is a failure.
+fn world_failure(kind: &WorldEventKind) -> (FailureKind, String) {
+    match kind {
+        WorldEventKind::Slipped { object, gripper } => (
+            FailureKind::ObjectDropped,
+            format!("object `{object}` slipped out of `{gripper}`"),
+        ),
+        WorldEventKind::Fell { object } => (
+            FailureKind::ObjectFell,
+            format!("object `{object}` fell off its support"),
+        ),
+        WorldEventKind::Tipped { object, tilt_rad } => (
+            FailureKind::ObjectTipped,
+            format!(
+                "object `{object}` tipped over after release ({:.0} deg)",
+                tilt_rad.to_degrees()
+            ),
+        ),
+        WorldEventKind::Disturbed { object, moved_m } => (
+            FailureKind::ObjectDisturbed,
+            format!("object `{object}` was moved {moved_m:.3} m by an unplanned contact"),
+        ),
+        WorldEventKind::RobotContact { depth_m } => (
+            FailureKind::RobotContact,
+            format!(
+                "a robot link penetrates the environment by {:.1} mm",
+                depth_m * 1e3
+            ),
+        ),
+        other => (FailureKind::WorldMismatch, format!("{other:?}")),
     }
 }
 

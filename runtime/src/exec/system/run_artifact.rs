@@ -5,7 +5,9 @@
 //! projector, planner and controller believe the model (and the corrections the supervisor
 //! applies). Projection of the estimate is closed-form ([`GeometricProjector`]: full grasps
 //! and placements); planning is `crate::planner` over the artifact; every segment is executed
-//! by its transition's compiled stack of tasks ([`StackExecutor`]). The start can be perturbed: every object resting on a
+//! by its transition's compiled stack of tasks ([`StackExecutor`]). The world is physical by
+//! default ([`PhysicsScene`] over the planner's collision geometry, the objects' materials
+//! from the artifact), kinematic on request ([`WorldKind`]). The start can be perturbed: every object resting on a
 //! support is moved by a seeded random offset in the support plane (up to
 //! `start_offset_m`) and yaw (up to `start_yaw_rad`), then settled.
 //!
@@ -24,13 +26,27 @@ use super::super::{
     ExecutorSettings, FaultSet, GeometricProjector, GoalPoses, MarkerSensor, RunReport, Scene,
     SensorSettings, SimWorld, StackExecutor, Supervisor, SupervisorSettings, WorldSettings,
 };
+use super::super::{BodyMaterial, PhysicsScene, PhysicsSettings};
 use super::{ModelKinematics, SystemPlanner};
 use crate::artifact::Artifact;
+use crate::geometry::{GeometryModel, GeometryOptions};
 use crate::graph::ConstraintGraph;
 use crate::math::{JointSpace, Se3};
 use crate::model::Model;
 use crate::planner::{initial_configuration, PlannerSettings};
 use crate::stop::StopFlag;
+
+/// Which simulated world a run executes in.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum WorldKind {
+    /// Rigid-body dynamics of the objects (rapier): grasps are joints that can break,
+    /// released objects fall and settle, robot links push objects.
+    #[default]
+    Physical,
+    /// Objects attached rigidly to the hand and snapped onto the support below on release
+    /// (faster; no pushing, tipping or falling off).
+    Kinematic,
+}
 
 /// Options of a run.
 #[derive(Clone, Debug)]
@@ -45,6 +61,10 @@ pub struct RunOptions {
     pub supervisor: SupervisorSettings,
     /// Simulation settings.
     pub world: WorldSettings,
+    /// Physical or kinematic world.
+    pub world_kind: WorldKind,
+    /// Parameters of the dynamics (physical world).
+    pub physics: PhysicsSettings,
     /// Sensor noise (defaults overridden by the `noise:`/`bias:` faults when `None`).
     pub sensors: Option<SensorSettings>,
     /// Executor settings (controllers, gripper closure, control period).
@@ -66,6 +86,8 @@ impl Default for RunOptions {
             planner: PlannerSettings::default(),
             supervisor: SupervisorSettings::default(),
             world: WorldSettings::default(),
+            world_kind: WorldKind::default(),
+            physics: PhysicsSettings::default(),
             sensors: None,
             executor: ExecutorSettings::default(),
             start_offset_m: 0.0,
@@ -98,6 +120,26 @@ pub fn run_artifact(
         options.faults.clone(),
         options.seed,
     )?;
+    if options.world_kind == WorldKind::Physical {
+        let geometry = GeometryModel::build(&model, &GeometryOptions::default())
+            .map_err(|source| ExecError::Geometry { source })?;
+        let materials = object_materials(artifact, &scene);
+        let physics = PhysicsSettings {
+            floor_z_m: options.world.floor_z_m,
+            ..options.physics
+        };
+        let mut physics = PhysicsScene::build(
+            model.clone(),
+            &geometry,
+            &scene,
+            world.q().as_slice(),
+            &materials,
+            physics,
+        )?;
+        let (grippers, handles) = clearances(artifact, &scene);
+        physics.set_clearances(&grippers, &handles);
+        world = world.with_physics(physics);
+    }
     let sensors = options
         .sensors
         .unwrap_or_else(|| SensorSettings::with_faults(&options.faults));
@@ -141,6 +183,56 @@ pub fn run_artifact(
     }
     .run();
     Ok(report)
+}
+
+/// The materials of the scene's objects: the task's, or the defaults.
+fn object_materials(artifact: &Artifact, scene: &Scene) -> Vec<BodyMaterial> {
+    scene
+        .objects
+        .iter()
+        .map(|o| {
+            artifact
+                .objects
+                .iter()
+                .find(|d| d.name == o.name)
+                .and_then(|d| d.physics.as_ref())
+                .map_or_else(BodyMaterial::default, |p| {
+                    let default = BodyMaterial::default();
+                    BodyMaterial {
+                        friction: p.friction.unwrap_or(default.friction),
+                        restitution: p.restitution.unwrap_or(default.restitution),
+                        grasp_break_force_n: p.grasp_break_force_n,
+                    }
+                })
+        })
+        .collect()
+}
+
+/// The pregrasp clearances of the scene's grippers and handles (m).
+fn clearances(artifact: &Artifact, scene: &Scene) -> (Vec<f64>, Vec<f64>) {
+    let grippers = scene
+        .grippers
+        .iter()
+        .map(|g| {
+            artifact
+                .grippers
+                .iter()
+                .find(|d| d.name == g.name)
+                .map_or(0.0, |d| d.clearance_m)
+        })
+        .collect();
+    let handles = scene
+        .handles
+        .iter()
+        .map(|h| {
+            artifact
+                .handles
+                .iter()
+                .find(|d| d.name == h.name)
+                .map_or(0.0, |d| d.clearance_m)
+        })
+        .collect();
+    (grippers, handles)
 }
 
 /// Moves every resting object by a seeded offset in its support plane and a yaw.
