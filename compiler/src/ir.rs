@@ -180,6 +180,8 @@ pub struct GraphSettings {
     /// Hold the placement complement between the intersection and preplacement waypoints
     /// (HPP's `setPreplaceGuide`); default false.
     pub preplace_guide: bool,
+    /// Transition weights set by the task: (full-match pattern, weight), in order.
+    pub transition_weights: Vec<(String, i8)>,
 }
 
 impl Default for GraphSettings {
@@ -188,6 +190,7 @@ impl Default for GraphSettings {
             preplacement_distance: 0.05,
             placement_margin: 1e-4,
             preplace_guide: false,
+            transition_weights: Vec::new(),
         }
     }
 }

@@ -24,11 +24,49 @@ objects:
         link: base_link
         pose: {xyz: [0, 0, 0], quat_xyzw: [0, 0.7071067811865476, 0, 0.7071067811865476]}
         clearance: 0.05
+      # the same grasp from above for each other face turned up (a cube that slipped and
+      # tumbled can be picked up whichever face it lands on): x axis = minus that face's normal
+      handle_bottom:
+        link: base_link
+        pose: {xyz: [0, 0, 0], quat_xyzw: [0, -0.7071067811865476, 0, 0.7071067811865476]}
+        clearance: 0.05
+      handle_front:
+        link: base_link
+        pose: {xyz: [0, 0, 0], quat_xyzw: [0, 0, 1, 0]}
+        clearance: 0.05
+      handle_back:
+        link: base_link
+        pose: {xyz: [0, 0, 0], quat_xyzw: [0, 0, 0, 1]}
+        clearance: 0.05
+      handle_left:
+        link: base_link
+        pose: {xyz: [0, 0, 0], quat_xyzw: [0, 0, -0.7071067811865476, 0.7071067811865476]}
+        clearance: 0.05
+      handle_right:
+        link: base_link
+        pose: {xyz: [0, 0, 0], quat_xyzw: [0, 0, 0.7071067811865476, 0.7071067811865476]}
+        clearance: 0.05
     contacts:
-      # bottom face, outward normal -z
+      # the six faces, counter-clockwise seen from outside (outward normals -z, +z, +x, -x,
+      # +y, -y): the box can rest on any of them, e.g. after it slipped and tumbled
       bottom:
         link: base_link
         polygon: [[-0.02, -0.02, -0.02], [-0.02, 0.02, -0.02], [0.02, 0.02, -0.02], [0.02, -0.02, -0.02]]
+      top:
+        link: base_link
+        polygon: [[-0.02, -0.02, 0.02], [0.02, -0.02, 0.02], [0.02, 0.02, 0.02], [-0.02, 0.02, 0.02]]
+      front:
+        link: base_link
+        polygon: [[0.02, -0.02, -0.02], [0.02, 0.02, -0.02], [0.02, 0.02, 0.02], [0.02, -0.02, 0.02]]
+      back:
+        link: base_link
+        polygon: [[-0.02, -0.02, -0.02], [-0.02, -0.02, 0.02], [-0.02, 0.02, 0.02], [-0.02, 0.02, -0.02]]
+      left:
+        link: base_link
+        polygon: [[-0.02, 0.02, -0.02], [-0.02, 0.02, 0.02], [0.02, 0.02, 0.02], [0.02, 0.02, -0.02]]
+      right:
+        link: base_link
+        polygon: [[-0.02, -0.02, -0.02], [0.02, -0.02, -0.02], [0.02, -0.02, 0.02], [-0.02, -0.02, 0.02]]
 
 environment:
   table:
@@ -38,6 +76,12 @@ environment:
       top:
         link: base_link
         polygon: [[0.25, -0.5, 0], [0.85, -0.5, 0], [0.85, 0.5, 0], [0.25, 0.5, 0]]
+
+settings:
+  # the planner tries the grasp from the top face 20 times as often as each of the others
+  # (those serve after the box tumbled onto another face)
+  transition_weights:
+    - {transitions: 'ur5/gripper [<>] box/handle \| .*', weight: 20}
 
 problem:
   initial:

@@ -224,7 +224,32 @@ impl<'a> Builder<'a> {
         for e in 0..self.g.grasps.edges.len() {
             self.grasp_transitions(e);
         }
+        self.apply_weights();
         self.g
+    }
+
+    /// The task's transition weights: the last pattern matching a transition's name sets
+    /// its weight (sub-transitions, weight -1, are never chosen and keep it).
+    fn apply_weights(&mut self) {
+        let patterns: Vec<(regex::Regex, i8)> = self
+            .ir
+            .settings
+            .transition_weights
+            .iter()
+            .filter_map(|(p, w)| crate::spec::full_match_regex(p).ok().map(|r| (r, *w)))
+            .collect();
+        if patterns.is_empty() {
+            return;
+        }
+        for t in &mut self.g.transitions {
+            if t.weight < 0 {
+                continue;
+            }
+            let name = self.g.names.get(t.name);
+            if let Some((_, w)) = patterns.iter().rev().find(|(r, _)| r.is_match(name)) {
+                t.weight = *w;
+            }
+        }
     }
 
     fn grasp_state(&mut self, v: usize) {

@@ -307,6 +307,23 @@ pub struct SettingsSpec {
     /// Pinocchio ignore `<mimic>`: each joint is a coordinate of its own).
     #[serde(default)]
     pub mimic_joints: Option<MimicJoints>,
+    /// Selection weights of transitions (HPP's `graph.setWeight`): the planner extends a
+    /// state by one of its transitions drawn with probability proportional to its weight
+    /// (default: grasp and release 1, level-set 10, loops 0). Applied in order; the last
+    /// entry whose pattern matches a transition's name sets its weight.
+    #[serde(default)]
+    pub transition_weights: Option<Vec<TransitionWeightSpec>>,
+}
+
+/// The weight of the transitions whose name a pattern matches.
+#[derive(Clone, Debug, PartialEq, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct TransitionWeightSpec {
+    /// Full-match regular expression on transition names as HPP writes them
+    /// (`ur5/gripper > box/handle | f`, `ur5/gripper < box/handle | 0-0`, `Loop | f`).
+    pub transitions: String,
+    /// Weight, 0 to 100 (0: never chosen to extend, still used to connect).
+    pub weight: i64,
 }
 
 /// What `<mimic>` tags of the URDFs mean.

@@ -39,6 +39,7 @@ mod physics;
 mod planner;
 mod selection;
 mod srdf_pairs;
+mod weights;
 
 /// Numbers of YAML and SRDF definitions that differ by less than this are equal.
 const SAME_TOLERANCE: f64 = 1e-9;
@@ -836,6 +837,10 @@ pub fn validate(
         }
         if let Some(g) = s.preplace_guide {
             settings.preplace_guide = g;
+        }
+        if let Some(weights) = &s.transition_weights {
+            let path = top.key("settings").key("transition_weights");
+            settings.transition_weights = c.transition_weights(weights, &path);
         }
         if let Some(m) = s.placement_margin {
             if m.is_finite() && m >= 0.0 {

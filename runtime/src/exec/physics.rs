@@ -16,9 +16,10 @@
 //! spring's force exceeds it the grasp lets go (the object slips). A hand pressing a held
 //! object into the table thus meets a bounded force, as a real grip, instead of a rigid
 //! joint's fight with the contact.
-//! Contacts between an object and the robots are off while it is held and while a gripper is
-//! in the approach zone of one of its handles (the grasp's own business: fingers closing
-//! around a handle); elsewhere the robots push objects.
+//! Contacts between an object and a gripper's *hand* (the link carrying the gripper frame and
+//! the links below it: fingers) are off while that gripper holds it or is in the approach
+//! zone of one of its handles (the grasp's own business: fingers closing around a handle);
+//! every other robot link, and every hand elsewhere, pushes objects.
 //!
 //! Determinism: one 1 ms step, sequential solver (no `parallel` feature), bodies and
 //! colliders inserted in model order: the same inputs give bit-identical trajectories on one
@@ -47,6 +48,18 @@ const ROBOT: Group = Group::GROUP_1;
 const ENVIRONMENT: Group = Group::GROUP_2;
 const OBJECT: Group = Group::GROUP_3;
 const FLOOR: Group = Group::GROUP_4;
+/// The hand of gripper `g` (the first 28 grippers; the others' hands are plain robot links).
+fn hand(g: usize) -> Group {
+    if g < 28 {
+        Group::from_bits_truncate(Group::GROUP_5.bits() << g)
+    } else {
+        ROBOT
+    }
+}
+/// Every robot group (links and hands).
+fn robot_groups() -> Group {
+    Group::ALL - ENVIRONMENT - OBJECT - FLOOR
+}
 
 /// Physical parameters of an object.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -75,8 +88,10 @@ impl Default for BodyMaterial {
 pub struct PhysicsSettings {
     /// Gravity along −z (m/s²).
     pub gravity_mps2: f64,
-    /// Height of the floor plane (m).
-    pub floor_z_m: f64,
+    /// Height of the floor plane (m); `None`: under everything, at the lowest point of the
+    /// robots' and the environment's geometry at the start (a table's underside when the
+    /// arm stands on it, the soles of a humanoid).
+    pub floor_z_m: Option<f64>,
     /// Density of an object link without `<inertial>` (kg/m³).
     pub default_density_kg_m3: f64,
     /// Default break force of a grasp, in multiples of the object's weight.
@@ -97,7 +112,7 @@ impl Default for PhysicsSettings {
     fn default() -> Self {
         PhysicsSettings {
             gravity_mps2: 9.81,
-            floor_z_m: 0.0,
+            floor_z_m: None,
             default_density_kg_m3: 500.0,
             break_force_weights: 20.0,
             slip_break_force_weights: 0.3,
@@ -125,7 +140,8 @@ struct ObjectBody {
     colliders: Vec<ColliderHandle>,
     weight_n: f64,
     break_force_n: f64,
-    robot_contacts: bool,
+    /// The hands whose contacts with the object are off.
+    hands_off: Group,
     idx_q: usize,
     base: Se3,
 }
@@ -159,8 +175,8 @@ pub struct PhysicsScene {
     /// Handles: (object, `X_OH`, clearance).
     handles: Vec<(usize, Se3, f64)>,
     settings: PhysicsSettings,
-    /// Objects a gripper approaches (scratch of the contact rule).
-    approached: Vec<bool>,
+    /// Per object, the hands approaching or holding it (scratch of the contact rule).
+    approached: Vec<Group>,
 }
 
 impl PhysicsScene {
@@ -264,7 +280,7 @@ impl PhysicsScene {
                 colliders,
                 weight_n,
                 break_force_n,
-                robot_contacts: true,
+                hands_off: Group::empty(),
                 idx_q: o.idx_q,
                 base: o.base,
             });
@@ -278,15 +294,36 @@ impl PhysicsScene {
             .iter()
             .map(|g| g.name.split('/').next().unwrap_or(""))
             .collect();
+        // The joint carrying each gripper frame: a link is in that gripper's hand when this
+        // joint is its joint or one of its ancestors.
+        let gripper_joints: Vec<Option<JointId>> = scene
+            .grippers
+            .iter()
+            .map(|g| {
+                model
+                    .frame(crate::model::FrameId::new(g.frame.frame))
+                    .parent_joint
+            })
+            .collect();
+        let hand_of = |mut j: Option<JointId>| {
+            while let Some(jj) = j {
+                if let Some(g) = gripper_joints.iter().position(|&gj| gj == Some(jj)) {
+                    return Some(g);
+                }
+                j = geometry.joint_parent(jj);
+            }
+            None
+        };
         for g in geometry.objects() {
             if object_of_body(g.body).is_some() {
                 continue;
             }
             let is_robot = robots.contains(&model.body(g.body).name.as_str());
             let (member, filter) = if is_robot {
-                (ROBOT, OBJECT | ENVIRONMENT)
+                let member = hand_of(g.parent_joint).map_or(ROBOT, hand);
+                (member, OBJECT | ENVIRONMENT)
             } else {
-                (ENVIRONMENT, OBJECT | ROBOT)
+                (ENVIRONMENT, OBJECT | robot_groups())
             };
             let parent = match g.parent_joint {
                 None => fixed,
@@ -314,14 +351,29 @@ impl PhysicsScene {
                 );
             world.insert_collider(c, Some(parent));
         }
+        let floor_z = settings.floor_z_m.unwrap_or_else(|| {
+            let lowest = geometry
+                .objects()
+                .iter()
+                .filter(|g| object_of_body(g.body).is_none())
+                .map(|g| {
+                    let x_ws = match g.parent_joint {
+                        Some(j) => pose(&data.joint_placements[j.index()]) * g.X_JS,
+                        None => g.X_JS,
+                    };
+                    g.shape.shape.compute_aabb(&x_ws).mins.z
+                })
+                .fold(f64::INFINITY, f64::min);
+            if lowest.is_finite() {
+                lowest
+            } else {
+                0.0
+            }
+        });
         let floor = ColliderBuilder::halfspace(nalgebra::Unit::new_unchecked(
             rapier3d_f64::math::Vector::Z,
         ))
-        .translation(rapier3d_f64::math::Vector::new(
-            0.0,
-            0.0,
-            settings.floor_z_m,
-        ))
+        .translation(rapier3d_f64::math::Vector::new(0.0, 0.0, floor_z))
         .friction(env.friction)
         .restitution(env.restitution)
         .collision_groups(groups(FLOOR, OBJECT));
@@ -346,7 +398,7 @@ impl PhysicsScene {
             .iter()
             .map(|h| (h.object, h.x_oh, 0.0))
             .collect();
-        let approached = vec![false; objects.len()];
+        let approached = vec![Group::empty(); objects.len()];
         Ok(PhysicsScene {
             model,
             data,
@@ -462,6 +514,19 @@ impl PhysicsScene {
         }
     }
 
+    /// Puts object `oi` at `x_wo`, at rest (its grasps are gone).
+    pub fn set_object_pose(&mut self, oi: usize, x_wo: &Se3) {
+        for g in &mut self.grippers {
+            if g.grasp.as_ref().is_some_and(|gr| gr.object == oi) {
+                g.grasp = None;
+            }
+        }
+        let b = &mut self.world.bodies[self.objects[oi].body];
+        b.set_position(pose(x_wo), true);
+        b.set_linvel(rapier3d_f64::math::Vector::ZERO, true);
+        b.set_angvel(rapier3d_f64::math::Vector::ZERO, true);
+    }
+
     /// Linear and angular speed of object `oi` (m/s, rad/s).
     pub fn object_speed(&self, oi: usize) -> (f64, f64) {
         let b = &self.world.bodies[self.objects[oi].body];
@@ -486,8 +551,8 @@ impl PhysicsScene {
             };
             let ga = a.collision_groups().memberships;
             let gb = b.collision_groups().memberships;
-            let robot_env =
-                (ga == ROBOT && gb == ENVIRONMENT) || (ga == ENVIRONMENT && gb == ROBOT);
+            let robot = |g: Group| robot_groups().intersects(g);
+            let robot_env = (robot(ga) && gb == ENVIRONMENT) || (ga == ENVIRONMENT && robot(gb));
             if !robot_env {
                 continue;
             }
@@ -501,10 +566,10 @@ impl PhysicsScene {
     /// Turns the contacts between each object and the robots on or off (see the module
     /// doc).
     fn update_robot_contacts(&mut self) {
-        self.approached.iter_mut().for_each(|a| *a = false);
-        for g in &self.grippers {
+        self.approached.fill(Group::empty());
+        for (gi, g) in self.grippers.iter().enumerate() {
             if let Some(grasp) = &g.grasp {
-                self.approached[grasp.object] = true;
+                self.approached[grasp.object] |= hand(gi);
             }
             let Some(j) = g.joint else { continue };
             let x_wg = self.data.joint_placements[j.index()] * g.x_jg;
@@ -512,16 +577,16 @@ impl PhysicsScene {
                 let x_wo = se3(self.world.bodies[self.objects[*oi].body].position());
                 let d = ((x_wo * x_oh).translation - x_wg.translation).norm();
                 if d <= clearance + g.clearance_m + self.settings.approach_zone_m {
-                    self.approached[*oi] = true;
+                    self.approached[*oi] |= hand(gi);
                 }
             }
         }
         for (o, &near) in self.objects.iter_mut().zip(&self.approached) {
-            if o.robot_contacts != near {
+            if o.hands_off == near {
                 continue;
             }
-            o.robot_contacts = !near;
-            let filter = if near { Group::ALL - ROBOT } else { Group::ALL };
+            o.hands_off = near;
+            let filter = Group::ALL - near;
             for &c in &o.colliders {
                 if let Some(c) = self.world.colliders.get_mut(c) {
                     c.set_collision_groups(groups(OBJECT, filter));

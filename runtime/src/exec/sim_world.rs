@@ -34,6 +34,8 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::object_monitor::{MonitorSettings, ObjectMonitor};
+
+mod physical;
 use super::{
     grasp_error, rest_on_support, set_free_flyer_pose, ExecError, Fault, FaultSet, KinematicsPort,
     PhysicsScene, RestingTolerances, Scene,
@@ -157,6 +159,8 @@ pub enum WorldEventKind {
     Settled {
         /// Object name.
         object: String,
+        /// The face it rests on.
+        face: String,
         /// Support name.
         support: String,
         /// Drop (m).
@@ -359,6 +363,29 @@ impl SimWorld {
         self
     }
 
+    /// Puts object `oi` at `x_wo`, let go of by every gripper: in the physical world it
+    /// falls, slides or settles from there; in the kinematic one it is settled by the rule.
+    pub fn drop_object(&mut self, oi: usize, x_wo: &Se3) {
+        for gi in 0..self.grippers.len() {
+            if self.grippers[gi]
+                .holding
+                .is_some_and(|h| self.scene.handles[h].object == oi)
+            {
+                self.grippers[gi].holding = None;
+            }
+        }
+        let obj = &self.scene.objects[oi];
+        set_free_flyer_pose(self.q.as_mut_slice(), obj.idx_q, &obj.base, x_wo);
+        match self.physics.as_mut() {
+            Some(p) => {
+                p.set_object_pose(oi, x_wo);
+                self.objects[oi].status = ObjectStatus::Moving;
+                self.monitors[oi].left_hand(x_wo);
+            }
+            None => self.settle_object(oi),
+        }
+    }
+
     /// Whether objects follow rigid-body dynamics.
     pub fn is_physical(&self) -> bool {
         self.physics.is_some()
@@ -488,90 +515,6 @@ impl SimWorld {
             self.step_physics();
         } else {
             self.follow_grippers();
-        }
-    }
-
-    /// The dynamics of one step, then what the monitors make of it.
-    fn step_physics(&mut self) {
-        let Some(physics) = self.physics.as_mut() else {
-            return;
-        };
-        let mut broken = std::mem::take(&mut self.broken);
-        physics.step(self.q.as_mut_slice(), self.settings.dt_s, &mut broken);
-        for &(gi, _) in &broken {
-            if self.grippers[gi].holding.is_some() {
-                self.release(gi, true);
-            }
-        }
-        self.broken = broken;
-        let settings = self.settings.monitor;
-        let tick = (self.t / self.settings.dt_s).round() as u64;
-        if tick % settings.check_every_ticks.max(1) != 0 {
-            return;
-        }
-        for oi in 0..self.objects.len() {
-            if matches!(self.objects[oi].status, ObjectStatus::Held { .. }) {
-                continue;
-            }
-            let x_wo = self.object_pose(oi);
-            let still = self.physics.as_ref().is_some_and(|p| {
-                p.object_at_rest(oi, settings.rest_speed_mps, settings.rest_rate_rad_s)
-            });
-            let moving = matches!(self.objects[oi].status, ObjectStatus::Moving);
-            if moving {
-                if self.monitors[oi].still_for(still, settings.rest_checks) {
-                    self.come_to_rest(oi, &x_wo);
-                }
-            } else if let Some(moved_m) = self.monitors[oi].disturbance(&x_wo, &settings) {
-                self.objects[oi].status = ObjectStatus::Moving;
-                self.monitors[oi].left_rest(&x_wo);
-                let object = self.scene.objects[oi].name.clone();
-                self.push(WorldEventKind::Disturbed { object, moved_m });
-            }
-        }
-        if !self.robot_contact_reported {
-            let depth_m = self
-                .physics
-                .as_ref()
-                .map_or(0.0, |p| p.robot_environment_penetration());
-            if depth_m > settings.robot_contact_depth_m {
-                self.robot_contact_reported = true;
-                self.push(WorldEventKind::RobotContact { depth_m });
-            }
-        }
-    }
-
-    /// Object `oi` stopped moving at `x_wo`: on a support, on the floor, or tipped.
-    fn come_to_rest(&mut self, oi: usize, x_wo: &Se3) {
-        let mut supports = std::mem::take(&mut self.supports);
-        self.scene
-            .world_supports(self.kin.as_mut(), self.q.as_slice(), &mut supports);
-        let tolerances = self.settings.monitor.resting;
-        let result = rest_on_support(x_wo, &self.scene.objects[oi].faces, &supports, &tolerances);
-        self.supports = supports;
-        let object = self.scene.objects[oi].name.clone();
-        let tilt = self.monitors[oi].tilt_since_release(x_wo);
-        self.monitors[oi].rested_at(*x_wo);
-        match result {
-            Some(s) => {
-                self.objects[oi].status = ObjectStatus::Resting {
-                    support: s.support,
-                    face: s.face,
-                };
-                let support = self.scene.supports[s.support].name.clone();
-                self.push(WorldEventKind::Settled {
-                    object: object.clone(),
-                    support,
-                    drop_m: self.monitors[oi].drop_since_release(x_wo),
-                });
-                if let Some(tilt_rad) = tilt.filter(|&t| t > self.settings.monitor.tip_rad) {
-                    self.push(WorldEventKind::Tipped { object, tilt_rad });
-                }
-            }
-            None => {
-                self.objects[oi].status = ObjectStatus::Fallen;
-                self.push(WorldEventKind::Fell { object });
-            }
         }
     }
 
@@ -796,6 +739,7 @@ impl SimWorld {
                 };
                 let kind = WorldEventKind::Settled {
                     object: obj.name.clone(),
+                    face: obj.face_names[s.face].clone(),
                     support: self.scene.supports[s.support].name.clone(),
                     drop_m: s.drop_m,
                 };

@@ -112,34 +112,7 @@ pub fn run_artifact(
     let mut kin = ModelKinematics::new(model.clone());
     let scene = Scene::from_artifact(artifact, &mut kin, &q0)?;
     perturb_start(&scene, &mut kin, &mut q0, options);
-    let mut world = SimWorld::new(
-        Box::new(kin.clone()),
-        scene.clone(),
-        &q0,
-        options.world,
-        options.faults.clone(),
-        options.seed,
-    )?;
-    if options.world_kind == WorldKind::Physical {
-        let geometry = GeometryModel::build(&model, &GeometryOptions::default())
-            .map_err(|source| ExecError::Geometry { source })?;
-        let materials = object_materials(artifact, &scene);
-        let physics = PhysicsSettings {
-            floor_z_m: options.world.floor_z_m,
-            ..options.physics
-        };
-        let mut physics = PhysicsScene::build(
-            model.clone(),
-            &geometry,
-            &scene,
-            world.q().as_slice(),
-            &materials,
-            physics,
-        )?;
-        let (grippers, handles) = clearances(artifact, &scene);
-        physics.set_clearances(&grippers, &handles);
-        world = world.with_physics(physics);
-    }
+    let mut world = sim_world(artifact, &model, &kin, &scene, &q0, options)?;
     let sensors = options
         .sensors
         .unwrap_or_else(|| SensorSettings::with_faults(&options.faults));
@@ -183,6 +156,43 @@ pub fn run_artifact(
     }
     .run();
     Ok(report)
+}
+
+/// The simulated world of a run of `artifact` at `q0`: physical unless `options` asks for
+/// the kinematic one.
+pub fn sim_world(
+    artifact: &Artifact,
+    model: &Arc<Model>,
+    kin: &ModelKinematics,
+    scene: &Scene,
+    q0: &[f64],
+    options: &RunOptions,
+) -> Result<SimWorld, ExecError> {
+    let world = SimWorld::new(
+        Box::new(kin.clone()),
+        scene.clone(),
+        q0,
+        options.world,
+        options.faults.clone(),
+        options.seed,
+    )?;
+    if options.world_kind == WorldKind::Kinematic {
+        return Ok(world);
+    }
+    let geometry = GeometryModel::build(model, &GeometryOptions::default())
+        .map_err(|source| ExecError::Geometry { source })?;
+    let materials = object_materials(artifact, scene);
+    let mut physics = PhysicsScene::build(
+        model.clone(),
+        &geometry,
+        scene,
+        world.q().as_slice(),
+        &materials,
+        options.physics,
+    )?;
+    let (grippers, handles) = clearances(artifact, scene);
+    physics.set_clearances(&grippers, &handles);
+    Ok(world.with_physics(physics))
 }
 
 /// The materials of the scene's objects: the task's, or the defaults.
