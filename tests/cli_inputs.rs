@@ -192,10 +192,10 @@ fn diff_graph_reads_hpp_exports() {
     let out = agimus(&[
         "diff-graph",
         golden.to_str().unwrap(),
-        "examples/ur5-pick-place/task.yaml",
+        "examples/ur5-pick-place/hpp-benchmark.yaml",
     ]);
-    // The example has HPP's golden inputs (one gripper, one box with one handle and a
-    // bottom face, a table top): its graph is HPP's.
+    // The example's HPP benchmark problem has HPP's golden inputs (one gripper, one box
+    // with one handle and a bottom face, a table top): its graph is HPP's.
     assert!(
         out.status.success(),
         "{}{}",

@@ -68,3 +68,26 @@ fn talos_example_matches_the_paper_counts_and_stacks() {
     assert_eq!(compiled.summary.transitions, 193);
     insta::assert_snapshot!("talos_box_flip_controllers", controllers_text(&compiled));
 }
+
+#[test]
+fn the_ur5_cube_prefers_its_top_handle_by_weight_and_rests_on_any_face() {
+    let compiled = compile_example("ur5-pick-place");
+    let artifact = to_artifact(&compiled).unwrap();
+    let box_def = artifact.objects.iter().find(|o| o.name == "box").unwrap();
+    assert_eq!(box_def.contacts.len(), 6, "{:?}", box_def.contacts);
+    assert_eq!(box_def.handles.len(), 6, "{:?}", box_def.handles);
+    // One placement state per grasp of the box: the six faces add no state.
+    assert_eq!(compiled.summary.grasp_states, 7);
+    for t in &artifact.transitions {
+        let expected = if t.weight < 0 {
+            continue;
+        } else if t.name.starts_with("Loop") {
+            0
+        } else if t.name.contains("box/handle |") {
+            20
+        } else {
+            1
+        };
+        assert_eq!(t.weight, expected, "{}", t.name);
+    }
+}

@@ -86,7 +86,11 @@ fn pruning_is_reproducible_under_a_seed_and_keeps_feasible_states() {
     assert_eq!(a.pruning, b.pruning);
     let report = a.pruning.unwrap();
     assert!(report.pruned.is_empty(), "{report:#?}");
-    assert_eq!(report.states.len(), 1);
-    assert_eq!(report.states[0].verdict, Feasibility::Feasible);
-    assert_eq!(a.summary.grasp_states, 2);
+    // The cube's six handles: each grasp state is tried, and each is feasible.
+    assert_eq!(report.states.len(), 6);
+    assert!(report
+        .states
+        .iter()
+        .all(|s| s.verdict == Feasibility::Feasible));
+    assert_eq!(a.summary.grasp_states, 7);
 }

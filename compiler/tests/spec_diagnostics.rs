@@ -341,3 +341,18 @@ fn json_form_has_the_place_and_code() {
     assert_eq!(json["snippet"], "base_lnik");
     assert_eq!(json["file"], "tests/in/unknown_link.yaml");
 }
+
+#[test]
+fn physics_and_transition_weights_out_of_range() {
+    check(
+        "bad_physics",
+        false,
+        &[
+            at(Code::InvalidValue, 21, 25),
+            at(Code::InvalidValue, 21, 44),
+            at(Code::InvalidValue, 21, 68),
+            at(Code::InvalidValue, 33, 46),
+            at(Code::InvalidRegex, 34, 21),
+        ],
+    );
+}

@@ -17,7 +17,8 @@ fn models() -> PathBuf {
 
 /// The UR5 example's task with `edit` applied, written in a directory of its own.
 fn ur5(name: &str, edit: impl Fn(String) -> String) -> PathBuf {
-    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/ur5-pick-place/task.yaml");
+    let src =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/ur5-pick-place/hpp-benchmark.yaml");
     let text = std::fs::read_to_string(src)
         .unwrap()
         .replace("models/", &format!("{}/", models().display()));

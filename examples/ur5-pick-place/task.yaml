@@ -1,9 +1,11 @@
 # yaml-language-server: $schema=../../schemas/task.schema.json
 #
 # UR5 pick-and-place: the 4 cm box goes from pose A to pose B on the table, and the arm
-# returns to its start configuration. This is the benchmark problem that was given to HPP's
-# ManipulationPlanner (same joint order, start, goal, box bounds, table), so both planners
-# can be compared on identical work.
+# returns to its start configuration. The problem (joint order, start, goal, box bounds,
+# table) is the benchmark given to HPP's ManipulationPlanner, which hpp-benchmark.yaml
+# states exactly (one handle, the bottom face); here the cube is declared as a user would,
+# with its six faces and a handle per face, so that after a slip it can be picked up again
+# whichever face it lands on.
 version: 1
 name: ur5-pick-place
 

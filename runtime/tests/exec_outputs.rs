@@ -134,12 +134,12 @@ fn a_run_writes_every_output() {
         serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).unwrap()).unwrap();
     assert_eq!(json["success"], true);
     assert_eq!(json["replans"], 1);
-    assert_eq!(json["failures"][0]["kind"], "world_mismatch");
+    assert_eq!(json["failures"][0]["kind"], "object_dropped");
 
     // report.html: well-formed, self-contained, with plots and the graph.
     let html = std::fs::read_to_string(dir.join("report.html")).unwrap();
     check_html(&html);
-    assert!(html.contains("SUCCESS") && html.contains("WorldMismatch"));
+    assert!(html.contains("SUCCESS") && html.contains("ObjectDropped"));
     chromium_check(&dir.join("report.html"));
     if std::env::var_os("AGIMUS_KEEP_TEST_OUTPUT").is_none() {
         let _ = std::fs::remove_dir_all(&dir);

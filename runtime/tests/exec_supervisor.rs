@@ -97,8 +97,9 @@ fn a_failed_approach_corrects_the_calibration_and_replans() {
 }
 
 #[test]
-fn slip_is_detected_after_the_next_mode_change_and_recovered() {
-    // Segment 4 is the transit holding the box; it slips halfway and lands on the table.
+fn a_slip_stops_its_segment_at_once_and_is_recovered() {
+    // Segment 4 is the transit holding the box; it slips halfway and lands on the table:
+    // the world reports it, the supervisor stops the segment there and re-plans.
     let (report, world) = run_gantry_quiet(&start(), &default_goal(), &["slip:4"], 3);
     assert!(
         report.success,
@@ -107,12 +108,8 @@ fn slip_is_detected_after_the_next_mode_change_and_recovered() {
         report.failures
     );
     let f = &report.failures[0];
-    assert_eq!(f.kind, FailureKind::WorldMismatch);
-    assert_eq!(
-        f.segment,
-        Some(5),
-        "detected at the end of the next mode change"
-    );
+    assert_eq!(f.kind, FailureKind::ObjectDropped);
+    assert_eq!(f.segment, Some(4), "detected in the segment it happened in");
     assert!(f.recovered);
     assert_eq!(report.replans, 1);
     assert!(world

@@ -198,6 +198,11 @@ pub struct ExecutionSummary {
     /// What the executor measured.
     #[serde(flatten)]
     pub statistics: ExecutorStatistics,
+    /// The simulated world (`"physical"` or `"kinematic"`).
+    pub world: String,
+    /// Wall time of one step of the world's dynamics (physical world only).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub physics_step_us: Option<TickTimes>,
     /// Every executed segment.
     pub segments: Vec<SegmentSummary>,
 }
@@ -249,6 +254,14 @@ impl ExecutionSummary {
                 ", {} ticks (median {:.1} µs, p99 {:.1} µs, max {:.1} µs)",
                 t.ticks, t.median, t.p99, t.max
             );
+        }
+        if let Some(t) = &self.physics_step_us {
+            s += &format!(
+                "; {} world, dynamics step median {:.1} µs (p99 {:.1} µs)",
+                self.world, t.median, t.p99
+            );
+        } else if !self.world.is_empty() {
+            s += &format!("; {} world", self.world);
         }
         if let Some(d) = st.max_foot_drift_m {
             s += &format!("; feet drifted at most {:.3} mm", d * 1e3);

@@ -34,6 +34,8 @@ use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use super::object_monitor::{MonitorSettings, ObjectMonitor};
+use super::run_monitor::TickHistogram;
+use super::TickTimes;
 
 mod physical;
 use super::{
@@ -235,6 +237,7 @@ struct ObjectSim {
 /// The simulated world: the true configuration and contact state.
 pub struct SimWorld {
     physics: Option<PhysicsScene>,
+    physics_times: Option<TickHistogram>,
     monitors: Vec<ObjectMonitor>,
     broken: Vec<(usize, usize)>,
     robot_contact_reported: bool,
@@ -324,6 +327,7 @@ impl SimWorld {
         let monitors = vec![ObjectMonitor::default(); scene.objects.len()];
         let mut world = SimWorld {
             physics: None,
+            physics_times: None,
             monitors,
             broken: Vec::new(),
             robot_contact_reported: false,
@@ -360,7 +364,13 @@ impl SimWorld {
             m.rested_at(self.scene.objects[oi].pose(q.as_slice()));
         }
         self.physics = Some(physics);
+        self.physics_times = Some(TickHistogram::new());
         self
+    }
+
+    /// Wall time of the dynamics steps so far (physical world only).
+    pub fn physics_step_times(&self) -> Option<TickTimes> {
+        self.physics_times.as_ref().and_then(TickHistogram::times)
     }
 
     /// Puts object `oi` at `x_wo`, let go of by every gripper: in the physical world it

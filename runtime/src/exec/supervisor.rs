@@ -300,6 +300,13 @@ impl Supervisor<'_> {
             report.replans += 1;
         }
         report.execution.statistics = self.controller.statistics();
+        report.execution.world = if self.world.is_physical() {
+            "physical"
+        } else {
+            "kinematic"
+        }
+        .to_string();
+        report.execution.physics_step_us = self.world.physics_step_times();
         report.simulated_time_s = self.world.time();
         report.final_errors = self.final_errors();
         report.faults_without_effect = self.world.faults_without_effect();
@@ -480,8 +487,22 @@ impl Supervisor<'_> {
             if let Some((kind, reason)) = lp.world_failure.take() {
                 // The plan no longer describes the world: wait for it to come to rest, then
                 // estimate it again.
-                self.hold_still(index, lp);
-                return self.mismatch(report, index, seg, kind, reason);
+                let more = self.hold_still(index, lp);
+                let outcome = self.mismatch(report, index, seg, kind, reason);
+                // What else happened while the world came to rest (e.g. the box that slipped
+                // fell off the table).
+                for (kind, reason) in more {
+                    self.fail(
+                        report,
+                        Stage::Execution,
+                        Some(index),
+                        Some(&seg.transition),
+                        kind,
+                        reason,
+                        false,
+                    );
+                }
+                return outcome;
             }
             if let ControlStatus::Failed { reason } = status {
                 if self.is_approach(seg) {
@@ -539,18 +560,23 @@ impl Supervisor<'_> {
 
     /// Holds the robot still (zero velocity, grippers as they are) until the objects are at
     /// rest or `settle_wait_s` has passed; the ticks are recorded as controller `hold`.
-    fn hold_still(&mut self, index: usize, lp: &mut Loop) {
+    /// Returns the failures the world reported meanwhile.
+    fn hold_still(&mut self, index: usize, lp: &mut Loop) -> Vec<(FailureKind, String)> {
+        let mut failures = Vec::new();
         let t_end = self.world.time() + self.settings.settle_wait_s;
         lp.out.v.fill(0.0);
         lp.out.grippers.fill(GripperCommand::Hold);
         while !self.world.objects_at_rest() && self.world.time() < t_end {
             if self.stop.is_raised() {
-                return;
+                return failures;
             }
             self.world.step(lp.out.v.as_slice(), &lp.out.grippers);
             let events = self.world.events();
             for e in &events[lp.events_seen..] {
                 self.observer.on_world_event(e);
+                if e.kind.is_failure() {
+                    failures.push(world_failure(&e.kind));
+                }
             }
             lp.events_seen = events.len();
             for (oi, x) in lp.objects.iter_mut().enumerate() {
@@ -571,6 +597,7 @@ impl Supervisor<'_> {
                 forces: &lp.forces,
             });
         }
+        failures
     }
 
     fn forward_events(&mut self, lp: &mut Loop, report: &mut RunReport) {

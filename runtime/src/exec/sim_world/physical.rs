@@ -12,7 +12,11 @@ impl SimWorld {
             return;
         };
         let mut broken = std::mem::take(&mut self.broken);
+        let started = std::time::Instant::now();
         physics.step(self.q.as_mut_slice(), self.settings.dt_s, &mut broken);
+        if let Some(h) = self.physics_times.as_mut() {
+            h.record(started.elapsed());
+        }
         for &(gi, _) in &broken {
             if self.grippers[gi].holding.is_some() {
                 self.release(gi, true);
