@@ -7,8 +7,8 @@ mod run_common;
 
 use agimus_runtime::exec::system::{run_artifact, sim_world, ModelKinematics, RunOptions};
 use agimus_runtime::exec::{
-    ExecObserver, FaultSet, GripperCommand, ObjectStatus, PhysicsSettings, Scene, SimWorld,
-    WorldEvent, WorldEventKind,
+    ExecObserver, FailureKind, FaultSet, GripperCommand, ObjectStatus, PhysicsSettings, Scene,
+    SimWorld, WorldEvent, WorldEventKind,
 };
 use agimus_runtime::math::{log3, Se3};
 use agimus_runtime::planner::initial_configuration;
@@ -184,31 +184,30 @@ impl ExecObserver for Events {
 
 #[test]
 fn a_slipped_box_lands_on_a_face_and_is_picked_up_from_there() {
+    // Seed 8: the box slips from the carry, tumbles and lands on a side face; it is picked
+    // up by that face's handle, turned over on the table and placed at its goal.
     let (artifact, model) = example("ur5-pick-place");
-    let mut landed_elsewhere = 0;
-    for seed in [8] {
-        let mut events = Events::default();
-        let report = run_with(&artifact, model.clone(), &["slip:3"], seed, &mut events);
-        assert_success(&report);
-        assert!(report.replans >= 1, "seed {seed}: {}", report.summary());
-        let slipped = events
-            .0
-            .iter()
-            .position(|e| matches!(e.kind, WorldEventKind::Slipped { .. }))
-            .expect("a slip");
-        let face = events.0[slipped..]
-            .iter()
-            .find_map(|e| match &e.kind {
-                WorldEventKind::Settled { face, .. } => Some(face.clone()),
-                _ => None,
-            })
-            .expect("the box settled after the slip");
-        println!("seed {seed}: landed on `{face}`");
-        if face != "box/bottom" {
-            landed_elsewhere += 1;
-        }
-    }
-    assert!(landed_elsewhere >= 1, "no box landed on another face");
+    let mut events = Events::default();
+    let report = run_with(&artifact, model, &["slip:3"], 8, &mut events);
+    assert_success(&report);
+    assert!(report.replans >= 1, "{}", report.summary());
+    assert!(report
+        .failures
+        .iter()
+        .any(|f| f.kind == FailureKind::ObjectDropped && f.recovered));
+    let slipped = events
+        .0
+        .iter()
+        .position(|e| matches!(e.kind, WorldEventKind::Slipped { .. }))
+        .expect("a slip");
+    let face = events.0[slipped..]
+        .iter()
+        .find_map(|e| match &e.kind {
+            WorldEventKind::Settled { face, .. } => Some(face.clone()),
+            _ => None,
+        })
+        .expect("the box settled after the slip");
+    assert_ne!(face, "box/bottom", "it landed upright");
 }
 
 #[test]

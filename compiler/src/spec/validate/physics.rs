@@ -47,7 +47,7 @@ impl Checker<'_> {
             |v| v > 0.0,
             "a force > 0 (N)",
         );
-        ok.then(|| ObjectPhysics {
+        ok.then_some(ObjectPhysics {
             friction: spec.friction,
             restitution: spec.restitution,
             grasp_break_force_n: spec.grasp_break_force,
