@@ -167,6 +167,36 @@ fn run_on_the_bundled_example_succeeds_and_writes_its_outputs() {
 }
 
 #[test]
+fn two_physical_runs_with_one_seed_write_the_same_trajectory() {
+    // A slip, so the dynamics decide where the box lands: still byte for byte the same.
+    let mut trajectories = Vec::new();
+    for k in 0..2 {
+        let dir = scratch(&format!("run-ur5-determinism-{k}"));
+        let out = agimus(&[
+            "run",
+            "examples/ur5-pick-place/task.yaml",
+            "-o",
+            dir.to_str().unwrap(),
+            "-q",
+            "--seed",
+            "3",
+            "--inject",
+            "slip:3",
+        ]);
+        assert!(out.status.code().is_some(), "{}", text(&out.stderr));
+        let report: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(dir.join("report.json")).unwrap()).unwrap();
+        assert_eq!(report["execution"]["world"], "physical");
+        trajectories.push(std::fs::read(dir.join("trajectory.csv")).unwrap());
+    }
+    assert!(!trajectories[0].is_empty());
+    assert!(
+        trajectories[0] == trajectories[1],
+        "trajectory.csv differs between two runs of seed 3"
+    );
+}
+
+#[test]
 fn run_rejects_an_unknown_fault_with_exit_2() {
     let dir = scratch("run-bad-fault");
     let out = agimus(&[

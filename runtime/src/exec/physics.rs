@@ -12,10 +12,11 @@
 //! A grasp is the grip's compliance: a stiff spring-damper from the object (its centre of
 //! mass and orientation) to where the hand holds it, at natural frequency
 //! [`PhysicsSettings::grasp_frequency_rad_s`] for the object's own mass and inertia (the
-//! object sags by g/ω² in the hand, 0.25 mm at 200 rad/s), with a *break force*: when the
-//! spring's force exceeds it the grasp lets go (the object slips). A hand pressing a held
-//! object into the table thus meets a bounded force, as a real grip, instead of a rigid
-//! joint's fight with the contact.
+//! object sags by g/ω² in the hand, 0.25 mm at 200 rad/s), with a *break force*: a load
+//! beyond it makes the object slide in the grip (the spring's force stays at the break
+//! force), and once it has slid [`PhysicsSettings::max_slide_m`] it is out of the hand (it
+//! slipped). A hand pressing a held object into the table thus meets a bounded force and
+//! slides along it, as a real grip, instead of a rigid joint's fight with the contact.
 //! Contacts between an object and a gripper's *hand* (the link carrying the gripper frame and
 //! the links below it: fingers) are off while that gripper holds it or is in the approach
 //! zone of one of its handles (the grasp's own business: fingers closing around a handle);
@@ -104,6 +105,8 @@ pub struct PhysicsSettings {
     pub approach_zone_m: f64,
     /// Natural frequency of the grasp coupling (rad/s; stable for ω·dt < 2).
     pub grasp_frequency_rad_s: f64,
+    /// How far an object slides in an overloaded grip before it leaves it (m).
+    pub max_slide_m: f64,
     /// Friction and restitution of the environment and the robots.
     pub environment: BodyMaterial,
 }
@@ -118,6 +121,7 @@ impl Default for PhysicsSettings {
             slip_break_force_weights: 0.3,
             approach_zone_m: 0.03,
             grasp_frequency_rad_s: 200.0,
+            max_slide_m: 0.02,
             environment: BodyMaterial::default(),
         }
     }
@@ -151,6 +155,8 @@ struct GraspJoint {
     x_ho: Se3,
     object: usize,
     break_force_n: f64,
+    /// How far the object has slid in the grip (m).
+    slid_m: f64,
     /// The hand's pose at the previous step (for the target's velocity).
     last_target: Option<Se3>,
 }
@@ -462,11 +468,23 @@ impl PhysicsScene {
             let p = x_wo.act_point(&o.com);
             let v = vector3(body.linvel());
             let w = vector3(body.angvel());
-            let spring = (p_t - p) * (o.mass_kg * omega * omega);
-            if spring.norm() > grasp.break_force_n {
-                broken.push((gi, grasp.object));
-                g.grasp = None;
-                continue;
+            let stiffness = o.mass_kg * omega * omega;
+            let mut spring = (p_t - p) * stiffness;
+            let load = spring.norm();
+            if load > grasp.break_force_n {
+                // Overloaded, the object slides in the grip: the hold point moves towards
+                // it until the spring's force is the break force.
+                let excess = (load - grasp.break_force_n) / stiffness;
+                let towards = -(p_t - p) / load * stiffness * excess;
+                let x_wj = self.data.joint_placements[j.index()];
+                grasp.x_ho.translation += x_wj.rotation.transpose() * towards;
+                grasp.slid_m += excess;
+                spring *= grasp.break_force_n / load;
+                if grasp.slid_m > self.settings.max_slide_m {
+                    broken.push((gi, grasp.object));
+                    g.grasp = None;
+                    continue;
+                }
             }
             let force = spring + (v_t - v) * (2.0 * o.mass_kg * omega);
             let rot_error = crate::math::log3(&(target.rotation * x_wo.rotation.transpose()));
@@ -495,6 +513,7 @@ impl PhysicsScene {
             x_ho: x_wj.inverse_mul(&x_wo),
             object: oi,
             break_force_n: self.objects[oi].break_force_n,
+            slid_m: 0.0,
             last_target: None,
         });
     }
