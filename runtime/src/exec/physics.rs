@@ -105,6 +105,10 @@ pub struct PhysicsSettings {
     pub approach_zone_m: f64,
     /// Natural frequency of the grasp coupling (rad/s; stable for ω·dt < 2).
     pub grasp_frequency_rad_s: f64,
+    /// Natural frequency of the grasp's rotation coupling (rad/s; stable for ω·dt < 2 on
+    /// every axis, the torque being the object's inertia times the angular acceleration):
+    /// stiffer than the translation, since a grip holds an object's orientation firmly.
+    pub grasp_rotation_frequency_rad_s: f64,
     /// How far an object slides in an overloaded grip before it leaves it (m).
     pub max_slide_m: f64,
     /// Friction and restitution of the environment and the robots.
@@ -122,6 +126,7 @@ impl Default for PhysicsSettings {
             approach_zone_m: 0.03,
             grasp_frequency_rad_s: 200.0,
             max_slide_m: 0.02,
+            grasp_rotation_frequency_rad_s: 500.0,
             environment: BodyMaterial::default(),
         }
     }
@@ -489,7 +494,9 @@ impl PhysicsScene {
             let force = spring + (v_t - v) * (2.0 * o.mass_kg * omega);
             let rot_error = crate::math::log3(&(target.rotation * x_wo.rotation.transpose()));
             let inertia_w = x_wo.rotation * o.inertia * x_wo.rotation.transpose();
-            let torque = inertia_w * (rot_error * (omega * omega) + (w_t - w) * (2.0 * omega));
+            let omega_r = self.settings.grasp_rotation_frequency_rad_s;
+            let torque =
+                inertia_w * (rot_error * (omega_r * omega_r) + (w_t - w) * (2.0 * omega_r));
             let b = &mut self.world.bodies[o.body];
             b.add_force(glam_vector(&force), true);
             b.add_torque(glam_vector(&torque), true);
