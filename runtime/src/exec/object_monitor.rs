@@ -72,15 +72,8 @@ impl ObjectMonitor {
         self.still = 0;
     }
 
-    /// It left the hand at `x_wo` (released or slipped).
-    pub fn left_hand(&mut self, x_wo: &Se3) {
-        self.release = Some(*x_wo);
-        self.rest = None;
-        self.still = 0;
-    }
-
-    /// It left its resting place at `x_wo` (disturbed).
-    pub fn left_rest(&mut self, x_wo: &Se3) {
+    /// It left the hand (released, slipped) or its resting place (disturbed) at `x_wo`.
+    pub fn left_place(&mut self, x_wo: &Se3) {
         self.release = Some(*x_wo);
         self.rest = None;
         self.still = 0;

@@ -40,7 +40,7 @@ use super::TickTimes;
 mod physical;
 use super::{
     grasp_error, rest_on_support, set_free_flyer_pose, ExecError, Fault, FaultSet, KinematicsPort,
-    PhysicsScene, RestingTolerances, Scene,
+    PhysicsScene, RestingPlace, RestingTolerances, Scene,
 };
 use crate::geometry::ConvexPolygon;
 use crate::math::Se3;
@@ -390,7 +390,7 @@ impl SimWorld {
             Some(p) => {
                 p.set_object_pose(oi, x_wo);
                 self.objects[oi].status = ObjectStatus::Moving;
-                self.monitors[oi].left_hand(x_wo);
+                self.monitors[oi].left_place(x_wo);
             }
             None => self.settle_object(oi),
         }
@@ -679,7 +679,7 @@ impl SimWorld {
             None if self.physics.is_some() => {
                 let x_wo = self.object_pose(oi);
                 self.objects[oi].status = ObjectStatus::Moving;
-                self.monitors[oi].left_hand(&x_wo);
+                self.monitors[oi].left_place(&x_wo);
             }
             None => self.settle_object(oi),
         }
@@ -731,14 +731,27 @@ impl SimWorld {
             .collect()
     }
 
-    fn settle_object(&mut self, oi: usize) {
-        let x_wo = self.object_pose(oi);
+    /// Where object `oi`, at `x_wo`, rests on the supports as they are now, within
+    /// `tolerances`.
+    fn resting_place(
+        &mut self,
+        oi: usize,
+        x_wo: &Se3,
+        tolerances: &RestingTolerances,
+    ) -> Option<RestingPlace> {
         let mut supports = std::mem::take(&mut self.supports);
         self.scene
             .world_supports(self.kin.as_mut(), self.q.as_slice(), &mut supports);
         let faces = &self.scene.objects[oi].faces;
-        let result = rest_on_support(&x_wo, faces, &supports, &self.settings.settle);
+        let result = rest_on_support(x_wo, faces, &supports, tolerances);
         self.supports = supports;
+        result
+    }
+
+    fn settle_object(&mut self, oi: usize) {
+        let x_wo = self.object_pose(oi);
+        let settle = self.settings.settle;
+        let result = self.resting_place(oi, &x_wo, &settle);
         let obj = &self.scene.objects[oi];
         match result {
             Some(s) => {

@@ -2,7 +2,7 @@
 //! what the monitors make of the objects' motion (settled on a face, fell, tipped, disturbed)
 //! and of robot-environment contact.
 
-use super::{rest_on_support, ObjectStatus, SimWorld, WorldEventKind};
+use super::{ObjectStatus, SimWorld, WorldEventKind};
 use crate::math::Se3;
 
 impl SimWorld {
@@ -43,7 +43,7 @@ impl SimWorld {
                 }
             } else if let Some(moved_m) = self.monitors[oi].disturbance(&x_wo, &settings) {
                 self.objects[oi].status = ObjectStatus::Moving;
-                self.monitors[oi].left_rest(&x_wo);
+                self.monitors[oi].left_place(&x_wo);
                 let object = self.scene.objects[oi].name.clone();
                 self.push(WorldEventKind::Disturbed { object, moved_m });
             }
@@ -62,12 +62,8 @@ impl SimWorld {
 
     /// Object `oi` stopped moving at `x_wo`: on a support, on the floor, or tipped.
     fn come_to_rest(&mut self, oi: usize, x_wo: &Se3) {
-        let mut supports = std::mem::take(&mut self.supports);
-        self.scene
-            .world_supports(self.kin.as_mut(), self.q.as_slice(), &mut supports);
         let tolerances = self.settings.monitor.resting;
-        let result = rest_on_support(x_wo, &self.scene.objects[oi].faces, &supports, &tolerances);
-        self.supports = supports;
+        let result = self.resting_place(oi, x_wo, &tolerances);
         let object = self.scene.objects[oi].name.clone();
         let tilt = self.monitors[oi].tilt_since_release(x_wo);
         self.monitors[oi].rested_at(*x_wo);

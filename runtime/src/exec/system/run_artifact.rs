@@ -218,31 +218,28 @@ fn object_materials(artifact: &Artifact, scene: &Scene) -> Vec<BodyMaterial> {
         .collect()
 }
 
-/// The pregrasp clearances of the scene's grippers and handles (m).
+/// The pregrasp clearances of the scene's grippers and handles (m; 0 for a name the
+/// artifact does not define).
 fn clearances(artifact: &Artifact, scene: &Scene) -> (Vec<f64>, Vec<f64>) {
     let grippers = scene
         .grippers
         .iter()
-        .map(|g| {
-            artifact
-                .grippers
-                .iter()
-                .find(|d| d.name == g.name)
-                .map_or(0.0, |d| d.clearance_m)
-        })
+        .map(|g| clearance_of(&artifact.grippers, &g.name, |d| (&d.name, d.clearance_m)))
         .collect();
     let handles = scene
         .handles
         .iter()
-        .map(|h| {
-            artifact
-                .handles
-                .iter()
-                .find(|d| d.name == h.name)
-                .map_or(0.0, |d| d.clearance_m)
-        })
+        .map(|h| clearance_of(&artifact.handles, &h.name, |d| (&d.name, d.clearance_m)))
         .collect();
     (grippers, handles)
+}
+
+/// The clearance of the definition named `name` among `defs`.
+fn clearance_of<T>(defs: &[T], name: &str, of: impl Fn(&T) -> (&String, f64)) -> f64 {
+    defs.iter()
+        .map(of)
+        .find(|(n, _)| n.as_str() == name)
+        .map_or(0.0, |(_, c)| c)
 }
 
 /// Moves every resting object by a seeded offset in its support plane and a yaw.
