@@ -45,9 +45,9 @@ pub enum Command {
     /// parameterisation); writes plan.json, or the per-transition diagnostics when no plan
     /// is found (exit status 1).
     Plan(PlanArgs),
-    /// Estimate, plan and execute the problem in the kinematic simulation at 1 kHz with
-    /// failure detection and re-planning; writes plan.json, trajectory.csv, run.mcap,
-    /// report.json and report.html. Exit status 0 only when the task succeeded.
+    /// Estimate, plan and execute the problem in the simulated world (physical by default)
+    /// at 1 kHz with failure detection and re-planning; writes plan.json, trajectory.csv,
+    /// run.mcap, report.json and report.html. Exit status 0 only when the task succeeded.
     Run(RunArgs),
     /// Print a robot model (URDF or task file): joint tree, frames, limits, nq/nv, and
     /// optionally frame poses at a configuration.

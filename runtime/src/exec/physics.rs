@@ -17,10 +17,15 @@
 //! force), and once it has slid [`PhysicsSettings::max_slide_m`] it is out of the hand (it
 //! slipped). A hand pressing a held object into the table thus meets a bounded force and
 //! slides along it, as a real grip, instead of a rigid joint's fight with the contact.
+//! An object held by n grips gets 1/n of the coupling from each: the sum keeps the designed
+//! frequency (two full couplings double the damping rate, at the explicit integrator's
+//! stability limit for the rotation: the object spins up).
 //! Contacts between an object and a gripper's *hand* (the link carrying the gripper frame and
 //! the links below it: fingers) are off while that gripper holds it or is in the approach
-//! zone of one of its handles (the grasp's own business: fingers closing around a handle);
-//! every other robot link, and every hand elsewhere, pushes objects.
+//! zone of one of its handles (the grasp's own business: fingers closing around a handle),
+//! and stay off after the hand leaves the zone until it no longer overlaps the object (a
+//! hand the planner let pass through a handle's surroundings separates, it does not fling
+//! the object); every other robot link, and every hand elsewhere, pushes objects.
 //!
 //! Determinism: one 1 ms step, sequential solver (no `parallel` feature), bodies and
 //! colliders inserted in model order: the same inputs give bit-identical trajectories on one
@@ -188,6 +193,10 @@ pub struct PhysicsScene {
     settings: PhysicsSettings,
     /// Per object, the hands approaching or holding it (scratch of the contact rule).
     approached: Vec<Group>,
+    /// Per object, how many grips hold it (scratch of the step).
+    holders: Vec<u32>,
+    /// Per gripper, the colliders of its hand.
+    hand_colliders: Vec<Vec<ColliderHandle>>,
 }
 
 impl PhysicsScene {
@@ -325,14 +334,15 @@ impl PhysicsScene {
             }
             None
         };
+        let mut hand_colliders = vec![Vec::new(); scene.grippers.len()];
         for g in geometry.objects() {
             if object_of_body(g.body).is_some() {
                 continue;
             }
             let is_robot = robots.contains(&model.body(g.body).name.as_str());
+            let in_hand = is_robot.then(|| hand_of(g.parent_joint)).flatten();
             let (member, filter) = if is_robot {
-                let member = hand_of(g.parent_joint).map_or(ROBOT, hand);
-                (member, OBJECT | ENVIRONMENT)
+                (in_hand.map_or(ROBOT, hand), OBJECT | ENVIRONMENT)
             } else {
                 (ENVIRONMENT, OBJECT | robot_groups())
             };
@@ -360,7 +370,10 @@ impl PhysicsScene {
                         | ActiveCollisionTypes::KINEMATIC_FIXED
                         | ActiveCollisionTypes::KINEMATIC_KINEMATIC,
                 );
-            world.insert_collider(c, Some(parent));
+            let c = world.insert_collider(c, Some(parent));
+            if let Some(h) = in_hand {
+                hand_colliders[h].push(c);
+            }
         }
         let floor_z = settings.floor_z_m.unwrap_or_else(|| {
             let lowest = geometry
@@ -410,6 +423,7 @@ impl PhysicsScene {
             .map(|h| (h.object, h.x_oh, 0.0))
             .collect();
         let approached = vec![Group::empty(); objects.len()];
+        let holders = vec![0; objects.len()];
         Ok(PhysicsScene {
             model,
             data,
@@ -420,6 +434,8 @@ impl PhysicsScene {
             handles,
             settings,
             approached,
+            holders,
+            hand_colliders,
         })
     }
 
@@ -455,12 +471,20 @@ impl PhysicsScene {
             b.reset_torques(false);
         }
         broken.clear();
+        self.holders.fill(0);
+        for g in &self.grippers {
+            if let (Some(grasp), Some(_)) = (&g.grasp, g.joint) {
+                self.holders[grasp.object] += 1;
+            }
+        }
         let omega = self.settings.grasp_frequency_rad_s;
         for (gi, g) in self.grippers.iter_mut().enumerate() {
             let (Some(grasp), Some(j)) = (g.grasp.as_mut(), g.joint) else {
                 continue;
             };
             let o = &self.objects[grasp.object];
+            // This grip's share of the object's coupling.
+            let share = 1.0 / f64::from(self.holders[grasp.object].max(1));
             let target = self.data.joint_placements[j.index()] * grasp.x_ho;
             let last = grasp.last_target.replace(target).unwrap_or(target);
             let body = &self.world.bodies[o.body];
@@ -473,7 +497,7 @@ impl PhysicsScene {
             let p = x_wo.act_point(&o.com);
             let v = vector3(body.linvel());
             let w = vector3(body.angvel());
-            let stiffness = o.mass_kg * omega * omega;
+            let stiffness = share * o.mass_kg * omega * omega;
             let mut spring = (p_t - p) * stiffness;
             let load = spring.norm();
             if load > grasp.break_force_n {
@@ -491,12 +515,12 @@ impl PhysicsScene {
                     continue;
                 }
             }
-            let force = spring + (v_t - v) * (2.0 * o.mass_kg * omega);
+            let force = spring + (v_t - v) * (2.0 * share * o.mass_kg * omega);
             let rot_error = crate::math::log3(&(target.rotation * x_wo.rotation.transpose()));
             let inertia_w = x_wo.rotation * o.inertia * x_wo.rotation.transpose();
             let omega_r = self.settings.grasp_rotation_frequency_rad_s;
             let torque =
-                inertia_w * (rot_error * (omega_r * omega_r) + (w_t - w) * (2.0 * omega_r));
+                inertia_w * (rot_error * (omega_r * omega_r) + (w_t - w) * (2.0 * omega_r)) * share;
             let b = &mut self.world.bodies[o.body];
             b.add_force(glam_vector(&force), true);
             b.add_torque(glam_vector(&torque), true);
@@ -607,6 +631,14 @@ impl PhysicsScene {
                 }
             }
         }
+        for (oi, o) in self.objects.iter().enumerate() {
+            let leaving = o.hands_off - self.approached[oi];
+            for gi in 0..self.grippers.len().min(28) {
+                if leaving.contains(hand(gi)) && self.hand_overlaps(gi, oi) {
+                    self.approached[oi] |= hand(gi);
+                }
+            }
+        }
         for (o, &near) in self.objects.iter_mut().zip(&self.approached) {
             if o.hands_off == near {
                 continue;
@@ -619,6 +651,28 @@ impl PhysicsScene {
                 }
             }
         }
+    }
+}
+
+impl PhysicsScene {
+    /// Whether a collider of gripper `gi`'s hand overlaps a collider of object `oi` (at
+    /// their poses of the last step).
+    fn hand_overlaps(&self, gi: usize, oi: usize) -> bool {
+        let colliders = &self.world.colliders;
+        self.hand_colliders[gi].iter().any(|&h| {
+            self.objects[oi].colliders.iter().any(|&c| {
+                let (Some(a), Some(b)) = (colliders.get(h), colliders.get(c)) else {
+                    return false;
+                };
+                rapier3d_f64::parry::query::intersection_test(
+                    a.position(),
+                    a.shape(),
+                    b.position(),
+                    b.shape(),
+                )
+                .is_ok_and(|i| i.intersecting)
+            })
+        })
     }
 }
 

@@ -85,7 +85,7 @@ pub fn plan_with_context<C: PlanningContext>(
     let raw_path = found.path.clone();
     let mut path = found.path;
     let t1 = Instant::now();
-    let shortcut = random_shortcut(ctx, &mut path, settings, &mut rng);
+    let shortcut = random_shortcut(ctx, graph, &mut path, settings, &mut rng);
     let shortcut_time = t1.elapsed();
     let t2 = Instant::now();
     let plan = timed_plan(

@@ -7,13 +7,22 @@
 //! path therefore never gets longer, and its sequence of transitions does not change. A
 //! pair of points whose distance is not shorter than the part between them (a straight
 //! part) is not tried: no path between them would be shorter.
+//!
+//! Where a state's loop meets the transition that enters or leaves that state, the junction
+//! moves too: a point of one piece and a point of the other are joined on the loop's leaf
+//! (the junction configuration in the state and on both leaves), so the loop absorbs what
+//! the other piece wandered (the lift after a grasp that rises far above the table before
+//! the carry). The sequence of transitions still does not change, and no piece is emptied.
 
 use std::time::Instant;
 
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
-use super::{ManipulationPath, PlannerSettings, PlanningContext, Polyline, PolylineValidity};
+use super::{
+    ManipulationPath, PlanGraph, PlannerSettings, PlanningContext, Polyline, PolylineValidity,
+};
+use crate::graph::{StateId, TransitionId};
 
 /// What the shortcut did.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -34,6 +43,7 @@ const MIN_RELATIVE_GAIN: f64 = 1e-6;
 /// Shortens `path` in place (its pieces of one transition merged first).
 pub fn random_shortcut<C: PlanningContext>(
     ctx: &mut C,
+    graph: &PlanGraph,
     path: &mut ManipulationPath,
     settings: &PlannerSettings,
     rng: &mut ChaCha8Rng,
@@ -65,6 +75,19 @@ pub fn random_shortcut<C: PlanningContext>(
             break;
         }
         report.attempts += 1;
+        // Every other attempt, a junction of a loop, when the path has one.
+        let junctions = loop_junctions(graph, path);
+        if !junctions.is_empty() && report.attempts % 2 == 0 {
+            let j = junctions[rng.random_range(0..junctions.len())];
+            if shortcut_junction(ctx, path, j, rng, &mut projected) {
+                for k in [j.first, j.first + 1] {
+                    lengths[k] = path.pieces[k].path.length(ctx);
+                    cumulatives[k] = None;
+                }
+                report.accepted += 1;
+            }
+            continue;
+        }
         // A piece, drawn in proportion to its length.
         let mut r = rng.random_range(0.0..total);
         let mut k = 0;
@@ -133,6 +156,130 @@ pub fn random_shortcut<C: PlanningContext>(
     }
     report.length_after = path.length(ctx);
     report
+}
+
+/// Consecutive pieces `first` and `first + 1`, one of them a loop of the state the other
+/// enters (`first + 1` is the loop) or leaves (`first` is the loop).
+#[derive(Clone, Copy, Debug)]
+struct Junction {
+    first: usize,
+    /// The loop's transition: the junction's shortcut lies on its leaf.
+    looped: TransitionId,
+    /// The loop's state.
+    state: StateId,
+    /// Whether the loop is the second piece.
+    loop_second: bool,
+}
+
+/// The junctions of `path` whose shortcut may move.
+fn loop_junctions(graph: &PlanGraph, path: &ManipulationPath) -> Vec<Junction> {
+    let is_loop = |t: TransitionId| {
+        let t = graph.transition(t);
+        t.from == t.to
+    };
+    path.pieces
+        .windows(2)
+        .enumerate()
+        .filter_map(|(first, w)| {
+            let (a, b) = (w[0].transition, w[1].transition);
+            if a == b {
+                return None;
+            }
+            if is_loop(b) && graph.transition(a).to == graph.transition(b).from {
+                Some(Junction {
+                    first,
+                    looped: b,
+                    state: graph.transition(b).from,
+                    loop_second: true,
+                })
+            } else if is_loop(a) && graph.transition(b).from == graph.transition(a).to {
+                Some(Junction {
+                    first,
+                    looped: a,
+                    state: graph.transition(a).from,
+                    loop_second: false,
+                })
+            } else {
+                None
+            }
+        })
+        .collect()
+}
+
+/// One shortcut across junction `j`: a point of each piece, joined on the loop's leaf.
+/// Returns whether the path changed.
+fn shortcut_junction<C: PlanningContext>(
+    ctx: &mut C,
+    path: &mut ManipulationPath,
+    j: Junction,
+    rng: &mut ChaCha8Rng,
+    projected: &mut Polyline,
+) -> bool {
+    let nq = ctx.nq();
+    let (p1, p2) = (&path.pieces[j.first].path, &path.pieces[j.first + 1].path);
+    if p1.len() < 2 || p2.len() < 2 {
+        return false;
+    }
+    let (c1, c2) = (p1.cumulative_lengths(&*ctx), p2.cumulative_lengths(&*ctx));
+    let (l1, l2) = (c1[c1.len() - 1], c2[c2.len() - 1]);
+    if l1 <= 0.0 || l2 <= 0.0 {
+        return false;
+    }
+    let mut scratch = vec![0.0; nq];
+    // Snap outwards to vertices; the piece that does not absorb the shortcut keeps two
+    // points at least.
+    let a = p1.point_at(ctx, &c1, rng.random_range(0.0..l1), &mut scratch);
+    let b = (p2.point_at(ctx, &c2, rng.random_range(0.0..l2), &mut scratch) + 1).min(p2.len() - 1);
+    if (j.loop_second && a == 0) || (!j.loop_second && b + 1 >= p2.len()) {
+        return false;
+    }
+    let (q1, q2) = (p1.point(a).to_vec(), p2.point(b).to_vec());
+    let old_length = (l1 - c1[a]) + c2[b];
+    if ctx.distance(&q1, &q2) >= old_length * (1.0 - MIN_RELATIVE_GAIN) {
+        return false;
+    }
+    // The new junction configuration must be in the loop's state and on the loop's leaf.
+    let (loop_start, junction) = if j.loop_second {
+        (p2.point(0).to_vec(), &q1)
+    } else {
+        (p1.point(0).to_vec(), &q2)
+    };
+    if !ctx.satisfies_state(j.state, junction) || !ctx.on_leaf(j.looped, &loop_start, junction) {
+        return false;
+    }
+    if !ctx.project_path(j.looped, &loop_start, &q1, &q2, projected) {
+        return false;
+    }
+    if projected.len() < 2 || projected.last().is_none_or(|q| ctx.distance(q, &q2) > 1e-6) {
+        return false;
+    }
+    let n = projected.len();
+    projected.truncate(n - 1);
+    projected.push(&q2);
+    if projected.length(ctx) >= old_length * (1.0 - MIN_RELATIVE_GAIN)
+        || !all_valid(ctx, j.looped, projected)
+    {
+        return false;
+    }
+    let (first, second) = if j.loop_second {
+        // The entering piece ends at q1; the loop runs from q1 along the shortcut.
+        let first = Polyline::from_points(nq, p1.points().take(a + 1));
+        let mut second = projected.clone();
+        for q in p2.points().skip(b + 1) {
+            second.push(q);
+        }
+        (first, second)
+    } else {
+        // The loop runs along the shortcut to q2; the leaving piece starts there.
+        let mut first = Polyline::from_points(nq, p1.points().take(a));
+        for q in projected.points() {
+            first.push(q);
+        }
+        (first, Polyline::from_points(nq, p2.points().skip(b)))
+    };
+    path.pieces[j.first].path = first;
+    path.pieces[j.first + 1].path = second;
+    true
 }
 
 fn all_valid<C: PlanningContext>(
