@@ -149,6 +149,65 @@ fn shortcut_never_lengthens_and_keeps_the_transition_sequence() {
 }
 
 #[test]
+fn shortcut_moves_the_junction_between_a_grasp_and_the_loop_of_its_state() {
+    // The grasp's last sub-edge lifts the held object 0.75 m before the loop carries it
+    // back down and across: the junction itself must move (a shortcut within each piece
+    // keeps it at the top).
+    let m = mock_graph();
+    let g = &m.graph;
+    let t = |name: &str| g.transition_by_name(name).unwrap();
+    let held = |x: f64, y: f64| [x, y, x, y];
+    // Densely sampled, as projected pieces are.
+    let piece = |name: &str, corners: &[[f64; 4]]| {
+        let mut path = Polyline::new(4);
+        path.push(&corners[0]);
+        for w in corners.windows(2) {
+            for i in 1..=20 {
+                let s = f64::from(i) / 20.0;
+                let q: Vec<f64> = (0..4).map(|k| w[0][k] + s * (w[1][k] - w[0][k])).collect();
+                path.push(&q);
+            }
+        }
+        PathPiece {
+            transition: t(name),
+            parent: g.transition(t(name)).parent,
+            path,
+        }
+    };
+    let top = held(1.3, 1.6);
+    let mut path = ManipulationPath {
+        pieces: vec![
+            piece("g > o | f_23", &[held(1.0, 0.85), held(1.0, 1.6), top]),
+            piece("Loop | 0", &[top, held(1.3, 0.9), held(1.6, 0.9)]),
+        ],
+    };
+    let mut world = MockWorld::new(g, vec![]);
+    let before = path.length(&world);
+    let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(1);
+    let report = random_shortcut(&mut world, g, &mut path, &settings(), &mut rng);
+    assert!(report.length_after < before);
+    assert_eq!(path.pieces.len(), 2);
+    let junction = path.pieces[0].path.last().unwrap().to_vec();
+    assert_eq!(path.pieces[1].path.first().unwrap(), junction.as_slice());
+    assert!(
+        junction[1] < 1.5,
+        "the junction stayed at the top: {junction:?}"
+    );
+    assert!(world.satisfies_state(m.held, &junction));
+    for p in &path.pieces {
+        assert!(p.path.len() >= 2);
+        let q_from = p.path.first().unwrap().to_vec();
+        for q in p.path.points() {
+            assert!(world.leaf_residual(p.transition, &q_from, q) < 1e-9);
+        }
+        assert_eq!(
+            world.validate_polyline(p.transition, &p.path),
+            PolylineValidity::Valid
+        );
+    }
+}
+
+#[test]
 fn unreachable_goal_ends_within_budget_with_diagnostics_naming_failing_transitions() {
     let m = mock_graph();
     // The object sits in a closed box of walls: no pregrasp configuration is free.
