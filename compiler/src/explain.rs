@@ -257,6 +257,22 @@ pub struct StateReport {
     pub incoming: Vec<String>,
     /// Transitions leaving it.
     pub outgoing: Vec<String>,
+    /// The transitions leaving it that the planner picks to extend from it (weight > 0),
+    /// with their weight and the probability of each pick (HPP's semantics: weight over
+    /// the sum of the weights). Loops (weight 0) only connect; sub-transitions are taken
+    /// through their waypoint transition.
+    pub choices: Vec<Choice>,
+}
+
+/// A transition the planner may pick out of a state.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Choice {
+    /// Name.
+    pub transition: String,
+    /// Weight (the task's `transition_weights`, or the factory's default).
+    pub weight: i64,
+    /// Probability of being picked when extending from the state.
+    pub probability: f64,
 }
 
 /// Reports a state of a compiled graph; `None` if no state has that name.
@@ -266,6 +282,7 @@ pub fn explain_state(compiled: &Compiled, name: &str) -> Option<StateReport> {
     let s = g.state(id);
     let mut incoming = Vec::new();
     let mut outgoing = Vec::new();
+    let mut choices = Vec::new();
     for i in 0..g.transitions.len() {
         let tid = TransitionId(i as u32);
         let t = g.transition(tid);
@@ -274,7 +291,18 @@ pub fn explain_state(compiled: &Compiled, name: &str) -> Option<StateReport> {
         }
         if t.from == id {
             outgoing.push(g.transition_name(tid).to_owned());
+            if t.weight > 0 {
+                choices.push(Choice {
+                    transition: g.transition_name(tid).to_owned(),
+                    weight: i64::from(t.weight),
+                    probability: 0.0,
+                });
+            }
         }
+    }
+    let total: i64 = choices.iter().map(|c| c.weight).sum();
+    for c in &mut choices {
+        c.probability = c.weight as f64 / total as f64;
     }
     Some(StateReport {
         name: name.to_owned(),
@@ -286,6 +314,7 @@ pub fn explain_state(compiled: &Compiled, name: &str) -> Option<StateReport> {
             .collect(),
         incoming,
         outgoing,
+        choices,
     })
 }
 
@@ -309,6 +338,20 @@ impl fmt::Display for StateReport {
         writeln!(f, "  out ({}):", self.outgoing.len())?;
         for t in &self.outgoing {
             writeln!(f, "    {t}")?;
+        }
+        writeln!(
+            f,
+            "  picked to extend from here ({}; the others only connect or are sub-transitions):",
+            self.choices.len()
+        )?;
+        for c in &self.choices {
+            writeln!(
+                f,
+                "    {:5.1} %  weight {:3}  {}",
+                100.0 * c.probability,
+                c.weight,
+                c.transition
+            )?;
         }
         Ok(())
     }

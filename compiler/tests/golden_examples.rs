@@ -90,4 +90,24 @@ fn the_ur5_cube_prefers_its_top_handle_by_weight_and_rests_on_any_face() {
         };
         assert_eq!(t.weight, expected, "{}", t.name);
     }
+    // `explain --state free`: the top handle's grasp is picked 20 times as often as each of
+    // the five others, the loop only connects.
+    let free = agimus_compiler::explain::explain_state(&compiled, "free").unwrap();
+    let picks: Vec<(&str, i64)> = free
+        .choices
+        .iter()
+        .map(|c| (c.transition.as_str(), c.weight))
+        .collect();
+    assert_eq!(picks.len(), 6, "{picks:?}");
+    let top = free
+        .choices
+        .iter()
+        .find(|c| c.transition == "ur5/gripper > box/handle | f")
+        .unwrap();
+    assert!((top.probability - 20.0 / 25.0).abs() < 1e-12, "{picks:?}");
+    let total: f64 = free.choices.iter().map(|c| c.probability).sum();
+    assert!((total - 1.0).abs() < 1e-12);
+    assert!(free
+        .to_string()
+        .contains(" 80.0 %  weight  20  ur5/gripper > box/handle | f"));
 }
