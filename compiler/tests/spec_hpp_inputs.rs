@@ -358,4 +358,5 @@ fn a_misspelt_link_of_a_disabled_pair_is_a_warning_with_the_srdf_line() {
     assert!(w.message.contains(&format!("line {line}")), "{w:?}");
     assert!(w.message.contains("`wrist_2_linkk`"), "{w:?}");
     assert!(w.suggestions.iter().any(|s| s == "wrist_2_link"), "{w:?}");
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -5,15 +5,30 @@ use std::path::PathBuf;
 
 use agimus_runtime::geometry::{load_mesh, MeshError, TriangleMesh};
 
-/// A fresh directory under the system temp dir, unique per test.
-fn temp_dir(test: &str) -> PathBuf {
+/// A fresh directory under the system temp dir, unique per test, removed when dropped.
+struct TempDir(PathBuf);
+
+impl std::ops::Deref for TempDir {
+    type Target = std::path::Path;
+    fn deref(&self) -> &std::path::Path {
+        &self.0
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+fn temp_dir(test: &str) -> TempDir {
     let dir = std::env::temp_dir().join(format!(
         "agimus-geometry-mesh-{}-{}",
         test,
         std::process::id()
     ));
     std::fs::create_dir_all(&dir).unwrap();
-    dir
+    TempDir(dir)
 }
 
 /// Unit tetrahedron corners (0,0,0), (1,0,0), (0,1,0), (0,0,1) and its 4 faces.

@@ -159,6 +159,7 @@ fn meshes_become_hulls_or_trimeshes_per_link() {
         "{}",
         distance(&m, &g, 1, 2)
     );
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 #[test]
@@ -187,6 +188,7 @@ fn degenerate_mesh_hull_is_a_clear_error() {
         }
         Ok(g) => panic!("degenerate hull accepted: {:?}", g.objects()[0].shape),
     }
+    let _ = std::fs::remove_dir_all(&dir);
 }
 
 /// Regression: parry 0.31's `distance` of two cuboids overestimated the distance of this
