@@ -54,9 +54,12 @@ const ROBOT: Group = Group::GROUP_1;
 const ENVIRONMENT: Group = Group::GROUP_2;
 const OBJECT: Group = Group::GROUP_3;
 const FLOOR: Group = Group::GROUP_4;
-/// The hand of gripper `g` (the first 28 grippers; the others' hands are plain robot links).
+/// Grippers whose hands have a group of their own (the groups left after the four above).
+const HAND_GROUPS: usize = 28;
+/// The hand of gripper `g` (the first [`HAND_GROUPS`] grippers; the others' hands are plain
+/// robot links).
 fn hand(g: usize) -> Group {
-    if g < 28 {
+    if g < HAND_GROUPS {
         Group::from_bits_truncate(Group::GROUP_5.bits() << g)
     } else {
         ROBOT
@@ -633,7 +636,7 @@ impl PhysicsScene {
         }
         for (oi, o) in self.objects.iter().enumerate() {
             let leaving = o.hands_off - self.approached[oi];
-            for gi in 0..self.grippers.len().min(28) {
+            for gi in 0..self.grippers.len().min(HAND_GROUPS) {
                 if leaving.contains(hand(gi)) && self.hand_overlaps(gi, oi) {
                     self.approached[oi] |= hand(gi);
                 }
@@ -652,9 +655,7 @@ impl PhysicsScene {
             }
         }
     }
-}
 
-impl PhysicsScene {
     /// Whether a collider of gripper `gi`'s hand overlaps a collider of object `oi` (at
     /// their poses of the last step).
     fn hand_overlaps(&self, gi: usize, oi: usize) -> bool {

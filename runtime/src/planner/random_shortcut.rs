@@ -66,6 +66,8 @@ pub fn random_shortcut<C: PlanningContext>(
     // Lengths and cumulative lengths of the pieces, recomputed for a piece when it changes.
     let mut lengths: Vec<f64> = path.pieces.iter().map(|p| p.path.length(ctx)).collect();
     let mut cumulatives: Vec<Option<Vec<f64>>> = vec![None; path.pieces.len()];
+    // The transitions of the pieces do not change: neither do their junctions.
+    let junctions = loop_junctions(graph, path);
     for _ in 0..settings.shortcut_iterations {
         if start.elapsed() >= settings.shortcut_time_budget || settings.stop.is_raised() {
             break;
@@ -76,10 +78,14 @@ pub fn random_shortcut<C: PlanningContext>(
         }
         report.attempts += 1;
         // Every other attempt, a junction of a loop, when the path has one.
-        let junctions = loop_junctions(graph, path);
         if !junctions.is_empty() && report.attempts % 2 == 0 {
             let j = junctions[rng.random_range(0..junctions.len())];
-            if shortcut_junction(ctx, path, j, rng, &mut projected) {
+            let mut buffers = Buffers {
+                q1: &mut q1,
+                q2: &mut q2,
+                projected: &mut projected,
+            };
+            if shortcut_junction(ctx, path, j, &mut cumulatives, rng, &mut buffers) {
                 for k in [j.first, j.first + 1] {
                     lengths[k] = path.pieces[k].path.length(ctx);
                     cumulatives[k] = None;
@@ -122,20 +128,15 @@ pub fn random_shortcut<C: PlanningContext>(
             continue;
         }
         let q_from = piece.path.point(0).to_vec();
-        if !ctx.project_path(transition, &q_from, &q1, &q2, &mut projected) {
-            continue;
-        }
-        if projected.len() < 2 || projected.last().is_none_or(|q| ctx.distance(q, &q2) > 1e-6) {
-            continue;
-        }
-        let n = projected.len();
-        projected.truncate(n - 1);
-        projected.push(&q2);
-        let new_length = projected.length(ctx);
-        if new_length >= old_length * (1.0 - MIN_RELATIVE_GAIN) {
-            continue;
-        }
-        if !all_valid(ctx, transition, &projected) {
+        if !shorter_on_leaf(
+            ctx,
+            transition,
+            &q_from,
+            &q1,
+            &q2,
+            old_length,
+            &mut projected,
+        ) {
             continue;
         }
         let old = &path.pieces[k].path;
@@ -206,65 +207,73 @@ fn loop_junctions(graph: &PlanGraph, path: &ManipulationPath) -> Vec<Junction> {
         .collect()
 }
 
+/// The scratch configurations and path of a shortcut attempt.
+struct Buffers<'b> {
+    q1: &'b mut Vec<f64>,
+    q2: &'b mut Vec<f64>,
+    projected: &'b mut Polyline,
+}
+
 /// One shortcut across junction `j`: a point of each piece, joined on the loop's leaf.
-/// Returns whether the path changed.
+/// Returns whether the path changed (the two pieces' entries of `cumulatives` are then
+/// stale).
 fn shortcut_junction<C: PlanningContext>(
     ctx: &mut C,
     path: &mut ManipulationPath,
     j: Junction,
+    cumulatives: &mut [Option<Vec<f64>>],
     rng: &mut ChaCha8Rng,
-    projected: &mut Polyline,
+    buf: &mut Buffers<'_>,
 ) -> bool {
     let nq = ctx.nq();
     let (p1, p2) = (&path.pieces[j.first].path, &path.pieces[j.first + 1].path);
     if p1.len() < 2 || p2.len() < 2 {
         return false;
     }
-    let (c1, c2) = (p1.cumulative_lengths(&*ctx), p2.cumulative_lengths(&*ctx));
+    let (before, after) = cumulatives.split_at_mut(j.first + 1);
+    let c1 = before[j.first].get_or_insert_with(|| p1.cumulative_lengths(&*ctx));
+    let c2 = after[0].get_or_insert_with(|| p2.cumulative_lengths(&*ctx));
     let (l1, l2) = (c1[c1.len() - 1], c2[c2.len() - 1]);
     if l1 <= 0.0 || l2 <= 0.0 {
         return false;
     }
-    let mut scratch = vec![0.0; nq];
     // Snap outwards to vertices; the piece that does not absorb the shortcut keeps two
     // points at least.
-    let a = p1.point_at(ctx, &c1, rng.random_range(0.0..l1), &mut scratch);
-    let b = (p2.point_at(ctx, &c2, rng.random_range(0.0..l2), &mut scratch) + 1).min(p2.len() - 1);
+    let a = p1.point_at(ctx, c1, rng.random_range(0.0..l1), buf.q1);
+    let b = (p2.point_at(ctx, c2, rng.random_range(0.0..l2), buf.q2) + 1).min(p2.len() - 1);
     if (j.loop_second && a == 0) || (!j.loop_second && b + 1 >= p2.len()) {
         return false;
     }
-    let (q1, q2) = (p1.point(a).to_vec(), p2.point(b).to_vec());
+    buf.q1.copy_from_slice(p1.point(a));
+    buf.q2.copy_from_slice(p2.point(b));
     let old_length = (l1 - c1[a]) + c2[b];
-    if ctx.distance(&q1, &q2) >= old_length * (1.0 - MIN_RELATIVE_GAIN) {
+    if ctx.distance(buf.q1, buf.q2) >= old_length * (1.0 - MIN_RELATIVE_GAIN) {
         return false;
     }
     // The new junction configuration must be in the loop's state and on the loop's leaf.
     let (loop_start, junction) = if j.loop_second {
-        (p2.point(0).to_vec(), &q1)
+        (p2.point(0), &*buf.q1)
     } else {
-        (p1.point(0).to_vec(), &q2)
+        (p1.point(0), &*buf.q2)
     };
-    if !ctx.satisfies_state(j.state, junction) || !ctx.on_leaf(j.looped, &loop_start, junction) {
-        return false;
-    }
-    if !ctx.project_path(j.looped, &loop_start, &q1, &q2, projected) {
-        return false;
-    }
-    if projected.len() < 2 || projected.last().is_none_or(|q| ctx.distance(q, &q2) > 1e-6) {
-        return false;
-    }
-    let n = projected.len();
-    projected.truncate(n - 1);
-    projected.push(&q2);
-    if projected.length(ctx) >= old_length * (1.0 - MIN_RELATIVE_GAIN)
-        || !all_valid(ctx, j.looped, projected)
+    if !ctx.satisfies_state(j.state, junction)
+        || !ctx.on_leaf(j.looped, loop_start, junction)
+        || !shorter_on_leaf(
+            ctx,
+            j.looped,
+            loop_start,
+            buf.q1,
+            buf.q2,
+            old_length,
+            buf.projected,
+        )
     {
         return false;
     }
     let (first, second) = if j.loop_second {
         // The entering piece ends at q1; the loop runs from q1 along the shortcut.
         let first = Polyline::from_points(nq, p1.points().take(a + 1));
-        let mut second = projected.clone();
+        let mut second = buf.projected.clone();
         for q in p2.points().skip(b + 1) {
             second.push(q);
         }
@@ -272,7 +281,7 @@ fn shortcut_junction<C: PlanningContext>(
     } else {
         // The loop runs along the shortcut to q2; the leaving piece starts there.
         let mut first = Polyline::from_points(nq, p1.points().take(a));
-        for q in projected.points() {
+        for q in buf.projected.points() {
             first.push(q);
         }
         (first, Polyline::from_points(nq, p2.points().skip(b)))
@@ -282,10 +291,31 @@ fn shortcut_junction<C: PlanningContext>(
     true
 }
 
-fn all_valid<C: PlanningContext>(
+/// Projects the straight path from `q1` to `q2` onto the leaf of `transition` through
+/// `q_from` into `projected`, ending exactly at `q2`; whether it is shorter than
+/// `old_length` and valid.
+fn shorter_on_leaf<C: PlanningContext>(
     ctx: &mut C,
-    transition: crate::graph::TransitionId,
-    path: &Polyline,
+    transition: TransitionId,
+    q_from: &[f64],
+    q1: &[f64],
+    q2: &[f64],
+    old_length: f64,
+    projected: &mut Polyline,
 ) -> bool {
+    if !ctx.project_path(transition, q_from, q1, q2, projected) {
+        return false;
+    }
+    if projected.len() < 2 || projected.last().is_none_or(|q| ctx.distance(q, q2) > 1e-6) {
+        return false;
+    }
+    let n = projected.len();
+    projected.truncate(n - 1);
+    projected.push(q2);
+    projected.length(ctx) < old_length * (1.0 - MIN_RELATIVE_GAIN)
+        && all_valid(ctx, transition, projected)
+}
+
+fn all_valid<C: PlanningContext>(ctx: &mut C, transition: TransitionId, path: &Polyline) -> bool {
     ctx.validate_polyline(transition, path) == PolylineValidity::Valid
 }
