@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 use agimus_compiler::emit::{artifact_json, to_artifact};
 use agimus_compiler::{compile, spec, CompileOptions};
 use agimus_runtime::artifact::{artifact_from_json, build_model};
-use agimus_runtime::geometry::{GeometryModel, GeometryOptions};
+use agimus_runtime::geometry::GeometryModel;
 use agimus_runtime::model::PackageResolver;
 
 fn reference(file: &str) -> PathBuf {
@@ -47,8 +47,8 @@ fn load(name: &str, urdf: &Path, srdf: &Path, share: &Path) -> (Vec<String>, usi
     // The artifact alone, no package anywhere: its meshes are embedded.
     let loaded = artifact_from_json(&json).expect("the artifact loads (hashes checked)");
     let model = build_model(&loaded, &PackageResolver::new()).expect("model from the artifact");
-    let geometry = GeometryModel::build(&model, &GeometryOptions::default())
-        .expect("collision geometry from the embedded meshes");
+    let geometry =
+        GeometryModel::build(&model).expect("collision geometry from the embedded meshes");
     assert_eq!(geometry.len(), model.collision_geometries().len());
     (
         validated.grippers.iter().map(|g| g.name.clone()).collect(),

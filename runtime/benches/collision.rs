@@ -8,8 +8,7 @@ use std::hint::black_box;
 use std::path::PathBuf;
 
 use agimus_runtime::geometry::{
-    CollisionPairs, ContactAllowance, GeometryModel, GeometryOptions, GeometrySelector,
-    PairExclusions,
+    CollisionPairs, ContactAllowance, GeometryModel, GeometrySelector, PairExclusions,
 };
 use agimus_runtime::math::Pose;
 use agimus_runtime::model::configuration::interpolate;
@@ -36,6 +35,7 @@ fn body(name: &str, urdf: &str, srdf: Option<&str>, root_joint: RootJoint) -> Bo
         base_pose: Pose::IDENTITY,
         extra_frames: Vec::new(),
         translation_bounds: None,
+        collision: Default::default(),
     }
 }
 
@@ -49,7 +49,7 @@ struct Fixture {
 fn fixture(bodies: Vec<BodyDescription>) -> Fixture {
     let model =
         Model::build(&SystemDescription { bodies }, &PackageResolver::new()).expect("model");
-    let geometry = GeometryModel::build(&model, &GeometryOptions::default()).expect("geometry");
+    let geometry = GeometryModel::build(&model).expect("geometry");
     let pairs = CollisionPairs::base(&model, &geometry)
         .with_exclusions(
             &model,

@@ -36,6 +36,7 @@ impl Fixture {
                 base_pose: Pose::IDENTITY,
                 extra_frames: Vec::new(),
                 translation_bounds: Some([[-1.0, 1.0], [-1.0, 1.0], [0.0, 1.5]]),
+                collision: Default::default(),
             }],
         };
         let options = BuildOptions {

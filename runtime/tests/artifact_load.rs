@@ -19,6 +19,7 @@ fn tiny() -> Artifact {
             base_pose: Default::default(),
             extra_frames: vec![],
             translation_bounds: None,
+            collision: Default::default(),
         }],
     };
     let model_hashes = model_hashes(&system);

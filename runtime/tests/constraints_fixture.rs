@@ -46,6 +46,7 @@ fn body(name: &str, urdf: PathBuf, root: RootJoint) -> BodyDescription {
         base_pose: Pose::default(),
         extra_frames: Vec::new(),
         translation_bounds: None,
+        collision: Default::default(),
     }
 }
 
@@ -258,6 +259,7 @@ pub fn test_system() -> SystemDescription {
         base_pose: Pose::default(),
         extra_frames: Vec::new(),
         translation_bounds: None,
+        collision: Default::default(),
     };
     let mut arm = text("arm", TEST_ARM_URDF, RootJoint::Fixed);
     arm.extra_frames.push(frame(

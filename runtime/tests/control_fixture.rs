@@ -66,6 +66,7 @@ pub fn talos() -> Model {
             ),
         ],
         translation_bounds: None,
+        collision: Default::default(),
     };
     build(&SystemDescription {
         bodies: vec![talos],
@@ -113,6 +114,7 @@ pub fn ur5() -> Model {
             },
         )],
         translation_bounds: None,
+        collision: Default::default(),
     };
     build(&SystemDescription { bodies: vec![ur5] })
 }

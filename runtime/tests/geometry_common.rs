@@ -3,7 +3,7 @@
 
 #![allow(dead_code, non_snake_case)]
 
-use agimus_runtime::geometry::{CollisionPairs, GeometryData, GeometryModel, GeometryOptions};
+use agimus_runtime::geometry::{CollisionPairs, GeometryData, GeometryModel};
 use agimus_runtime::math::{Pose, Se3};
 use agimus_runtime::model::{
     BodyDescription, Model, PackageResolver, RootJoint, SystemDescription, UrdfSource,
@@ -22,6 +22,7 @@ pub fn body(name: &str, urdf: &str, root_joint: RootJoint, xyz: [f64; 3]) -> Bod
         },
         extra_frames: Vec::new(),
         translation_bounds: None,
+        collision: Default::default(),
     }
 }
 
@@ -54,7 +55,7 @@ pub fn joint_placements(model: &Model, q: &[f64]) -> Vec<Se3> {
 
 /// Geometry model, data and base pairs of a model.
 pub fn geometry(model: &Model) -> (GeometryModel, GeometryData, CollisionPairs) {
-    let g = GeometryModel::build(model, &GeometryOptions::default()).unwrap();
+    let g = GeometryModel::build(model).unwrap();
     let d = GeometryData::new(&g);
     let p = CollisionPairs::base(model, &g);
     (g, d, p)

@@ -5,13 +5,8 @@
 #[path = "geometry_common.rs"]
 mod common;
 
-use std::collections::HashMap;
-
-use agimus_runtime::geometry::{
-    pair_signed_distance, CollisionPair, GeometryData, GeometryModel, GeometryOptions,
-    MeshCollisionMode,
-};
-use agimus_runtime::model::{Model, RootJoint};
+use agimus_runtime::geometry::{pair_signed_distance, CollisionPair, GeometryData, GeometryModel};
+use agimus_runtime::model::{BodyCollision, MeshModel, Model, RootJoint};
 use common::*;
 use parry3d_f64::shape::ShapeType;
 
@@ -60,7 +55,7 @@ fn urdf_cylinder_axis_is_z_and_primitive_distances_match() {
             [0.0, 1.0, 0.3],
         ),
     ]);
-    let g = GeometryModel::build(&m, &GeometryOptions::default()).unwrap();
+    let g = GeometryModel::build(&m).unwrap();
     // GJK stops at a relative accuracy of about 1e-7.
     // Axis along z: the top sphere is 0.7 - 0.5 - 0.1 = 0.1 m above the cap; the side
     // sphere 0.35 - 0.1 - 0.1 = 0.15 m from the side.
@@ -121,8 +116,14 @@ fn meshes_become_hulls_or_trimeshes_per_link() {
         link("a", [0.0, 0.0, 0.0], &mesh),
         link("b", [0.0, 0.0, 1.0], &mesh),
     );
+    let mut robot = body("r", &urdf, RootJoint::Fixed, [0.0; 3]);
+    robot.collision = BodyCollision {
+        model: MeshModel::ConvexHull,
+        links: [("b".to_string(), MeshModel::Mesh)].into(),
+        ..BodyCollision::default()
+    };
     let m = model(vec![
-        body("r", &urdf, RootJoint::Fixed, [0.0; 3]),
+        robot,
         body(
             "probe",
             &box_urdf("probe", [0.1, 0.1, 0.1]),
@@ -130,14 +131,7 @@ fn meshes_become_hulls_or_trimeshes_per_link() {
             [0.5, 0.0, 0.0],
         ),
     ]);
-    let mut options = GeometryOptions {
-        mesh_mode: MeshCollisionMode::ConvexHull,
-        link_mesh_modes: HashMap::new(),
-    };
-    let _ = options
-        .link_mesh_modes
-        .insert("r/b".to_string(), MeshCollisionMode::TriMesh);
-    let g = GeometryModel::build(&m, &options).unwrap();
+    let g = GeometryModel::build(&m).unwrap();
     assert_eq!(
         g.objects()[0].shape.shape.shape_type(),
         ShapeType::ConvexPolyhedron
@@ -178,7 +172,7 @@ fn degenerate_mesh_hull_is_a_clear_error() {
         )
     );
     let m = model(vec![body("r", &urdf, RootJoint::Fixed, [0.0; 3])]);
-    match GeometryModel::build(&m, &GeometryOptions::default()) {
+    match GeometryModel::build(&m) {
         Err(err) => {
             let text = err.to_string();
             assert!(
@@ -206,7 +200,7 @@ fn issue_cuboid_distance_is_lipschitz_along_a_motion() {
             [0.6, 0.3, 0.1],
         ),
     ]);
-    let g = GeometryModel::build(&m, &GeometryOptions::default()).unwrap();
+    let g = GeometryModel::build(&m).unwrap();
     let mut d = GeometryData::new(&g);
     let pair = CollisionPair {
         a: agimus_runtime::geometry::GeometryId::new(2),
@@ -264,7 +258,7 @@ fn distance_lower_bounds_are_below_the_distance_and_within_their_gap() {
             [0.0; 3],
         ),
     ]);
-    let g = GeometryModel::build(&m, &GeometryOptions::default()).unwrap();
+    let g = GeometryModel::build(&m).unwrap();
     let mut d = GeometryData::new(&g);
     let pair = CollisionPair {
         a: GeometryId::new(0),

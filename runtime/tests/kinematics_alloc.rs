@@ -70,6 +70,7 @@ fn kinematics_do_not_allocate() {
             base_pose: Pose::IDENTITY,
             extra_frames: Vec::new(),
             translation_bounds: Some([[-1.0, 1.0], [-1.0, 1.0], [0.0, 1.5]]),
+            collision: Default::default(),
         }],
     };
     let options = BuildOptions {

@@ -117,6 +117,7 @@ fn fixture() -> Model {
                     },
                 }],
                 translation_bounds: Some([[-1.0, 1.0], [-1.0, 1.0], [0.0, 0.0]]),
+                collision: Default::default(),
             },
             BodyDescription {
                 name: "box".to_owned(),
@@ -133,6 +134,7 @@ fn fixture() -> Model {
                     },
                 }],
                 translation_bounds: Some([[-0.5, 0.5], [-0.5, 0.5], [0.0, 1.0]]),
+                collision: Default::default(),
             },
         ],
     };
@@ -150,6 +152,7 @@ fn talos() -> Model {
             base_pose: Pose::IDENTITY,
             extra_frames: Vec::new(),
             translation_bounds: Some([[-1.0, 1.0], [-1.0, 1.0], [0.0, 1.5]]),
+            collision: Default::default(),
         }],
     };
     let options = BuildOptions {
@@ -470,6 +473,7 @@ fn random_configuration_needs_bounds() {
             base_pose: Pose::IDENTITY,
             extra_frames: Vec::new(),
             translation_bounds: None,
+            collision: Default::default(),
         }],
     };
     let options = BuildOptions {

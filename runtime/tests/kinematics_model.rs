@@ -29,6 +29,7 @@ fn body(name: &str, urdf: UrdfSource) -> BodyDescription {
         base_pose: Pose::IDENTITY,
         extra_frames: Vec::new(),
         translation_bounds: None,
+        collision: Default::default(),
     }
 }
 

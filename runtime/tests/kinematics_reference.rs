@@ -37,6 +37,7 @@ fn build(body: &str, file: &str, root: RootJoint) -> Model {
             base_pose: Pose::IDENTITY,
             extra_frames: Vec::new(),
             translation_bounds: None,
+            collision: Default::default(),
         }],
     };
     let options = BuildOptions {

@@ -37,6 +37,7 @@ fn point_robot(x_limit: f64) -> Model {
             base_pose: Default::default(),
             extra_frames: Vec::new(),
             translation_bounds: None,
+            collision: Default::default(),
         }],
     };
     Model::build(&system, &PackageResolver::new()).unwrap()

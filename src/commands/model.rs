@@ -208,6 +208,7 @@ fn urdf_model(path: &Path, args: &ModelArgs) -> Result<Model, Failure> {
             base_pose: Pose::IDENTITY,
             extra_frames: Vec::new(),
             translation_bounds: None,
+            collision: Default::default(),
         }],
     };
     Model::build(&system, &args.input.resolver()).map_err(|e| Failure::Error(e.to_string()))

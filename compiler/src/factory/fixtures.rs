@@ -42,6 +42,7 @@ fn body(name: &str, root_joint: RootJoint) -> BodyDescription {
         base_pose: Pose::IDENTITY,
         extra_frames: Vec::new(),
         translation_bounds: None,
+        collision: Default::default(),
     }
 }
 

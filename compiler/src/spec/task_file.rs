@@ -11,7 +11,7 @@
 //! not hide errors in the others; validation reports missing required ones (`version`,
 //! `robots`), and the JSON Schema marks them required.
 
-use agimus_runtime::model::RootJoint;
+use agimus_runtime::model::{MeshModel, RootJoint};
 use schemars::JsonSchema;
 use serde::Deserialize;
 
@@ -92,6 +92,9 @@ pub struct RobotSpec {
     /// for a `freeflyer` or `planar` root (z ignored for planar); default unbounded.
     #[serde(default)]
     pub translation_bounds: Option<[[f64; 2]; 3]>,
+    /// How the body's meshes become collision shapes (default: `auto` for every mesh).
+    #[serde(default)]
+    pub collision: Option<Tolerant<CollisionSpec>>,
     /// Grippers, by name (more may come from the SRDF).
     #[serde(default)]
     pub grippers: Option<NamedMap<GripperSpec>>,
@@ -156,6 +159,9 @@ pub struct ObjectSpec {
     /// for a `freeflyer` or `planar` root (z ignored for planar); default unbounded.
     #[serde(default)]
     pub translation_bounds: Option<[[f64; 2]; 3]>,
+    /// How the body's meshes become collision shapes (default: `auto` for every mesh).
+    #[serde(default)]
+    pub collision: Option<Tolerant<CollisionSpec>>,
     /// Handles, by name (more may come from the SRDF).
     #[serde(default)]
     pub handles: Option<NamedMap<HandleSpec>>,
@@ -182,6 +188,41 @@ pub struct ObjectSpec {
     /// object's weight).
     #[serde(default)]
     pub physics: Option<PhysicsSpec>,
+}
+
+/// How a body's meshes become collision shapes. Primitives (boxes, spheres, cylinders,
+/// capsules) are always exact.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct CollisionSpec {
+    /// The model of the body's meshes: `auto` (default: the convex hull, or the exact
+    /// mesh when the mesh is closed and encloses less than half its hull's volume),
+    /// `convex_hull`, `convex_decomposition` (convex parts, VHACD) or `mesh` (the exact
+    /// triangles; solid when the mesh is closed).
+    #[serde(default)]
+    pub model: Option<Tolerant<MeshModel>>,
+    /// Link (as the URDF names it) -> the model of that link's meshes.
+    #[serde(default)]
+    pub links: Option<NamedMap<Tolerant<MeshModel>>>,
+    /// Parameters of `convex_decomposition`.
+    #[serde(default)]
+    pub decomposition: Option<DecompositionSpec>,
+}
+
+/// Parameters of the convex decomposition (VHACD); absent keys keep the defaults.
+#[derive(Clone, Debug, Default, PartialEq, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct DecompositionSpec {
+    /// Voxel grid resolution along the mesh's longest axis, 8 to 512 (default 64).
+    #[serde(default)]
+    pub resolution: Option<u32>,
+    /// Largest concavity of a part as a fraction of the mesh's size, in (0, 1] (default
+    /// 0.01; smaller = more parts, closer to the mesh).
+    #[serde(default)]
+    pub concavity: Option<f64>,
+    /// Most convex parts, at least 1 (default 32).
+    #[serde(default)]
+    pub max_parts: Option<u32>,
 }
 
 /// The physical parameters of an object in the simulated world.
@@ -269,6 +310,9 @@ pub struct EnvironmentSpec {
     /// for a `freeflyer` or `planar` root (z ignored for planar); default unbounded.
     #[serde(default)]
     pub translation_bounds: Option<[[f64; 2]; 3]>,
+    /// How the body's meshes become collision shapes (default: `auto` for every mesh).
+    #[serde(default)]
+    pub collision: Option<Tolerant<CollisionSpec>>,
     /// Contact surfaces, by name (more may come from the SRDF).
     #[serde(default)]
     pub contacts: Option<NamedMap<ContactSpec>>,

@@ -9,11 +9,11 @@
 
 use std::path::{Path, PathBuf};
 
-use agimus_runtime::geometry::{GeometryError, GeometryModel, GeometryOptions};
+use agimus_runtime::geometry::{GeometryError, GeometryModel};
 use agimus_runtime::math::Pose;
 use agimus_runtime::model::{
-    BodyDescription, BuildOptions, ExtraFrame, Model, ModelError, PackageResolver, RootJoint,
-    SystemDescription, UrdfSource,
+    BodyCollision, BodyDescription, BuildOptions, ExtraFrame, Model, ModelError, PackageResolver,
+    RootJoint, SystemDescription, UrdfSource,
 };
 
 use super::diagnostic::{Code, Diagnostic};
@@ -30,6 +30,7 @@ use super::tolerant::{NamedMap, Tolerant};
 use super::yaml::Node;
 use crate::ir::*;
 
+mod collision;
 mod handle_masks;
 mod joints;
 mod meshes;
@@ -71,6 +72,8 @@ struct Body<'t> {
     object: Option<&'t ObjectSpec>,
     environment: Option<&'t EnvironmentSpec>,
     extra_frames: Vec<ExtraFrame>,
+    /// How its meshes become collision shapes.
+    collision: BodyCollision,
 }
 
 /// A gripper, handle or contact before qualification, with where it was defined.
@@ -931,6 +934,7 @@ pub fn validate(
                 base_pose: b.base_pose,
                 extra_frames: b.extra_frames,
                 translation_bounds: b.translation_bounds,
+                collision: b.collision,
             })
             .collect(),
     };
@@ -956,7 +960,7 @@ pub fn validate(
         };
     // And its collision geometry (meshes that load, shapes of positive size), which
     // `plan` and `run` build.
-    if let Err(e) = GeometryModel::build(&model, &GeometryOptions::default()) {
+    if let Err(e) = GeometryModel::build(&model) {
         let body = geometry_error_body(&e);
         c.report(
             Diagnostic::error(
@@ -1188,6 +1192,7 @@ fn geometry_error_body(e: &GeometryError) -> Option<&str> {
         GeometryError::Mesh { link, .. }
         | GeometryError::DegenerateHull { link, .. }
         | GeometryError::TriMesh { link, .. }
+        | GeometryError::EmptyDecomposition { link, .. }
         | GeometryError::InvalidDimension { link, .. }
         | GeometryError::UnsupportedShape { link, .. } => link.as_str(),
         _ => return None,
@@ -1299,6 +1304,7 @@ fn load_body<'t>(
         object,
         environment,
         extra_frames: Vec::new(),
+        collision: BodyCollision::default(),
     };
     let urdf_path = path.key("urdf");
     if let Some(model_file) = c.read_model_file(urdf, "URDF", &urdf_path) {
@@ -1338,6 +1344,14 @@ fn load_body<'t>(
             }
             body.srdf_text = Some(text);
         }
+    }
+    let collision = robot
+        .and_then(|r| r.collision.as_ref())
+        .or_else(|| object.and_then(|o| o.collision.as_ref()))
+        .or_else(|| environment.and_then(|e| e.collision.as_ref()))
+        .and_then(Tolerant::valid);
+    if let Some(spec) = collision {
+        body.collision = c.collision(&body, spec, &path.key("collision"));
     }
     body
 }

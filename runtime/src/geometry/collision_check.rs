@@ -11,7 +11,7 @@
 
 use parry3d_f64::math::Vector;
 use parry3d_f64::query::gjk::{CsoPoint, VoronoiSimplex};
-use parry3d_f64::query::{self, details};
+use parry3d_f64::query::{self, details, PointQueryWithLocation};
 use parry3d_f64::shape::{Shape, SupportMap};
 
 use super::{CollisionPair, CollisionPairs, GeometryData, GeometryId, GeometryModel, ShapePose};
@@ -83,7 +83,7 @@ impl<'a> PairShapes<'a> {
                 details::intersection_test_support_map_support_map(&x_ab, sa, sb)
             }
             None => match query::intersection_test(self.xa, self.ga, self.xb, self.gb) {
-                Ok(i) => i.intersecting,
+                Ok(i) => i.intersecting || self.enclosed_depth().is_some(),
                 Err(_) => true,
             },
         }
@@ -95,7 +95,13 @@ impl<'a> PairShapes<'a> {
             Some((sa, sb, x_ab)) => Some(details::distance_support_map_support_map(&x_ab, sa, sb)),
             None => query::distance(self.xa, self.ga, self.xb, self.gb)
                 .ok()
-                .map(|d| d.distance),
+                .map(|d| {
+                    if d.distance > 0.0 && self.enclosed_depth().is_some() {
+                        0.0
+                    } else {
+                        d.distance
+                    }
+                }),
         }
     }
 
@@ -107,11 +113,23 @@ impl<'a> PairShapes<'a> {
             }
             None => query::contact(self.xa, self.ga, self.xb, self.gb, 0.0),
         };
+        let enclosed = || self.enclosed_depth().map_or(0.0, |depth| -depth);
         match contact {
-            Ok(Some(c)) => Some(c.dist.min(0.0)),
-            Ok(None) => Some(0.0),
+            Ok(Some(c)) => Some(c.dist.min(0.0).min(enclosed())),
+            Ok(None) => Some(enclosed()),
             Err(_) => None,
         }
+    }
+
+    /// When one shape lies inside the other's closed triangle mesh (a mesh with parry's
+    /// pseudo-normals), the depth (m, ≥ 0) below the mesh's surface of a point of the
+    /// inner shape: a lower bound of the penetration depth, since that point must cross the
+    /// surface to separate them. `None` when neither encloses a point of the other. Surface
+    /// queries on triangle meshes see only the triangles; this is what makes a closed mesh
+    /// solid.
+    fn enclosed_depth(&self) -> Option<f64> {
+        enclosed_depth(self.ga, self.xa, self.gb, self.xb)
+            .or_else(|| enclosed_depth(self.gb, self.xb, self.ga, self.xa))
     }
 
     /// Signed distance (m); `-∞` if unsupported.
@@ -122,6 +140,41 @@ impl<'a> PairShapes<'a> {
             None => f64::NEG_INFINITY,
         }
     }
+}
+
+/// A point of a shape, in its own frame (a support point, a vertex, or a part's point).
+fn a_point(shape: &dyn Shape) -> Vector {
+    if let Some(s) = shape.as_support_map() {
+        return s.local_support_point(Vector::X);
+    }
+    if let Some(mesh) = shape.as_trimesh() {
+        if let Some(v) = mesh.vertices().first() {
+            return *v;
+        }
+    }
+    if let Some(compound) = shape.as_compound() {
+        if let Some((pose, part)) = compound.shapes().first() {
+            return pose.transform_point(a_point(&**part));
+        }
+    }
+    shape.compute_local_aabb().center()
+}
+
+/// The depth of a point of `inner` below the surface of `outer` when `outer` is a closed
+/// triangle mesh that contains it (see `PairShapes::enclosed_depth`).
+fn enclosed_depth(
+    outer: &dyn Shape,
+    x_outer: &ShapePose,
+    inner: &dyn Shape,
+    x_inner: &ShapePose,
+) -> Option<f64> {
+    let mesh = outer.as_trimesh()?;
+    mesh.pseudo_normals()?;
+    let point = x_outer.inv_mul(x_inner).transform_point(a_point(inner));
+    let (projection, _) = mesh.project_local_point_and_get_location(point, false);
+    projection
+        .is_inside
+        .then(|| (projection.point - point).length())
 }
 
 /// Whether a pair collides at the current placements (narrow phase only).

@@ -7,28 +7,23 @@
 //! metres.
 
 use parry3d_f64::math::{Pose, Rotation, Vector};
-use parry3d_f64::shape::{SharedShape, TriMeshFlags};
+use parry3d_f64::shape::{ConvexPolyhedron, Shape, SharedShape, TriMeshFlags};
+use parry3d_f64::transformation::vhacd::VHACDParameters;
 
 use super::mesh::TriangleMesh;
+use crate::model::{MeshCollision, MeshModel};
 
-/// How a mesh is turned into a collision shape.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
-#[non_exhaustive]
-pub enum MeshCollisionMode {
-    /// The convex hull of the vertices (default): fast, allocation-free queries, and a
-    /// conservative (never smaller) shape.
-    #[default]
-    ConvexHull,
-    /// The triangles themselves with a BVH: exact surface, slower queries. A triangle mesh
-    /// is a surface: a body entirely inside a closed mesh is not detected.
-    TriMesh,
-}
+/// A closed mesh enclosing less than this fraction of its convex hull's volume is
+/// "strongly concave": [`MeshModel::Auto`] keeps it exact ([`MeshModel::Mesh`]).
+pub const AUTO_CONCAVE_FRACTION: f64 = 0.5;
 
 /// Why a mesh could not be turned into a shape (the caller adds file and link names).
 #[derive(Debug)]
 pub(crate) enum MeshShapeFailure {
     /// The hull is flat or has fewer than 4 distinct points.
     DegenerateHull,
+    /// The convex decomposition produced no part.
+    EmptyDecomposition,
     /// parry refused the triangle mesh.
     TriMesh(parry3d_f64::shape::TriMeshBuilderError),
 }
@@ -93,33 +88,90 @@ impl CollisionShape {
         }
     }
 
-    /// A shape from a mesh already scaled into the geometry frame.
+    /// A shape from a mesh already scaled into the geometry frame, and the model it was
+    /// given ([`MeshModel::Auto`] resolved).
+    ///
+    /// # Method
+    /// The hull is computed first (every model needs it or its volume). `Mesh` keeps the
+    /// triangles (merged vertices, degenerate and duplicate triangles dropped); a closed
+    /// mesh is oriented outward (flipped if its signed volume is negative) and gets parry's
+    /// pseudo-normals, which make its inside testable. `ConvexDecomposition` runs VHACD with
+    /// the given parameters and keeps the parts as one compound.
     pub(crate) fn from_mesh(
         mesh: &TriangleMesh,
-        mode: MeshCollisionMode,
-    ) -> Result<Self, MeshShapeFailure> {
+        collision: &MeshCollision,
+    ) -> Result<(Self, MeshModel), MeshShapeFailure> {
         let points: Vec<Vector> = mesh
             .vertices
             .iter()
             .map(|v| Vector::new(v[0], v[1], v[2]))
             .collect();
-        let shape = match mode {
-            MeshCollisionMode::ConvexHull => {
-                SharedShape::convex_hull(&points).ok_or(MeshShapeFailure::DegenerateHull)?
+        let hull =
+            ConvexPolyhedron::from_convex_hull(&points).ok_or(MeshShapeFailure::DegenerateHull)?;
+        let closed = mesh.is_closed();
+        let volume = mesh.signed_volume();
+        let model = match collision.model {
+            MeshModel::Auto => {
+                let hull_volume = hull.mass_properties(1.0).mass();
+                if closed && volume.abs() < AUTO_CONCAVE_FRACTION * hull_volume {
+                    MeshModel::Mesh
+                } else {
+                    MeshModel::ConvexHull
+                }
             }
-            MeshCollisionMode::TriMesh => SharedShape::trimesh_with_flags(
-                points,
-                mesh.triangles.clone(),
-                TriMeshFlags::MERGE_DUPLICATE_VERTICES
-                    | TriMeshFlags::DELETE_DEGENERATE_TRIANGLES
-                    | TriMeshFlags::DELETE_DUPLICATE_TRIANGLES,
-            )
-            .map_err(MeshShapeFailure::TriMesh)?,
+            other => other,
         };
-        Ok(CollisionShape {
-            shape,
-            X_GS: Pose::IDENTITY,
-            radius_m: mesh.max_vertex_norm(),
-        })
+        let mut radius_m = mesh.max_vertex_norm();
+        let shape = match model {
+            MeshModel::Auto | MeshModel::ConvexHull => SharedShape::new(hull),
+            MeshModel::Mesh => {
+                let mut triangles = mesh.triangles.clone();
+                if closed && volume < 0.0 {
+                    for t in &mut triangles {
+                        t.swap(1, 2);
+                    }
+                }
+                let mut flags = TriMeshFlags::MERGE_DUPLICATE_VERTICES
+                    | TriMeshFlags::DELETE_DEGENERATE_TRIANGLES
+                    | TriMeshFlags::DELETE_DUPLICATE_TRIANGLES;
+                if closed {
+                    flags |= TriMeshFlags::ORIENTED;
+                }
+                SharedShape::trimesh_with_flags(points, triangles, flags)
+                    .map_err(MeshShapeFailure::TriMesh)?
+            }
+            MeshModel::ConvexDecomposition => {
+                let d = &collision.decomposition;
+                let params = VHACDParameters {
+                    resolution: d.resolution,
+                    concavity: d.concavity,
+                    max_convex_hulls: d.max_parts,
+                    ..VHACDParameters::default()
+                };
+                let shape = SharedShape::convex_decomposition_with_params(
+                    &points,
+                    &mesh.triangles,
+                    &params,
+                );
+                let parts = shape.as_compound().map_or(0, |c| c.shapes().len());
+                if parts == 0 {
+                    return Err(MeshShapeFailure::EmptyDecomposition);
+                }
+                // The parts are hulls of voxel points: they may reach a voxel beyond the
+                // vertices. Bound them by their local box.
+                let aabb = shape.compute_local_aabb();
+                let corner = aabb.mins.abs().max(aabb.maxs.abs());
+                radius_m = radius_m.max(corner.length());
+                shape
+            }
+        };
+        Ok((
+            CollisionShape {
+                shape,
+                X_GS: Pose::IDENTITY,
+                radius_m,
+            },
+            model,
+        ))
     }
 }

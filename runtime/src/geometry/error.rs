@@ -163,6 +163,17 @@ pub enum GeometryError {
         #[source]
         source: parry3d_f64::shape::TriMeshBuilderError,
     },
+    /// The convex decomposition of a mesh produced no part (a mesh enclosing no volume at
+    /// the decomposition's resolution).
+    #[error("link `{link}`, geometry `{geometry}`: the convex decomposition of mesh `{}` has no part; raise `collision.decomposition.resolution` or use `convex_hull` or `mesh` for this link", path.display())]
+    EmptyDecomposition {
+        /// The link.
+        link: String,
+        /// The geometry name.
+        geometry: String,
+        /// The mesh file.
+        path: PathBuf,
+    },
     /// A primitive dimension is negative, zero where it must not be, or not finite.
     #[error("link `{link}`, geometry `{geometry}`: {field} = {value_m} m is not a positive finite length")]
     InvalidDimension {

@@ -1,28 +1,19 @@
 //! [`GeometryModel`]: the loaded collision geometry of a [`Model`], built once by
-//! [`GeometryModel::build`] with [`GeometryOptions`].
+//! [`GeometryModel::build`].
 //!
 //! Conventions: geometries keep the order of [`Model::collision_geometries`]; each is placed
 //! in its parent joint frame (`X_JS`, see [`super::GeometryObject`]). Meshes are read from
-//! their resolved paths with their URDF scale; by default a mesh becomes its convex hull
-//! ([`MeshCollisionMode::ConvexHull`]), a link can be switched to a triangle mesh.
+//! their resolved paths with their URDF scale and become the shape their body's collision
+//! settings choose for their link ([`crate::model::MeshModel`]).
 
 use std::collections::HashMap;
 
 use super::collision_shape::MeshShapeFailure;
 use super::{
     load_mesh, load_mesh_bytes, shape_pose_from_se3, CollisionShape, GeometryError, GeometryId,
-    GeometryObject, MeshCollisionMode,
+    GeometryObject,
 };
-use crate::model::{GeometryShape, JointId, Model};
-
-/// Choices made when building a [`GeometryModel`].
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct GeometryOptions {
-    /// How meshes become shapes, unless overridden for their link.
-    pub mesh_mode: MeshCollisionMode,
-    /// Per-link override of `mesh_mode`, by link frame name (`<body>/<link>`).
-    pub link_mesh_modes: HashMap<String, MeshCollisionMode>,
-}
+use crate::model::{GeometryShape, JointId, MeshCollision, MeshModel, Model};
 
 /// The collision geometry of a model: one [`GeometryObject`] per URDF `<collision>`.
 #[derive(Clone, Debug)]
@@ -67,21 +58,21 @@ fn check_scale(scale: &[f64; 3], link: &str, geometry: &str) -> Result<(), Geome
     Ok(())
 }
 
-/// The collision shape of a loaded mesh, in the link's (or the default) mesh mode.
+/// The collision shape of a loaded mesh, in the model its geometry was given.
 fn mesh_shape(
     mesh: &super::TriangleMesh,
-    options: &GeometryOptions,
+    collision: &MeshCollision,
     link: &str,
     geometry: &str,
     path: &std::path::Path,
-) -> Result<CollisionShape, GeometryError> {
-    let mode = options
-        .link_mesh_modes
-        .get(link)
-        .copied()
-        .unwrap_or(options.mesh_mode);
-    CollisionShape::from_mesh(mesh, mode).map_err(|failure| match failure {
+) -> Result<(CollisionShape, MeshModel), GeometryError> {
+    CollisionShape::from_mesh(mesh, collision).map_err(|failure| match failure {
         MeshShapeFailure::DegenerateHull => GeometryError::DegenerateHull {
+            link: link.to_string(),
+            geometry: geometry.to_string(),
+            path: path.to_path_buf(),
+        },
+        MeshShapeFailure::EmptyDecomposition => GeometryError::EmptyDecomposition {
             link: link.to_string(),
             geometry: geometry.to_string(),
             path: path.to_path_buf(),
@@ -97,13 +88,14 @@ fn mesh_shape(
 
 impl GeometryModel {
     /// Loads the shapes of every collision geometry of `model` (meshes read from disk).
-    pub fn build(model: &Model, options: &GeometryOptions) -> Result<GeometryModel, GeometryError> {
+    pub fn build(model: &Model) -> Result<GeometryModel, GeometryError> {
         let mut objects = Vec::with_capacity(model.collision_geometries().len());
         for geometry in model.collision_geometries() {
             let link = model.frame(geometry.frame);
             let link_name = link.name.as_str();
             let name = geometry.name.as_str();
             let mut mesh_path = None;
+            let mut mesh_model = None;
             let shape = match &geometry.shape {
                 GeometryShape::Box { half_extents } => {
                     let fields = ["half_extents.x", "half_extents.y", "half_extents.z"];
@@ -137,7 +129,10 @@ impl GeometryModel {
                         source,
                     })?;
                     mesh_path = Some(path.clone());
-                    mesh_shape(&mesh, options, link_name, name, path)?
+                    let (shape, model) =
+                        mesh_shape(&mesh, &geometry.mesh_collision, link_name, name, path)?;
+                    mesh_model = Some(model);
+                    shape
                 }
                 GeometryShape::EmbeddedMesh { uri, data, scale } => {
                     check_scale(scale, link_name, name)?;
@@ -150,7 +145,10 @@ impl GeometryModel {
                         }
                     })?;
                     mesh_path = Some(path.clone());
-                    mesh_shape(&mesh, options, link_name, name, &path)?
+                    let (shape, model) =
+                        mesh_shape(&mesh, &geometry.mesh_collision, link_name, name, &path)?;
+                    mesh_model = Some(model);
+                    shape
                 }
                 // A shape kind added to the model later and not handled here: refuse it
                 // with a clear error rather than ignore it.
@@ -175,6 +173,7 @@ impl GeometryModel {
                 shape,
                 radius_about_joint_m,
                 mesh_path,
+                mesh_model,
             });
         }
         let names = objects

@@ -8,7 +8,7 @@
 use std::path::PathBuf;
 
 use super::{CollisionShape, ShapePose};
-use crate::model::{BodyId, FrameId, JointId};
+use crate::model::{BodyId, FrameId, JointId, MeshModel};
 
 /// A collision geometry, ready for queries.
 #[derive(Clone, Debug)]
@@ -30,4 +30,6 @@ pub struct GeometryObject {
     pub radius_about_joint_m: f64,
     /// The mesh file the shape was made from, if any.
     pub mesh_path: Option<PathBuf>,
+    /// The model a mesh became ([`MeshModel::Auto`] resolved); `None` for a primitive.
+    pub mesh_model: Option<MeshModel>,
 }

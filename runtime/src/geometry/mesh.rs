@@ -6,6 +6,7 @@
 //! metres in the geometry frame `G`. Triangles index `vertices` counter-clockwise as written
 //! in the file (orientation is kept, not checked).
 
+use std::collections::HashMap;
 use std::path::Path;
 
 use super::error::MeshError;
@@ -26,6 +27,63 @@ impl TriangleMesh {
             .iter()
             .map(|v| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt())
             .fold(0.0, f64::max)
+    }
+
+    /// Whether the mesh is a closed, consistently oriented surface: with vertices merged by
+    /// exact position, every edge borders exactly two triangles that traverse it in opposite
+    /// directions. Degenerate triangles (two equal corners) are ignored.
+    pub fn is_closed(&self) -> bool {
+        let corners = self.merged_triangles();
+        if corners.is_empty() {
+            return false;
+        }
+        let mut directed: HashMap<(u32, u32), u32> = HashMap::with_capacity(3 * corners.len());
+        for t in &corners {
+            for k in 0..3 {
+                *directed.entry((t[k], t[(k + 1) % 3])).or_insert(0) += 1;
+            }
+        }
+        directed
+            .iter()
+            .all(|(&(a, b), &n)| n == 1 && directed.get(&(b, a)) == Some(&1))
+    }
+
+    /// The volume the surface encloses (m³, divergence theorem): positive for a closed mesh
+    /// whose triangles turn counter-clockwise seen from outside; meaningless for an open one.
+    pub fn signed_volume(&self) -> f64 {
+        let v = |i: u32| self.vertices[i as usize];
+        self.triangles
+            .iter()
+            .map(|t| {
+                let (a, b, c) = (v(t[0]), v(t[1]), v(t[2]));
+                let cross = [
+                    b[1] * c[2] - b[2] * c[1],
+                    b[2] * c[0] - b[0] * c[2],
+                    b[0] * c[1] - b[1] * c[0],
+                ];
+                (a[0] * cross[0] + a[1] * cross[1] + a[2] * cross[2]) / 6.0
+            })
+            .sum()
+    }
+
+    /// The triangles with vertices merged by exact position (bit pattern), degenerate ones
+    /// dropped.
+    fn merged_triangles(&self) -> Vec<[u32; 3]> {
+        let mut first: HashMap<[u64; 3], u32> = HashMap::with_capacity(self.vertices.len());
+        let merged: Vec<u32> = self
+            .vertices
+            .iter()
+            .enumerate()
+            .map(|(i, v)| {
+                let key = [v[0].to_bits(), v[1].to_bits(), v[2].to_bits()];
+                *first.entry(key).or_insert(i as u32)
+            })
+            .collect();
+        self.triangles
+            .iter()
+            .map(|t| t.map(|i| merged[i as usize]))
+            .filter(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2])
+            .collect()
     }
 
     /// Checks that indices are in range, coordinates finite, and that there is a triangle.

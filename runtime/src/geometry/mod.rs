@@ -36,12 +36,12 @@ pub use collision_check::{
 pub use collision_pairs::{
     CollisionPair, CollisionPairs, ContactAllowance, GeometrySelector, PairExclusions,
 };
-pub use collision_shape::{CollisionShape, MeshCollisionMode};
+pub use collision_shape::{CollisionShape, AUTO_CONCAVE_FRACTION};
 pub use convex_polygon::{ConvexPolygon, DegeneratePolygon};
 pub use error::{DaeProblem, GeometryError, MeshError};
 pub use geometry_data::GeometryData;
 pub use geometry_id::GeometryId;
-pub use geometry_model::{GeometryModel, GeometryOptions};
+pub use geometry_model::GeometryModel;
 pub use geometry_object::GeometryObject;
 pub use mesh::{load_mesh, load_mesh_bytes, TriangleMesh};
 pub use pose_conversion::{shape_pose_from_se3, ShapePose};

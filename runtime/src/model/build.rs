@@ -21,9 +21,9 @@ use nalgebra::{DVector, Matrix3, Vector3};
 use super::mesh_store::{MeshSource, MeshStore};
 use super::xacro::is_xacro;
 use super::{
-    parse_srdf, Body, BodyDescription, BodyId, Frame, FrameId, FrameKind, Geometry, GeometryShape,
-    Inertia, Joint, JointGroup, JointId, JointKind, Mimic, Model, ModelError, ModelWarning,
-    PackageResolver, RootJoint, Srdf, SystemDescription, UrdfSource,
+    parse_srdf, Body, BodyCollision, BodyDescription, BodyId, Frame, FrameId, FrameKind, Geometry,
+    GeometryShape, Inertia, Joint, JointGroup, JointId, JointKind, MeshCollision, Mimic, Model,
+    ModelError, ModelWarning, PackageResolver, RootJoint, Srdf, SystemDescription, UrdfSource,
 };
 use crate::math::{Pose, Se3};
 
@@ -207,6 +207,8 @@ struct Walk<'u> {
     /// Local URDF joint name -> its joint (None for a fixed joint).
     local_joints: HashMap<String, Option<JointId>>,
     mass: f64,
+    /// How the body's meshes become collision shapes.
+    collision: &'u BodyCollision,
 }
 
 fn valid_pose(pose: &Pose, name: &str) -> Result<Se3, ModelError> {
@@ -362,6 +364,7 @@ impl Builder<'_> {
             pending: Vec::new(),
             local_joints: HashMap::new(),
             mass: 0.0,
+            collision: &desc.collision,
         };
 
         let root_kind = match desc.root_joint {
@@ -745,8 +748,13 @@ impl Builder<'_> {
             joint.inertia = joint.inertia.merged(&local.transformed(&x_jl));
         }
 
+        let mesh_collision = MeshCollision {
+            model: walk.collision.model_of(&link.name),
+            decomposition: walk.collision.decomposition,
+        };
         for (k, c) in link.collision.iter().enumerate() {
-            let g = self.geometry(walk, &name, frame_id, k, &c.origin, &c.geometry, false)?;
+            let mut g = self.geometry(walk, &name, frame_id, k, &c.origin, &c.geometry, false)?;
+            g.mesh_collision = mesh_collision;
             self.collision.push(g);
         }
         for (k, v) in link.visual.iter().enumerate() {
@@ -810,6 +818,7 @@ impl Builder<'_> {
                                 data: data.clone(),
                                 scale,
                             },
+                            mesh_collision: MeshCollision::default(),
                         })
                     }
                     Some(MeshSource::File(path)) => {
@@ -821,6 +830,7 @@ impl Builder<'_> {
                                 path: path.clone(),
                                 scale,
                             },
+                            mesh_collision: MeshCollision::default(),
                         })
                     }
                     None => {}
@@ -856,6 +866,7 @@ impl Builder<'_> {
             frame,
             placement,
             shape,
+            mesh_collision: MeshCollision::default(),
         })
     }
 

@@ -7,7 +7,7 @@
 
 use std::path::PathBuf;
 
-use super::FrameId;
+use super::{FrameId, MeshCollision};
 use crate::math::Se3;
 
 /// The shape of a geometry, in its own frame G.
@@ -70,4 +70,7 @@ pub struct Geometry {
     pub placement: Se3,
     /// The shape.
     pub shape: GeometryShape,
+    /// How a mesh shape becomes a collision shape (its body's choice for its link;
+    /// ignored by the other shapes and by visual geometries).
+    pub mesh_collision: MeshCollision,
 }

@@ -22,6 +22,7 @@ mod inertia;
 mod jacobian;
 mod joint;
 mod limits;
+mod mesh_model;
 mod mesh_store;
 #[allow(clippy::module_inception)]
 mod model;
@@ -48,6 +49,7 @@ pub use inertia::Inertia;
 pub use jacobian::{compute_frame_jacobian, frame_jacobian};
 pub use joint::{Joint, JointKind, Mimic};
 pub use limits::{saturate, within_limits};
+pub use mesh_model::{BodyCollision, Decomposition, MeshCollision, MeshModel};
 pub use mesh_store::{MeshSource, MeshStore};
 pub use model::{Body, JointGroup, Model, ModelWarning};
 pub use named_configuration::{configuration_from_named, NamedConfigurationError};

@@ -9,6 +9,7 @@ use std::path::PathBuf;
 
 use serde::{Deserialize, Serialize};
 
+use super::BodyCollision;
 use crate::math::Pose;
 
 /// How a body's root link is attached to the world.
@@ -74,6 +75,10 @@ pub struct BodyDescription {
     /// bounds from elsewhere).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub translation_bounds: Option<[[f64; 2]; 3]>,
+    /// How the body's meshes become collision shapes (default: every mesh
+    /// [`MeshModel::Auto`](super::MeshModel::Auto)).
+    #[serde(default, skip_serializing_if = "BodyCollision::is_default")]
+    pub collision: BodyCollision,
 }
 
 /// The whole system: bodies in declaration order (robots, then objects, then environment).

@@ -35,8 +35,7 @@ use rand_chacha::ChaCha8Rng;
 use crate::artifact::{Artifact, ConstraintKind, GripperDef, HandleDef, StateDef};
 use crate::constraints::{Constraint, ConstraintSet, LockedJoint};
 use crate::geometry::{
-    Collision, CollisionPairs, ContactAllowance, GeometryModel, GeometryOptions, GeometrySelector,
-    PairExclusions,
+    Collision, CollisionPairs, ContactAllowance, GeometryModel, GeometrySelector, PairExclusions,
 };
 use crate::graph::{ConstraintGraph, StateId, TransitionId};
 use crate::model::{configuration, Data, Model};
@@ -324,8 +323,8 @@ impl<'m> SystemContext<'m> {
         // stacked systems, factors, with a copy for its implicit fallback).
         let projector_bytes = 12 * 8 * (rows_max + model.nq()) * (model.nv() + 1);
         let projector_capacity = capacity(PROJECTOR_BUDGET_BYTES / 3, projector_bytes);
-        let geometry = GeometryModel::build(model, &GeometryOptions::default())
-            .map_err(|source| PlanFailure::Geometry { source })?;
+        let geometry =
+            GeometryModel::build(model).map_err(|source| PlanFailure::Geometry { source })?;
         let base = CollisionPairs::base(model, &geometry);
         let key_of = |states: &[StateId], along: Option<StateId>| {
             let (grasps, placements) = pair_key(artifact, graph, states);

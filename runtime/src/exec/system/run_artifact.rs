@@ -29,7 +29,7 @@ use super::super::{
 use super::super::{BodyMaterial, PhysicsScene, PhysicsSettings};
 use super::{ModelKinematics, SystemPlanner};
 use crate::artifact::Artifact;
-use crate::geometry::{GeometryModel, GeometryOptions};
+use crate::geometry::GeometryModel;
 use crate::graph::ConstraintGraph;
 use crate::math::{JointSpace, Se3};
 use crate::model::Model;
@@ -179,8 +179,7 @@ pub fn sim_world(
     if options.world_kind == WorldKind::Kinematic {
         return Ok(world);
     }
-    let geometry = GeometryModel::build(model, &GeometryOptions::default())
-        .map_err(|source| ExecError::Geometry { source })?;
+    let geometry = GeometryModel::build(model).map_err(|source| ExecError::Geometry { source })?;
     let materials = object_materials(artifact, scene);
     let mut physics = PhysicsScene::build(
         model.clone(),
