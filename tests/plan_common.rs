@@ -34,7 +34,12 @@ pub fn example(name: &str) -> Example {
         Err(errors) => panic!("{name}: {errors:?}"),
     };
     let compiled = compile(&task, &CompileOptions::default()).expect("compiles");
-    let artifact = to_artifact(&compiled).expect("emits");
+    from_compiled(&compiled)
+}
+
+/// The artifact, model and graph of a compiled task.
+pub fn from_compiled(compiled: &agimus_compiler::Compiled) -> Example {
+    let artifact = to_artifact(compiled).expect("emits");
     let model =
         agimus_runtime::artifact::build_model(&artifact, &PackageResolver::new()).expect("model");
     let graph = ConstraintGraph::from_artifact(&artifact).expect("graph");

@@ -356,3 +356,18 @@ fn physics_and_transition_weights_out_of_range() {
         ],
     );
 }
+
+#[test]
+fn bad_collision() {
+    check(
+        "bad_collision",
+        false,
+        &[
+            suggest(Code::InvalidValue, 11, 14, "convex_hull"),
+            suggest(Code::UnknownLink, 12, 25, "fore_link"),
+            at(Code::InvalidValue, 13, 35),
+            at(Code::InvalidValue, 13, 49),
+            at(Code::InvalidValue, 13, 63),
+        ],
+    );
+}
