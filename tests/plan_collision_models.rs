@@ -63,7 +63,9 @@ fn the_box_in_the_holder_s_opening_is_picked_when_the_mesh_is_exact() {
         .map(|s| s.transition.as_str())
         .collect();
     assert!(
-        transitions.iter().any(|t| t.contains("ur5/gripper > box/handle")),
+        transitions
+            .iter()
+            .any(|t| t.contains("ur5/gripper > box/handle")),
         "{transitions:?}"
     );
 }

@@ -48,10 +48,13 @@ pub struct PairDistance {
     pub colliding: bool,
 }
 
-/// The two shapes of a pair with their world placements.
+/// The two shapes of a pair with their world placements, and their convex bounds (the
+/// shapes themselves when convex).
 struct PairShapes<'a> {
     ga: &'a dyn Shape,
     gb: &'a dyn Shape,
+    bound_a: &'a dyn Shape,
+    bound_b: &'a dyn Shape,
     xa: &'a ShapePose,
     xb: &'a ShapePose,
 }
@@ -60,9 +63,12 @@ impl<'a> PairShapes<'a> {
     #[inline]
     fn new(geometry: &'a GeometryModel, data: &'a GeometryData, pair: &CollisionPair) -> Self {
         let (a, b) = (pair.a.index(), pair.b.index());
+        let (sa, sb) = (&geometry.objects()[a].shape, &geometry.objects()[b].shape);
         PairShapes {
-            ga: &*geometry.objects()[a].shape.shape,
-            gb: &*geometry.objects()[b].shape.shape,
+            ga: &*sa.shape,
+            gb: &*sb.shape,
+            bound_a: sa.bound.as_deref().unwrap_or(&*sa.shape),
+            bound_b: sb.bound.as_deref().unwrap_or(&*sb.shape),
             xa: &data.X_WS[a],
             xb: &data.X_WS[b],
         }
@@ -77,11 +83,34 @@ impl<'a> PairShapes<'a> {
         }
     }
 
+    /// The convex bounds as support maps, with `X_AB` (the shapes when both are convex).
+    #[inline]
+    fn bounds(&self) -> Option<(&'a dyn SupportMap, &'a dyn SupportMap, ShapePose)> {
+        match (self.bound_a.as_support_map(), self.bound_b.as_support_map()) {
+            (Some(sa), Some(sb)) => Some((sa, sb, self.xa.inv_mul(self.xb))),
+            _ => None,
+        }
+    }
+
+    /// Whether the convex bounds of a non-convex pair are apart by at least `margin` (m):
+    /// then the shapes are too.
+    #[inline]
+    fn bounds_apart(&self, margin: f64) -> bool {
+        self.bounds().is_some_and(|(sa, sb, x_ab)| {
+            if margin <= 0.0 {
+                !details::intersection_test_support_map_support_map(&x_ab, sa, sb)
+            } else {
+                details::distance_support_map_support_map(&x_ab, sa, sb) >= margin
+            }
+        })
+    }
+
     fn intersecting(&self) -> bool {
         match self.convex() {
             Some((sa, sb, x_ab)) => {
                 details::intersection_test_support_map_support_map(&x_ab, sa, sb)
             }
+            None if self.bounds_apart(0.0) => false,
             None => match query::intersection_test(self.xa, self.ga, self.xb, self.gb) {
                 Ok(i) => i.intersecting || self.enclosed_depth().is_some(),
                 Err(_) => true,
@@ -186,6 +215,9 @@ pub fn pair_collides(geometry: &GeometryModel, data: &GeometryData, pair: &Colli
     let shapes = PairShapes::new(geometry, data, pair);
     let margin = pair.margin_m;
     if margin > 0.0 {
+        if shapes.convex().is_none() && shapes.bounds_apart(margin) {
+            return false;
+        }
         return shapes.signed_distance() < margin;
     }
     let intersecting = shapes.intersecting();
@@ -221,8 +253,11 @@ const LOWER_BOUND_ITERATIONS: usize = 32;
 /// the frame of `pair.a`) starts the iterations and receives the best direction: along a
 /// path, the previous sample's direction makes the first bound nearly tight.
 ///
-/// `None` when no positive bound is found: the shapes touch or overlap (or nearly), or one
-/// is not convex; [`pair_signed_distance`] then decides.
+/// A shape that is not convex is replaced by its convex bound (its hull), whose distances
+/// are lower bounds of its own.
+///
+/// `None` when no positive bound is found: the shapes (or their bounds) touch or overlap
+/// (or nearly); [`pair_signed_distance`] then decides.
 pub fn pair_distance_lower_bound(
     geometry: &GeometryModel,
     data: &GeometryData,
@@ -231,7 +266,7 @@ pub fn pair_distance_lower_bound(
     enough: f64,
     direction: &mut Vector,
 ) -> Option<f64> {
-    let (sa, sb, x_ab) = PairShapes::new(geometry, data, pair).convex()?;
+    let (sa, sb, x_ab) = PairShapes::new(geometry, data, pair).bounds()?;
     let start = match direction.try_normalize() {
         Some(d) => d,
         None => (-x_ab.translation).try_normalize().unwrap_or(Vector::X),

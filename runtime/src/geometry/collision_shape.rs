@@ -37,6 +37,10 @@ pub struct CollisionShape {
     pub X_GS: Pose,
     /// Largest distance from the geometry-frame origin to a point of the shape (m).
     pub radius_m: f64,
+    /// For a shape that is not convex (a triangle mesh, a decomposition), a convex shape
+    /// in the same frame `S` that contains it (its hull): a cheap first test and a lower
+    /// bound of its distances. `None` for convex shapes.
+    pub bound: Option<SharedShape>,
 }
 
 impl std::fmt::Debug for CollisionShape {
@@ -45,6 +49,7 @@ impl std::fmt::Debug for CollisionShape {
             .field("shape_type", &self.shape.shape_type())
             .field("X_GS", &self.X_GS)
             .field("radius_m", &self.radius_m)
+            .field("bound", &self.bound.as_ref().map(|b| b.shape_type()))
             .finish()
     }
 }
@@ -57,6 +62,7 @@ impl CollisionShape {
             shape: SharedShape::cuboid(x, y, z),
             X_GS: Pose::IDENTITY,
             radius_m: (x * x + y * y + z * z).sqrt(),
+            bound: None,
         }
     }
 
@@ -66,6 +72,7 @@ impl CollisionShape {
             shape: SharedShape::ball(radius),
             X_GS: Pose::IDENTITY,
             radius_m: radius,
+            bound: None,
         }
     }
 
@@ -75,6 +82,7 @@ impl CollisionShape {
             shape: SharedShape::cylinder(half_length, radius),
             X_GS: Pose::from_rotation(Rotation::from_rotation_x(std::f64::consts::FRAC_PI_2)),
             radius_m: (radius * radius + half_length * half_length).sqrt(),
+            bound: None,
         }
     }
 
@@ -85,6 +93,7 @@ impl CollisionShape {
             shape: SharedShape::capsule_z(half_length, radius),
             X_GS: Pose::IDENTITY,
             radius_m: half_length + radius,
+            bound: None,
         }
     }
 
@@ -122,6 +131,7 @@ impl CollisionShape {
             other => other,
         };
         let mut radius_m = mesh.max_vertex_norm();
+        let mut bound = None;
         let shape = match model {
             MeshModel::Auto | MeshModel::ConvexHull => SharedShape::new(hull),
             MeshModel::Mesh => {
@@ -137,6 +147,7 @@ impl CollisionShape {
                 if closed {
                     flags |= TriMeshFlags::ORIENTED;
                 }
+                bound = Some(SharedShape::new(hull));
                 SharedShape::trimesh_with_flags(points, triangles, flags)
                     .map_err(MeshShapeFailure::TriMesh)?
             }
@@ -153,9 +164,19 @@ impl CollisionShape {
                     &mesh.triangles,
                     &params,
                 );
-                let parts = shape.as_compound().map_or(0, |c| c.shapes().len());
-                if parts == 0 {
+                let Some(compound) = shape.as_compound().filter(|c| !c.shapes().is_empty()) else {
                     return Err(MeshShapeFailure::EmptyDecomposition);
+                };
+                // The parts may reach a voxel beyond the mesh: their own hull bounds them.
+                let mut corners: Vec<Vector> = Vec::new();
+                let all_polyhedra = compound.shapes().iter().all(|(pose, part)| {
+                    part.as_convex_polyhedron().is_some_and(|p| {
+                        corners.extend(p.points().iter().map(|v| pose.transform_point(*v)));
+                        true
+                    })
+                });
+                if all_polyhedra {
+                    bound = ConvexPolyhedron::from_convex_hull(&corners).map(SharedShape::new);
                 }
                 // The parts are hulls of voxel points: they may reach a voxel beyond the
                 // vertices. Bound them by their local box.
@@ -170,6 +191,7 @@ impl CollisionShape {
                 shape,
                 X_GS: Pose::IDENTITY,
                 radius_m,
+                bound,
             },
             model,
         ))
