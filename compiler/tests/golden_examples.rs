@@ -6,20 +6,24 @@ use std::path::Path;
 
 use agimus_compiler::emit::{artifact_json, to_artifact};
 use agimus_compiler::spec::{load, LoadOptions};
-use agimus_compiler::{compile, CompileOptions, Compiled};
+use agimus_compiler::{CompileOptions, Compiled};
 use agimus_runtime::artifact::artifact_from_json;
 use agimus_runtime::graph::ConstraintGraph;
 
 fn compile_example(name: &str) -> Compiled {
+    agimus_compiler::compile_ir(&load_example(name), &CompileOptions::default()).unwrap()
+}
+
+/// The validated task of an example, to edit before compiling.
+fn load_example(name: &str) -> agimus_compiler::ir::TaskIr {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../examples")
         .join(name)
         .join("task.yaml");
-    let (task, _warnings) = match load(&path, &LoadOptions::default()) {
-        Ok(ok) => ok,
+    match load(&path, &LoadOptions::default()) {
+        Ok((task, _)) => task.get().clone(),
         Err(diagnostics) => panic!("{name}: {diagnostics:#?}"),
-    };
-    compile(&task, &CompileOptions::default()).unwrap()
+    }
 }
 
 fn controllers_text(compiled: &Compiled) -> String {
@@ -110,4 +114,56 @@ fn the_ur5_cube_prefers_its_top_handle_by_weight_and_rests_on_any_face() {
     assert!(free
         .to_string()
         .contains(" 80.0 %  weight  20  ur5/gripper > box/handle | f"));
+}
+
+#[test]
+fn the_planner_draws_transitions_with_the_frequencies_explain_prints() {
+    use agimus_runtime::planner::PlanGraph;
+    use rand::SeedableRng;
+
+    let mut ir = load_example("ur5-pick-place");
+    // One grasp at weight 0 on top of the example's own weights: it must never be drawn.
+    ir.settings
+        .transition_weights
+        .push(("ur5/gripper > box/handle_left \\| f".to_string(), 0));
+    let compiled = agimus_compiler::compile_ir(&ir, &CompileOptions::default()).unwrap();
+    let artifact = to_artifact(&compiled).unwrap();
+    let graph =
+        PlanGraph::from_constraint_graph(&ConstraintGraph::from_artifact(&artifact).unwrap());
+    let free = graph.state_by_name("free").unwrap();
+    let report = agimus_compiler::explain::explain_state(&compiled, "free").unwrap();
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+    let draws = 100_000;
+    let mut counts = std::collections::HashMap::<String, usize>::new();
+    for _ in 0..draws {
+        let t = graph.draw_transition(free, &mut rng).expect("a transition");
+        *counts.entry(graph.transition(t).name.clone()).or_default() += 1;
+    }
+    assert_eq!(
+        counts.get("ur5/gripper > box/handle_left | f"),
+        None,
+        "{counts:?}"
+    );
+    assert!(!counts.keys().any(|n| n.starts_with("Loop")), "{counts:?}");
+    for choice in &report.choices {
+        let n = counts.get(&choice.transition).copied().unwrap_or(0) as f64;
+        let p = choice.probability;
+        // Binomial: within 5 standard deviations of the expected count.
+        let sigma = (draws as f64 * p * (1.0 - p)).sqrt();
+        assert!(
+            (n - draws as f64 * p).abs() <= 5.0 * sigma + 1e-9,
+            "{}: drawn {n} times, explain says p = {p}",
+            choice.transition
+        );
+    }
+    let top = &report
+        .choices
+        .iter()
+        .find(|c| c.transition == "ur5/gripper > box/handle | f")
+        .unwrap();
+    assert!(
+        (top.probability - 20.0 / 24.0).abs() < 1e-12,
+        "{:?}",
+        report.choices
+    );
 }

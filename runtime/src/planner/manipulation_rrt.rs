@@ -18,10 +18,9 @@
 
 use std::time::Instant;
 
-use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
-use crate::graph::{StateId, TransitionId};
+use crate::graph::TransitionId;
 
 use super::diagnostics::{DiagnosticsRecorder, Event};
 use super::roadmap::{Edge, Roadmap};
@@ -273,30 +272,10 @@ impl<C: PlanningContext> Search<'_, C> {
         best
     }
 
-    fn draw_transition(&self, state: StateId, rng: &mut ChaCha8Rng) -> Option<TransitionId> {
-        let out = &self.graph.state(state).outgoing;
-        let total: i64 = out
-            .iter()
-            .map(|&t| i64::from(self.graph.transition(t).weight.max(0)))
-            .sum();
-        if total <= 0 {
-            return None;
-        }
-        let mut r = rng.random_range(0..total);
-        for &t in out {
-            let w = i64::from(self.graph.transition(t).weight.max(0));
-            if r < w {
-                return Some(t);
-            }
-            r -= w;
-        }
-        None
-    }
-
     /// Extends the roadmap from node `near` towards `q_rand`; returns the new node.
     fn extend(&mut self, near: usize, q_rand: &[f64], rng: &mut ChaCha8Rng) -> Option<usize> {
         let state = self.roadmap.nodes[near].state;
-        let t = self.draw_transition(state, rng)?;
+        let t = self.graph.draw_transition(state, rng)?;
         self.record(t, Event::ExtensionAttempt);
         let tr = self.graph.transition(t);
         let chain: Vec<TransitionId> = if tr.waypoints.is_empty() {

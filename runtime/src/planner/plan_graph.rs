@@ -7,6 +7,8 @@
 //! *parent* waypoint transition of each sub-edge. Ids are those of
 //! [`crate::graph::ConstraintGraph`] when built from one.
 
+use rand::Rng;
+
 use crate::graph::{ConstraintGraph, StateId, TransitionId};
 
 /// A state, as the planner sees it.
@@ -232,6 +234,28 @@ impl PlanGraph {
             .iter()
             .enumerate()
             .map(|(i, t)| (TransitionId::from_index(i), t))
+    }
+
+    /// A transition out of `state` drawn as M-RRT picks the one to extend by (HPP's
+    /// semantics): with probability its weight over the sum of the nonnegative weights of
+    /// the state's outgoing transitions. Weight 0 (and the sub-transitions' -1) is never
+    /// drawn; `None` when every weight is 0. Draws one number from `rng`.
+    pub fn draw_transition(&self, state: StateId, rng: &mut impl Rng) -> Option<TransitionId> {
+        let out = &self.state(state).outgoing;
+        let weight = |t: TransitionId| i64::from(self.transition(t).weight.max(0));
+        let total: i64 = out.iter().map(|&t| weight(t)).sum();
+        if total <= 0 {
+            return None;
+        }
+        let mut r = rng.random_range(0..total);
+        for &t in out {
+            let w = weight(t);
+            if r < w {
+                return Some(t);
+            }
+            r -= w;
+        }
+        None
     }
 
     /// The state of that name.
