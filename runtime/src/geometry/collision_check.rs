@@ -5,9 +5,10 @@
 //! Conventions: [`GeometryData`] must have been updated for the configuration (world
 //! placements and AABBs). Signed distances are in metres, negative = penetration depth.
 //! A pair collides when its signed distance is below its margin (see
-//! [`super::CollisionPairs`]). Nothing here allocates, except [`compute_distances`] growing
-//! its output on first use; pairs involving triangle meshes may use parry's internal
-//! traversal buffers.
+//! [`super::CollisionPairs`]). A shape that is not convex (triangle mesh, decomposition) is
+//! tested through its convex bound first; a closed triangle mesh is solid (a shape inside
+//! it overlaps it). Nothing here allocates, except [`compute_distances`] growing its output
+//! on first use; pairs involving triangle meshes may use parry's internal traversal buffers.
 
 use parry3d_f64::math::Vector;
 use parry3d_f64::query::gjk::{CsoPoint, VoronoiSimplex};
