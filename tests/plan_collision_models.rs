@@ -2,34 +2,35 @@
 //! a U-shaped holder (tests/data/ur5-holder). `auto` keeps the closed, strongly concave
 //! mesh exact and the task plans (a valid walk on its leaves, certified collision-free);
 //! as its convex hull the holder contains the box and the start is refused as in collision,
-//! naming the pair.
+//! naming the pair. As a convex decomposition it plans too, from the parts the artifact
+//! embeds (computed once, at compile time).
 
 mod plan_common;
 
 use std::path::Path;
 use std::time::Duration;
 
-use agimus_compiler::spec::{load, LoadOptions};
+use agimus_compiler::spec::{load_source, LoadOptions, SourceFile};
 use agimus_compiler::{compile_ir, CompileOptions};
 use agimus_runtime::geometry::GeometryModel;
 use agimus_runtime::model::MeshModel;
 use agimus_runtime::planner::{plan_artifact, PlanFailure, PlannerSettings};
 use plan_common::{check_plan, from_compiled, Example};
 
+/// The holder task with the holder's collision model written as `model`.
 fn holder_task(model: MeshModel) -> Example {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/ur5-holder/task.yaml");
-    let mut ir = match load(&path, &LoadOptions::default()) {
+    let text = std::fs::read_to_string(&path).unwrap();
+    let written = "collision: {model: auto}";
+    assert!(text.contains(written));
+    let text = text.replace(
+        written,
+        &format!("collision: {{model: {}}}", model.as_str()),
+    );
+    let ir = match load_source(&SourceFile::new(&path, text), &LoadOptions::default()) {
         Ok((task, _)) => task.get().clone(),
         Err(d) => panic!("{d:#?}"),
     };
-    let holder = ir
-        .system
-        .bodies
-        .iter_mut()
-        .find(|b| b.name == "holder")
-        .unwrap();
-    assert_eq!(holder.collision.model, MeshModel::Auto, "as written");
-    holder.collision.model = model;
     from_compiled(&compile_ir(&ir, &CompileOptions::default()).expect("compiles"))
 }
 
@@ -81,4 +82,30 @@ fn as_a_hull_the_holder_contains_the_box_and_the_start_is_refused() {
         Err(e) => panic!("another failure: {e}"),
         Ok(_) => panic!("a start inside the hull was accepted"),
     }
+}
+
+#[test]
+fn a_decomposed_holder_plans_from_the_parts_its_artifact_embeds() {
+    let ex = holder_task(MeshModel::ConvexDecomposition);
+    assert_eq!(ex.artifact.convex_parts.len(), 1, "the holder's mesh");
+    let json = agimus_compiler::emit::artifact_json(&ex.artifact).unwrap();
+    let back = agimus_runtime::artifact::artifact_from_json(&json).unwrap();
+    assert_eq!(
+        back.convex_parts, ex.artifact.convex_parts,
+        "exact through JSON"
+    );
+    let geometry = GeometryModel::build_with_parts(&ex.model, &back.convex_parts).unwrap();
+    let holder = geometry
+        .objects()
+        .iter()
+        .find(|o| o.name.starts_with("holder/"))
+        .unwrap();
+    let key = holder.decomposition_key.as_deref().unwrap();
+    assert!(back.convex_parts.contains_key(key));
+    let s = settings();
+    let report = match plan_artifact(&ex.model, &ex.graph, &back, &s, 1) {
+        Ok(r) => r,
+        Err(e) => panic!("{e}"),
+    };
+    check_plan(&ex, &report.plan, &s);
 }

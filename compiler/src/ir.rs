@@ -41,6 +41,9 @@ pub struct TaskIr {
     pub planner: PlannerIr,
     /// The collision mesh files the bodies' URDFs name (embedded in the artifact).
     pub meshes: Vec<MeshIr>,
+    /// The convex decompositions of the meshes that ask for one, computed once here
+    /// (embedded in the artifact).
+    pub convex_parts: agimus_runtime::artifact::ConvexParts,
 }
 
 impl TaskIr {

@@ -29,6 +29,7 @@ fn tiny() -> Artifact {
         system,
         model_hashes,
         meshes: vec![],
+        convex_parts: Default::default(),
         locked_joints: vec![],
         joint_bounds: vec![],
         planner: Default::default(),

@@ -22,6 +22,7 @@ fn artifact(controllers: Vec<ControllerDef>) -> Artifact {
         system: SystemDescription { bodies: vec![] },
         model_hashes: vec![],
         meshes: vec![],
+        convex_parts: Default::default(),
         locked_joints: vec![],
         joint_bounds: vec![],
         planner: Default::default(),

@@ -302,3 +302,49 @@ fn certified_validation_never_misses_a_collision_of_the_exact_mesh() {
         "valid {valid}, invalid {invalid}, ends in the opening {inside_opening}"
     );
 }
+
+#[test]
+fn a_decomposition_is_rebuilt_from_its_exported_parts() {
+    let dir = MeshDir::new("parts");
+    let (at, size) = IN_OPENING;
+    let scene = scene(&dir.u(), MeshModel::ConvexDecomposition, at, size);
+    let computed = GeometryModel::build(&scene.0).unwrap();
+    let parts = computed.convex_parts();
+    assert_eq!(parts.len(), 1, "one decomposed mesh");
+    let (key, part_list) = parts.iter().next().unwrap();
+    assert_eq!(
+        computed.objects()[0].decomposition_key.as_deref(),
+        Some(key.as_str())
+    );
+    let reused = GeometryModel::build_with_parts(&scene.0, &parts).unwrap();
+    let compound = |g: &GeometryModel| {
+        g.objects()[0]
+            .shape
+            .shape
+            .as_compound()
+            .unwrap()
+            .shapes()
+            .len()
+    };
+    assert_eq!(compound(&reused), part_list.len());
+    assert_eq!(compound(&computed), part_list.len());
+    // The same solid: the same distance to the probe, to rounding.
+    let distance = |g: &GeometryModel| {
+        let mut d = GeometryData::new(g);
+        place(
+            &scene.0,
+            g,
+            &mut d,
+            &[at[0], at[1], at[2], 0.0, 0.0, 0.0, 1.0],
+        );
+        let pairs = CollisionPairs::base(&scene.0, g);
+        pair_signed_distance(g, &d, &pairs.pairs()[0])
+    };
+    assert!((distance(&computed) - distance(&reused)).abs() < 1e-12);
+    // Parts under another key are not used: the decomposition is computed.
+    let mut other = parts.clone();
+    let v = other.remove(key).unwrap();
+    let _ = other.insert("not-this-mesh".into(), v);
+    let recomputed = GeometryModel::build_with_parts(&scene.0, &other).unwrap();
+    assert_eq!(recomputed.convex_parts(), parts);
+}

@@ -476,6 +476,7 @@ pub fn to_artifact(compiled: &Compiled) -> Result<Artifact, EmitError> {
         system,
         model_hashes,
         meshes,
+        convex_parts: task.convex_parts.clone(),
         locked_joints: task
             .locked_joints
             .iter()

@@ -65,6 +65,7 @@ impl TaskIrBuilder {
                 joint_bounds: Vec::new(),
                 planner: crate::ir::PlannerIr::default(),
                 meshes: Vec::new(),
+                convex_parts: Default::default(),
             },
         }
     }

@@ -960,15 +960,13 @@ pub fn validate(
         };
     // And its collision geometry (meshes that load, shapes of positive size), which
     // `plan` and `run` build.
-    if let Err(e) = GeometryModel::build(&model) {
-        let body = geometry_error_body(&e);
+    let geometry = GeometryModel::build(&model);
+    if let Err(e) = &geometry {
+        let body = geometry_error_body(e);
         c.report(
             Diagnostic::error(
                 Code::InvalidUrdf,
-                format!(
-                    "the collision geometry cannot be built: {}",
-                    error_chain(&e)
-                ),
+                format!("the collision geometry cannot be built: {}", error_chain(e)),
             )
             .with_label("while building this model's collision geometry")
             .with_help("use STL, OBJ or DAE meshes that load, and shapes of positive size"),
@@ -1022,6 +1020,7 @@ pub fn validate(
         joint_bounds,
         planner,
         meshes,
+        convex_parts: geometry.map(|g| g.convex_parts()).unwrap_or_default(),
     };
     (Some(ir), c.diagnostics)
 }

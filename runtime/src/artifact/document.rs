@@ -25,6 +25,10 @@ pub struct ModelHash {
     pub sha256: String,
 }
 
+/// Convex decompositions by key (a hash of the mesh and the parameters): the parts, each
+/// the vertices of one convex polyhedron in its geometry's shape frame (m).
+pub type ConvexParts = std::collections::BTreeMap<String, Vec<Vec<[f64; 3]>>>;
+
 /// A compiled task: system, constraints, constraint graph, controllers and problem.
 ///
 /// Lists are in a deterministic order (declaration order of the task file for the scene,
@@ -46,6 +50,11 @@ pub struct Artifact {
     /// The collision mesh files the URDFs use, embedded (each with its sha256).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub meshes: Vec<MeshDef>,
+    /// Convex decompositions computed at compile time, by the key of their mesh and
+    /// parameters (see `crate::geometry::GeometryModel::build_with_parts`): each part is
+    /// the vertices of a convex polyhedron in its geometry's shape frame (m).
+    #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub convex_parts: ConvexParts,
     /// Joints locked at a value (in every state and transition).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub locked_joints: Vec<LockedJointDef>,

@@ -30,7 +30,7 @@ mod setup;
 
 pub use constraint::{ConstraintDef, ConstraintKind};
 pub use controller::{ControllerDef, EndCondition, Reference, StepKind, TaskDef, TaskKind};
-pub use document::{Artifact, ModelHash, FORMAT_VERSION};
+pub use document::{Artifact, ConvexParts, ModelHash, FORMAT_VERSION};
 pub use embedded_mesh::{build_model, mesh_store, MeshDef};
 pub use error::ArtifactError;
 pub use graph_def::{

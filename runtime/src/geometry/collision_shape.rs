@@ -11,7 +11,8 @@ use parry3d_f64::shape::{ConvexPolyhedron, Shape, SharedShape, TriMeshFlags};
 use parry3d_f64::transformation::vhacd::VHACDParameters;
 
 use super::mesh::TriangleMesh;
-use crate::model::{MeshCollision, MeshModel};
+use crate::artifact::{sha256_bytes_hex, ConvexParts};
+use crate::model::{Decomposition, MeshCollision, MeshModel};
 
 /// A closed mesh enclosing less than this fraction of its convex hull's volume is
 /// "strongly concave": [`MeshModel::Auto`] keeps it exact ([`MeshModel::Mesh`]).
@@ -109,7 +110,8 @@ impl CollisionShape {
     pub(crate) fn from_mesh(
         mesh: &TriangleMesh,
         collision: &MeshCollision,
-    ) -> Result<(Self, MeshModel), MeshShapeFailure> {
+        parts: &ConvexParts,
+    ) -> Result<(Self, MeshModel, Option<String>), MeshShapeFailure> {
         let points: Vec<Vector> = mesh
             .vertices
             .iter()
@@ -132,6 +134,7 @@ impl CollisionShape {
         };
         let mut radius_m = mesh.max_vertex_norm();
         let mut bound = None;
+        let mut key = None;
         let shape = match model {
             MeshModel::Auto | MeshModel::ConvexHull => SharedShape::new(hull),
             MeshModel::Mesh => {
@@ -159,11 +162,16 @@ impl CollisionShape {
                     max_convex_hulls: d.max_parts,
                     ..VHACDParameters::default()
                 };
-                let shape = SharedShape::convex_decomposition_with_params(
-                    &points,
-                    &mesh.triangles,
-                    &params,
-                );
+                let k = decomposition_key(mesh, d);
+                let shape = match parts.get(&k) {
+                    Some(known) => compound_of_parts(known)?,
+                    None => SharedShape::convex_decomposition_with_params(
+                        &points,
+                        &mesh.triangles,
+                        &params,
+                    ),
+                };
+                key = Some(k);
                 let Some(compound) = shape.as_compound().filter(|c| !c.shapes().is_empty()) else {
                     return Err(MeshShapeFailure::EmptyDecomposition);
                 };
@@ -194,6 +202,67 @@ impl CollisionShape {
                 bound,
             },
             model,
+            key,
         ))
     }
+
+    /// The parts of a decomposition (a compound of convex polyhedra): each part's vertices
+    /// in the shape frame. `None` for any other shape.
+    pub fn convex_parts(&self) -> Option<Vec<Vec<[f64; 3]>>> {
+        let compound = self.shape.as_compound()?;
+        compound
+            .shapes()
+            .iter()
+            .map(|(pose, part)| {
+                let polyhedron = part.as_convex_polyhedron()?;
+                Some(
+                    polyhedron
+                        .points()
+                        .iter()
+                        .map(|v| {
+                            let p = pose.transform_point(*v);
+                            [p.x, p.y, p.z]
+                        })
+                        .collect(),
+                )
+            })
+            .collect()
+    }
+}
+
+/// The key of a decomposition: the sha256 of the scaled mesh (vertex and index bits) and
+/// the parameters. The same mesh and parameters give the same parts.
+fn decomposition_key(mesh: &TriangleMesh, d: &Decomposition) -> String {
+    let mut bytes = Vec::with_capacity(24 * mesh.vertices.len() + 12 * mesh.triangles.len() + 16);
+    for v in &mesh.vertices {
+        for c in v {
+            bytes.extend_from_slice(&c.to_bits().to_le_bytes());
+        }
+    }
+    for t in &mesh.triangles {
+        for i in t {
+            bytes.extend_from_slice(&i.to_le_bytes());
+        }
+    }
+    bytes.extend_from_slice(&d.resolution.to_le_bytes());
+    bytes.extend_from_slice(&d.concavity.to_bits().to_le_bytes());
+    bytes.extend_from_slice(&d.max_parts.to_le_bytes());
+    sha256_bytes_hex(&bytes)
+}
+
+/// A compound of the hulls of `parts` (vertex lists), in the shape frame.
+fn compound_of_parts(parts: &[Vec<[f64; 3]>]) -> Result<SharedShape, MeshShapeFailure> {
+    let shapes = parts
+        .iter()
+        .map(|part| {
+            let points: Vec<Vector> = part.iter().map(|p| Vector::new(p[0], p[1], p[2])).collect();
+            ConvexPolyhedron::from_convex_hull(&points)
+                .map(|hull| (Pose::IDENTITY, SharedShape::new(hull)))
+                .ok_or(MeshShapeFailure::DegenerateHull)
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    if shapes.is_empty() {
+        return Err(MeshShapeFailure::EmptyDecomposition);
+    }
+    Ok(SharedShape::compound(shapes))
 }

@@ -13,6 +13,7 @@ use super::{
     load_mesh, load_mesh_bytes, shape_pose_from_se3, CollisionShape, GeometryError, GeometryId,
     GeometryObject,
 };
+use crate::artifact::ConvexParts;
 use crate::model::{GeometryShape, JointId, MeshCollision, MeshModel, Model};
 
 /// The collision geometry of a model: one [`GeometryObject`] per URDF `<collision>`.
@@ -62,11 +63,12 @@ fn check_scale(scale: &[f64; 3], link: &str, geometry: &str) -> Result<(), Geome
 fn mesh_shape(
     mesh: &super::TriangleMesh,
     collision: &MeshCollision,
+    parts: &ConvexParts,
     link: &str,
     geometry: &str,
     path: &std::path::Path,
-) -> Result<(CollisionShape, MeshModel), GeometryError> {
-    CollisionShape::from_mesh(mesh, collision).map_err(|failure| match failure {
+) -> Result<(CollisionShape, MeshModel, Option<String>), GeometryError> {
+    CollisionShape::from_mesh(mesh, collision, parts).map_err(|failure| match failure {
         MeshShapeFailure::DegenerateHull => GeometryError::DegenerateHull {
             link: link.to_string(),
             geometry: geometry.to_string(),
@@ -87,8 +89,18 @@ fn mesh_shape(
 }
 
 impl GeometryModel {
-    /// Loads the shapes of every collision geometry of `model` (meshes read from disk).
+    /// Loads the shapes of every collision geometry of `model` (meshes read from disk;
+    /// convex decompositions computed).
     pub fn build(model: &Model) -> Result<GeometryModel, GeometryError> {
+        GeometryModel::build_with_parts(model, &ConvexParts::new())
+    }
+
+    /// Like [`GeometryModel::build`], taking the convex decompositions found in `parts`
+    /// (an artifact's, computed when it was compiled) instead of computing them.
+    pub fn build_with_parts(
+        model: &Model,
+        parts: &ConvexParts,
+    ) -> Result<GeometryModel, GeometryError> {
         let mut objects = Vec::with_capacity(model.collision_geometries().len());
         for geometry in model.collision_geometries() {
             let link = model.frame(geometry.frame);
@@ -96,6 +108,7 @@ impl GeometryModel {
             let name = geometry.name.as_str();
             let mut mesh_path = None;
             let mut mesh_model = None;
+            let mut decomposition_key = None;
             let shape = match &geometry.shape {
                 GeometryShape::Box { half_extents } => {
                     let fields = ["half_extents.x", "half_extents.y", "half_extents.z"];
@@ -129,9 +142,16 @@ impl GeometryModel {
                         source,
                     })?;
                     mesh_path = Some(path.clone());
-                    let (shape, model) =
-                        mesh_shape(&mesh, &geometry.mesh_collision, link_name, name, path)?;
+                    let (shape, model, key) = mesh_shape(
+                        &mesh,
+                        &geometry.mesh_collision,
+                        parts,
+                        link_name,
+                        name,
+                        path,
+                    )?;
                     mesh_model = Some(model);
+                    decomposition_key = key;
                     shape
                 }
                 GeometryShape::EmbeddedMesh { uri, data, scale } => {
@@ -145,9 +165,16 @@ impl GeometryModel {
                         }
                     })?;
                     mesh_path = Some(path.clone());
-                    let (shape, model) =
-                        mesh_shape(&mesh, &geometry.mesh_collision, link_name, name, &path)?;
+                    let (shape, model, key) = mesh_shape(
+                        &mesh,
+                        &geometry.mesh_collision,
+                        parts,
+                        link_name,
+                        name,
+                        &path,
+                    )?;
                     mesh_model = Some(model);
+                    decomposition_key = key;
                     shape
                 }
                 // A shape kind added to the model later and not handled here: refuse it
@@ -174,6 +201,7 @@ impl GeometryModel {
                 radius_about_joint_m,
                 mesh_path,
                 mesh_model,
+                decomposition_key,
             });
         }
         let names = objects
@@ -186,6 +214,15 @@ impl GeometryModel {
             joint_parents: model.joints().iter().map(|j| j.parent).collect(),
             names,
         })
+    }
+
+    /// The convex decompositions of its geometries, by key: what an artifact embeds so that
+    /// [`GeometryModel::build_with_parts`] need not compute them again.
+    pub fn convex_parts(&self) -> ConvexParts {
+        self.objects
+            .iter()
+            .filter_map(|o| Some((o.decomposition_key.clone()?, o.shape.convex_parts()?)))
+            .collect()
     }
 
     /// The geometries, in model order (index = [`GeometryId::index`]).

@@ -32,4 +32,6 @@ pub struct GeometryObject {
     pub mesh_path: Option<PathBuf>,
     /// The model a mesh became ([`MeshModel::Auto`] resolved); `None` for a primitive.
     pub mesh_model: Option<MeshModel>,
+    /// The key of its convex decomposition (see [`super::GeometryModel::convex_parts`]).
+    pub decomposition_key: Option<String>,
 }

@@ -323,8 +323,8 @@ impl<'m> SystemContext<'m> {
         // stacked systems, factors, with a copy for its implicit fallback).
         let projector_bytes = 12 * 8 * (rows_max + model.nq()) * (model.nv() + 1);
         let projector_capacity = capacity(PROJECTOR_BUDGET_BYTES / 3, projector_bytes);
-        let geometry =
-            GeometryModel::build(model).map_err(|source| PlanFailure::Geometry { source })?;
+        let geometry = GeometryModel::build_with_parts(model, &artifact.convex_parts)
+            .map_err(|source| PlanFailure::Geometry { source })?;
         let base = CollisionPairs::base(model, &geometry);
         let key_of = |states: &[StateId], along: Option<StateId>| {
             let (grasps, placements) = pair_key(artifact, graph, states);

@@ -77,6 +77,7 @@ pub fn artifact() -> Artifact {
         system: SystemDescription { bodies: vec![] },
         model_hashes: vec![],
         meshes: vec![],
+        convex_parts: Default::default(),
         locked_joints: vec![],
         joint_bounds: vec![],
         planner: Default::default(),

@@ -179,7 +179,8 @@ pub fn sim_world(
     if options.world_kind == WorldKind::Kinematic {
         return Ok(world);
     }
-    let geometry = GeometryModel::build(model).map_err(|source| ExecError::Geometry { source })?;
+    let geometry = GeometryModel::build_with_parts(model, &artifact.convex_parts)
+        .map_err(|source| ExecError::Geometry { source })?;
     let materials = object_materials(artifact, scene);
     let mut physics = PhysicsScene::build(
         model.clone(),
