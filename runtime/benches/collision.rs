@@ -190,7 +190,7 @@ fn talos_scene(talos: BodyDescription, resolver: &PackageResolver) -> (Fixture, 
 fn bench_talos(c: &mut Criterion, name: &str, f: &Fixture, q: &[f64]) {
     let m = &f.model;
     let mut validator = ConfigurationValidator::new(m, &f.geometry);
-    let outcome = validator.validate(m, &f.geometry, &f.pairs, &q);
+    let outcome = validator.validate(m, &f.geometry, &f.pairs, q);
     eprintln!(
         "talos + box + table: {} geometries, {} pairs, half-sitting {}",
         f.geometry.len(),
@@ -338,7 +338,7 @@ fn bench_ur5_segment(c: &mut Criterion, name: &str, f: &Fixture, q0: &[f64], q1:
     let mut validator =
         ContinuousValidator::new(m, &f.geometry, &f.pairs, ContinuousOptions::default())
             .expect("validator");
-    let result = validator.validate_segment(m, &f.geometry, &f.pairs, &q0, &q1);
+    let result = validator.validate_segment(m, &f.geometry, &f.pairs, q0, q1);
     eprintln!(
         "ur5 + box + table: {} geometries, {} pairs, 1 rad segment valid = {}, valid_until = {:.4}, {} samples",
         f.geometry.len(),

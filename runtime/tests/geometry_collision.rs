@@ -332,7 +332,7 @@ fn missing_mesh_error_names_file_and_link() {
         },
     )
     .unwrap();
-    let err = agimus_runtime::geometry::GeometryModel::build(&m, &Default::default()).unwrap_err();
+    let err = agimus_runtime::geometry::GeometryModel::build(&m).unwrap_err();
     let mut text = err.to_string();
     let mut source = std::error::Error::source(&err);
     while let Some(s) = source {
