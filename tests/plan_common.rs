@@ -25,13 +25,19 @@ pub struct Example {
 
 /// Compiles `examples/<name>/task.yaml`.
 pub fn example(name: &str) -> Example {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("examples")
-        .join(name)
-        .join("task.yaml");
-    let (task, _warnings) = match load(&path, &LoadOptions::default()) {
+    task(
+        &Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("examples")
+            .join(name)
+            .join("task.yaml"),
+    )
+}
+
+/// Compiles the task file at `path`.
+pub fn task(path: &Path) -> Example {
+    let (task, _warnings) = match load(path, &LoadOptions::default()) {
         Ok(t) => t,
-        Err(errors) => panic!("{name}: {errors:?}"),
+        Err(errors) => panic!("{}: {errors:?}", path.display()),
     };
     let compiled = compile(&task, &CompileOptions::default()).expect("compiles");
     let artifact = to_artifact(&compiled).expect("emits");
@@ -60,10 +66,15 @@ pub fn check_plan(ex: &Example, plan: &Plan, settings: &PlannerSettings) {
         SystemContext::new(&ex.model, &ex.artifact, &ex.graph, &q_init, settings).expect("context");
     assert!(!plan.segments.is_empty());
     let first = &plan.segments[0];
-    // The plan starts at the problem's start, settled onto its state when it lay on none.
+    // The plan starts at the problem's start, settled onto its state when it lay on none
+    // (however far when the problem names its initial state: held objects go into their
+    // grippers).
     let (problem, settled) =
         planning_problem(&mut ctx, &ex.graph, &ex.artifact, &q_init).expect("problem");
-    if let Some(s) = &settled {
+    if let Some(s) = settled
+        .as_ref()
+        .filter(|_| ex.artifact.problem.initial_state.is_none())
+    {
         assert!(s.distance <= settings.settle_distance);
         assert!(ctx.distance(&q_init, &problem.q_init) <= settings.settle_distance);
     }

@@ -36,7 +36,7 @@ def se3(xyz=(0, 0, 0), q=(0, 0, 0, 1)):
     return pin.XYZQUATToSE3(np.array(list(xyz) + list(q), dtype=float))
 
 
-def report(name,g):
+def report(name, g, path=None):
     st=g.getStateNames(); tr=g.getTransitionNames()
     wp=[s for s in st if re.search(r'_(pregrasp|intersec|preplace)$',s)]
     print(name, len(st)-len(wp), len(wp), len(tr), flush=True)
@@ -58,7 +58,7 @@ def report(name,g):
         trans.append(d)
     counts=dict(states=len(st), grasp_states=len(st)-len(wp), waypoint_states=len(wp), transitions=len(tr))
     doc = dict(case=name, peer='HPP (hpp-manipulation / hpp-python 9.0.2 ConstraintGraphFactory)', counts=counts, states=states, transitions=trans)
-    with open(os.path.join(HERE, name, 'hpp-graph.json'), 'w') as out:
+    with open(path or os.path.join(HERE, name, 'hpp-graph.json'), 'w') as out:
         json.dump(doc, out, indent=1)
         out.write('\n')
     return st,tr
@@ -158,6 +158,35 @@ def ur3_spheres():
     return report('ur3-spheres', g)
 
 
+def dual_arm_always_held():
+    """The two UR5 arms and bar of examples/dual-arm-handover with rules refusing `free`
+    (tests/in/dual-arm-always-held.yaml): the bar's handles and contact, and the table's,
+    are that task's, in SRDF form. Written to ../../tests/in/dual-arm-always-held.hpp-graph.json."""
+    models = os.path.join(HERE, '../../examples/dual-arm-handover/models')
+    read = lambda name: open(os.path.join(models, name)).read()
+    bar_srdf = '''<robot name="bar">
+  <handle name="left_end" clearance="0.05"><position xyz="-0.06 0 0" rpy="0 1.5707963267948966 0"/><link name="base_link"/></handle>
+  <handle name="right_end" clearance="0.05"><position xyz="0.06 0 0" rpy="0 1.5707963267948966 0"/><link name="base_link"/></handle>
+  <contact name="bottom"><link name="base_link"/><point>-0.1 -0.015 -0.015 -0.1 0.015 -0.015 0.1 0.015 -0.015 0.1 -0.015 -0.015</point><shape>4 0 1 2 3</shape></contact>
+</robot>'''
+    table_srdf = '''<robot name="table"><contact name="top"><link name="base_link"/><point>0.25 -0.8 0 0.25 0.8 0 0.85 0.8 0 0.85 -0.8 0</point><shape>4 0 1 2 3</shape></contact></robot>'''
+    d = Device('dual-arm-always-held')
+    for name, y in (('left_arm', 0.45), ('right_arm', -0.45)):
+        loadModelFromString(d, 0, name, 'anchor', read('ur5.urdf'), read('ur5.srdf'), se3((0, y, 0)))
+    loadModelFromString(d, 0, 'bar', 'freeflyer', read('bar.urdf'), bar_srdf, se3())
+    loadModelFromString(d, 0, 'table', 'anchor', read('table.urdf'), table_srdf, se3())
+    p = Problem(d); g = Graph('graph', d, p); f = ConstraintGraphFactory(g)
+    f.setGrippers(['left_arm/gripper', 'right_arm/gripper'])
+    f.environmentContacts(['table/top'])
+    f.setObjects(['bar'], [['bar/left_end', 'bar/right_end']], [['bar/bottom']])
+    # The robot always holds the bar: the vector where both grippers are empty is refused.
+    f.setRules([Rule(['left_arm/gripper', 'right_arm/gripper'], ['^$', '^$'], False),
+                Rule(['.*'], ['.*'], True)])
+    f.generate()
+    return report('dual-arm-always-held', g,
+                  os.path.join(HERE, '../../tests/in/dual-arm-always-held.hpp-graph.json'))
+
+
 if __name__ == "__main__":
-    for build in (ur3_spheres, baxter, pr2, construction):
+    for build in (ur3_spheres, baxter, pr2, construction, dual_arm_always_held):
         build()

@@ -214,6 +214,9 @@ pub struct ProblemIr {
     /// Goal grasp state: gripper name -> handle name; grippers not listed hold nothing.
     /// `None` = the goal state is the one its configuration implies (usually `free`).
     pub goal_grasps: Option<Vec<(String, String)>>,
+    /// Initial grasp state: gripper name -> handle name; grippers not listed hold
+    /// nothing. `None` = the problem starts where nothing is held (`free`).
+    pub initial_grasps: Option<Vec<(String, String)>>,
 }
 
 /// A task that passed validation. Only [`crate::spec`] constructs it, so the later stages

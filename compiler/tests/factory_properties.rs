@@ -5,7 +5,7 @@
 //! matches, first applicable rule decides, none = refused, no rules = everything), kept
 //! when reachable from `free` through judged-allowed vectors.
 
-use std::collections::{BTreeSet, HashSet, VecDeque};
+use std::collections::{BTreeSet, HashSet};
 
 use agimus_compiler::factory::{build_graph, fixtures, Graph, StateId, StateKind, NO_HANDLE};
 use agimus_compiler::ir::{RuleIr, TaskIr};
@@ -78,37 +78,14 @@ fn all_vectors(grippers: usize, handles: usize) -> Vec<Vec<u16>> {
     out
 }
 
+/// HPP's states: every vector its rules allow (its factory visits every vector, through
+/// refused ones too, `free` included: a graph may have no `free`).
 fn reference_states(ir: &TaskIr) -> BTreeSet<Vec<u16>> {
     let (ng, nh) = (ir.grippers.len(), ir.handles.len());
-    let allowed: HashSet<Vec<u16>> = all_vectors(ng, nh)
+    all_vectors(ng, nh)
         .into_iter()
         .filter(|v| reference_allowed(ir, v))
-        .collect();
-    let free = vec![NO_HANDLE; ng];
-    let mut kept = BTreeSet::new();
-    if !allowed.contains(&free) {
-        return kept;
-    }
-    let mut queue = VecDeque::from([free.clone()]);
-    let _ = kept.insert(free);
-    while let Some(v) = queue.pop_front() {
-        for g in 0..ng {
-            if v[g] != NO_HANDLE {
-                continue;
-            }
-            for h in 0..nh as u16 {
-                if v.contains(&h) {
-                    continue;
-                }
-                let mut w = v.clone();
-                w[g] = h;
-                if allowed.contains(&w) && kept.insert(w.clone()) {
-                    queue.push_back(w);
-                }
-            }
-        }
-    }
-    kept
+        .collect()
 }
 
 fn check_invariants(g: &Graph) {
@@ -237,7 +214,7 @@ proptest! {
     fn graph_states_are_the_reference_states(ir in task_strategy()) {
         let expected = reference_states(&ir);
         match build_graph(&ir) {
-            Err(agimus_compiler::factory::FactoryError::FreeRefused) => {
+            Err(agimus_compiler::factory::FactoryError::EveryVectorRefused) => {
                 prop_assert!(expected.is_empty());
             }
             Err(e) => panic!("{e}"),

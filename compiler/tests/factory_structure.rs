@@ -138,13 +138,41 @@ fn possible_grasps_restrict_grippers() {
 }
 
 #[test]
-fn rules_refusing_free_are_an_error() {
+fn rules_refusing_free_leave_it_out() {
+    // As HPP's factory: `free` is no state, the held state is, with its loop and no grasp
+    // transition (it has no neighbour).
     let mut ir = fixtures::ur5_one_box();
     ir.rules = Some(vec![agimus_compiler::ir::RuleIr {
         grasps: vec![("ur5/gripper".into(), "box/handle".into())],
         allow: true,
     }]);
-    assert!(matches!(build_graph(&ir), Err(FactoryError::FreeRefused)));
+    let g = build_graph(&ir).unwrap();
+    assert!(g.find_state("free").is_none());
+    assert_eq!(g.grasp_state_count(), 1);
+    assert_eq!(g.states.len(), 1);
+    let names: Vec<&str> = (0..g.transitions.len())
+        .map(|i| g.transition_name(TransitionId(i as u32)))
+        .collect();
+    assert_eq!(names, ["Loop | 0-0"]);
+    assert_eq!(
+        g.state_name(g.grasp_states[0].state),
+        "ur5/gripper grasps box/handle"
+    );
+    // `free` refused: counted as removed by the statistics.
+    assert_eq!(g.grasps.refused_count(), 1);
+}
+
+#[test]
+fn rules_refusing_every_vector_are_an_error() {
+    let mut ir = fixtures::ur5_one_box();
+    ir.rules = Some(vec![agimus_compiler::ir::RuleIr {
+        grasps: vec![(".*".into(), ".*".into())],
+        allow: false,
+    }]);
+    assert!(matches!(
+        build_graph(&ir),
+        Err(FactoryError::EveryVectorRefused)
+    ));
 }
 
 #[test]

@@ -356,3 +356,49 @@ fn physics_and_transition_weights_out_of_range() {
         ],
     );
 }
+
+#[test]
+fn initial_state_refused() {
+    // The rules refuse `free` and the problem starts there (no `initial.grasps`): the
+    // refusing rule is pointed at.
+    check(
+        "initial_state_refused",
+        false,
+        &[at(Code::InvalidValue, 7, 5)],
+    );
+}
+
+#[test]
+fn goal_state_refused() {
+    check("goal_state_refused", false, &[at(Code::InvalidValue, 7, 5)]);
+}
+
+#[test]
+fn initial_state_no_rule() {
+    // No rule applies to the initial grasps: they are pointed at.
+    check(
+        "initial_state_no_rule",
+        false,
+        &[at(Code::InvalidValue, 10, 13)],
+    );
+}
+
+#[test]
+fn unknown_initial_grasp() {
+    check(
+        "unknown_initial_grasp",
+        false,
+        &[
+            suggest(Code::UnknownGripper, 9, 7, "arm/hand"),
+            suggest(Code::UnknownHandle, 10, 17, "box/top"),
+        ],
+    );
+}
+
+#[test]
+fn free_refused_start_held_is_valid() {
+    // Only `free` is refused, and the problem neither starts nor ends there.
+    let (diags, ok) = diagnostics("free_refused_start_held");
+    assert!(ok, "{}", render_plain(&diags));
+    assert!(diags.is_empty(), "{}", render_plain(&diags));
+}

@@ -564,6 +564,7 @@ pub fn to_artifact(compiled: &Compiled) -> Result<Artifact, EmitError> {
         problem: ProblemDef {
             initial: configuration(&task.problem.initial),
             goal: configuration(&task.problem.goal),
+            initial_state: compiled.initial_state.map(|s| g.state_name(s).to_owned()),
             goal_state: compiled.goal_state.map(|s| g.state_name(s).to_owned()),
         },
         rule_statistics: RuleStatistics {

@@ -24,6 +24,9 @@ pub struct Compiled {
     pub graph: Graph,
     /// One controller per executable transition.
     pub controllers: ControllerSet,
+    /// The initial grasp state, if the task names one (`initial.grasps`; without them the
+    /// start's state is the one its configuration implies, usually `free`).
+    pub initial_state: Option<crate::factory::StateId>,
     /// The goal state, if the task names one.
     pub goal_state: Option<crate::factory::StateId>,
     /// Counts.
@@ -47,43 +50,13 @@ pub fn compile(
 /// reports a [`CompileError`] instead of failing later.
 pub fn compile_ir(task: &TaskIr, options: &CompileOptions) -> Result<Compiled, CompileError> {
     let graph = build_graph_pruned(task, &options.pruned)?;
+    let initial_state = match &task.problem.initial_grasps {
+        Some(pairs) => Some(named_state(task, &graph, "initial", pairs)?),
+        None => None,
+    };
     let goal_state = match &task.problem.goal_grasps {
         None => None,
-        Some(pairs) => {
-            let mut vector = vec![NO_HANDLE; task.grippers.len()];
-            for (gripper, handle) in pairs {
-                let g = task
-                    .grippers
-                    .iter()
-                    .position(|x| &x.name == gripper)
-                    .ok_or_else(|| CompileError::UnknownGoalGripper {
-                        gripper: gripper.clone(),
-                    })?;
-                let h = task
-                    .handles
-                    .iter()
-                    .position(|x| &x.name == handle)
-                    .ok_or_else(|| CompileError::UnknownGoalHandle {
-                        gripper: gripper.clone(),
-                        handle: handle.clone(),
-                    })?;
-                vector[g] = h as u16;
-            }
-            let name = state_name_of(task, &vector);
-            match graph.find_state(&name) {
-                Some(s) => Some(s),
-                None => {
-                    let reason = match crate::explain::explain_absent(task, &vector) {
-                        Ok(absence) => absence.to_string(),
-                        Err(e) => e.to_string(),
-                    };
-                    return Err(CompileError::GoalStateAbsent {
-                        state: name,
-                        reason,
-                    });
-                }
-            }
-        }
+        Some(pairs) => Some(named_state(task, &graph, "goal", pairs)?),
     };
     let controllers = generate_controllers(task, &graph);
     let summary = CompileSummary::new(task, &graph, &controllers);
@@ -91,10 +64,54 @@ pub fn compile_ir(task: &TaskIr, options: &CompileOptions) -> Result<Compiled, C
         task: task.clone(),
         graph,
         controllers,
+        initial_state,
         goal_state,
         summary,
         options: options.clone(),
         pruning: None,
+    })
+}
+
+/// The state of the grasps `pairs` (gripper, handle names; grippers not named hold nothing)
+/// of the problem's `which` (`"initial"` or `"goal"`) state.
+fn named_state(
+    task: &TaskIr,
+    graph: &Graph,
+    which: &'static str,
+    pairs: &[(String, String)],
+) -> Result<crate::factory::StateId, CompileError> {
+    let mut vector = vec![NO_HANDLE; task.grippers.len()];
+    for (gripper, handle) in pairs {
+        let g = task
+            .grippers
+            .iter()
+            .position(|x| &x.name == gripper)
+            .ok_or_else(|| CompileError::UnknownProblemGripper {
+                which,
+                gripper: gripper.clone(),
+            })?;
+        let h = task
+            .handles
+            .iter()
+            .position(|x| &x.name == handle)
+            .ok_or_else(|| CompileError::UnknownProblemHandle {
+                which,
+                gripper: gripper.clone(),
+                handle: handle.clone(),
+            })?;
+        vector[g] = h as u16;
+    }
+    let name = state_name_of(task, &vector);
+    graph.find_state(&name).ok_or_else(|| {
+        let reason = match crate::explain::explain_absent(task, &vector) {
+            Ok(absence) => absence.to_string(),
+            Err(e) => e.to_string(),
+        };
+        CompileError::ProblemStateAbsent {
+            which,
+            state: name,
+            reason,
+        }
     })
 }
 

@@ -11,23 +11,29 @@ pub enum CompileError {
     /// The graph factory refused the task.
     #[error(transparent)]
     Factory(#[from] FactoryError),
-    /// The goal names a gripper that does not exist.
-    #[error("goal: unknown gripper `{gripper}`")]
-    UnknownGoalGripper {
+    /// The initial or goal grasps name a gripper that does not exist.
+    #[error("{which} grasps: unknown gripper `{gripper}`")]
+    UnknownProblemGripper {
+        /// `"initial"` or `"goal"`.
+        which: &'static str,
         /// The name.
         gripper: String,
     },
-    /// The goal names a handle that does not exist.
-    #[error("goal: unknown handle `{handle}` (held by `{gripper}`)")]
-    UnknownGoalHandle {
+    /// The initial or goal grasps name a handle that does not exist.
+    #[error("{which} grasps: unknown handle `{handle}` (held by `{gripper}`)")]
+    UnknownProblemHandle {
+        /// `"initial"` or `"goal"`.
+        which: &'static str,
         /// Gripper.
         gripper: String,
         /// The name.
         handle: String,
     },
-    /// The goal state is not in the graph.
-    #[error("goal state `{state}` is not in the graph: {reason}")]
-    GoalStateAbsent {
+    /// The initial or goal state is not in the graph.
+    #[error("{which} state `{state}` is not in the graph: {reason}")]
+    ProblemStateAbsent {
+        /// `"initial"` or `"goal"`.
+        which: &'static str,
         /// The state's name.
         state: String,
         /// Why (see [`crate::explain`]).

@@ -2,14 +2,19 @@
 //!
 //! As HPP's factory, every grasp vector (no handle held twice) is a state when the
 //! [`RuleSet`] allows it, whether or not it is reachable through allowed vectors; a grasp
-//! edge joins two kept vectors that differ by one grasp. Breadth-first from `free`, in two
-//! phases so that the common case keeps its order: first from every kept vector, for every
-//! gripper holding nothing (in gripper order) and every handle nobody holds (in handle
-//! order), the vector with that grasp added is judged; allowed vectors are kept (once) and
-//! the edge recorded, refused ones are recorded with their verdict (the statistics of what
-//! the rules removed). Then the search goes on through the refused vectors, in discovery
-//! order, for allowed vectors beyond them (an assembly sequence whose states all name every
-//! gripper: `"^$"` for the empty ones): those are kept and expanded as well.
+//! edge joins two kept vectors that differ by one grasp. The search starts from the
+//! all-empty vector, `free`, which is kept only when the rules allow it (a graph where the
+//! robot always holds something has no `free`, as HPP's). Breadth-first, in two phases so
+//! that the common case keeps its order: first from `free` and every kept vector, for
+//! every gripper holding nothing (in gripper order) and every handle nobody holds (in
+//! handle order), the vector with that grasp added is judged; allowed vectors are kept
+//! (once) and the edge recorded (from a kept vector), refused ones are recorded with their
+//! verdict (the statistics of what the rules removed, `free` included when refused). Then
+//! the search goes on through the refused vectors, in discovery order, for allowed vectors
+//! beyond them (an assembly sequence whose states all name every gripper: `"^$"` for the
+//! empty ones): those are kept and expanded as well. Kept vectors are thus in order of
+//! their number of grasps (fewest first) when every one is one grasp from another kept
+//! vector or from `free`.
 
 use std::collections::HashMap;
 
@@ -41,12 +46,12 @@ pub struct GraspEnumeration {
 }
 
 impl GraspEnumeration {
-    /// Number of kept vectors (index 0 is `free`).
+    /// Number of kept vectors (never 0: [`enumerate_grasps`] refuses rules that keep none).
     pub fn len(&self) -> usize {
         self.verdicts.len()
     }
 
-    /// Whether no vector is kept (never: `free` is always kept).
+    /// Whether no vector is kept.
     pub fn is_empty(&self) -> bool {
         self.verdicts.is_empty()
     }
@@ -81,10 +86,15 @@ impl GraspEnumeration {
     pub fn refused_count(&self) -> usize {
         self.refused_verdicts.len()
     }
+
+    /// The index of the kept vector `vector`, if it is kept (a linear search).
+    pub fn position(&self, vector: &[u16]) -> Option<usize> {
+        (0..self.len()).find(|&i| self.vector(i) == vector)
+    }
 }
 
 /// Enumerates the grasp vectors of `handles` handles and `grippers` grippers allowed by
-/// `rules` and reachable from `free`.
+/// `rules`, searching from `free` (see the module doc).
 pub fn enumerate_grasps(
     grippers: usize,
     handles: usize,
@@ -92,31 +102,44 @@ pub fn enumerate_grasps(
 ) -> Result<GraspEnumeration, FactoryError> {
     let free = vec![NO_HANDLE; grippers];
     let free_verdict = rules.judge(&free);
-    if !free_verdict.allowed() {
-        return Err(FactoryError::FreeRefused);
-    }
+    let free_kept = free_verdict.allowed();
     let mut out = GraspEnumeration {
         grippers,
-        vectors: free.clone(),
-        verdicts: vec![free_verdict],
+        vectors: Vec::new(),
+        verdicts: Vec::new(),
         edges: Vec::new(),
         refused_vectors: Vec::new(),
         refused_verdicts: Vec::new(),
     };
     // Vector -> Some(kept index) / None (refused).
     let mut seen: HashMap<Box<[u16]>, Option<u32>> = HashMap::new();
-    let _ = seen.insert(free.into_boxed_slice(), Some(0));
+    if free_kept {
+        out.vectors.extend_from_slice(&free);
+        out.verdicts.push(free_verdict);
+        let _ = seen.insert(free.clone().into_boxed_slice(), Some(0));
+    } else {
+        out.refused_vectors.extend_from_slice(&free);
+        out.refused_verdicts.push(free_verdict);
+        let _ = seen.insert(free.clone().into_boxed_slice(), None);
+    }
+    // A refused `free` is expanded first, in phase 1 (its neighbours count in the
+    // statistics as those of a kept vector would).
+    let mut expand_free = !free_kept;
     let mut held = vec![false; handles];
     let mut next = vec![NO_HANDLE; grippers];
     let mut cursor = 0usize;
     // Phase 2: refused vectors to search beyond (their own list, so that the statistics
-    // count only the vectors one grasp from a kept one).
+    // count only the vectors one grasp from a kept one); a refused `free`, first of them,
+    // was expanded already.
     let mut beyond: Vec<u16> = Vec::new();
-    let mut beyond_cursor = 0usize;
+    let mut beyond_cursor = usize::from(!free_kept);
     let mut phase_one = true;
     loop {
-        let from_kept = cursor < out.verdicts.len();
-        if !from_kept {
+        let from_kept = !expand_free && cursor < out.verdicts.len();
+        if expand_free {
+            next.copy_from_slice(&free);
+            expand_free = false;
+        } else if !from_kept {
             if phase_one {
                 beyond.extend_from_slice(&out.refused_vectors);
                 phase_one = false;
@@ -180,6 +203,9 @@ pub fn enumerate_grasps(
         if from_kept {
             cursor += 1;
         }
+    }
+    if out.is_empty() {
+        return Err(FactoryError::EveryVectorRefused);
     }
     Ok(out)
 }

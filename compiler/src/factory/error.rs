@@ -69,7 +69,7 @@ pub enum FactoryError {
         /// Handle.
         handle: String,
     },
-    /// The rules refuse the state where nothing is held, so no state is reachable.
-    #[error("the rules refuse `free` (no gripper holding anything): the graph would be empty; add a rule allowing it, e.g. {{grasps: {{\".*\": \"\"}}, allow: true}}")]
-    FreeRefused,
+    /// The rules refuse every grasp vector, so the graph would have no state.
+    #[error("the rules refuse every grasp combination, `free` included: the graph would have no state; add a rule allowing the states the problem goes through, e.g. {{grasps: {{\".*\": \"\"}}, allow: true}}")]
+    EveryVectorRefused,
 }

@@ -47,6 +47,8 @@
 //!   placement_margin: 0.0001        # m, >= 0 (default 1e-4)
 //! problem:                          # optional
 //!   initial:
+//!     grasps: {talos/left: box/h1}            # optional (default: `free`); the start is
+//!                                             # projected onto this state at planning
 //!     group_states: {talos: half_sitting}     # SRDF <group_state> per robot (1-dof joints
 //!                                             # and a 7-value free-flyer root)
 //!     joints: {talos/arm_left_4_joint: -0.5}  # `<body>/<joint>`: 1-dof joints; win over group states
@@ -61,10 +63,10 @@
 //! Units are SI (m, rad); `rpy` is roll, pitch, yaw about the fixed x, y, z axes (URDF);
 //! quaternions are (x, y, z, w), and a non-unit one is normalised with a warning. Unknown
 //! keys are errors. All names in the IR are qualified `<owner>/<name>` (`talos/left`,
-//! `box/h1`, `talos/arm_left_4_joint`); rule patterns, goal grasps and joint names in the
-//! file are written qualified, while `link`, `joints` of a gripper, `feet` and the keys of
-//! `possible_grasps` are local to their body. Bodies are composed in the order robots,
-//! objects, environment, each in file order.
+//! `box/h1`, `talos/arm_left_4_joint`); rule patterns, initial and goal grasps and joint
+//! names in the file are written qualified, while `link`, `joints` of a gripper, `feet`
+//! and the keys of `possible_grasps` are local to their body. Bodies are composed in the
+//! order robots, objects, environment, each in file order.
 //!
 //! # YAML and SRDF definitions
 //!

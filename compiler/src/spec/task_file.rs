@@ -368,10 +368,17 @@ pub struct ProblemSpec {
     pub goal: Option<Tolerant<GoalSpec>>,
 }
 
-/// A (partial) configuration: joint values, body poses and named SRDF group states.
+/// Where the problem starts: a grasp state and a (partial) configuration — joint values,
+/// body poses and named SRDF group states.
 #[derive(Clone, Debug, Default, PartialEq, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ConfigurationSpec {
+    /// `<robot>/<gripper>` -> `<object>/<handle>` held at the start; grippers not listed
+    /// hold nothing. Absent = nothing is held (`free`). The start configuration is
+    /// projected onto that state when it does not satisfy it (held objects moved into
+    /// their grippers).
+    #[serde(default)]
+    pub grasps: Option<NamedMap<String>>,
     /// `<body>/<joint>` -> value (rad or m) of a 1-dof joint.
     #[serde(default)]
     pub joints: Option<NamedMap<f64>>,

@@ -816,7 +816,8 @@ pub fn validate(
     }
 
     // Rules
-    let rules = check_rules(&mut c, file, &gripper_names, &handle_names);
+    let (rules, rules_written_at) = check_rules(&mut c, file, &gripper_names, &handle_names)
+        .map_or((None, Vec::new()), |(r, at)| (Some(r), at));
 
     // Settings
     let mut settings = GraphSettings::default();
@@ -873,6 +874,17 @@ pub fn validate(
     if let Some(p) = valid(&file.problem) {
         let ppath = top.key("problem");
         if let Some(init) = valid(&p.initial) {
+            if let Some(ig) = &init.grasps {
+                problem.initial_grasps = Some(grasp_state(
+                    &mut c,
+                    ig,
+                    "initial",
+                    &grippers,
+                    &gripper_names,
+                    &handle_names,
+                    &ppath.key("initial").key("grasps"),
+                ));
+            }
             problem.initial = configuration(
                 &mut c,
                 &bodies,
@@ -893,9 +905,10 @@ pub fn validate(
                 &gpath,
             );
             if let Some(gg) = &goal.grasps {
-                problem.goal_grasps = Some(goal_grasps(
+                problem.goal_grasps = Some(grasp_state(
                     &mut c,
                     gg,
+                    "goal",
                     &grippers,
                     &gripper_names,
                     &handle_names,
@@ -905,6 +918,17 @@ pub fn validate(
         }
     }
     check_problem(&mut c, &bodies, file.problem.as_ref(), &problem);
+    if let Some(rules) = &rules {
+        if !c.diagnostics.iter().any(Diagnostic::is_error) {
+            check_problem_states_allowed(
+                &mut c,
+                rules,
+                &rules_written_at,
+                &gripper_names,
+                &problem,
+            );
+        }
+    }
 
     joints::apply_locks(&mut c, &mut problem, &locked_joints);
     joints::check_start_bounds(&mut c, &bodies, &problem, &joint_bounds);
@@ -1777,7 +1801,7 @@ fn check_rules(
     file: &TaskFile,
     grippers: &[String],
     handles: &[String],
-) -> Option<Vec<RuleIr>> {
+) -> Option<(Vec<RuleIr>, Vec<usize>)> {
     let rules = valid(&file.rules)?;
     let mut out = Vec::new();
     let mut written_at = Vec::new();
@@ -1817,50 +1841,89 @@ fn check_rules(
             allow: rule.allow,
         });
     }
-    if !out.is_empty() && !c.diagnostics.iter().any(Diagnostic::is_error) {
-        check_free_allowed(c, &out, &written_at, grippers);
-    }
-    (!out.is_empty()).then_some(out)
+    (!out.is_empty()).then_some((out, written_at))
 }
 
-/// The state where no gripper holds anything (`free`) is where every problem starts: the
-/// rules must keep it (the first rule that applies to it allows it).
-fn check_free_allowed(
+/// The problem's initial state (its `initial.grasps`, `free` without them) and its goal
+/// grasp state must be states of the graph: the first rule that applies to each must allow
+/// it. The rules may refuse any other grasp vector, `free` included (as HPP's factory, the
+/// graph then has no such state).
+fn check_problem_states_allowed(
     c: &mut Checker<'_>,
     rules: &[RuleIr],
     written_at: &[usize],
     grippers: &[String],
+    problem: &ProblemIr,
 ) {
     let matches =
         |pattern: &str, name: &str| full_match_regex(pattern).is_ok_and(|re| re.is_match(name));
-    // A rule applies to `free` when every pattern pair that selects a gripper accepts
-    // "holds nothing".
-    let first = rules.iter().position(|r| {
-        r.grasps
-            .iter()
-            .all(|(gp, hp)| !grippers.iter().any(|g| matches(gp, g)) || matches(hp, ""))
-    });
-    let hint = "put a rule allowing it first, e.g. `- {grasps: {\".*\": \"\"}, allow: true}`";
-    match first {
-        Some(i) if !rules[i].allow => c.report(
-            Diagnostic::error(
-                Code::InvalidValue,
-                "this rule refuses the state where no gripper holds anything (`free`), where the problem starts",
-            )
-            .with_label("refuses `free`")
-            .with_help(hint),
-            &DocPath::root().key("rules").index(written_at[i]),
-        ),
-        Some(_) => {}
-        None => c.report(
-            Diagnostic::error(
-                Code::InvalidValue,
-                "no rule applies to the state where no gripper holds anything (`free`), so it is refused; the problem starts there",
-            )
-            .with_label("no rule allows `free`")
-            .with_help(hint),
-            &DocPath::root().key("rules"),
-        ),
+    let ppath = DocPath::root().key("problem");
+    let mut checks = vec![(
+        "initial",
+        problem.initial_grasps.as_deref().unwrap_or(&[]),
+        problem
+            .initial_grasps
+            .as_ref()
+            .map(|_| ppath.key("initial").key("grasps")),
+    )];
+    if let Some(goal) = &problem.goal_grasps {
+        checks.push(("goal", goal, Some(ppath.key("goal").key("grasps"))));
+    }
+    for (which, grasps, written) in checks {
+        let held = |g: &str| {
+            grasps
+                .iter()
+                .find(|(x, _)| x == g)
+                .map_or("", |(_, h)| h.as_str())
+        };
+        // A rule applies when every gripper a pair selects holds a handle its pattern
+        // accepts (holding nothing = the empty name).
+        let first = rules.iter().position(|r| {
+            r.grasps.iter().all(|(gp, hp)| {
+                grippers
+                    .iter()
+                    .filter(|g| matches(gp, g))
+                    .all(|g| matches(hp, held(g)))
+            })
+        });
+        let state = if grasps.is_empty() {
+            "`free` (no gripper holds anything)".to_owned()
+        } else {
+            let names: Vec<String> = grippers
+                .iter()
+                .filter(|g| !held(g).is_empty())
+                .map(|g| format!("{g} grasps {}", held(g)))
+                .collect();
+            format!("`{}`", names.join(" : "))
+        };
+        let (verb, place) = match which {
+            "initial" => ("starts", "`problem.initial.grasps`"),
+            _ => ("ends", "`problem.goal.grasps`"),
+        };
+        let hint = format!(
+            "the problem {verb} there: put a rule allowing that grasp combination before, or change {place}"
+        );
+        let (message, label, path) = match first {
+            Some(i) if !rules[i].allow => (
+                format!("this rule refuses the {which} state {state}, where the problem {verb}"),
+                format!("refuses the {which} state"),
+                DocPath::root().key("rules").index(written_at[i]),
+            ),
+            Some(_) => continue,
+            None => (
+                format!(
+                    "no rule applies to the {which} state {state}, so it is refused; the problem {verb} there"
+                ),
+                format!("no rule allows the {which} state"),
+                written.unwrap_or_else(|| DocPath::root().key("rules")),
+            ),
+        };
+        c.report(
+            Diagnostic::error(Code::InvalidValue, message)
+                .with_label(label)
+                .with_help(hint),
+            &path,
+        );
     }
 }
 
@@ -2037,9 +2100,12 @@ fn configuration(
     out
 }
 
-fn goal_grasps(
+/// The grasps of the initial or goal state (`which`): known grippers and handles, each
+/// handle held once, within the gripper's possible grasps.
+fn grasp_state(
     c: &mut Checker<'_>,
     grasps: &NamedMap<String>,
+    which: &str,
     grippers: &[GripperIr],
     gripper_names: &[String],
     handles: &[String],
@@ -2078,7 +2144,7 @@ fn goal_grasps(
             c.report(
                 Diagnostic::error(
                     Code::InvalidValue,
-                    format!("handle `{h}` is already held by `{other}` in the goal"),
+                    format!("handle `{h}` is already held by `{other}` in the {which} state"),
                 )
                 .with_label("held twice")
                 .with_help("a handle is held by at most one gripper"),

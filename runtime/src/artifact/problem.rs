@@ -24,6 +24,12 @@ pub struct ProblemDef {
     pub initial: ConfigurationDef,
     /// Goal configuration values (what is given must be reached).
     pub goal: ConfigurationDef,
+    /// Initial grasp state name, when the task names one (its `initial.grasps`): the start
+    /// configuration is projected onto that state when it does not satisfy it, and the
+    /// objects it holds start in their grippers. Absent: the start's state is the most
+    /// constrained one its configuration satisfies (usually `free`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub initial_state: Option<String>,
     /// Goal state name, when the task names one.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub goal_state: Option<String>,

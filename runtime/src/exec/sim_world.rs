@@ -274,6 +274,22 @@ impl SimWorld {
         faults: FaultSet,
         seed: u64,
     ) -> Result<SimWorld, ExecError> {
+        Self::new_holding(kin, scene, q0, settings, faults, seed, &[])
+    }
+
+    /// [`SimWorld::new`], with the grippers of `held` (scene gripper, scene handle indices;
+    /// pairs outside the scene are ignored) closed on their handles from the start,
+    /// squeezing at full force, their objects held where `q0` puts them (a start on a grasp
+    /// state); the other objects are settled.
+    pub fn new_holding(
+        kin: Box<dyn KinematicsPort>,
+        scene: Scene,
+        q0: &[f64],
+        settings: WorldSettings,
+        faults: FaultSet,
+        seed: u64,
+        held: &[(usize, usize)],
+    ) -> Result<SimWorld, ExecError> {
         let nq = kin.layout().nq();
         let nv = kin.layout().nv();
         if q0.len() != nq {
@@ -349,9 +365,25 @@ impl SimWorld {
             events: Vec::new(),
             fault_acted,
         };
+        let (grippers, handles) = (world.grippers.len(), world.scene.handles.len());
+        for &(gi, hi) in held.iter().filter(|(g, h)| *g < grippers && *h < handles) {
+            let g = &mut world.grippers[gi];
+            g.holding = Some(hi);
+            g.closure = world.settings.contact_closure;
+            g.squeeze = world.settings.max_force_n / world.settings.stiffness_n;
+            let oi = world.scene.handles[hi].object;
+            if !matches!(world.objects[oi].status, ObjectStatus::Held { .. }) {
+                let x_wg = world.gripper_pose(gi);
+                let x_wo = world.object_pose(oi);
+                world.objects[oi].status = ObjectStatus::Held { gripper: gi };
+                world.objects[oi].x_go = x_wg.inverse_mul(&x_wo);
+            }
+        }
         world.write_fingers();
         for oi in 0..world.objects.len() {
-            world.settle_object(oi);
+            if !matches!(world.objects[oi].status, ObjectStatus::Held { .. }) {
+                world.settle_object(oi);
+            }
         }
         world.events.clear();
         Ok(world)
@@ -364,6 +396,11 @@ impl SimWorld {
             m.rested_at(self.scene.objects[oi].pose(q.as_slice()));
         }
         self.physics = Some(physics);
+        for gi in 0..self.grippers.len() {
+            if let (Some(hi), Some(p)) = (self.grippers[gi].holding, self.physics.as_mut()) {
+                p.attach(gi, self.scene.handles[hi].object);
+            }
+        }
         self.physics_times = Some(TickHistogram::new());
         self
     }

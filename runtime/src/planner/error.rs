@@ -42,6 +42,12 @@ pub enum PlanFailure {
         /// The name.
         name: String,
     },
+    /// The initial configuration cannot be projected onto the problem's initial state.
+    #[error("the initial configuration cannot be projected onto the initial state `{state}` (its objects could not be put in the grippers that hold them): give initial poses of the held objects near their grippers")]
+    InitialStateUnreachable {
+        /// The state's name.
+        state: String,
+    },
     /// The problem names an unknown joint or body.
     #[error("the problem names `{name}`, which is no joint or free-flyer body of the model")]
     UnknownJoint {

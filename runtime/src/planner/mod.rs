@@ -46,7 +46,7 @@ pub use manipulation_path::{ManipulationPath, PathPiece};
 pub use manipulation_rrt::{manipulation_rrt, PlanningContext, SearchResult};
 pub use plan_artifact::{
     initial_configuration, plan, plan_artifact, planning_problem, project_onto_nearest_state,
-    state_of, Settled,
+    settle_start, state_of, Settled,
 };
 pub use plan_graph::{PlanGraph, PlanGraphBuilder, PlanState, PlanTransition};
 pub use plan_output::{Plan, PlanSample, PlanSegment, PlanStatistics, PLAN_FORMAT_VERSION};

@@ -2,8 +2,11 @@
 //! `agimus plan ARTIFACT -o DIR --seed N` runs.
 //!
 //! The initial configuration is the model's neutral one overridden by the problem's named
-//! joints and poses; its state is the most constrained non-waypoint state it satisfies.
-//! When it satisfies none (a named posture whose centre of mass is a few millimetres off
+//! joints and poses. When the problem names its initial state (`initial_state`: the
+//! robot starts holding objects), that is its state: the configuration is kept when it
+//! satisfies it, else projected onto its constraints (the held objects moved into their
+//! grippers). Otherwise its state is the most constrained non-waypoint state it satisfies;
+//! when it satisfies none (a named posture whose centre of mass is a few millimetres off
 //! the middle of the feet), it is *settled*: projected onto the non-waypoint state it is
 //! nearest to, within [`super::PlannerSettings::settle_distance`], and planning starts from
 //! the projection ([`Settled`] says how far it moved). Goal coordinates that the problem
@@ -135,6 +138,49 @@ pub fn project_onto_nearest_state(
     best.map(|(s, _)| s)
 }
 
+/// The problem's own start `q` (its initial configuration) on its initial state: the state
+/// the artifact names, `q` kept when it satisfies it, else projected onto it (however far:
+/// the held objects go into their grippers); without a named state, the most constrained
+/// state `q` satisfies, else `q` settled onto the nearest state within the settle distance.
+pub fn settle_start(
+    ctx: &mut SystemContext<'_>,
+    graph: &ConstraintGraph,
+    artifact: &Artifact,
+    q: &[f64],
+) -> Result<(StateId, Option<Settled>), PlanFailure> {
+    let Some(name) = &artifact.problem.initial_state else {
+        return match state_of(ctx, graph, q) {
+            Some(s) => Ok((s, None)),
+            None => {
+                let s = project_onto_nearest_state(ctx, graph, q, ctx.settle_distance())
+                    .ok_or(PlanFailure::NoState { what: "initial" })?;
+                Ok((s.state, Some(s)))
+            }
+        };
+    };
+    let state = graph
+        .state_by_name(name)
+        .ok_or_else(|| PlanFailure::UnknownState { name: name.clone() })?;
+    if ctx.satisfies_state(state, q) {
+        return Ok((state, None));
+    }
+    let mut q_proj = q.to_vec();
+    if !ctx.project_state(state, &[], &mut q_proj) {
+        return Err(PlanFailure::InitialStateUnreachable {
+            state: name.clone(),
+        });
+    }
+    let distance = ctx.distance(q, &q_proj);
+    Ok((
+        state,
+        Some(Settled {
+            state,
+            q: q_proj,
+            distance,
+        }),
+    ))
+}
+
 /// The planning problem of the artifact, and the settling of its start when it needed one.
 pub fn planning_problem(
     ctx: &mut SystemContext<'_>,
@@ -143,12 +189,21 @@ pub fn planning_problem(
     q_given: &[f64],
 ) -> Result<(PlanningProblem, Option<Settled>), PlanFailure> {
     let model = ctx.model();
-    let (init_state, settled) = match state_of(ctx, graph, q_given) {
-        Some(s) => (s, None),
-        None => {
-            let s = project_onto_nearest_state(ctx, graph, q_given, ctx.settle_distance())
-                .ok_or(PlanFailure::NoState { what: "initial" })?;
-            (s.state, Some(s))
+    // The problem's own start, on its state or settled onto it: the same across re-plans
+    // from anywhere, since it depends on the problem only.
+    let nominal = initial_configuration(model, artifact)?;
+    // A named initial state is that of the problem's own start; a re-plan from elsewhere
+    // starts in the state its configuration satisfies.
+    let (init_state, settled) = if nominal.as_slice() == q_given {
+        settle_start(ctx, graph, artifact, q_given)?
+    } else {
+        match state_of(ctx, graph, q_given) {
+            Some(s) => (s, None),
+            None => {
+                let s = project_onto_nearest_state(ctx, graph, q_given, ctx.settle_distance())
+                    .ok_or(PlanFailure::NoState { what: "initial" })?;
+                (s.state, Some(s))
+            }
         }
     };
     let q_init: &[f64] = settled.as_ref().map_or(q_given, |s| &s.q);
@@ -172,10 +227,8 @@ pub fn planning_problem(
             *g = true;
         }
     }
-    // The problem's own start, on its state or settled onto the nearest one: the same across
-    // re-plans from anywhere, since it depends on the problem only.
-    // Needed by goal values equal to the start's, and by a partial goal without a named state.
-    let nominal = initial_configuration(model, artifact)?;
+    // The settled nominal start is needed by goal values equal to the start's, and by a
+    // partial goal without a named state.
     let needed = given
         .iter()
         .zip(&q_goal)
@@ -186,11 +239,10 @@ pub fn planning_problem(
         None
     } else if nominal.as_slice() == q_given {
         Some((init_state, settled.as_ref().map(|s| s.q.clone())))
-    } else if let Some(state) = state_of(ctx, graph, &nominal) {
-        Some((state, None))
     } else {
-        project_onto_nearest_state(ctx, graph, &nominal, ctx.settle_distance())
-            .map(|s| (s.state, Some(s.q)))
+        settle_start(ctx, graph, artifact, &nominal)
+            .ok()
+            .map(|(state, s)| (state, s.map(|s| s.q)))
     };
     // "Back to the start posture": a goal value equal to the problem's initial one takes the
     // value of that settled start.

@@ -10,5 +10,8 @@ mod system_planner;
 
 pub use calibration::{apply_gripper_correction, corrected_model};
 pub use model_kinematics::ModelKinematics;
-pub use run_artifact::{recorder_options, run_artifact, sim_world, RunOptions, WorldKind};
+pub use run_artifact::{
+    initial_grasps, recorder_options, run_artifact, sim_world, start_configuration, RunOptions,
+    WorldKind,
+};
 pub use system_planner::SystemPlanner;

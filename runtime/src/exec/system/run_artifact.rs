@@ -33,7 +33,7 @@ use crate::geometry::{GeometryModel, GeometryOptions};
 use crate::graph::ConstraintGraph;
 use crate::math::{JointSpace, Se3};
 use crate::model::Model;
-use crate::planner::{initial_configuration, PlannerSettings};
+use crate::planner::{initial_configuration, settle_start, PlannerSettings, SystemContext};
 use crate::stop::StopFlag;
 
 /// Which simulated world a run executes in.
@@ -106,9 +106,7 @@ pub fn run_artifact(
 ) -> Result<RunReport, ExecError> {
     let graph =
         ConstraintGraph::from_artifact(artifact).map_err(|source| ExecError::Graph { source })?;
-    let mut q0 = initial_configuration(&model, artifact).map_err(|source| ExecError::Problem {
-        source: Box::new(source),
-    })?;
+    let mut q0 = start_configuration(&model, artifact, &graph, &options.planner)?;
     let mut kin = ModelKinematics::new(model.clone());
     let scene = Scene::from_artifact(artifact, &mut kin, &q0)?;
     perturb_start(&scene, &mut kin, &mut q0, options);
@@ -158,8 +156,34 @@ pub fn run_artifact(
     Ok(report)
 }
 
+/// The configuration a run of `artifact` starts at: the problem's initial configuration,
+/// projected onto its initial state when the artifact names one the configuration does not
+/// satisfy (the objects held put in their grippers: [`settle_start`]).
+pub fn start_configuration(
+    model: &Model,
+    artifact: &Artifact,
+    graph: &ConstraintGraph,
+    settings: &PlannerSettings,
+) -> Result<Vec<f64>, ExecError> {
+    let problem = |source| ExecError::Problem {
+        source: Box::new(source),
+    };
+    let q0 = initial_configuration(model, artifact).map_err(problem)?;
+    if artifact.problem.initial_state.is_none() {
+        return Ok(q0);
+    }
+    let mut ctx = SystemContext::new(model, artifact, graph, &q0, settings).map_err(problem)?;
+    Ok(
+        match settle_start(&mut ctx, graph, artifact, &q0).map_err(problem)? {
+            (_, Some(settled)) => settled.q,
+            (_, None) => q0,
+        },
+    )
+}
+
 /// The simulated world of a run of `artifact` at `q0`: physical unless `options` asks for
-/// the kinematic one.
+/// the kinematic one. The grippers of the problem's initial state start closed on their
+/// handles (`q0` on that state: [`settle_start`]).
 pub fn sim_world(
     artifact: &Artifact,
     model: &Arc<Model>,
@@ -168,13 +192,14 @@ pub fn sim_world(
     q0: &[f64],
     options: &RunOptions,
 ) -> Result<SimWorld, ExecError> {
-    let world = SimWorld::new(
+    let world = SimWorld::new_holding(
         Box::new(kin.clone()),
         scene.clone(),
         q0,
         options.world,
         options.faults.clone(),
         options.seed,
+        &initial_grasps(artifact, scene),
     )?;
     if options.world_kind == WorldKind::Kinematic {
         return Ok(world);
@@ -193,6 +218,30 @@ pub fn sim_world(
     let (grippers, handles) = clearances(artifact, scene);
     physics.set_clearances(&grippers, &handles);
     Ok(world.with_physics(physics))
+}
+
+/// The grasps of the problem's initial state, as (scene gripper, scene handle) indices:
+/// none when the artifact names no initial state.
+pub fn initial_grasps(artifact: &Artifact, scene: &Scene) -> Vec<(usize, usize)> {
+    let Some(state) = artifact
+        .problem
+        .initial_state
+        .as_ref()
+        .and_then(|name| artifact.states.iter().find(|s| &s.name == name))
+    else {
+        return Vec::new();
+    };
+    artifact
+        .grippers
+        .iter()
+        .zip(&state.grasps)
+        .filter_map(|(g, h)| {
+            Some((
+                scene.gripper_index(&g.name)?,
+                scene.handle_index(h.as_ref()?)?,
+            ))
+        })
+        .collect()
 }
 
 /// The materials of the scene's objects: the task's, or the defaults.
