@@ -37,12 +37,22 @@ fn the_bar_is_handed_over_without_being_put_down() {
     check_plan(&ex, plan, &s);
     assert_eq!(plan.segments[0].from_state, START);
     assert_eq!(plan.segments.last().unwrap().to_state, GOAL);
-    // Every state on the way holds the bar; it goes through a two-hand state.
+    // Every state on the way, waypoints included, holds the bar; it goes through a
+    // two-hand state.
     for seg in &plan.segments {
-        for state in [&seg.from_state, &seg.to_state] {
-            assert!(state.contains("grasps bar/"), "{state}");
+        for name in [&seg.from_state, &seg.to_state] {
+            let state = ex.graph.state(ex.graph.state_by_name(name).unwrap());
+            assert!(state.grasps.iter().any(Option::is_some), "{name}");
         }
     }
+    eprintln!(
+        "{}",
+        plan.segments
+            .iter()
+            .map(|s| s.transition.as_str())
+            .collect::<Vec<_>>()
+            .join("\n")
+    );
     assert!(plan.segments.iter().any(|seg| seg.to_state.contains(" : ")));
 }
 
