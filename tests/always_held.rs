@@ -9,7 +9,10 @@ mod plan_common;
 use std::path::Path;
 use std::time::Duration;
 
-use agimus_runtime::planner::{plan_artifact, PlanFailure, PlannerSettings};
+use agimus_runtime::math::Pose;
+use agimus_runtime::planner::{
+    initial_configuration, plan_artifact, settle_start, PlanFailure, PlannerSettings, SystemContext,
+};
 use cli_common::{agimus, root, scratch_in, text};
 use plan_common::{check_plan, task};
 
@@ -54,6 +57,41 @@ fn the_bar_is_handed_over_without_being_put_down() {
             .join("\n")
     );
     assert!(plan.segments.iter().any(|seg| seg.to_state.contains(" : ")));
+}
+
+#[test]
+fn a_start_already_on_the_initial_state_is_kept_as_is() {
+    let ex = task(&root().join(TASK));
+    let settings = PlannerSettings::default();
+    let q0 = initial_configuration(&ex.model, &ex.artifact).unwrap();
+    let mut ctx = SystemContext::new(&ex.model, &ex.artifact, &ex.graph, &q0, &settings).unwrap();
+    let (state, settled) = settle_start(&mut ctx, &ex.graph, &ex.artifact, &q0).unwrap();
+    assert_eq!(ex.graph.state(state).name, START);
+    // The task gives the bar 0.3 m above the table, away from the gripper: projected.
+    let settled = settled.expect("the start is projected onto the initial state");
+    assert!(settled.distance > 0.01, "{}", settled.distance);
+    // The projection written back as the problem's start is kept as is.
+    let mut artifact = ex.artifact.clone();
+    let initial = &mut artifact.problem.initial;
+    for (name, value) in &mut initial.joints {
+        let j = ex.model.joint_id(name).unwrap();
+        *value = settled.q[ex.model.joint(j).idx_q];
+    }
+    let bar = ex.model.body_id("bar").unwrap();
+    let root = ex.model.joint(ex.model.body(bar).root_joint.unwrap()).idx_q;
+    let q = &settled.q[root..root + 7];
+    initial.poses = vec![(
+        "bar".to_owned(),
+        Pose {
+            xyz: [q[0], q[1], q[2]],
+            quat_xyzw: [q[3], q[4], q[5], q[6]],
+        },
+    )];
+    let q1 = initial_configuration(&ex.model, &artifact).unwrap();
+    let mut ctx = SystemContext::new(&ex.model, &artifact, &ex.graph, &q1, &settings).unwrap();
+    let (state, settled) = settle_start(&mut ctx, &ex.graph, &artifact, &q1).unwrap();
+    assert_eq!(ex.graph.state(state).name, START);
+    assert!(settled.is_none(), "{settled:?}");
 }
 
 fn run(world: &str) -> serde_json::Value {

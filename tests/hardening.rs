@@ -219,7 +219,7 @@ fn accepted_then_failing_inputs_are_refused_by_check() {
             Box::new(|t| {
                 t.replace("environment:\n", "rules:\n  - {grasps: {\"ur5/gripper\": \"box/handle\"}, allow: true}\nenvironment:\n")
             }),
-            "no rule applies to the state where no gripper holds anything",
+            "no rule applies to the initial state `free` (no gripper holds anything)",
         ),
         (
             "clockwise-contact",

@@ -138,6 +138,23 @@ pub fn project_onto_nearest_state(
     best.map(|(s, _)| s)
 }
 
+/// The most constrained state `q` satisfies, else `q` settled onto the nearest state
+/// within the settle distance.
+fn state_or_nearest(
+    ctx: &mut SystemContext<'_>,
+    graph: &ConstraintGraph,
+    q: &[f64],
+) -> Result<(StateId, Option<Settled>), PlanFailure> {
+    match state_of(ctx, graph, q) {
+        Some(s) => Ok((s, None)),
+        None => {
+            let s = project_onto_nearest_state(ctx, graph, q, ctx.settle_distance())
+                .ok_or(PlanFailure::NoState { what: "initial" })?;
+            Ok((s.state, Some(s)))
+        }
+    }
+}
+
 /// The problem's own start `q` (its initial configuration) on its initial state: the state
 /// the artifact names, `q` kept when it satisfies it, else projected onto it (however far:
 /// the held objects go into their grippers); without a named state, the most constrained
@@ -149,14 +166,7 @@ pub fn settle_start(
     q: &[f64],
 ) -> Result<(StateId, Option<Settled>), PlanFailure> {
     let Some(name) = &artifact.problem.initial_state else {
-        return match state_of(ctx, graph, q) {
-            Some(s) => Ok((s, None)),
-            None => {
-                let s = project_onto_nearest_state(ctx, graph, q, ctx.settle_distance())
-                    .ok_or(PlanFailure::NoState { what: "initial" })?;
-                Ok((s.state, Some(s)))
-            }
-        };
+        return state_or_nearest(ctx, graph, q);
     };
     let state = graph
         .state_by_name(name)
@@ -189,22 +199,15 @@ pub fn planning_problem(
     q_given: &[f64],
 ) -> Result<(PlanningProblem, Option<Settled>), PlanFailure> {
     let model = ctx.model();
-    // The problem's own start, on its state or settled onto it: the same across re-plans
-    // from anywhere, since it depends on the problem only.
+    // The problem's own start: settled onto its state, it is the same across re-plans from
+    // anywhere, since it depends on the problem only.
     let nominal = initial_configuration(model, artifact)?;
     // A named initial state is that of the problem's own start; a re-plan from elsewhere
     // starts in the state its configuration satisfies.
     let (init_state, settled) = if nominal.as_slice() == q_given {
         settle_start(ctx, graph, artifact, q_given)?
     } else {
-        match state_of(ctx, graph, q_given) {
-            Some(s) => (s, None),
-            None => {
-                let s = project_onto_nearest_state(ctx, graph, q_given, ctx.settle_distance())
-                    .ok_or(PlanFailure::NoState { what: "initial" })?;
-                (s.state, Some(s))
-            }
-        }
+        state_or_nearest(ctx, graph, q_given)?
     };
     let q_init: &[f64] = settled.as_ref().map_or(q_given, |s| &s.q);
     let goal_def = &artifact.problem.goal;
