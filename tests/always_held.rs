@@ -113,6 +113,18 @@ fn run(world: &str) -> serde_json::Value {
         .unwrap_or_else(|_| panic!("{}\n{}", text(&out.stdout), text(&out.stderr)));
     assert!(out.status.success(), "{report:#}\n{}", text(&out.stderr));
     assert_eq!(report["success"], true, "{report:#}");
+    // The supervisor's first estimate sees the bar in the left gripper (the world started
+    // with that grip closed), the left gripper never had to close on it first, and nothing
+    // was dropped.
+    assert_eq!(report["estimates"][0]["state"], START, "{report:#}");
+    let grasps = report["grasps"].as_array().unwrap();
+    assert_eq!(grasps[0]["gripper"], "right_arm/gripper", "{report:#}");
+    assert_eq!(
+        report["failures"].as_array().unwrap().len(),
+        0,
+        "{report:#}"
+    );
+    assert_eq!(report["replans"], 0, "{report:#}");
     check_outputs(&dir);
     report
 }
