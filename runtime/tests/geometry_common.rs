@@ -101,3 +101,40 @@ pub fn box_urdf(name: &str, size: [f64; 3]) -> String {
         box_link("base_link", [0.0, 0.0, 0.0], size)
     )
 }
+
+/// A random unit quaternion (x, y, z, w): a normalised sample of the cube [-1, 1]^4.
+pub fn random_quaternion(rng: &mut impl rand::Rng) -> [f64; 4] {
+    let mut quat: [f64; 4] = std::array::from_fn(|_| rng.random_range(-1.0..1.0));
+    let n = quat.iter().map(|c| c * c).sum::<f64>().sqrt().max(1e-9);
+    for c in &mut quat {
+        *c /= n;
+    }
+    quat
+}
+
+/// Asserts that none of `n + 1` evenly spaced samples of the segment `q0 -> q1` before
+/// `valid_until` (the certified prefix) collides for `pairs`.
+#[allow(clippy::too_many_arguments)]
+pub fn assert_prefix_free(
+    m: &Model,
+    g: &GeometryModel,
+    pairs: &CollisionPairs,
+    checker: &mut agimus_runtime::planner::ConfigurationValidator,
+    q0: &[f64],
+    q1: &[f64],
+    valid_until: f64,
+    n: usize,
+) {
+    let mut q = vec![0.0; m.nq()];
+    for i in 0..=n {
+        let t = i as f64 / n as f64;
+        if t >= valid_until {
+            break;
+        }
+        agimus_runtime::model::configuration::interpolate(m, q0, q1, t, &mut q);
+        assert!(
+            checker.validate(m, g, pairs, &q).is_ok(),
+            "certified valid up to {valid_until} but collision at t = {t} (q0 {q0:?}, q1 {q1:?})"
+        );
+    }
+}

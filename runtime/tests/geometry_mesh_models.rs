@@ -12,7 +12,6 @@ use std::path::{Path, PathBuf};
 use agimus_runtime::geometry::{
     first_collision, pair_signed_distance, CollisionPairs, GeometryData, GeometryModel,
 };
-use agimus_runtime::model::configuration::interpolate;
 use agimus_runtime::model::{BodyCollision, BodyDescription, MeshModel, Model, RootJoint};
 use agimus_runtime::planner::{ConfigurationValidator, ContinuousOptions, ContinuousValidator};
 use common::*;
@@ -230,11 +229,7 @@ fn the_decomposition_is_deterministic() {
 /// A random configuration of a free-flying 1 cm cube in a 16 x 16 x 8 cm box around the U,
 /// any orientation.
 fn random_cube(rng: &mut ChaCha8Rng) -> Vec<f64> {
-    let mut quat: [f64; 4] = std::array::from_fn(|_| rng.random_range(-1.0..1.0));
-    let n = quat.iter().map(|c| c * c).sum::<f64>().sqrt().max(1e-9);
-    for c in &mut quat {
-        *c /= n;
-    }
+    let quat = random_quaternion(rng);
     vec![
         rng.random_range(-0.03..0.13),
         rng.random_range(-0.03..0.13),
@@ -263,7 +258,6 @@ fn certified_validation_never_misses_a_collision_of_the_exact_mesh() {
         ContinuousValidator::new(&m, &g, &pairs, ContinuousOptions::default()).unwrap();
     let mut checker = ConfigurationValidator::new(&m, &g);
     let mut rng = ChaCha8Rng::seed_from_u64(11);
-    let mut q = vec![0.0; m.nq()];
     let (mut valid, mut invalid, mut checked) = (0, 0, 0);
     let mut inside_opening = 0;
     while checked < 150 {
@@ -278,19 +272,8 @@ fn certified_validation_never_misses_a_collision_of_the_exact_mesh() {
             inside_opening += 1;
         }
         let result = validator.validate_segment(&m, &g, &pairs, &q0, &q1);
-        let n = 2000;
-        for i in 0..=n {
-            let t = i as f64 / n as f64;
-            if t >= result.valid_until {
-                break;
-            }
-            interpolate(&m, &q0, &q1, t, &mut q);
-            assert!(
-                checker.validate(&m, &g, &pairs, &q).is_ok(),
-                "certified valid up to {} but collision at t = {t} (q0 {q0:?}, q1 {q1:?})",
-                result.valid_until
-            );
-        }
+        let until = result.valid_until;
+        assert_prefix_free(&m, &g, &pairs, &mut checker, &q0, &q1, until, 2000);
         if result.is_valid() {
             valid += 1;
         } else {

@@ -179,11 +179,7 @@ fn arm_scene() -> ArmScene {
 /// A random configuration of the arm + cube system: arm joints in [-3, 3] rad, the cube in
 /// a 1.6 m box around the arm at the arm's height, any orientation.
 fn random_q(rng: &mut ChaCha8Rng) -> Vec<f64> {
-    let mut quat: [f64; 4] = std::array::from_fn(|_| rng.random_range(-1.0..1.0));
-    let n = quat.iter().map(|c| c * c).sum::<f64>().sqrt().max(1e-9);
-    for c in &mut quat {
-        *c /= n;
-    }
+    let quat = random_quaternion(rng);
     vec![
         rng.random_range(-3.0..3.0),
         rng.random_range(-3.0..3.0),
@@ -222,19 +218,8 @@ fn certified_never_accepts_what_dense_sampling_rejects() {
         interpolate(&m, &q0, &q_far, scale, &mut q1);
         checked += 1;
         let result = validator.validate_segment(&m, &g, &pairs, &q0, &q1);
-        let n = 2000;
-        for i in 0..=n {
-            let t = i as f64 / n as f64;
-            if t >= result.valid_until {
-                break;
-            }
-            interpolate(&m, &q0, &q1, t, &mut q);
-            assert!(
-                checker.validate(&m, &g, &pairs, &q).is_ok(),
-                "certified valid up to {} but collision at t = {t} (q0 {q0:?}, q1 {q1:?})",
-                result.valid_until
-            );
-        }
+        let until = result.valid_until;
+        assert_prefix_free(&m, &g, &pairs, &mut checker, &q0, &q1, until, 2000);
         // The config kept by a planner is itself collision-free.
         interpolate(&m, &q0, &q1, result.last_clear_sample, &mut q);
         assert!(checker.validate(&m, &g, &pairs, &q).is_ok());

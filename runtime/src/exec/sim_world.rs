@@ -1,4 +1,5 @@
-//! [`SimWorld`]: the simulation the supervisor executes in.
+//! [`SimWorld`]: the simulation the supervisor executes in. (Longer than most files: the
+//! world's state, its two step functions and the grasp events it raises share that state.)
 //!
 //! The robot follows the commanded joint velocities exactly (the paper's kinematic
 //! Stack-of-Tasks: integrated on the configuration manifold, free-flyers included, at `dt`,

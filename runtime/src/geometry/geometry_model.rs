@@ -106,9 +106,15 @@ impl GeometryModel {
             let link = model.frame(geometry.frame);
             let link_name = link.name.as_str();
             let name = geometry.name.as_str();
-            let mut mesh_path = None;
-            let mut mesh_model = None;
-            let mut decomposition_key = None;
+            let mesh_error = |source| GeometryError::Mesh {
+                link: link_name.to_string(),
+                geometry: name.to_string(),
+                source,
+            };
+            let shape_of = |mesh: &super::TriangleMesh, path: &std::path::Path| {
+                mesh_shape(mesh, &geometry.mesh_collision, parts, link_name, name, path)
+            };
+            let (mut mesh_path, mut mesh_model, mut decomposition_key) = (None, None, None);
             let shape = match &geometry.shape {
                 GeometryShape::Box { half_extents } => {
                     let fields = ["half_extents.x", "half_extents.y", "half_extents.z"];
@@ -136,45 +142,18 @@ impl GeometryModel {
                 ),
                 GeometryShape::Mesh { path, scale } => {
                     check_scale(scale, link_name, name)?;
-                    let mesh = load_mesh(path, *scale).map_err(|source| GeometryError::Mesh {
-                        link: link_name.to_string(),
-                        geometry: name.to_string(),
-                        source,
-                    })?;
-                    mesh_path = Some(path.clone());
-                    let (shape, model, key) = mesh_shape(
-                        &mesh,
-                        &geometry.mesh_collision,
-                        parts,
-                        link_name,
-                        name,
-                        path,
-                    )?;
-                    mesh_model = Some(model);
-                    decomposition_key = key;
+                    let mesh = load_mesh(path, *scale).map_err(mesh_error)?;
+                    let (shape, model, key) = shape_of(&mesh, path)?;
+                    (mesh_path, mesh_model, decomposition_key) =
+                        (Some(path.clone()), Some(model), key);
                     shape
                 }
                 GeometryShape::EmbeddedMesh { uri, data, scale } => {
                     check_scale(scale, link_name, name)?;
                     let path = std::path::PathBuf::from(uri);
-                    let mesh = load_mesh_bytes(&path, data, *scale).map_err(|source| {
-                        GeometryError::Mesh {
-                            link: link_name.to_string(),
-                            geometry: name.to_string(),
-                            source,
-                        }
-                    })?;
-                    mesh_path = Some(path.clone());
-                    let (shape, model, key) = mesh_shape(
-                        &mesh,
-                        &geometry.mesh_collision,
-                        parts,
-                        link_name,
-                        name,
-                        &path,
-                    )?;
-                    mesh_model = Some(model);
-                    decomposition_key = key;
+                    let mesh = load_mesh_bytes(&path, data, *scale).map_err(mesh_error)?;
+                    let (shape, model, key) = shape_of(&mesh, &path)?;
+                    (mesh_path, mesh_model, decomposition_key) = (Some(path), Some(model), key);
                     shape
                 }
                 // A shape kind added to the model later and not handled here: refuse it

@@ -1,6 +1,7 @@
 //! [`SystemContext`]: the [`PlanningContext`](super::PlanningContext) of a real system — the
 //! model's configuration space, the artifact's constraints projected by Newton-Raphson, and
-//! certified continuous collision checking with one pair set per transition.
+//! certified continuous collision checking with one pair set per transition. (Longer than
+//! most files: the sets, projectors and pair sets it builds are indexed together.)
 //!
 //! Constraint sets (one level each, threshold [`PlannerSettings::error_threshold`]):
 //! - of a state: its constraints;
