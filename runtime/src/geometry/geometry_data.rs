@@ -25,7 +25,13 @@ pub struct GeometryData {
     /// Geometry indices sorted by AABB lower x bound (sweep-and-prune order, kept between
     /// updates so that insertion sort is nearly linear).
     pub(crate) sweep_order: Vec<u32>,
+    /// The shape-frame box of each convex polyhedron of more than [`LARGE_HULL`] vertices,
+    /// whose world AABB is that box's (looser, but 8 corners instead of every vertex).
+    local_boxes: Vec<Option<Aabb>>,
 }
+
+/// Vertex count above which a hull's world AABB is its local box's, transformed.
+const LARGE_HULL: usize = 24;
 
 impl GeometryData {
     /// Allocates the scratch for `geometry` (placements at the identity).
@@ -36,6 +42,17 @@ impl GeometryData {
             aabbs: vec![Aabb::new_invalid(); n],
             X_WJ: vec![ShapePose::IDENTITY; geometry.joint_count()],
             sweep_order: (0..n as u32).collect(),
+            local_boxes: geometry
+                .objects()
+                .iter()
+                .map(|o| {
+                    let shape = &*o.shape.shape;
+                    shape
+                        .as_convex_polyhedron()
+                        .filter(|p| p.points().len() > LARGE_HULL)
+                        .map(|_| shape.compute_local_aabb())
+                })
+                .collect(),
         }
     }
 
@@ -84,7 +101,10 @@ impl GeometryData {
                 None => object.X_JS,
             };
             self.X_WS[g] = X_WS;
-            self.aabbs[g] = shape_aabb(&*object.shape.shape, &X_WS);
+            self.aabbs[g] = match &self.local_boxes[g] {
+                Some(local) => local.transform_by(&X_WS),
+                None => shape_aabb(&*object.shape.shape, &X_WS),
+            };
         }
         self.sort_sweep_order();
     }
