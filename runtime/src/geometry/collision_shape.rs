@@ -156,20 +156,10 @@ impl CollisionShape {
             }
             MeshModel::ConvexDecomposition => {
                 let d = &collision.decomposition;
-                let params = VHACDParameters {
-                    resolution: d.resolution,
-                    concavity: d.concavity,
-                    max_convex_hulls: d.max_parts,
-                    ..VHACDParameters::default()
-                };
                 let k = decomposition_key(mesh, d);
                 let shape = match parts.get(&k) {
                     Some(known) => compound_of_parts(known)?,
-                    None => SharedShape::convex_decomposition_with_params(
-                        &points,
-                        &mesh.triangles,
-                        &params,
-                    ),
+                    None => decompose(mesh, &points, d),
                 };
                 key = Some(k);
                 let Some(compound) = shape.as_compound().filter(|c| !c.shapes().is_empty()) else {
@@ -209,25 +199,89 @@ impl CollisionShape {
     /// The parts of a decomposition (a compound of convex polyhedra): each part's vertices
     /// in the shape frame. `None` for any other shape.
     pub fn convex_parts(&self) -> Option<Vec<Vec<[f64; 3]>>> {
-        let compound = self.shape.as_compound()?;
-        compound
-            .shapes()
-            .iter()
-            .map(|(pose, part)| {
-                let polyhedron = part.as_convex_polyhedron()?;
-                Some(
-                    polyhedron
-                        .points()
-                        .iter()
-                        .map(|v| {
-                            let p = pose.transform_point(*v);
-                            [p.x, p.y, p.z]
-                        })
-                        .collect(),
-                )
-            })
-            .collect()
+        parts_of(&self.shape)
     }
+}
+
+/// VHACD on `mesh` (its vertices as `points`) with the parameters `d`.
+fn decompose(mesh: &TriangleMesh, points: &[Vector], d: &Decomposition) -> SharedShape {
+    let params = VHACDParameters {
+        resolution: d.resolution,
+        concavity: d.concavity,
+        max_convex_hulls: d.max_parts,
+        ..VHACDParameters::default()
+    };
+    SharedShape::convex_decomposition_with_params(points, &mesh.triangles, &params)
+}
+
+/// The convex decompositions of `meshes` whose key `known` lacks, by key, computed on the
+/// machine's cores (each mesh alone on one thread: the parts do not depend on the number of
+/// threads). A mesh whose decomposition is empty is left out (its geometry reports it).
+pub(crate) fn decompose_all(
+    meshes: &[(TriangleMesh, Decomposition)],
+    known: &ConvexParts,
+) -> ConvexParts {
+    let mut jobs: Vec<(String, &TriangleMesh, &Decomposition)> = Vec::new();
+    for (mesh, d) in meshes {
+        let key = decomposition_key(mesh, d);
+        if !known.contains_key(&key) && !jobs.iter().any(|(k, _, _)| *k == key) {
+            jobs.push((key, mesh, d));
+        }
+    }
+    let threads = std::thread::available_parallelism()
+        .map_or(1, |n| n.get())
+        .min(jobs.len());
+    if threads == 0 {
+        return ConvexParts::new();
+    }
+    let run = |first: usize| {
+        jobs.iter()
+            .skip(first)
+            .step_by(threads)
+            .filter_map(|(key, mesh, d)| {
+                let points: Vec<Vector> = mesh
+                    .vertices
+                    .iter()
+                    .map(|v| Vector::new(v[0], v[1], v[2]))
+                    .collect();
+                // As `from_mesh`: a mesh without a hull is refused before any decomposition.
+                ConvexPolyhedron::from_convex_hull(&points)?;
+                Some((key.clone(), parts_of(&decompose(mesh, &points, d))?))
+            })
+            .collect::<Vec<_>>()
+    };
+    std::thread::scope(|scope| {
+        let handles: Vec<_> = (1..threads).map(|t| scope.spawn(move || run(t))).collect();
+        let mut out: ConvexParts = run(0).into_iter().collect();
+        for h in handles {
+            // A panic in VHACD on another thread is one here as well.
+            out.extend(h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)));
+        }
+        out
+    })
+}
+
+/// The parts of a compound of convex polyhedra, each part's vertices in the compound's
+/// frame; `None` for any other shape (or an empty compound).
+fn parts_of(shape: &SharedShape) -> Option<Vec<Vec<[f64; 3]>>> {
+    let compound = shape.as_compound().filter(|c| !c.shapes().is_empty())?;
+    compound
+        .shapes()
+        .iter()
+        .map(|(pose, part)| {
+            let polyhedron = part.as_convex_polyhedron()?;
+            Some(
+                polyhedron
+                    .points()
+                    .iter()
+                    .map(|v| {
+                        let p = pose.transform_point(*v);
+                        [p.x, p.y, p.z]
+                    })
+                    .collect(),
+            )
+        })
+        .collect()
 }
 
 /// The key of a decomposition: the sha256 of the scaled mesh (vertex and index bits) and

@@ -88,6 +88,32 @@ fn mesh_shape(
     })
 }
 
+/// The meshes of `model` whose geometry asks for a convex decomposition, with its
+/// parameters (meshes that do not load are left to the geometry build to report).
+fn decomposed_meshes(model: &Model) -> Vec<(super::TriangleMesh, crate::model::Decomposition)> {
+    model
+        .collision_geometries()
+        .iter()
+        .filter(|g| g.mesh_collision.model == MeshModel::ConvexDecomposition)
+        .filter_map(|g| {
+            let valid = |s: &[f64; 3]| s.iter().all(|c| c.is_finite() && *c != 0.0);
+            let mesh = match &g.shape {
+                GeometryShape::Mesh { scale, .. } | GeometryShape::EmbeddedMesh { scale, .. }
+                    if !valid(scale) =>
+                {
+                    return None
+                }
+                GeometryShape::Mesh { path, scale } => load_mesh(path, *scale).ok()?,
+                GeometryShape::EmbeddedMesh { uri, data, scale } => {
+                    load_mesh_bytes(std::path::Path::new(uri), data, *scale).ok()?
+                }
+                _ => return None,
+            };
+            Some((mesh, g.mesh_collision.decomposition))
+        })
+        .collect()
+}
+
 impl GeometryModel {
     /// Loads the shapes of every collision geometry of `model` (meshes read from disk;
     /// convex decompositions computed).
@@ -101,6 +127,19 @@ impl GeometryModel {
         model: &Model,
         parts: &ConvexParts,
     ) -> Result<GeometryModel, GeometryError> {
+        // The decompositions `parts` lacks, computed first, in parallel.
+        let computed = super::collision_shape::decompose_all(&decomposed_meshes(model), parts);
+        let all_parts;
+        let parts = if computed.is_empty() {
+            parts
+        } else {
+            all_parts = parts
+                .iter()
+                .map(|(k, v)| (k.clone(), v.clone()))
+                .chain(computed)
+                .collect();
+            &all_parts
+        };
         let mut objects = Vec::with_capacity(model.collision_geometries().len());
         for geometry in model.collision_geometries() {
             let link = model.frame(geometry.frame);
