@@ -218,11 +218,11 @@ fn decompose(mesh: &TriangleMesh, points: &[Vector], d: &Decomposition) -> Share
 /// machine's cores (each mesh alone on one thread: the parts do not depend on the number of
 /// threads). A mesh whose decomposition is empty is left out (its geometry reports it).
 pub(crate) fn decompose_all(
-    meshes: &[(TriangleMesh, Decomposition)],
+    meshes: &[(&TriangleMesh, Decomposition)],
     known: &ConvexParts,
 ) -> ConvexParts {
     let mut jobs: Vec<(String, &TriangleMesh, &Decomposition)> = Vec::new();
-    for (mesh, d) in meshes {
+    for &(mesh, ref d) in meshes {
         let key = decomposition_key(mesh, d);
         if !known.contains_key(&key) && !jobs.iter().any(|(k, _, _)| *k == key) {
             jobs.push((key, mesh, d));

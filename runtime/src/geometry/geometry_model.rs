@@ -7,6 +7,7 @@
 //! settings choose for their link ([`crate::model::MeshModel`]).
 
 use std::collections::HashMap;
+use std::path::PathBuf;
 
 use super::collision_shape::MeshShapeFailure;
 use super::{
@@ -88,30 +89,32 @@ fn mesh_shape(
     })
 }
 
-/// The meshes of `model` whose geometry asks for a convex decomposition, with its
-/// parameters (meshes that do not load are left to the geometry build to report).
-fn decomposed_meshes(model: &Model) -> Vec<(super::TriangleMesh, crate::model::Decomposition)> {
-    model
-        .collision_geometries()
-        .iter()
-        .filter(|g| g.mesh_collision.model == MeshModel::ConvexDecomposition)
-        .filter_map(|g| {
-            let valid = |s: &[f64; 3]| s.iter().all(|c| c.is_finite() && *c != 0.0);
-            let mesh = match &g.shape {
-                GeometryShape::Mesh { scale, .. } | GeometryShape::EmbeddedMesh { scale, .. }
-                    if !valid(scale) =>
-                {
-                    return None
-                }
-                GeometryShape::Mesh { path, scale } => load_mesh(path, *scale).ok()?,
-                GeometryShape::EmbeddedMesh { uri, data, scale } => {
-                    load_mesh_bytes(std::path::Path::new(uri), data, *scale).ok()?
-                }
-                _ => return None,
-            };
-            Some((mesh, g.mesh_collision.decomposition))
-        })
-        .collect()
+/// The mesh of a mesh geometry, read and scaled, with the path that names it; `None` for
+/// a primitive.
+fn read_mesh(
+    model: &Model,
+    geometry: &crate::model::Geometry,
+) -> Option<Result<(super::TriangleMesh, PathBuf), GeometryError>> {
+    let link_name = model.frame(geometry.frame).name.as_str();
+    let name = geometry.name.as_str();
+    let mesh_error = |source| GeometryError::Mesh {
+        link: link_name.to_string(),
+        geometry: name.to_string(),
+        source,
+    };
+    let read = match &geometry.shape {
+        GeometryShape::Mesh { path, scale } => check_scale(scale, link_name, name)
+            .and_then(|()| load_mesh(path, *scale).map_err(mesh_error))
+            .map(|mesh| (mesh, path.clone())),
+        GeometryShape::EmbeddedMesh { uri, data, scale } => {
+            let path = PathBuf::from(uri);
+            check_scale(scale, link_name, name)
+                .and_then(|()| load_mesh_bytes(&path, data, *scale).map_err(mesh_error))
+                .map(|mesh| (mesh, path))
+        }
+        _ => return None,
+    };
+    Some(read)
 }
 
 impl GeometryModel {
@@ -127,8 +130,26 @@ impl GeometryModel {
         model: &Model,
         parts: &ConvexParts,
     ) -> Result<GeometryModel, GeometryError> {
-        // The decompositions `parts` lacks, computed first, in parallel.
-        let computed = super::collision_shape::decompose_all(&decomposed_meshes(model), parts);
+        // Every mesh read once, first: the decompositions `parts` lacks are computed
+        // together, in parallel, before the shapes are made.
+        let meshes: Vec<_> = model
+            .collision_geometries()
+            .iter()
+            .map(|g| read_mesh(model, g))
+            .collect();
+        let jobs: Vec<_> = model
+            .collision_geometries()
+            .iter()
+            .zip(&meshes)
+            .filter(|(g, _)| g.mesh_collision.model == MeshModel::ConvexDecomposition)
+            .filter_map(|(g, m)| {
+                Some((
+                    &m.as_ref()?.as_ref().ok()?.0,
+                    g.mesh_collision.decomposition,
+                ))
+            })
+            .collect();
+        let computed = super::collision_shape::decompose_all(&jobs, parts);
         let all_parts;
         let parts = if computed.is_empty() {
             parts
@@ -141,60 +162,55 @@ impl GeometryModel {
             &all_parts
         };
         let mut objects = Vec::with_capacity(model.collision_geometries().len());
-        for geometry in model.collision_geometries() {
+        for (geometry, mesh) in model.collision_geometries().iter().zip(meshes) {
             let link = model.frame(geometry.frame);
             let link_name = link.name.as_str();
             let name = geometry.name.as_str();
-            let mesh_error = |source| GeometryError::Mesh {
-                link: link_name.to_string(),
-                geometry: name.to_string(),
-                source,
-            };
-            let shape_of = |mesh: &super::TriangleMesh, path: &std::path::Path| {
-                mesh_shape(mesh, &geometry.mesh_collision, parts, link_name, name, path)
-            };
             let (mut mesh_path, mut mesh_model, mut decomposition_key) = (None, None, None);
-            let shape = match &geometry.shape {
-                GeometryShape::Box { half_extents } => {
+            let shape = match (&geometry.shape, mesh) {
+                (_, Some(read)) => {
+                    let (mesh, path) = read?;
+                    let (shape, model, key) = mesh_shape(
+                        &mesh,
+                        &geometry.mesh_collision,
+                        parts,
+                        link_name,
+                        name,
+                        &path,
+                    )?;
+                    (mesh_path, mesh_model, decomposition_key) = (Some(path), Some(model), key);
+                    shape
+                }
+                (GeometryShape::Box { half_extents }, None) => {
                     let fields = ["half_extents.x", "half_extents.y", "half_extents.z"];
                     for (k, field) in fields.into_iter().enumerate() {
                         let _ = positive(half_extents[k], field, link_name, name, true)?;
                     }
                     CollisionShape::cuboid(*half_extents)
                 }
-                GeometryShape::Sphere { radius } => {
+                (GeometryShape::Sphere { radius }, None) => {
                     CollisionShape::sphere(positive(*radius, "radius", link_name, name, false)?)
                 }
-                GeometryShape::Cylinder {
-                    radius,
-                    half_length,
-                } => CollisionShape::cylinder(
+                (
+                    GeometryShape::Cylinder {
+                        radius,
+                        half_length,
+                    },
+                    None,
+                ) => CollisionShape::cylinder(
                     positive(*radius, "radius", link_name, name, false)?,
                     positive(*half_length, "half_length", link_name, name, false)?,
                 ),
-                GeometryShape::Capsule {
-                    radius,
-                    half_length,
-                } => CollisionShape::capsule(
+                (
+                    GeometryShape::Capsule {
+                        radius,
+                        half_length,
+                    },
+                    None,
+                ) => CollisionShape::capsule(
                     positive(*radius, "radius", link_name, name, false)?,
                     positive(*half_length, "half_length", link_name, name, true)?,
                 ),
-                GeometryShape::Mesh { path, scale } => {
-                    check_scale(scale, link_name, name)?;
-                    let mesh = load_mesh(path, *scale).map_err(mesh_error)?;
-                    let (shape, model, key) = shape_of(&mesh, path)?;
-                    (mesh_path, mesh_model, decomposition_key) =
-                        (Some(path.clone()), Some(model), key);
-                    shape
-                }
-                GeometryShape::EmbeddedMesh { uri, data, scale } => {
-                    check_scale(scale, link_name, name)?;
-                    let path = std::path::PathBuf::from(uri);
-                    let mesh = load_mesh_bytes(&path, data, *scale).map_err(mesh_error)?;
-                    let (shape, model, key) = shape_of(&mesh, &path)?;
-                    (mesh_path, mesh_model, decomposition_key) = (Some(path), Some(model), key);
-                    shape
-                }
                 // A shape kind added to the model later and not handled here: refuse it
                 // with a clear error rather than ignore it.
                 #[allow(unreachable_patterns)]
