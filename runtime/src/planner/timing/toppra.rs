@@ -12,7 +12,7 @@
 //! first `x` where a lower bound of `u` (affine in `x`) crosses an upper one. Times follow
 //! from `Δt_i = 2 Δs_i / (√x_i + √x_{i+1})`.
 
-use super::{ConfigurationSpace, Polyline};
+use crate::planner::{ConfigurationSpace, Polyline};
 
 /// A path with a time and a velocity at each point.
 #[derive(Clone, Debug, PartialEq)]

@@ -3,13 +3,13 @@
 //!
 //! Edges are stored in the direction they were planned; a path may traverse an edge
 //! backwards, then each piece is reversed and labelled with the reverse transition (see
-//! [`super::PlanGraph`]). Node 0 is the initial configuration.
+//! [`crate::planner::PlanGraph`]). Node 0 is the initial configuration.
 
 use std::collections::VecDeque;
 
 use crate::graph::{StateId, TransitionId};
 
-use super::{ManipulationPath, PathPiece, PlanGraph};
+use crate::planner::{ManipulationPath, PathPiece, PlanGraph};
 
 /// A roadmap node.
 #[derive(Clone, Debug, PartialEq)]

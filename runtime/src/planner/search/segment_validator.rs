@@ -6,7 +6,7 @@
 
 use crate::graph::{StateId, TransitionId};
 
-use super::Polyline;
+use crate::planner::Polyline;
 
 /// The two geometries found in collision, by qualified name (`<body>/<link>`), sorted.
 #[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]

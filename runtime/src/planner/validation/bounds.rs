@@ -20,7 +20,7 @@
 use crate::geometry::{CollisionPairs, GeometryModel};
 use crate::model::{JointId, JointKind, Model};
 
-use super::ValidationError;
+use crate::planner::ValidationError;
 
 /// Bounds on the speed of one joint along a path, per unit path parameter.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

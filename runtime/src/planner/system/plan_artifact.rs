@@ -8,7 +8,7 @@
 //! grippers). Otherwise its state is the most constrained non-waypoint state it satisfies;
 //! when it satisfies none (a named posture whose centre of mass is a few millimetres off
 //! the middle of the feet), it is *settled*: projected onto the non-waypoint state it is
-//! nearest to, within [`super::PlannerSettings::settle_distance`], and planning starts from
+//! nearest to, within [`crate::planner::PlannerSettings::settle_distance`], and planning starts from
 //! the projection ([`Settled`] says how far it moved). Goal coordinates that the problem
 //! gives with the same value as its initial configuration ("the robot back to its start
 //! posture") take the value of the problem's initial configuration settled onto its
@@ -23,7 +23,7 @@ use crate::artifact::Artifact;
 use crate::graph::{ConstraintGraph, StateId};
 use crate::model::{configuration_from_named, Model};
 
-use super::{
+use crate::planner::{
     plan_with_context, ConfigurationSpace, Goal, LeafProjector, Plan, PlanFailure, PlanGraph,
     PlanReport, PlannerSettings, PlanningProblem, SystemContext,
 };

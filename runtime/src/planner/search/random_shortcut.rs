@@ -19,10 +19,10 @@ use std::time::Instant;
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
-use super::{
+use crate::graph::{StateId, TransitionId};
+use crate::planner::{
     ManipulationPath, PlanGraph, PlannerSettings, PlanningContext, Polyline, PolylineValidity,
 };
-use crate::graph::{StateId, TransitionId};
 
 /// What the shortcut did.
 #[derive(Clone, Copy, Debug, PartialEq)]

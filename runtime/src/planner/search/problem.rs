@@ -33,7 +33,7 @@ pub enum Goal {
     },
 }
 
-/// A manipulation planning problem on a [`super::PlanGraph`].
+/// A manipulation planning problem on a [`crate::planner::PlanGraph`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlanningProblem {
     /// The initial configuration.

@@ -1,4 +1,4 @@
-//! [`SystemContext`]: the [`PlanningContext`](super::PlanningContext) of a real system — the
+//! [`SystemContext`]: the [`PlanningContext`](crate::planner::PlanningContext) of a real system — the
 //! model's configuration space, the artifact's constraints projected by Newton-Raphson, and
 //! certified continuous collision checking with one pair set per transition. (Longer than
 //! most files: the sets, projectors and pair sets it builds are indexed together.)
@@ -42,9 +42,9 @@ use crate::graph::{ConstraintGraph, StateId, TransitionId};
 use crate::model::{configuration, Data, Model};
 use crate::solver::{PathEnd, PathProjector, PathProjectorSettings, Projector, ProjectorSettings};
 
-use super::artifact_constraints::constraint_from_definition;
 use super::bounded_cache::BoundedCache;
-use super::{
+use super::constraints::constraint_from_definition;
+use crate::planner::{
     CollisionPair, ConfigurationPath, ConfigurationSpace, ConfigurationValidator,
     ContinuousOptions, ContinuousValidator, LeafProjector, PathFailure, PathFailureKind,
     PathValidation, PlanFailure, PlannerSettings, Polyline, PolylinePath, PolylineValidity,

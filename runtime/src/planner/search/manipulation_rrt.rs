@@ -24,7 +24,7 @@ use crate::graph::TransitionId;
 
 use super::diagnostics::{DiagnosticsRecorder, Event};
 use super::roadmap::{Edge, Roadmap};
-use super::{
+use crate::planner::{
     ConfigurationSpace, Diagnostics, Goal, LeafProjector, ManipulationPath, PathPiece, PlanGraph,
     PlannerSettings, PlanningProblem, Polyline, PolylineValidity, SegmentValidator, StopReason,
 };
@@ -396,7 +396,7 @@ impl<C: PlanningContext> Search<'_, C> {
         }
     }
 
-    fn record_collision(&mut self, t: TransitionId, pair: Option<super::CollisionPair>) {
+    fn record_collision(&mut self, t: TransitionId, pair: Option<crate::planner::CollisionPair>) {
         let name = &self.graph.transition(t).name;
         match pair {
             Some(p) => self.recorder.record_pair(t.index(), name, &p),

@@ -10,7 +10,7 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
-use super::CollisionPair;
+use crate::planner::CollisionPair;
 
 /// How many colliding pairs are kept per transition.
 pub const COLLIDING_PAIRS_KEPT: usize = 5;
@@ -28,7 +28,7 @@ pub enum StopReason {
     TimeBudget,
     /// No goal configuration could be sampled.
     NoGoalConfiguration,
-    /// The search was asked to stop ([`super::PlannerSettings::stop`]).
+    /// The search was asked to stop ([`crate::planner::PlannerSettings::stop`]).
     Stopped,
 }
 

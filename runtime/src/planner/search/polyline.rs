@@ -3,7 +3,7 @@
 //! Conventions: configurations of length `nq` stored back to back in one `Vec<f64>`;
 //! lengths are sums of configuration-space distances between consecutive points.
 
-use super::ConfigurationSpace;
+use crate::planner::ConfigurationSpace;
 
 /// A piecewise-straight path in configuration space.
 #[derive(Clone, Debug, PartialEq)]

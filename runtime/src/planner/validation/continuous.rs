@@ -30,8 +30,8 @@ use crate::geometry::{
 use crate::model::configuration::{difference, interpolate};
 use crate::model::{forward_kinematics, Data, JointId, Model};
 
-use super::validation_bounds::joint_speeds;
-use super::{JointSpeed, MotionBounds, Polyline, ValidationError};
+use crate::planner::joint_speeds;
+use crate::planner::{JointSpeed, MotionBounds, Polyline, ValidationError};
 
 /// Relative gap between the lower bound of a pair's distance and the distance at which the
 /// GJK iterations of [`pair_distance_lower_bound`] stop.

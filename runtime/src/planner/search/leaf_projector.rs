@@ -9,7 +9,7 @@
 
 use crate::graph::{StateId, TransitionId};
 
-use super::Polyline;
+use crate::planner::Polyline;
 
 /// Projection of configurations and straight paths onto the leaves of the graph.
 pub trait LeafProjector {

@@ -1,7 +1,7 @@
 //! [`BoundedCache`]: values built on first use, at most `capacity` kept at once; the one
 //! used least recently is dropped to make room.
 //!
-//! The [`super::SystemContext`] keeps its projectors and collision validators in such
+//! The [`crate::planner::SystemContext`] keeps its projectors and collision validators in such
 //! caches: a graph has a few sets per transition, each sized by the whole system (its
 //! Jacobians are rows × nv), so building them all up front made memory grow with the cube
 //! of the number of objects. A dropped value is rebuilt from its description when needed

@@ -7,7 +7,7 @@
 
 use crate::graph::TransitionId;
 
-use super::{ConfigurationSpace, Polyline};
+use crate::planner::{ConfigurationSpace, Polyline};
 
 /// One piece of a manipulation path, inside one transition (a sub-edge for waypoint
 /// transitions).

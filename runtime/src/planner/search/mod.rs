@@ -1,0 +1,33 @@
+//! The search: Manipulation-RRT over the constraint graph, written against three traits
+//! ([`ConfigurationSpace`], [`LeafProjector`], [`SegmentValidator`]; together a
+//! [`PlanningContext`]) so that it runs on the real system or on a mock one, and the random
+//! shortcut that shortens its path.
+//!
+//! Contract: configurations have length `nq` in the model's joint order, tangent vectors
+//! length `nv`; distances are in the configuration-space metric; every random choice
+//! comes from the seeded generator the caller passes, so a search is a function of its
+//! seed. A [`ManipulationPath`] is a sequence of pieces, each inside one transition's leaf
+//! (right-hand side fixed by the piece's first configuration); consecutive pieces share
+//! their end configuration. Roadmap node 0 is the initial
+//! configuration.
+
+mod diagnostics;
+mod leaf_projector;
+mod manipulation_path;
+mod manipulation_rrt;
+mod polyline;
+mod problem;
+mod random_shortcut;
+mod roadmap;
+mod segment_validator;
+mod space;
+
+pub use diagnostics::{Diagnostics, PairCount, StopReason, TransitionDiagnostics};
+pub use leaf_projector::LeafProjector;
+pub use manipulation_path::{ManipulationPath, PathPiece};
+pub use manipulation_rrt::{manipulation_rrt, PlanningContext, SearchResult};
+pub use polyline::Polyline;
+pub use problem::{Goal, PlanningProblem};
+pub use random_shortcut::{random_shortcut, ShortcutReport};
+pub use segment_validator::{CollisionPair, PolylineValidity, SegmentValidator, SegmentValidity};
+pub use space::ConfigurationSpace;

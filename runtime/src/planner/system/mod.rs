@@ -1,0 +1,24 @@
+//! The artifact glue: the planner on a real compiled system. [`PlanGraph`] is the
+//! constraint graph as the search walks it, [`SystemContext`] the
+//! [`PlanningContext`](crate::planner::PlanningContext) of a model (its configuration
+//! space, the artifact's constraints projected by Newton-Raphson, certified collision
+//! checking), and [`plan`] / [`plan_artifact`] plan an artifact's problem end to end.
+//!
+//! Contract: configurations in the model's joint order; constraints are built from the
+//! artifact's definitions by [`constraint_from_definition`] (the one builder the product
+//! runs); projectors and validators are built on first use per transition or state and
+//! kept in a bounded cache, so memory stays bounded on graphs with many states.
+
+mod bounded_cache;
+mod constraints;
+mod context;
+mod plan_artifact;
+mod plan_graph;
+
+pub use constraints::constraint_from_definition;
+pub use context::SystemContext;
+pub use plan_artifact::{
+    initial_configuration, plan, plan_artifact, planning_problem, project_onto_nearest_state,
+    settle_start, state_of, Settled,
+};
+pub use plan_graph::{PlanGraph, PlanGraphBuilder, PlanState, PlanTransition};
