@@ -4,6 +4,8 @@
 //! (counter-clockwise seen from outside), computed with Newell's method. Tolerances are
 //! relative to the polygon size: [`PLANARITY_TOLERANCE`] times its largest extent.
 
+use agimus_runtime::geometry::newell_normal;
+
 /// Largest distance to the mean plane, relative to the polygon's extent.
 pub const PLANARITY_TOLERANCE: f64 = 1e-6;
 
@@ -83,14 +85,7 @@ pub fn check_polygon(points: &[[f64; 3]]) -> Option<PolygonProblem> {
             return Some(PolygonProblem::RepeatedPoint { index: (i + 1) % n });
         }
     }
-    // Newell's normal: twice the vector area.
-    let mut normal = [0.0; 3];
-    for i in 0..n {
-        let (a, b) = (points[i], points[(i + 1) % n]);
-        normal[0] += (a[1] - b[1]) * (a[2] + b[2]);
-        normal[1] += (a[2] - b[2]) * (a[0] + b[0]);
-        normal[2] += (a[0] - b[0]) * (a[1] + b[1]);
-    }
+    let normal = newell_normal(points);
     let area2 = norm(normal);
     if area2 <= tol * extent {
         return Some(PolygonProblem::ZeroArea);

@@ -24,6 +24,20 @@ pub struct DegeneratePolygon {
     pub reason: &'static str,
 }
 
+/// Newell's normal of a polygon's vertices (in order): twice its vector area, so its norm
+/// is twice the area and it points along `(p1 - p0) × (p2 - p1)` for a counter-clockwise
+/// polygon. Robust for any planar polygon, convex or not; zero for fewer than 3 vertices.
+pub fn newell_normal(points: &[[f64; 3]]) -> [f64; 3] {
+    let mut normal = [0.0; 3];
+    for (k, a) in points.iter().enumerate() {
+        let b = points[(k + 1) % points.len()];
+        normal[0] += (a[1] - b[1]) * (a[2] + b[2]);
+        normal[1] += (a[2] - b[2]) * (a[0] + b[0]);
+        normal[2] += (a[0] - b[0]) * (a[1] + b[1]);
+    }
+    normal
+}
+
 /// A convex planar polygon; see the module doc.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ConvexPolygon {
@@ -45,16 +59,7 @@ impl ConvexPolygon {
         let pts: Vec<Vector3<f64>> = points.iter().map(|p| Vector3::from(*p)).collect();
         let n = pts.len();
         let centre = pts.iter().sum::<Vector3<f64>>() / n as f64;
-        // Newell's normal: robust for any planar polygon.
-        let mut normal = Vector3::zeros();
-        for k in 0..n {
-            let (a, b) = (&pts[k], &pts[(k + 1) % n]);
-            normal += Vector3::new(
-                (a.y - b.y) * (a.z + b.z),
-                (a.z - b.z) * (a.x + b.x),
-                (a.x - b.x) * (a.y + b.y),
-            );
-        }
+        let normal = Vector3::from(newell_normal(points));
         let twice_area = normal.norm();
         if !twice_area.is_finite() || twice_area < 1e-12 {
             return Err(degenerate("zero area"));

@@ -37,7 +37,7 @@ pub use collision_pairs::{
     CollisionPair, CollisionPairs, ContactAllowance, GeometrySelector, PairExclusions,
 };
 pub use collision_shape::{CollisionShape, AUTO_CONCAVE_FRACTION};
-pub use convex_polygon::{ConvexPolygon, DegeneratePolygon};
+pub use convex_polygon::{newell_normal, ConvexPolygon, DegeneratePolygon};
 pub use error::{DaeProblem, GeometryError, MeshError};
 pub use geometry_data::GeometryData;
 pub use geometry_id::GeometryId;

@@ -9,8 +9,10 @@
 //! (`clearConfigValidations`), a start outside its bounds is an error here, not a start the
 //! planner may leave.
 
-use super::{Body, BodyKind, Checker, Code, Diagnostic, DocPath, RootJoint};
+use super::bodies::BodyKind;
+use super::{Body, Checker, Code, Diagnostic, DocPath};
 use crate::ir::{ConfigurationIr, ProblemIr};
+use agimus_runtime::model::RootJoint;
 
 /// The locked joints and the bound overrides of every robot, qualified.
 #[allow(clippy::type_complexity)]

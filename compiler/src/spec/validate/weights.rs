@@ -3,7 +3,8 @@
 //! here; which transitions it selects is the factory's business, since the names exist only
 //! once the graph is built); a weight is an integer in [0, 100].
 
-use super::{regex_error, Checker, Code, Diagnostic, DocPath};
+use super::checker::regex_error;
+use super::{Checker, Code, Diagnostic, DocPath};
 use crate::spec::rules::full_match_regex;
 use crate::spec::task_file::TransitionWeightSpec;
 
