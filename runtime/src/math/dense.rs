@@ -146,6 +146,179 @@ pub(crate) fn transpose(t: &mut [f64], a: &[f64], m: usize, n: usize) {
     }
 }
 
+/// `‖T⁻¹‖_F²` of the upper triangle `T` of an `n × n` block with leading dimension `ld`
+/// (infinite or NaN when `T` is singular); `x` is a scratch of length `n`.
+pub(crate) fn upper_inverse_frobenius2(t: &[f64], n: usize, ld: usize, x: &mut [f64]) -> f64 {
+    let mut sum = 0.0;
+    for j in 0..n {
+        for k in (0..=j).rev() {
+            let mut v = if k == j { 1.0 } else { 0.0 };
+            for l in (k + 1)..=j {
+                v -= t[k + l * ld] * x[l];
+            }
+            x[k] = v / t[k + k * ld];
+            sum += x[k] * x[k];
+        }
+    }
+    sum
+}
+
+/// `‖L⁻¹‖_F²` of the lower triangle `L` of an `n × n` column-major matrix; `x` is a scratch
+/// of length `n`.
+pub(crate) fn lower_inverse_frobenius2(l: &[f64], n: usize, x: &mut [f64]) -> f64 {
+    let mut sum = 0.0;
+    for j in 0..n {
+        for k in j..n {
+            let mut v = if k == j { 1.0 } else { 0.0 };
+            for i in j..k {
+                v -= l[k + i * n] * x[i];
+            }
+            x[k] = v / l[k + k * n];
+            sum += x[k] * x[k];
+        }
+    }
+    sum
+}
+
+/// What [`cholesky`] does with a pivot that is not positive.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub(crate) enum Definite {
+    /// Stop and report failure: the matrix must be numerically positive definite.
+    Fail,
+    /// Take the smallest positive number instead (a semi-definite Gram matrix whose
+    /// dependent rows were already removed): never fails.
+    Floor,
+}
+
+/// In-place Cholesky factorisation `A = L Lᵀ` of the symmetric `n × n` leading block of a
+/// column-major matrix with leading dimension `ld` (only its lower triangle is read; `L`
+/// replaces it). Returns `false` when a pivot is not positive and `mode` is
+/// [`Definite::Fail`].
+pub(crate) fn cholesky(a: &mut [f64], n: usize, ld: usize, mode: Definite) -> bool {
+    for j in 0..n {
+        let mut d = a[j + j * ld];
+        for k in 0..j {
+            d -= a[j + k * ld] * a[j + k * ld];
+        }
+        let d = match mode {
+            Definite::Floor => d.max(f64::MIN_POSITIVE),
+            Definite::Fail if d.is_nan() || d <= 0.0 => return false,
+            Definite::Fail => d,
+        };
+        let d = d.sqrt();
+        a[j + j * ld] = d;
+        for i in (j + 1)..n {
+            let mut v = a[i + j * ld];
+            for k in 0..j {
+                v -= a[i + k * ld] * a[j + k * ld];
+            }
+            a[i + j * ld] = v / d;
+        }
+    }
+    true
+}
+
+/// Solves `L Lᵀ x = b` in place, `L` from [`cholesky`] (leading dimension `ld`).
+pub(crate) fn cholesky_solve(l: &[f64], n: usize, ld: usize, b: &mut [f64]) {
+    for k in 0..n {
+        let mut v = b[k];
+        for i in 0..k {
+            v -= l[k + i * ld] * b[i];
+        }
+        b[k] = v / l[k + k * ld];
+    }
+    for k in (0..n).rev() {
+        let mut v = b[k];
+        for i in (k + 1)..n {
+            v -= l[i + k * ld] * b[i];
+        }
+        b[k] = v / l[k + k * ld];
+    }
+}
+
+/// Relative size under which a downdated squared column norm is recomputed (`√ε`).
+const NORM_RECOMPUTE: f64 = 1.5e-8;
+
+/// In-place Householder QR of `a` (`rows × cols`, column-major), with column pivoting when
+/// `pivot` gives the permutation (initialised by the caller) and a norm scratch of length
+/// `2 cols`. On return `R`
+/// is on and above the diagonal, the reflector vectors (implicit leading 1) below it, and
+/// `tau` holds `min(rows, cols)` reflector coefficients (`H = I − τ v vᵀ`).
+pub(crate) fn householder_qr(
+    a: &mut [f64],
+    rows: usize,
+    cols: usize,
+    tau: &mut [f64],
+    mut pivot: Option<(&mut [usize], &mut [f64])>,
+) {
+    let kmax = rows.min(cols);
+    for j in 0..kmax {
+        if let Some((perm, norms)) = pivot.as_mut() {
+            // The remaining column of largest norm. Squared norms of the rows j.. are
+            // downdated (minus the square of the entry of row j − 1) and recomputed exactly on
+            // the first step and whenever the downdate has cancelled below √ε of the last
+            // exact value (LAPACK's xGEQP3 safeguard); `norms[cols..]` keeps the exact values.
+            let (cur, exact) = norms.split_at_mut(cols);
+            let mut best = j;
+            let mut best_norm = -1.0;
+            for c in j..cols {
+                let n2 = if j > 0 {
+                    let top = a[(j - 1) + c * rows];
+                    cur[c] - top * top
+                } else {
+                    -1.0
+                };
+                let n2 = if j == 0 || n2 <= NORM_RECOMPUTE * exact[c] {
+                    let col = &a[c * rows + j..(c + 1) * rows];
+                    let e = dot(col, col);
+                    exact[c] = e;
+                    e
+                } else {
+                    n2
+                };
+                cur[c] = n2;
+                if n2 > best_norm {
+                    best_norm = n2;
+                    best = c;
+                }
+            }
+            if best != j {
+                let (lo, hi) = a.split_at_mut(best * rows);
+                lo[j * rows..(j + 1) * rows].swap_with_slice(&mut hi[..rows]);
+                perm.swap(j, best);
+                cur.swap(j, best);
+                exact.swap(j, best);
+            }
+        }
+        let alpha = a[j + j * rows];
+        let tail_norm2 = {
+            let tail = &a[j * rows + j + 1..(j + 1) * rows];
+            dot(tail, tail)
+        };
+        if tail_norm2 == 0.0 {
+            tau[j] = 0.0;
+            continue;
+        }
+        let norm = (alpha * alpha + tail_norm2).sqrt();
+        let beta = if alpha >= 0.0 { -norm } else { norm };
+        tau[j] = (beta - alpha) / beta;
+        let scale = 1.0 / (alpha - beta);
+        for x in &mut a[j * rows + j + 1..(j + 1) * rows] {
+            *x *= scale;
+        }
+        a[j + j * rows] = beta;
+        let t = tau[j];
+        let (head, rest) = a.split_at_mut((j + 1) * rows);
+        let v = &head[j * rows + j + 1..(j + 1) * rows];
+        for c in (j + 1)..cols {
+            let col = &mut rest[(c - j - 1) * rows + j..(c - j) * rows];
+            let wv = t * (col[0] + dot(v, &col[1..]));
+            col[0] -= wv;
+            axpy(-wv, v, &mut col[1..]);
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

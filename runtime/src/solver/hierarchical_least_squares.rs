@@ -42,7 +42,7 @@ use std::ops::Range;
 
 use nalgebra::{DMatrix, DVector};
 
-use crate::math::dense::{self, axpy, dot, transpose};
+use crate::math::dense::{self, axpy, dot, transpose, Definite};
 
 /// Fraction of a column's squared norm below which its downdated norm is recomputed
 /// (the downdate `|x|² - r²` loses all precision once it cancels to this level).
@@ -569,39 +569,13 @@ impl HierarchicalLeastSquares {
     }
 }
 
-/// Solves `G x = r` in place (`r` ← `x`) for the symmetric positive-definite `G` whose lower
-/// triangle is in the leading `n × n` block of `gram` (overwritten by its Cholesky factor; a
-/// pivot below the smallest positive number is raised to it).
+/// Solves `G x = r` in place (`r` of length `n`) through the Cholesky factor of the
+/// leading `n × n` block of `gram` (lower triangle read, replaced by the factor); a
+/// non-positive pivot is floored ([`Definite::Floor`]).
 fn cholesky_solve(gram: &mut DMatrix<f64>, n: usize, r: &mut [f64]) {
-    for j in 0..n {
-        let mut d = gram[(j, j)];
-        for k in 0..j {
-            d -= gram[(j, k)].powi(2);
-        }
-        let d = d.max(f64::MIN_POSITIVE).sqrt();
-        gram[(j, j)] = d;
-        for i in j + 1..n {
-            let mut s = gram[(i, j)];
-            for k in 0..j {
-                s -= gram[(i, k)] * gram[(j, k)];
-            }
-            gram[(i, j)] = s / d;
-        }
-    }
-    for i in 0..n {
-        let mut s = r[i];
-        for k in 0..i {
-            s -= gram[(i, k)] * r[k];
-        }
-        r[i] = s / gram[(i, i)];
-    }
-    for i in (0..n).rev() {
-        let mut s = r[i];
-        for k in i + 1..n {
-            s -= gram[(k, i)] * r[k];
-        }
-        r[i] = s / gram[(i, i)];
-    }
+    let ld = gram.nrows();
+    dense::cholesky(gram.as_mut_slice(), n, ld, Definite::Floor);
+    dense::cholesky_solve(gram.as_slice(), n, ld, r);
 }
 
 /// Applies `I - τ u uᵀ` (u stored in column `col` on rows `row0 + 1..end`, `u[row0] = 1`,

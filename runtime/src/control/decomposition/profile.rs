@@ -1,0 +1,121 @@
+//! The profile route: a wide `M` whose rows end in zero columns (stacked foot Jacobians:
+//! free-flyer and one leg) is ordered by where its rows end and factorised by a plain QR
+//! that works only down to each column's profile, so that the reflectors are exactly zero
+//! below it. Kept only on the fast path.
+
+use super::{LevelDecomposition, Route};
+use crate::control::SolverSettings;
+use crate::math::dense::{axpy, dot};
+
+impl LevelDecomposition {
+    /// Wide fast path on sparse input (`m ≤ r`): when the columns of `Mᵀ` (the rows of `M`)
+    /// end, below, in rows of zeros, order them by the row where their nonzeros end (that is
+    /// `Π`, instead of norm pivoting) and run a plain Householder QR that works only on the
+    /// rows down to each column's running profile: the reflectors' vectors are exactly zero
+    /// below it (`vend`), so every later application of `Q` skips those rows. The core and
+    /// the form are those of the module documentation (`M = Π C Q₁ᵀ`); the route is kept only
+    /// when the fast path applies (its bound does not depend on the factorisation). Returns
+    /// `false`, with the input restored, otherwise, or when the profile would save less than
+    /// a quarter of the rows.
+    pub(super) fn try_profile(&mut self, settings: &SolverSettings) -> bool {
+        let (r, m, p) = (self.r, self.m, self.p);
+        if m == 0 {
+            return false;
+        }
+        // The profile end of each column, in `norms[..m]` (small integers, exact as f64).
+        let mut total = 0;
+        for (k, pk) in self.perm[..m].iter_mut().enumerate() {
+            *pk = k;
+        }
+        {
+            let norms = &mut self.norms[..m];
+            for (k, col) in self.a[..r * m].chunks_exact(r).enumerate() {
+                let end = r - col.iter().rev().take_while(|&&x| x == 0.0).count();
+                norms[k] = end as f64;
+                total += end;
+            }
+        }
+        if 4 * total > 3 * r * m {
+            return false;
+        }
+        {
+            let norms = &self.norms[..m];
+            self.perm[..m].sort_unstable_by_key(|&k| (norms[k] as usize, k));
+        }
+        let (a, backup) = (&mut self.a[..r * m], &mut self.a_copy[..r * m]);
+        backup.copy_from_slice(a);
+        for (k, col) in a.chunks_exact_mut(r).enumerate() {
+            let src = self.perm[k];
+            col.copy_from_slice(&backup[src * r..(src + 1) * r]);
+        }
+        // Running profile: after the reflectors 0..j, column j is zero below the largest end
+        // of the columns 0..=j, which the sorting makes its own (at least j + 1).
+        let mut running = 0;
+        for j in 0..p {
+            let end = self.norms[self.perm[j]] as usize;
+            running = running.max(end).max(j + 1);
+            self.vend[j] = running;
+        }
+        householder_qr_profile(a, r, m, &mut self.tau[..p], &self.vend[..p]);
+        let c = &mut self.c[..p * p];
+        c.fill(0.0);
+        for i in 0..p {
+            for k in 0..=i {
+                c[i + k * p] = a[k + i * r];
+            }
+        }
+        if !self.try_fast_path(settings) {
+            self.a[..r * m].copy_from_slice(&self.a_copy[..r * m]);
+            return false;
+        }
+        self.route = Route::Profile;
+        self.rank = p;
+        self.sweeps = 0;
+        self.identity_w();
+        true
+    }
+}
+
+/// In-place Householder QR of `a` (`rows × cols`, column-major, no pivoting) whose column `j`
+/// is zero below row `ends[j]` once the reflectors `0..j` are applied (`ends` nondecreasing,
+/// `j < ends[j] ≤ rows`, for the `min(rows, cols)` reflectors): reflector `j` is computed and
+/// applied on the rows `j..ends[j]` only. Output as [`householder_qr`]; the reflector vectors
+/// are zero below `ends[j]`.
+fn householder_qr_profile(
+    a: &mut [f64],
+    rows: usize,
+    cols: usize,
+    tau: &mut [f64],
+    ends: &[usize],
+) {
+    let kmax = rows.min(cols);
+    for j in 0..kmax {
+        let end = ends[j];
+        let alpha = a[j + j * rows];
+        let tail_norm2 = {
+            let tail = &a[j * rows + j + 1..j * rows + end];
+            dot(tail, tail)
+        };
+        if tail_norm2 == 0.0 {
+            tau[j] = 0.0;
+            continue;
+        }
+        let norm = (alpha * alpha + tail_norm2).sqrt();
+        let beta = if alpha >= 0.0 { -norm } else { norm };
+        tau[j] = (beta - alpha) / beta;
+        let scale = 1.0 / (alpha - beta);
+        for x in &mut a[j * rows + j + 1..j * rows + end] {
+            *x *= scale;
+        }
+        a[j + j * rows] = beta;
+        let t = tau[j];
+        let (head, rest) = a.split_at_mut((j + 1) * rows);
+        let v = &head[j * rows + j + 1..j * rows + end];
+        for col in rest[..(cols - j - 1) * rows].chunks_exact_mut(rows) {
+            let col = &mut col[j..end];
+            let wv = t * (col[0] + dot(v, &col[1..]));
+            col[0] -= wv;
+            axpy(-wv, v, &mut col[1..]);
+        }
+    }
+}
