@@ -19,6 +19,7 @@ use std::hint::black_box;
 use agimus_runtime::artifact::{ConstraintDef, ConstraintKind, ContactDef};
 use agimus_runtime::constraints::{set_from_definitions, ConstraintSet};
 use agimus_runtime::model::{Data, Model};
+use agimus_runtime::planner::SUPPORT_INSET_M;
 use agimus_runtime::solver::{Projector, ProjectorSettings};
 use criterion::{criterion_group, criterion_main, Criterion};
 use fixture::*;
@@ -103,7 +104,8 @@ impl Fixture {
         ];
         let mut q0 = talos_initial(&model);
         let mut data = Data::new(&model);
-        let mut set = set_from_definitions(&model, &contacts, &defs, 1e-6).unwrap();
+        let mut set =
+            set_from_definitions(&model, &contacts, &defs, 1e-6, SUPPORT_INSET_M).unwrap();
         set.set_rhs_from_configuration(&model, &mut data, &q0)
             .unwrap();
         // Half-sitting has the box on the table out of the hand: its projection (the hand

@@ -13,6 +13,7 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use agimus_runtime::artifact::{ConstraintDef, ConstraintKind, ContactDef};
 use agimus_runtime::constraints::set_from_definitions;
 use agimus_runtime::model::Data;
+use agimus_runtime::planner::SUPPORT_INSET_M;
 use agimus_runtime::solver::Projector;
 use fixture::*;
 use rand::{Rng, SeedableRng};
@@ -127,7 +128,7 @@ fn newton_steps_do_not_allocate() {
     ];
     let q0 = talos_initial(&model);
     let mut data = Data::new(&model);
-    let mut set = set_from_definitions(&model, &contacts, &defs, 1e-6).unwrap();
+    let mut set = set_from_definitions(&model, &contacts, &defs, 1e-6, SUPPORT_INSET_M).unwrap();
     set.set_rhs_from_configuration(&model, &mut data, &q0)
         .unwrap();
     let mut projector = Projector::new(&model, &set).unwrap();

@@ -11,6 +11,7 @@ mod fixture;
 use agimus_runtime::artifact::{ConstraintDef, ConstraintKind, ContactDef};
 use agimus_runtime::constraints::{set_from_definitions, ConstraintSet};
 use agimus_runtime::model::{forward_kinematics, update_frame_placements, Data, Model};
+use agimus_runtime::planner::SUPPORT_INSET_M;
 use agimus_runtime::solver::{PathProjector, PathProjectorSettings, Projector, ProjectorSettings};
 use fixture::*;
 use rand::{Rng, SeedableRng};
@@ -81,7 +82,7 @@ fn placement(object: &str, faces: &[&str], supports: &[&str]) -> [ConstraintDef;
 }
 
 fn set_of(model: &Model, contacts: &[ContactDef], defs: &[ConstraintDef]) -> ConstraintSet {
-    set_from_definitions(model, contacts, defs, 1e-6).expect("definitions build")
+    set_from_definitions(model, contacts, defs, 1e-6, SUPPORT_INSET_M).expect("definitions build")
 }
 
 /// `X_WA⁻¹ X_WB` of two model frames at `q`, read from the model's own kinematics.

@@ -12,7 +12,10 @@
 //! - `BalanceCom` → [`ComBetweenFeet`], rhs 0; `BalanceFeet` → [`WorldPoses`] of the feet,
 //!   parametric (the feet poses of the configuration the rhs is taken from).
 //!
-//! Contact names resolve through the artifact's contact list ([`ContactDef`]).
+//! Contact names resolve through the artifact's contact list ([`ContactDef`]); the
+//! environment's polygons (the supports) are inset by `support_inset_m` (m), the margin the
+//! planner keeps from support edges. This is the one builder of constraints from
+//! definitions: the planner, the tests and the benches all build through it.
 
 use std::sync::Arc;
 
@@ -27,11 +30,13 @@ use crate::artifact::{ConstraintDef, ConstraintKind, ContactDef};
 use crate::math::Se3;
 use crate::model::Model;
 
-/// Builds the constraint of `def` on `model`; `contacts` are the artifact's contact surfaces.
+/// Builds the constraint of `def` on `model`; `contacts` are the artifact's contact surfaces,
+/// the supports among them inset by `support_inset_m` (m).
 pub fn from_definition(
     model: &Model,
     contacts: &[ContactDef],
     def: &ConstraintDef,
+    support_inset_m: f64,
 ) -> Result<Constraint, ConstraintError> {
     let name = def.name.as_str();
     let frame = |f: &str| -> Result<AttachedFrame, ConstraintError> {
@@ -55,7 +60,7 @@ pub fn from_definition(
         }
     };
     let pairs = |object: &[String], environment: &[String]| {
-        contact_pairs(model, contacts, name, object, environment)
+        contact_pairs(model, contacts, name, object, environment, support_inset_m)
     };
     let body = |b: &str| {
         model
@@ -171,17 +176,21 @@ pub fn from_definition(
 }
 
 /// A one-level set of the constraints `defs` (threshold `threshold` on the norm of the
-/// stacked error).
+/// stacked error), supports inset by `support_inset_m` (m).
 pub fn set_from_definitions<'a>(
     model: &Model,
     contacts: &[ContactDef],
     defs: impl IntoIterator<Item = &'a ConstraintDef>,
     threshold: f64,
+    support_inset_m: f64,
 ) -> Result<ConstraintSet, ConstraintError> {
     let mut set = ConstraintSet::new(model);
     let level = set.add_level(threshold);
     for def in defs {
-        set.push(level, from_definition(model, contacts, def)?)?;
+        set.push(
+            level,
+            from_definition(model, contacts, def, support_inset_m)?,
+        )?;
     }
     Ok(set)
 }
@@ -192,6 +201,7 @@ fn contact_pairs(
     constraint: &str,
     object: &[String],
     environment: &[String],
+    support_inset_m: f64,
 ) -> Result<ContactPairs, ConstraintError> {
     let polygons = |names: &[String], what: &'static str| {
         if names.is_empty() {
@@ -220,8 +230,12 @@ fn contact_pairs(
             })
             .collect::<Result<Vec<_>, _>>()
     };
+    let mut supports = polygons(environment, "environment contacts")?;
+    if support_inset_m > 0.0 {
+        supports = supports.iter().map(|p| p.inset(support_inset_m)).collect();
+    }
     Ok(ContactPairs::new(
         polygons(object, "object contacts")?,
-        polygons(environment, "environment contacts")?,
+        supports,
     ))
 }

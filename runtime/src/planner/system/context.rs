@@ -43,7 +43,8 @@ use crate::model::{configuration, Data, Model};
 use crate::solver::{PathEnd, PathProjector, PathProjectorSettings, Projector, ProjectorSettings};
 
 use super::bounded_cache::BoundedCache;
-use super::constraints::constraint_from_definition;
+use super::SUPPORT_INSET_M;
+use crate::constraints::from_definition;
 use crate::planner::{
     CollisionPair, ConfigurationPath, ConfigurationSpace, ConfigurationValidator,
     ContinuousOptions, ContinuousValidator, LeafProjector, PathFailure, PathFailureKind,
@@ -260,7 +261,7 @@ impl<'m> SystemContext<'m> {
         let constraints: Vec<Constraint> = artifact
             .constraints
             .iter()
-            .map(|def| constraint_from_definition(model, artifact, def))
+            .map(|def| from_definition(model, &artifact.contacts, def, SUPPORT_INSET_M))
             .collect::<Result<_, _>>()
             .map_err(|source| PlanFailure::Constraints { source })?;
         let environment = environment_locks(model, artifact)?;
