@@ -2,12 +2,12 @@
 //! (its own test binary, so no other test shares the allocator). Only allocations made by the
 //! measuring thread are counted.
 
+#[path = "support/counting_alloc.rs"]
+mod counting_alloc;
+use counting_alloc::allocations_during;
+
 #[path = "control_fixture.rs"]
 mod fixture;
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use agimus_runtime::control::{
     ControllerSettings, HierarchicalSolver, ProjectorSolver, References, SolverSettings,
@@ -18,48 +18,10 @@ use nalgebra::DVector;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-thread_local! {
-    static COUNTING: Cell<bool> = const { Cell::new(false) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if COUNTING.with(|c| c.get()) {
-            let _ = ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        }
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        if COUNTING.with(|c| c.get()) {
-            let _ = ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        }
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-/// Allocations made by `f` on this thread.
-fn count<F: FnMut()>(mut f: F) -> usize {
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
-    COUNTING.with(|c| c.set(true));
-    f();
-    COUNTING.with(|c| c.set(false));
-    ALLOCATIONS.load(Ordering::SeqCst) - before
-}
-
 #[test]
 fn solver_ticks_do_not_allocate() {
     // The allocator does count: a Vec allocates.
-    assert!(count(|| drop(std::hint::black_box(vec![1u8; 16]))) >= 1);
+    assert!(allocations_during(|| drop(std::hint::black_box(vec![1u8; 16]))) >= 1);
 
     let mut rng = ChaCha8Rng::seed_from_u64(1);
     let nv = 38;
@@ -98,7 +60,7 @@ fn solver_ticks_do_not_allocate() {
                 problem.levels[0].jacobian.set_row(r, &src);
             }
         }
-        let n = count(|| {
+        let n = allocations_during(|| {
             let _ = hierarchical.solve(&problem, &mut qdot).unwrap();
             let _ = projector.solve(&problem, &mut qdot).unwrap();
         });
@@ -148,7 +110,7 @@ fn controller_ticks_do_not_allocate() {
         step(k, &mut q, &mut q_ref, &mut v_ref);
     }
     for k in 5..105 {
-        let n = count(|| step(k, &mut q, &mut q_ref, &mut v_ref));
+        let n = allocations_during(|| step(k, &mut q, &mut q_ref, &mut v_ref));
         assert_eq!(n, 0, "tick {k} allocated {n} times");
     }
 }

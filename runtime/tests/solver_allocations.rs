@@ -4,11 +4,12 @@
 //! (several Newton steps each, with line searches) and of path projections' inner point
 //! projections.
 
+#[path = "support/counting_alloc.rs"]
+mod counting_alloc;
+use counting_alloc::allocations_during;
+
 #[path = "constraints_fixture.rs"]
 mod fixture;
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use agimus_runtime::artifact::{ConstraintDef, ConstraintKind, ContactDef};
 use agimus_runtime::constraints::set_from_definitions;
@@ -18,37 +19,6 @@ use agimus_runtime::solver::Projector;
 use fixture::*;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-thread_local! {
-    /// Whether allocations of this thread are counted: only the measured code's thread, so
-    /// that the test harness's own threads cannot disturb the count.
-    static COUNTING: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if COUNTING.try_with(|c| c.get()).unwrap_or(false) {
-            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        }
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        if COUNTING.try_with(|c| c.get()).unwrap_or(false) {
-            ALLOCATIONS.fetch_add(1, Ordering::SeqCst);
-        }
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
 
 fn def(name: &str, kind: ConstraintKind) -> ConstraintDef {
     ConstraintDef {
@@ -148,20 +118,17 @@ fn newton_steps_do_not_allocate() {
     // Warm-up (nothing is lazily allocated, but be fair to the allocator).
     let _ = projector.project(&model, &mut data, &mut q).unwrap();
     let mut steps = 0;
-    let before = ALLOCATIONS.load(Ordering::SeqCst);
-    COUNTING.with(|c| c.set(true));
-    for start in &starts {
-        q.copy_from_slice(start);
-        let report = projector.project(&model, &mut data, &mut q).unwrap();
-        steps += report.iterations;
-    }
-    COUNTING.with(|c| c.set(false));
-    let after = ALLOCATIONS.load(Ordering::SeqCst);
+    let allocations = allocations_during(|| {
+        for start in &starts {
+            q.copy_from_slice(start);
+            let report = projector.project(&model, &mut data, &mut q).unwrap();
+            steps += report.iterations;
+        }
+    });
     assert!(steps >= 10, "the projections took {steps} Newton steps");
     assert_eq!(
-        after - before,
-        0,
+        allocations, 0,
         "{} allocations in {steps} Newton steps",
-        after - before
+        allocations
     );
 }

@@ -2,11 +2,12 @@
 //! placements, broad and narrow phase, distances) and certified segment validation, counted
 //! by a global allocator wrapper.
 
+#[path = "support/counting_alloc.rs"]
+mod counting_alloc;
+use counting_alloc::allocations_during;
+
 #[path = "geometry_common.rs"]
 mod common;
-
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
 
 use agimus_runtime::model::configuration::interpolate;
 use agimus_runtime::model::RootJoint;
@@ -14,31 +15,6 @@ use agimus_runtime::planner::{
     ConfigurationValidator, ContinuousOptions, ContinuousValidator, Polyline,
 };
 use common::*;
-
-struct Counting;
-
-static ALLOCATIONS: AtomicUsize = AtomicUsize::new(0);
-
-thread_local! {
-    /// Whether allocations of this thread are counted: only the measured code's thread, so
-    /// that the test harness's own threads cannot disturb the count.
-    static COUNTING: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
-}
-
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        if COUNTING.try_with(|c| c.get()).unwrap_or(false) {
-            ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
-        }
-        unsafe { System.alloc(layout) }
-    }
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        unsafe { System.dealloc(ptr, layout) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
 
 #[test]
 fn checks_do_not_allocate_after_set_up() {
@@ -78,26 +54,19 @@ fn checks_do_not_allocate_after_set_up() {
     checker.distances(&m, &g, &pairs, &q0, &mut distances);
     let _ = checker.colliding_pairs(&m, &g, &pairs, &q1, &mut collisions);
     let _ = validator.validate_polyline(&m, &g, &pairs, &polyline);
-    let before = ALLOCATIONS.load(Ordering::Relaxed);
-    COUNTING.with(|c| c.set(true));
     let mut outcomes = 0;
-    for k in 0..50 {
-        let t = k as f64 / 50.0;
-        outcomes += usize::from(checker.validate(&m, &g, &pairs, &q0).is_ok());
-        checker.distances(&m, &g, &pairs, &q1, &mut distances);
-        let _ = checker.colliding_pairs(&m, &g, &pairs, &q1, &mut collisions);
-        let result = validator.validate_segment(&m, &g, &pairs, &q0, &q1);
-        outcomes += usize::from(result.valid_until >= t);
-        let result = validator.validate_polyline(&m, &g, &pairs, &polyline);
-        outcomes += usize::from(result.valid_until >= t);
-    }
-    COUNTING.with(|c| c.set(false));
-    let after = ALLOCATIONS.load(Ordering::Relaxed);
+    let allocations = allocations_during(|| {
+        for k in 0..50 {
+            let t = k as f64 / 50.0;
+            outcomes += usize::from(checker.validate(&m, &g, &pairs, &q0).is_ok());
+            checker.distances(&m, &g, &pairs, &q1, &mut distances);
+            let _ = checker.colliding_pairs(&m, &g, &pairs, &q1, &mut collisions);
+            let result = validator.validate_segment(&m, &g, &pairs, &q0, &q1);
+            outcomes += usize::from(result.valid_until >= t);
+            let result = validator.validate_polyline(&m, &g, &pairs, &polyline);
+            outcomes += usize::from(result.valid_until >= t);
+        }
+    });
     assert!(outcomes > 0);
-    assert_eq!(
-        after - before,
-        0,
-        "{} allocations in 50 rounds",
-        after - before
-    );
+    assert_eq!(allocations, 0, "{} allocations in 50 rounds", allocations);
 }
