@@ -21,8 +21,8 @@
 
 use std::collections::BTreeMap;
 
-use agimus_runtime::artifact::{Feasibility, PruningReport, StateFeasibility};
-use agimus_runtime::graph::{ConstraintGraph, StateId};
+use agimus_runtime::artifact::{ArtifactError, Feasibility, PruningReport, StateFeasibility};
+use agimus_runtime::graph::{ConstraintGraph, GraphError, StateId};
 use agimus_runtime::model::PackageResolver;
 use agimus_runtime::planner::{
     initial_configuration, ConfigurationSpace, LeafProjector, PlanFailure, PlannerSettings,
@@ -68,10 +68,16 @@ pub enum PruneError {
     Emit(#[from] EmitError),
     /// The runtime cannot build the model of the artifact.
     #[error("cannot build the model to test the states: {0}")]
-    Model(String),
-    /// The runtime cannot load the graph or set up projections and collision checks.
+    Model(#[source] ArtifactError),
+    /// The runtime cannot load the artifact's graph.
+    #[error("cannot load the graph to test the states: {0}")]
+    Graph(#[source] GraphError),
+    /// The planner cannot set up projections and collision checks.
     #[error("cannot set up the feasibility tests: {0}")]
-    Setup(String),
+    Setup(#[source] PlanFailure),
+    /// A grasp state of the artifact is not in the graph loaded from it.
+    #[error("state `{0}` of the artifact is not in its loaded graph")]
+    MissingState(String),
 }
 
 /// Compiles `task` without the grasp states found infeasible; see the module doc.
@@ -83,11 +89,9 @@ pub fn prune_auto(
     let unpruned = compile_ir(task, options)?;
     let artifact = to_artifact(&unpruned)?;
     let model = agimus_runtime::artifact::build_model(&artifact, &PackageResolver::from_env())
-        .map_err(|e| PruneError::Model(e.to_string()))?;
-    let graph =
-        ConstraintGraph::from_artifact(&artifact).map_err(|e| PruneError::Setup(e.to_string()))?;
-    let setup = |e: PlanFailure| PruneError::Setup(e.to_string());
-    let q_init = initial_configuration(&model, &artifact).map_err(setup)?;
+        .map_err(PruneError::Model)?;
+    let graph = ConstraintGraph::from_artifact(&artifact).map_err(PruneError::Graph)?;
+    let q_init = initial_configuration(&model, &artifact).map_err(PruneError::Setup)?;
     let mut ctx = SystemContext::new(
         &model,
         &artifact,
@@ -95,14 +99,14 @@ pub fn prune_auto(
         &q_init,
         &PlannerSettings::default(),
     )
-    .map_err(setup)?;
+    .map_err(PruneError::Setup)?;
 
     // Grasp states (with their grasps, from the artifact), fewest grasps first.
     let mut order: Vec<(usize, StateId, GraspSet)> = Vec::new();
     for def in artifact.states.iter().filter(|s| !s.is_waypoint) {
         let id = graph
             .state_by_name(&def.name)
-            .ok_or_else(|| PruneError::Setup(format!("state `{}` not loaded", def.name)))?;
+            .ok_or_else(|| PruneError::MissingState(def.name.clone()))?;
         let set: Vec<(String, String)> = artifact
             .grippers
             .iter()

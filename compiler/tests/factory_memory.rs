@@ -23,6 +23,10 @@ fn synthetic_4x5x2_compiles_under_one_gigabyte() {
     assert_eq!(compiled.summary.states, 80_741);
     assert_eq!(compiled.summary.transitions, 374_821);
     let Some(peak) = vm_hwm_kib() else {
+        assert!(
+            std::env::var("CI").map_or(true, |v| v != "true"),
+            "no /proc/self/status: the peak RSS cannot be measured"
+        );
         eprintln!("no /proc/self/status: peak RSS not measured");
         return;
     };

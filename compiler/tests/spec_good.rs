@@ -141,9 +141,8 @@ fn good_task_builds_the_expected_ir() {
 #[test]
 fn examples_load_without_errors() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples");
-    let Ok(entries) = std::fs::read_dir(&dir) else {
-        return;
-    };
+    let entries = std::fs::read_dir(&dir)
+        .unwrap_or_else(|e| panic!("the examples folder {}: {e}", dir.display()));
     let mut loaded = 0;
     for entry in entries.flatten() {
         let task = entry.path().join("task.yaml");

@@ -482,9 +482,8 @@ fn fixed_body_frames_are_placed_at_the_base_pose() {
 #[test]
 fn example_models_build_with_their_srdfs() {
     let examples = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../examples");
-    let Ok(entries) = std::fs::read_dir(&examples) else {
-        return;
-    };
+    let entries = std::fs::read_dir(&examples)
+        .unwrap_or_else(|e| panic!("the examples folder {}: {e}", examples.display()));
     let mut built = 0;
     for entry in entries.flatten() {
         let models = entry.path().join("models");
