@@ -1,6 +1,7 @@
 //! [`Supervisor`]: estimate → plan → execute each segment with its transition's controller
 //! → check the world after every mode change → on a mismatch re-estimate and re-plan, up to
-//! a budget → report.
+//! a budget → report. (Longer than most files: the run loop, its checks after each mode
+//! change and the recovery decisions share the run's state and one report.)
 //!
 //! After each segment that changes the mode (its start and end states differ) the
 //! supervisor measures the world and compares every object with the plan's end of segment
