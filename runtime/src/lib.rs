@@ -22,6 +22,7 @@ pub mod exec;
 pub mod files;
 pub mod geometry;
 pub mod graph;
+mod ids;
 pub mod math;
 pub mod model;
 pub mod planner;

@@ -1,21 +1,7 @@
 //! Typed ids of the factory: indices in [`crate::ir::TaskIr`] order or into the graph's
 //! arrays, as small integers.
 
-macro_rules! typed_id {
-    ($(#[$doc:meta])* $name:ident($int:ty)) => {
-        $(#[$doc])*
-        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-        pub struct $name(pub $int);
-
-        impl $name {
-            /// As an index.
-            #[inline]
-            pub fn index(self) -> usize {
-                self.0 as usize
-            }
-        }
-    };
-}
+use agimus_runtime::typed_id;
 
 typed_id!(
     /// A gripper, by its position in [`crate::ir::TaskIr::grippers`].

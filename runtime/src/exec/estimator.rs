@@ -226,8 +226,7 @@ impl Estimator {
         if let Some(reason) = problem {
             return Err(ExecError::NoMatchingState { reason });
         }
-        let held: Vec<Option<HandleId>> =
-            grasps.iter().map(|h| h.map(HandleId::from_index)).collect();
+        let held: Vec<Option<HandleId>> = grasps.iter().map(|h| h.map(HandleId::new)).collect();
         let state = self
             .graph
             .state_with_grasps(&held)

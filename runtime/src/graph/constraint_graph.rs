@@ -107,22 +107,22 @@ impl ConstraintGraph {
         let constraint_by_name = index_names(
             "constraint",
             artifact.constraints.iter().map(|c| &c.name),
-            ConstraintId::from_index,
+            ConstraintId::new,
         )?;
         let state_by_name = index_names(
             "state",
             artifact.states.iter().map(|s| &s.name),
-            StateId::from_index,
+            StateId::new,
         )?;
         let transition_by_name = index_names(
             "transition",
             artifact.transitions.iter().map(|t| &t.name),
-            TransitionId::from_index,
+            TransitionId::new,
         )?;
         let controller_by_name = index_names(
             "controller",
             artifact.controllers.iter().map(|c| &c.name),
-            ControllerId::from_index,
+            ControllerId::new,
         )?;
         let constraints_of = |names: &[String], referrer: &dyn Fn() -> String| {
             names
@@ -133,12 +133,12 @@ impl ConstraintGraph {
         let gripper_by_name = index_names(
             "gripper",
             artifact.grippers.iter().map(|g| &g.name),
-            GripperId::from_index,
+            GripperId::new,
         )?;
         let handle_by_name = index_names(
             "handle",
             artifact.handles.iter().map(|h| &h.name),
-            HandleId::from_index,
+            HandleId::new,
         )?;
         let mut states = Vec::with_capacity(artifact.states.len());
         let mut state_by_grasps = HashMap::new();
@@ -160,7 +160,7 @@ impl ConstraintGraph {
             if !s.is_waypoint {
                 state_by_grasps
                     .entry(grasps.clone())
-                    .or_insert(StateId::from_index(i));
+                    .or_insert(StateId::new(i));
             }
             states.push(State {
                 name: s.name.clone(),
@@ -200,9 +200,7 @@ impl ConstraintGraph {
                 )),
                 _ => None,
             };
-            states[from.index()]
-                .outgoing
-                .push(TransitionId::from_index(i));
+            states[from.index()].outgoing.push(TransitionId::new(i));
             transitions.push(Transition {
                 name: t.name.clone(),
                 kind: t.kind,
@@ -304,7 +302,7 @@ impl ConstraintGraph {
         self.states
             .iter()
             .enumerate()
-            .map(|(i, s)| (StateId::from_index(i), s))
+            .map(|(i, s)| (StateId::new(i), s))
     }
 
     /// All transitions, in artifact order.
@@ -312,7 +310,7 @@ impl ConstraintGraph {
         self.transitions
             .iter()
             .enumerate()
-            .map(|(i, t)| (TransitionId::from_index(i), t))
+            .map(|(i, t)| (TransitionId::new(i), t))
     }
 
     /// The state of that name.

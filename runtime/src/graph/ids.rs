@@ -1,23 +1,6 @@
 //! Typed ids of the runtime graph: indices into the graph's arrays, never mixed up.
 
-macro_rules! typed_id {
-    ($(#[$doc:meta])* $name:ident) => {
-        $(#[$doc])*
-        #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-        pub struct $name(u32);
-
-        impl $name {
-            /// The index in the graph's array of this kind.
-            pub fn index(self) -> usize {
-                self.0 as usize
-            }
-
-            pub(crate) fn from_index(index: usize) -> Self {
-                $name(u32::try_from(index).expect("graph larger than u32::MAX items"))
-            }
-        }
-    };
-}
+use crate::typed_id;
 
 typed_id!(
     /// A state of a [`super::ConstraintGraph`].

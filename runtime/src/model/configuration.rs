@@ -63,6 +63,25 @@ pub fn difference(model: &Model, q0: &[f64], q1: &[f64], out: &mut [f64]) {
     }
 }
 
+/// `out = q1 ⊖ q0` on the joints whose first velocity coordinate `k` has `mask[k]` true
+/// (`mask.len() == nv`); the other joints' entries of `out` are left as they are.
+pub fn difference_where(model: &Model, q0: &[f64], q1: &[f64], mask: &[bool], out: &mut [f64]) {
+    check_q(model, q0);
+    check_q(model, q1);
+    check_v(model, out);
+    for j in moving(model) {
+        if j.nv == 0 || !mask[j.idx_v] {
+            continue;
+        }
+        let (iq, iv) = (j.idx_q, j.idx_v);
+        j.kind.space().difference(
+            &q0[iq..iq + j.nq],
+            &q1[iq..iq + j.nq],
+            &mut out[iv..iv + j.nv],
+        );
+    }
+}
+
 /// `out = q0 ⊕ t (q1 ⊖ q0)`; `t = 0` gives q0 and `t = 1` gives q1.
 pub fn interpolate(model: &Model, q0: &[f64], q1: &[f64], t: f64, out: &mut [f64]) {
     check_q(model, q0);

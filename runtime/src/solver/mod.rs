@@ -5,7 +5,6 @@
 //! [`crate::math::JointSpace`]). Errors are `f(q) ⊖ rhs` in the units of each constraint
 //! (m, rad); distances between configurations are Euclidean norms of `q1 ⊖ q0`.
 
-mod configuration_ops;
 mod error;
 mod explicit;
 mod hierarchical_least_squares;

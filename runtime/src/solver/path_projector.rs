@@ -25,9 +25,9 @@
 
 use nalgebra::DVector;
 
-use super::configuration_ops::{difference, difference_where, distance, integrate};
 use super::{ProjectionReport, Projector, ProjectorSettings, SolverError};
 use crate::constraints::ConstraintSet;
+use crate::model::configuration::{difference, difference_where, distance, integrate};
 use crate::model::{Data, Model};
 
 /// Settings of [`PathProjector`].

@@ -46,13 +46,13 @@
 
 use nalgebra::{DMatrix, DVector};
 
-use super::configuration_ops::integrate;
 use super::explicit::ExplicitConstraints;
 use super::joint_bounds::JointBounds;
 use super::{
     FailureReason, HierarchicalLeastSquares, ProjectionReport, ProjectorSettings, SolverError,
 };
 use crate::constraints::{ConstraintSet, Workspace};
+use crate::model::configuration::integrate;
 use crate::model::{Data, Model};
 
 /// A Newton-Raphson projector with its workspaces; see the module doc.

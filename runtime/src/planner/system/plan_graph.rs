@@ -82,7 +82,7 @@ impl PlanGraphBuilder {
             constraint_count,
             outgoing: Vec::new(),
         });
-        StateId::from_index(self.states.len() - 1)
+        StateId::new(self.states.len() - 1)
     }
 
     /// Adds a transition; `waypoints` must already have been added.
@@ -108,7 +108,7 @@ impl PlanGraphBuilder {
             reverse: None,
             parent: None,
         });
-        TransitionId::from_index(self.transitions.len() - 1)
+        TransitionId::new(self.transitions.len() - 1)
     }
 
     /// Finishes the graph: outgoing lists, parents of sub-edges and reverses.
@@ -118,9 +118,9 @@ impl PlanGraphBuilder {
         }
         for i in 0..self.transitions.len() {
             let from = self.transitions[i].from.index();
-            self.states[from].outgoing.push(TransitionId::from_index(i));
+            self.states[from].outgoing.push(TransitionId::new(i));
             for w in self.transitions[i].waypoints.clone() {
-                self.transitions[w.index()].parent = Some(TransitionId::from_index(i));
+                self.transitions[w.index()].parent = Some(TransitionId::new(i));
             }
         }
         let top_reverse: Vec<Option<TransitionId>> = (0..self.transitions.len())
@@ -163,7 +163,7 @@ impl PlanGraphBuilder {
             return None;
         }
         if t.from == t.to && t.waypoints.is_empty() {
-            return Some(TransitionId::from_index(i));
+            return Some(TransitionId::new(i));
         }
         let is_ls = t.name.ends_with("_ls");
         self.transitions
@@ -175,7 +175,7 @@ impl PlanGraphBuilder {
                     && r.waypoints.len() == t.waypoints.len()
                     && r.name.ends_with("_ls") == is_ls
             })
-            .map(TransitionId::from_index)
+            .map(TransitionId::new)
     }
 }
 
@@ -225,7 +225,7 @@ impl PlanGraph {
         self.states
             .iter()
             .enumerate()
-            .map(|(i, s)| (StateId::from_index(i), s))
+            .map(|(i, s)| (StateId::new(i), s))
     }
 
     /// All transitions with their ids.
@@ -233,7 +233,7 @@ impl PlanGraph {
         self.transitions
             .iter()
             .enumerate()
-            .map(|(i, t)| (TransitionId::from_index(i), t))
+            .map(|(i, t)| (TransitionId::new(i), t))
     }
 
     /// A transition out of `state` drawn as M-RRT picks the one to extend by (HPP's
@@ -263,7 +263,7 @@ impl PlanGraph {
         self.states
             .iter()
             .position(|s| s.name == name)
-            .map(StateId::from_index)
+            .map(StateId::new)
     }
 
     /// The transition of that name.
@@ -271,7 +271,7 @@ impl PlanGraph {
         self.transitions
             .iter()
             .position(|t| t.name == name)
-            .map(TransitionId::from_index)
+            .map(TransitionId::new)
     }
 
     /// The transitions that go directly from `from` to `to` without waypoints and may
