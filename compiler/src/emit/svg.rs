@@ -5,15 +5,10 @@
 
 use std::fmt::Write;
 
+use agimus_runtime::files::xml_escape;
+
 use super::layout::layered_layout;
 use super::Compiled;
-
-fn xml_escape(s: &str) -> String {
-    s.replace('&', "&amp;")
-        .replace('<', "&lt;")
-        .replace('>', "&gt;")
-        .replace('"', "&quot;")
-}
 
 /// The graph as an SVG document.
 pub fn to_svg(compiled: &Compiled) -> String {

@@ -14,6 +14,8 @@
 //! - a [`DirLock`] (`.agimus.lock`, created exclusively) refuses a second writer of one
 //!   directory; it is removed when dropped.
 //!
+//! [`xml_escape`] is the one escape of text written into XML, SVG and HTML outputs.
+//!
 //! Bounds are in bytes and are the same on every machine (documented in the README).
 
 mod lock;
@@ -23,4 +25,4 @@ mod write;
 pub use lock::{DirLock, LockError, LOCK_FILE};
 pub(crate) use read::text_from_bytes;
 pub use read::{open_regular, read_bytes, read_text, InputKind, ReadError};
-pub use write::{write_atomic, AtomicFile};
+pub use write::{write_atomic, xml_escape, AtomicFile};

@@ -4,6 +4,7 @@
 //! Conventions: data coordinates are plotted with x to the right and y up; axes get
 //! "nice" ticks (1, 2, 5 × 10^k); NaN points break a line; text is XML-escaped.
 
+pub use crate::files::xml_escape;
 use std::fmt::Write;
 
 /// One named polyline.
@@ -51,22 +52,6 @@ const PALETTE: [&str; 10] = [
 /// The colour of series `k`.
 pub fn colour(k: usize) -> &'static str {
     PALETTE[k % PALETTE.len()]
-}
-
-/// Escapes `&`, `<`, `>`, `"` and `'` for XML text and attributes.
-pub fn xml_escape(s: &str) -> String {
-    let mut out = String::with_capacity(s.len());
-    for c in s.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            '\'' => out.push_str("&#39;"),
-            c => out.push(c),
-        }
-    }
-    out
 }
 
 /// Nice tick values covering [lo, hi], about `n` of them.
