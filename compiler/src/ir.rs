@@ -233,6 +233,13 @@ impl<T> Validated<T> {
         Validated(value)
     }
 
+    /// Wraps a value as if validation had checked it (feature `test-support`: a test that
+    /// edits a validated task).
+    #[cfg(feature = "test-support")]
+    pub fn assume_valid(value: T) -> Self {
+        Validated(value)
+    }
+
     /// The validated value.
     pub fn get(&self) -> &T {
         &self.0

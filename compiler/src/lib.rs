@@ -15,4 +15,6 @@ pub mod ir;
 pub mod prune;
 pub mod spec;
 
-pub use emit::{compile, compile_ir, CompileError, CompileOptions, CompileSummary, Compiled};
+#[cfg(feature = "test-support")]
+pub use emit::compile_ir;
+pub use emit::{compile, CompileError, CompileOptions, CompileSummary, Compiled};

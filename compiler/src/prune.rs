@@ -31,9 +31,11 @@ use agimus_runtime::planner::{
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
+use crate::emit::compile_task;
 use crate::emit::{to_artifact, EmitError};
 use crate::ir::TaskIr;
-use crate::{compile_ir, CompileError, CompileOptions, Compiled};
+use crate::ir::Validated;
+use crate::{CompileError, CompileOptions, Compiled};
 
 /// (gripper, handle) names of the grasps of a state.
 type GraspSet = Vec<(String, String)>;
@@ -82,11 +84,12 @@ pub enum PruneError {
 
 /// Compiles `task` without the grasp states found infeasible; see the module doc.
 pub fn prune_auto(
-    task: &TaskIr,
+    task: &Validated<TaskIr>,
     options: &CompileOptions,
     settings: &PruneSettings,
 ) -> Result<Compiled, PruneError> {
-    let unpruned = compile_ir(task, options)?;
+    let task = task.get();
+    let unpruned = compile_task(task, options)?;
     let artifact = to_artifact(&unpruned)?;
     let model = agimus_runtime::artifact::build_model(&artifact, &PackageResolver::from_env())
         .map_err(PruneError::Model)?;
@@ -150,7 +153,7 @@ pub fn prune_auto(
     let pruned_sets: Vec<GraspSet> = infeasible.into_iter().map(|(_, set)| set).collect();
     let mut options = options.clone();
     options.pruned.extend(pruned_sets);
-    let mut compiled = compile_ir(task, &options)?;
+    let mut compiled = compile_task(task, &options)?;
     let states: Vec<StateFeasibility> = verdicts.into_values().collect();
     let pruned = states
         .iter()

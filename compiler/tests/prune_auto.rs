@@ -6,7 +6,7 @@
 use std::path::Path;
 
 use agimus_compiler::factory::StateKind;
-use agimus_compiler::ir::TaskIr;
+use agimus_compiler::ir::{TaskIr, Validated};
 use agimus_compiler::prune::{prune_auto, PruneSettings};
 use agimus_compiler::spec::{load, LoadOptions};
 use agimus_compiler::{compile_ir, CompileOptions, Compiled};
@@ -43,7 +43,12 @@ fn talos_without_rules_prunes_to_the_paper_s_17_grasp_states() {
     assert_eq!(unpruned.summary.grasp_states, 21);
 
     let settings = PruneSettings::default();
-    let pruned = prune_auto(&no_rules, &CompileOptions::default(), &settings).unwrap();
+    let pruned = prune_auto(
+        &Validated::assume_valid(no_rules.clone()),
+        &CompileOptions::default(),
+        &settings,
+    )
+    .unwrap();
     assert_eq!(pruned.summary.grasp_states, 17);
     assert_eq!(grasp_state_names(&pruned), grasp_state_names(&by_hand));
     assert_eq!(pruned.summary.states, by_hand.summary.states);
@@ -81,8 +86,18 @@ fn pruning_is_reproducible_under_a_seed_and_keeps_feasible_states() {
         seed: 7,
         tries_per_state: 50,
     };
-    let a = prune_auto(&ur5, &CompileOptions::default(), &settings).unwrap();
-    let b = prune_auto(&ur5, &CompileOptions::default(), &settings).unwrap();
+    let a = prune_auto(
+        &Validated::assume_valid(ur5.clone()),
+        &CompileOptions::default(),
+        &settings,
+    )
+    .unwrap();
+    let b = prune_auto(
+        &Validated::assume_valid(ur5.clone()),
+        &CompileOptions::default(),
+        &settings,
+    )
+    .unwrap();
     assert_eq!(a.pruning, b.pruning);
     let report = a.pruning.unwrap();
     assert!(report.pruned.is_empty(), "{report:#?}");

@@ -35,7 +35,7 @@ pub fn run(args: &CompileArgs) -> Result<(), Failure> {
                 seed: args.prune_seed,
                 tries_per_state: args.prune_tries,
             };
-            prune_auto(task.get(), &CompileOptions::default(), &settings).map_err(|e| cannot(&e))?
+            prune_auto(&task, &CompileOptions::default(), &settings).map_err(|e| cannot(&e))?
         }
     };
     let out = OutputDir::claim(&args.output, None)?;

@@ -42,13 +42,22 @@ pub fn compile(
     task: &Validated<TaskIr>,
     options: &CompileOptions,
 ) -> Result<Compiled, CompileError> {
-    compile_ir(task.get(), options)
+    compile_task(task.get(), options)
 }
 
-/// Compiles a task IR built without `spec` (tests, benches, programmatic use). The factory
-/// re-checks the invariants it relies on (unique names, handle ownership, patterns) and
-/// reports a [`CompileError`] instead of failing later.
+/// Compiles a task IR built without `spec` (the workspace's tests and benches, feature
+/// `test-support`). The factory re-checks the invariants it relies on (unique names, handle
+/// ownership, patterns) and reports a [`CompileError`] instead of failing later.
+#[cfg(feature = "test-support")]
 pub fn compile_ir(task: &TaskIr, options: &CompileOptions) -> Result<Compiled, CompileError> {
+    compile_task(task, options)
+}
+
+/// [`compile`] of the IR inside a validated task (or, for `compile_ir`, any IR).
+pub(crate) fn compile_task(
+    task: &TaskIr,
+    options: &CompileOptions,
+) -> Result<Compiled, CompileError> {
     let graph = build_graph_pruned(task, &options.pruned)?;
     let initial_state = match &task.problem.initial_grasps {
         Some(pairs) => Some(named_state(task, &graph, "initial", pairs)?),

@@ -20,7 +20,10 @@ mod svg;
 pub use artifact::{
     artifact_json, controller_def_of, to_artifact, write_artifact, EmitOptions, WrittenFiles,
 };
-pub use compile::{compile, compile_ir, state_name_of, CompileOptions, Compiled};
+#[cfg(feature = "test-support")]
+pub use compile::compile_ir;
+pub(crate) use compile::compile_task;
+pub use compile::{compile, state_name_of, CompileOptions, Compiled};
 pub use dot::to_dot;
 pub use error::{CompileError, EmitError};
 pub use summary::{CompileSummary, RuleSummary};

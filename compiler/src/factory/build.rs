@@ -1,4 +1,4 @@
-//! [`build_graph`]: states, transitions and constraints from the grasp enumeration.
+//! `build_graph`: states, transitions and constraints from the grasp enumeration.
 //!
 //! For each kept grasp vector S: a grasp state named `"g1 grasps h1 : g2 grasps h2"` (or
 //! `"free"`), whose constraints (its *manifold*) are the grasps of S, the placement of every
@@ -30,14 +30,16 @@ use super::{
 };
 use crate::ir::TaskIr;
 
-/// Builds the constraint graph of a task.
+/// Builds the constraint graph of a task (feature `test-support`; the product builds graphs
+/// through [`crate::compile`]).
+#[cfg(feature = "test-support")]
 pub fn build_graph(ir: &TaskIr) -> Result<Graph, FactoryError> {
     build_graph_pruned(ir, &[])
 }
 
 /// Builds the constraint graph of a task without the states that hold every grasp of one of
 /// `pruned` (gripper and handle names; see [`RuleSet::with_pruned`]).
-pub fn build_graph_pruned(
+pub(crate) fn build_graph_pruned(
     ir: &TaskIr,
     pruned: &[Vec<(String, String)>],
 ) -> Result<Graph, FactoryError> {

@@ -3,7 +3,7 @@
 //! States and transitions are small `Copy` records of ids; their names live in one
 //! [`NameArena`], their constraint lists and sub-transition lists in shared pools addressed by
 //! [`PoolRange`]. Transition semantics (weights, containing states, short flags, path
-//! constraints) are HPP's, see [`super::build_graph`].
+//! constraints) are HPP's, see `build_graph` (`build.rs`).
 
 use agimus_runtime::artifact::{StepKind, TransitionKind, WaypointKind};
 

@@ -3,7 +3,7 @@
 //! `ConstraintGraphFactory`).
 //!
 //! Pipeline: [`enumerate_grasps`] walks the grasp vectors reachable from `free` one grasp
-//! at a time through vectors the rules allow ([`RuleSet`]), then [`build_graph`] makes the
+//! at a time through vectors the rules allow ([`RuleSet`]), then `build_graph` makes the
 //! states (grasp states and waypoint states), transitions (loops, grasp/release waypoint
 //! transitions with their sub-transitions, level-set transitions) and their numerical
 //! constraints ([`ConstraintTable`]).
@@ -21,13 +21,16 @@ mod build;
 mod constraints;
 mod enumerate;
 mod error;
+#[cfg(feature = "test-support")]
 pub mod fixtures;
 mod graph;
 mod ids;
 mod names;
 mod rules;
 
-pub use build::{build_graph, build_graph_pruned};
+#[cfg(feature = "test-support")]
+pub use build::build_graph;
+pub(crate) use build::build_graph_pruned;
 pub use constraints::{ConstraintTable, FactoryConstraint};
 pub use enumerate::{enumerate_grasps, GraspEdge, GraspEnumeration};
 pub use error::FactoryError;
