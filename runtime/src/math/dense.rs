@@ -5,6 +5,14 @@
 //! number of rows (element `(i, j)` of an `m × n` matrix is at `i + j * m`). The kernels never
 //! allocate: nalgebra's dynamic `gemm` calls into `matrixmultiply`, which allocates a packing
 //! buffer on every call, so the tick of a controller uses these instead.
+//!
+//! Why not faer (measured by `benches/dense_kernels.rs`, same process, same matrices): its
+//! in-place column-pivoted QR is 1.3–2.5× slower on the sizes the solvers factorise (6×6 to
+//! 40×40, e.g. 38×15: 8.7 µs here, 14.1 µs faer), being tuned for blocked large matrices;
+//! its Cholesky is 2× slower at n = 6, level at n = 15 and faster only at n = 40 (14.3 against
+//! 8.6 µs), a size no Gram matrix of the solvers reaches (they are at most a level's rank,
+//! ≤ 15, or the clamped and complement directions, ≤ 6). The pivot rules here are also the
+//! solvers' own (a norm pivot with LAPACK's downdate safeguard; a fail-or-floor Cholesky).
 
 /// Dot product of two slices of equal length.
 #[inline]
@@ -182,7 +190,7 @@ pub(crate) fn lower_inverse_frobenius2(l: &[f64], n: usize, x: &mut [f64]) -> f6
 
 /// What [`cholesky`] does with a pivot that is not positive.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum Definite {
+pub enum Definite {
     /// Stop and report failure: the matrix must be numerically positive definite.
     Fail,
     /// Take the smallest positive number instead (a semi-definite Gram matrix whose
@@ -194,7 +202,7 @@ pub(crate) enum Definite {
 /// column-major matrix with leading dimension `ld` (only its lower triangle is read; `L`
 /// replaces it). Returns `false` when a pivot is not positive and `mode` is
 /// [`Definite::Fail`].
-pub(crate) fn cholesky(a: &mut [f64], n: usize, ld: usize, mode: Definite) -> bool {
+pub fn cholesky(a: &mut [f64], n: usize, ld: usize, mode: Definite) -> bool {
     for j in 0..n {
         let mut d = a[j + j * ld];
         for k in 0..j {
@@ -219,7 +227,7 @@ pub(crate) fn cholesky(a: &mut [f64], n: usize, ld: usize, mode: Definite) -> bo
 }
 
 /// Solves `L Lᵀ x = b` in place, `L` from [`cholesky`] (leading dimension `ld`).
-pub(crate) fn cholesky_solve(l: &[f64], n: usize, ld: usize, b: &mut [f64]) {
+pub fn cholesky_solve(l: &[f64], n: usize, ld: usize, b: &mut [f64]) {
     for k in 0..n {
         let mut v = b[k];
         for i in 0..k {
@@ -244,7 +252,7 @@ const NORM_RECOMPUTE: f64 = 1.5e-8;
 /// `2 cols`. On return `R`
 /// is on and above the diagonal, the reflector vectors (implicit leading 1) below it, and
 /// `tau` holds `min(rows, cols)` reflector coefficients (`H = I − τ v vᵀ`).
-pub(crate) fn householder_qr(
+pub fn householder_qr(
     a: &mut [f64],
     rows: usize,
     cols: usize,

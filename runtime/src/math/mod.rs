@@ -5,7 +5,7 @@
 //! `Vector6` ordered (linear, angular). Jacobians of `exp`/`log` are right ("local")
 //! Jacobians, as in Pinocchio.
 
-pub(crate) mod dense;
+pub mod dense;
 mod joint_space;
 mod pose;
 mod se3;
