@@ -298,33 +298,58 @@ pub fn householder_qr(
                 exact.swap(j, best);
             }
         }
-        let alpha = a[j + j * rows];
-        let tail_norm2 = {
-            let tail = &a[j * rows + j + 1..(j + 1) * rows];
-            dot(tail, tail)
-        };
-        if tail_norm2 == 0.0 {
-            tau[j] = 0.0;
-            continue;
-        }
-        let norm = (alpha * alpha + tail_norm2).sqrt();
-        let beta = if alpha >= 0.0 { -norm } else { norm };
-        tau[j] = (beta - alpha) / beta;
-        let scale = 1.0 / (alpha - beta);
-        for x in &mut a[j * rows + j + 1..(j + 1) * rows] {
-            *x *= scale;
-        }
-        a[j + j * rows] = beta;
-        let t = tau[j];
-        let (head, rest) = a.split_at_mut((j + 1) * rows);
-        let v = &head[j * rows + j + 1..(j + 1) * rows];
-        for c in (j + 1)..cols {
-            let col = &mut rest[(c - j - 1) * rows + j..(c - j) * rows];
-            let wv = t * (col[0] + dot(v, &col[1..]));
-            col[0] -= wv;
-            axpy(-wv, v, &mut col[1..]);
-        }
+        tau[j] = householder_step(a, rows, cols, j, rows);
     }
+}
+
+/// In-place Householder QR of `a` (`rows × cols`, column-major, no pivoting) whose column `j`
+/// is zero below row `ends[j]` once the reflectors `0..j` are applied (`ends` nondecreasing,
+/// `j < ends[j] ≤ rows`, for the `min(rows, cols)` reflectors): reflector `j` is computed and
+/// applied on the rows `j..ends[j]` only. Output as [`householder_qr`]; the reflector vectors
+/// are zero below `ends[j]`.
+pub(crate) fn householder_qr_profile(
+    a: &mut [f64],
+    rows: usize,
+    cols: usize,
+    tau: &mut [f64],
+    ends: &[usize],
+) {
+    for j in 0..rows.min(cols) {
+        tau[j] = householder_step(a, rows, cols, j, ends[j]);
+    }
+}
+
+/// Step `j` of a Householder QR on the rows `j..end` of `a` (`rows × cols`): the reflector
+/// that zeroes column `j` below its diagonal (its vector stored there, implicit leading 1,
+/// `R[j, j]` on the diagonal), applied to the columns after `j`. Returns its `τ` (0 when the
+/// column is already zero below the diagonal).
+#[inline]
+fn householder_step(a: &mut [f64], rows: usize, cols: usize, j: usize, end: usize) -> f64 {
+    let alpha = a[j + j * rows];
+    let tail_norm2 = {
+        let tail = &a[j * rows + j + 1..j * rows + end];
+        dot(tail, tail)
+    };
+    if tail_norm2 == 0.0 {
+        return 0.0;
+    }
+    let norm = (alpha * alpha + tail_norm2).sqrt();
+    let beta = if alpha >= 0.0 { -norm } else { norm };
+    let tau = (beta - alpha) / beta;
+    let scale = 1.0 / (alpha - beta);
+    for x in &mut a[j * rows + j + 1..j * rows + end] {
+        *x *= scale;
+    }
+    a[j + j * rows] = beta;
+    let (head, rest) = a.split_at_mut((j + 1) * rows);
+    let v = &head[j * rows + j + 1..j * rows + end];
+    for col in rest[..(cols - j - 1) * rows].chunks_exact_mut(rows) {
+        let col = &mut col[j..end];
+        let wv = tau * (col[0] + dot(v, &col[1..]));
+        col[0] -= wv;
+        axpy(-wv, v, &mut col[1..]);
+    }
+    tau
 }
 
 #[cfg(test)]

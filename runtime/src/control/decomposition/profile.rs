@@ -5,7 +5,7 @@
 
 use super::{LevelDecomposition, Route};
 use crate::control::SolverSettings;
-use crate::math::dense::{axpy, dot};
+use crate::math::dense::householder_qr_profile;
 
 impl LevelDecomposition {
     /// Wide fast path on sparse input (`m ≤ r`): when the columns of `Mᵀ` (the rows of `M`)
@@ -73,49 +73,5 @@ impl LevelDecomposition {
         self.sweeps = 0;
         self.identity_w();
         true
-    }
-}
-
-/// In-place Householder QR of `a` (`rows × cols`, column-major, no pivoting) whose column `j`
-/// is zero below row `ends[j]` once the reflectors `0..j` are applied (`ends` nondecreasing,
-/// `j < ends[j] ≤ rows`, for the `min(rows, cols)` reflectors): reflector `j` is computed and
-/// applied on the rows `j..ends[j]` only. Output as [`householder_qr`]; the reflector vectors
-/// are zero below `ends[j]`.
-fn householder_qr_profile(
-    a: &mut [f64],
-    rows: usize,
-    cols: usize,
-    tau: &mut [f64],
-    ends: &[usize],
-) {
-    let kmax = rows.min(cols);
-    for j in 0..kmax {
-        let end = ends[j];
-        let alpha = a[j + j * rows];
-        let tail_norm2 = {
-            let tail = &a[j * rows + j + 1..j * rows + end];
-            dot(tail, tail)
-        };
-        if tail_norm2 == 0.0 {
-            tau[j] = 0.0;
-            continue;
-        }
-        let norm = (alpha * alpha + tail_norm2).sqrt();
-        let beta = if alpha >= 0.0 { -norm } else { norm };
-        tau[j] = (beta - alpha) / beta;
-        let scale = 1.0 / (alpha - beta);
-        for x in &mut a[j * rows + j + 1..j * rows + end] {
-            *x *= scale;
-        }
-        a[j + j * rows] = beta;
-        let t = tau[j];
-        let (head, rest) = a.split_at_mut((j + 1) * rows);
-        let v = &head[j * rows + j + 1..j * rows + end];
-        for col in rest[..(cols - j - 1) * rows].chunks_exact_mut(rows) {
-            let col = &mut col[j..end];
-            let wv = t * (col[0] + dot(v, &col[1..]));
-            col[0] -= wv;
-            axpy(-wv, v, &mut col[1..]);
-        }
     }
 }
