@@ -19,9 +19,25 @@ use clap::{Args, Parser, Subcommand, ValueEnum};
 #[derive(Debug, Parser)]
 #[command(name = "agimus", version, about, long_about = None, propagate_version = true)]
 pub struct Cli {
+    /// Colour in diagnostics: `auto` (when stderr is a terminal and `NO_COLOR` is unset or
+    /// empty), `always` or `never`.
+    #[arg(long, global = true, value_enum, default_value_t, value_name = "WHEN")]
+    pub color: ColorChoice,
     /// What to do.
     #[command(subcommand)]
     pub command: Command,
+}
+
+/// `--color`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, ValueEnum)]
+pub enum ColorChoice {
+    /// Colour when stderr is a terminal and `NO_COLOR` is unset or empty.
+    #[default]
+    Auto,
+    /// Always colour (also into a file or a pipe).
+    Always,
+    /// Never colour.
+    Never,
 }
 
 /// The subcommands.
@@ -52,6 +68,19 @@ pub enum Command {
     /// Print a robot model (URDF or task file): joint tree, frames, limits, nq/nv, and
     /// optionally frame poses at a configuration.
     Model(ModelArgs),
+    /// Print the shell completion script of agimus for SHELL on stdout (e.g. `agimus
+    /// completions bash > ~/.local/share/bash-completion/completions/agimus`).
+    Completions(CompletionsArgs),
+    /// Print the manual page of agimus (roff) on stdout (e.g. `agimus man | man -l -`).
+    Man,
+}
+
+/// `agimus completions`.
+#[derive(Debug, Args)]
+pub struct CompletionsArgs {
+    /// The shell.
+    #[arg(value_enum)]
+    pub shell: clap_complete::Shell,
 }
 
 /// Output format of results and diagnostics.
@@ -246,8 +275,22 @@ pub struct PlanArgs {
     /// Format of the summary printed on stdout.
     #[arg(long, value_enum, default_value_t)]
     pub format: Format,
+    /// Write plan.json indented (default: compact, one line).
+    #[arg(long)]
+    pub pretty: bool,
+    /// Also write the plan in another form; may be repeated. `joint-trajectory`: one
+    /// `trajectory.<robot>.json` per robot, shaped as ROS 2 `trajectory_msgs/JointTrajectory`.
+    #[arg(long, value_enum, value_name = "FORM")]
+    pub export: Vec<Export>,
     #[command(flatten)]
     pub task_input: TaskInput,
+}
+
+/// A form `agimus plan --export` writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Export {
+    /// `trajectory.<robot>.json` per robot: `trajectory_msgs/JointTrajectory` in JSON.
+    JointTrajectory,
 }
 
 /// `agimus run`.
@@ -290,6 +333,9 @@ pub struct RunArgs {
     /// Format of the report printed on stdout.
     #[arg(long, value_enum, default_value_t)]
     pub format: Format,
+    /// Write plan.json (and plan.<N>.json) indented (default: compact, one line).
+    #[arg(long)]
+    pub pretty: bool,
     #[command(flatten)]
     pub task_input: TaskInput,
 }

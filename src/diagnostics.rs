@@ -1,13 +1,13 @@
-//! Printing task-file diagnostics: graphical on stderr (colour when it is a terminal), or
-//! one JSON document on stdout for `--format json`.
-
-use std::io::IsTerminal;
+//! Printing task-file diagnostics: on stderr in the style [`crate::colour`] chose
+//! (graphical, in colour or not, or plain lines), or one JSON document on stdout for
+//! `--format json`.
 
 use agimus_compiler::spec::{render_plain, Diagnostic};
 use miette::{GraphicalReportHandler, GraphicalTheme};
 use serde::Serialize;
 
 use crate::cli::Format;
+use crate::colour::{stderr_style, Style};
 use crate::output::{errln, errprint, outln};
 use crate::Failure;
 
@@ -47,8 +47,13 @@ pub fn print(
             if diagnostics.is_empty() {
                 return Ok(());
             }
-            if std::io::stderr().is_terminal() {
-                let handler = GraphicalReportHandler::new_themed(GraphicalTheme::unicode());
+            if let Style::Graphical { colour } = stderr_style() {
+                let theme = if colour {
+                    GraphicalTheme::unicode()
+                } else {
+                    GraphicalTheme::unicode_nocolor()
+                };
+                let handler = GraphicalReportHandler::new_themed(theme);
                 let mut out = String::new();
                 for d in diagnostics {
                     if handler.render_report(&mut out, d).is_err() {

@@ -6,6 +6,7 @@
 //! stopped by signal N (130 for SIGINT, 143 for SIGTERM) after finishing the outputs.
 
 mod cli;
+mod colour;
 mod commands;
 mod diagnostics;
 mod output;
@@ -47,6 +48,7 @@ fn quiet_broken_pipe() {}
 fn main() -> ExitCode {
     quiet_broken_pipe();
     let cli = Cli::parse();
+    colour::set(cli.color);
     let result = match &cli.command {
         Command::Check(args) => commands::check::run(args),
         Command::Compile(args) => commands::compile::run(args),
@@ -56,6 +58,8 @@ fn main() -> ExitCode {
         Command::Model(args) => commands::model::run(args),
         Command::Plan(args) => commands::plan::run(args),
         Command::Run(args) => commands::run::run(args),
+        Command::Completions(args) => commands::manual::completions(args),
+        Command::Man => commands::manual::man(),
     };
     let status = match result {
         Ok(()) => 0,

@@ -1,5 +1,5 @@
 //! Output writers: a gantry run with a slip writes plan.json, trajectory.csv, run.mcap,
-//! report.json and report.html; the MCAP file is read back with the mcap crate (channels,
+//! report.json and report.html; the MCAP file is read back with the mcap crate (schemas,
 //! message counts), the CSV has consistent rows, the HTML is well-formed XML (and loads in
 //! headless Chromium without console errors when /usr/bin/chromium exists), and an
 //! interrupted run leaves valid files and a page saying where it stopped.
@@ -10,7 +10,7 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 
 use agimus_runtime::exec::output::{
-    RecorderOptions, RunRecorder, TOPIC_CONTROLLER, TOPIC_EVENTS, TOPIC_JOINTS, TOPIC_OBJECTS,
+    RecorderOptions, RunRecorder, TOPIC_CONTROLLER, TOPIC_EVENTS, TOPIC_JOINTS, TOPIC_TF,
 };
 use agimus_runtime::exec::{ExecObserver, SupervisorSettings, TickRecord};
 use agimus_runtime::math::Se3;
@@ -39,17 +39,44 @@ fn options() -> RecorderOptions {
         .states()
         .map(|(_, s)| (s.name.clone(), s.is_waypoint))
         .collect();
-    RecorderOptions::new("gantry pick-and-place", names, vec![0, 1, 2, 7], states)
+    let mut options =
+        RecorderOptions::new("gantry pick-and-place", names, vec![0, 1, 2, 7], states);
+    options.task_names = task_names();
+    options
+}
+
+/// Every task name of the gantry's controllers, first seen first.
+fn task_names() -> Vec<String> {
+    let mut names: Vec<String> = Vec::new();
+    for t in artifact()
+        .controllers
+        .iter()
+        .flat_map(|c| c.levels.iter().flatten())
+    {
+        if !names.contains(&t.name) {
+            names.push(t.name.clone());
+        }
+    }
+    names
 }
 
 fn channel_counts(bytes: &[u8]) -> BTreeMap<String, usize> {
     let mut counts = BTreeMap::new();
     for m in mcap::MessageStream::new(bytes).unwrap() {
         let m = m.unwrap();
-        assert_eq!(m.channel.message_encoding, "json");
         let schema = m.channel.schema.as_ref().unwrap();
-        assert_eq!(schema.encoding, "jsonschema");
-        let _: serde_json::Value = serde_json::from_slice(&m.data).unwrap();
+        let encodings = (
+            m.channel.message_encoding.as_str(),
+            schema.encoding.as_str(),
+        );
+        match schema.name.as_str() {
+            "sensor_msgs/msg/JointState" | "tf2_msgs/msg/TFMessage" => {
+                assert_eq!(encodings, ("cdr", "ros2msg"));
+                assert_eq!(m.data[..4], [0, 1, 0, 0], "CDR little-endian header");
+            }
+            "foxglove.Log" => assert_eq!(encodings, ("protobuf", "protobuf")),
+            other => panic!("unexpected schema {other}"),
+        }
         *counts.entry(m.channel.topic.clone()).or_insert(0) += 1;
     }
     counts
@@ -77,7 +104,7 @@ fn a_run_writes_every_output() {
     assert!(!plan.segments.is_empty());
     assert!(dir.join("plan.0.json").exists() && dir.join("plan.1.json").exists());
 
-    // MCAP: four channels; joint states and poses at 100 Hz; one switch per segment.
+    // MCAP: joint states and transforms at 100 Hz (no model: no scene); one switch per segment.
     let bytes = std::fs::read(dir.join("run.mcap")).unwrap();
     let summary = mcap::Summary::read(&bytes)
         .unwrap()
@@ -87,7 +114,7 @@ fn a_run_writes_every_output() {
         .values()
         .map(|c| c.topic.as_str())
         .collect();
-    for t in [TOPIC_JOINTS, TOPIC_OBJECTS, TOPIC_CONTROLLER, TOPIC_EVENTS] {
+    for t in [TOPIC_JOINTS, TOPIC_TF, TOPIC_CONTROLLER, TOPIC_EVENTS] {
         assert!(topics.contains(&t), "{t} missing from {topics:?}");
     }
     let counts = channel_counts(&bytes);
@@ -97,7 +124,7 @@ fn a_run_writes_every_output() {
         "{} vs {expected}",
         counts[TOPIC_JOINTS]
     );
-    assert_eq!(counts[TOPIC_OBJECTS], counts[TOPIC_JOINTS]);
+    assert_eq!(counts[TOPIC_TF], counts[TOPIC_JOINTS]);
     assert_eq!(counts[TOPIC_CONTROLLER], report.segments_executed);
     assert!(
         counts[TOPIC_EVENTS] >= 5,
@@ -106,18 +133,25 @@ fn a_run_writes_every_output() {
     let stats = summary.stats.unwrap();
     assert_eq!(stats.message_count as usize, counts.values().sum::<usize>());
 
-    // CSV: header + one row every 10 ticks, all rows the same width.
+    // CSV: header + one row every 10 ticks, all rows the same width, a numeric column per
+    // task (empty when the active controller has no such task).
     let csv = std::fs::read_to_string(dir.join("trajectory.csv")).unwrap();
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    assert_eq!(header.len(), 3 + 15 + 1);
+    let tasks = task_names();
+    assert_eq!(header.len(), 3 + 15 + tasks.len());
     assert_eq!(header[0], "time_s");
+    assert_eq!(header[18], format!("error:{}", tasks[0]));
     let rows: Vec<&str> = lines.collect();
     assert!(rows.len().abs_diff(expected) <= 1);
     for r in &rows {
-        let (plain, quoted) = r.split_at(r.find(",\"").unwrap());
-        assert_eq!(plain.split(',').count(), 3 + 15, "{r}");
-        assert!(quoted.ends_with('"'));
+        let fields: Vec<&str> = r.split(',').collect();
+        assert_eq!(fields.len(), header.len(), "{r}");
+        let errors = &fields[18..];
+        assert!(errors.iter().any(|e| !e.is_empty()), "{r}");
+        for e in errors.iter().filter(|e| !e.is_empty()) {
+            let _: f64 = e.parse().unwrap_or_else(|_| panic!("{e} in {r}"));
+        }
     }
     let last_t: f64 = rows
         .last()

@@ -6,6 +6,7 @@ pub mod compile;
 pub mod diff_graph;
 pub mod explain;
 pub mod graph;
+pub mod manual;
 pub mod model;
 pub mod output_dir;
 pub mod plan;

@@ -3,7 +3,7 @@
 //! [`OutputDir::claim`] creates the directory, locks it against a second agimus writing
 //! there at the same time (`.agimus.lock`), and removes the files an earlier command wrote
 //! there (`artifact.json`, `graph.dot`, `graph.svg`, `plan.json`, `plan.<N>.json`,
-//! `diagnostics.json`, `trajectory.csv`, `run.mcap`, `report.json`, `report.html`, and the
+//! `trajectory.<robot>.json`, `diagnostics.json`, `trajectory.csv`, `run.mcap`, `report.json`, `report.html`, and the
 //! temporary files of an interrupted write) — except the artifact the command reads when it
 //! lives in that directory, with its graph drawings. Other files are left alone. Symbolic
 //! links among those names are removed, never followed.
@@ -53,6 +53,7 @@ impl OutputDir {
             let Some(name) = name.to_str() else { continue };
             let stale = RUN_OUTPUTS.contains(&name)
                 || is_numbered_plan(name)
+                || is_exported_trajectory(name)
                 || is_temporary(name)
                 || (!keep_artifact && COMPILE_OUTPUTS.contains(&name));
             if !stale {
@@ -104,6 +105,13 @@ fn is_numbered_plan(name: &str) -> bool {
         .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
 }
 
+/// `trajectory.<robot>.json`: a plan exported as a robot's joint trajectory.
+fn is_exported_trajectory(name: &str) -> bool {
+    name.strip_prefix("trajectory.")
+        .and_then(|r| r.strip_suffix(".json"))
+        .is_some_and(|robot| !robot.is_empty())
+}
+
 /// `.<output>.<pid>-<n>.tmp`: a write that was interrupted.
 fn is_temporary(name: &str) -> bool {
     let Some(rest) = name.strip_prefix('.').and_then(|r| r.strip_suffix(".tmp")) else {
@@ -112,7 +120,7 @@ fn is_temporary(name: &str) -> bool {
     COMPILE_OUTPUTS
         .iter()
         .chain(RUN_OUTPUTS)
-        .chain(std::iter::once(&"plan"))
+        .chain([&"plan", &"trajectory."])
         .any(|o| rest.starts_with(o))
 }
 
@@ -134,6 +142,7 @@ mod tests {
             ".run.mcap.123-0.tmp",
             "notes.txt",
             "plan.backup.json",
+            "trajectory.ur5.json",
         ] {
             std::fs::write(dir.join(f), "x").unwrap();
         }

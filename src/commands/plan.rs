@@ -1,16 +1,18 @@
 //! `agimus plan TASK|ARTIFACT -o DIR`: plan the artifact's problem (Manipulation-RRT,
 //! random shortcut, time parameterisation) and write `plan.json`; when no plan is found,
 //! print the per-transition diagnostics and write them as `diagnostics.json` (exit 1).
+//! `--export joint-trajectory` also writes `trajectory.<robot>.json` per robot.
 
 use std::time::Duration;
 
+use agimus_runtime::exec::output::joint_trajectories;
 use agimus_runtime::files::write_atomic;
 use agimus_runtime::graph::ConstraintGraph;
 use agimus_runtime::planner::{plan_artifact, Diagnostics, PlanFailure, PlannerSettings};
 use indicatif::ProgressBar;
 use serde::Serialize;
 
-use crate::cli::{Format, PlanArgs};
+use crate::cli::{Export, Format, PlanArgs};
 use crate::commands::artifact_input::{artifact_file, load_input};
 use crate::commands::output_dir::OutputDir;
 use crate::output::outln;
@@ -65,11 +67,22 @@ pub fn run(args: &PlanArgs) -> Result<(), Failure> {
             .map_err(|e| Failure::Error(format!("cannot write `{}`: {e}", path.display())))
     };
     match result {
-        Ok(report) => {
-            let plan_path = report
-                .plan
-                .write_to_dir(out.path())
+        Ok(mut report) => {
+            report.plan.q_names = loaded.model.coordinate_names();
+            let plan = &report.plan;
+            let plan_path = plan
+                .write_to_dir(out.path(), args.pretty)
                 .map_err(|e| Failure::Error(format!("cannot write plan.json: {e}")))?;
+            if args.export.contains(&Export::JointTrajectory) {
+                let objects: Vec<&str> = (loaded.artifact.objects.iter())
+                    .map(|o| o.name.as_str())
+                    .collect();
+                for (robot, t) in joint_trajectories(plan, &loaded.model, &objects) {
+                    let path = out.path().join(format!("trajectory.{robot}.json"));
+                    let json = serde_json::to_string(&t).expect("a trajectory serialises") + "\n";
+                    write(&path, &json)?;
+                }
+            }
             write(&diagnostics_path, &report.diagnostics.to_json())?;
             let s = &report.plan.statistics;
             match args.format {

@@ -41,6 +41,7 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
     options.stop = crate::signals::install();
     let mut recorder_opts = recorder_options(&loaded.artifact, &loaded.model);
     recorder_opts.graph_svg = loaded.graph_svg.clone();
+    recorder_opts.pretty_plans = args.pretty;
     let mut recorder = RunRecorder::create(out.path(), recorder_opts)
         .map_err(|e| Failure::Error(e.to_string()))?;
     let mut progress = Progress::new(args.format == Format::Text && !args.quiet);

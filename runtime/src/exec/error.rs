@@ -128,6 +128,14 @@ pub enum ExecError {
         #[source]
         source: std::io::Error,
     },
+    /// A tick reported a task the trajectory CSV has no column for.
+    #[error("`{path}` has no column for task `{task}` (its columns are the tasks of the artifact's controllers)")]
+    UnknownTask {
+        /// The file.
+        path: PathBuf,
+        /// The task.
+        task: String,
+    },
     /// The MCAP writer failed.
     #[error("cannot write MCAP log `{path}`: {message}")]
     Mcap {

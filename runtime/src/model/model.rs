@@ -15,7 +15,7 @@ use std::ops::Range;
 use nalgebra::DVector;
 
 use super::{BodyId, Frame, FrameId, Geometry, Joint, JointId, Srdf};
-use crate::math::Se3;
+use crate::math::{JointSpace, Se3};
 
 /// One body of the system (a robot, an object or a piece of environment).
 #[derive(Clone, Debug, PartialEq)]
@@ -120,6 +120,25 @@ impl Model {
     #[inline]
     pub fn nv(&self) -> usize {
         self.nv
+    }
+
+    /// The name of every coordinate of q, in order: `<joint>` for a scalar joint,
+    /// `<joint>/x`, `/y`, `/z`, `/qx`, `/qy`, `/qz`, `/qw` for a free-flyer, `<joint>/x`,
+    /// `/y`, `/cos`, `/sin` for a planar joint (mimic joints have no coordinate).
+    pub fn coordinate_names(&self) -> Vec<String> {
+        let mut names = Vec::with_capacity(self.nq);
+        for j in self.joints.iter().filter(|j| j.nq > 0) {
+            let parts: &[&str] = match j.kind.space() {
+                JointSpace::Scalar => &[],
+                JointSpace::FreeFlyer => &["x", "y", "z", "qx", "qy", "qz", "qw"],
+                JointSpace::Planar => &["x", "y", "cos", "sin"],
+            };
+            if parts.is_empty() {
+                names.push(j.name.clone());
+            }
+            names.extend(parts.iter().map(|c| format!("{}/{c}", j.name)));
+        }
+        names
     }
 
     /// The joints, in topological order (index = [`JointId::index`]).

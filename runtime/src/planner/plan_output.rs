@@ -5,17 +5,19 @@
 //! ends at rest, and carries its timed samples. Conventions: times in seconds from the start
 //! of the plan, configurations in the model's joint order (rad, m, quaternions x y z w),
 //! velocities in the tangent space (rad/s, m/s; free-flyer velocities in the body frame).
-//! The document is deterministic: the same seed and inputs give byte-identical JSON.
+//! The document is deterministic: the same seed and inputs give byte-identical JSON; it is
+//! compact unless asked pretty, and `schemas/plan.schema.json` is its JSON Schema.
 
 use std::path::Path;
 
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// Version of the plan format.
 pub const PLAN_FORMAT_VERSION: u32 = 1;
 
 /// One timed sample of a segment.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct PlanSample {
     /// Time (s) from the start of the plan.
     pub t: f64,
@@ -26,7 +28,7 @@ pub struct PlanSample {
 }
 
 /// One segment of a plan.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct PlanSegment {
     /// The transition (sub-edge) the segment lies in.
     pub transition: String,
@@ -52,7 +54,7 @@ pub struct PlanSegment {
 
 /// Figures of the search kept in the plan (no wall-clock time, so that the document stays
 /// reproducible).
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct PlanStatistics {
     /// Manipulation-RRT iterations.
     pub iterations: usize,
@@ -67,7 +69,7 @@ pub struct PlanStatistics {
 }
 
 /// A manipulation plan.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize, JsonSchema)]
 pub struct Plan {
     /// [`PLAN_FORMAT_VERSION`].
     pub format_version: u32,
@@ -77,6 +79,11 @@ pub struct Plan {
     pub nq: usize,
     /// Velocity size.
     pub nv: usize,
+    /// The name of every coordinate of q, in order (`<joint>`; a free-flyer's `<joint>/x`,
+    /// `/y`, `/z`, `/qx`, `/qy`, `/qz`, `/qw`; a planar joint's `<joint>/x`, `/y`, `/cos`,
+    /// `/sin`); filled by the writer that knows the model, empty otherwise.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub q_names: Vec<String>,
     /// Total duration (s).
     pub duration_s: f64,
     /// Search figures.
@@ -86,8 +93,15 @@ pub struct Plan {
 }
 
 impl Plan {
-    /// The plan as pretty JSON (deterministic).
+    /// The plan as compact JSON, one line (deterministic).
     pub fn to_json(&self) -> String {
+        let mut s = serde_json::to_string(self).expect("plan serialises");
+        s.push('\n');
+        s
+    }
+
+    /// The plan as indented JSON (deterministic).
+    pub fn to_json_pretty(&self) -> String {
         let mut s = serde_json::to_string_pretty(self).expect("plan serialises");
         s.push('\n');
         s
@@ -98,11 +112,17 @@ impl Plan {
         serde_json::from_str(text)
     }
 
-    /// Writes `plan.json` into `dir` (created if missing); returns the file written.
-    pub fn write_to_dir(&self, dir: &Path) -> std::io::Result<std::path::PathBuf> {
+    /// Writes `plan.json` into `dir` (created if missing), indented if `pretty`; returns
+    /// the file written.
+    pub fn write_to_dir(&self, dir: &Path, pretty: bool) -> std::io::Result<std::path::PathBuf> {
         std::fs::create_dir_all(dir)?;
         let file = dir.join("plan.json");
-        crate::files::write_atomic(&file, self.to_json().as_bytes())?;
+        let text = if pretty {
+            self.to_json_pretty()
+        } else {
+            self.to_json()
+        };
+        crate::files::write_atomic(&file, text.as_bytes())?;
         Ok(file)
     }
 

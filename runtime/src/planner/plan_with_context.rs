@@ -174,6 +174,7 @@ pub fn timed_plan<C: PlanningContext>(
         seed,
         nq: ctx.nq(),
         nv,
+        q_names: Vec::new(),
         duration_s: t_start,
         statistics: PlanStatistics {
             iterations: diagnostics.iterations,

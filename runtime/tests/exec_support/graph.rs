@@ -413,6 +413,7 @@ impl PlannerPort for LinePlanner {
             seed: request.attempt as u64,
             nq: 15,
             nv: 13,
+            q_names: Vec::new(),
             duration_s: t,
             statistics: PlanStatistics {
                 iterations: 1,

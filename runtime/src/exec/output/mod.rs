@@ -1,18 +1,27 @@
 //! Output writers of a run: `plan.json`, `trajectory.csv`, the MCAP log, `report.json`
-//! and a self-contained `report.html`, written incrementally by [`RunRecorder`].
+//! and a self-contained `report.html`, written incrementally by [`RunRecorder`]; and the
+//! plan as ROS 2 joint trajectories ([`joint_trajectories`]).
 //!
 //! Conventions: times in simulated seconds (MCAP log times in nanoseconds), SI units,
 //! quaternions (x, y, z, w).
 
+mod foxglove_scene;
 mod html_report;
+mod joint_trajectory;
 mod mcap_log;
 mod recorder;
+pub mod ros2_cdr;
 mod svg_plot;
 mod trajectory_csv;
 
+pub use foxglove_scene::{scene_update, static_frames, MAX_MESH_TRIANGLES};
 pub use html_report::{inline_svg, render_report, ReportPage, SegmentRow};
+pub use joint_trajectory::{
+    joint_trajectories, JointTrajectory, JointTrajectoryPoint, RosHeader, RosTime,
+};
 pub use mcap_log::{
-    McapLog, SwitchMsg, TOPIC_CONTROLLER, TOPIC_EVENTS, TOPIC_JOINTS, TOPIC_OBJECTS,
+    McapLog, SwitchMsg, TOPIC_CONTROLLER, TOPIC_EVENTS, TOPIC_FRAMES, TOPIC_JOINTS, TOPIC_SCENE,
+    TOPIC_TF, TOPIC_TF_STATIC, WORLD_FRAME,
 };
 pub use recorder::{RecorderOptions, RunRecorder};
 pub use svg_plot::{colour, graph_svg, nice_ticks, xml_escape, Band, LinePlot, Series};

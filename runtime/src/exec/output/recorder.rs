@@ -8,33 +8,42 @@
 //! Write errors do not stop the run: the first one is kept ([`RunRecorder::take_error`]).
 
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 use super::super::{
     ControlStatus, Estimate, ExecError, ExecObserver, FailureRecord, RunReport, Stage, TickRecord,
     WorldEvent,
 };
 use super::{render_report, McapLog, ReportPage, SegmentRow, Series, SwitchMsg, TrajectoryCsv};
+use crate::model::Model;
 use crate::planner::{Plan, PlanSegment};
 
 /// What the recorder writes and how often.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug)]
 pub struct RecorderOptions {
     /// Title of the report (task name).
     pub title: String,
     /// Names of the configuration coordinates (nq).
     pub q_names: Vec<String>,
+    /// Every task name of the controllers (a trajectory.csv column each).
+    pub task_names: Vec<String>,
     /// Coordinates plotted as joint trajectories.
     pub plot_q: Vec<usize>,
     /// States of the graph: (name, is waypoint).
     pub states: Vec<(String, bool)>,
     /// The compiler's graph drawing (SVG document), embedded in the report if given.
     pub graph_svg: Option<String>,
+    /// The run's model: with it the MCAP log carries every link's transform and the scene
+    /// geometry; without it, the object poses only.
+    pub model: Option<Arc<Model>>,
     /// A CSV row every this many ticks.
     pub csv_every: usize,
     /// MCAP joint states and poses every this many ticks.
     pub mcap_every: usize,
     /// A plot point every this many ticks.
     pub plot_every: usize,
+    /// plan.json indented (default: compact).
+    pub pretty_plans: bool,
 }
 
 impl RecorderOptions {
@@ -49,12 +58,15 @@ impl RecorderOptions {
         RecorderOptions {
             title: title.to_string(),
             q_names,
+            task_names: Vec::new(),
             plot_q,
             states,
             graph_svg: None,
+            model: None,
             csv_every: 10,
             mcap_every: 10,
             plot_every: 20,
+            pretty_plans: false,
         }
     }
 }
@@ -81,9 +93,15 @@ impl RunRecorder {
         let csv = TrajectoryCsv::create(
             &dir.join("trajectory.csv"),
             &options.q_names,
+            &options.task_names,
             options.csv_every,
         )?;
-        let mcap = McapLog::create(&dir.join("run.mcap"), &options.q_names, options.mcap_every)?;
+        let mcap = McapLog::create(
+            &dir.join("run.mcap"),
+            &options.q_names,
+            options.model.clone(),
+            options.mcap_every,
+        )?;
         let page = ReportPage {
             title: options.title.clone(),
             states: options.states.clone(),
@@ -153,7 +171,13 @@ impl ExecObserver for RunRecorder {
     }
 
     fn on_plan(&mut self, plan: &Plan, attempt: usize) {
-        let json = plan.to_json();
+        let mut named = plan.clone();
+        named.q_names = self.options.q_names.clone();
+        let json = if self.options.pretty_plans {
+            named.to_json_pretty()
+        } else {
+            named.to_json()
+        };
         self.write_file("plan.json", &json);
         self.write_file(&format!("plan.{attempt}.json"), &json);
         self.page.plans = attempt + 1;

@@ -31,7 +31,7 @@ use super::{ModelKinematics, SystemPlanner};
 use crate::artifact::Artifact;
 use crate::geometry::GeometryModel;
 use crate::graph::ConstraintGraph;
-use crate::math::{JointSpace, Se3};
+use crate::math::Se3;
 use crate::model::Model;
 use crate::planner::{initial_configuration, settle_start, PlannerSettings, SystemContext};
 use crate::stop::StopFlag;
@@ -327,36 +327,26 @@ fn perturb_start(scene: &Scene, kin: &mut ModelKinematics, q: &mut [f64], option
 
 /// Recorder options for a run of `artifact` on `model`: coordinate names
 /// (`<joint>` for scalar joints, `<joint>/x`..`/qw` for free-flyers, `<joint>/x`, `/y`,
-/// `/cos`, `/sin` for planar ones), the robots' scalar joints plotted, the graph's states.
-pub fn recorder_options(artifact: &Artifact, model: &Model) -> RecorderOptions {
-    let mut names = Vec::with_capacity(model.nq());
-    let mut plot = Vec::new();
+/// `/cos`, `/sin` for planar ones), the robots' scalar joints plotted, the graph's states,
+/// the controllers' task names (trajectory.csv's columns), the model (for the MCAP log's
+/// transforms and scene).
+pub fn recorder_options(artifact: &Artifact, model: &Arc<Model>) -> RecorderOptions {
     let robots: Vec<&str> = artifact.grippers.iter().map(|g| g.robot.as_str()).collect();
-    for j in model.joints() {
-        match j.kind.space() {
-            JointSpace::Scalar => {
-                let body = &model.body(j.body).name;
-                if robots.contains(&body.as_str()) {
-                    plot.push(names.len());
-                }
-                names.push(j.name.clone());
-            }
-            JointSpace::FreeFlyer => {
-                for c in ["x", "y", "z", "qx", "qy", "qz", "qw"] {
-                    names.push(format!("{}/{c}", j.name));
-                }
-            }
-            JointSpace::Planar => {
-                for c in ["x", "y", "cos", "sin"] {
-                    names.push(format!("{}/{c}", j.name));
-                }
-            }
-        }
-    }
+    let plot = (model.joints().iter())
+        .filter(|j| j.nq == 1 && robots.contains(&model.body(j.body).name.as_str()))
+        .map(|j| j.idx_q)
+        .collect();
+    let names = model.coordinate_names();
     let states = artifact
         .states
         .iter()
         .map(|s| (s.name.clone(), s.is_waypoint))
         .collect();
-    RecorderOptions::new(&artifact.name, names, plot, states)
+    let mut options = RecorderOptions::new(&artifact.name, names, plot, states);
+    options.model = Some(model.clone());
+    options.task_names = (artifact.controllers.iter())
+        .flat_map(|c| c.levels.iter().flatten())
+        .map(|t| t.name.clone())
+        .collect();
+    options
 }
