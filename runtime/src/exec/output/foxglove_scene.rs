@@ -234,20 +234,25 @@ mod tests {
 
     #[test]
     fn a_large_mesh_is_drawn_as_its_hull() {
-        // A fan of thin triangles on a unit square's border: many triangles, a box hull.
+        // The corners of a unit cube and many points inside it (a fixed sequence), joined
+        // by more triangles than the limit: the hull is the cube's 12 triangles.
         let mut mesh = TriangleMesh::default();
-        let n = MAX_MESH_TRIANGLES + 10;
-        for k in 0..n {
-            let a = k as f64 / n as f64 * std::f64::consts::TAU;
-            let z = if k % 2 == 0 { 0.0 } else { 1.0 };
-            mesh.vertices.push([a.cos(), a.sin(), z]);
+        for c in 0..8 {
+            mesh.vertices
+                .push([(c & 1) as f64, ((c >> 1) & 1) as f64, ((c >> 2) & 1) as f64]);
         }
-        for k in 0..n as u32 - 2 {
+        let n = MAX_MESH_TRIANGLES + 10;
+        for k in 1..=n {
+            let f = |m: usize| 0.1 + 0.8 * ((k * m) % 997) as f64 / 997.0;
+            mesh.vertices.push([f(13), f(31), f(71)]);
+        }
+        for k in 0..n as u32 {
             mesh.triangles.push([k, k + 1, k + 2]);
         }
         let small = triangle_list(None, &mesh, None);
         assert!(small.indices.len() % 3 == 0);
-        assert!(small.indices.len() / 3 < mesh.triangles.len());
+        assert_eq!(small.indices.len(), 3 * 12);
+        assert_eq!(small.points.len(), 8);
         assert!(small
             .indices
             .iter()

@@ -202,7 +202,7 @@ mod tests {
         w.f64(-2.0);
         let mut expected = vec![0, 1, 0, 0, 7, 0, 0, 0, 0, 0, 0, 0];
         expected.extend_from_slice(&1.5f64.to_le_bytes());
-        expected.extend_from_slice(&[3, 0, 0, 0, b'a', b'b', 0, 0, 0, 0, 0, 0]);
+        expected.extend_from_slice(&[3, 0, 0, 0, b'a', b'b', 0, 0]); // to offset 24
         expected.extend_from_slice(&(-2.0f64).to_le_bytes());
         assert_eq!(buf, expected);
     }
