@@ -12,6 +12,23 @@
 
 use crate::math::Se3;
 
+/// The definitions of `std_msgs/msg/Header` and `builtin_interfaces/msg/Time`, as the
+/// dependencies of a message that has a header (a literal, for `concat!`).
+macro_rules! header_definitions {
+    () => {
+        concat!(
+            "================================================================================\n",
+            "MSG: std_msgs/msg/Header\n",
+            "builtin_interfaces/Time stamp\n",
+            "string frame_id\n",
+            "================================================================================\n",
+            "MSG: builtin_interfaces/msg/Time\n",
+            "int32 sec\n",
+            "uint32 nanosec\n",
+        )
+    };
+}
+
 /// Schema of `sensor_msgs/msg/JointState`, with its dependencies.
 pub const JOINT_STATE: RosType = RosType {
     name: "sensor_msgs/msg/JointState",
@@ -21,14 +38,7 @@ pub const JOINT_STATE: RosType = RosType {
         "float64[] position\n",
         "float64[] velocity\n",
         "float64[] effort\n",
-        "================================================================================\n",
-        "MSG: std_msgs/msg/Header\n",
-        "builtin_interfaces/Time stamp\n",
-        "string frame_id\n",
-        "================================================================================\n",
-        "MSG: builtin_interfaces/msg/Time\n",
-        "int32 sec\n",
-        "uint32 nanosec\n",
+        header_definitions!(),
     ),
 };
 
@@ -42,14 +52,7 @@ pub const TF_MESSAGE: RosType = RosType {
         "std_msgs/Header header\n",
         "string child_frame_id\n",
         "Transform transform\n",
-        "================================================================================\n",
-        "MSG: std_msgs/msg/Header\n",
-        "builtin_interfaces/Time stamp\n",
-        "string frame_id\n",
-        "================================================================================\n",
-        "MSG: builtin_interfaces/msg/Time\n",
-        "int32 sec\n",
-        "uint32 nanosec\n",
+        header_definitions!(),
         "================================================================================\n",
         "MSG: geometry_msgs/msg/Transform\n",
         "Vector3 translation\n",
