@@ -70,6 +70,20 @@ fn layout_puts_more_grasps_lower() {
 }
 
 #[test]
+fn the_artifact_carries_what_the_graph_layout_needs() {
+    // The run report draws the executed path on the artifact's graph: its layout must be
+    // the compiler's drawing of it.
+    let compiled = compile_ir(&fixtures::talos_box_flip(), &CompileOptions::default()).unwrap();
+    let artifact = to_artifact(&compiled).unwrap();
+    let from_artifact =
+        agimus_runtime::graph::layout::artifact_layout(&artifact, |s| s.name.clone());
+    assert_eq!(
+        from_artifact,
+        agimus_compiler::emit::layout::layered_layout(&compiled.graph)
+    );
+}
+
+#[test]
 fn write_artifact_writes_the_files() {
     let compiled = compile_ir(&fixtures::ur5_one_box(), &CompileOptions::default()).unwrap();
     let dir = std::env::temp_dir().join(format!("agimus_emit_test_{}", std::process::id()));

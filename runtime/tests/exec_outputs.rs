@@ -1,7 +1,8 @@
 //! Output writers: a gantry run with a slip writes plan.json, trajectory.csv, run.mcap,
 //! report.json and report.html; the MCAP file is read back with the mcap crate (channels,
 //! message counts), the CSV has consistent rows, the HTML is well-formed XML (and loads in
-//! headless Chromium without console errors when /usr/bin/chromium exists), and an
+//! headless Chromium without console errors; skipped without /usr/bin/chromium, except
+//! under `CI=true`), and an
 //! interrupted run leaves valid files and a page saying where it stopped.
 
 mod exec_support;
@@ -165,13 +166,21 @@ fn check_html(html: &str) {
                 a.value()
             );
         }
-        assert!(!n.has_tag_name("script") && !n.has_tag_name("link") && !n.has_tag_name("img"));
+        // Scripts are inline: nothing is fetched.
+        assert!(!n.has_tag_name("link") && !n.has_tag_name("img"));
+        if n.has_tag_name("script") {
+            assert!(n.attribute("src").is_none(), "an external script");
+        }
     }
 }
 
 fn chromium_check(path: &std::path::Path) {
     let chromium = std::path::Path::new("/usr/bin/chromium");
     if !chromium.exists() {
+        assert!(
+            std::env::var("CI").map_or(true, |v| v != "true"),
+            "CI=true and /usr/bin/chromium is absent: the headless browser check cannot run"
+        );
         println!("note: /usr/bin/chromium absent, headless browser check skipped");
         return;
     }
@@ -217,6 +226,7 @@ fn an_interrupted_run_leaves_valid_files_and_says_where_it_stopped() {
                 controller: "Loop | f",
                 q: &q,
                 task_errors: &[1e-3],
+                task_errors_by_unit: &[[1e-3, f64::NAN]],
                 task_names: &task_names,
                 objects: &objects,
                 object_names: &names,

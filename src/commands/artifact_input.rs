@@ -9,7 +9,7 @@ use std::sync::Arc;
 
 use agimus_compiler::emit::{write_artifact, EmitOptions};
 use agimus_compiler::{compile, CompileOptions};
-use agimus_runtime::artifact::{build_model, load_artifact, Artifact};
+use agimus_runtime::artifact::{build_model, load_artifact, sha256_bytes_hex, Artifact};
 use agimus_runtime::model::Model;
 
 use crate::cli::{Format, TaskInput};
@@ -17,7 +17,7 @@ use crate::commands::check::load_task;
 use crate::output::errln;
 use crate::Failure;
 
-/// A loaded artifact with its model and the graph drawing beside it, if any.
+/// A loaded artifact with its model and the sha256 of its file.
 pub struct LoadedArtifact {
     /// Where the artifact was read from.
     pub path: PathBuf,
@@ -25,8 +25,8 @@ pub struct LoadedArtifact {
     pub artifact: Artifact,
     /// The system model built from the artifact.
     pub model: Arc<Model>,
-    /// `graph.svg` beside the artifact, if present.
-    pub graph_svg: Option<String>,
+    /// sha256 of the artifact file (hex).
+    pub sha256: String,
 }
 
 /// Whether `path` names a task file (by its extension, in any case: `task.YAML` too).
@@ -101,14 +101,18 @@ pub fn load_input(
             artifact_path.display()
         ))
     })?;
-    let graph_svg = artifact_path
-        .parent()
-        .map(|d| d.join("graph.svg"))
-        .and_then(|p| std::fs::read_to_string(p).ok());
+    let sha256 = std::fs::read(&artifact_path)
+        .map(|bytes| sha256_bytes_hex(&bytes))
+        .map_err(|e| {
+            Failure::Error(format!(
+                "cannot read the artifact `{}`: {e}",
+                artifact_path.display()
+            ))
+        })?;
     Ok(LoadedArtifact {
         path: artifact_path,
         artifact,
         model: Arc::new(model),
-        graph_svg,
+        sha256,
     })
 }

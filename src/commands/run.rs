@@ -13,7 +13,7 @@ use agimus_runtime::planner::{Plan, PlanSegment, PlannerSettings};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::cli::{Format, RunArgs, World};
-use crate::commands::artifact_input::{artifact_file, load_input};
+use crate::commands::artifact_input::{artifact_file, is_task_file, load_input};
 use crate::commands::output_dir::OutputDir;
 use crate::output::outln;
 use crate::Failure;
@@ -40,7 +40,23 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
     options.planner.time_budget = args.plan_budget;
     options.stop = crate::signals::install();
     let mut recorder_opts = recorder_options(&loaded.artifact, &loaded.model);
-    recorder_opts.graph_svg = loaded.graph_svg.clone();
+    recorder_opts.provenance = vec![
+        ("agimus version".into(), env!("CARGO_PKG_VERSION").into()),
+        (
+            "command".into(),
+            std::env::args_os()
+                .map(|a| a.to_string_lossy().into_owned())
+                .collect::<Vec<_>>()
+                .join(" "),
+        ),
+        ("seed".into(), args.seed.to_string()),
+        (
+            if is_task_file(&args.input) { "task" } else { "input" }.into(),
+            args.input.display().to_string(),
+        ),
+        ("artifact".into(), loaded.path.display().to_string()),
+        ("artifact sha256".into(), loaded.sha256.clone()),
+    ];
     let mut recorder = RunRecorder::create(out.path(), recorder_opts)
         .map_err(|e| Failure::Error(e.to_string()))?;
     let mut progress = Progress::new(args.format == Format::Text && !args.quiet);

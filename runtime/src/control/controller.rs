@@ -48,6 +48,7 @@ use super::{
     set_joint_limit_bounds, Attachment, ControlError, HierarchicalSolver, SolveReport,
     SolverSettings, StackProblem, SupportPolygon, Task, TaskOutput,
 };
+use super::tasks::ErrorUnit;
 
 /// Where a task's reference comes from, each tick.
 #[derive(Clone, Debug, PartialEq)]
@@ -197,6 +198,8 @@ pub struct StepReport {
 #[derive(Clone, Copy, Debug, Default)]
 struct TaskState {
     error_norm: f64,
+    /// The norm of the rows in each unit of [`ErrorUnit::ALL`]; NaN for a unit without rows.
+    error_norm_by_unit: [f64; 2],
     latched: bool,
     /// A `PathEnd` condition holds at the last tick.
     met: bool,
@@ -226,6 +229,8 @@ pub struct Controller {
     recorded: Option<(usize, Se3)>,
     record_frames: Vec<Option<(FrameId, FrameId)>>,
     error_buf: Vec<f64>,
+    /// Per task (stack order), the unit of each error row.
+    row_units: Vec<Vec<ErrorUnit>>,
     ff_buf: Vec<f64>,
     attachments: Attachments,
     fixed: Vec<bool>,
@@ -276,6 +281,11 @@ impl Controller {
             .unwrap_or(0);
         let mut record_frames = record_frames;
         record_frames.resize(n_tasks, None);
+        let row_units = levels
+            .iter()
+            .flatten()
+            .map(|t| t.task.row_units(model))
+            .collect();
         Ok(Controller {
             name: name.to_owned(),
             states: vec![TaskState::default(); n_tasks],
@@ -294,6 +304,7 @@ impl Controller {
             recorded: None,
             record_frames,
             error_buf: vec![0.0; max_dim],
+            row_units,
             ff_buf: vec![0.0; max_dim],
             attachments: Attachments::new(nv, 4),
             fixed: vec![false; nv],
@@ -399,6 +410,12 @@ impl Controller {
     /// The error norm of each task at the last tick, in stack order.
     pub fn error_norms(&self) -> impl Iterator<Item = f64> + '_ {
         self.states.iter().map(|s| s.error_norm)
+    }
+
+    /// Per task, the norms of its error rows in metres and in radians
+    /// ([`ErrorUnit::ALL`] order); NaN for a unit the task has no row in.
+    pub fn error_norms_by_unit(&self) -> impl Iterator<Item = [f64; 2]> + '_ {
+        self.states.iter().map(|s| s.error_norm_by_unit)
     }
 
     /// The solver (ranks, null-space dimensions of the last tick).
@@ -554,11 +571,16 @@ impl Controller {
                 };
                 task.task.evaluate(model, data, q, &mut out);
                 let mut norm2 = 0.0;
+                let mut by_unit = [f64::NAN; 2];
                 for k in 0..dim {
                     norm2 += error_buf[k] * error_buf[k];
                     rows.desired[row + k] = -task.gain_per_s * error_buf[k] + ff_buf[k];
+                    let u = self.row_units[index][k] as usize;
+                    by_unit[u] = if by_unit[u].is_nan() { 0.0 } else { by_unit[u] }
+                        + error_buf[k] * error_buf[k];
                 }
                 self.states[index].error_norm = norm2.sqrt();
+                self.states[index].error_norm_by_unit = by_unit.map(f64::sqrt);
                 row += dim;
                 index += 1;
             }

@@ -42,6 +42,8 @@ pub struct ControlOutput {
     pub grippers: Vec<GripperCommand>,
     /// One error norm per task, [`ControllerPort::task_names`] order.
     pub task_errors: Vec<f64>,
+    /// Per task, the norms of its rows in m and in rad (NaN: no row of the unit).
+    pub task_errors_by_unit: Vec<[f64; 2]>,
     /// Where along the segment's reference the controller is (s since the segment start).
     pub path_time_s: f64,
 }
@@ -53,6 +55,7 @@ impl ControlOutput {
             v: DVector::zeros(nv),
             grippers: vec![GripperCommand::Hold; grippers],
             task_errors: Vec::new(),
+            task_errors_by_unit: Vec::new(),
             path_time_s: 0.0,
         }
     }

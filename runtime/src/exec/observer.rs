@@ -21,6 +21,9 @@ pub struct TickRecord<'a> {
     pub q: &'a [f64],
     /// Task errors of the active controller.
     pub task_errors: &'a [f64],
+    /// Per task, the norms of its error rows in m and in rad
+    /// ([`crate::control::ErrorUnit::ALL`] order; NaN: the task has no row of the unit).
+    pub task_errors_by_unit: &'a [[f64; 2]],
     /// Task names of the active controller.
     pub task_names: &'a [String],
     /// True object poses, scene order.
@@ -40,6 +43,9 @@ pub trait ExecObserver {
     fn on_estimate(&mut self, estimate: &Estimate) {}
     /// A plan was made.
     fn on_plan(&mut self, plan: &Plan, attempt: usize) {}
+    /// The goal poses `X_WO` of the objects the task places, by object name (before
+    /// execution).
+    fn on_goal(&mut self, goals: &[(String, Se3)]) {}
     /// A segment starts.
     fn on_segment_start(&mut self, index: usize, segment: &PlanSegment, task_names: &[String]) {}
     /// A control tick (every control period).
@@ -80,6 +86,10 @@ impl ExecObserver for Fanout<'_> {
     fn on_plan(&mut self, plan: &Plan, attempt: usize) {
         self.first.on_plan(plan, attempt);
         self.second.on_plan(plan, attempt);
+    }
+    fn on_goal(&mut self, goals: &[(String, Se3)]) {
+        self.first.on_goal(goals);
+        self.second.on_goal(goals);
     }
     fn on_segment_start(&mut self, index: usize, segment: &PlanSegment, task_names: &[String]) {
         self.first.on_segment_start(index, segment, task_names);

@@ -576,6 +576,9 @@ impl StackExecutor {
         self.qdot_prev.copy_from(&self.qdot);
         out.task_errors.clear();
         out.task_errors.extend(controller.error_norms());
+        out.task_errors_by_unit.clear();
+        out.task_errors_by_unit
+            .extend(controller.error_norms_by_unit());
         out.path_time_s = tau.min(duration);
         let controller = self.controllers[ci]
             .take()

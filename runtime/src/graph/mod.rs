@@ -8,6 +8,7 @@
 mod constraint_graph;
 mod error;
 mod ids;
+pub mod layout;
 
 pub use constraint_graph::{ConstraintGraph, State, Transition};
 pub use error::GraphError;

@@ -15,5 +15,5 @@ pub use center_of_mass::CenterOfMassTask;
 pub use posture::PostureTask;
 pub use relative_pose::RelativePoseTask;
 pub use support_polygon::SupportPolygon;
-pub use task::{Task, TaskOutput};
+pub use task::{ErrorUnit, Task, TaskOutput};
 pub use translation_along_axis::TranslationAlongAxisTask;

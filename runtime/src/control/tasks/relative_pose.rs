@@ -82,6 +82,11 @@ impl RelativePoseTask {
         self.rows.len()
     }
 
+    /// The selected coordinates of (x, y, z, rx, ry, rz), increasing.
+    pub fn rows(&self) -> &[usize] {
+        &self.rows
+    }
+
     /// Sets the reference `X_BA*` and its velocity `ν_ref` (in the reference's axes; m/s,
     /// rad/s).
     pub fn set_reference(&mut self, x_ba: Se3, velocity: Vector6<f64>) {

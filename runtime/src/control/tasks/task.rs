@@ -23,6 +23,47 @@ pub struct TaskOutput<'a> {
     pub feedforward: &'a mut [f64],
 }
 
+/// The unit of a task's error row.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ErrorUnit {
+    /// Metres (a translation, a prismatic joint).
+    Metre,
+    /// Radians (a rotation, a revolute joint).
+    Radian,
+}
+
+impl ErrorUnit {
+    /// The units, in the order of [`crate::control::Controller::error_norms_by_unit`].
+    pub const ALL: [ErrorUnit; 2] = [ErrorUnit::Metre, ErrorUnit::Radian];
+
+    /// The symbol (`m`, `rad`).
+    pub fn symbol(self) -> &'static str {
+        match self {
+            ErrorUnit::Metre => "m",
+            ErrorUnit::Radian => "rad",
+        }
+    }
+}
+
+/// The unit of velocity coordinate `iv` of `model` (a free-flyer's or planar joint's
+/// translation in m, its rotation in rad; a prismatic joint in m, others in rad).
+fn velocity_unit(model: &Model, iv: usize) -> ErrorUnit {
+    use crate::model::JointKind;
+    for j in model.joints() {
+        let nv = j.kind.space().nv();
+        if iv >= j.idx_v && iv < j.idx_v + nv {
+            let k = iv - j.idx_v;
+            return match j.kind {
+                JointKind::Prismatic { .. } => ErrorUnit::Metre,
+                JointKind::FreeFlyer if k < 3 => ErrorUnit::Metre,
+                JointKind::Planar if k < 2 => ErrorUnit::Metre,
+                _ => ErrorUnit::Radian,
+            };
+        }
+    }
+    ErrorUnit::Radian
+}
+
 /// A task of a stack.
 ///
 /// Stored by value: a stack is built once per segment and evaluated every tick, so the size
@@ -50,6 +91,26 @@ impl Task {
             Task::CenterOfMass(t) => t.dim(),
             Task::Posture(t) => t.dim(),
             Task::TranslationAlongAxis(t) => t.dim(),
+        }
+    }
+
+    /// The unit of every error row (allocates: for set-up, not for the tick).
+    pub fn row_units(&self, model: &Model) -> Vec<ErrorUnit> {
+        match self {
+            Task::RelativePose(t) => t
+                .rows()
+                .iter()
+                .map(|&k| {
+                    if k < 3 {
+                        ErrorUnit::Metre
+                    } else {
+                        ErrorUnit::Radian
+                    }
+                })
+                .collect(),
+            Task::CenterOfMass(t) => vec![ErrorUnit::Metre; t.dim()],
+            Task::Posture(t) => t.rows().iter().map(|&iv| velocity_unit(model, iv)).collect(),
+            Task::TranslationAlongAxis(t) => vec![ErrorUnit::Metre; t.dim()],
         }
     }
 

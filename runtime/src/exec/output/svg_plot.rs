@@ -29,6 +29,8 @@ pub struct Band {
 /// A line plot.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct LinePlot {
+    /// Element id of the `<svg>` (its legend refers to it).
+    pub id: String,
     /// Title.
     pub title: String,
     /// X axis label.
@@ -41,6 +43,8 @@ pub struct LinePlot {
     pub bands: Vec<Band>,
     /// Plot log10(y) (values ≤ 0 are skipped).
     pub log_y: bool,
+    /// The x range, if fixed (otherwise the data's).
+    pub x_range: Option<(f64, f64)>,
 }
 
 const PALETTE: [&str; 10] = [
@@ -51,6 +55,12 @@ const PALETTE: [&str; 10] = [
 /// The colour of series `k`.
 pub fn colour(k: usize) -> &'static str {
     PALETTE[k % PALETTE.len()]
+}
+
+/// The dash pattern of series `k` (solid for the first ten, then dashed, dotted, ...), so
+/// that more series than colours stay told apart.
+pub fn dash(k: usize) -> &'static str {
+    ["none", "6 3", "2 2", "8 3 2 3"][(k / PALETTE.len()) % 4]
 }
 
 /// Escapes `&`, `<`, `>`, `"` and `'` for XML text and attributes.
@@ -97,9 +107,13 @@ pub fn nice_ticks(lo: f64, hi: f64, n: usize) -> Vec<f64> {
 }
 
 impl LinePlot {
-    /// The plot as an `<svg>` element of `width` × `height` pixels.
+    /// The plot as an `<svg class="plot">` element of `width` × `height` pixels; its
+    /// `data-x0`/`data-x1` (data x range) and `data-left`/`data-width`/`data-top`/
+    /// `data-height` (plot area, user units) let the page place a time cursor; every line
+    /// is a `<path data-series="k">` titled with its series name. The legend is
+    /// [`LinePlot::legend_html`].
     pub fn to_svg(&self, width: f64, height: f64) -> String {
-        let (ml, mr, mt, mb) = (60.0, 170.0, 28.0, 40.0);
+        let (ml, mr, mt, mb) = (60.0, 16.0, 28.0, 40.0);
         let (pw, ph) = (width - ml - mr, height - mt - mb);
         let ty = |y: f64| {
             if self.log_y {
@@ -127,6 +141,13 @@ impl LinePlot {
             xr = (0.0, 1.0);
             yr = (0.0, 1.0);
         }
+        // A log plot shows at most 8 decades under its largest value.
+        if self.log_y {
+            yr.0 = yr.0.max(yr.1 - 8.0);
+        }
+        if let Some((x0, x1)) = self.x_range.filter(|r| r.0.is_finite() && r.1.is_finite()) {
+            xr = (x0, x1);
+        }
         if xr.1 - xr.0 < 1e-12 {
             xr.1 = xr.0 + 1.0;
         }
@@ -134,11 +155,14 @@ impl LinePlot {
             yr = (yr.0 - 0.5, yr.1 + 0.5);
         }
         let sx = |x: f64| ml + (x - xr.0) / (xr.1 - xr.0) * pw;
-        let sy = |y: f64| mt + ph - (y - yr.0) / (yr.1 - yr.0) * ph;
+        let sy = |y: f64| mt + ph - (y.max(yr.0) - yr.0) / (yr.1 - yr.0) * ph;
         let mut o = String::new();
         let _ = write!(
             o,
-            r#"<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" viewBox="0 0 {width} {height}" font-family="sans-serif" font-size="11">"#
+            r#"<svg xmlns="http://www.w3.org/2000/svg" id="{}" class="plot" width="100%" viewBox="0 0 {width} {height}" preserveAspectRatio="xMinYMin meet" font-family="sans-serif" font-size="11" data-x0="{}" data-x1="{}" data-left="{ml}" data-width="{pw}" data-top="{mt}" data-height="{ph}">"#,
+            xml_escape(&self.id),
+            xr.0,
+            xr.1
         );
         let _ = write!(
             o,
@@ -224,27 +248,41 @@ impl LinePlot {
             if !d.is_empty() {
                 let _ = write!(
                     o,
-                    r#"<path d="{}" fill="none" stroke="{}" stroke-width="1.3"><title>{}</title></path>"#,
+                    r#"<path data-series="{k}" d="{}" fill="none" stroke="{}" stroke-dasharray="{}" stroke-width="1.3"><title>{}</title></path>"#,
                     d.trim_end(),
                     colour(k),
+                    dash(k),
                     xml_escape(&s.name)
-                );
-            }
-            let ly = mt + 10.0 + 14.0 * k as f64;
-            if ly < mt + ph {
-                let _ = write!(
-                    o,
-                    r#"<rect x="{:.1}" y="{:.1}" width="10" height="3" fill="{}"/><text x="{:.1}" y="{:.1}">{}</text>"#,
-                    ml + pw + 8.0,
-                    ly - 3.0,
-                    colour(k),
-                    ml + pw + 22.0,
-                    ly + 1.0,
-                    xml_escape(&truncate(&s.name, 26))
                 );
             }
         }
         o.push_str("</svg>");
+        o
+    }
+
+    /// The plot's legend: every series with a point, named in full, in its colour and dash
+    /// (`<div class="legend" data-plot="id">`, one `<span data-series="k">` each; the
+    /// page's script toggles a series by a click on its entry).
+    pub fn legend_html(&self) -> String {
+        let mut o = String::new();
+        let _ = write!(
+            o,
+            r#"<div class="legend" data-plot="{}">"#,
+            xml_escape(&self.id)
+        );
+        for (k, s) in self.series.iter().enumerate() {
+            if s.points.is_empty() {
+                continue;
+            }
+            let _ = write!(
+                o,
+                r#"<span class="entry" data-series="{k}" title="click to hide or show"><svg xmlns="http://www.w3.org/2000/svg" width="22" height="8"><line x1="1" y1="4" x2="21" y2="4" stroke="{}" stroke-width="2" stroke-dasharray="{}"/></svg>{}</span>"#,
+                colour(k),
+                dash(k),
+                xml_escape(&s.name)
+            );
+        }
+        o.push_str("</div>");
         o
     }
 }
@@ -375,7 +413,7 @@ mod tests {
         let svg = plot.to_svg(600.0, 300.0);
         assert!(svg.contains("a &lt; b &amp; c") && svg.contains("x&quot;y"));
         // Two sub-paths: M at the first point and M again after the NaN.
-        let d = svg.split("<path d=\"").nth(1).unwrap();
+        let d = svg.split(" d=\"").nth(1).unwrap();
         let d = &d[..d.find('"').unwrap()];
         assert_eq!(d.matches('M').count(), 2);
         assert_eq!(d.matches('L').count(), 1);

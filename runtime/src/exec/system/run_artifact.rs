@@ -20,7 +20,7 @@ use nalgebra::Vector3;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-use super::super::output::RecorderOptions;
+use super::super::output::{short_state_label, BodyRole, RecorderOptions};
 use super::super::{
     rest_on_support, set_free_flyer_pose, Estimator, EstimatorSettings, ExecError, ExecObserver,
     ExecutorSettings, FaultSet, GeometricProjector, GoalPoses, MarkerSensor, RunReport, Scene,
@@ -30,9 +30,10 @@ use super::super::{BodyMaterial, PhysicsScene, PhysicsSettings};
 use super::{ModelKinematics, SystemPlanner};
 use crate::artifact::Artifact;
 use crate::geometry::GeometryModel;
+use crate::graph::layout::artifact_layout;
 use crate::graph::ConstraintGraph;
 use crate::math::{JointSpace, Se3};
-use crate::model::Model;
+use crate::model::{JointKind, Model};
 use crate::planner::{initial_configuration, settle_start, PlannerSettings, SystemContext};
 use crate::stop::StopFlag;
 
@@ -138,8 +139,14 @@ pub fn run_artifact(
         dt_s: options.world.dt_s,
         ..options.executor
     };
-    let mut controller = StackExecutor::new(artifact, model.clone(), scene, executor)?;
     let goal = GoalPoses::from_artifact(artifact, &estimator)?;
+    let goal_names: Vec<(String, Se3)> = goal
+        .objects
+        .iter()
+        .map(|&(oi, x)| (scene.objects[oi].name.clone(), x))
+        .collect();
+    observer.on_goal(&goal_names);
+    let mut controller = StackExecutor::new(artifact, model.clone(), scene, executor)?;
     let report = Supervisor {
         world: &mut world,
         sensor: &mut sensor,
@@ -325,22 +332,17 @@ fn perturb_start(scene: &Scene, kin: &mut ModelKinematics, q: &mut [f64], option
     }
 }
 
-/// Recorder options for a run of `artifact` on `model`: coordinate names
+/// The recorder's options for a run of `artifact` on `model`: the coordinate names
 /// (`<joint>` for scalar joints, `<joint>/x`..`/qw` for free-flyers, `<joint>/x`, `/y`,
-/// `/cos`, `/sin` for planar ones), the robots' scalar joints plotted, the graph's states.
-pub fn recorder_options(artifact: &Artifact, model: &Model) -> RecorderOptions {
+/// `/cos`, `/sin` for planar ones), the joint plots (one per kinematic chain of a robot and unit: a chain runs from a joint
+/// whose parent branches, or the root, down to the next branching), the grippers, the
+/// graph's layered layout with short state labels, and the scene of the 3-D replay.
+pub fn recorder_options(artifact: &Artifact, model: &Arc<Model>) -> RecorderOptions {
     let mut names = Vec::with_capacity(model.nq());
-    let mut plot = Vec::new();
     let robots: Vec<&str> = artifact.grippers.iter().map(|g| g.robot.as_str()).collect();
     for j in model.joints() {
         match j.kind.space() {
-            JointSpace::Scalar => {
-                let body = &model.body(j.body).name;
-                if robots.contains(&body.as_str()) {
-                    plot.push(names.len());
-                }
-                names.push(j.name.clone());
-            }
+            JointSpace::Scalar => names.push(j.name.clone()),
             JointSpace::FreeFlyer => {
                 for c in ["x", "y", "z", "qx", "qy", "qz", "qw"] {
                     names.push(format!("{}/{c}", j.name));
@@ -353,10 +355,89 @@ pub fn recorder_options(artifact: &Artifact, model: &Model) -> RecorderOptions {
             }
         }
     }
+    let (plot, groups) = joint_groups(model, &robots);
     let states = artifact
         .states
         .iter()
         .map(|s| (s.name.clone(), s.is_waypoint))
         .collect();
-    RecorderOptions::new(&artifact.name, names, plot, states)
+    let mut options = RecorderOptions::new(&artifact.name, names, plot, states);
+    options.joint_groups = groups;
+    options.gripper_names = artifact.grippers.iter().map(|g| g.name.clone()).collect();
+    let index = std::cell::Cell::new(0);
+    let layout = artifact_layout(artifact, |s| {
+        let i = index.get();
+        index.set(i + 1);
+        short_state_label(i, s)
+    });
+    options.graph = Some((
+        layout,
+        artifact.states.iter().map(|s| s.name.clone()).collect(),
+    ));
+    let roles = model
+        .bodies()
+        .iter()
+        .map(|b| {
+            if robots.contains(&b.name.as_str()) {
+                BodyRole::Robot
+            } else if artifact.objects.iter().any(|o| o.name == b.name) {
+                BodyRole::Object
+            } else {
+                BodyRole::Environment
+            }
+        })
+        .collect();
+    options.scene = Some((model.clone(), roles));
+    options
+}
+
+/// The robots' scalar coordinates, and the joint plots: (title with unit, coordinates).
+fn joint_groups(model: &Model, robots: &[&str]) -> (Vec<usize>, Vec<(String, Vec<usize>)>) {
+    let joints = model.joints();
+    let mut children = vec![0usize; joints.len()];
+    for j in joints {
+        if let Some(p) = j.parent {
+            children[p.index()] += 1;
+        }
+    }
+    let mut plot = Vec::new();
+    let mut groups: Vec<(usize, &'static str, Vec<usize>)> = Vec::new();
+    for (k, j) in joints.iter().enumerate() {
+        let robot = robots.contains(&model.body(j.body).name.as_str());
+        if !robot || j.mimic.is_some() || j.kind.space() != JointSpace::Scalar {
+            continue;
+        }
+        plot.push(j.idx_q);
+        let mut root = k;
+        while let Some(p) = joints[root].parent {
+            let parent = &joints[p.index()];
+            if children[p.index()] != 1
+                || parent.body != j.body
+                || parent.kind.space() != JointSpace::Scalar
+            {
+                break;
+            }
+            root = p.index();
+        }
+        let unit = match j.kind {
+            JointKind::Prismatic { .. } => "m",
+            _ => "rad",
+        };
+        match groups.iter_mut().find(|g| g.0 == root && g.1 == unit) {
+            Some(g) => g.2.push(j.idx_q),
+            None => groups.push((root, unit, vec![j.idx_q])),
+        }
+    }
+    let groups = groups
+        .into_iter()
+        .map(|(root, unit, coords)| {
+            let title = if coords.len() == 1 {
+                format!("{} ({unit})", joints[root].name)
+            } else {
+                format!("chain from {} ({unit})", joints[root].name)
+            };
+            (title, coords)
+        })
+        .collect();
+    (plot, groups)
 }
