@@ -58,7 +58,10 @@ fn the_talos_report_replays_in_headless_chromium() {
     println!("Talos report.html: {size} bytes");
     assert!(size < 8_000_000, "{size} bytes");
     let Some(chromium) = devtools::chromium() else {
-        assert!(!devtools::in_ci(), "CI=true and no Chromium: the browser check cannot run");
+        assert!(
+            !devtools::in_ci(),
+            "CI=true and no Chromium: the browser check cannot run"
+        );
         println!("note: no Chromium, the browser check is skipped");
         return;
     };

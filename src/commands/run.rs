@@ -51,7 +51,12 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
         ),
         ("seed".into(), args.seed.to_string()),
         (
-            if is_task_file(&args.input) { "task" } else { "input" }.into(),
+            if is_task_file(&args.input) {
+                "task"
+            } else {
+                "input"
+            }
+            .into(),
             args.input.display().to_string(),
         ),
         ("artifact".into(), loaded.path.display().to_string()),

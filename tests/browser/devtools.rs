@@ -121,8 +121,7 @@ impl Browser {
                 let d = &m["params"]["exceptionDetails"];
                 self.console_errors.push(format!(
                     "uncaught: {} {}",
-                    d["text"],
-                    d["exception"]["description"]
+                    d["text"], d["exception"]["description"]
                 ));
             }
             Some("Runtime.consoleAPICalled") if m["params"]["type"] == "error" => {
@@ -185,10 +184,24 @@ fn http_get(port: u16, path: &str) -> String {
         "GET {path} HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\nConnection: close\r\n\r\n"
     )
     .unwrap();
-    let mut response = String::new();
-    s.read_to_string(&mut response).unwrap();
-    let body = response.split_once("\r\n\r\n").map(|(_, b)| b).unwrap_or("");
-    body.to_string()
+    // The server keeps the connection open: read the headers, then Content-Length bytes.
+    let mut reader = BufReader::new(s);
+    let mut length = 0usize;
+    loop {
+        let mut line = String::new();
+        reader.read_line(&mut line).unwrap();
+        if line == "\r\n" || line.is_empty() {
+            break;
+        }
+        if let Some((k, v)) = line.split_once(':') {
+            if k.eq_ignore_ascii_case("content-length") {
+                length = v.trim().parse().expect("a Content-Length");
+            }
+        }
+    }
+    let mut body = vec![0u8; length];
+    reader.read_exact(&mut body).unwrap();
+    String::from_utf8(body).expect("UTF-8 body")
 }
 
 fn websocket_connect(port: u16, path: &str) -> TcpStream {

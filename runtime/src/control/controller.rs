@@ -44,11 +44,11 @@ use crate::model::{forward_kinematics, frame_placement, Data, FrameId, Model};
 use super::attachment::Attachments;
 
 mod end_conditions;
+use super::tasks::ErrorUnit;
 use super::{
     set_joint_limit_bounds, Attachment, ControlError, HierarchicalSolver, SolveReport,
     SolverSettings, StackProblem, SupportPolygon, Task, TaskOutput,
 };
-use super::tasks::ErrorUnit;
 
 /// Where a task's reference comes from, each tick.
 #[derive(Clone, Debug, PartialEq)]

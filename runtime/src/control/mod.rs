@@ -35,6 +35,7 @@ pub use joint_limits::set_joint_limit_bounds;
 pub use projector::ProjectorSolver;
 pub use settings::SolverSettings;
 pub use stack_problem::{StackProblem, TaskLevel, VelocityBounds};
-pub use tasks::{ErrorUnit, CenterOfMassTask, PostureTask, RelativePoseTask, SupportPolygon, Task, TaskOutput,
+pub use tasks::{
+    CenterOfMassTask, ErrorUnit, PostureTask, RelativePoseTask, SupportPolygon, Task, TaskOutput,
     TranslationAlongAxisTask,
 };

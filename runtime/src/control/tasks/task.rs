@@ -109,7 +109,11 @@ impl Task {
                 })
                 .collect(),
             Task::CenterOfMass(t) => vec![ErrorUnit::Metre; t.dim()],
-            Task::Posture(t) => t.rows().iter().map(|&iv| velocity_unit(model, iv)).collect(),
+            Task::Posture(t) => t
+                .rows()
+                .iter()
+                .map(|&iv| velocity_unit(model, iv))
+                .collect(),
             Task::TranslationAlongAxis(t) => vec![ErrorUnit::Metre; t.dim()],
         }
     }

@@ -47,7 +47,11 @@ pub fn state_table(names: &[String], waypoints: &[bool], visited: &[String]) -> 
         let _ = write!(
             o,
             "<tr{}><td>{i}</td><td><code>{}</code>{}</td><td>{}</td></tr>",
-            if steps.is_empty() { "" } else { " class=\"visited\"" },
+            if steps.is_empty() {
+                ""
+            } else {
+                " class=\"visited\""
+            },
             xml_escape(name),
             if waypoints.get(i).copied().unwrap_or(false) {
                 " (waypoint)"

@@ -96,7 +96,6 @@ pub struct ReportPage {
     pub plans: usize,
 }
 
-
 /// Renders the page.
 pub fn render_report(page: &ReportPage) -> String {
     let r = &page.report;
@@ -353,7 +352,11 @@ pub fn render_report(page: &ReportPage) -> String {
             xml_escape(&s.transition),
             xml_escape(&s.controller),
             s.t0,
-            if s.t1.is_finite() { format!("{:.3}", s.t1) } else { "running".into() },
+            if s.t1.is_finite() {
+                format!("{:.3}", s.t1)
+            } else {
+                "running".into()
+            },
             xml_escape(&s.status)
         );
     }
@@ -382,7 +385,11 @@ pub(super) fn segments_json(segments: &[SegmentRow]) -> String {
             if i > 0 { "," } else { "" },
             s.index,
             s.t0,
-            if s.t1.is_finite() { format!("{:.6}", s.t1) } else { "null".into() },
+            if s.t1.is_finite() {
+                format!("{:.6}", s.t1)
+            } else {
+                "null".into()
+            },
             super::replay::json_string(&s.controller),
             super::replay::json_string(&s.transition),
             super::replay::json_string(&s.from_state),

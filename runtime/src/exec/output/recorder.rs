@@ -262,7 +262,12 @@ impl RunRecorder {
 }
 
 /// Appends `point` to series `k`, creating it (named by `name`) when `k` is one past the end.
-fn push_point(series: &mut Vec<Series>, k: usize, name: impl FnOnce() -> String, point: (f64, f64)) {
+fn push_point(
+    series: &mut Vec<Series>,
+    k: usize,
+    name: impl FnOnce() -> String,
+    point: (f64, f64),
+) {
     if k == series.len() {
         series.push(Series {
             name: name(),
@@ -379,9 +384,19 @@ impl ExecObserver for RunRecorder {
                     .position(|s| s.name == *name)
                     .unwrap_or(self.page.object_angles.len());
                 let angle = rotation_angle(goal, x).to_degrees();
-                push_point(&mut self.page.object_angles, k, || name.clone(), (tick.t_s, angle));
+                push_point(
+                    &mut self.page.object_angles,
+                    k,
+                    || name.clone(),
+                    (tick.t_s, angle),
+                );
                 let d = (x.translation - goal.translation).norm();
-                push_point(&mut self.page.object_distances, k, || name.clone(), (tick.t_s, d));
+                push_point(
+                    &mut self.page.object_distances,
+                    k,
+                    || name.clone(),
+                    (tick.t_s, d),
+                );
             }
         }
         for (g, f) in tick.forces.iter().enumerate() {

@@ -322,7 +322,10 @@ fn quantise(x: f64) -> i16 {
 fn shape_json(shape: &GeometryShape) -> Result<String, String> {
     Ok(match shape {
         GeometryShape::Box { half_extents: h } => {
-            format!("\"kind\":\"box\",\"size\":[{:.5},{:.5},{:.5}]", h[0], h[1], h[2])
+            format!(
+                "\"kind\":\"box\",\"size\":[{:.5},{:.5},{:.5}]",
+                h[0], h[1], h[2]
+            )
         }
         GeometryShape::Cylinder {
             radius,
@@ -428,10 +431,7 @@ fn cluster(mesh: &TriangleMesh) -> Clustered {
             cells /= 2;
             continue;
         }
-        let vertices = sums
-            .iter()
-            .map(|(s, n)| s.map(|c| c / *n as f64))
-            .collect();
+        let vertices = sums.iter().map(|(s, n)| s.map(|c| c / *n as f64)).collect();
         let mut seen = std::collections::HashSet::new();
         let triangles = mesh
             .triangles
@@ -460,8 +460,7 @@ fn base64_i16(values: &[i16]) -> String {
 }
 
 fn base64(bytes: &[u8]) -> String {
-    const ALPHABET: &[u8; 64] =
-        b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
     let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
     for chunk in bytes.chunks(3) {
         let b = [

@@ -161,7 +161,7 @@
     " float l = mix(1.0, 0.32 + 0.68 * d, lit); gl_FragColor = vec4(colour * l, alpha); }";
 
   function Renderer(canvas, doc) {
-    var gl = canvas.getContext("webgl", { antialias: true, preserveDrawingBuffer: true });
+    var gl = canvas.getContext("webgl", { antialias: false, preserveDrawingBuffer: true });
     if (!gl) throw new Error("WebGL is not available");
     this.gl = gl;
     var compile = function (type, src) {
@@ -449,6 +449,14 @@
     this.state.textContent = seg === null ? "before execution" :
       "segment " + seg.index + " · controller " + seg.controller + " · state " + seg.from +
       (seg.to !== seg.from ? " → " + seg.to : "") + " · " + seg.status;
+    // While playing, the page outside the canvas (state line, graph, plot cursors) is
+    // updated at most 4 times a second: repainting large SVGs every frame costs frames.
+    var now = performance.now();
+    if (this.playing && this.lastDom !== undefined && now - this.lastDom < 250) {
+      this.render();
+      return;
+    }
+    this.lastDom = now;
     Array.prototype.forEach.call(document.querySelectorAll("[data-state]"), function (n) {
       var name = n.getAttribute("data-state");
       n.classList.toggle("current", seg !== null && (name === seg.from || name === seg.to));
