@@ -36,6 +36,6 @@ pub use projector::ProjectorSolver;
 pub use settings::SolverSettings;
 pub use stack_problem::{StackProblem, TaskLevel, VelocityBounds};
 pub use tasks::{
-    CenterOfMassTask, PostureTask, RelativePoseTask, SupportPolygon, Task, TaskOutput,
+    CenterOfMassTask, ErrorUnit, PostureTask, RelativePoseTask, SupportPolygon, Task, TaskOutput,
     TranslationAlongAxisTask,
 };
