@@ -333,7 +333,7 @@ pub struct RunArgs {
     /// Format of the report printed on stdout.
     #[arg(long, value_enum, default_value_t)]
     pub format: Format,
-    /// Write plan.json (and plan.<N>.json) indented (default: compact, one line).
+    /// Write plan.json (and `plan.<N>.json`) indented (default: compact, one line).
     #[arg(long)]
     pub pretty: bool,
     #[command(flatten)]
