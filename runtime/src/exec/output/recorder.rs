@@ -45,13 +45,13 @@ pub struct RecorderOptions {
     /// States of the graph: (name, is waypoint).
     pub states: Vec<(String, bool)>,
     /// The run's model: with it the MCAP log carries every link's transform and the scene
-    /// geometry; without it, the object poses only.
+    /// geometry (without it, the object poses only), and the report a 3-D replay.
     pub model: Option<Arc<Model>>,
     /// The graph's layered layout and the full name of each of its states; without it the
     /// report draws the states on a circle.
     pub graph: Option<(Layout, Vec<String>)>,
-    /// The model and the role of each of its bodies, for the 3-D replay (none: no replay).
-    pub scene: Option<(Arc<Model>, Vec<BodyRole>)>,
+    /// The role of each body of `model`, for the 3-D replay (none: no replay).
+    pub body_roles: Option<Vec<BodyRole>>,
     /// Provenance shown at the top of the report: (what, value).
     pub provenance: Vec<(String, String)>,
     /// A CSV row every this many ticks.
@@ -83,7 +83,7 @@ impl RecorderOptions {
             states,
             model: None,
             graph: None,
-            scene: None,
+            body_roles: None,
             provenance: Vec::new(),
             csv_every: 10,
             mcap_every: 10,
@@ -159,7 +159,8 @@ impl RunRecorder {
                     .collect(),
             })
             .collect();
-        let replay = options.scene.as_ref().map(|(model, roles)| {
+        let replay = options.model.as_ref().zip(options.body_roles.as_ref());
+        let replay = replay.map(|(model, roles)| {
             let roles = roles.clone();
             ReplayRecorder::new(model.clone(), move |b| {
                 roles.get(b).copied().unwrap_or(BodyRole::Environment)

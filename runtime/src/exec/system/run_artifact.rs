@@ -379,7 +379,7 @@ pub fn recorder_options(artifact: &Artifact, model: &Arc<Model>) -> RecorderOpti
             }
         })
         .collect();
-    options.scene = Some((model.clone(), roles));
+    options.body_roles = Some(roles);
     options
 }
 
