@@ -336,8 +336,38 @@ pub struct RunArgs {
     /// Write plan.json (and `plan.<N>.json`) indented (default: compact, one line).
     #[arg(long)]
     pub pretty: bool,
+    /// Serve the run live to Foxglove over WebSocket on 127.0.0.1 while it executes (in
+    /// Foxglove: Open connection, Foxglove WebSocket, `ws://127.0.0.1:PORT`); the simulated
+    /// time is paced to the wall clock.
+    #[arg(long)]
+    pub live: bool,
+    /// Port of the live view on 127.0.0.1 (0: any free port; the URL is printed on stderr).
+    #[arg(long, value_name = "PORT", default_value_t = 8765, requires = "live")]
+    pub live_port: u16,
+    /// Pace of the live view: simulated seconds per wall second (finite, > 0; 1 is real
+    /// time).
+    #[arg(long, value_name = "FACTOR", default_value = "1", value_parser = positive_factor, allow_negative_numbers = true, requires = "live")]
+    pub live_speed: f64,
+    /// With --live: start the run only once a viewer subscribed to `/joint_states`.
+    #[arg(long, requires = "live")]
+    pub live_wait: bool,
     #[command(flatten)]
     pub task_input: TaskInput,
+}
+
+/// The largest accepted pace factor of the live view.
+const MAX_LIVE_SPEED: f64 = 1000.0;
+
+/// A finite pace factor in (0, 1000].
+fn positive_factor(text: &str) -> Result<f64, String> {
+    let x: f64 = text
+        .trim()
+        .parse()
+        .map_err(|_| format!("`{text}` is not a number"))?;
+    if !x.is_finite() || x <= 0.0 || x > MAX_LIVE_SPEED {
+        return Err(format!("`{text}` is not a factor in (0, {MAX_LIVE_SPEED}]"));
+    }
+    Ok(x)
 }
 
 /// The longest accepted time budget: a year (s).

@@ -10,6 +10,8 @@
 
 #[path = "browser/devtools.rs"]
 mod devtools;
+#[path = "support/websocket.rs"]
+mod websocket;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

@@ -4,7 +4,7 @@
 
 use std::time::Duration;
 
-use agimus_runtime::exec::output::RunRecorder;
+use agimus_runtime::exec::output::{LiveOptions, RunRecorder};
 use agimus_runtime::exec::system::{recorder_options, run_artifact, RunOptions, WorldKind};
 use agimus_runtime::exec::{
     ControlStatus, ExecObserver, FailureRecord, Fanout, FaultSet, RunReport, Stage,
@@ -15,7 +15,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use crate::cli::{Format, RunArgs, World};
 use crate::commands::artifact_input::{artifact_file, is_task_file, load_input};
 use crate::commands::output_dir::OutputDir;
-use crate::output::outln;
+use crate::output::{errln, outln};
 use crate::Failure;
 
 /// Runs `agimus run`.
@@ -41,6 +41,10 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
     options.stop = crate::signals::install();
     let mut recorder_opts = recorder_options(&loaded.artifact, &loaded.model);
     recorder_opts.pretty_plans = args.pretty;
+    recorder_opts.live = args.live.then_some(LiveOptions {
+        port: args.live_port,
+        speed: args.live_speed,
+    });
     recorder_opts.provenance = vec![
         ("agimus version".into(), env!("CARGO_PKG_VERSION").into()),
         (
@@ -65,6 +69,16 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
     ];
     let mut recorder = RunRecorder::create(out.path(), recorder_opts)
         .map_err(|e| Failure::Error(e.to_string()))?;
+    if let Some(live) = recorder.live() {
+        errln!(
+            "live: serving the run on ws://127.0.0.1:{} (Foxglove: Open connection, Foxglove WebSocket)",
+            live.port()
+        );
+        if args.live_wait {
+            errln!("live: waiting for a viewer to subscribe to /joint_states");
+            live.wait_for_viewer(&options.stop);
+        }
+    }
     let mut progress = Progress::new(args.format == Format::Text && !args.quiet);
     let report = {
         let mut fan = Fanout {

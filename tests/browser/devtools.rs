@@ -1,7 +1,8 @@
 //! A small client of Chromium's DevTools protocol for the report tests: Chromium started
 //! headless with `--remote-debugging-port=0`, its page target found through `/json/list`,
-//! and commands sent over a WebSocket (RFC 6455: text frames, masked from the client)
-//! written on `std::net`, so the tests need no browser-automation dependency.
+//! and commands sent over the tests' own WebSocket client (`support/websocket.rs`, which
+//! the including test declares as `websocket`), so the tests need no browser-automation
+//! dependency.
 
 #![allow(dead_code)]
 
@@ -12,6 +13,8 @@ use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
 
 use serde_json::{json, Value};
+
+use crate::websocket::WebSocket;
 
 /// The Chromium to use: `/usr/bin/chromium`, or `None` (the caller skips, or fails under
 /// `CI=true`).
@@ -30,7 +33,7 @@ pub fn in_ci() -> bool {
 /// A headless Chromium and one page's WebSocket.
 pub struct Browser {
     child: Child,
-    socket: TcpStream,
+    socket: WebSocket,
     next_id: u64,
     /// Console errors and uncaught exceptions seen so far.
     pub console_errors: Vec<String>,
@@ -83,7 +86,7 @@ impl Browser {
             .split_once(&format!("127.0.0.1:{port}"))
             .map(|(_, p)| p.to_string())
             .expect("a local WebSocket address");
-        let socket = websocket_connect(port, &path);
+        let socket = WebSocket::connect(port, &path, None, Duration::from_secs(120));
         let mut b = Browser {
             child,
             socket,
@@ -101,10 +104,10 @@ impl Browser {
         let id = self.next_id;
         self.next_id += 1;
         let text = json!({"id": id, "method": method, "params": params}).to_string();
-        send_text(&mut self.socket, &text);
+        self.socket.send_text(&text);
         loop {
             let message: Value =
-                serde_json::from_str(&receive_text(&mut self.socket)).expect("DevTools JSON");
+                serde_json::from_str(&self.socket.receive_text()).expect("DevTools JSON");
             if message["id"] == id {
                 if let Some(e) = message.get("error") {
                     panic!("DevTools `{method}` failed: {e}");
@@ -202,81 +205,6 @@ fn http_get(port: u16, path: &str) -> String {
     let mut body = vec![0u8; length];
     reader.read_exact(&mut body).unwrap();
     String::from_utf8(body).expect("UTF-8 body")
-}
-
-fn websocket_connect(port: u16, path: &str) -> TcpStream {
-    let mut s = TcpStream::connect(("127.0.0.1", port)).expect("DevTools WebSocket");
-    s.set_read_timeout(Some(Duration::from_secs(120))).unwrap();
-    write!(
-        s,
-        "GET {path} HTTP/1.1\r\nHost: 127.0.0.1:{port}\r\nUpgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Key: YWdpbXVzLXJlcG9ydC10ZXN0\r\nSec-WebSocket-Version: 13\r\n\r\n"
-    )
-    .unwrap();
-    let mut reader = BufReader::new(s.try_clone().unwrap());
-    let mut status = String::new();
-    reader.read_line(&mut status).unwrap();
-    assert!(status.contains(" 101 "), "WebSocket handshake: {status}");
-    loop {
-        let mut line = String::new();
-        reader.read_line(&mut line).unwrap();
-        if line == "\r\n" || line.is_empty() {
-            break;
-        }
-    }
-    assert!(
-        reader.buffer().is_empty(),
-        "no frame comes before a command"
-    );
-    s
-}
-
-fn send_text(s: &mut TcpStream, text: &str) {
-    let payload = text.as_bytes();
-    let mut frame = vec![0x81u8];
-    let n = payload.len();
-    if n < 126 {
-        frame.push(0x80 | n as u8);
-    } else if n < 65536 {
-        frame.push(0x80 | 126);
-        frame.extend_from_slice(&(n as u16).to_be_bytes());
-    } else {
-        frame.push(0x80 | 127);
-        frame.extend_from_slice(&(n as u64).to_be_bytes());
-    }
-    let mask = [0x5a, 0x13, 0xc4, 0x7e];
-    frame.extend_from_slice(&mask);
-    frame.extend(payload.iter().enumerate().map(|(i, b)| b ^ mask[i % 4]));
-    s.write_all(&frame).unwrap();
-}
-
-fn receive_text(s: &mut TcpStream) -> String {
-    let mut message = Vec::new();
-    loop {
-        let mut head = [0u8; 2];
-        s.read_exact(&mut head).expect("a WebSocket frame");
-        let fin = head[0] & 0x80 != 0;
-        let opcode = head[0] & 0x0f;
-        let mut n = u64::from(head[1] & 0x7f);
-        if n == 126 {
-            let mut b = [0u8; 2];
-            s.read_exact(&mut b).unwrap();
-            n = u64::from(u16::from_be_bytes(b));
-        } else if n == 127 {
-            let mut b = [0u8; 8];
-            s.read_exact(&mut b).unwrap();
-            n = u64::from_be_bytes(b);
-        }
-        let mut payload = vec![0u8; n as usize];
-        s.read_exact(&mut payload).unwrap();
-        match opcode {
-            0x8 => panic!("the browser closed the WebSocket"),
-            0x9 | 0xa => continue,
-            _ => message.extend_from_slice(&payload),
-        }
-        if fin {
-            return String::from_utf8(message).expect("UTF-8 text frame");
-        }
-    }
 }
 
 /// Standard base64 (padded), as the protocol sends binary data.

@@ -23,6 +23,9 @@
 //! and renamed over it once finished (summary and footer written) when the run ends or the
 //! log is dropped: `run.mcap` is always a complete file, also after a run stopped early.
 //! No allocation per tick once the log exists (the SDK's buffers aside).
+//!
+//! With [`LiveOptions`] the same channels are also served to Foxglove over WebSocket while
+//! the run executes ([`LiveView`]: the start's messages latched, the ticks paced).
 
 use std::io::{BufWriter, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
@@ -31,11 +34,12 @@ use std::sync::{Arc, Mutex};
 use foxglove::schemas::log::Level;
 use foxglove::schemas::{FrameTransforms, Log, SceneUpdate, Timestamp};
 use foxglove::{
-    Channel, Context, FoxgloveError, McapWriterHandle, PartialMetadata, RawChannel, Schema,
+    Channel, Context, Encode, FoxgloveError, McapWriterHandle, PartialMetadata, RawChannel, Schema,
 };
 
 use super::super::{ExecError, TickRecord};
 use super::foxglove_scene::{scene_update, static_frames};
+use super::live::{Latched, LiveOptions, LiveView};
 use super::ros2_cdr::{encode_joint_state, encode_tf_message, split_time, RosType};
 use super::ros2_cdr::{JOINT_STATE, TF_MESSAGE};
 use crate::files::AtomicFile;
@@ -96,6 +100,7 @@ pub struct McapLog {
     controller: Channel<Log>,
     events: Channel<Log>,
     kinematics: Option<Kinematics>,
+    live: Option<LiveView>,
     /// JointState names and their coordinates in q.
     joint_names: Vec<String>,
     joint_q: Vec<usize>,
@@ -108,12 +113,14 @@ pub struct McapLog {
 impl McapLog {
     /// Creates the file and its channels; joint states and transforms every `every` ticks.
     /// `q_names` names the coordinates (used without a model); with a `model` the scene and
-    /// the rigid frames are written at once.
+    /// the rigid frames are written at once. With `live`, the log is also served over
+    /// WebSocket ([`McapLog::live`]).
     pub fn create(
         path: &Path,
         q_names: &[String],
         model: Option<Arc<Model>>,
         every: usize,
+        live: Option<&LiveOptions>,
     ) -> Result<McapLog, ExecError> {
         let file = AtomicFile::create(path).map_err(|source| ExecError::Io {
             path: path.to_path_buf(),
@@ -134,6 +141,10 @@ impl McapLog {
             .mcap_writer_with_options(options)
             .create(sink)
             .map_err(err)?;
+        let live = match live {
+            Some(options) => Some(LiveView::start(&context, options).map_err(err)?),
+            None => None,
+        };
         let ros = |topic: &str, ty: RosType| {
             context
                 .channel_builder(topic)
@@ -145,10 +156,12 @@ impl McapLog {
         let joints = ros(TOPIC_JOINTS, JOINT_STATE)?;
         let tf = ros(TOPIC_TF, TF_MESSAGE)?;
         let tf_static = ros(TOPIC_TF_STATIC, TF_MESSAGE)?;
-        let frames = context
-            .channel_builder(TOPIC_FRAMES)
-            .build::<FrameTransforms>();
-        let scene = context.channel_builder(TOPIC_SCENE).build::<SceneUpdate>();
+        let frames = (context.channel_builder(TOPIC_FRAMES))
+            .build::<FrameTransforms>()
+            .into_inner();
+        let scene = (context.channel_builder(TOPIC_SCENE))
+            .build::<SceneUpdate>()
+            .into_inner();
         let controller = context.channel_builder(TOPIC_CONTROLLER).build::<Log>();
         let events = context.channel_builder(TOPIC_EVENTS).build::<Log>();
         let (joint_names, joint_q) = match &model {
@@ -170,6 +183,7 @@ impl McapLog {
             controller,
             events,
             kinematics: None,
+            live,
             joint_names,
             joint_q,
             messages: 0,
@@ -178,11 +192,9 @@ impl McapLog {
             buf: Vec::with_capacity(4096),
         };
         if let Some(model) = model {
-            let at_zero = PartialMetadata::with_log_time(0u64);
-            frames.log_with_meta(&static_frames(&model), at_zero);
             let (update, problems) = scene_update(&model);
-            scene.log_with_meta(&update, at_zero);
-            log.messages += 2;
+            log.log_static(frames, encoded(&static_frames(&model)));
+            log.log_static(scene, encoded(&update));
             for p in problems {
                 log.log_event(0.0, "scene", &p)?;
             }
@@ -191,8 +203,7 @@ impl McapLog {
                 .filter(|f| f.parent_joint.is_none())
                 .map(|f| (WORLD_FRAME, f.name.as_str(), f.placement));
             encode_tf_message(&mut log.buf, 0.0, fixed.collect::<Vec<_>>().into_iter());
-            tf_static.log_with_meta(&log.buf, at_zero);
-            log.messages += 1;
+            log.log_static(tf_static, log.buf.clone());
             let links = (model.frames().iter().enumerate())
                 .filter(|(_, f)| f.kind == FrameKind::Link && f.parent_joint.is_some())
                 .map(|(k, _)| k)
@@ -205,6 +216,15 @@ impl McapLog {
         }
         log.check()?;
         Ok(log)
+    }
+
+    /// Logs a message of the start (time 0), latched for later live subscribers.
+    fn log_static(&mut self, channel: Arc<RawChannel>, bytes: Vec<u8>) {
+        channel.log_with_meta(&bytes, PartialMetadata::with_log_time(0u64));
+        self.messages += 1;
+        if let Some(live) = &self.live {
+            live.latch(Latched { channel, bytes });
+        }
     }
 
     /// The first write error since the last call, if any.
@@ -232,6 +252,9 @@ impl McapLog {
         self.ticks += 1;
         if (self.ticks - 1) % self.every != 0 || self.handle.is_none() {
             return Ok(());
+        }
+        if let Some(live) = &mut self.live {
+            live.pace(tick.t_s);
         }
         let q = tick.q;
         encode_joint_state(
@@ -320,6 +343,11 @@ impl McapLog {
         self.log_text(false, t_s, level, kind, text.to_string())
     }
 
+    /// The live view, when the log is served.
+    pub fn live(&self) -> Option<&LiveView> {
+        self.live.as_ref()
+    }
+
     /// Messages written so far.
     pub fn messages(&self) -> u32 {
         self.messages
@@ -349,6 +377,14 @@ impl Drop for McapLog {
     fn drop(&mut self) {
         let _ = self.finish();
     }
+}
+
+/// A Foxglove schema message in its wire encoding (protobuf).
+fn encoded<T: Encode>(message: &T) -> Vec<u8> {
+    let mut bytes = Vec::new();
+    // Encoding into a growable buffer cannot run out of room.
+    let _ = message.encode(&mut bytes);
+    bytes
 }
 
 fn nanos(t_s: f64) -> u64 {

@@ -18,8 +18,8 @@ use super::super::{
 };
 use super::html_report::{segments_json, PlotGroup};
 use super::{
-    render_report, BodyRole, McapLog, ReplayRecorder, ReportPage, SegmentRow, Series, SwitchMsg,
-    TrajectoryCsv,
+    render_report, BodyRole, LiveOptions, LiveView, McapLog, ReplayRecorder, ReportPage,
+    SegmentRow, Series, SwitchMsg, TrajectoryCsv,
 };
 use crate::control::ErrorUnit;
 use crate::graph::layout::Layout;
@@ -62,6 +62,8 @@ pub struct RecorderOptions {
     pub plot_every: usize,
     /// plan.json indented (default: compact).
     pub pretty_plans: bool,
+    /// Serve the MCAP log's channels live over WebSocket while the run executes.
+    pub live: Option<LiveOptions>,
 }
 
 impl RecorderOptions {
@@ -89,6 +91,7 @@ impl RecorderOptions {
             mcap_every: 10,
             plot_every: 20,
             pretty_plans: false,
+            live: None,
         }
     }
 }
@@ -130,6 +133,7 @@ impl RunRecorder {
             &options.q_names,
             options.model.clone(),
             options.mcap_every,
+            options.live.as_ref(),
         )?;
         let name = |i: usize| {
             options
@@ -197,6 +201,11 @@ impl RunRecorder {
     /// The output directory.
     pub fn dir(&self) -> &Path {
         &self.dir
+    }
+
+    /// The live view, when the run is served ([`RecorderOptions::live`]).
+    pub fn live(&self) -> Option<&LiveView> {
+        self.mcap.live()
     }
 
     /// The first write error, if any.
