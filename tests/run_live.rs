@@ -191,3 +191,25 @@ fn a_live_viewer_receives_the_run_as_it_executes() {
         assert!(out_dir.join(file).exists(), "{file} written");
     }
 }
+
+#[test]
+fn a_live_port_in_use_is_a_clear_error() {
+    let dir = scratch_in("run-live", "port-in-use");
+    let holder = std::net::TcpListener::bind(("127.0.0.1", 0)).expect("a free port");
+    let port = holder.local_addr().unwrap().port().to_string();
+    let out = Command::new(env!("CARGO_BIN_EXE_agimus"))
+        .current_dir(root())
+        .args(["run", "--quiet", "--live", "--live-port", &port])
+        .arg(root().join("examples/ur5-pick-place/task.yaml"))
+        .arg("-o")
+        .arg(dir.join("out"))
+        .output()
+        .expect("agimus runs");
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains(&format!("cannot serve the run live on 127.0.0.1:{port}"))
+            && stderr.contains("--live-port"),
+        "{stderr}"
+    );
+}

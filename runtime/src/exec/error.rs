@@ -144,6 +144,15 @@ pub enum ExecError {
         /// The mcap crate's message.
         message: String,
     },
+    /// The live view's server could not start.
+    #[error("cannot serve the run live on 127.0.0.1:{port}: {source} (another run or program may hold the port: give another with --live-port, or 0 for any free one)")]
+    Live {
+        /// The port asked for.
+        port: u16,
+        /// The SDK's error.
+        #[source]
+        source: foxglove::FoxgloveError,
+    },
     /// JSON serialisation failed.
     #[error("cannot serialise {what} to JSON: {source}")]
     Json {

@@ -142,7 +142,14 @@ impl McapLog {
             .create(sink)
             .map_err(err)?;
         let live = match live {
-            Some(options) => Some(LiveView::start(&context, options).map_err(err)?),
+            Some(options) => {
+                Some(
+                    LiveView::start(&context, options).map_err(|source| ExecError::Live {
+                        port: options.port,
+                        source,
+                    })?,
+                )
+            }
             None => None,
         };
         let ros = |topic: &str, ty: RosType| {
