@@ -10,7 +10,6 @@
     errors.push(String(e.message || e));
   });
 
-  var SVGNS = "http://www.w3.org/2000/svg";
   var COLOURS = {
     robot: [0.72, 0.75, 0.8],
     object: [0.91, 0.54, 0.17],
@@ -161,7 +160,9 @@
     " float l = mix(1.0, 0.32 + 0.68 * d, lit); gl_FragColor = vec4(colour * l, alpha); }";
 
   function Renderer(canvas, doc) {
-    var gl = canvas.getContext("webgl", { antialias: false, preserveDrawingBuffer: true });
+    // The drawing buffer is not preserved (a copy per frame in software GL): the self-test
+    // reads pixels in the task that rendered them.
+    var gl = canvas.getContext("webgl", { antialias: false, preserveDrawingBuffer: false });
     if (!gl) throw new Error("WebGL is not available");
     this.gl = gl;
     var compile = function (type, src) {
@@ -351,15 +352,17 @@
     this.showPlanned.addEventListener("change", function () { self.render(); });
     this.mouse(this.canvas);
     this.cursors = [];
+    // A plot's time cursor is a thin element over the plot in its own compositing layer
+    // (will-change), so moving it does not repaint the plot's SVG.
     Array.prototype.forEach.call(document.querySelectorAll("svg.plot"), function (svg) {
-      var line = document.createElementNS(SVGNS, "line");
-      line.setAttribute("y1", svg.getAttribute("data-top"));
-      line.setAttribute("y2", Number(svg.getAttribute("data-top")) + Number(svg.getAttribute("data-height")));
-      line.setAttribute("stroke", "#c00");
-      line.setAttribute("stroke-width", "1.5");
-      line.setAttribute("pointer-events", "none");
-      svg.appendChild(line);
-      self.cursors.push({ svg: svg, line: line });
+      var vb = svg.viewBox.baseVal, frame = element("div", { "class": "plot-frame" });
+      svg.parentNode.insertBefore(frame, svg);
+      frame.appendChild(svg);
+      var line = element("div", { "class": "cursor" });
+      line.style.top = (100 * Number(svg.getAttribute("data-top")) / vb.height) + "%";
+      line.style.height = (100 * Number(svg.getAttribute("data-height")) / vb.height) + "%";
+      frame.appendChild(line);
+      self.cursors.push({ svg: svg, line: line, width: vb.width });
       svg.addEventListener("click", function (e) {
         var box = svg.getBoundingClientRect(), vb = svg.viewBox.baseVal;
         var x = (e.clientX - box.left) * vb.width / box.width;
@@ -457,16 +460,20 @@
       return;
     }
     this.lastDom = now;
-    Array.prototype.forEach.call(document.querySelectorAll("[data-state]"), function (n) {
-      var name = n.getAttribute("data-state");
-      n.classList.toggle("current", seg !== null && (name === seg.from || name === seg.to));
-    });
+    // The graph's current states change only with the segment.
+    if (this.lastSeg !== seg) {
+      this.lastSeg = seg;
+      Array.prototype.forEach.call(document.querySelectorAll("[data-state]"), function (n) {
+        var name = n.getAttribute("data-state");
+        n.classList.toggle("current", seg !== null && (name === seg.from || name === seg.to));
+      });
+    }
     this.cursors.forEach(function (c) {
       var svg = c.svg, x0 = Number(svg.getAttribute("data-x0")), x1 = Number(svg.getAttribute("data-x1"));
       var x = Number(svg.getAttribute("data-left")) + (time - x0) / (x1 - x0) * Number(svg.getAttribute("data-width"));
       var inside = time >= x0 && time <= x1;
-      c.line.setAttribute("x1", x); c.line.setAttribute("x2", x);
-      c.line.setAttribute("visibility", inside ? "visible" : "hidden");
+      c.line.style.left = (100 * x / c.width) + "%";
+      c.line.style.visibility = inside ? "visible" : "hidden";
     });
     this.render();
   };
