@@ -1,5 +1,6 @@
-//! What validation needs from the models: link and joint names of a URDF, and the HPP
-//! elements (`<gripper>`, `<handle>`, `<contact>`) and `<group_state>`s of an SRDF.
+//! What validation needs from the models: link and joint names of a URDF (the runtime's
+//! reader, [`UrdfInfo`]), and the HPP elements (`<gripper>`, `<handle>`, `<contact>`) and
+//! `<group_state>`s of an SRDF.
 //!
 //! Conventions: names are local to the body (no `<body>/` prefix); SRDF positions are read
 //! from the attributes `xyz="x y z"` with `xyzw="qx qy qz qw"` or `rpy="r p y"`, or from the
@@ -8,135 +9,7 @@
 
 use agimus_runtime::math::Pose;
 
-/// The kind of a URDF joint.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum UrdfJointKind {
-    /// Revolute, with limits.
-    Revolute,
-    /// Revolute without limits.
-    Continuous,
-    /// Prismatic, with limits.
-    Prismatic,
-    /// Rigid.
-    Fixed,
-    /// Free-flyer (6 dof).
-    Floating,
-    /// Planar (3 dof).
-    Planar,
-}
-
-impl UrdfJointKind {
-    /// Whether the joint has exactly one coordinate.
-    pub fn is_scalar(self) -> bool {
-        matches!(
-            self,
-            UrdfJointKind::Revolute | UrdfJointKind::Continuous | UrdfJointKind::Prismatic
-        )
-    }
-}
-
-/// One joint of a URDF.
-#[derive(Clone, Debug, PartialEq)]
-pub struct UrdfJoint {
-    /// Joint name.
-    pub name: String,
-    /// Joint kind.
-    pub kind: UrdfJointKind,
-    /// Position limits (rad or m), for revolute and prismatic joints.
-    pub limits: Option<(f64, f64)>,
-}
-
-/// Link and joint names of a URDF.
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct UrdfInfo {
-    /// Links, in file order.
-    pub links: Vec<String>,
-    /// Joints, in file order.
-    pub joints: Vec<UrdfJoint>,
-    /// Mesh file names of the `<collision>` geometries, as written, first use order, once.
-    pub collision_meshes: Vec<String>,
-}
-
-impl UrdfInfo {
-    /// Whether there is a link of this name.
-    pub fn has_link(&self, name: &str) -> bool {
-        self.links.iter().any(|l| l == name)
-    }
-
-    /// The joint of this name.
-    pub fn joint(&self, name: &str) -> Option<&UrdfJoint> {
-        self.joints.iter().find(|j| j.name == name)
-    }
-}
-
-/// Reads link and joint names (and limits) of a URDF text.
-pub fn read_urdf(text: &str) -> Result<UrdfInfo, String> {
-    let doc = roxmltree::Document::parse(text).map_err(|e| e.to_string())?;
-    let root = doc.root_element();
-    if root.tag_name().name() != "robot" {
-        return Err(format!(
-            "the root element is <{}>, expected <robot>",
-            root.tag_name().name()
-        ));
-    }
-    let mut info = UrdfInfo::default();
-    for node in root.children().filter(|n| n.is_element()) {
-        match node.tag_name().name() {
-            "link" => {
-                let name = node.attribute("name").ok_or("a <link> has no name")?;
-                info.links.push(name.to_string());
-                let meshes = node
-                    .children()
-                    .filter(|c| c.has_tag_name("collision"))
-                    .flat_map(|c| c.descendants())
-                    .filter(|m| m.has_tag_name("mesh"))
-                    .filter_map(|m| m.attribute("filename"));
-                for file in meshes {
-                    if !info.collision_meshes.iter().any(|f| f == file) {
-                        info.collision_meshes.push(file.to_string());
-                    }
-                }
-            }
-            "joint" => {
-                let name = node.attribute("name").ok_or("a <joint> has no name")?;
-                let kind = match node.attribute("type") {
-                    Some("revolute") => UrdfJointKind::Revolute,
-                    Some("continuous") => UrdfJointKind::Continuous,
-                    Some("prismatic") => UrdfJointKind::Prismatic,
-                    Some("fixed") => UrdfJointKind::Fixed,
-                    Some("floating") => UrdfJointKind::Floating,
-                    Some("planar") => UrdfJointKind::Planar,
-                    Some(other) => {
-                        return Err(format!("joint `{name}` has an unknown type `{other}`"))
-                    }
-                    None => return Err(format!("joint `{name}` has no type")),
-                };
-                let limits = match kind {
-                    UrdfJointKind::Revolute | UrdfJointKind::Prismatic => {
-                        let limit = node.children().find(|c| c.has_tag_name("limit"));
-                        let read = |attr: &str| -> Result<f64, String> {
-                            match limit.and_then(|l| l.attribute(attr)) {
-                                None => Ok(0.0),
-                                Some(v) => v.trim().parse().map_err(|_| {
-                                    format!("joint `{name}`: limit {attr}=\"{v}\" is not a number")
-                                }),
-                            }
-                        };
-                        Some((read("lower")?, read("upper")?))
-                    }
-                    _ => None,
-                };
-                info.joints.push(UrdfJoint {
-                    name: name.to_string(),
-                    kind,
-                    limits,
-                });
-            }
-            _ => {}
-        }
-    }
-    Ok(info)
-}
+pub use agimus_runtime::model::urdf::UrdfInfo;
 
 /// An HPP `<gripper>` element.
 #[derive(Clone, Debug, PartialEq)]
@@ -223,11 +96,27 @@ pub struct SrdfInfo {
     pub group_states: Vec<SrdfGroupState>,
 }
 
+/// Why an SRDF could not be read for validation.
+#[derive(Debug, thiserror::Error)]
+pub enum SrdfReadError {
+    /// The runtime's SRDF reader refused the text.
+    #[error(transparent)]
+    Srdf(#[from] agimus_runtime::model::ModelError),
+    /// A `<shape>` of a contact names a point index the contact does not have.
+    #[error("contact `{contact}`: shape index {index} names no point")]
+    ShapeIndex {
+        /// The contact's name.
+        contact: String,
+        /// The index, 0-based.
+        index: usize,
+    },
+}
+
 /// Reads the HPP elements and group states of an SRDF text, with the runtime's SRDF
 /// reader ([`agimus_runtime::model::srdf::parse_srdf`]). A contact with several `<shape>`
 /// polygons gives one contact per polygon, named `<name>`, `<name>_1`, `<name>_2`, ...
-pub fn read_srdf(text: &str) -> Result<SrdfInfo, String> {
-    let srdf = agimus_runtime::model::srdf::parse_srdf(text).map_err(|e| e.to_string())?;
+pub fn read_srdf(text: &str) -> Result<SrdfInfo, SrdfReadError> {
+    let srdf = agimus_runtime::model::srdf::parse_srdf(text)?;
     let mut info = SrdfInfo::default();
     for g in srdf.grippers {
         info.grippers.push(SrdfGripper {
@@ -262,9 +151,12 @@ pub fn read_srdf(text: &str) -> Result<SrdfInfo, String> {
             let points = shape
                 .iter()
                 .map(|&i| {
-                    all.get(i).copied().ok_or_else(|| {
-                        format!("contact `{}`: shape index {i} names no point", c.name)
-                    })
+                    all.get(i)
+                        .copied()
+                        .ok_or_else(|| SrdfReadError::ShapeIndex {
+                            contact: c.name.clone(),
+                            index: i,
+                        })
                 })
                 .collect::<Result<Vec<_>, _>>()?;
             info.contacts.push(SrdfContact {
@@ -322,15 +214,5 @@ mod tests {
             info.group_states[0].joints,
             vec![("j".to_string(), vec![0.5])]
         );
-    }
-
-    #[test]
-    fn reads_urdf_links_joints_and_limits() {
-        let urdf = r#"<robot name="r"><link name="a"/><link name="b"/>
-          <joint name="j" type="revolute"><parent link="a"/><child link="b"/><limit lower="-1" upper="2" effort="1" velocity="1"/></joint></robot>"#;
-        let info = read_urdf(urdf).unwrap();
-        assert_eq!(info.links, vec!["a", "b"]);
-        assert!(info.collision_meshes.is_empty());
-        assert_eq!(info.joint("j").unwrap().limits, Some((-1.0, 2.0)));
     }
 }

@@ -299,7 +299,7 @@ impl Builder<'_> {
                 origin,
             });
         }
-        let robot = urdf_rs::read_from_string(&text).map_err(|source| ModelError::Urdf {
+        let robot = super::urdf::read_urdf(&text).map_err(|source| ModelError::Urdf {
             body: desc.name.clone(),
             source,
         })?;

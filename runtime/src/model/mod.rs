@@ -31,6 +31,7 @@ mod package;
 mod reference_frame;
 pub mod srdf;
 mod system;
+pub mod urdf;
 mod xacro;
 
 pub use build::{BuildOptions, MeshPolicy};

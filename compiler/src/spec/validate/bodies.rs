@@ -20,7 +20,7 @@ use super::checker::{error_chain, valid, Checker};
 use super::srdf_pairs;
 use crate::ir::{BalanceIr, ContactIr, MeshIr};
 use crate::spec::diagnostic::{Code, Diagnostic};
-use crate::spec::models::{read_srdf, read_urdf, SrdfInfo, UrdfInfo};
+use crate::spec::models::{read_srdf, SrdfInfo, UrdfInfo};
 use crate::spec::path::DocPath;
 use crate::spec::task_file::{EnvironmentSpec, ObjectSpec, PoseSpec, RobotSpec, TaskFile};
 use crate::spec::tolerant::Tolerant;
@@ -253,7 +253,7 @@ fn load_body<'t>(
     };
     let urdf_path = path.key("urdf");
     if let Some(model_file) = c.read_model_file(urdf, "URDF", &urdf_path) {
-        match read_urdf(&model_file.text) {
+        match UrdfInfo::read(&model_file.text) {
             Ok(info) => body.urdf = Some(info),
             Err(e) => c.report(
                 Diagnostic::error(
