@@ -9,6 +9,7 @@ mod cli;
 mod colour;
 mod commands;
 mod diagnostics;
+mod failure;
 mod output;
 mod signals;
 
@@ -17,18 +18,8 @@ use std::process::ExitCode;
 use clap::Parser;
 
 use crate::cli::{Cli, Command};
+pub use crate::failure::Failure;
 use crate::output::errln;
-
-/// Why a command did not succeed, mapped to the exit status.
-#[derive(Debug)]
-pub enum Failure {
-    /// Invalid input (exit status 2); the diagnostics were already printed.
-    InvalidInput,
-    /// The task or run failed (exit status 1); the message says why.
-    Failed(String),
-    /// A file could not be read or written, or another error outside the task (status 2).
-    Error(String),
-}
 
 /// Restores the default action of SIGPIPE (end the process quietly), as command-line tools
 /// do: `agimus plan ... | head -1` must not end in a "broken pipe" panic. Rust's runtime
@@ -68,8 +59,8 @@ fn main() -> ExitCode {
             errln!("agimus: {message}");
             1
         }
-        Err(Failure::Error(message)) => {
-            errln!("agimus: error: {message}");
+        Err(Failure::Error(e)) => {
+            errln!("agimus: error: {}", e.report());
             2
         }
     };

@@ -1,6 +1,6 @@
 //! Writing on the standard streams without panicking: `println!` panics when stdout is
 //! closed or full (`agimus check ... > /dev/full`). [`outln!`] writes a line of a command's
-//! result and turns a failed write into [`Failure::Error`] (exit status 2); [`errln!`]
+//! result and turns a failed write into a [`Failure::Error`] (exit status 2); [`errln!`]
 //! writes a message on stderr and ignores a failure (there is nowhere left to say it).
 
 use std::io::Write;
@@ -13,7 +13,7 @@ pub fn line(args: std::fmt::Arguments<'_>) -> Result<(), Failure> {
     out.write_fmt(args)
         .and_then(|()| out.write_all(b"\n"))
         .and_then(|()| out.flush())
-        .map_err(|e| Failure::Error(format!("cannot write to standard output: {e}")))
+        .map_err(|e| Failure::error("cannot write to standard output", e))
 }
 
 /// Writes text on stderr, ignoring a failure.

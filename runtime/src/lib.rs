@@ -7,7 +7,8 @@
 //! Layers, bottom to top (each only uses the ones before it):
 //! `math` -> `model` -> `geometry` -> `constraints` -> `solver` -> `artifact` / `graph` ->
 //! `planner` -> `control` -> `exec`; `files` (bounded reads, atomic writes, directory
-//! locks) and `stop` (a shared stop request) serve them all.
+//! locks), `stop` (a shared stop request) and [`error_chain`] (an error with its causes, as
+//! one line) serve them all.
 //!
 //! Conventions, stated once for the whole crate: SI units (m, rad, s, kg, N), angles in
 //! radians, quaternions stored as (x, y, z, w), frames named `<owner>/<name>`, placements
@@ -18,6 +19,7 @@
 pub mod artifact;
 pub mod constraints;
 pub mod control;
+mod error_chain;
 pub mod exec;
 pub mod files;
 pub mod geometry;
@@ -28,3 +30,5 @@ pub mod model;
 pub mod planner;
 pub mod solver;
 pub mod stop;
+
+pub use error_chain::error_chain;

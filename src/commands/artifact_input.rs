@@ -58,9 +58,9 @@ pub fn load_input(
     let artifact_path = if is_task_file(input) {
         let task = load_task(input, task_input, Format::Text)?;
         let compiled = compile(&task, &CompileOptions::default())
-            .map_err(|e| Failure::Error(format!("cannot compile `{}`: {e}", input.display())))?;
+            .map_err(|e| Failure::error(format!("cannot compile `{}`", input.display()), e))?;
         let files = write_artifact(&compiled, output, &EmitOptions::default())
-            .map_err(|e| Failure::Error(e.to_string()))?;
+            .map_err(Failure::caused_by)?;
         errln!(
             "compiled {}: {}",
             input.display(),
@@ -76,10 +76,10 @@ pub fn load_input(
         artifact_file(input).unwrap_or_else(|| input.to_path_buf())
     };
     let artifact = load_artifact(&artifact_path).map_err(|e| {
-        Failure::Error(format!(
-            "cannot load the artifact `{}`: {e}",
-            artifact_path.display()
-        ))
+        Failure::error(
+            format!("cannot load the artifact `{}`", artifact_path.display()),
+            e,
+        )
     })?;
     // A task without a `problem:` section has nothing to start from nor to reach; an empty
     // `goal: {}` beside an initial configuration is met where the run starts.
@@ -90,24 +90,24 @@ pub fn load_input(
         && initial.joints.is_empty()
         && initial.poses.is_empty()
     {
-        return Err(Failure::Error(format!(
+        return Err(Failure::message(format!(
             "`{}` has no goal to plan for: give the task file a `problem:` section with a `goal:` (grasps, joint values or body poses); `check` and `compile` accept a task without one",
             input.display()
         )));
     }
     let model = build_model(&artifact, &task_input.resolver()).map_err(|e| {
-        Failure::Error(format!(
-            "cannot build the model of `{}`: {e}",
-            artifact_path.display()
-        ))
+        Failure::error(
+            format!("cannot build the model of `{}`", artifact_path.display()),
+            e,
+        )
     })?;
     let sha256 = std::fs::read(&artifact_path)
         .map(|bytes| sha256_bytes_hex(&bytes))
         .map_err(|e| {
-            Failure::Error(format!(
-                "cannot read the artifact `{}`: {e}",
-                artifact_path.display()
-            ))
+            Failure::error(
+                format!("cannot read the artifact `{}`", artifact_path.display()),
+                e,
+            )
         })?;
     Ok(LoadedArtifact {
         path: artifact_path,

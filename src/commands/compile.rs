@@ -25,22 +25,25 @@ struct Output<'a> {
 /// Runs `agimus compile`.
 pub fn run(args: &CompileArgs) -> Result<(), Failure> {
     let task = load_task(&args.task, &args.input, Format::Text)?;
-    let cannot = |e: &dyn std::fmt::Display| {
-        Failure::Error(format!("cannot compile `{}`: {e}", args.task.display()))
+    let cannot = |e: Box<dyn std::error::Error + Send + Sync>| {
+        Failure::error(format!("cannot compile `{}`", args.task.display()), e)
     };
     let compiled = match args.prune {
-        PruneMode::None => compile(&task, &CompileOptions::default()).map_err(|e| cannot(&e))?,
+        PruneMode::None => {
+            compile(&task, &CompileOptions::default()).map_err(|e| cannot(e.into()))?
+        }
         PruneMode::Auto => {
             let settings = PruneSettings {
                 seed: args.prune_seed,
                 tries_per_state: args.prune_tries,
             };
-            prune_auto(&task, &CompileOptions::default(), &settings).map_err(|e| cannot(&e))?
+            prune_auto(&task, &CompileOptions::default(), &settings)
+                .map_err(|e| cannot(e.into()))?
         }
     };
     let out = OutputDir::claim(&args.output, None)?;
     let files = write_artifact(&compiled, out.path(), &EmitOptions::default())
-        .map_err(|e| Failure::Error(e.to_string()))?;
+        .map_err(Failure::caused_by)?;
     match args.format {
         Format::Text => {
             if let Some(report) = &compiled.pruning {
@@ -61,7 +64,7 @@ pub fn run(args: &CompileArgs) -> Result<(), Failure> {
                 pruning: compiled.pruning.as_ref(),
             };
             let text = serde_json::to_string_pretty(&output)
-                .map_err(|e| Failure::Error(format!("cannot write the summary as JSON: {e}")))?;
+                .map_err(|e| Failure::error("cannot write the summary as JSON", e))?;
             outln!("{text}");
         }
     }

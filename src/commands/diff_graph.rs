@@ -13,16 +13,19 @@ use crate::Failure;
 /// Runs `agimus diff-graph`.
 pub fn run(args: &DiffGraphArgs) -> Result<(), Failure> {
     let text = std::fs::read_to_string(&args.expected)
-        .map_err(|e| Failure::Error(format!("cannot read `{}`: {e}", args.expected.display())))?;
+        .map_err(|e| Failure::error(format!("cannot read `{}`", args.expected.display()), e))?;
     let expected = read_description(&text).map_err(|e| {
-        Failure::Error(format!(
-            "`{}` is not a graph description (agimus graph --format json, or HPP's graph export): {e}",
-            args.expected.display()
-        ))
+        Failure::error(
+            format!(
+                "`{}` is not a graph description (agimus graph --format json, or HPP's graph export)",
+                args.expected.display()
+            ),
+            e,
+        )
     })?;
     let task = load_task(&args.task, &args.input, Format::Text)?;
     let compiled = compile(&task, &CompileOptions::default())
-        .map_err(|e| Failure::Error(format!("cannot compile `{}`: {e}", args.task.display())))?;
+        .map_err(|e| Failure::error(format!("cannot compile `{}`", args.task.display()), e))?;
     let actual = describe(&task.name, &compiled.graph);
     let d = diff(&expected, &actual);
     print!("{d}");

@@ -22,7 +22,7 @@ fn print<T: Serialize + std::fmt::Display>(value: &T, format: Format) -> Result<
         Format::Json => outln!(
             "{}",
             serde_json::to_string_pretty(value)
-                .map_err(|e| Failure::Error(format!("cannot write JSON: {e}")))?
+                .map_err(|e| Failure::error("cannot write JSON", e))?
         ),
     }
     Ok(())
@@ -31,7 +31,7 @@ fn print<T: Serialize + std::fmt::Display>(value: &T, format: Format) -> Result<
 /// An error of `explain`, as text on stderr or, under `--format json`, as JSON on stdout.
 fn error(format: Format, kind: &str, message: String, unknown: Option<&UnknownName>) -> Failure {
     if format == Format::Text {
-        return Failure::Error(message);
+        return Failure::message(message);
     }
     let doc = serde_json::json!({
         "error": {

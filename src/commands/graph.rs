@@ -14,7 +14,7 @@ pub fn run(args: &GraphArgs) -> Result<(), Failure> {
     // Diagnostics go to stderr as text: stdout holds only the description.
     let task = load_task(&args.task, &args.input, Format::Text)?;
     let compiled = compile(&task, &CompileOptions::default())
-        .map_err(|e| Failure::Error(format!("cannot compile `{}`: {e}", args.task.display())))?;
+        .map_err(|e| Failure::error(format!("cannot compile `{}`", args.task.display()), e))?;
     let d = describe(&task.name, &compiled.graph);
     match args.format {
         Format::Json => print!("{}", d.to_json()),

@@ -10,7 +10,7 @@ use crate::cli::{Cli, CompletionsArgs};
 use crate::Failure;
 
 fn stdout_failure(e: std::io::Error) -> Failure {
-    Failure::Error(format!("cannot write to standard output: {e}"))
+    Failure::error("cannot write to standard output", e)
 }
 
 /// Prints the completion script of `args.shell`.

@@ -71,7 +71,7 @@ fn named_configuration(
 ) -> Result<Vec<f64>, Failure> {
     let mut q = vec![0.0; model.nq()];
     let fit = |joints: &[(String, f64)], poses: &[(String, Pose)], q: &mut [f64]| {
-        configuration_from_named(model, joints, poses, q).map_err(|e| Failure::Error(e.to_string()))
+        configuration_from_named(model, joints, poses, q).map_err(Failure::caused_by)
     };
     match (name, task) {
         ("neutral", _) => fit(&[], &[], &mut q)?,
@@ -92,7 +92,7 @@ fn named_configuration(
                 }
             }
             if !found {
-                return Err(Failure::Error(format!(
+                return Err(Failure::message(format!(
                     "unknown configuration `{name}`: use `neutral`{}, or an SRDF group state",
                     if task.is_some() {
                         ", `initial`, `goal`"
@@ -118,7 +118,7 @@ pub fn run(args: &ModelArgs) -> Result<(), Failure> {
             &BuildOptions::default(),
             &task.mesh_store(),
         )
-        .map_err(|e| Failure::Error(e.to_string()))?;
+        .map_err(Failure::caused_by)?;
         (model, Some(task))
     } else {
         (urdf_model(&args.file, args)?, None)
@@ -182,7 +182,7 @@ pub fn run(args: &ModelArgs) -> Result<(), Failure> {
         Format::Json => outln!(
             "{}",
             serde_json::to_string_pretty(&report)
-                .map_err(|e| Failure::Error(format!("cannot write JSON: {e}")))?
+                .map_err(|e| Failure::error("cannot write JSON", e))?
         ),
         Format::Text => print_text(&report)?,
     }
@@ -211,7 +211,7 @@ fn urdf_model(path: &Path, args: &ModelArgs) -> Result<Model, Failure> {
             collision: Default::default(),
         }],
     };
-    Model::build(&system, &args.input.resolver()).map_err(|e| Failure::Error(e.to_string()))
+    Model::build(&system, &args.input.resolver()).map_err(Failure::caused_by)
 }
 
 fn print_text(r: &ModelReport) -> Result<(), Failure> {

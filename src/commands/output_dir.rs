@@ -37,17 +37,19 @@ impl OutputDir {
     /// Creates and locks `dir` and removes the stale outputs of an earlier command; the
     /// artifact `input` (if it is in `dir`) and its drawings are kept.
     pub fn claim(dir: &Path, input: Option<&Path>) -> Result<OutputDir, Failure> {
-        let fail = |what: String| Failure::Error(what);
         std::fs::create_dir_all(dir).map_err(|e| {
-            fail(format!(
-                "cannot create the output directory `{}`: {e}",
-                dir.display()
-            ))
+            Failure::error(
+                format!("cannot create the output directory `{}`", dir.display()),
+                e,
+            )
         })?;
-        let lock = DirLock::acquire(dir).map_err(|e| fail(format!("{e}\n  hint: {}", e.hint())))?;
+        let lock = DirLock::acquire(dir).map_err(|e| {
+            let hint = e.hint();
+            Failure::caused_by(e).with_hint(hint)
+        })?;
         let keep_artifact = input.is_some_and(|i| same_dir(i, dir));
         let entries = std::fs::read_dir(dir)
-            .map_err(|e| fail(format!("cannot list `{}`: {e}", dir.display())))?;
+            .map_err(|e| Failure::error(format!("cannot list `{}`", dir.display()), e))?;
         for entry in entries.flatten() {
             let name = entry.file_name();
             let Some(name) = name.to_str() else { continue };

@@ -39,7 +39,7 @@ pub fn run(args: &PlanArgs) -> Result<(), Failure> {
     let out = OutputDir::claim(&args.output, artifact_file(&args.input).as_deref())?;
     let loaded = load_input(&args.input, &args.task_input, out.path())?;
     let graph = ConstraintGraph::from_artifact(&loaded.artifact)
-        .map_err(|e| Failure::Error(format!("the artifact's graph is invalid: {e}")))?;
+        .map_err(|e| Failure::error("the artifact's graph is invalid", e))?;
     let mut settings = PlannerSettings::for_artifact(&loaded.artifact.planner);
     settings.time_budget = args.budget;
     if let Some(n) = args.max_iterations {
@@ -64,7 +64,7 @@ pub fn run(args: &PlanArgs) -> Result<(), Failure> {
     let diagnostics_path = out.path().join("diagnostics.json");
     let write = |path: &std::path::Path, text: &str| {
         write_atomic(path, text.as_bytes())
-            .map_err(|e| Failure::Error(format!("cannot write `{}`: {e}", path.display())))
+            .map_err(|e| Failure::error(format!("cannot write `{}`", path.display()), e))
     };
     match result {
         Ok(mut report) => {
@@ -72,7 +72,7 @@ pub fn run(args: &PlanArgs) -> Result<(), Failure> {
             let plan = &report.plan;
             let plan_path = plan
                 .write_to_dir(out.path(), args.pretty)
-                .map_err(|e| Failure::Error(format!("cannot write plan.json: {e}")))?;
+                .map_err(|e| Failure::error("cannot write plan.json", e))?;
             if args.export.contains(&Export::JointTrajectory) {
                 let objects: Vec<&str> = (loaded.artifact.objects.iter())
                     .map(|o| o.name.as_str())
@@ -132,9 +132,8 @@ pub fn run(args: &PlanArgs) -> Result<(), Failure> {
                         settled_distance: report.settled.as_ref().map(|s| s.distance),
                         search: &report.diagnostics,
                     };
-                    let text = serde_json::to_string_pretty(&out).map_err(|e| {
-                        Failure::Error(format!("cannot write the summary as JSON: {e}"))
-                    })?;
+                    let text = serde_json::to_string_pretty(&out)
+                        .map_err(|e| Failure::error("cannot write the summary as JSON", e))?;
                     outln!("{text}");
                 }
             }
@@ -153,7 +152,7 @@ pub fn run(args: &PlanArgs) -> Result<(), Failure> {
             )))
         }
         // The problem itself is unusable (a start in collision or on no state): invalid input.
-        Err(e) => Err(Failure::Error(format!("cannot plan: {e}"))),
+        Err(e) => Err(Failure::error("cannot plan", e)),
     }
 }
 

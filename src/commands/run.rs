@@ -20,8 +20,8 @@ use crate::Failure;
 
 /// Runs `agimus run`.
 pub fn run(args: &RunArgs) -> Result<(), Failure> {
-    let faults = FaultSet::parse(&args.inject)
-        .map_err(|e| Failure::Error(format!("invalid --inject: {e}")))?;
+    let faults =
+        FaultSet::parse(&args.inject).map_err(|e| Failure::error("invalid --inject", e))?;
     let out = OutputDir::claim(&args.output, artifact_file(&args.input).as_deref())?;
     let loaded = load_input(&args.input, &args.task_input, out.path())?;
     let mut options = RunOptions {
@@ -63,8 +63,8 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
         ("artifact".into(), loaded.path.display().to_string()),
         ("artifact sha256".into(), loaded.sha256.clone()),
     ];
-    let mut recorder = RunRecorder::create(out.path(), recorder_opts)
-        .map_err(|e| Failure::Error(e.to_string()))?;
+    let mut recorder =
+        RunRecorder::create(out.path(), recorder_opts).map_err(Failure::caused_by)?;
     let mut progress = Progress::new(args.format == Format::Text && !args.quiet);
     let report = {
         let mut fan = Fanout {
@@ -77,12 +77,15 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
     let write_error = recorder.take_error();
     drop(recorder);
     // A run that cannot start has an unusable artifact or problem: invalid input.
-    let report = report.map_err(|e| Failure::Error(format!("the run could not start: {e}")))?;
+    let report = report.map_err(|e| Failure::error("the run could not start", e))?;
     if let Some(e) = write_error {
-        return Err(Failure::Error(format!(
-            "the run's outputs in `{}` are incomplete: {e}",
-            args.output.display()
-        )));
+        return Err(Failure::error(
+            format!(
+                "the run's outputs in `{}` are incomplete",
+                args.output.display()
+            ),
+            e,
+        ));
     }
     print_report(&report, &loaded.path, args)?;
     if report.success {
@@ -129,7 +132,7 @@ fn print_report(
         }
         Format::Json => {
             let text = serde_json::to_string_pretty(report)
-                .map_err(|e| Failure::Error(format!("cannot write the report as JSON: {e}")))?;
+                .map_err(|e| Failure::error("cannot write the report as JSON", e))?;
             outln!("{text}");
         }
     }

@@ -87,8 +87,9 @@ pub trait ControllerPort {
     fn task_names(&self) -> &[String];
     /// One control period.
     fn step(&mut self, input: &ControlInput<'_>, out: &mut ControlOutput) -> ControlStatus;
-    /// Corrects the model's placement of gripper `gripper` (`X_WG := X_WG · correction`).
-    fn apply_calibration(&mut self, gripper: &str, correction: &Se3);
+    /// Corrects the model's placement of gripper `gripper` (`X_WG := X_WG · correction`);
+    /// an error leaves the controller as it was.
+    fn apply_calibration(&mut self, gripper: &str, correction: &Se3) -> Result<(), ExecError>;
     /// What the executor measured over the run so far (tick times, balance, limits).
     fn statistics(&self) -> ExecutorStatistics;
 }

@@ -17,6 +17,22 @@ pub enum ExecError {
         /// What is wrong with it.
         reason: &'static str,
     },
+    /// A calibration names a gripper the artifact does not have.
+    #[error("no gripper `{gripper}` in the artifact to calibrate")]
+    UnknownGripper {
+        /// The gripper's name.
+        gripper: String,
+    },
+    /// The model rebuilt with a gripper's calibration correction does not build.
+    #[error(
+        "the model corrected for the calibration of gripper `{gripper}` does not build: {source}"
+    )]
+    CalibratedModel {
+        /// The gripper's name.
+        gripper: String,
+        /// Why the model does not build.
+        source: Box<crate::artifact::ArtifactError>,
+    },
     /// A frame the scene needs is not in the kinematic model.
     #[error("frame `{frame}` (needed by {needed_by}) is not in the kinematic model")]
     UnknownFrame {

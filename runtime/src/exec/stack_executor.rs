@@ -481,16 +481,15 @@ impl ControllerPort for StackExecutor {
     /// relative poses the servo follows are evaluated in this executor's model: it takes the
     /// same correction (the camera's measured offset of that gripper is re-expressed from
     /// the corrected frame, so the correction is not counted twice).
-    fn apply_calibration(&mut self, gripper: &str, correction: &Se3) {
-        let Some(model) = corrected_model(&mut self.artifact, gripper, correction) else {
-            return;
-        };
+    fn apply_calibration(&mut self, gripper: &str, correction: &Se3) -> Result<(), ExecError> {
+        let model = corrected_model(&mut self.artifact, gripper, correction)?;
         self.model = Arc::new(model);
         self.data = Data::new(&self.model);
         if let Some(g) = self.scene.gripper_index(gripper) {
             let filter = &mut self.gripper_offsets[g];
             filter.x = filter.x.map(|x| correction.inverse() * x);
         }
+        Ok(())
     }
 
     fn statistics(&self) -> ExecutorStatistics {

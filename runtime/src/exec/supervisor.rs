@@ -30,6 +30,7 @@ use super::{
     WorldEventKind,
 };
 use crate::artifact::{Artifact, WaypointKind};
+use crate::error_chain;
 use crate::math::{log3, Se3};
 use crate::planner::{Plan, PlanSegment};
 use crate::stop::StopFlag;
@@ -234,7 +235,11 @@ impl Supervisor<'_> {
                 }
                 Ok(p) => p,
                 Err(f) => {
-                    let reason = format!("no plan from state `{}`: {}", estimate.state, f.reason);
+                    let reason = format!(
+                        "no plan from state `{}`: {}",
+                        estimate.state,
+                        error_chain(&f)
+                    );
                     self.fail(
                         &mut report,
                         Stage::Planning,
@@ -702,9 +707,24 @@ impl Supervisor<'_> {
         let correction = self.estimator.gripper_correction(m, g);
         self.estimator.apply_calibration(&gripper_name, &correction);
         self.projector.apply_calibration(&gripper_name, &correction);
-        self.planner.apply_calibration(&gripper_name, &correction);
-        self.controller
-            .apply_calibration(&gripper_name, &correction);
+        let applied = self
+            .planner
+            .apply_calibration(&gripper_name, &correction)
+            .and_then(|()| {
+                self.controller
+                    .apply_calibration(&gripper_name, &correction)
+            });
+        if let Err(e) = applied {
+            self.fail(
+                report,
+                Stage::Execution,
+                None,
+                None,
+                FailureKind::CalibrationMismatch,
+                error_chain(&e),
+                false,
+            );
+        }
         report.calibrations.push(CalibrationRecord {
             t_s: self.world.time(),
             gripper: gripper_name,

@@ -7,7 +7,7 @@ use agimus_runtime::artifact::{
     RuleStatistics, StateDef, StepKind, TaskDef, TaskKind, TransitionDef, TransitionKind,
     WaypointDef, WaypointKind, FORMAT_VERSION,
 };
-use agimus_runtime::exec::{ConfigLayout, PlanRequest, PlannerPort, PlanningFailure};
+use agimus_runtime::exec::{ConfigLayout, ExecError, PlanRequest, PlannerPort, PlanningFailure};
 use agimus_runtime::graph::ConstraintGraph;
 use agimus_runtime::math::{JointSpace, Pose, Se3};
 use agimus_runtime::model::SystemDescription;
@@ -273,10 +273,9 @@ impl PlannerPort for LinePlanner {
     fn plan(&mut self, request: &PlanRequest<'_>) -> Result<Plan, PlanningFailure> {
         self.calls += 1;
         if !on_table(&self.goal) {
-            return Err(PlanningFailure {
-                reason: "the goal pose lies on no support: no path found within 2000 iterations"
-                    .into(),
-            });
+            return Err(PlanningFailure::Other(
+                "the goal pose lies on no support: no path found within 2000 iterations".into(),
+            ));
         }
         let q0 = request.q_start.to_vec();
         let x_wo = Se3::from_quaternion_xyzw(
@@ -322,8 +321,8 @@ impl PlannerPort for LinePlanner {
             ));
             cur_box = held_box(&g2);
         } else if request.start_state != GRASP {
-            return Err(PlanningFailure {
-                reason: format!("unknown start state {}", request.start_state),
+            return Err(PlanningFailure::UnknownStartState {
+                state: request.start_state.to_string(),
             });
         }
         let _ = HALF;
@@ -426,8 +425,9 @@ impl PlannerPort for LinePlanner {
         })
     }
 
-    fn apply_calibration(&mut self, _gripper: &str, correction: &Se3) {
+    fn apply_calibration(&mut self, _gripper: &str, correction: &Se3) -> Result<(), ExecError> {
         self.correction = self.correction * correction;
+        Ok(())
     }
 }
 

@@ -366,10 +366,11 @@ impl ControllerPort for TrackingController {
         }
     }
 
-    fn apply_calibration(&mut self, gripper: &str, correction: &Se3) {
+    fn apply_calibration(&mut self, gripper: &str, correction: &Se3) -> Result<(), ExecError> {
         if let Some(g) = self.scene.gripper_index(gripper) {
             let f = &mut self.scene.grippers[g].frame;
             f.offset = f.offset * correction;
         }
+        Ok(())
     }
 }

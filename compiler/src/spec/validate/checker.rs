@@ -279,17 +279,7 @@ pub(super) fn valid<T>(field: &Option<Tolerant<T>>) -> Option<&T> {
     field.as_ref().and_then(Tolerant::valid)
 }
 
-/// An error and its sources, joined by ": ".
-pub(super) fn error_chain(e: &dyn std::error::Error) -> String {
-    let mut text = e.to_string();
-    let mut source = e.source();
-    while let Some(s) = source {
-        text.push_str(": ");
-        text.push_str(&s.to_string());
-        source = s.source();
-    }
-    text
-}
+pub(super) use agimus_runtime::error_chain;
 
 /// The error for an invalid pattern of a rule or a possible grasp.
 pub(super) fn regex_error(pattern: &str, error: &str) -> Diagnostic {

@@ -6,6 +6,7 @@
 //! Conventions: `C` is expressed in the gripper frame (`X_WG_true ≈ X_WG_model · C`).
 
 use crate::artifact::{build_model, Artifact};
+use crate::exec::ExecError;
 use crate::math::Se3;
 use crate::model::{Model, PackageResolver};
 
@@ -34,11 +35,25 @@ pub fn apply_gripper_correction(artifact: &mut Artifact, gripper: &str, correcti
 }
 
 /// Applies `correction` to gripper `gripper` of `artifact` and rebuilds the artifact's model
-/// (its models and collision meshes are embedded); `None` when there is no such gripper or
-/// the model does not build.
-pub fn corrected_model(artifact: &mut Artifact, gripper: &str, correction: &Se3) -> Option<Model> {
-    if !apply_gripper_correction(artifact, gripper, correction) {
-        return None;
+/// (its models and collision meshes are embedded). On an error (no such gripper, the model
+/// does not build) `artifact` is left as it was.
+pub fn corrected_model(
+    artifact: &mut Artifact,
+    gripper: &str,
+    correction: &Se3,
+) -> Result<Model, ExecError> {
+    let mut corrected = artifact.clone();
+    if !apply_gripper_correction(&mut corrected, gripper, correction) {
+        return Err(ExecError::UnknownGripper {
+            gripper: gripper.to_string(),
+        });
     }
-    build_model(artifact, &PackageResolver::from_env()).ok()
+    let model = build_model(&corrected, &PackageResolver::from_env()).map_err(|source| {
+        ExecError::CalibratedModel {
+            gripper: gripper.to_string(),
+            source: Box::new(source),
+        }
+    })?;
+    *artifact = corrected;
+    Ok(model)
 }

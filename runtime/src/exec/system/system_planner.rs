@@ -8,7 +8,7 @@
 
 use std::sync::Arc;
 
-use super::super::{PlanRequest, PlannerPort, PlanningFailure};
+use super::super::{ExecError, PlanRequest, PlannerPort, PlanningFailure};
 use super::corrected_model;
 use crate::artifact::Artifact;
 use crate::graph::ConstraintGraph;
@@ -53,14 +53,11 @@ impl SystemPlanner {
 
 impl PlannerPort for SystemPlanner {
     fn plan(&mut self, request: &PlanRequest<'_>) -> Result<Plan, PlanningFailure> {
-        let fail = |e: &dyn std::fmt::Display| PlanningFailure {
-            reason: e.to_string(),
-        };
         let start = self
             .graph
             .state_by_name(request.start_state)
-            .ok_or_else(|| PlanningFailure {
-                reason: format!("unknown start state `{}`", request.start_state),
+            .ok_or_else(|| PlanningFailure::UnknownStartState {
+                state: request.start_state.to_string(),
             })?;
         let mut ctx = SystemContext::new(
             &self.model,
@@ -68,12 +65,10 @@ impl PlannerPort for SystemPlanner {
             &self.graph,
             request.q_start,
             &self.settings,
-        )
-        .map_err(|e| fail(&e))?;
+        )?;
         let plan_graph = PlanGraph::from_constraint_graph(&self.graph);
         let (mut problem, settled) =
-            planning_problem(&mut ctx, &self.graph, &self.artifact, request.q_start)
-                .map_err(|e| fail(&e))?;
+            planning_problem(&mut ctx, &self.graph, &self.artifact, request.q_start)?;
         if settled.is_none() {
             problem.init_state = start;
             problem.q_init = request.q_start.to_vec();
@@ -84,14 +79,12 @@ impl PlannerPort for SystemPlanner {
             &problem,
             &self.settings,
             self.seed.wrapping_add(request.attempt as u64),
-        )
-        .map_err(|e| fail(&e))?;
+        )?;
         Ok(report.plan)
     }
 
-    fn apply_calibration(&mut self, gripper: &str, correction: &Se3) {
-        if let Some(m) = corrected_model(&mut self.artifact, gripper, correction) {
-            self.model = Arc::new(m);
-        }
+    fn apply_calibration(&mut self, gripper: &str, correction: &Se3) -> Result<(), ExecError> {
+        self.model = Arc::new(corrected_model(&mut self.artifact, gripper, correction)?);
+        Ok(())
     }
 }
