@@ -12,8 +12,8 @@
 mod fixture;
 
 use agimus_runtime::control::{
-    Controller, ControllerSettings, HierarchicalSolver, PostureTask, ProjectorSolver,
-    ReferenceSource, References, RelativePoseTask, SolverSettings, StackProblem, Task,
+    Controller, ControllerSettings, ExplicitNullSpaceSolver, HierarchicalSolver, PostureTask,
+    ReferenceSource, References, RelativePoseTask, StackProblem, StackSolverSettings, Task,
 };
 use agimus_runtime::model::{Data, Model};
 use criterion::{criterion_group, criterion_main, Criterion};
@@ -41,8 +41,8 @@ fn bench_problem(c: &mut Criterion, name: &str, problem: &StackProblem) {
     let dims = &dims[..];
     let nv = problem.bounds.lower.len();
     let mut qdot = DVector::zeros(nv);
-    let mut hierarchical = HierarchicalSolver::new(dims, nv, SolverSettings::default());
-    let mut projector = ProjectorSolver::new(dims, nv, SolverSettings::default());
+    let mut hierarchical = HierarchicalSolver::new(dims, nv, StackSolverSettings::default());
+    let mut projector = ExplicitNullSpaceSolver::new(dims, nv, StackSolverSettings::default());
     let mut group = c.benchmark_group(name);
     let _ = group.bench_function("null_space_basis_eq5", |b| {
         b.iter(|| {

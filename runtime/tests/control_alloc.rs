@@ -10,8 +10,8 @@ use counting_alloc::allocations_during;
 mod fixture;
 
 use agimus_runtime::control::{
-    ControllerSettings, HierarchicalSolver, ProjectorSolver, References, SolverSettings,
-    StackProblem,
+    ControllerSettings, ExplicitNullSpaceSolver, HierarchicalSolver, References, StackProblem,
+    StackSolverSettings,
 };
 use agimus_runtime::model::Data;
 use nalgebra::DVector;
@@ -28,8 +28,8 @@ fn solver_ticks_do_not_allocate() {
     let dims = [15, 6, 1, 32];
     let mut problem = StackProblem::new(&dims, nv);
     let mut qdot = DVector::zeros(nv);
-    let mut hierarchical = HierarchicalSolver::new(&dims, nv, SolverSettings::default());
-    let mut projector = ProjectorSolver::new(&dims, nv, SolverSettings::default());
+    let mut hierarchical = HierarchicalSolver::new(&dims, nv, StackSolverSettings::default());
+    let mut projector = ExplicitNullSpaceSolver::new(&dims, nv, StackSolverSettings::default());
     let fill = |p: &mut StackProblem, rng: &mut ChaCha8Rng, tight: bool| {
         for level in &mut p.levels {
             for x in level.jacobian.iter_mut() {

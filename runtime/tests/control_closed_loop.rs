@@ -8,7 +8,7 @@ mod fixture;
 
 use agimus_runtime::control::{
     CenterOfMassTask, Controller, ControllerSettings, ControllerStatus, HierarchicalSolver,
-    PostureTask, ReferenceSource, References, RelativePoseTask, SolverSettings, StackProblem,
+    PostureTask, ReferenceSource, References, RelativePoseTask, StackProblem, StackSolverSettings,
     StackTask, Task, TranslationAlongAxisTask,
 };
 use agimus_runtime::model::{
@@ -328,8 +328,8 @@ fn near_singular_arm_stays_bounded() {
     let mut j6 = DMatrix::zeros(6, model.nv());
     let dims = [6];
     let mut problem = StackProblem::new(&dims, model.nv());
-    let mut damped = HierarchicalSolver::new(&dims, model.nv(), SolverSettings::default());
-    let mut undamped = HierarchicalSolver::new(&dims, model.nv(), SolverSettings::undamped());
+    let mut damped = HierarchicalSolver::new(&dims, model.nv(), StackSolverSettings::default());
+    let mut undamped = HierarchicalSolver::new(&dims, model.nv(), StackSolverSettings::undamped());
     let mut qdot = DVector::zeros(model.nv());
     let mut previous: Option<f64> = None;
     let mut previous_dir: Option<DVector<f64>> = None;
@@ -384,7 +384,7 @@ fn near_singular_arm_stays_bounded() {
         min_sigma < 1e-3,
         "the sweep does not approach the singularity: {min_sigma}"
     );
-    let bound = 0.1 / SolverSettings::default().max_damping;
+    let bound = 0.1 / StackSolverSettings::default().max_damping;
     assert!(max_damped <= bound, "damped max |q̇| = {max_damped}");
     assert!(
         max_undamped > 10.0 * max_damped,

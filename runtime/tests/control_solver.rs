@@ -3,7 +3,7 @@
 //! singularities and velocity bounds.
 
 use agimus_runtime::control::{
-    ControlError, HierarchicalSolver, ProjectorSolver, SolverSettings, StackProblem,
+    ControlError, ExplicitNullSpaceSolver, HierarchicalSolver, StackProblem, StackSolverSettings,
 };
 use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
@@ -80,7 +80,7 @@ fn strict_priority_with_conflicting_random_tasks() {
     let dims = [4, 5, 6]; // 15 rows > 12: the last level cannot be met.
     for _ in 0..20 {
         let p = random_problem(&mut rng, &dims, nv);
-        let mut solver = HierarchicalSolver::new(&dims, nv, SolverSettings::undamped());
+        let mut solver = HierarchicalSolver::new(&dims, nv, StackSolverSettings::undamped());
         let mut qdot = DVector::zeros(nv);
         let report = solver.solve(&p, &mut qdot).unwrap();
         assert_eq!(report.passes, 1);
@@ -121,7 +121,7 @@ fn lower_level_is_least_squares_when_the_top_level_is_overdetermined() {
     let nv = 6;
     let dims = [8, 3];
     let p = random_problem(&mut rng, &dims, nv);
-    let mut solver = HierarchicalSolver::new(&dims, nv, SolverSettings::undamped());
+    let mut solver = HierarchicalSolver::new(&dims, nv, StackSolverSettings::undamped());
     let mut qdot = DVector::zeros(nv);
     let _ = solver.solve(&p, &mut qdot).unwrap();
     let j = &p.levels[0].jacobian;
@@ -139,9 +139,12 @@ fn null_space_basis_equals_projector_formulation() {
         let n_levels = rng.random_range(1..5);
         let dims: Vec<usize> = (0..n_levels).map(|_| rng.random_range(1..8)).collect();
         let p = random_problem(&mut rng, &dims, nv);
-        for settings in [SolverSettings::undamped(), SolverSettings::default()] {
+        for settings in [
+            StackSolverSettings::undamped(),
+            StackSolverSettings::default(),
+        ] {
             let mut a = HierarchicalSolver::new(&dims, nv, settings);
-            let mut b = ProjectorSolver::new(&dims, nv, settings);
+            let mut b = ExplicitNullSpaceSolver::new(&dims, nv, settings);
             let mut qa = DVector::zeros(nv);
             let mut qb = DVector::zeros(nv);
             let _ = a.solve(&p, &mut qa).unwrap();
@@ -153,7 +156,7 @@ fn null_space_basis_equals_projector_formulation() {
             );
         }
         let reference = reference_solution(&p, nv);
-        let mut a = HierarchicalSolver::new(&dims, nv, SolverSettings::undamped());
+        let mut a = HierarchicalSolver::new(&dims, nv, StackSolverSettings::undamped());
         let mut qa = DVector::zeros(nv);
         let _ = a.solve(&p, &mut qa).unwrap();
         assert!((&qa - reference).amax() < 1e-8, "case {case}");
@@ -172,14 +175,14 @@ fn rank_deficient_level_passes_its_null_directions_down() {
         p.levels[0].jacobian.set_row(r, &row);
         p.levels[0].desired[r] = p.levels[0].desired[r - 3];
     }
-    let mut a = HierarchicalSolver::new(&dims, nv, SolverSettings::undamped());
+    let mut a = HierarchicalSolver::new(&dims, nv, StackSolverSettings::undamped());
     let mut qa = DVector::zeros(nv);
     let _ = a.solve(&p, &mut qa).unwrap();
     assert_eq!(a.level_rank(0), 3);
     assert_eq!(a.null_space_dim_after(0), 7);
     assert!((&p.levels[0].jacobian * &qa - &p.levels[0].desired).amax() < 1e-9);
     assert!((&p.levels[1].jacobian * &qa - &p.levels[1].desired).amax() < 1e-9);
-    let mut b = ProjectorSolver::new(&dims, nv, SolverSettings::undamped());
+    let mut b = ExplicitNullSpaceSolver::new(&dims, nv, StackSolverSettings::undamped());
     let mut qb = DVector::zeros(nv);
     let _ = b.solve(&p, &mut qb).unwrap();
     assert!((&qa - &qb).amax() < 1e-9);
@@ -195,12 +198,12 @@ fn near_singular_level_stays_bounded() {
     let mut p = StackProblem::new(&dims, nv);
     p.levels[0].jacobian = DMatrix::from_row_slice(2, 3, &[1.0, 0.0, 0.0, 1.0, 1e-7, 0.0]);
     p.levels[0].desired = DVector::from_vec(vec![0.0, 1.0]);
-    let settings = SolverSettings::default();
+    let settings = StackSolverSettings::default();
     let mut s = HierarchicalSolver::new(&dims, nv, settings);
     let mut q = DVector::zeros(nv);
     let _ = s.solve(&p, &mut q).unwrap();
     assert!(q.norm() < 2.0 / settings.max_damping, "{}", q.norm());
-    let mut u = HierarchicalSolver::new(&dims, nv, SolverSettings::undamped());
+    let mut u = HierarchicalSolver::new(&dims, nv, StackSolverSettings::undamped());
     let _ = u.solve(&p, &mut q).unwrap();
     assert!(q.norm() > 1e6);
     // Continuity: as the rows become parallel the damped velocity goes to the solution of the
@@ -232,7 +235,7 @@ fn velocity_bounds_are_never_crossed() {
         for level in &mut p.levels {
             level.desired *= 3.0;
         }
-        let mut unbounded = HierarchicalSolver::new(&dims, nv, SolverSettings::default());
+        let mut unbounded = HierarchicalSolver::new(&dims, nv, StackSolverSettings::default());
         let mut q_free = DVector::zeros(nv);
         let _ = unbounded.solve(&p, &mut q_free).unwrap();
         for j in 0..nv {
@@ -242,10 +245,10 @@ fn velocity_bounds_are_never_crossed() {
             p.bounds.upper[j] = hi;
         }
         let mut qa = DVector::zeros(nv);
-        let mut a = HierarchicalSolver::new(&dims, nv, SolverSettings::default());
+        let mut a = HierarchicalSolver::new(&dims, nv, StackSolverSettings::default());
         let ra = a.solve(&p, &mut qa).unwrap();
         let mut qb = DVector::zeros(nv);
-        let mut b = ProjectorSolver::new(&dims, nv, SolverSettings::default());
+        let mut b = ExplicitNullSpaceSolver::new(&dims, nv, StackSolverSettings::default());
         let rb = b.solve(&p, &mut qb).unwrap();
         for q in [&qa, &qb] {
             for j in 0..nv {
@@ -267,7 +270,7 @@ fn velocity_bounds_are_never_crossed() {
         // Bounds that are not active change nothing.
         p.bounds.lower.fill(-1e3);
         p.bounds.upper.fill(1e3);
-        let mut bounded = HierarchicalSolver::new(&dims, nv, SolverSettings::default());
+        let mut bounded = HierarchicalSolver::new(&dims, nv, StackSolverSettings::default());
         let mut q = DVector::zeros(nv);
         let report = bounded.solve(&p, &mut q).unwrap();
         assert_eq!(report.clamped, 0);
@@ -285,7 +288,7 @@ fn clamped_solution_keeps_priorities_in_the_free_coordinates() {
     p.levels[1].desired *= 10.0;
     p.bounds.lower[2] = -0.01;
     p.bounds.upper[2] = 0.01;
-    let mut s = HierarchicalSolver::new(&dims, nv, SolverSettings::undamped());
+    let mut s = HierarchicalSolver::new(&dims, nv, StackSolverSettings::undamped());
     let mut q = DVector::zeros(nv);
     let report = s.solve(&p, &mut q).unwrap();
     assert!(report.clamped >= 1);
@@ -296,7 +299,7 @@ fn clamped_solution_keeps_priorities_in_the_free_coordinates() {
 #[test]
 fn bad_sizes_are_errors() {
     let nv = 5;
-    let mut s = HierarchicalSolver::new(&[2, 3], nv, SolverSettings::default());
+    let mut s = HierarchicalSolver::new(&[2, 3], nv, StackSolverSettings::default());
     let mut q = DVector::zeros(nv);
     let p = StackProblem::new(&[2, 4], nv);
     assert!(matches!(
@@ -347,9 +350,9 @@ fn several_active_bounds_keep_every_bound_and_the_priorities_of_the_clamped_prob
     for case in 0..40 {
         let mut p = random_problem(&mut rng, &dims, nv);
         let settings = if case % 2 == 0 {
-            SolverSettings::undamped()
+            StackSolverSettings::undamped()
         } else {
-            SolverSettings::default()
+            StackSolverSettings::default()
         };
         let mut q_free = DVector::zeros(nv);
         let _ = HierarchicalSolver::new(&dims, nv, settings)
@@ -383,7 +386,7 @@ fn several_active_bounds_keep_every_bound_and_the_priorities_of_the_clamped_prob
                 "case {case}: coordinate {j}"
             );
         }
-        let mut b = ProjectorSolver::new(&dims, nv, settings);
+        let mut b = ExplicitNullSpaceSolver::new(&dims, nv, settings);
         let mut qb = DVector::zeros(nv);
         let rb = b.solve(&p, &mut qb).unwrap();
         assert_eq!(report, rb, "case {case}");
@@ -399,7 +402,7 @@ fn several_active_bounds_keep_every_bound_and_the_priorities_of_the_clamped_prob
             "case {case}: level 0 residual {}",
             r0.amax()
         );
-        if settings == SolverSettings::undamped() {
+        if settings == StackSolverSettings::undamped() {
             // The clamped problem from scratch: the free columns, the clamped velocities moved
             // to the right-hand side.
             let clamped: Vec<usize> = (0..nv)
@@ -457,9 +460,9 @@ fn a_level_on_clamped_coordinates_only_loses_its_rank_as_in_a_full_solve() {
             p.levels[3].jacobian[(row, 6 + row)] = 1.0;
         }
         let settings = if case % 2 == 0 {
-            SolverSettings::undamped()
+            StackSolverSettings::undamped()
         } else {
-            SolverSettings::default()
+            StackSolverSettings::default()
         };
         let mut q_free = DVector::zeros(nv);
         let _ = HierarchicalSolver::new(&dims, nv, settings)
@@ -482,7 +485,7 @@ fn a_level_on_clamped_coordinates_only_loses_its_rank_as_in_a_full_solve() {
         assert!(report.clamped >= 1, "case {case}");
         assert_eq!(q[gripper], 0.5, "case {case}");
         updated += s.updated_passes();
-        let mut b = ProjectorSolver::new(&dims, nv, settings);
+        let mut b = ExplicitNullSpaceSolver::new(&dims, nv, settings);
         let mut qb = DVector::zeros(nv);
         assert_eq!(b.solve(&p, &mut qb).unwrap(), report, "case {case}");
         assert!(
@@ -531,14 +534,14 @@ fn sot6_sparsity_gives_the_reference_solution_with_and_without_bounds() {
     for case in 0..20 {
         let mut p = sot6_like_problem(&mut rng);
         let settings = if case % 2 == 0 {
-            SolverSettings::undamped()
+            StackSolverSettings::undamped()
         } else {
-            SolverSettings::default()
+            StackSolverSettings::default()
         };
         let mut q_free = DVector::zeros(nv);
         let mut s = HierarchicalSolver::new(&dims, nv, settings);
         let _ = s.solve(&p, &mut q_free).unwrap();
-        if settings == SolverSettings::undamped() {
+        if settings == StackSolverSettings::undamped() {
             let reference = reference_solution(&p, nv);
             assert!((&q_free - &reference).amax() < 1e-8, "case {case}");
         }
@@ -557,7 +560,7 @@ fn sot6_sparsity_gives_the_reference_solution_with_and_without_bounds() {
         let mut q = DVector::zeros(nv);
         let report = s.solve(&p, &mut q).unwrap();
         updated += s.updated_passes();
-        let mut b = ProjectorSolver::new(&dims, nv, settings);
+        let mut b = ExplicitNullSpaceSolver::new(&dims, nv, settings);
         let mut qb = DVector::zeros(nv);
         let rb = b.solve(&p, &mut qb).unwrap();
         assert_eq!(report, rb, "case {case}");
@@ -596,12 +599,12 @@ fn second_level_basis_cases_match_the_projector_through_clamped_updates() {
             p.levels[1].jacobian.set_row(1, &row);
         }
         let settings = if case % 2 == 0 {
-            SolverSettings::undamped()
+            StackSolverSettings::undamped()
         } else {
-            SolverSettings::default()
+            StackSolverSettings::default()
         };
         let mut s = HierarchicalSolver::new(dims, nv, settings);
-        let mut b = ProjectorSolver::new(dims, nv, settings);
+        let mut b = ExplicitNullSpaceSolver::new(dims, nv, settings);
         let (mut q, mut qb) = (DVector::zeros(nv), DVector::zeros(nv));
         let _ = s.solve(&p, &mut q).unwrap();
         let _ = b.solve(&p, &mut qb).unwrap();

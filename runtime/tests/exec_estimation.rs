@@ -7,7 +7,7 @@
 mod exec_support;
 
 use agimus_runtime::exec::{
-    Estimator, EstimatorSettings, ExecError, FaultSet, GeometricProjector, GripperCommand,
+    ClosedFormProjector, Estimator, EstimatorSettings, ExecError, FaultSet, GripperCommand,
     MarkerSensor, SensorSettings, SimWorld, WorldSettings,
 };
 use agimus_runtime::math::Se3;
@@ -19,7 +19,7 @@ fn setup(
     q0: &[f64],
     faults: &[&str],
     seed: u64,
-) -> (SimWorld, MarkerSensor, Estimator, GeometricProjector) {
+) -> (SimWorld, MarkerSensor, Estimator, ClosedFormProjector) {
     let faults = FaultSet::parse(faults).unwrap();
     let world = SimWorld::new(
         Box::new(Gantry::new()),
@@ -38,7 +38,7 @@ fn setup(
         EstimatorSettings::default(),
     )
     .unwrap();
-    let proj = GeometricProjector::new(Box::new(Gantry::new()), scene(), graph()).unwrap();
+    let proj = ClosedFormProjector::new(Box::new(Gantry::new()), scene(), graph()).unwrap();
     (world, sensor, est, proj)
 }
 
@@ -161,5 +161,5 @@ fn a_scene_that_is_not_the_graphs_is_refused() {
         e.contains("handles (box/lid)") && e.contains("(box/handle)"),
         "{e}"
     );
-    refused(GeometricProjector::new(Box::new(Gantry::new()), renamed, graph()).map(|_| ()));
+    refused(ClosedFormProjector::new(Box::new(Gantry::new()), renamed, graph()).map(|_| ()));
 }

@@ -24,7 +24,7 @@
 //! limits.
 //!
 //! Cost: the loop only decides the active set; how a pass is computed is the solver's. The
-//! projector solver refactorises the whole hierarchy every pass. The null-space solver
+//! explicit null-space solver refactorises the whole hierarchy every pass. The null-space solver
 //! (`hierarchical.rs`) does so on the first pass, and on later passes updates the
 //! factorisations of its last full pass for the coordinates clamped since: exactly the same
 //! clamped problem, solved in a fraction of a pass; it refactorises instead whenever the
@@ -32,7 +32,7 @@
 //!
 //! Conventions: bounds and velocities in the units of `q̇` (m/s, rad/s).
 
-use super::{SolverSettings, VelocityBounds};
+use super::{StackSolverSettings, VelocityBounds};
 
 /// The active set and clamped values of the loop; preallocated for `nv` coordinates.
 #[derive(Clone, Debug)]
@@ -83,7 +83,7 @@ impl BoundClamping {
     pub(crate) fn run<F>(
         &mut self,
         bounds: &VelocityBounds,
-        settings: &SolverSettings,
+        settings: &StackSolverSettings,
         qdot: &mut [f64],
         mut pass: F,
     ) -> SolveReport

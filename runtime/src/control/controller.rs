@@ -47,7 +47,7 @@ mod end_conditions;
 use super::tasks::ErrorUnit;
 use super::{
     set_joint_limit_bounds, Attachment, ControlError, HierarchicalSolver, SolveReport,
-    SolverSettings, StackProblem, SupportPolygon, Task, TaskOutput,
+    StackProblem, StackSolverSettings, SupportPolygon, Task, TaskOutput,
 };
 
 /// Where a task's reference comes from, each tick.
@@ -141,7 +141,7 @@ pub struct References<'a> {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ControllerSettings {
     /// Numerical settings of the hierarchical solver.
-    pub solver: SolverSettings,
+    pub solver: StackSolverSettings,
     /// Fraction of the distance to a position limit one step may cover, `(0, 1]`.
     pub limit_fraction: f64,
     /// Velocity blending window at a switch (s). Default 0.05 s.
@@ -160,7 +160,7 @@ pub struct ControllerSettings {
 impl Default for ControllerSettings {
     fn default() -> Self {
         ControllerSettings {
-            solver: SolverSettings::default(),
+            solver: StackSolverSettings::default(),
             limit_fraction: 0.5,
             blend_window_s: 0.05,
             foot_half_extents_m: [0.1, 0.065],

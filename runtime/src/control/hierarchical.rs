@@ -9,7 +9,7 @@
 //! K_{i+1} = K_i Z_i,  Z_i an orthonormal basis of ker(J_i K_i)   (5b)
 //! ```
 //!
-//! `(J_i K_i)⁺` is the damped, rank-revealing pseudo-inverse of [`super::SolverSettings`]; the
+//! `(J_i K_i)⁺` is the damped, rank-revealing pseudo-inverse of [`super::StackSolverSettings`]; the
 //! decomposition is a pivoted Householder QR followed, near a singularity, by a one-sided
 //! Jacobi SVD (well-conditioned tall or sparse-profile levels use a plain QR instead, and a
 //! level whose Jacobian selects coordinates — a posture level — under an explicit basis `K_i`,
@@ -40,13 +40,13 @@ use nalgebra::DVector;
 
 use super::clamping::{BoundClamping, SolveReport};
 use super::decomposition::{orthonormal_columns, ConstraintScratch, LevelDecomposition};
-use super::{ControlError, SolverSettings, StackProblem};
+use super::{ControlError, StackSolverSettings, StackProblem};
 use crate::math::dense::{axpy, gemv_n_acc, transpose};
 
 /// Hierarchical solver in null-space bases (eq. 5), set up for fixed level dimensions.
 #[derive(Clone, Debug)]
 pub struct HierarchicalSolver {
-    settings: SolverSettings,
+    settings: StackSolverSettings,
     workspace: NullSpaceWorkspace,
     clamping: BoundClamping,
 }
@@ -97,7 +97,7 @@ struct NullSpaceWorkspace {
 
 impl HierarchicalSolver {
     /// A solver for levels of the given dimensions (rows) over `nv` velocity coordinates.
-    pub fn new(level_dims: &[usize], nv: usize, settings: SolverSettings) -> Self {
+    pub fn new(level_dims: &[usize], nv: usize, settings: StackSolverSettings) -> Self {
         let max_m = level_dims.iter().copied().max().unwrap_or(0);
         let n_levels = level_dims.len();
         HierarchicalSolver {
@@ -138,7 +138,7 @@ impl HierarchicalSolver {
     }
 
     /// Settings in use.
-    pub fn settings(&self) -> &SolverSettings {
+    pub fn settings(&self) -> &StackSolverSettings {
         &self.settings
     }
 
@@ -265,7 +265,7 @@ impl NullSpaceWorkspace {
     fn pass(
         &mut self,
         problem: &StackProblem,
-        settings: &SolverSettings,
+        settings: &StackSolverSettings,
         free: &[usize],
         base: &[f64],
         qdot: &mut [f64],
@@ -286,7 +286,7 @@ impl NullSpaceWorkspace {
     fn update_pass(
         &mut self,
         problem: &StackProblem,
-        settings: &SolverSettings,
+        settings: &StackSolverSettings,
         free: &[usize],
         base: &[f64],
         qdot: &mut [f64],
@@ -397,7 +397,7 @@ impl NullSpaceWorkspace {
     fn full_pass(
         &mut self,
         problem: &StackProblem,
-        settings: &SolverSettings,
+        settings: &StackSolverSettings,
         free: &[usize],
         base: &[f64],
         qdot: &mut [f64],
@@ -629,7 +629,7 @@ fn add_implicit(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::control::ProjectorSolver;
+    use crate::control::ExplicitNullSpaceSolver;
     use nalgebra::DMatrix;
     use rand::{Rng, SeedableRng};
     use rand_chacha::ChaCha8Rng;
@@ -673,12 +673,12 @@ mod tests {
             let spoil = case % 4;
             let mut p = problem(&mut rng, spoil);
             let settings = if case % 2 == 0 {
-                SolverSettings::undamped()
+                StackSolverSettings::undamped()
             } else {
-                SolverSettings::default()
+                StackSolverSettings::default()
             };
             let mut s = HierarchicalSolver::new(&dims, nv, settings);
-            let mut b = ProjectorSolver::new(&dims, nv, settings);
+            let mut b = ExplicitNullSpaceSolver::new(&dims, nv, settings);
             let (mut q, mut qb) = (DVector::zeros(nv), DVector::zeros(nv));
             let _ = s.solve(&p, &mut q).unwrap();
             let _ = b.solve(&p, &mut qb).unwrap();

@@ -2,7 +2,11 @@
 //!
 //! - [`HierarchicalSolver`]: eq. (5) of the Agimus paper, least squares in nested orthonormal
 //!   null-space bases, with damping near singularities and velocity bounds as inequalities;
-//!   [`ProjectorSolver`]: the classic projector formulation, eq. (2a)/(2b), as a baseline.
+//!   [`ExplicitNullSpaceSolver`]: the classic formulation with explicit `nv × nv` null-space
+//!   projector matrices, eq. (2a)/(2b), as a baseline. Both solve for a *velocity*; the
+//!   configuration projectors (`crate::solver::Projector`, the execution's
+//!   `crate::exec::ProjectorPort`) are another concept: they move a configuration onto a
+//!   state's constraints.
 //! - [`StackProblem`]: the Jacobians and desired velocities of one tick.
 //!
 //! Conventions: velocities live in the tangent space of the configuration space (`nv`
@@ -16,9 +20,9 @@ mod controller;
 mod controller_build;
 mod decomposition;
 mod error;
+mod explicit_null_space;
 mod hierarchical;
 mod joint_limits;
-mod projector;
 mod settings;
 mod stack_problem;
 mod tasks;
@@ -30,10 +34,10 @@ pub use controller::{
     StackTask, StepReport,
 };
 pub use error::ControlError;
+pub use explicit_null_space::ExplicitNullSpaceSolver;
 pub use hierarchical::HierarchicalSolver;
 pub use joint_limits::set_joint_limit_bounds;
-pub use projector::ProjectorSolver;
-pub use settings::SolverSettings;
+pub use settings::StackSolverSettings;
 pub use stack_problem::{StackProblem, TaskLevel, VelocityBounds};
 pub use tasks::{
     CenterOfMassTask, ErrorUnit, PostureTask, RelativePoseTask, SupportPolygon, Task, TaskOutput,

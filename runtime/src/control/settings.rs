@@ -1,4 +1,4 @@
-//! [`SolverSettings`]: rank decision, singular-value damping and bound handling of the
+//! [`StackSolverSettings`]: rank decision, singular-value damping and bound handling of the
 //! hierarchical solvers.
 //!
 //! Conventions: singular values are those of `J_i K_i` (task units per unit of velocity,
@@ -6,7 +6,7 @@
 //! relative to the largest singular value of the level; the damping threshold and the damping
 //! itself are absolute, in the same units as the singular values.
 
-/// Numerical settings of [`super::HierarchicalSolver`] and [`super::ProjectorSolver`].
+/// Numerical settings of [`super::HierarchicalSolver`] and [`super::ExplicitNullSpaceSolver`].
 ///
 /// **Rank.** A singular value `σ_k` of a level counts (is part of the level's range) when
 /// `σ_k > max(rank_tolerance · σ_max, singular_value_floor)`; the others are treated as exact
@@ -18,7 +18,7 @@
 /// continuous function of `σ`, goes to zero as `σ → 0`, and never exceeds about
 /// `1 / max_damping`; so a near-singular task yields a bounded velocity.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SolverSettings {
+pub struct StackSolverSettings {
     /// Relative rank tolerance (dimensionless). Default `1e-8`.
     pub rank_tolerance: f64,
     /// Absolute floor under which a singular value is always zero. Default `1e-10`.
@@ -35,9 +35,9 @@ pub struct SolverSettings {
     pub bound_tolerance: f64,
 }
 
-impl Default for SolverSettings {
+impl Default for StackSolverSettings {
     fn default() -> Self {
-        SolverSettings {
+        StackSolverSettings {
             rank_tolerance: 1e-8,
             singular_value_floor: 1e-10,
             damping_threshold: 1e-2,
@@ -48,14 +48,14 @@ impl Default for SolverSettings {
     }
 }
 
-impl SolverSettings {
+impl StackSolverSettings {
     /// Settings without damping (plain pseudo-inverse above the rank tolerance); used by tests
     /// that compare with exact least-squares solutions.
     pub fn undamped() -> Self {
-        SolverSettings {
+        StackSolverSettings {
             damping_threshold: 0.0,
             max_damping: 0.0,
-            ..SolverSettings::default()
+            ..StackSolverSettings::default()
         }
     }
 
@@ -79,7 +79,7 @@ mod tests {
 
     #[test]
     fn damped_inverse_is_continuous_and_bounded() {
-        let s = SolverSettings::default();
+        let s = StackSolverSettings::default();
         // Exactly 1/σ above the threshold.
         assert_eq!(s.inverse_gain(0.5) * 0.5, 2.0);
         // Continuous at the threshold.

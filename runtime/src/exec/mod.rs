@@ -47,7 +47,7 @@ pub use observer::{ExecObserver, Fanout, NoObserver, TickRecord};
 pub use physics::{BodyMaterial, PhysicsScene, PhysicsSettings};
 pub use plan_sampling::{sample_segment, segment_duration, segment_end};
 pub use planner_port::{PlanRequest, PlannerPort, PlanningFailure};
-pub use projector_port::{GeometricProjector, ProjectionOutcome, ProjectorPort};
+pub use projector_port::{ClosedFormProjector, ProjectionOutcome, ProjectorPort};
 pub use report::{
     CalibrationRecord, EstimateSummary, ExecutionSummary, ExecutorStatistics, FailureKind,
     FailureRecord, GraspRecord, ObjectPoseError, RunReport, SegmentSummary, Stage, StageTimings,

@@ -1,10 +1,13 @@
 //! [`ProjectorPort`]: projection of a configuration onto the constraints of a state, and
-//! [`GeometricProjector`], a closed-form projector for grasp and placement states.
+//! [`ClosedFormProjector`], a closed-form projector for grasp and placement states.
 //!
-//! The real projector is the Newton-Raphson solver over the state's constraint set
-//! (`crate::solver`); the geometric one solves the same constraints in closed form when
-//! they are full grasps (object frame from the gripper frame) and placements (object face
-//! snapped flat onto the support under it), which is what the estimator needs for objects.
+//! One concept, two methods: a configuration projector moves `q` onto the constraints of a
+//! state. [`crate::solver::Projector`] does it by Newton-Raphson on any constraint set (the
+//! planner's); [`ClosedFormProjector`] solves the same constraints in closed form when they
+//! are full grasps (object frame from the gripper frame) and placements (object face snapped
+//! flat onto the support under it), which is what the estimator needs for objects. (The
+//! control layer's null-space projector matrices are a different thing.)
+//!
 //! Conventions: poses `X_WF`, lengths in metres.
 
 use nalgebra::DVector;
@@ -39,7 +42,7 @@ pub trait ProjectorPort {
 
 /// Closed-form projector: held objects are put on their gripper (full grasp), the others
 /// are rested on the support under them ([`rest_on_support`]).
-pub struct GeometricProjector {
+pub struct ClosedFormProjector {
     kin: Box<dyn KinematicsPort>,
     scene: Scene,
     graph: ConstraintGraph,
@@ -47,7 +50,7 @@ pub struct GeometricProjector {
     supports: Vec<ConvexPolygon>,
 }
 
-impl GeometricProjector {
+impl ClosedFormProjector {
     /// A projector over `scene` (its gripper frames define where grippers are believed to
     /// be), onto the states of `graph` (whose grippers and handles are the scene's,
     /// [`Scene::check_graph`]).
@@ -57,7 +60,7 @@ impl GeometricProjector {
         graph: ConstraintGraph,
     ) -> Result<Self, ExecError> {
         scene.check_graph(&graph)?;
-        Ok(GeometricProjector {
+        Ok(ClosedFormProjector {
             kin,
             scene,
             graph,
@@ -71,7 +74,7 @@ impl GeometricProjector {
     }
 }
 
-impl ProjectorPort for GeometricProjector {
+impl ProjectorPort for ClosedFormProjector {
     fn project(&mut self, q: &mut [f64], state: &str) -> Result<ProjectionOutcome, ExecError> {
         let grasps = state_grasps(&self.graph, state).ok_or_else(|| ExecError::UnknownState {
             state: state.to_string(),

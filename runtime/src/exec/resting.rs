@@ -1,6 +1,6 @@
 //! Where a released object comes to rest: [`rest_on_support`] turns an object's resting
 //! face onto the support face under it (the geometric settling the simulation, the estimator
-//! and the geometric projector share).
+//! and the closed-form projector share).
 //!
 //! Conventions: faces in the object root frame O, supports in the world frame W (both
 //! [`ConvexPolygon`]s with outward normals); poses `X_WO`; lengths in metres, angles in

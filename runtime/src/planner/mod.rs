@@ -8,10 +8,17 @@
 //! configuration-space metric, times in seconds.
 //!
 //! Layout: [`search`] (the algorithms and the traits they need), [`validation`] (collision
-//! checking of configurations and paths), [`timing`] (time parameterisation), [`system`]
-//! (the real system behind the traits, built from an artifact); here, the pipeline that
-//! chains them ([`plan_with_context`]), its settings, failures and the [`Plan`] it writes.
+//! checking of configurations and paths), [`timing`] (time parameterisation),
+//! [`artifact_glue`] (the traits implemented on an artifact's system); here, the pipeline
+//! that chains them ([`plan_with_context`]), its settings, failures and the [`Plan`] it
+//! writes.
+//!
+//! "System" means one thing in this crate: the robots, objects and environment of a task
+//! composed into one model ([`crate::model::SystemDescription`]). [`SystemContext`] is the
+//! planning context on that system (as opposed to a mock one); a *linear* system is called
+//! a least-squares problem here.
 
+pub mod artifact_glue;
 mod error;
 #[cfg(test)]
 mod mock_world;
@@ -19,17 +26,16 @@ mod plan_output;
 mod plan_with_context;
 pub mod search;
 mod settings;
-pub mod system;
 #[cfg(test)]
 mod tests;
 pub mod timing;
 pub mod validation;
 
+pub use artifact_glue::*;
 pub use error::PlanFailure;
 pub use plan_output::{Plan, PlanSample, PlanSegment, PlanStatistics, PLAN_FORMAT_VERSION};
 pub use plan_with_context::{plan_with_context, timed_plan, PlanReport};
 pub use search::*;
 pub use settings::PlannerSettings;
-pub use system::*;
 pub use timing::*;
 pub use validation::*;

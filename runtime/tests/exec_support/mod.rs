@@ -182,7 +182,7 @@ pub mod graph;
 pub mod tracking;
 
 use agimus_runtime::exec::{
-    Estimator, EstimatorSettings, ExecObserver, FaultSet, GeometricProjector, GoalPoses,
+    ClosedFormProjector, Estimator, EstimatorSettings, ExecObserver, FaultSet, GoalPoses,
     MarkerSensor, NoObserver, RunReport, SensorSettings, SimWorld, Supervisor, SupervisorSettings,
     WorldSettings,
 };
@@ -223,7 +223,7 @@ pub fn run_gantry(
     )
     .unwrap();
     let mut projector =
-        GeometricProjector::new(Box::new(Gantry::new()), scene(), graph::graph()).unwrap();
+        ClosedFormProjector::new(Box::new(Gantry::new()), scene(), graph::graph()).unwrap();
     let mut planner = graph::LinePlanner::new(*goal);
     let mut controller = TrackingController::new(
         graph::controllers(),

@@ -8,7 +8,7 @@ use super::{
     apply_reflector, undamped_full_rank, LevelDecomposition, Route, CONSTRAINT_CONDITION_FLOOR,
     CONSTRAINT_ZERO,
 };
-use crate::control::SolverSettings;
+use crate::control::StackSolverSettings;
 use crate::math::dense::{
     axpy, cholesky, cholesky_solve, dot, gemv_n, householder_qr, lower_inverse_frobenius2,
     upper_inverse_frobenius2, Definite,
@@ -90,7 +90,7 @@ impl LevelDecomposition {
         rhs: &[f64],
         y: &[f64],
         c: usize,
-        settings: &SolverSettings,
+        settings: &StackSolverSettings,
         s: &mut ConstraintScratch,
         u: &mut [f64],
     ) -> Option<usize> {

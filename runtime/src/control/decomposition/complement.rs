@@ -5,7 +5,7 @@
 //! `MᵀM`.
 
 use super::{undamped_full_rank, ConstraintScratch, LevelDecomposition, Route, COMPLEMENT_FLOOR};
-use crate::control::SolverSettings;
+use crate::control::StackSolverSettings;
 use crate::math::dense::{
     axpy, cholesky, cholesky_solve, dot, gemv_n, lower_inverse_frobenius2, Definite,
 };
@@ -29,7 +29,7 @@ impl LevelDecomposition {
     /// and that bound, with `‖M‖_F ≥ σ_max(M)`, shows the fast-path condition: then `M` has
     /// full column rank, no damping applies and `M⁺ = (MᵀM)⁻¹ Mᵀ` is what the QR route would
     /// compute, to rounding. Returns `false`, with the input `Mᵀ` untouched, otherwise.
-    pub(crate) fn factor_complement(&mut self, settings: &SolverSettings) -> bool {
+    pub(crate) fn factor_complement(&mut self, settings: &StackSolverSettings) -> bool {
         let (m, r, nf) = (self.m, self.r, self.nf);
         if r == 0 || m < r {
             return false;

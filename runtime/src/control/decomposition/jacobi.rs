@@ -3,7 +3,7 @@
 //! cut and the damped inverse gains set.
 
 use super::LevelDecomposition;
-use crate::control::SolverSettings;
+use crate::control::StackSolverSettings;
 use crate::math::dense::dot;
 
 impl LevelDecomposition {
@@ -54,7 +54,7 @@ impl LevelDecomposition {
         }
     }
 
-    pub(super) fn sort_and_rank(&mut self, settings: &SolverSettings) {
+    pub(super) fn sort_and_rank(&mut self, settings: &StackSolverSettings) {
         let p = self.p;
         for k in 0..p {
             let col = &self.c[k * p..(k + 1) * p];

@@ -34,7 +34,7 @@
 //!    high relative accuracy. Then `M = Σ_k (Π x_k)(Q₁ w_k)ᵀ` (tall: `(Π Q_b x_k)(Q w_k)ᵀ`):
 //!    the right singular vectors `Q₁ w_k` are exactly orthonormal (products of orthogonal
 //!    factors). The damped pseudo-inverse is `M⁺ y = Σ_{k<rank} Q₁ w_k g(σ_k) (x_kᵀ Πᵀ y)`
-//!    with `g(σ) = 1/(σ² + μ(σ)²)` ([`super::SolverSettings`]): it never divides by a small
+//!    with `g(σ) = 1/(σ² + μ(σ)²)` ([`super::StackSolverSettings`]): it never divides by a small
 //!    `σ_k`, as `x_k` carries the factor `σ_k`. The null space is spanned by `Q₁ w_k` for
 //!    `k ≥ rank` and the columns `p..r` of `Q`.
 //!
@@ -62,7 +62,7 @@
 //! Conventions: all buffers are column-major with leading dimension equal to the current
 //! number of rows.
 
-use super::SolverSettings;
+use super::StackSolverSettings;
 use crate::math::dense::{self, axpy, dot, gemm_nn, gemv_n};
 
 mod clamped;
@@ -268,12 +268,12 @@ impl LevelDecomposition {
 
     /// Factorises the matrix written through [`Self::transposed_input`].
     /// Factorises the matrix written through [`Self::transposed_input`].
-    pub(crate) fn factor(&mut self, settings: &SolverSettings) {
+    pub(crate) fn factor(&mut self, settings: &StackSolverSettings) {
         self.factor_by(settings, Routes::All);
     }
 
     /// As [`Self::factor`], on the routes `routes` allows.
-    pub(crate) fn factor_by(&mut self, settings: &SolverSettings, routes: Routes) {
+    pub(crate) fn factor_by(&mut self, settings: &StackSolverSettings, routes: Routes) {
         let (m, r) = (self.m, self.r);
         if routes.allow_direct() && m > r && self.try_tall_direct(settings) {
             return;
@@ -466,7 +466,7 @@ impl LevelDecomposition {
 /// Whether a guaranteed lower bound `sigma_lower` on the smallest singular value of a matrix
 /// whose largest one is at most `frob` shows it undamped and of full rank: every singular
 /// value is above the damping threshold, the relative rank cut and the absolute floor.
-fn undamped_full_rank(sigma_lower: f64, frob: f64, settings: &SolverSettings) -> bool {
+fn undamped_full_rank(sigma_lower: f64, frob: f64, settings: &StackSolverSettings) -> bool {
     sigma_lower >= settings.damping_threshold
         && sigma_lower > settings.rank_tolerance * frob
         && sigma_lower > settings.singular_value_floor

@@ -3,13 +3,13 @@
 //! inverse; and the tall direct route, a plain QR of a tall `M` kept only on the fast path.
 
 use super::{undamped_full_rank, LevelDecomposition, Route, Routes};
-use crate::control::SolverSettings;
+use crate::control::StackSolverSettings;
 use crate::math::dense::{axpy, dot, householder_qr, transpose};
 
 impl LevelDecomposition {
     /// Steps 1–3 of the module documentation: the pivoted QR, its core, then the fast path
     /// when `routes` allows it and it applies, the Jacobi SVD otherwise.
-    pub(super) fn factor_pivoted(&mut self, settings: &SolverSettings, routes: Routes) {
+    pub(super) fn factor_pivoted(&mut self, settings: &StackSolverSettings, routes: Routes) {
         let (r, m, p) = (self.r, self.m, self.p);
         self.vend[..p].fill(r);
         for (j, pj) in self.perm[..m].iter_mut().enumerate() {
@@ -66,7 +66,7 @@ impl LevelDecomposition {
     /// `1 / ‖C⁻¹‖_F = 1 / ‖M⁺‖_F` does not depend on the factorisation, so the fast-path
     /// decision is the one the pivoted route would make (to rounding). Returns `false`, with
     /// the input `Mᵀ` untouched, when the fast path does not apply.
-    pub(super) fn try_tall_direct(&mut self, settings: &SolverSettings) -> bool {
+    pub(super) fn try_tall_direct(&mut self, settings: &StackSolverSettings) -> bool {
         let (r, m, p) = (self.r, self.m, self.p);
         debug_assert!(m > r && p == r);
         let b = &mut self.bq[..m * p];
@@ -93,7 +93,7 @@ impl LevelDecomposition {
     }
 
     /// Inverts the triangular core and checks the fast-path condition.
-    pub(super) fn try_fast_path(&mut self, settings: &SolverSettings) -> bool {
+    pub(super) fn try_fast_path(&mut self, settings: &StackSolverSettings) -> bool {
         let p = self.p;
         if p == 0 {
             return false;

@@ -4,7 +4,7 @@
 //! below it. Kept only on the fast path.
 
 use super::{LevelDecomposition, Route};
-use crate::control::SolverSettings;
+use crate::control::StackSolverSettings;
 use crate::math::dense::householder_qr_profile;
 
 impl LevelDecomposition {
@@ -17,7 +17,7 @@ impl LevelDecomposition {
     /// when the fast path applies (its bound does not depend on the factorisation). Returns
     /// `false`, with the input restored, otherwise, or when the profile would save less than
     /// a quarter of the rows.
-    pub(super) fn try_profile(&mut self, settings: &SolverSettings) -> bool {
+    pub(super) fn try_profile(&mut self, settings: &StackSolverSettings) -> bool {
         let (r, m, p) = (self.r, self.m, self.p);
         if m == 0 {
             return false;

@@ -10,7 +10,7 @@ fn random(rng: &mut ChaCha8Rng, m: usize, n: usize) -> DMatrix<f64> {
     DMatrix::from_fn(m, n, |_, _| rng.random_range(-1.0..1.0))
 }
 
-fn decompose_with(mat: &DMatrix<f64>, s: &SolverSettings, fast: bool) -> LevelDecomposition {
+fn decompose_with(mat: &DMatrix<f64>, s: &StackSolverSettings, fast: bool) -> LevelDecomposition {
     let (m, r) = mat.shape();
     let mut d = LevelDecomposition::new(m, r);
     d.transposed_input(m, r)
@@ -19,7 +19,7 @@ fn decompose_with(mat: &DMatrix<f64>, s: &SolverSettings, fast: bool) -> LevelDe
     d
 }
 
-fn decompose(mat: &DMatrix<f64>, s: &SolverSettings) -> LevelDecomposition {
+fn decompose(mat: &DMatrix<f64>, s: &StackSolverSettings) -> LevelDecomposition {
     decompose_with(mat, s, true)
 }
 
@@ -28,7 +28,10 @@ fn fast_path_equals_jacobi_path() {
     let mut rng = ChaCha8Rng::seed_from_u64(3);
     for &(m, r) in &[(3, 7), (6, 6), (9, 4), (1, 5), (5, 1), (15, 38), (32, 16)] {
         let mat = random(&mut rng, m, r);
-        for s in [SolverSettings::undamped(), SolverSettings::default()] {
+        for s in [
+            StackSolverSettings::undamped(),
+            StackSolverSettings::default(),
+        ] {
             let mut fast = decompose_with(&mat, &s, true);
             let mut slow = decompose_with(&mat, &s, false);
             let smin = mat.clone().svd(false, false).singular_values.min();
@@ -85,7 +88,7 @@ fn selected_orthonormal(rng: &mut ChaCha8Rng, m: usize, n: usize, r: usize) -> D
 #[test]
 fn tall_direct_route_equals_pivoted_route() {
     let mut rng = ChaCha8Rng::seed_from_u64(19);
-    let s = SolverSettings::default();
+    let s = StackSolverSettings::default();
     let mut mats = Vec::new();
     for &(m, r) in &[(9, 4), (5, 1), (32, 16), (7, 6), (32, 20)] {
         mats.push(random(&mut rng, m, r));
@@ -169,7 +172,7 @@ fn profiled(rng: &mut ChaCha8Rng, ends: &[usize], r: usize) -> DMatrix<f64> {
 #[test]
 fn profile_route_equals_pivoted_route() {
     let mut rng = ChaCha8Rng::seed_from_u64(23);
-    let s = SolverSettings::default();
+    let s = StackSolverSettings::default();
     let feet: Vec<usize> = [38, 38].into_iter().chain([12; 6]).chain([18; 6]).collect();
     let mut mats = vec![
         profiled(&mut rng, &feet, 38),
@@ -254,7 +257,7 @@ fn profile_route_equals_pivoted_route() {
 fn decompose_selection(
     k: &DMatrix<f64>,
     sel: &[usize],
-    s: &SolverSettings,
+    s: &StackSolverSettings,
     complement: bool,
 ) -> (LevelDecomposition, bool) {
     let (n, r) = k.shape();
@@ -287,7 +290,7 @@ fn decompose_selection(
 #[test]
 fn complement_route_equals_qr_route() {
     let mut rng = ChaCha8Rng::seed_from_u64(29);
-    let s = SolverSettings::default();
+    let s = StackSolverSettings::default();
     let mut taken = 0;
     // (n, r, m): the Talos posture level (38, 17, 32), square, no complement, and others.
     for &(n, r, m) in &[
@@ -390,7 +393,7 @@ fn singular_values_match_nalgebra() {
     let mut rng = ChaCha8Rng::seed_from_u64(7);
     for &(m, r) in &[(3, 7), (6, 6), (9, 4), (1, 5), (5, 1)] {
         let mat = random(&mut rng, m, r);
-        let d = decompose_with(&mat, &SolverSettings::undamped(), false);
+        let d = decompose_with(&mat, &StackSolverSettings::undamped(), false);
         let mut reference: Vec<f64> = mat
             .clone()
             .svd(false, false)
@@ -411,7 +414,7 @@ fn pseudo_inverse_and_null_basis_of_rank_deficient_matrix() {
     let mut rng = ChaCha8Rng::seed_from_u64(11);
     // 5 × 8 of rank 3.
     let mat = random(&mut rng, 5, 3) * random(&mut rng, 3, 8);
-    let s = SolverSettings::undamped();
+    let s = StackSolverSettings::undamped();
     let mut d = decompose(&mat, &s);
     assert_eq!(d.rank(), 3);
     let y = nalgebra::DVector::from_fn(5, |i, _| i as f64 - 2.0);

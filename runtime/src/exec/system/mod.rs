@@ -1,5 +1,7 @@
 //! Adapters wiring the execution layer to the real stack: the model's kinematics, the
 //! planner over the artifact, calibration of the artifact's grippers, and [`run_artifact`].
+//! "System" as everywhere in the crate: the artifact's robots, objects and environment
+//! composed into one model; these are the ports on it, where the tests plug doubles.
 //!
 //! Conventions: those of the layers adapted (SI units, quaternions x y z w, `X_WF`).
 

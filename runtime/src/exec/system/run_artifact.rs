@@ -3,7 +3,7 @@
 //!
 //! Wiring: the true world runs on the model (plus the calibration fault); the estimator,
 //! projector, planner and controller believe the model (and the corrections the supervisor
-//! applies). Projection of the estimate is closed-form ([`GeometricProjector`]: full grasps
+//! applies). Projection of the estimate is closed-form ([`ClosedFormProjector`]: full grasps
 //! and placements); planning is `crate::planner` over the artifact; every segment is executed
 //! by its transition's compiled stack of tasks ([`StackExecutor`]). The world is physical by
 //! default ([`PhysicsScene`] over the planner's collision geometry, the objects' materials
@@ -22,8 +22,8 @@ use rand_chacha::ChaCha8Rng;
 
 use super::super::output::{short_state_label, BodyRole, RecorderOptions};
 use super::super::{
-    rest_on_support, set_free_flyer_pose, Estimator, EstimatorSettings, ExecError, ExecObserver,
-    ExecutorSettings, FaultSet, GeometricProjector, GoalPoses, MarkerSensor, RunReport, Scene,
+    rest_on_support, set_free_flyer_pose, ClosedFormProjector, Estimator, EstimatorSettings,
+    ExecError, ExecObserver, ExecutorSettings, FaultSet, GoalPoses, MarkerSensor, RunReport, Scene,
     SensorSettings, SimWorld, StackExecutor, Supervisor, SupervisorSettings, WorldSettings,
 };
 use super::super::{BodyMaterial, PhysicsScene, PhysicsSettings};
@@ -123,7 +123,7 @@ pub fn run_artifact(
         EstimatorSettings::default(),
     )?;
     let mut projector =
-        GeometricProjector::new(Box::new(kin.clone()), scene.clone(), graph.clone())?;
+        ClosedFormProjector::new(Box::new(kin.clone()), scene.clone(), graph.clone())?;
     let planner_settings = PlannerSettings {
         stop: options.stop.clone(),
         ..options.planner.clone()

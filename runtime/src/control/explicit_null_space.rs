@@ -1,5 +1,6 @@
-//! [`ProjectorSolver`]: the classic projector formulation of the Stack of Tasks, eq. (2a)/(2b)
-//! of the Agimus paper, kept as a baseline for [`super::HierarchicalSolver`]:
+//! [`ExplicitNullSpaceSolver`]: the classic formulation of the Stack of Tasks with explicit
+//! null-space projector matrices `P_i`, eq. (2a)/(2b) of the Agimus paper, kept as a baseline
+//! for [`super::HierarchicalSolver`]:
 //!
 //! ```text
 //! q̇_{i+1} = q̇_i + (J_i P_i)⁺ (ė*_i − J_i q̇_i)       (2a)
@@ -13,25 +14,25 @@
 //! projector (a damped `(J P)⁺ (J P)` is not one) and both formulations give the same velocity
 //! with and without damping.
 //!
-//! Conventions: as [`super::HierarchicalSolver`]; no allocation in [`ProjectorSolver::solve`].
+//! Conventions: as [`super::HierarchicalSolver`]; no allocation in [`ExplicitNullSpaceSolver::solve`].
 
 use nalgebra::DVector;
 
 use super::clamping::{BoundClamping, SolveReport};
 use super::decomposition::LevelDecomposition;
-use super::{ControlError, SolverSettings, StackProblem};
+use super::{ControlError, StackSolverSettings, StackProblem};
 use crate::math::dense::{axpy, dot, gemm_nn, transpose};
 
 /// Hierarchical solver with explicit projectors (eq. 2), set up for fixed level dimensions.
 #[derive(Clone, Debug)]
-pub struct ProjectorSolver {
-    settings: SolverSettings,
-    workspace: ProjectorWorkspace,
+pub struct ExplicitNullSpaceSolver {
+    settings: StackSolverSettings,
+    workspace: NullSpaceWorkspace,
     clamping: BoundClamping,
 }
 
 #[derive(Clone, Debug)]
-struct ProjectorWorkspace {
+struct NullSpaceWorkspace {
     nv: usize,
     dims: Vec<usize>,
     decomposition: LevelDecomposition,
@@ -42,13 +43,13 @@ struct ProjectorWorkspace {
     range: Vec<f64>,
 }
 
-impl ProjectorSolver {
+impl ExplicitNullSpaceSolver {
     /// A solver for levels of the given dimensions over `nv` velocity coordinates.
-    pub fn new(level_dims: &[usize], nv: usize, settings: SolverSettings) -> Self {
+    pub fn new(level_dims: &[usize], nv: usize, settings: StackSolverSettings) -> Self {
         let max_m = level_dims.iter().copied().max().unwrap_or(0);
-        ProjectorSolver {
+        ExplicitNullSpaceSolver {
             settings,
-            workspace: ProjectorWorkspace {
+            workspace: NullSpaceWorkspace {
                 nv,
                 dims: level_dims.to_vec(),
                 decomposition: LevelDecomposition::new(max_m, nv),
@@ -88,11 +89,11 @@ impl ProjectorSolver {
     }
 }
 
-impl ProjectorWorkspace {
+impl NullSpaceWorkspace {
     fn pass(
         &mut self,
         problem: &StackProblem,
-        settings: &SolverSettings,
+        settings: &StackSolverSettings,
         free: &[usize],
         base: &[f64],
         qdot: &mut [f64],
