@@ -128,9 +128,9 @@ fn the_planner_draws_transitions_with_the_frequencies_explain_prints() {
         .push(("ur5/gripper > box/handle_left \\| f".to_string(), 0));
     let compiled = agimus_compiler::compile_ir(&ir, &CompileOptions::default()).unwrap();
     let artifact = to_artifact(&compiled).unwrap();
-    let graph =
-        PlanGraph::from_constraint_graph(&ConstraintGraph::from_artifact(&artifact).unwrap());
-    let free = graph.state_by_name("free").unwrap();
+    let constraint_graph = ConstraintGraph::from_artifact(&artifact).unwrap();
+    let free = constraint_graph.state_by_name("free").unwrap();
+    let graph = PlanGraph::from_constraint_graph(&constraint_graph);
     let report = agimus_compiler::explain::explain_state(&compiled, "free").unwrap();
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
     let draws = 100_000;

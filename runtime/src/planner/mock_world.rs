@@ -122,7 +122,25 @@ pub(crate) fn mock_graph() -> MockGraph {
 }
 
 fn held_state(graph: &PlanGraph) -> StateId {
-    graph.state_by_name("g grasps o").expect("mock graph")
+    state_named(graph, "g grasps o")
+}
+
+/// The state of that name in a hand-built graph (a scan: [`PlanGraph`] is indexed by id).
+pub(crate) fn state_named(graph: &PlanGraph, name: &str) -> StateId {
+    graph
+        .states()
+        .find(|(_, s)| s.name == name)
+        .map(|(id, _)| id)
+        .unwrap_or_else(|| panic!("no state `{name}` in the mock graph"))
+}
+
+/// The transition of that name in a hand-built graph (a scan).
+pub(crate) fn transition_named(graph: &PlanGraph, name: &str) -> TransitionId {
+    graph
+        .transitions()
+        .find(|(_, t)| t.name == name)
+        .map(|(id, _)| id)
+        .unwrap_or_else(|| panic!("no transition `{name}` in the mock graph"))
 }
 
 impl MockWorld {

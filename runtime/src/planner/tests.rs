@@ -2,7 +2,7 @@
 
 use std::time::Duration;
 
-use super::mock_world::{mock_graph, MockWorld};
+use super::mock_world::{mock_graph, transition_named, MockWorld};
 use super::*;
 
 const Q_INIT: [f64; 4] = [0.0, 0.0, 0.5, -0.4];
@@ -50,9 +50,7 @@ fn check_plan(
     );
     let mut t_prev = 0.0;
     for (i, seg) in plan.segments.iter().enumerate() {
-        let t = graph
-            .transition_by_name(&seg.transition)
-            .expect("known transition");
+        let t = transition_named(graph, &seg.transition);
         let tr = graph.transition(t);
         assert_eq!(graph.state(tr.from).name, seg.from_state);
         assert_eq!(graph.state(tr.to).name, seg.to_state);
@@ -155,7 +153,7 @@ fn shortcut_moves_the_junction_between_a_grasp_and_the_loop_of_its_state() {
     // keeps it at the top).
     let m = mock_graph();
     let g = &m.graph;
-    let t = |name: &str| g.transition_by_name(name).unwrap();
+    let t = |name: &str| transition_named(g, name);
     let held = |x: f64, y: f64| [x, y, x, y];
     // Densely sampled, as projected pieces are.
     let piece = |name: &str, corners: &[[f64; 4]]| {
@@ -340,7 +338,7 @@ fn held_goal_state_is_reached() {
 fn reverse_transitions_pair_grasps_with_releases_and_mirror_sub_edges() {
     let m = mock_graph();
     let g = &m.graph;
-    let id = |n: &str| g.transition_by_name(n).unwrap();
+    let id = |n: &str| transition_named(g, n);
     let rev = |n: &str| {
         g.transition(g.transition(id(n)).reverse.unwrap())
             .name

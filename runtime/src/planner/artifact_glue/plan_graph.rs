@@ -6,6 +6,10 @@
 //! waypoint chain, a loop itself), used to label paths found from the goal side, and the
 //! *parent* waypoint transition of each sub-edge. Ids are those of
 //! [`crate::graph::ConstraintGraph`] when built from one.
+//!
+//! It is indexed by id only: names are labels for the plan's segments, and looking a state
+//! or transition up by name is the runtime graph's business
+//! ([`ConstraintGraph::state_by_name`], a hash lookup), done once when the problem is set up.
 
 use rand::Rng;
 
@@ -256,22 +260,6 @@ impl PlanGraph {
             r -= w;
         }
         None
-    }
-
-    /// The state of that name.
-    pub fn state_by_name(&self, name: &str) -> Option<StateId> {
-        self.states
-            .iter()
-            .position(|s| s.name == name)
-            .map(StateId::new)
-    }
-
-    /// The transition of that name.
-    pub fn transition_by_name(&self, name: &str) -> Option<TransitionId> {
-        self.transitions
-            .iter()
-            .position(|t| t.name == name)
-            .map(TransitionId::new)
     }
 
     /// The transitions that go directly from `from` to `to` without waypoints and may
