@@ -1,7 +1,9 @@
 //! [`Placement`]: an object face resting on a support, at a gap (placement, or preplacement
 //! when the gap includes the lift distance).
 //!
-//! Method: on the selected pair ([`ContactPairs`], frames E and O there), with
+//! # Method
+//!
+//! On the selected pair ([`ContactPairs`], frames E and O there), with
 //! `X_EO = (p, R)`, `a = p_z - gap` (m), `o` the offset from the support polygon to the
 //! projection of O's origin (zero inside, m) and `ω = log3(R)` (rad), the value is 5 rows
 //! (HPP's convex-shape contact has the same 5):
@@ -15,14 +17,14 @@
 //! offset that is zero on the whole polygon (an inequality written as an equality): the
 //! offset is continuous and piecewise linear in the centre's position, so Newton's method
 //! on it lands on the polygon's edge in one step, with the gap and the tilt solved in the
-//! same step. (A single row `sqrt(a² + |o|²)` for both, as an earlier version had, lets each
-//! step trade one for the other: the iterates alternated between "inside but sunk" and
-//! "on the plane but outside" and converged only linearly.)
+//! same step. (A single row `sqrt(a² + |o|²)` for both would let each step trade one for
+//! the other: the iterates would alternate between "inside but sunk" and "on the plane but
+//! outside" and converge only linearly.)
 //!
 //! Jacobian: `d p` and the body angular velocity `ω_b` of O in E from
-//! [`ContactPairs::relative_jacobian`]; row 0 is `d p_z`, rows 1, 2 rows x, y of
-//! `jlog3(R) ω_b`, rows 3, 4 `D dp_xy` with `D` the offset's derivative (zero inside, the
-//! projector onto the edge normal beyond an edge, the identity beyond a vertex).
+//! [`ContactPairs::relative_jacobian`]; row 0 is `d p_z`, rows 1, 2 rows x, y of `jlog3(R)
+//! ω_b`, rows 3, 4 `D dp_xy` with `D` the offset's derivative (zero inside, the projector
+//! onto the edge normal beyond an edge, the identity beyond a vertex).
 
 use nalgebra::{DMatrixViewMut, Vector3};
 

@@ -1,15 +1,8 @@
-//! [`BoundClamping`]: velocity bounds as inequalities on top of an equality hierarchy, by an
-//! active-set clamping loop.
+//! [`BoundClamping`]: velocity bounds as inequalities on top of an equality hierarchy, by
+//! an active-set clamping loop.
 //!
 //! Coordinates the stack does not actuate (objects, fingers driven by the gripper) are
 //! *fixed*: clamped at zero velocity from the first pass on.
-//!
-//! Method: solve the hierarchy with the set `C` of clamped coordinates fixed at their bound
-//! (they form an implicit top level `q̇_C = bound_C`, and the hierarchy acts only on the free
-//! coordinates, i.e. its first null-space basis `K_0` selects them). If a free coordinate
-//! violates its bound by more than `bound_tolerance`, clamp the worst one at the bound it
-//! crossed and solve again. At most `nv` coordinates can be clamped, so the loop ends after at
-//! most `nv + 1` passes.
 //!
 //! Guarantees:
 //! - every bound holds on return: clamped coordinates are exactly on their bound, free ones
@@ -18,19 +11,28 @@
 //!   priority on the free coordinates, the clamped ones fixed (so a level is met as well as
 //!   the bounds and the levels above allow it).
 //!
-//! The active set only grows within a tick (a coordinate is never released), so the solution
-//! is the one of the saturation-in-null-space family, not the exact hierarchical QP optimum;
-//! when no bound is active it is the plain equality hierarchy, which is the case away from the
-//! limits.
+//! Conventions: bounds and velocities in the units of `q̇` (m/s, rad/s).
+//!
+//! # Method
+//!
+//! Solve the hierarchy with the set `C` of clamped coordinates fixed at their bound (they
+//! form an implicit top level `q̇_C = bound_C`, and the hierarchy acts only on the free
+//! coordinates, i.e. its first null-space basis `K_0` selects them). If a free coordinate
+//! violates its bound by more than `bound_tolerance`, clamp the worst one at the bound it
+//! crossed and solve again. At most `nv` coordinates can be clamped, so the loop ends after
+//! at most `nv + 1` passes.
+//!
+//! The active set only grows within a tick (a coordinate is never released), so the
+//! solution is the one of the saturation-in-null-space family, not the exact hierarchical
+//! QP optimum; when no bound is active it is the plain equality hierarchy, which is the
+//! case away from the limits.
 //!
 //! Cost: the loop only decides the active set; how a pass is computed is the solver's. The
-//! explicit null-space solver refactorises the whole hierarchy every pass. The null-space solver
-//! (`hierarchical.rs`) does so on the first pass, and on later passes updates the
+//! explicit null-space solver refactorises the whole hierarchy every pass. The null-space
+//! solver (`hierarchical.rs`) does so on the first pass, and on later passes updates the
 //! factorisations of its last full pass for the coordinates clamped since: exactly the same
 //! clamped problem, solved in a fraction of a pass; it refactorises instead whenever the
 //! update would not be exact (a level near a singularity, or that changes shape).
-//!
-//! Conventions: bounds and velocities in the units of `q̇` (m/s, rad/s).
 
 use super::{StackSolverSettings, VelocityBounds};
 

@@ -1,26 +1,31 @@
 //! [`ExplicitNullSpaceSolver`]: the classic formulation of the Stack of Tasks with explicit
-//! null-space projector matrices `P_i`, eq. (2a)/(2b) of the Agimus paper, kept as a baseline
-//! for [`super::HierarchicalSolver`]:
+//! null-space projector matrices `P_i`, eq. (2a)/(2b) of the Agimus paper, kept as a
+//! baseline for [`super::HierarchicalSolver`].
+//!
+//! Conventions: as [`super::HierarchicalSolver`]; no allocation in
+//! [`ExplicitNullSpaceSolver::solve`].
+//!
+//! # Method
+//!
+//! Level by level (highest priority first):
 //!
 //! ```text
 //! q̇_{i+1} = q̇_i + (J_i P_i)⁺ (ė*_i − J_i q̇_i)       (2a)
 //! P_{i+1} = P_i − (J_i P_i)⁺ (J_i P_i)               (2b)
 //! ```
 //!
-//! with `P_0` the diagonal selection of the free coordinates (see `clamping.rs`). Every level
-//! works on the full `nv × nv` projector, which is what makes it slower than eq. (5). (2a)
-//! uses the same damped rank-revealing pseudo-inverse as eq. (5); (2b) uses the undamped one
-//! with the same rank, `P_{i+1} = P_i − V_range V_rangeᵀ`, so that `P_i` stays an orthogonal
-//! projector (a damped `(J P)⁺ (J P)` is not one) and both formulations give the same velocity
-//! with and without damping.
-//!
-//! Conventions: as [`super::HierarchicalSolver`]; no allocation in [`ExplicitNullSpaceSolver::solve`].
+//! with `P_0` the diagonal selection of the free coordinates (see `clamping.rs`). Every
+//! level works on the full `nv × nv` projector, which is what makes it slower than eq. (5).
+//! (2a) uses the same damped rank-revealing pseudo-inverse as eq. (5); (2b) uses the
+//! undamped one with the same rank, `P_{i+1} = P_i − V_range V_rangeᵀ`, so that `P_i` stays
+//! an orthogonal projector (a damped `(J P)⁺ (J P)` is not one) and both formulations give
+//! the same velocity with and without damping.
 
 use nalgebra::DVector;
 
 use super::clamping::{BoundClamping, SolveReport};
 use super::decomposition::LevelDecomposition;
-use super::{ControlError, StackSolverSettings, StackProblem};
+use super::{ControlError, StackProblem, StackSolverSettings};
 use crate::math::dense::{axpy, dot, gemm_nn, transpose};
 
 /// Hierarchical solver with explicit projectors (eq. 2), set up for fixed level dimensions.

@@ -1,46 +1,49 @@
-//! [`HierarchicalSolver`]: strict-priority least squares in nested null-space bases, eq. (5)
-//! of the Agimus paper (after Escande, Mansard and Wieber's formulation).
+//! [`HierarchicalSolver`]: strict-priority least squares in nested null-space bases, eq.
+//! (5) of the Agimus paper (after Escande, Mansard and Wieber's formulation).
 //!
-//! For levels `i = 0, 1, …` (highest priority first), with `q̇_0` given by the clamped bounds and
-//! `K_0` the selection of the free coordinates:
+//! Conventions: velocities in the tangent space (`nv`), units of the model (m/s, rad/s).
+//! All workspaces are allocated by [`HierarchicalSolver::new`];
+//! [`HierarchicalSolver::solve`] does not allocate.
+//!
+//! # Method
+//!
+//! For levels `i = 0, 1, …` (highest priority first), with `q̇_0` given by the clamped
+//! bounds and `K_0` the selection of the free coordinates:
 //!
 //! ```text
 //! q̇_{i+1} = q̇_i + K_i (J_i K_i)⁺ (ė*_i − J_i q̇_i)        (5a)
 //! K_{i+1} = K_i Z_i,  Z_i an orthonormal basis of ker(J_i K_i)   (5b)
 //! ```
 //!
-//! `(J_i K_i)⁺` is the damped, rank-revealing pseudo-inverse of [`super::StackSolverSettings`]; the
-//! decomposition is a pivoted Householder QR followed, near a singularity, by a one-sided
-//! Jacobi SVD (well-conditioned tall or sparse-profile levels use a plain QR instead, and a
-//! level whose Jacobian selects coordinates — a posture level — under an explicit basis `K_i`,
-//! tall or square, is solved through `(J_i K_i)ᵀ J_i K_i = I − FᵀF`, `F` the rows of `K_i` it
-//! does not select, when well conditioned; see `decomposition.rs`). `K_i` has orthonormal columns and shrinks by the rank of each level,
-//! so lower levels work on ever smaller matrices. Velocity bounds are inequalities above every
-//! level, handled by the clamping loop of `clamping.rs`.
+//! `(J_i K_i)⁺` is the damped, rank-revealing pseudo-inverse of
+//! [`super::StackSolverSettings`]; the decomposition is a pivoted Householder QR followed,
+//! near a singularity, by a one-sided Jacobi SVD (well-conditioned tall or sparse-profile
+//! levels use a plain QR instead, and a level whose Jacobian selects coordinates — a
+//! posture level — under an explicit basis `K_i`, tall or square, is solved through `(J_i
+//! K_i)ᵀ J_i K_i = I − FᵀF`, `F` the rows of `K_i` it does not select, when well
+//! conditioned; see `decomposition.rs`). `K_i` has orthonormal columns and shrinks by the
+//! rank of each level, so lower levels work on ever smaller matrices. Velocity bounds are
+//! inequalities above every level, handled by the clamping loop of `clamping.rs`.
 //!
-//! Passes after the first of a solve (more clamped coordinates `D`) keep the bases `K_i` and the
-//! decompositions of the last full pass: when every level above `i` has full rank in both
-//! problems, the null space the clamped problem gives level `i` is `range(K_i) ∩ {q̇_D = 0}`,
-//! so level `i` solves `J_i K_i u = ė*_i − J_i q̇` on `{u : K_i[D, :] u = 0}`, from its existing
-//! factorisation (`LevelDecomposition::constrained_solve`). That update is used only where
-//! it is exactly the undamped full-rank solve a refactorisation would make (guaranteed
-//! singular-value bounds); otherwise the pass is computed from scratch.
+//! Passes after the first of a solve (more clamped coordinates `D`) keep the bases `K_i`
+//! and the decompositions of the last full pass: when every level above `i` has full rank
+//! in both problems, the null space the clamped problem gives level `i` is `range(K_i) ∩
+//! {q̇_D = 0}`, so level `i` solves `J_i K_i u = ė*_i − J_i q̇` on `{u : K_i[D, :] u = 0}`,
+//! from its existing factorisation (`LevelDecomposition::constrained_solve`). That update
+//! is used only where it is exactly the undamped full-rank solve a refactorisation would
+//! make (guaranteed singular-value bounds); otherwise the pass is computed from scratch.
 //!
-//! The basis after the first level, `K_1 = K_0 Q_0 [0; I]` (`Q_0` the orthogonal factor of the
-//! first level's decomposition, on its fast path), is not formed: the next level reads it
-//! through `Q_0`'s reflectors (`J K_1`, `K_1 u`, and in updates the rows `K_1[D, :]`), and
-//! builds its own successor directly as `K_0 Q_0 [0; Q_1 [0; I]]`; it is formed only when that
-//! level is not on its fast path and has levels after it.
-//!
-//! Conventions: velocities in the tangent space (`nv`), units of the model (m/s, rad/s).
-//! All workspaces are allocated by [`HierarchicalSolver::new`]; [`HierarchicalSolver::solve`]
-//! does not allocate.
+//! The basis after the first level, `K_1 = K_0 Q_0 [0; I]` (`Q_0` the orthogonal factor of
+//! the first level's decomposition, on its fast path), is not formed: the next level reads
+//! it through `Q_0`'s reflectors (`J K_1`, `K_1 u`, and in updates the rows `K_1[D, :]`),
+//! and builds its own successor directly as `K_0 Q_0 [0; Q_1 [0; I]]`; it is formed only
+//! when that level is not on its fast path and has levels after it.
 
 use nalgebra::DVector;
 
 use super::clamping::{BoundClamping, SolveReport};
 use super::decomposition::{orthonormal_columns, ConstraintScratch, LevelDecomposition};
-use super::{ControlError, StackSolverSettings, StackProblem};
+use super::{ControlError, StackProblem, StackSolverSettings};
 use crate::math::dense::{axpy, gemv_n_acc, transpose};
 
 /// Hierarchical solver in null-space bases (eq. 5), set up for fixed level dimensions.

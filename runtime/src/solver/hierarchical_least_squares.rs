@@ -1,30 +1,33 @@
 //! [`HierarchicalLeastSquares`]: the Newton step of a prioritised set of linearised
 //! constraints, by nested rank-revealing QR decompositions (allocation-free once built).
 //!
-//! Problem: given levels `l = 0, 1, ..` (0 = highest priority) with Jacobians `J_l`
-//! (`m_l × nv`) and targets `b_l` (`m_l`), find `v ∈ ℝ^nv` that solves `J_0 v = b_0` in the
-//! least-squares sense, then `J_1 v = b_1` in the least-squares sense among the solutions of
-//! level 0 (i.e. in its null space), and so on; the remaining freedom is used to make `|v|`
-//! minimal.
+//! Problem: given levels `l = 0, 1, ..` (0 = highest priority) with Jacobians `J_l` (`m_l ×
+//! nv`) and targets `b_l` (`m_l`), find `v ∈ ℝ^nv` that solves `J_0 v = b_0` in the
+//! least-squares sense, then `J_1 v = b_1` in the least-squares sense among the solutions
+//! of level 0 (i.e. in its null space), and so on; the remaining freedom is used to make
+//! `|v|` minimal.
 //!
-//! Method (a hierarchical complete orthogonal decomposition): level 0's transposed Jacobian
-//! `J_0ᵀ` is factored by Householder QR with column pivoting, `J_0ᵀ P_0 = Q_0 [R_0; 0]`,
-//! stopping at its numerical rank `r_0` (a pivot `|R_kk| ≤ rank_tolerance · max(1, |R_00|)`
-//! ends the factorisation; the pivot is, among the columns whose trailing norm is within a
-//! factor 10 of the largest, the one whose last nonzero row comes first, so sparse rows such
-//! as a foot's are factored while the reflections still touch few rows). In the coordinates `z = Q_0ᵀ v`, the first `r_0` coordinates span
-//! the row space of `J_0`, found by a forward substitution with `R_0ᵀ`, and the other
-//! `nv - r_0` coordinates span its null space. The lower levels' transposed Jacobians are
-//! transformed by the same reflections, their targets are reduced by what the higher levels
-//! already produce, and level 1 is factored on the null-space rows only, and so on. At the
-//! end the unused coordinates are zero and `v` is rebuilt by applying the reflections in
-//! reverse order. A level with more rows than its rank (redundant or conflicting rows) is
-//! solved in the least-squares sense on its triangular factor: the `k` equations past the
-//! rank enter through a `k × k` system (Woodbury), so a level with one or two dependent rows
-//! (a contact offset outside one edge of its polygon) costs little more than a square one.
+//! # Method
 //!
-//! Optional damping `λ ≥ 0` gives the damped least-squares solution
-//! `min |R_lᵀ y - c|² + λ |y|²` of every level, which bounds the step near singularities.
+//! A hierarchical complete orthogonal decomposition. Level 0's transposed Jacobian `J_0ᵀ`
+//! is factored by Householder QR with column pivoting, `J_0ᵀ P_0 = Q_0 [R_0; 0]`, stopping
+//! at its numerical rank `r_0` (a pivot `|R_kk| ≤ rank_tolerance · max(1, |R_00|)` ends the
+//! factorisation; the pivot is, among the columns whose trailing norm is within a factor 10
+//! of the largest, the one whose last nonzero row comes first, so sparse rows such as a
+//! foot's are factored while the reflections still touch few rows). In the coordinates `z =
+//! Q_0ᵀ v`, the first `r_0` coordinates span the row space of `J_0`, found by a forward
+//! substitution with `R_0ᵀ`, and the other `nv - r_0` coordinates span its null space. The
+//! lower levels' transposed Jacobians are transformed by the same reflections, their
+//! targets are reduced by what the higher levels already produce, and level 1 is factored
+//! on the null-space rows only, and so on. At the end the unused coordinates are zero and
+//! `v` is rebuilt by applying the reflections in reverse order. A level with more rows than
+//! its rank (redundant or conflicting rows) is solved in the least-squares sense on its
+//! triangular factor: the `k` equations past the rank enter through a `k × k` system
+//! (Woodbury), so a level with one or two dependent rows (a contact offset outside one edge
+//! of its polygon) costs little more than a square one.
+//!
+//! Optional damping `λ ≥ 0` gives the damped least-squares solution `min |R_lᵀ y - c|² + λ
+//! |y|²` of every level, which bounds the step near singularities.
 //!
 //! A set of *frozen* velocity coordinates (joint-limit saturation) may be given: their
 //! columns are removed from every Jacobian, so the step leaves them at zero. After a

@@ -1,13 +1,15 @@
 //! [`PathProjector`]: progressive projection of a straight path onto a constraint set, with
 //! discontinuity detection (HPP's `ProgressiveProjector`).
 //!
-//! Method: the straight path `q(t) = q0 ⊕ t (q1 ⊖ q0)`, `t ∈ [0, 1]`, of length
-//! `d = |q1 ⊖ q0|` is sampled at `n = ⌈d / step⌉` pieces of length `h = d / n ≤ step`. Every
-//! sample `q(t_i)` is projected (Newton from the sample itself, so the projected path is the
-//! image of the straight path under the projection map), in order from the start; the start
-//! normally satisfies the set already. If a projection fails, or the projected path jumps
-//! (`|p_i ⊖ p_{i-1}| > K · h`, K = `discontinuity_factor`), the walk stops: the result is
-//! the longest continuous prefix, with the reason. Where the projection map is smooth, the
+//! # Method
+//!
+//! The straight path `q(t) = q0 ⊕ t (q1 ⊖ q0)`, `t ∈ [0, 1]`, of length `d = |q1 ⊖ q0|` is
+//! sampled at `n = ⌈d / step⌉` pieces of length `h = d / n ≤ step`. Every sample `q(t_i)`
+//! is projected (Newton from the sample itself, so the projected path is the image of the
+//! straight path under the projection map), in order from the start; the start normally
+//! satisfies the set already. If a projection fails, or the projected path jumps (`|p_i ⊖
+//! p_{i-1}| > K · h`, K = `discontinuity_factor`), the walk stops: the result is the
+//! longest continuous prefix, with the reason. Where the projection map is smooth, the
 //! projected increments are about the projection of the straight increment, of length at
 //! most `h` for an orthogonal projection; K = 2 leaves room for curvature and for the
 //! non-orthogonality of the Newton projection. A jump happens where the straight path
@@ -20,8 +22,7 @@
 //! own increments are not bounded by `K · h`: an object held at arm's length sweeps an arc
 //! much longer than the straight interpolation of its end poses, which is not a jump. (A
 //! projection that falls back to the fully implicit solve moves the other coordinates as
-//! well, and is caught there.)
-//! The set's right-hand sides are used as they are.
+//! well, and is caught there.) The set's right-hand sides are used as they are.
 
 use nalgebra::DVector;
 

@@ -1,26 +1,27 @@
 //! [`Projector`]: Newton-Raphson projection of a configuration onto a [`ConstraintSet`].
 //!
-//! Iteration: `q_{k+1} = saturate(q_k ⊕ α d_k)` where `d_k` is the hierarchical
-//! least-squares solution of `J_l d = -e_l` over the priority levels
-//! ([`HierarchicalLeastSquares`]: each level in the null space of the levels above,
-//! rank-revealing, optionally damped), scaled down to `max_step_norm`, and `α ∈ {1, 1/2, ..}`
-//! is chosen by backtracking on the squared error `φ = Σ |e_l|²` of the required levels down
-//! to the first one above its threshold (a lexicographic merit: a lower level cannot be
-//! traded against a higher one that is not solved yet) (Armijo:
-//! `φ(α) ≤ (1 - 2cα) φ(0)`; when no step satisfies it, the smallest step is taken if it
-//! decreases φ at all, else the projection fails with [`FailureReason::NoDescent`]; after
-//! `max_stalled_steps` such steps in a row it fails with [`FailureReason::Stalled`]: the
-//! iterates crawl into a local minimum of φ off the manifold, and planners are better served
-//! by an early failure than by spending the remaining iterations there).
+//! # Method
+//!
+//! Iteration: `q_{k+1} = saturate(q_k ⊕ α d_k)` where `d_k` is the hierarchical least-squares
+//! solution of `J_l d = -e_l` over the priority levels ([`HierarchicalLeastSquares`]: each level in
+//! the null space of the levels above, rank-revealing, optionally damped), scaled down to
+//! `max_step_norm`, and `α ∈ {1, 1/2, ..}` is chosen by backtracking on the squared error `φ = Σ
+//! |e_l|²` of the required levels down to the first one above its threshold (a lexicographic merit:
+//! a lower level cannot be traded against a higher one that is not solved yet) (Armijo: `φ(α) ≤ (1
+//! - 2cα) φ(0)`; when no step satisfies it, the smallest step is taken if it decreases φ at all,
+//! else the projection fails with [`FailureReason::NoDescent`]; after `max_stalled_steps` such
+//! steps in a row it fails with [`FailureReason::Stalled`]: the iterates crawl into a local minimum
+//! of φ off the manifold, and planners are better served by an early failure than by spending the
+//! remaining iterations there).
 //!
 //! Joint limits: after each step q is clamped to the model's bounds (scalar joints,
-//! free-flyer and planar translations). A bounded coordinate on its bound that the step would
-//! push further out is held there and the step is solved again: the solver slides along the
-//! bound instead of stalling on it. A scalar joint is held by freezing its column (on a
-//! single level, by [`HierarchicalLeastSquares::freeze`]'s null-space correction of the
-//! first solution when it keeps the residual); a
-//! translation by a row of a top priority level (its derivative along `q ⊕ v`, so a
-//! free-flyer's world translation is held, not a body velocity coordinate).
+//! free-flyer and planar translations). A bounded coordinate on its bound that the step
+//! would push further out is held there and the step is solved again: the solver slides
+//! along the bound instead of stalling on it. A scalar joint is held by freezing its column
+//! (on a single level, by [`HierarchicalLeastSquares::freeze`]'s null-space correction of
+//! the first solution when it keeps the residual); a translation by a row of a top priority
+//! level (its derivative along `q ⊕ v`, so a free-flyer's world translation is held, not a
+//! body velocity coordinate).
 //!
 //! The step is computed for the levels down to the first unsatisfied one only; the levels
 //! below wait until it is solved (they would otherwise pull the iterate off it).
@@ -28,19 +29,19 @@
 //! Explicit constraints ([`ProjectorSettings::explicit`], on by default): locked joints and
 //! grasps of free-flying objects are solved by substitution (their coordinates are set from
 //! the others before every evaluation), and the Newton step acts on the remaining velocity
-//! coordinates and the remaining constraints' rows only, through the chain rule; see
-//! the `explicit` module. The result lies on the same manifold; the
-//! step is smaller and cheaper (a held object follows the hand instead of being solved for).
-//! At the start, after the substitution, only the constraints that
+//! coordinates and the remaining constraints' rows only, through the chain rule; see the
+//! `explicit` module. The result lies on the same manifold; the step is smaller and cheaper
+//! (a held object follows the hand instead of being solved for). At the start, after the
+//! substitution, only the constraints that
 //! [`crate::constraints::DifferentiableFunction::depends_on`] a substituted joint are
 //! evaluated again (balance constraints of a robot do not depend on the object it holds).
 //!
 //! Termination: success when every required level's error norm is at most its threshold;
-//! failure after `max_iterations` steps, on no descent, or on a non-finite value. On failure
-//! the best iterate met is returned, in the lexicographic order (deepest level satisfied,
-//! then smallest error of the first unsatisfied level), so a failing lower level never
-//! leaves a higher level unsolved that was solved on the way. The set's
-//! right-hand sides are used as they are (set them first, e.g. with
+//! failure after `max_iterations` steps, on no descent, or on a non-finite value. On
+//! failure the best iterate met is returned, in the lexicographic order (deepest level
+//! satisfied, then smallest error of the first unsatisfied level), so a failing lower level
+//! never leaves a higher level unsolved that was solved on the way. The set's right-hand
+//! sides are used as they are (set them first, e.g. with
 //! [`ConstraintSet::set_rhs_from_configuration`]). Every buffer is allocated in
 //! [`Projector::new`]; a step does not allocate.
 

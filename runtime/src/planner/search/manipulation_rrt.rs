@@ -1,20 +1,22 @@
 //! [`manipulation_rrt`]: the Manipulation-RRT of the constraint graph (HPP's
 //! `ManipulationPlanner`, paper §IV).
 //!
+//! # Method
+//!
 //! One iteration draws `q_rand` within the sampling bounds, then for each connected
 //! component: takes its node nearest to `q_rand` (linear scan with the configuration-space
 //! distance), draws one of the transitions leaving that node's state with probability
 //! proportional to its weight (weights `<= 0` are never drawn), projects `q_rand` onto the
 //! transition's target set through `q_near` (for a waypoint transition, each waypoint
 //! configuration in turn through the previous one), projects the straight path onto each
-//! (sub-)edge's leaf, validates it for collisions and keeps the valid prefix when it ends in
-//! the transition's target state. A new node is then connected to the nearest nodes of the
-//! other components through the transitions between their states (weight-0 loops
+//! (sub-)edge's leaf, validates it for collisions and keeps the valid prefix when it ends
+//! in the transition's target state. A new node is then connected to the nearest nodes of
+//! the other components through the transitions between their states (weight-0 loops
 //! included) when it lies on their leaf. The search stops when the initial configuration
 //! and a goal configuration are in one component, or when a budget is spent.
 //!
-//! Everything random comes from the caller's seeded [`ChaCha8Rng`]; the order of every
-//! loop is fixed, so one seed gives one roadmap.
+//! Everything random comes from the caller's seeded [`ChaCha8Rng`]; the order of every loop
+//! is fixed, so one seed gives one roadmap.
 
 use std::time::Instant;
 

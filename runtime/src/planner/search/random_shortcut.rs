@@ -1,12 +1,14 @@
 //! [`random_shortcut`]: shortens a manipulation path without leaving its leaves.
 //!
+//! # Method
+//!
 //! Only pieces of one transition (one leaf, right-hand sides from the piece's first
-//! configuration) are shortcut: two points of a piece are drawn uniformly along its
-//! length, the straight path between them is projected onto the piece's leaf and
-//! validated, and it replaces the part between them only if it is strictly shorter. The
-//! path therefore never gets longer, and its sequence of transitions does not change. A
-//! pair of points whose distance is not shorter than the part between them (a straight
-//! part) is not tried: no path between them would be shorter.
+//! configuration) are shortcut: two points of a piece are drawn uniformly along its length,
+//! the straight path between them is projected onto the piece's leaf and validated, and it
+//! replaces the part between them only if it is strictly shorter. The path therefore never
+//! gets longer, and its sequence of transitions does not change. A pair of points whose
+//! distance is not shorter than the part between them (a straight part) is not tried: no
+//! path between them would be shorter.
 //!
 //! Where a state's loop meets the transition that enters or leaves that state, the junction
 //! moves too: a point of one piece and a point of the other are joined on the loop's leaf

@@ -1,25 +1,27 @@
 //! [`ContinuousValidator`]: certified continuous collision checking of a path (HPP's
 //! progressive continuous validation).
 //!
-//! At a sample t where pair k has signed distance s_k and margin m_k, its clearance
-//! `c_k = s_k - m_k` cannot vanish before `t + c_k / ρ_k`, where ρ_k bounds how fast the
-//! pair's distance can change ([`MotionBounds`]). Each pair is re-evaluated only when its
+//! Conventions: the path parameter t ∈ [0, 1]; lengths in m; speeds per unit t.
+//! [`PathValidation::valid_until`] is the end of the certified prefix: the path is
+//! collision-free on `[0, valid_until)` (the whole of `[0, 1]` when valid).
+//!
+//! # Method
+//!
+//! At a sample t where pair k has signed distance s_k and margin m_k, its clearance `c_k =
+//! s_k - m_k` cannot vanish before `t + c_k / ρ_k`, where ρ_k bounds how fast the pair's
+//! distance can change ([`MotionBounds`]). Each pair is re-evaluated only when its
 //! certified interval ends; the path parameter jumps to the earliest such end. The path is
 //! declared valid only if every pair is certified up to t = 1. A pair whose clearance at a
 //! sample is below `tolerance_m` while it still moves stops the progress: the path is
-//! declared invalid there (a conservative answer: a path grazing an obstacle closer than the
-//! tolerance is refused, and a path that is valid is never refused because of sampling).
-//! Pairs that no joint of the path moves apart are checked once.
+//! declared invalid there (a conservative answer: a path grazing an obstacle closer than
+//! the tolerance is refused, and a path that is valid is never refused because of
+//! sampling). Pairs that no joint of the path moves apart are checked once.
 //!
 //! A path may be made of `n` pieces of equal parameter length `1/n` (a polyline: one
 //! straight segment per piece), each with its own velocity bound: a pair's interval then
 //! runs until the integral of its piecewise-constant rate reaches its clearance, so a pair
 //! far from contact is certified across many pieces by one distance query, and each
 //! configuration is sampled once instead of once per segment end.
-//!
-//! Conventions: the path parameter t ∈ [0, 1]; lengths in m; speeds per unit t.
-//! [`PathValidation::valid_until`] is the end of the certified prefix: the path is
-//! collision-free on `[0, valid_until)` (the whole of `[0, 1]` when valid).
 
 use parry3d_f64::math::Vector;
 
