@@ -75,14 +75,7 @@ impl ExplicitNullSpaceSolver {
         qdot: &mut DVector<f64>,
     ) -> Result<SolveReport, ControlError> {
         let nv = self.workspace.nv;
-        problem.validate(&self.workspace.dims, nv)?;
-        if qdot.len() != nv {
-            return Err(ControlError::VectorSize {
-                what: "qdot",
-                found: qdot.len(),
-                expected: nv,
-            });
-        }
+        problem.validate_solve(&self.workspace.dims, nv, qdot)?;
         let settings = self.settings;
         let workspace = &mut self.workspace;
         Ok(self.clamping.run(

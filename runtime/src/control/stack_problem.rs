@@ -182,6 +182,25 @@ impl StackProblem {
         }
         self.bounds.validate(nv)
     }
+
+    /// [`StackProblem::validate`], then that `qdot` has `nv` entries: what a solver checks
+    /// before it writes a velocity.
+    pub(crate) fn validate_solve(
+        &self,
+        dims: &[usize],
+        nv: usize,
+        qdot: &DVector<f64>,
+    ) -> Result<(), ControlError> {
+        self.validate(dims, nv)?;
+        if qdot.len() != nv {
+            return Err(ControlError::VectorSize {
+                what: "qdot",
+                found: qdot.len(),
+                expected: nv,
+            });
+        }
+        Ok(())
+    }
 }
 
 /// Whether every entry is finite: `x · 0` is `0` for a finite `x` and NaN for an infinite or

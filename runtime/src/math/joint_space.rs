@@ -282,8 +282,9 @@ fn restrict_planar(m: &Matrix6<f64>) -> Matrix6<f64> {
     out
 }
 
-/// A planar configuration as an SE(3) element (rotation about z).
-fn se2_from_q(q: &[f64]) -> Se3 {
+/// A planar configuration `(x, y, cos θ, sin θ)` as an SE(3) element (rotation about z; an
+/// unnormalised `(cos θ, sin θ)` is normalised, a zero one read as θ = 0).
+pub fn se2_from_q(q: &[f64]) -> Se3 {
     let n = q[2].hypot(q[3]);
     let (c, s) = if n > 0.0 {
         (q[2] / n, q[3] / n)

@@ -15,7 +15,7 @@ mod skew;
 mod so3;
 mod so3_jacobian;
 
-pub use joint_space::{JointSpace, MAX_JOINT_NQ, MAX_JOINT_NV};
+pub use joint_space::{se2_from_q, JointSpace, MAX_JOINT_NQ, MAX_JOINT_NV};
 pub use pose::Pose;
 pub use se3::{quaternion_from_rotation, rotation_from_quaternion_xyzw, Se3};
 pub use se3_exp::{exp6, log6};

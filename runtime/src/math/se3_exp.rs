@@ -7,20 +7,13 @@
 
 use nalgebra::{Matrix3, Vector3, Vector6};
 
-use super::{exp3, log3, skew, so3::SMALL_ANGLE, so3_jacobian::inverse_coefficient, Se3};
+use super::{exp3, jexp3, log3, skew, so3_jacobian::inverse_coefficient, Se3};
 
-/// The left Jacobian `V(ω)` of SO(3) (the matrix mapping ρ to the translation of `exp6`).
+/// The left Jacobian `V(ω)` of SO(3) (the matrix mapping ρ to the translation of `exp6`):
+/// `Jl(ω) = Jr(−ω)` ([`jexp3`]; negating ω flips the sign of the odd term exactly, so the
+/// two agree to the bit).
 pub(crate) fn left_jacobian3(omega: &Vector3<f64>) -> Matrix3<f64> {
-    let t2 = omega.norm_squared();
-    let theta = t2.sqrt();
-    let (a, b) = if theta < SMALL_ANGLE {
-        (0.5 - t2 / 24.0, 1.0 / 6.0 - t2 / 120.0)
-    } else {
-        let (s, c) = theta.sin_cos();
-        ((1.0 - c) / t2, (theta - s) / (t2 * theta))
-    };
-    let k = skew(omega);
-    Matrix3::identity() + k * a + k * k * b
+    jexp3(&-omega)
 }
 
 /// The transformation `exp6(ξ)` of a twist `ξ = (linear ρ (m), angular ω (rad))`.

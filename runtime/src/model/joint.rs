@@ -9,7 +9,7 @@
 use nalgebra::{Matrix3, Vector3};
 
 use super::{BodyId, FrameId, Inertia};
-use crate::math::{rotation_from_quaternion_xyzw, JointSpace, Se3};
+use crate::math::{rotation_from_quaternion_xyzw, se2_from_q, JointSpace, Se3};
 
 /// The kind of motion of a joint.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -64,18 +64,7 @@ impl JointKind {
                 translation: Vector3::zeros(),
             },
             JointKind::Prismatic { axis } => Se3::from_translation(axis * q[0]),
-            JointKind::Planar => {
-                let n = q[2].hypot(q[3]);
-                let (c, s) = if n > 0.0 {
-                    (q[2] / n, q[3] / n)
-                } else {
-                    (1.0, 0.0)
-                };
-                Se3 {
-                    rotation: Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0),
-                    translation: Vector3::new(q[0], q[1], 0.0),
-                }
-            }
+            JointKind::Planar => se2_from_q(q),
             JointKind::FreeFlyer => Se3 {
                 rotation: rotation_from_quaternion_xyzw([q[3], q[4], q[5], q[6]]),
                 translation: Vector3::new(q[0], q[1], q[2]),

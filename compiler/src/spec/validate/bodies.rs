@@ -22,7 +22,9 @@ use crate::ir::{BalanceIr, ContactIr, MeshIr};
 use crate::spec::diagnostic::{Code, Diagnostic};
 use crate::spec::models::{read_srdf, SrdfInfo, UrdfInfo};
 use crate::spec::path::DocPath;
-use crate::spec::task_file::{EnvironmentSpec, ObjectSpec, PoseSpec, RobotSpec, TaskFile};
+use crate::spec::task_file::{
+    CollisionSpec, EnvironmentSpec, ObjectSpec, PoseSpec, RobotSpec, TaskFile,
+};
 use crate::spec::tolerant::Tolerant;
 
 /// The kind of a body.
@@ -46,6 +48,8 @@ pub(super) struct Body<'t> {
     pub(super) urdf_text: Option<String>,
     /// `None` when the URDF could not be read (the error is reported).
     pub(super) urdf: Option<UrdfInfo>,
+    /// The SRDF file name as the task file writes it.
+    pub(super) srdf_file: Option<&'t str>,
     pub(super) srdf_text: Option<String>,
     pub(super) srdf: Option<SrdfInfo>,
     pub(super) robot: Option<&'t RobotSpec>,
@@ -64,6 +68,7 @@ struct BodySource<'t> {
     root_joint: RootJoint,
     base_pose: Option<&'t PoseSpec>,
     translation_bounds: Option<[[f64; 2]; 3]>,
+    collision: Option<&'t CollisionSpec>,
     robot: Option<&'t RobotSpec>,
     object: Option<&'t ObjectSpec>,
     environment: Option<&'t EnvironmentSpec>,
@@ -80,45 +85,41 @@ pub(super) fn read_bodies<'t>(c: &mut Checker<'_>, file: &'t TaskFile) -> Vec<Bo
             .copied()
             .unwrap_or(default)
     };
+    // The fields the three sections share, read off a robot, object or environment spec.
+    macro_rules! source {
+        ($kind:expr, $spec:expr, $default_root:expr) => {
+            BodySource {
+                kind: $kind,
+                urdf: &$spec.urdf,
+                srdf: $spec.srdf.as_deref(),
+                root_joint: root(&$spec.root_joint, $default_root),
+                base_pose: $spec.base_pose.as_ref(),
+                translation_bounds: $spec.translation_bounds,
+                collision: $spec.collision.as_ref().and_then(Tolerant::valid),
+                robot: None,
+                object: None,
+                environment: None,
+            }
+        };
+    }
     for (n, r) in valid(&file.robots).into_iter().flat_map(|m| m.iter()) {
         let source = BodySource {
-            kind: BodyKind::Robot,
-            urdf: &r.urdf,
-            srdf: r.srdf.as_deref(),
-            root_joint: root(&r.root_joint, RootJoint::Fixed),
-            base_pose: r.base_pose.as_ref(),
-            translation_bounds: r.translation_bounds,
             robot: Some(r),
-            object: None,
-            environment: None,
+            ..source!(BodyKind::Robot, r, RootJoint::Fixed)
         };
         sources.push((n, top.key("robots").key(n), source));
     }
     for (n, o) in valid(&file.objects).into_iter().flat_map(|m| m.iter()) {
         let source = BodySource {
-            kind: BodyKind::Object,
-            urdf: &o.urdf,
-            srdf: o.srdf.as_deref(),
-            root_joint: root(&o.root_joint, RootJoint::Freeflyer),
-            base_pose: o.base_pose.as_ref(),
-            translation_bounds: o.translation_bounds,
-            robot: None,
             object: Some(o),
-            environment: None,
+            ..source!(BodyKind::Object, o, RootJoint::Freeflyer)
         };
         sources.push((n, top.key("objects").key(n), source));
     }
     for (n, e) in valid(&file.environment).into_iter().flat_map(|m| m.iter()) {
         let source = BodySource {
-            kind: BodyKind::Environment,
-            urdf: &e.urdf,
-            srdf: e.srdf.as_deref(),
-            root_joint: root(&e.root_joint, RootJoint::Fixed),
-            base_pose: e.base_pose.as_ref(),
-            translation_bounds: e.translation_bounds,
-            robot: None,
-            object: None,
             environment: Some(e),
+            ..source!(BodyKind::Environment, e, RootJoint::Fixed)
         };
         sources.push((n, top.key("environment").key(n), source));
     }
@@ -196,6 +197,7 @@ fn load_body<'t>(
         root_joint,
         base_pose,
         translation_bounds,
+        collision,
         robot,
         object,
         environment,
@@ -243,6 +245,7 @@ fn load_body<'t>(
         urdf_path: None,
         urdf_text: None,
         urdf: None,
+        srdf_file: srdf,
         srdf_text: None,
         srdf: None,
         robot,
@@ -290,11 +293,6 @@ fn load_body<'t>(
             body.srdf_text = Some(text);
         }
     }
-    let collision = robot
-        .and_then(|r| r.collision.as_ref())
-        .or_else(|| object.and_then(|o| o.collision.as_ref()))
-        .or_else(|| environment.and_then(|e| e.collision.as_ref()))
-        .and_then(Tolerant::valid);
     if let Some(spec) = collision {
         body.collision = c.collision(&body, spec, &path.key("collision"));
     }

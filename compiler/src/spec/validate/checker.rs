@@ -167,12 +167,7 @@ impl<'a> Checker<'a> {
         same: bool,
         path: &DocPath,
     ) {
-        let srdf = body
-            .robot
-            .and_then(|r| r.srdf.as_deref())
-            .or(body.object.and_then(|o| o.srdf.as_deref()))
-            .or(body.environment.and_then(|e| e.srdf.as_deref()))
-            .unwrap_or("the SRDF");
+        let srdf = body.srdf_file.unwrap_or("the SRDF");
         if same {
             self.report_key(
                 Diagnostic::warning(

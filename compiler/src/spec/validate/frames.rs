@@ -121,10 +121,30 @@ trait YamlItem {
     ) -> (Option<FrameDef>, bool);
 }
 
-/// An SRDF definition of a gripper, handle or contact.
-trait SrdfItem {
+/// The name and line of an SRDF element.
+trait SrdfElement {
     fn name(&self) -> &str;
     fn line(&self) -> u32;
+}
+
+/// [`SrdfElement`] for the element types of [`crate::spec::models`], which all have `name`
+/// and `line` fields.
+macro_rules! srdf_element {
+    ($t:ty) => {
+        impl SrdfElement for $t {
+            fn name(&self) -> &str {
+                &self.name
+            }
+
+            fn line(&self) -> u32 {
+                self.line
+            }
+        }
+    };
+}
+
+/// An SRDF definition of a gripper, handle or contact.
+trait SrdfItem: SrdfElement {
     /// The definition as written (its quaternion not yet normalised).
     fn written(&self) -> FrameDef;
     /// Checks what its kind adds to the link (reported at the body's `srdf` key);
@@ -266,15 +286,9 @@ impl YamlItem for GripperSpec {
     }
 }
 
+srdf_element!(SrdfGripper);
+
 impl SrdfItem for SrdfGripper {
-    fn name(&self) -> &str {
-        &self.name
-    }
-
-    fn line(&self) -> u32 {
-        self.line
-    }
-
     fn written(&self) -> FrameDef {
         FrameDef {
             clearance: self.clearance,
@@ -336,15 +350,9 @@ impl YamlItem for HandleSpec {
     }
 }
 
+srdf_element!(SrdfHandle);
+
 impl SrdfItem for SrdfHandle {
-    fn name(&self) -> &str {
-        &self.name
-    }
-
-    fn line(&self) -> u32 {
-        self.line
-    }
-
     fn written(&self) -> FrameDef {
         FrameDef {
             clearance: self.clearance,
@@ -401,15 +409,9 @@ impl YamlItem for ContactSpec {
     }
 }
 
+srdf_element!(SrdfContact);
+
 impl SrdfItem for SrdfContact {
-    fn name(&self) -> &str {
-        &self.name
-    }
-
-    fn line(&self) -> u32 {
-        self.line
-    }
-
     fn written(&self) -> FrameDef {
         FrameDef {
             points: self.points.clone(),
