@@ -32,12 +32,12 @@ use crate::math::dense::{axpy, dot, gemm_nn, transpose};
 #[derive(Clone, Debug)]
 pub struct ExplicitNullSpaceSolver {
     settings: StackSolverSettings,
-    workspace: NullSpaceWorkspace,
+    workspace: ExplicitWorkspace,
     clamping: BoundClamping,
 }
 
 #[derive(Clone, Debug)]
-struct NullSpaceWorkspace {
+struct ExplicitWorkspace {
     nv: usize,
     dims: Vec<usize>,
     decomposition: LevelDecomposition,
@@ -54,7 +54,7 @@ impl ExplicitNullSpaceSolver {
         let max_m = level_dims.iter().copied().max().unwrap_or(0);
         ExplicitNullSpaceSolver {
             settings,
-            workspace: NullSpaceWorkspace {
+            workspace: ExplicitWorkspace {
                 nv,
                 dims: level_dims.to_vec(),
                 decomposition: LevelDecomposition::new(max_m, nv),
@@ -87,7 +87,7 @@ impl ExplicitNullSpaceSolver {
     }
 }
 
-impl NullSpaceWorkspace {
+impl ExplicitWorkspace {
     fn pass(
         &mut self,
         problem: &StackProblem,
