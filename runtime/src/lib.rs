@@ -7,7 +7,7 @@
 //! Layers, bottom to top (each only uses the ones before it):
 //! `math` -> `model` -> `geometry` -> `constraints` -> `solver` -> `artifact` / `graph` ->
 //! `planner` -> `control` -> `exec`; `files` (bounded reads, atomic writes, directory
-//! locks), `stop` (a shared stop request) and [`error_chain`] (an error with its causes, as
+//! locks), `stop` (a shared stop request) and [`error_chain()`] (an error with its causes, as
 //! one line) serve them all.
 //!
 //! Conventions, stated once for the whole crate: SI units (m, rad, s, kg, N), angles in

@@ -64,16 +64,17 @@ impl OutputDir {
             let path = entry.path();
             let is_dir = std::fs::symlink_metadata(&path).is_ok_and(|m| m.is_dir());
             if is_dir {
-                return Err(fail(format!(
-                    "`{}` is a directory where agimus writes a file\n  hint: remove or rename it, or write into another directory",
-                    path.display()
-                )));
-            }
-            std::fs::remove_file(&path).map_err(|e| {
-                fail(format!(
-                    "cannot remove the earlier output `{}`: {e}",
+                return Err(Failure::message(format!(
+                    "`{}` is a directory where agimus writes a file",
                     path.display()
                 ))
+                .with_hint("remove or rename it, or write into another directory"));
+            }
+            std::fs::remove_file(&path).map_err(|e| {
+                Failure::error(
+                    format!("cannot remove the earlier output `{}`", path.display()),
+                    e,
+                )
             })?;
         }
         Ok(OutputDir {

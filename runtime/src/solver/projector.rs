@@ -2,17 +2,18 @@
 //!
 //! # Method
 //!
-//! Iteration: `q_{k+1} = saturate(q_k ⊕ α d_k)` where `d_k` is the hierarchical least-squares
-//! solution of `J_l d = -e_l` over the priority levels ([`HierarchicalLeastSquares`]: each level in
-//! the null space of the levels above, rank-revealing, optionally damped), scaled down to
-//! `max_step_norm`, and `α ∈ {1, 1/2, ..}` is chosen by backtracking on the squared error `φ = Σ
-//! |e_l|²` of the required levels down to the first one above its threshold (a lexicographic merit:
-//! a lower level cannot be traded against a higher one that is not solved yet) (Armijo: `φ(α) ≤ (1
-//! - 2cα) φ(0)`; when no step satisfies it, the smallest step is taken if it decreases φ at all,
-//! else the projection fails with [`FailureReason::NoDescent`]; after `max_stalled_steps` such
-//! steps in a row it fails with [`FailureReason::Stalled`]: the iterates crawl into a local minimum
-//! of φ off the manifold, and planners are better served by an early failure than by spending the
-//! remaining iterations there).
+//! Iteration: `q_{k+1} = saturate(q_k ⊕ α d_k)` where `d_k` is the hierarchical
+//! least-squares solution of `J_l d = -e_l` over the priority levels
+//! ([`HierarchicalLeastSquares`]: each level in the null space of the levels above,
+//! rank-revealing, optionally damped), scaled down to `max_step_norm`, and
+//! `α ∈ {1, 1/2, ..}` is chosen by backtracking on the squared error `φ = Σ |e_l|²` of the
+//! required levels down to the first one above its threshold (a lexicographic merit: a
+//! lower level cannot be traded against a higher one that is not solved yet) (Armijo:
+//! `φ(α) ≤ (1 - 2cα) φ(0)`; when no step satisfies it, the smallest step is taken if it
+//! decreases φ at all, else the projection fails with [`FailureReason::NoDescent`]; after
+//! `max_stalled_steps` such steps in a row it fails with [`FailureReason::Stalled`]: the
+//! iterates crawl into a local minimum of φ off the manifold, and planners are better
+//! served by an early failure than by spending the remaining iterations there).
 //!
 //! Joint limits: after each step q is clamped to the model's bounds (scalar joints,
 //! free-flyer and planar translations). A bounded coordinate on its bound that the step
