@@ -1,37 +1,43 @@
-//! [`ProjectorSolver`]: the classic projector formulation of the Stack of Tasks, eq. (2a)/(2b)
-//! of the Agimus paper, kept as a baseline for [`super::HierarchicalSolver`]:
+//! [`ExplicitNullSpaceSolver`]: the classic formulation of the Stack of Tasks with explicit
+//! null-space projector matrices `P_i`, eq. (2a)/(2b) of the Agimus paper, kept as a
+//! baseline for [`super::HierarchicalSolver`].
+//!
+//! Conventions: as [`super::HierarchicalSolver`]; no allocation in
+//! [`ExplicitNullSpaceSolver::solve`].
+//!
+//! # Method
+//!
+//! Level by level (highest priority first):
 //!
 //! ```text
 //! q̇_{i+1} = q̇_i + (J_i P_i)⁺ (ė*_i − J_i q̇_i)       (2a)
 //! P_{i+1} = P_i − (J_i P_i)⁺ (J_i P_i)               (2b)
 //! ```
 //!
-//! with `P_0` the diagonal selection of the free coordinates (see `clamping.rs`). Every level
-//! works on the full `nv × nv` projector, which is what makes it slower than eq. (5). (2a)
-//! uses the same damped rank-revealing pseudo-inverse as eq. (5); (2b) uses the undamped one
-//! with the same rank, `P_{i+1} = P_i − V_range V_rangeᵀ`, so that `P_i` stays an orthogonal
-//! projector (a damped `(J P)⁺ (J P)` is not one) and both formulations give the same velocity
-//! with and without damping.
-//!
-//! Conventions: as [`super::HierarchicalSolver`]; no allocation in [`ProjectorSolver::solve`].
+//! with `P_0` the diagonal selection of the free coordinates (see `clamping.rs`). Every
+//! level works on the full `nv × nv` projector, which is what makes it slower than eq. (5).
+//! (2a) uses the same damped rank-revealing pseudo-inverse as eq. (5); (2b) uses the
+//! undamped one with the same rank, `P_{i+1} = P_i − V_range V_rangeᵀ`, so that `P_i` stays
+//! an orthogonal projector (a damped `(J P)⁺ (J P)` is not one) and both formulations give
+//! the same velocity with and without damping.
 
 use nalgebra::DVector;
 
 use super::clamping::{BoundClamping, SolveReport};
 use super::decomposition::LevelDecomposition;
-use super::{ControlError, SolverSettings, StackProblem};
+use super::{ControlError, StackProblem, StackSolverSettings};
 use crate::math::dense::{axpy, dot, gemm_nn, transpose};
 
 /// Hierarchical solver with explicit projectors (eq. 2), set up for fixed level dimensions.
 #[derive(Clone, Debug)]
-pub struct ProjectorSolver {
-    settings: SolverSettings,
-    workspace: ProjectorWorkspace,
+pub struct ExplicitNullSpaceSolver {
+    settings: StackSolverSettings,
+    workspace: ExplicitWorkspace,
     clamping: BoundClamping,
 }
 
 #[derive(Clone, Debug)]
-struct ProjectorWorkspace {
+struct ExplicitWorkspace {
     nv: usize,
     dims: Vec<usize>,
     decomposition: LevelDecomposition,
@@ -42,13 +48,13 @@ struct ProjectorWorkspace {
     range: Vec<f64>,
 }
 
-impl ProjectorSolver {
+impl ExplicitNullSpaceSolver {
     /// A solver for levels of the given dimensions over `nv` velocity coordinates.
-    pub fn new(level_dims: &[usize], nv: usize, settings: SolverSettings) -> Self {
+    pub fn new(level_dims: &[usize], nv: usize, settings: StackSolverSettings) -> Self {
         let max_m = level_dims.iter().copied().max().unwrap_or(0);
-        ProjectorSolver {
+        ExplicitNullSpaceSolver {
             settings,
-            workspace: ProjectorWorkspace {
+            workspace: ExplicitWorkspace {
                 nv,
                 dims: level_dims.to_vec(),
                 decomposition: LevelDecomposition::new(max_m, nv),
@@ -69,14 +75,7 @@ impl ProjectorSolver {
         qdot: &mut DVector<f64>,
     ) -> Result<SolveReport, ControlError> {
         let nv = self.workspace.nv;
-        problem.validate(&self.workspace.dims, nv)?;
-        if qdot.len() != nv {
-            return Err(ControlError::VectorSize {
-                what: "qdot",
-                found: qdot.len(),
-                expected: nv,
-            });
-        }
+        problem.validate_solve(&self.workspace.dims, nv, qdot)?;
         let settings = self.settings;
         let workspace = &mut self.workspace;
         Ok(self.clamping.run(
@@ -88,11 +87,11 @@ impl ProjectorSolver {
     }
 }
 
-impl ProjectorWorkspace {
+impl ExplicitWorkspace {
     fn pass(
         &mut self,
         problem: &StackProblem,
-        settings: &SolverSettings,
+        settings: &StackSolverSettings,
         free: &[usize],
         base: &[f64],
         qdot: &mut [f64],
