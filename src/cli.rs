@@ -65,6 +65,13 @@ pub enum Command {
     /// at 1 kHz with failure detection and re-planning; writes plan.json, trajectory.csv,
     /// run.mcap, report.json and report.html. Exit status 0 only when the task succeeded.
     Run(RunArgs),
+    /// Run the task on a robot over ROS 2 (DDS): estimate from its joint states and tracked
+    /// poses, plan, execute every segment with its compiled controller, publish what a user
+    /// watches. Exit status 0 only when the task succeeded.
+    Serve(crate::commands::serve::ServeArgs),
+    /// The simulated world as a ROS 2 node (a ros2_control robot with forward velocity and
+    /// gripper command controllers, and a fiducial tracker) for `agimus serve`.
+    SimRobot(crate::commands::sim_robot::SimRobotArgs),
     /// Print a robot model (URDF or task file): joint tree, frames, limits, nq/nv, and
     /// optionally frame poses at a configuration.
     Model(ModelArgs),
@@ -344,7 +351,7 @@ pub struct RunArgs {
 const MAX_SECONDS: f64 = 365.0 * 24.0 * 3600.0;
 
 /// A finite, positive number of seconds of at most a year.
-fn positive_seconds(text: &str) -> Result<Duration, String> {
+pub(crate) fn positive_seconds(text: &str) -> Result<Duration, String> {
     let x: f64 = text
         .trim()
         .parse()
@@ -363,7 +370,7 @@ fn positive_seconds(text: &str) -> Result<Duration, String> {
 }
 
 /// A finite number >= 0.
-fn non_negative(text: &str) -> Result<f64, String> {
+pub(crate) fn non_negative(text: &str) -> Result<f64, String> {
     let x: f64 = text
         .trim()
         .parse()

@@ -58,6 +58,8 @@ fn main() -> ExitCode {
         Command::Model(args) => commands::model::run(args),
         Command::Plan(args) => commands::plan::run(args),
         Command::Run(args) => commands::run::run(args),
+        Command::Serve(args) => commands::serve::run(args),
+        Command::SimRobot(args) => commands::sim_robot::run(args),
         Command::Completions(args) => commands::manual::completions(args),
         Command::Man => commands::manual::man(),
     };

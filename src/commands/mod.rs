@@ -3,6 +3,7 @@
 pub mod artifact_input;
 pub mod check;
 pub mod compile;
+pub mod deployment;
 pub mod diff_graph;
 pub mod explain;
 pub mod graph;
@@ -11,3 +12,5 @@ pub mod model;
 pub mod output_dir;
 pub mod plan;
 pub mod run;
+pub mod serve;
+pub mod sim_robot;

@@ -120,6 +120,7 @@
 
 mod de;
 mod diagnostic;
+mod document;
 mod load;
 mod models;
 mod options;
@@ -137,6 +138,7 @@ mod xacro;
 mod yaml;
 
 pub use diagnostic::{render_plain, Code, Diagnostic, Severity};
+pub use document::Document;
 pub use load::{load, load_source, parse_task, read_task_file, LoadResult};
 pub use options::{LoadOptions, Unresolved};
 pub use path::{DocPath, Segment};

@@ -26,6 +26,7 @@ mod pose_filter;
 mod projector_port;
 mod report;
 mod resting;
+mod robot_port;
 mod run_monitor;
 mod scene;
 mod sim_world;
@@ -53,6 +54,8 @@ pub use report::{
     FailureRecord, GraspRecord, ObjectPoseError, RunReport, SegmentSummary, Stage, StageTimings,
     TaskErrorMax, TickTimes,
 };
+pub use run_monitor::TickHistogram;
+pub use robot_port::{is_robot_lost, RobotPort, SimRobot};
 pub use resting::{rest_on_support, rotation_between, RestingPlace, RestingTolerances};
 pub use scene::{
     grasp_error, state_grasps, transition_grasp, FrameRef, Scene, SceneFixture, SceneGripper,

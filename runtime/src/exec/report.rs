@@ -54,6 +54,9 @@ pub enum FailureKind {
     ObjectDisturbed,
     /// A robot link penetrates the environment beyond the threshold.
     RobotContact,
+    /// The robot stopped answering (no joint states within the watchdog's time, or its
+    /// node left): the commands were zeroed and the run stopped.
+    RobotLost,
 }
 
 /// One failure seen during the run.

@@ -19,9 +19,9 @@ use crate::model::{
 };
 
 /// Tick times in bins of 0.1 µs up to 10 ms (longer ticks counted in the last bin, the exact
-/// maximum kept).
+/// maximum kept); also the command latencies of the ROS 2 nodes.
 #[derive(Clone, Debug)]
-pub(crate) struct TickHistogram {
+pub struct TickHistogram {
     bins: Vec<u32>,
     count: u64,
     max_us: f64,
@@ -30,7 +30,9 @@ pub(crate) struct TickHistogram {
 const BIN_US: f64 = 0.1;
 
 impl TickHistogram {
-    pub(crate) fn new() -> Self {
+    /// An empty histogram.
+    #[allow(clippy::new_without_default)]
+    pub fn new() -> Self {
         TickHistogram {
             bins: vec![0; 100_000],
             count: 0,
@@ -38,7 +40,8 @@ impl TickHistogram {
         }
     }
 
-    pub(crate) fn record(&mut self, d: Duration) {
+    /// Counts one duration.
+    pub fn record(&mut self, d: Duration) {
         let us = d.as_secs_f64() * 1e6;
         let bin = ((us / BIN_US) as usize).min(self.bins.len() - 1);
         self.bins[bin] += 1;
@@ -58,7 +61,8 @@ impl TickHistogram {
         self.max_us
     }
 
-    pub(crate) fn times(&self) -> Option<TickTimes> {
+    /// Median, 99th percentile and maximum (µs), once something was counted.
+    pub fn times(&self) -> Option<TickTimes> {
         (self.count > 0).then(|| TickTimes {
             ticks: self.count,
             median: self.quantile(0.5),

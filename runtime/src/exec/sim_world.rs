@@ -194,6 +194,14 @@ pub enum WorldEventKind {
         /// Deepest penetration (m).
         depth_m: f64,
     },
+    /// The robot stopped answering: no joint states for `silent_s`, or its node left. Every
+    /// later command is a zero velocity; the run ends.
+    RobotLost {
+        /// How long nothing was heard from it (s).
+        silent_s: f64,
+        /// What was seen.
+        reason: String,
+    },
 }
 
 impl WorldEventKind {
@@ -207,6 +215,7 @@ impl WorldEventKind {
                 | WorldEventKind::Tipped { .. }
                 | WorldEventKind::Disturbed { .. }
                 | WorldEventKind::RobotContact { .. }
+                | WorldEventKind::RobotLost { .. }
         )
     }
 }

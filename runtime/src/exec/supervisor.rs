@@ -25,8 +25,8 @@ use super::{
     free_flyer_pose, segment_duration, segment_end, state_grasps, transition_grasp,
     CalibrationRecord, CameraFrame, ControlInput, ControlOutput, ControlStatus, ControllerPort,
     EstimateSummary, Estimator, ExecError, ExecObserver, FailureKind, FailureRecord, GraspRecord,
-    GripperCommand, MarkerSensor, Measurements, ObjectPoseError, PlanRequest, PlannerPort,
-    ProjectorPort, RunReport, SegmentSummary, SimWorld, Stage, TaskErrorMax, TickRecord,
+    GripperCommand, Measurements, ObjectPoseError, PlanRequest, PlannerPort,
+    ProjectorPort, RobotPort, RunReport, SegmentSummary, Stage, TaskErrorMax, TickRecord,
     WorldEventKind,
 };
 use crate::artifact::{Artifact, WaypointKind};
@@ -111,10 +111,8 @@ impl GoalPoses {
 
 /// The parts a supervised run works with.
 pub struct Supervisor<'a> {
-    /// The simulated world.
-    pub world: &'a mut SimWorld,
-    /// Its sensors.
-    pub sensor: &'a mut MarkerSensor,
+    /// The robot and its sensors (the simulated world, or a robot over a middleware).
+    pub robot: &'a mut dyn RobotPort,
     /// The estimator.
     pub estimator: &'a mut Estimator,
     /// The projector used by the estimator.
@@ -159,8 +157,8 @@ impl Supervisor<'_> {
     pub fn run(&mut self) -> RunReport {
         let started = Instant::now();
         let mut report = RunReport::default();
-        let nv = self.world.kinematics().layout().nv();
-        let scene = self.world.scene();
+        let nv = self.estimator.kinematics().layout().nv();
+        let scene = self.robot.scene();
         let mut lp = Loop {
             out: ControlOutput::new(nv, scene.grippers.len()),
             forces: vec![0.0; scene.grippers.len()],
@@ -176,6 +174,7 @@ impl Supervisor<'_> {
         report.execution.executor = self.controller.name().to_string();
         let mut attempt = 0;
         loop {
+            self.robot.hold();
             if self.stopped(&mut report, Stage::Estimation, None, "before") {
                 break;
             }
@@ -185,7 +184,7 @@ impl Supervisor<'_> {
             if attempt == 0 {
                 self.look_at_the_scene();
             }
-            let m = self.sensor.measure(self.world);
+            let m = self.robot.measure();
             let estimate = self.estimator.estimate(&m, self.projector);
             report.timings.estimation_s += t0.elapsed().as_secs_f64();
             let estimate = match estimate {
@@ -258,7 +257,7 @@ impl Supervisor<'_> {
                 Outcome::Stop => break,
                 Outcome::Completed => {
                     self.observer.on_stage(Stage::GoalCheck, attempt - 1);
-                    let m = self.sensor.measure(self.world);
+                    let m = self.robot.measure();
                     match self.goal_deviation(&m) {
                         None => {
                             report.success = true;
@@ -301,16 +300,12 @@ impl Supervisor<'_> {
             report.replans += 1;
         }
         report.execution.statistics = self.controller.statistics();
-        report.execution.world = if self.world.is_physical() {
-            "physical"
-        } else {
-            "kinematic"
-        }
-        .to_string();
-        report.execution.physics_step_us = self.world.physics_step_times();
-        report.simulated_time_s = self.world.time();
+        self.robot.hold();
+        report.execution.world = self.robot.kind().to_string();
+        report.execution.physics_step_us = self.robot.physics_step_times();
+        report.simulated_time_s = self.robot.time();
         report.final_errors = self.final_errors();
-        report.faults_without_effect = self.world.faults_without_effect();
+        report.faults_without_effect = self.robot.faults_without_effect();
         report.timings.total_s = started.elapsed().as_secs_f64();
         self.observer.on_finish(&report);
         report
@@ -328,7 +323,7 @@ impl Supervisor<'_> {
         if !self.stop.is_raised() {
             return false;
         }
-        let t = self.world.time();
+        let t = self.robot.time();
         let during = match segment {
             Some((index, transition)) => format!("{when} segment {index} (`{transition}`)"),
             None => format!("{when} {}", format!("{stage:?}").to_lowercase()),
@@ -359,7 +354,7 @@ impl Supervisor<'_> {
         recovered: bool,
     ) {
         let record = FailureRecord {
-            t_s: self.world.time(),
+            t_s: self.robot.time(),
             stage,
             segment,
             transition: transition.map(str::to_string),
@@ -373,13 +368,13 @@ impl Supervisor<'_> {
 
     fn execute(&mut self, plan: &Plan, lp: &mut Loop, report: &mut RunReport) -> Outcome {
         self.controller.begin_plan();
-        let camera_period = 1.0 / self.sensor.settings().camera_rate_hz.max(1e-3);
+        let camera_period = 1.0 / self.robot.camera_rate_hz().max(1e-3);
         for seg in &plan.segments {
             let index = lp.segment;
             lp.segment += 1;
             let duration = segment_duration(seg);
-            self.world.begin_segment(index, duration);
-            if let Err(e) = self.controller.begin(index, seg, self.world.q().as_slice()) {
+            self.robot.begin_segment(index, duration);
+            if let Err(e) = self.controller.begin(index, seg, self.robot.q().as_slice()) {
                 self.fail(
                     report,
                     Stage::Execution,
@@ -400,22 +395,22 @@ impl Supervisor<'_> {
                 .controller
                 .clone()
                 .unwrap_or_else(|| seg.transition.clone());
-            let t_start = self.world.time();
+            let t_start = self.robot.time();
             lp.world_failure = None;
             let status = loop {
-                let t = self.world.time() - t_start;
+                let t = self.robot.time() - t_start;
                 for (g, f) in lp.forces.iter_mut().enumerate() {
-                    *f = self.world.gripper_force(g);
+                    *f = self.robot.gripper_force(g);
                 }
-                let camera = self.world.time() >= lp.next_camera_s;
+                let camera = self.robot.time() >= lp.next_camera_s;
                 if camera {
-                    self.sensor.camera_frame(self.world, &mut lp.camera);
+                    self.robot.camera_frame(&mut lp.camera);
                     self.estimator.observe_fixtures(&lp.camera.fixtures);
-                    lp.next_camera_s = self.world.time() + camera_period;
+                    lp.next_camera_s = self.robot.time() + camera_period;
                 }
                 let input = ControlInput {
                     t_s: t,
-                    q: self.world.q().as_slice(),
+                    q: self.robot.q().as_slice(),
                     forces: &lp.forces,
                     camera: camera.then_some(&lp.camera),
                 };
@@ -423,16 +418,16 @@ impl Supervisor<'_> {
                 for (m, e) in lp.task_max.iter_mut().zip(&lp.out.task_errors) {
                     *m = m.max(*e);
                 }
-                self.world.step(lp.out.v.as_slice(), &lp.out.grippers);
+                self.robot.step(lp.out.v.as_slice(), &lp.out.grippers);
                 self.forward_events(lp, report);
                 for (oi, x) in lp.objects.iter_mut().enumerate() {
-                    *x = self.world.object_pose(oi);
+                    *x = self.robot.object_pose(oi);
                 }
                 self.observer.on_tick(&TickRecord {
-                    t_s: self.world.time(),
+                    t_s: self.robot.time(),
                     segment: index,
                     controller: &controller_name,
-                    q: self.world.q().as_slice(),
+                    q: self.robot.q().as_slice(),
                     task_errors: &lp.out.task_errors,
                     task_errors_by_unit: &lp.out.task_errors_by_unit,
                     task_names: &names,
@@ -475,7 +470,7 @@ impl Supervisor<'_> {
                 index,
                 transition: seg.transition.clone(),
                 start_s: t_start,
-                end_s: self.world.time(),
+                end_s: self.robot.time(),
                 tasks: names
                     .iter()
                     .zip(&lp.task_max)
@@ -486,6 +481,21 @@ impl Supervisor<'_> {
                     .collect(),
             });
             self.observer.on_segment_end(index, seg, &status);
+            if let Some((FailureKind::RobotLost, reason)) = &lp.world_failure {
+                // Nothing can be executed without the robot (its commands are zeroed).
+                let reason = reason.clone();
+                self.fail(
+                    report,
+                    Stage::Execution,
+                    Some(index),
+                    Some(&seg.transition),
+                    FailureKind::RobotLost,
+                    reason.clone(),
+                    false,
+                );
+                report.stopped = Some(format!("segment {index} (`{}`): {reason}", seg.transition));
+                return Outcome::Stop;
+            }
             if let Some((kind, reason)) = lp.world_failure.take() {
                 // The plan no longer describes the world: wait for it to come to rest, then
                 // estimate it again.
@@ -510,7 +520,7 @@ impl Supervisor<'_> {
                 if self.is_approach(seg) {
                     // The servo did not bring the gripper onto the handle in time: correct
                     // the gripper's calibration from its marker before re-planning.
-                    let m = self.sensor.measure(self.world);
+                    let m = self.robot.measure();
                     if let Some(g) = self.approach_gripper(seg) {
                         self.calibrate(g, &m, report);
                     }
@@ -519,7 +529,7 @@ impl Supervisor<'_> {
             }
             push_state(report, &seg.to_state);
             if seg.from_state != seg.to_state {
-                let m = self.sensor.measure(self.world);
+                let m = self.robot.measure();
                 if let Some(reason) = self.plan_deviation(seg, &m) {
                     return self.mismatch(report, index, seg, FailureKind::WorldMismatch, reason);
                 }
@@ -565,15 +575,15 @@ impl Supervisor<'_> {
     /// Returns the failures the world reported meanwhile.
     fn hold_still(&mut self, index: usize, lp: &mut Loop) -> Vec<(FailureKind, String)> {
         let mut failures = Vec::new();
-        let t_end = self.world.time() + self.settings.settle_wait_s;
+        let t_end = self.robot.time() + self.settings.settle_wait_s;
         lp.out.v.fill(0.0);
         lp.out.grippers.fill(GripperCommand::Hold);
-        while !self.world.objects_at_rest() && self.world.time() < t_end {
+        while !self.robot.objects_at_rest() && self.robot.time() < t_end {
             if self.stop.is_raised() {
                 return failures;
             }
-            self.world.step(lp.out.v.as_slice(), &lp.out.grippers);
-            let events = self.world.events();
+            self.robot.step(lp.out.v.as_slice(), &lp.out.grippers);
+            let events = self.robot.events();
             for e in &events[lp.events_seen..] {
                 self.observer.on_world_event(e);
                 if e.kind.is_failure() {
@@ -582,16 +592,16 @@ impl Supervisor<'_> {
             }
             lp.events_seen = events.len();
             for (oi, x) in lp.objects.iter_mut().enumerate() {
-                *x = self.world.object_pose(oi);
+                *x = self.robot.object_pose(oi);
             }
             for (g, f) in lp.forces.iter_mut().enumerate() {
-                *f = self.world.gripper_force(g);
+                *f = self.robot.gripper_force(g);
             }
             self.observer.on_tick(&TickRecord {
-                t_s: self.world.time(),
+                t_s: self.robot.time(),
                 segment: index,
                 controller: "hold",
-                q: self.world.q().as_slice(),
+                q: self.robot.q().as_slice(),
                 task_errors: &[],
                 task_errors_by_unit: &[],
                 task_names: &[],
@@ -604,7 +614,7 @@ impl Supervisor<'_> {
     }
 
     fn forward_events(&mut self, lp: &mut Loop, report: &mut RunReport) {
-        let events = self.world.events();
+        let events = self.robot.events();
         for e in &events[lp.events_seen..] {
             self.observer.on_world_event(e);
             if lp.world_failure.is_none() && e.kind.is_failure() {
@@ -688,11 +698,11 @@ impl Supervisor<'_> {
     /// The camera frames of `initial_look_s` of the still scene, to the estimator's
     /// fixtures (the frames are read at once: the world does not move meanwhile).
     fn look_at_the_scene(&mut self) {
-        let rate = self.sensor.settings().camera_rate_hz;
+        let rate = self.robot.camera_rate_hz();
         let frames = (self.settings.initial_look_s * rate).round().max(0.0) as usize;
         let mut frame = CameraFrame::default();
         for _ in 0..frames {
-            self.sensor.camera_frame(self.world, &mut frame);
+            self.robot.camera_frame(&mut frame);
             self.estimator.observe_fixtures(&frame.fixtures);
         }
     }
@@ -706,7 +716,7 @@ impl Supervisor<'_> {
         self.controller
             .apply_calibration(&gripper_name, &correction);
         report.calibrations.push(CalibrationRecord {
-            t_s: self.world.time(),
+            t_s: self.robot.time(),
             gripper: gripper_name,
             translation: [
                 correction.translation.x,
@@ -780,9 +790,9 @@ impl Supervisor<'_> {
             .objects
             .iter()
             .map(|&(oi, goal)| {
-                let (p, r) = pose_error(&goal, &self.world.object_pose(oi));
+                let (p, r) = pose_error(&goal, &self.robot.object_pose(oi));
                 ObjectPoseError {
-                    object: self.world.scene().objects[oi].name.clone(),
+                    object: self.robot.scene().objects[oi].name.clone(),
                     position_m: p,
                     rotation_deg: r.to_degrees(),
                 }
@@ -819,6 +829,10 @@ fn world_failure(kind: &WorldEventKind) -> (FailureKind, String) {
                 "a robot link penetrates the environment by {:.1} mm",
                 depth_m * 1e3
             ),
+        ),
+        WorldEventKind::RobotLost { silent_s, reason } => (
+            FailureKind::RobotLost,
+            format!("the robot stopped answering ({reason}; nothing heard for {silent_s:.3} s): commands zeroed"),
         ),
         other => (FailureKind::WorldMismatch, format!("{other:?}")),
     }

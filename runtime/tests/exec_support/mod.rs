@@ -183,7 +183,8 @@ pub mod tracking;
 
 use agimus_runtime::exec::{
     Estimator, EstimatorSettings, ExecObserver, FaultSet, GeometricProjector, GoalPoses,
-    MarkerSensor, NoObserver, RunReport, SensorSettings, SimWorld, Supervisor, SupervisorSettings,
+    MarkerSensor, NoObserver, RunReport, SensorSettings, SimRobot, SimWorld, Supervisor,
+    SupervisorSettings,
     WorldSettings,
 };
 use tracking::{TrackingController, TrackingSettings};
@@ -205,7 +206,7 @@ pub fn run_gantry(
         Vector3::new(0.3, 0.0, 0.3),
     );
     let q0 = config(&x_wg0, 0.0, start);
-    let mut world = SimWorld::new(
+    let world = SimWorld::new(
         Box::new(Gantry::new()),
         scene(),
         &q0,
@@ -214,7 +215,8 @@ pub fn run_gantry(
         seed,
     )
     .unwrap();
-    let mut sensor = MarkerSensor::new(SensorSettings::with_faults(&faults), seed);
+    let sensor = MarkerSensor::new(SensorSettings::with_faults(&faults), seed);
+    let mut robot = SimRobot { world, sensor };
     let mut estimator = Estimator::new(
         Box::new(Gantry::new()),
         scene(),
@@ -233,8 +235,7 @@ pub fn run_gantry(
         TrackingSettings::default(),
     );
     let report = Supervisor {
-        world: &mut world,
-        sensor: &mut sensor,
+        robot: &mut robot,
         estimator: &mut estimator,
         projector: &mut projector,
         planner: &mut planner,
@@ -247,7 +248,7 @@ pub fn run_gantry(
         stop: agimus_runtime::stop::StopFlag::default(),
     }
     .run();
-    (report, world)
+    (report, robot.world)
 }
 
 /// Runs without observer.

@@ -11,7 +11,7 @@ mod system_planner;
 pub use calibration::{apply_gripper_correction, corrected_model};
 pub use model_kinematics::ModelKinematics;
 pub use run_artifact::{
-    initial_grasps, recorder_options, run_artifact, sim_world, start_configuration, RunOptions,
-    WorldKind,
+    initial_grasps, recorder_options, run_artifact, run_on_robot, sim_world, simulated_robot,
+    start_configuration, RunOptions, WorldKind,
 };
 pub use system_planner::SystemPlanner;

@@ -23,8 +23,9 @@ use rand_chacha::ChaCha8Rng;
 use super::super::output::{short_state_label, BodyRole, RecorderOptions};
 use super::super::{
     rest_on_support, set_free_flyer_pose, Estimator, EstimatorSettings, ExecError, ExecObserver,
-    ExecutorSettings, FaultSet, GeometricProjector, GoalPoses, MarkerSensor, RunReport, Scene,
-    SensorSettings, SimWorld, StackExecutor, Supervisor, SupervisorSettings, WorldSettings,
+    ExecutorSettings, FaultSet, GeometricProjector, GoalPoses, MarkerSensor, RobotPort, RunReport,
+    Scene, SensorSettings, SimRobot, SimWorld, StackExecutor, Supervisor, SupervisorSettings,
+    WorldSettings,
 };
 use super::super::{BodyMaterial, PhysicsScene, PhysicsSettings};
 use super::{ModelKinematics, SystemPlanner};
@@ -98,24 +99,53 @@ impl Default for RunOptions {
     }
 }
 
-/// Runs the artifact's problem on `model` (built from `artifact.system`).
+/// Runs the artifact's problem on `model` (built from `artifact.system`) in the simulated
+/// world ([`simulated_robot`]).
 pub fn run_artifact(
     artifact: &Artifact,
     model: Arc<Model>,
     options: &RunOptions,
     observer: &mut dyn ExecObserver,
 ) -> Result<RunReport, ExecError> {
+    let mut robot = simulated_robot(artifact, &model, options)?;
+    run_on_robot(artifact, model, &mut robot, options, observer)
+}
+
+/// The simulated robot of a run of `artifact`: the world at the start configuration
+/// (perturbed as `options` asks), physical unless asked otherwise, and its sensors.
+pub fn simulated_robot(
+    artifact: &Artifact,
+    model: &Arc<Model>,
+    options: &RunOptions,
+) -> Result<SimRobot, ExecError> {
     let graph =
         ConstraintGraph::from_artifact(artifact).map_err(|source| ExecError::Graph { source })?;
-    let mut q0 = start_configuration(&model, artifact, &graph, &options.planner)?;
+    let mut q0 = start_configuration(model, artifact, &graph, &options.planner)?;
     let mut kin = ModelKinematics::new(model.clone());
     let scene = Scene::from_artifact(artifact, &mut kin, &q0)?;
     perturb_start(&scene, &mut kin, &mut q0, options);
-    let mut world = sim_world(artifact, &model, &kin, &scene, &q0, options)?;
+    let world = sim_world(artifact, model, &kin, &scene, &q0, options)?;
     let sensors = options
         .sensors
         .unwrap_or_else(|| SensorSettings::with_faults(&options.faults));
-    let mut sensor = MarkerSensor::new(sensors, options.seed);
+    let sensor = MarkerSensor::new(sensors, options.seed);
+    Ok(SimRobot { world, sensor })
+}
+
+/// Runs the artifact's problem on `robot` (whose scene was built from the same artifact and
+/// model): the estimator, projector, planner and controllers believe `model`; the
+/// supervisor executes every segment with its compiled controller.
+pub fn run_on_robot(
+    artifact: &Artifact,
+    model: Arc<Model>,
+    robot: &mut dyn RobotPort,
+    options: &RunOptions,
+    observer: &mut dyn ExecObserver,
+) -> Result<RunReport, ExecError> {
+    let graph =
+        ConstraintGraph::from_artifact(artifact).map_err(|source| ExecError::Graph { source })?;
+    let kin = ModelKinematics::new(model.clone());
+    let scene = robot.scene().clone();
     let mut estimator = Estimator::new(
         Box::new(kin.clone()),
         scene.clone(),
@@ -148,8 +178,7 @@ pub fn run_artifact(
     observer.on_goal(&goal_names);
     let mut controller = StackExecutor::new(artifact, model.clone(), scene, executor)?;
     let report = Supervisor {
-        world: &mut world,
-        sensor: &mut sensor,
+        robot,
         estimator: &mut estimator,
         projector: &mut projector,
         planner: &mut planner,

@@ -1,0 +1,247 @@
+//! The ROS 2 messages the nodes exchange, as serde types whose CDR form is the standard
+//! definitions' (`sensor_msgs/msg/JointState`, `tf2_msgs/msg/TFMessage`,
+//! `std_msgs/msg/Float64MultiArray`, `std_msgs/msg/String`): fields in the `.msg` order,
+//! `string` as a UTF-8 string, `T[]` as a sequence. The type names are the runtime's
+//! ([`agimus_runtime::exec::output::ros2_cdr`], which also writes them into the MCAP log);
+//! [`type_name`] turns one into the DDS form ros2-client announces.
+//!
+//! Conventions: times `builtin_interfaces/Time` (s and ns since the Unix epoch on the wire);
+//! poses `X_WF` with translations in m and quaternions (x, y, z, w).
+
+use agimus_runtime::exec::output::ros2_cdr::{RosType, JOINT_STATE, TF_MESSAGE};
+use agimus_runtime::math::Se3;
+use ros2_client::{Message, MessageTypeName};
+use serde::{Deserialize, Serialize};
+
+/// `std_msgs/msg/Float64MultiArray`.
+pub const FLOAT64_MULTI_ARRAY: &str = "std_msgs/msg/Float64MultiArray";
+/// `std_msgs/msg/String`.
+pub const STRING: &str = "std_msgs/msg/String";
+
+/// The ros2-client type name of `<package>/msg/<Type>`.
+pub fn type_name(full: &str) -> MessageTypeName {
+    let mut parts = full.split('/');
+    let package = parts.next().unwrap_or_default();
+    let name = parts.next_back().unwrap_or_default();
+    MessageTypeName::new(package, name)
+}
+
+/// The type name of a runtime message definition.
+pub fn ros_type_name(t: &RosType) -> MessageTypeName {
+    type_name(t.name)
+}
+
+/// The type names of the messages this crate sends, for the DDS topics.
+pub fn joint_state_type() -> MessageTypeName {
+    ros_type_name(&JOINT_STATE)
+}
+
+/// `tf2_msgs/msg/TFMessage`.
+pub fn tf_message_type() -> MessageTypeName {
+    ros_type_name(&TF_MESSAGE)
+}
+
+/// `builtin_interfaces/msg/Time`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Time {
+    /// Seconds.
+    pub sec: i32,
+    /// Nanoseconds within the second.
+    pub nanosec: u32,
+}
+
+impl Time {
+    /// `t_s` seconds.
+    pub fn from_secs(t_s: f64) -> Time {
+        let t = t_s.max(0.0);
+        let sec = t.floor();
+        Time {
+            sec: sec.min(i32::MAX as f64) as i32,
+            nanosec: (((t - sec) * 1e9) as u32).min(999_999_999),
+        }
+    }
+
+    /// The wall clock now (since the Unix epoch).
+    pub fn now() -> Time {
+        let d = std::time::SystemTime::now()
+            .duration_since(std::time::UNIX_EPOCH)
+            .unwrap_or_default();
+        Time {
+            sec: d.as_secs().min(i32::MAX as u64) as i32,
+            nanosec: d.subsec_nanos(),
+        }
+    }
+
+    /// As seconds.
+    pub fn as_secs(&self) -> f64 {
+        self.sec as f64 + self.nanosec as f64 * 1e-9
+    }
+}
+
+/// `std_msgs/msg/Header`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Header {
+    /// Stamp.
+    pub stamp: Time,
+    /// Frame.
+    pub frame_id: String,
+}
+
+/// `sensor_msgs/msg/JointState`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct JointState {
+    /// Stamp (the time of the reading).
+    pub header: Header,
+    /// Joint names.
+    pub name: Vec<String>,
+    /// Positions (rad or m).
+    pub position: Vec<f64>,
+    /// Velocities (rad/s or m/s).
+    pub velocity: Vec<f64>,
+    /// Efforts (N·m or N).
+    pub effort: Vec<f64>,
+}
+impl Message for JointState {}
+
+/// `geometry_msgs/msg/Vector3`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Vector3 {
+    /// x.
+    pub x: f64,
+    /// y.
+    pub y: f64,
+    /// z.
+    pub z: f64,
+}
+
+/// `geometry_msgs/msg/Quaternion`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Quaternion {
+    /// x.
+    pub x: f64,
+    /// y.
+    pub y: f64,
+    /// z.
+    pub z: f64,
+    /// w.
+    pub w: f64,
+}
+
+/// `geometry_msgs/msg/Transform`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Transform {
+    /// Translation (m).
+    pub translation: Vector3,
+    /// Rotation.
+    pub rotation: Quaternion,
+}
+
+impl Transform {
+    /// The transform of `x`.
+    pub fn from_se3(x: &Se3) -> Transform {
+        let q = x.quaternion_xyzw();
+        Transform {
+            translation: Vector3 {
+                x: x.translation.x,
+                y: x.translation.y,
+                z: x.translation.z,
+            },
+            rotation: Quaternion {
+                x: q[0],
+                y: q[1],
+                z: q[2],
+                w: q[3],
+            },
+        }
+    }
+
+    /// The placement it describes (its quaternion normalised), or `None` when the
+    /// quaternion is not finite or is zero.
+    pub fn to_se3(&self) -> Option<Se3> {
+        let r = self.rotation;
+        let t = self.translation;
+        let n = (r.x * r.x + r.y * r.y + r.z * r.z + r.w * r.w).sqrt();
+        if !(n.is_finite() && n > 1e-9 && t.x.is_finite() && t.y.is_finite() && t.z.is_finite())
+        {
+            return None;
+        }
+        Some(Se3::from_quaternion_xyzw(
+            [r.x / n, r.y / n, r.z / n, r.w / n],
+            nalgebra::Vector3::new(t.x, t.y, t.z),
+        ))
+    }
+}
+
+/// `geometry_msgs/msg/TransformStamped`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct TransformStamped {
+    /// Stamp and parent frame.
+    pub header: Header,
+    /// Child frame.
+    pub child_frame_id: String,
+    /// `X_parent,child`.
+    pub transform: Transform,
+}
+
+/// `tf2_msgs/msg/TFMessage`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct TfMessage {
+    /// The transforms.
+    pub transforms: Vec<TransformStamped>,
+}
+impl Message for TfMessage {}
+
+/// `std_msgs/msg/MultiArrayDimension`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct MultiArrayDimension {
+    /// Label.
+    pub label: String,
+    /// Size.
+    pub size: u32,
+    /// Stride.
+    pub stride: u32,
+}
+
+/// `std_msgs/msg/MultiArrayLayout`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct MultiArrayLayout {
+    /// Dimensions.
+    pub dim: Vec<MultiArrayDimension>,
+    /// Offset of the first element.
+    pub data_offset: u32,
+}
+
+/// `std_msgs/msg/Float64MultiArray`: what ros2_control's forward command controllers take.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct Float64MultiArray {
+    /// Layout (empty for a flat command).
+    pub layout: MultiArrayLayout,
+    /// Values.
+    pub data: Vec<f64>,
+}
+impl Message for Float64MultiArray {}
+
+impl Float64MultiArray {
+    /// A flat array of `n` zeros, its one dimension labelled `label`.
+    pub fn labelled(label: &str, n: usize) -> Float64MultiArray {
+        Float64MultiArray {
+            layout: MultiArrayLayout {
+                dim: vec![MultiArrayDimension {
+                    label: label.to_string(),
+                    size: n as u32,
+                    stride: n as u32,
+                }],
+                data_offset: 0,
+            },
+            data: vec![0.0; n],
+        }
+    }
+}
+
+/// `std_msgs/msg/String`.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct StringMsg {
+    /// The text.
+    pub data: String,
+}
+impl Message for StringMsg {}

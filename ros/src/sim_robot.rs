@@ -1,0 +1,240 @@
+//! [`run_sim_robot`]: the simulated world of `agimus run` as a ROS 2 node that behaves as a
+//! ros2_control robot with a forward velocity command controller, a gripper controller and
+//! a fiducial tracker would — the node `agimus serve` is tested against.
+//!
+//! Every control period (wall-clock paced; a late tick restarts the schedule): the latest
+//! velocity command (`Float64MultiArray` in the command joints' order) and gripper command
+//! (per gripper the closure rate, 1/s) are applied for one step of the world (physical by
+//! default); the joint states are published (true positions, commanded velocities); every
+//! 10 periods the gripper state (per gripper closure, then grip force in N); at the camera
+//! rate the tracker's poses on tf (one noisy marker reading per object, fixture and
+//! end-effector marker, children of the world frame, from the simulated sensors). Like a
+//! forward command controller it holds the last command, but a command older than
+//! `command_timeout_s` is replaced by zero (what a driver's safety timeout does).
+//!
+//! The latency of each command (its DDS source timestamp to its receipt here, one clock on
+//! one machine) is counted into a histogram. Bounded: the node stops at the stop flag or
+//! after `max_duration_s` of wall time.
+
+use std::sync::Arc;
+use std::time::{Duration, Instant};
+
+use agimus_runtime::artifact::Artifact;
+use agimus_runtime::exec::system::{simulated_robot, RunOptions};
+use agimus_runtime::exec::{CameraFrame, GripperCommand, TickHistogram, TickTimes};
+use agimus_runtime::model::Model;
+use agimus_runtime::stop::StopFlag;
+use nalgebra::DVector;
+use ros2_client::MessageInfo;
+
+use crate::deployment::Wiring;
+use crate::msg::{
+    joint_state_type, tf_message_type, type_name, Float64MultiArray, Header, JointState,
+    TfMessage, Time, Transform, TransformStamped, FLOAT64_MULTI_ARRAY,
+};
+use crate::transport::Transport;
+use crate::RosError;
+
+/// Periods between two gripper-state messages.
+const GRIPPER_STATE_EVERY: u64 = 10;
+
+/// Options of the simulated robot.
+#[derive(Clone, Debug)]
+pub struct SimRobotOptions {
+    /// The simulated world's options (seed, faults, world kind, start perturbation).
+    pub run: RunOptions,
+    /// Longest run (s of wall time).
+    pub max_duration_s: f64,
+    /// Age after which the last command is replaced by zero (s).
+    pub command_timeout_s: f64,
+    /// A stop request (SIGINT / SIGTERM).
+    pub stop: StopFlag,
+}
+
+/// What the simulated robot did.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SimRobotSummary {
+    /// Control periods stepped.
+    pub ticks: u64,
+    /// Velocity commands received.
+    pub commands: u64,
+    /// Periods that started late (after the next one was due).
+    pub late_ticks: u64,
+    /// Command latency, DDS source timestamp to receipt (µs).
+    pub command_latency_us: Option<TickTimes>,
+    /// Simulated time (s).
+    pub simulated_s: f64,
+    /// Why it stopped.
+    pub stopped: String,
+    /// The last velocity command received, as it came.
+    pub last_command: Option<Vec<f64>>,
+}
+
+/// Runs the simulated robot of `artifact` (see the module documentation).
+pub fn run_sim_robot(
+    artifact: &Artifact,
+    model: &Arc<Model>,
+    wiring: &Wiring,
+    options: &SimRobotOptions,
+) -> Result<SimRobotSummary, RosError> {
+    let mut robot = simulated_robot(artifact, model, &options.run)?;
+    let d = &wiring.deployment;
+    let mut transport = Transport::open("agimus_sim_robot", wiring)?;
+    let f64_array = || type_name(FLOAT64_MULTI_ARRAY);
+    let joint_states = transport.publisher::<JointState>(
+        &d.topics.joint_states,
+        joint_state_type(),
+        &d.qos.sensors,
+    )?;
+    let tracked =
+        transport.publisher::<TfMessage>(&d.topics.tracked_poses, tf_message_type(), &d.qos.sensors)?;
+    let gripper_state = transport.publisher::<Float64MultiArray>(
+        &d.topics.gripper_state,
+        f64_array(),
+        &d.qos.sensors,
+    )?;
+    let commands = transport.subscription::<Float64MultiArray>(
+        &d.topics.velocity_command,
+        f64_array(),
+        &d.qos.commands,
+    )?;
+    let gripper_commands = transport.subscription::<Float64MultiArray>(
+        &d.topics.gripper_command,
+        f64_array(),
+        &d.qos.commands,
+    )?;
+    let nv = model.nv();
+    let ng = robot.world.scene().grippers.len();
+    let dt_s = options.run.world.dt_s;
+    let dt = Duration::from_secs_f64(dt_s);
+    let camera_period = 1.0 / robot.sensor.settings().camera_rate_hz.max(1e-3);
+    let mut v = DVector::zeros(nv);
+    let mut grippers = vec![GripperCommand::Hold; ng];
+    let mut js = JointState {
+        header: Header::default(),
+        name: wiring.state_joints.iter().map(|j| j.name.clone()).collect(),
+        position: vec![0.0; wiring.state_joints.len()],
+        velocity: vec![0.0; wiring.state_joints.len()],
+        effort: Vec::new(),
+    };
+    let mut gs = Float64MultiArray::labelled("closure_force", 2 * ng);
+    let mut frame = CameraFrame::default();
+    let mut latency = TickHistogram::new();
+    let mut summary = SimRobotSummary::default();
+    let started = Instant::now();
+    let mut next_tick = started;
+    let mut next_camera_s = 0.0;
+    let mut last_command: Option<Instant> = None;
+    let stopped = loop {
+        if options.stop.is_raised() {
+            break "stopped by signal".to_string();
+        }
+        if started.elapsed().as_secs_f64() > options.max_duration_s {
+            break format!("ran its limit of {} s", options.max_duration_s);
+        }
+        // The latest commands.
+        let mut latest = None;
+        while let Ok(Some((msg, info))) = commands.take() {
+            summary.commands += 1;
+            if let Some(l) = command_age(&info) {
+                latency.record(l);
+            }
+            latest = Some(msg);
+        }
+        if let Some(msg) = latest {
+            last_command = Some(Instant::now());
+            match &mut summary.last_command {
+                Some(l) => {
+                    l.clear();
+                    l.extend_from_slice(&msg.data);
+                }
+                None => summary.last_command = Some(msg.data.clone()),
+            }
+            v.fill(0.0);
+            for (j, x) in wiring.command_joints.iter().zip(&msg.data) {
+                if x.is_finite() {
+                    v[j.idx_v] = *x;
+                }
+            }
+        } else if last_command.is_some_and(|t| t.elapsed().as_secs_f64() > options.command_timeout_s)
+        {
+            v.fill(0.0);
+            last_command = None;
+        }
+        while let Ok(Some((msg, _))) = gripper_commands.take() {
+            for (g, rate) in grippers.iter_mut().zip(&msg.data) {
+                *g = if !rate.is_finite() || *rate == 0.0 {
+                    GripperCommand::Hold
+                } else if *rate > 0.0 {
+                    GripperCommand::Close { speed: *rate }
+                } else {
+                    GripperCommand::Open { speed: -*rate }
+                };
+            }
+        }
+        robot.world.step(v.as_slice(), &grippers);
+        summary.ticks += 1;
+        // What the robot's sensors say.
+        let stamp = Time::now();
+        let q = robot.world.q();
+        for (k, j) in wiring.state_joints.iter().enumerate() {
+            js.position[k] = q[j.idx_q];
+            js.velocity[k] = v[j.idx_v];
+        }
+        js.header.stamp = stamp;
+        let _ = joint_states.publish(js.clone());
+        if summary.ticks % GRIPPER_STATE_EVERY == 0 {
+            for g in 0..ng {
+                gs.data[2 * g] = robot.world.gripper_closure(g);
+                gs.data[2 * g + 1] = robot.world.gripper_force(g);
+            }
+            let _ = gripper_state.publish(gs.clone());
+        }
+        if robot.world.time() >= next_camera_s {
+            next_camera_s = robot.world.time() + camera_period;
+            robot.sensor.camera_frame(&mut robot.world, &mut frame);
+            let msg = tf_of(&frame, wiring, stamp);
+            let _ = tracked.publish(msg);
+        }
+        next_tick += dt;
+        let now = Instant::now();
+        if next_tick > now {
+            std::thread::sleep(next_tick - now);
+        } else {
+            summary.late_ticks += 1;
+            next_tick = now;
+        }
+    };
+    summary.command_latency_us = latency.times();
+    summary.simulated_s = robot.world.time();
+    summary.stopped = stopped;
+    Ok(summary)
+}
+
+/// How long ago a message was written (its DDS source timestamp, the wall clock).
+fn command_age(info: &MessageInfo) -> Option<Duration> {
+    let sent = info.source_timestamp()?.to_nanos();
+    let now = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .ok()?
+        .as_nanos() as i64;
+    u64::try_from(now - sent).ok().map(Duration::from_nanos)
+}
+
+/// The tracker's tf message of a camera frame.
+fn tf_of(frame: &CameraFrame, wiring: &Wiring, stamp: Time) -> TfMessage {
+    let world = &wiring.deployment.world_frame;
+    let one = |name: &String, x| TransformStamped {
+        header: Header {
+            stamp,
+            frame_id: world.clone(),
+        },
+        child_frame_id: name.clone(),
+        transform: Transform::from_se3(x),
+    };
+    let mut transforms = Vec::new();
+    transforms.extend(wiring.object_frames.iter().zip(&frame.objects).map(|(n, x)| one(n, x)));
+    transforms.extend(wiring.fixture_frames.iter().zip(&frame.fixtures).map(|(n, x)| one(n, x)));
+    transforms.extend(wiring.gripper_frames.iter().zip(&frame.grippers).map(|(n, x)| one(n, x)));
+    TfMessage { transforms }
+}

@@ -1,0 +1,339 @@
+//! `agimus serve` and `agimus sim-robot` as separate processes over DDS on the loopback
+//! interface: the UR5 example end to end; a silent robot (its process frozen) stops the
+//! controller (zero velocity, a reported failure) within a bounded time; and a peer that is
+//! not ours (`tests/python/ros2_peer.py` on Cyclone DDS's Python binding, the standard ROS 2
+//! type names) plays the robot, receiving our commands and decoding them.
+//!
+//! Every test uses its own DDS domain (derived from the process id, so that concurrent runs
+//! of this file on one machine do not meet) and only 127.0.0.1; every wait is bounded.
+//! Python is `$AGIMUS_PYTHON`, else `python3`; without the `cyclonedds` module the peer test
+//! says so, and fails under `CI=true`.
+
+use std::io::Read;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, ExitStatus, Stdio};
+use std::time::{Duration, Instant};
+
+mod cli_common;
+
+use cli_common::{root, scratch_in, text};
+
+/// A DDS domain of its own for test `k` (0..3) of this process (valid ids are < 233).
+fn domain(k: u32) -> String {
+    (1 + (std::process::id() % 70) * 3 + k).to_string()
+}
+
+/// A child process killed when dropped (a failed assertion leaves nothing running).
+struct Node {
+    child: Child,
+    name: &'static str,
+}
+
+impl Node {
+    fn spawn(name: &'static str, args: &[&str]) -> Node {
+        let child = Command::new(env!("CARGO_BIN_EXE_agimus"))
+            .args(args)
+            .env("NO_COLOR", "1")
+            .stdin(Stdio::null())
+            .stdout(Stdio::piped())
+            .stderr(Stdio::piped())
+            .spawn()
+            .unwrap_or_else(|e| panic!("cannot start {name}: {e}"));
+        Node { child, name }
+    }
+
+    /// Waits at most `limit` for the process to end; its status, stdout and stderr.
+    fn wait(&mut self, limit: Duration) -> (ExitStatus, String, String) {
+        let end = Instant::now() + limit;
+        loop {
+            if let Some(status) = self.child.try_wait().expect("try_wait") {
+                let mut out = Vec::new();
+                let mut err = Vec::new();
+                let _ = self.child.stdout.take().map(|mut s| s.read_to_end(&mut out));
+                let _ = self.child.stderr.take().map(|mut s| s.read_to_end(&mut err));
+                return (status, text(&out), text(&err));
+            }
+            if Instant::now() > end {
+                let _ = self.child.kill();
+                let _ = self.child.wait();
+                let mut err = Vec::new();
+                let _ = self.child.stderr.take().map(|mut s| s.read_to_end(&mut err));
+                panic!(
+                    "{} did not end within {limit:?}; stderr:\n{}",
+                    self.name,
+                    text(&err)
+                );
+            }
+            std::thread::sleep(Duration::from_millis(50));
+        }
+    }
+
+    fn signal(&self, signal: i32) {
+        // SAFETY: kill(2) on the id of a child this test started and has not reaped.
+        let r = unsafe { libc::kill(self.child.id() as libc::pid_t, signal) };
+        assert_eq!(r, 0, "cannot signal {}", self.name);
+    }
+}
+
+impl Drop for Node {
+    fn drop(&mut self) {
+        if let Ok(None) = self.child.try_wait() {
+            let _ = self.child.kill();
+            let _ = self.child.wait();
+        }
+    }
+}
+
+fn ur5_task() -> PathBuf {
+    root().join("examples/ur5-pick-place/task.yaml")
+}
+
+fn sim_robot(dir: &Path, domain: &str, extra: &[&str]) -> Node {
+    let out = dir.join("sim");
+    let task = ur5_task();
+    let mut args = vec![
+        "sim-robot",
+        task.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--loopback",
+        "--domain-id",
+        domain,
+        "--max-duration",
+        "600",
+        "--format",
+        "json",
+    ];
+    args.extend_from_slice(extra);
+    let args: Vec<String> = args.iter().map(|s| s.to_string()).collect();
+    let args: Vec<&str> = args.iter().map(String::as_str).collect();
+    Node::spawn("agimus sim-robot", &args)
+}
+
+fn serve(dir: &Path, domain: &str) -> Node {
+    let out = dir.join("serve");
+    let task = ur5_task();
+    let args = [
+        "serve",
+        task.to_str().unwrap(),
+        "-o",
+        out.to_str().unwrap(),
+        "--loopback",
+        "--domain-id",
+        domain,
+    ];
+    Node::spawn("agimus serve", &args)
+}
+
+fn report(dir: &Path) -> serde_json::Value {
+    let path = dir.join("serve/report.json");
+    let text = std::fs::read_to_string(&path)
+        .unwrap_or_else(|e| panic!("cannot read {}: {e}", path.display()));
+    serde_json::from_str(&text).expect("report.json is JSON")
+}
+
+/// The summary sim-robot prints at its end (`--format json`).
+fn summary(stdout: &str) -> serde_json::Value {
+    let line = stdout.lines().last().unwrap_or_default();
+    serde_json::from_str(line).unwrap_or_else(|e| panic!("summary `{line}`: {e}"))
+}
+
+#[test]
+fn the_ur5_example_succeeds_over_dds_between_two_processes() {
+    let dir = scratch_in("ros2-nodes", "ur5");
+    let domain = domain(0);
+    let mut robot = sim_robot(&dir, &domain, &[]);
+    let mut node = serve(&dir, &domain);
+    let (status, out, err) = node.wait(Duration::from_secs(900));
+    robot.signal(libc::SIGTERM);
+    let (_, robot_out, robot_err) = robot.wait(Duration::from_secs(30));
+    assert!(
+        status.success(),
+        "serve failed ({status}):\n{out}\n{err}\nsim-robot:\n{robot_err}"
+    );
+    let r = report(&dir);
+    assert_eq!(r["success"], true, "{out}");
+    assert_eq!(r["execution"]["world"], "ros2");
+    let s = summary(&robot_out);
+    assert!(s["commands"].as_u64().unwrap() > 1000, "{s}");
+    eprintln!("sim-robot: {s}");
+}
+
+#[test]
+fn a_silent_robot_stops_the_controller_with_zero_velocity_and_a_failure() {
+    let dir = scratch_in("ros2-nodes", "silent");
+    let domain = domain(1);
+    let mut robot = sim_robot(&dir, &domain, &[]);
+    let mut node = serve(&dir, &domain);
+    // Freeze the robot once the first plan is being executed.
+    let plan = dir.join("serve/plan.json");
+    let end = Instant::now() + Duration::from_secs(600);
+    while !plan.exists() {
+        assert!(Instant::now() < end, "no plan within 600 s");
+        if let Ok(Some(status)) = node.child.try_wait() {
+            panic!("serve ended ({status}) before executing: {:?}", node.wait(Duration::ZERO));
+        }
+        std::thread::sleep(Duration::from_millis(50));
+    }
+    std::thread::sleep(Duration::from_secs(1));
+    robot.signal(libc::SIGSTOP);
+    let frozen = Instant::now();
+    let (status, out, err) = node.wait(Duration::from_secs(30));
+    let stopped_after = frozen.elapsed();
+    robot.signal(libc::SIGCONT);
+    std::thread::sleep(Duration::from_millis(500));
+    robot.signal(libc::SIGTERM);
+    let (_, robot_out, _) = robot.wait(Duration::from_secs(30));
+    assert_eq!(status.code(), Some(1), "serve must fail:\n{out}\n{err}");
+    assert!(
+        err.contains("the robot stopped answering"),
+        "the failure is reported:\n{err}"
+    );
+    // Generous bound on a loaded machine: the watchdog's 100 ms plus the report.
+    assert!(stopped_after < Duration::from_secs(10), "{stopped_after:?}");
+    let r = report(&dir);
+    let kinds: Vec<&str> = (r["failures"].as_array().unwrap().iter())
+        .map(|f| f["kind"].as_str().unwrap())
+        .collect();
+    assert!(kinds.contains(&"robot_lost"), "{kinds:?}");
+    // The last command the robot received (once thawed) is a zero velocity.
+    let s = summary(&robot_out);
+    let last = s["last_command"].as_array().expect("a last command");
+    assert_eq!(last.len(), 6, "{s}");
+    assert!(last.iter().all(|v| v.as_f64() == Some(0.0)), "{s}");
+}
+
+#[test]
+fn a_cyclone_dds_peer_receives_our_commands_and_feeds_our_estimator() {
+    let python = std::env::var("AGIMUS_PYTHON").unwrap_or_else(|_| "python3".into());
+    let dir = scratch_in("ros2-nodes", "cyclone");
+    let domain = domain(2);
+    // The peer plays the robot with the driver's joint names (the example's deployment).
+    let joints = [
+        ("shoulder_pan_joint", 0.0),
+        ("shoulder_lift_joint", -std::f64::consts::FRAC_PI_2),
+        ("elbow_joint", std::f64::consts::FRAC_PI_2),
+        ("wrist_1_joint", -std::f64::consts::FRAC_PI_2),
+        ("wrist_2_joint", -std::f64::consts::FRAC_PI_2),
+        ("wrist_3_joint", 0.0),
+    ];
+    let config = serde_json::json!({
+        "domain_id": domain.parse::<u32>().unwrap(),
+        "joints": joints,
+        "command_joints": joints.iter().map(|j| j.0).collect::<Vec<_>>(),
+        "joint_states": "/joint_states",
+        "tf": "/tf",
+        "command": "/forward_velocity_controller/commands",
+        "events": "agimus/events",
+        "world_frame": "world",
+        "frames": {"box": [0.5, -0.2, 0.0201, 0.0, 0.0, 0.0, 1.0]},
+        "period_s": 0.002,
+        "seconds": 25.0,
+    });
+    let config_path = dir.join("peer.json");
+    std::fs::write(&config_path, config.to_string()).unwrap();
+    let cyclone = "<CycloneDDS><Domain id=\"any\"><General><Interfaces>\
+        <NetworkInterface address=\"127.0.0.1\"/></Interfaces>\
+        <AllowMulticast>false</AllowMulticast></General>\
+        <Discovery><Peers><Peer address=\"127.0.0.1\"/></Peers>\
+        <ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>20</MaxAutoParticipantIndex>\
+        </Discovery></Domain></CycloneDDS>";
+    let peer = Command::new(&python)
+        .arg(root().join("tests/python/ros2_peer.py"))
+        .arg(&config_path)
+        .env("CYCLONEDDS_URI", cyclone)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn();
+    let peer = match peer {
+        Ok(p) => p,
+        Err(e) => {
+            let why = format!("`{python}` cannot be started ({e}): pip install cyclonedds==11.0.1 (or set AGIMUS_PYTHON)");
+            assert!(std::env::var("CI").map_or(true, |v| v != "true"), "{why}");
+            eprintln!("skipped: {why}");
+            return;
+        }
+    };
+    let mut peer = Node {
+        child: peer,
+        name: "the Cyclone DDS peer",
+    };
+    let mut node = serve(&dir, &domain);
+    let (peer_status, peer_out, peer_err) = peer.wait(Duration::from_secs(120));
+    if peer_status.code() == Some(2) {
+        let why = format!("{}: pip install cyclonedds==11.0.1 (or set AGIMUS_PYTHON)", peer_err.trim());
+        assert!(std::env::var("CI").map_or(true, |v| v != "true"), "{why}");
+        eprintln!("skipped: {why}");
+        return;
+    }
+    assert!(peer_status.success(), "the peer failed:\n{peer_err}");
+    // The peer has gone silent: serve stops on its watchdog (or never saw it: a failure too).
+    let (status, out, err) = node.wait(Duration::from_secs(120));
+    assert_eq!(status.code(), Some(1), "serve must fail once the peer is gone:\n{out}\n{err}");
+    let got: serde_json::Value = serde_json::from_str(peer_out.trim()).expect("peer JSON");
+    assert!(got["commands"].as_u64().unwrap() > 0, "no command decoded: {got}\n{err}");
+    assert_eq!(got["lengths"], serde_json::json!([6]), "{got}");
+    assert_eq!(got["labels"], serde_json::json!(["velocity"]), "{got}");
+    assert_eq!(got["finite"], true, "{got}");
+    assert!(
+        (got["events"].as_array().unwrap().iter()).any(|e| e == "stage"),
+        "our std_msgs/String events decode: {got}"
+    );
+    assert!(err.contains("the robot stopped answering"), "{err}");
+}
+
+#[test]
+fn a_bad_deployment_file_is_reported_with_its_places() {
+    let dir = scratch_in("ros2-nodes", "bad-deployment");
+    let bad = dir.join("bad.deployment.yaml");
+    std::fs::write(
+        &bad,
+        "version: 1\njoints:\n  ur5/shoulder_pan_jiont: shoulder_pan_joint\ntopics:\n  joint_state: /joint_states\n  velocity_command: /bad//name\nwatchdog_ms: fast\n",
+    )
+    .unwrap();
+    let task = ur5_task();
+    let out = dir.join("out");
+    let mut node = Node::spawn(
+        "agimus sim-robot",
+        &[
+            "sim-robot",
+            task.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--deployment",
+            bad.to_str().unwrap(),
+            "--loopback",
+        ],
+    );
+    let (status, _, err) = node.wait(Duration::from_secs(300));
+    assert_eq!(status.code(), Some(2), "{err}");
+    // The types first: the unknown key with the closest known one, the type error.
+    assert!(err.contains("joint_state"), "{err}");
+    assert!(err.contains("joint_states"), "{err}");
+    assert!(err.contains("watchdog_ms"), "{err}");
+    assert!(err.contains("bad.deployment.yaml:5:"), "line and column of the key:\n{err}");
+    // Fixed, the names are checked against the model and ROS 2's rules.
+    std::fs::write(
+        &bad,
+        "version: 1\njoints:\n  ur5/shoulder_pan_jiont: shoulder_pan_joint\ntopics:\n  velocity_command: /bad//name\n",
+    )
+    .unwrap();
+    let mut node = Node::spawn(
+        "agimus sim-robot",
+        &[
+            "sim-robot",
+            task.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--deployment",
+            bad.to_str().unwrap(),
+            "--loopback",
+        ],
+    );
+    let (status, _, err) = node.wait(Duration::from_secs(300));
+    assert_eq!(status.code(), Some(2), "{err}");
+    assert!(err.contains("bad.deployment.yaml:3:"), "{err}");
+    assert!(err.contains("ur5/shoulder_pan_joint"), "the closest joint:\n{err}");
+    assert!(err.contains("bad.deployment.yaml:5:"), "{err}");
+    assert!(err.contains("/bad//name"), "{err}");
+}
