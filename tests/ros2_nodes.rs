@@ -18,6 +18,14 @@ mod cli_common;
 
 use cli_common::{root, scratch_in, text};
 
+/// The tests of two or more nodes run one at a time: each node keeps a core busy, and a
+/// starved robot node would trip the 100 ms watchdog.
+static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+fn one_at_a_time() -> std::sync::MutexGuard<'static, ()> {
+    ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner())
+}
+
 /// A DDS domain of its own for test `k` (0..3) of this process (valid ids are < 233).
 fn domain(k: u32) -> String {
     (1 + (std::process::id() % 70) * 3 + k).to_string()
@@ -49,15 +57,27 @@ impl Node {
             if let Some(status) = self.child.try_wait().expect("try_wait") {
                 let mut out = Vec::new();
                 let mut err = Vec::new();
-                let _ = self.child.stdout.take().map(|mut s| s.read_to_end(&mut out));
-                let _ = self.child.stderr.take().map(|mut s| s.read_to_end(&mut err));
+                let _ = self
+                    .child
+                    .stdout
+                    .take()
+                    .map(|mut s| s.read_to_end(&mut out));
+                let _ = self
+                    .child
+                    .stderr
+                    .take()
+                    .map(|mut s| s.read_to_end(&mut err));
                 return (status, text(&out), text(&err));
             }
             if Instant::now() > end {
                 let _ = self.child.kill();
                 let _ = self.child.wait();
                 let mut err = Vec::new();
-                let _ = self.child.stderr.take().map(|mut s| s.read_to_end(&mut err));
+                let _ = self
+                    .child
+                    .stderr
+                    .take()
+                    .map(|mut s| s.read_to_end(&mut err));
                 panic!(
                     "{} did not end within {limit:?}; stderr:\n{}",
                     self.name,
@@ -140,6 +160,7 @@ fn summary(stdout: &str) -> serde_json::Value {
 
 #[test]
 fn the_ur5_example_succeeds_over_dds_between_two_processes() {
+    let _serial = one_at_a_time();
     let dir = scratch_in("ros2-nodes", "ur5");
     let domain = domain(0);
     let mut robot = sim_robot(&dir, &domain, &[]);
@@ -161,43 +182,41 @@ fn the_ur5_example_succeeds_over_dds_between_two_processes() {
 
 #[test]
 fn a_silent_robot_stops_the_controller_with_zero_velocity_and_a_failure() {
+    let _serial = one_at_a_time();
     let dir = scratch_in("ros2-nodes", "silent");
     let domain = domain(1);
-    let mut robot = sim_robot(&dir, &domain, &[]);
+    // The robot's joint states stop 1 s into the motion; it still takes commands.
+    let mut robot = sim_robot(&dir, &domain, &["--silent-after", "1"]);
     let mut node = serve(&dir, &domain);
-    // Freeze the robot once the first plan is being executed.
-    let plan = dir.join("serve/plan.json");
-    let end = Instant::now() + Duration::from_secs(600);
-    while !plan.exists() {
-        assert!(Instant::now() < end, "no plan within 600 s");
-        if let Ok(Some(status)) = node.child.try_wait() {
-            panic!("serve ended ({status}) before executing: {:?}", node.wait(Duration::ZERO));
-        }
-        std::thread::sleep(Duration::from_millis(50));
-    }
-    std::thread::sleep(Duration::from_secs(1));
-    robot.signal(libc::SIGSTOP);
-    let frozen = Instant::now();
-    let (status, out, err) = node.wait(Duration::from_secs(30));
-    let stopped_after = frozen.elapsed();
-    robot.signal(libc::SIGCONT);
+    let (status, out, err) = node.wait(Duration::from_secs(600));
     std::thread::sleep(Duration::from_millis(500));
     robot.signal(libc::SIGTERM);
-    let (_, robot_out, _) = robot.wait(Duration::from_secs(30));
-    assert_eq!(status.code(), Some(1), "serve must fail:\n{out}\n{err}");
+    let (_, robot_out, robot_err) = robot.wait(Duration::from_secs(30));
+    assert_eq!(
+        status.code(),
+        Some(1),
+        "serve must fail:\n{out}\n{err}\n{robot_err}"
+    );
     assert!(
         err.contains("the robot stopped answering"),
         "the failure is reported:\n{err}"
     );
-    // Generous bound on a loaded machine: the watchdog's 100 ms plus the report.
-    assert!(stopped_after < Duration::from_secs(10), "{stopped_after:?}");
     let r = report(&dir);
-    let kinds: Vec<&str> = (r["failures"].as_array().unwrap().iter())
-        .map(|f| f["kind"].as_str().unwrap())
+    let lost: Vec<&serde_json::Value> = (r["failures"].as_array().unwrap().iter())
+        .filter(|f| f["kind"] == "robot_lost")
         .collect();
-    assert!(kinds.contains(&"robot_lost"), "{kinds:?}");
-    // The last command the robot received (once thawed) is a zero velocity.
+    assert_eq!(lost.len(), 1, "{r}");
+    // Detected within the watchdog's 100 ms of silence plus a few control periods.
+    let reason = lost[0]["reason"].as_str().unwrap();
+    let heard = reason
+        .split("nothing heard for ")
+        .nth(1)
+        .and_then(|t| t.split(' ').next())
+        .and_then(|t| t.parse::<f64>().ok())
+        .unwrap_or_else(|| panic!("no silence in `{reason}`"));
+    assert!((0.1..0.5).contains(&heard), "{reason}");
     let s = summary(&robot_out);
+    // The last command the robot received is a zero velocity, nothing moves afterwards.
     let last = s["last_command"].as_array().expect("a last command");
     assert_eq!(last.len(), 6, "{s}");
     assert!(last.iter().all(|v| v.as_f64() == Some(0.0)), "{s}");
@@ -205,6 +224,7 @@ fn a_silent_robot_stops_the_controller_with_zero_velocity_and_a_failure() {
 
 #[test]
 fn a_cyclone_dds_peer_receives_our_commands_and_feeds_our_estimator() {
+    let _serial = one_at_a_time();
     let python = std::env::var("AGIMUS_PYTHON").unwrap_or_else(|_| "python3".into());
     let dir = scratch_in("ros2-nodes", "cyclone");
     let domain = domain(2);
@@ -261,7 +281,10 @@ fn a_cyclone_dds_peer_receives_our_commands_and_feeds_our_estimator() {
     let mut node = serve(&dir, &domain);
     let (peer_status, peer_out, peer_err) = peer.wait(Duration::from_secs(120));
     if peer_status.code() == Some(2) {
-        let why = format!("{}: pip install cyclonedds==11.0.1 (or set AGIMUS_PYTHON)", peer_err.trim());
+        let why = format!(
+            "{}: pip install cyclonedds==11.0.1 (or set AGIMUS_PYTHON)",
+            peer_err.trim()
+        );
         assert!(std::env::var("CI").map_or(true, |v| v != "true"), "{why}");
         eprintln!("skipped: {why}");
         return;
@@ -269,9 +292,16 @@ fn a_cyclone_dds_peer_receives_our_commands_and_feeds_our_estimator() {
     assert!(peer_status.success(), "the peer failed:\n{peer_err}");
     // The peer has gone silent: serve stops on its watchdog (or never saw it: a failure too).
     let (status, out, err) = node.wait(Duration::from_secs(120));
-    assert_eq!(status.code(), Some(1), "serve must fail once the peer is gone:\n{out}\n{err}");
+    assert_eq!(
+        status.code(),
+        Some(1),
+        "serve must fail once the peer is gone:\n{out}\n{err}"
+    );
     let got: serde_json::Value = serde_json::from_str(peer_out.trim()).expect("peer JSON");
-    assert!(got["commands"].as_u64().unwrap() > 0, "no command decoded: {got}\n{err}");
+    assert!(
+        got["commands"].as_u64().unwrap() > 0,
+        "no command decoded: {got}\n{err}"
+    );
     assert_eq!(got["lengths"], serde_json::json!([6]), "{got}");
     assert_eq!(got["labels"], serde_json::json!(["velocity"]), "{got}");
     assert_eq!(got["finite"], true, "{got}");
@@ -280,6 +310,27 @@ fn a_cyclone_dds_peer_receives_our_commands_and_feeds_our_estimator() {
         "our std_msgs/String events decode: {got}"
     );
     assert!(err.contains("the robot stopped answering"), "{err}");
+}
+
+/// `agimus sim-robot` on the UR5 example with deployment file `file`: its exit status and
+/// stderr (it stops on the file, before any node is made).
+fn sim_robot_with(file: &Path, dir: &Path) -> (Option<i32>, String) {
+    let task = ur5_task();
+    let out = dir.join("out");
+    let mut node = Node::spawn(
+        "agimus sim-robot",
+        &[
+            "sim-robot",
+            task.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--deployment",
+            file.to_str().unwrap(),
+            "--loopback",
+        ],
+    );
+    let (status, _, err) = node.wait(Duration::from_secs(300));
+    (status.code(), err)
 }
 
 #[test]
@@ -291,49 +342,29 @@ fn a_bad_deployment_file_is_reported_with_its_places() {
         "version: 1\njoints:\n  ur5/shoulder_pan_jiont: shoulder_pan_joint\ntopics:\n  joint_state: /joint_states\n  velocity_command: /bad//name\nwatchdog_ms: fast\n",
     )
     .unwrap();
-    let task = ur5_task();
-    let out = dir.join("out");
-    let mut node = Node::spawn(
-        "agimus sim-robot",
-        &[
-            "sim-robot",
-            task.to_str().unwrap(),
-            "-o",
-            out.to_str().unwrap(),
-            "--deployment",
-            bad.to_str().unwrap(),
-            "--loopback",
-        ],
-    );
-    let (status, _, err) = node.wait(Duration::from_secs(300));
-    assert_eq!(status.code(), Some(2), "{err}");
+    let (status, err) = sim_robot_with(&bad, &dir);
+    assert_eq!(status, Some(2), "{err}");
     // The types first: the unknown key with the closest known one, the type error.
     assert!(err.contains("joint_state"), "{err}");
     assert!(err.contains("joint_states"), "{err}");
     assert!(err.contains("watchdog_ms"), "{err}");
-    assert!(err.contains("bad.deployment.yaml:5:"), "line and column of the key:\n{err}");
+    assert!(
+        err.contains("bad.deployment.yaml:5:"),
+        "line and column of the key:\n{err}"
+    );
     // Fixed, the names are checked against the model and ROS 2's rules.
     std::fs::write(
         &bad,
         "version: 1\njoints:\n  ur5/shoulder_pan_jiont: shoulder_pan_joint\ntopics:\n  velocity_command: /bad//name\n",
     )
     .unwrap();
-    let mut node = Node::spawn(
-        "agimus sim-robot",
-        &[
-            "sim-robot",
-            task.to_str().unwrap(),
-            "-o",
-            out.to_str().unwrap(),
-            "--deployment",
-            bad.to_str().unwrap(),
-            "--loopback",
-        ],
-    );
-    let (status, _, err) = node.wait(Duration::from_secs(300));
-    assert_eq!(status.code(), Some(2), "{err}");
+    let (status, err) = sim_robot_with(&bad, &dir);
+    assert_eq!(status, Some(2), "{err}");
     assert!(err.contains("bad.deployment.yaml:3:"), "{err}");
-    assert!(err.contains("ur5/shoulder_pan_joint"), "the closest joint:\n{err}");
+    assert!(
+        err.contains("ur5/shoulder_pan_joint"),
+        "the closest joint:\n{err}"
+    );
     assert!(err.contains("bad.deployment.yaml:5:"), "{err}");
     assert!(err.contains("/bad//name"), "{err}");
 }

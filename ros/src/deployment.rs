@@ -326,7 +326,7 @@ impl Deployment {
                 key: false,
                 message: format!("unsupported version {}: write `version: 1`", self.version),
                 name: String::new(),
-                    known: Vec::new(),
+                known: Vec::new(),
             });
         }
         for (what, v) in [

@@ -78,7 +78,11 @@ impl ExecObserver for Monitor {
     }
 
     fn on_plan(&mut self, plan: &Plan, attempt: usize) {
-        let transitions: Vec<&str> = plan.segments.iter().map(|s| s.transition.as_str()).collect();
+        let transitions: Vec<&str> = plan
+            .segments
+            .iter()
+            .map(|s| s.transition.as_str())
+            .collect();
         self.event(json!({"event": "plan", "attempt": attempt, "transitions": transitions}));
     }
 
@@ -136,7 +140,9 @@ impl ExecObserver for Monitor {
     }
 
     fn on_world_event(&mut self, event: &WorldEvent) {
-        self.event(json!({"event": "world", "t_s": event.t_s, "what": format!("{:?}", event.kind)}));
+        self.event(
+            json!({"event": "world", "t_s": event.t_s, "what": format!("{:?}", event.kind)}),
+        );
     }
 
     fn on_failure(&mut self, failure: &FailureRecord) {

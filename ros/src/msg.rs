@@ -161,8 +161,7 @@ impl Transform {
         let r = self.rotation;
         let t = self.translation;
         let n = (r.x * r.x + r.y * r.y + r.z * r.z + r.w * r.w).sqrt();
-        if !(n.is_finite() && n > 1e-9 && t.x.is_finite() && t.y.is_finite() && t.z.is_finite())
-        {
+        if !(n.is_finite() && n > 1e-9 && t.x.is_finite() && t.y.is_finite() && t.z.is_finite()) {
             return None;
         }
         Some(Se3::from_quaternion_xyzw(

@@ -21,8 +21,8 @@ use std::time::{Duration, Instant};
 
 use agimus_runtime::exec::system::ModelKinematics;
 use agimus_runtime::exec::{
-    average_poses, free_flyer_pose, set_free_flyer_pose, CameraFrame, GripperCommand,
-    Measurements, RobotPort, Scene, WorldEvent, WorldEventKind,
+    average_poses, free_flyer_pose, set_free_flyer_pose, CameraFrame, GripperCommand, Measurements,
+    RobotPort, Scene, WorldEvent, WorldEventKind,
 };
 use agimus_runtime::math::Se3;
 use nalgebra::DVector;
@@ -214,7 +214,12 @@ impl RosRobot {
             self.last_joint_state = Some(Instant::now());
             for (k, name) in js.name.iter().enumerate() {
                 let Some(p) = js.position.get(k) else { break };
-                if let Some(i) = self.wiring.state_joints.iter().position(|j| &j.name == name) {
+                if let Some(i) = self
+                    .wiring
+                    .state_joints
+                    .iter()
+                    .position(|j| &j.name == name)
+                {
                     if p.is_finite() {
                         self.q[self.wiring.state_joints[i].idx_q] = *p;
                         self.heard[i] = true;
@@ -235,11 +240,9 @@ impl RosRobot {
                     self.objects[i].push(x);
                     let o = &self.scene.objects[i];
                     set_free_flyer_pose(self.q.as_mut_slice(), o.idx_q, &o.base, &x);
-                } else if let Some(i) = self.wiring.fixture_frames.iter().position(|f| f == child)
-                {
+                } else if let Some(i) = self.wiring.fixture_frames.iter().position(|f| f == child) {
                     self.fixtures[i].push(x);
-                } else if let Some(i) = self.wiring.gripper_frames.iter().position(|f| f == child)
-                {
+                } else if let Some(i) = self.wiring.gripper_frames.iter().position(|f| f == child) {
                     self.grippers[i].push(x);
                 }
             }
@@ -379,7 +382,12 @@ impl RobotPort for RosRobot {
         if self.lost {
             self.publish_zero();
         } else {
-            for (c, j) in self.command_msg.data.iter_mut().zip(&self.wiring.command_joints) {
+            for (c, j) in self
+                .command_msg
+                .data
+                .iter_mut()
+                .zip(&self.wiring.command_joints)
+            {
                 *c = v.get(j.idx_v).copied().unwrap_or(0.0);
             }
             let _ = self.command.publish(self.command_msg.clone());

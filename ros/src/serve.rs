@@ -11,7 +11,9 @@
 use std::sync::Arc;
 
 use agimus_runtime::artifact::Artifact;
-use agimus_runtime::exec::system::{run_on_robot, start_configuration, ModelKinematics, RunOptions};
+use agimus_runtime::exec::system::{
+    run_on_robot, start_configuration, ModelKinematics, RunOptions,
+};
 use agimus_runtime::exec::{ExecError, ExecObserver, Fanout, RobotPort, RunReport, Scene};
 use agimus_runtime::graph::ConstraintGraph;
 use agimus_runtime::model::Model;

@@ -2,7 +2,8 @@
 //! ros2_control robot with a forward velocity command controller, a gripper controller and
 //! a fiducial tracker would — the node `agimus serve` is tested against.
 //!
-//! Every control period (wall-clock paced; a late tick restarts the schedule): the latest
+//! Every control period (the world's time kept with the wall clock: periods missed while
+//! the process did not run are stepped at once, at most 20): the latest
 //! velocity command (`Float64MultiArray` in the command joints' order) and gripper command
 //! (per gripper the closure rate, 1/s) are applied for one step of the world (physical by
 //! default); the joint states are published (true positions, commanded velocities); every
@@ -11,6 +12,9 @@
 //! end-effector marker, children of the world frame, from the simulated sensors). Like a
 //! forward command controller it holds the last command, but a command older than
 //! `command_timeout_s` is replaced by zero (what a driver's safety timeout does).
+//!
+//! A silent robot can be simulated (`silent_after_s`): its sensors stop publishing while
+//! it still takes commands.
 //!
 //! The latency of each command (its DDS source timestamp to its receipt here, one clock on
 //! one machine) is counted into a histogram. Bounded: the node stops at the stop flag or
@@ -29,11 +33,14 @@ use ros2_client::MessageInfo;
 
 use crate::deployment::Wiring;
 use crate::msg::{
-    joint_state_type, tf_message_type, type_name, Float64MultiArray, Header, JointState,
-    TfMessage, Time, Transform, TransformStamped, FLOAT64_MULTI_ARRAY,
+    joint_state_type, tf_message_type, type_name, Float64MultiArray, Header, JointState, TfMessage,
+    Time, Transform, TransformStamped, FLOAT64_MULTI_ARRAY,
 };
 use crate::transport::Transport;
 use crate::RosError;
+
+/// Most periods stepped at once to catch up with the wall clock.
+const MAX_CATCH_UP: u64 = 20;
 
 /// Periods between two gripper-state messages.
 const GRIPPER_STATE_EVERY: u64 = 10;
@@ -47,6 +54,9 @@ pub struct SimRobotOptions {
     pub max_duration_s: f64,
     /// Age after which the last command is replaced by zero (s).
     pub command_timeout_s: f64,
+    /// A silent robot (a fault): the joint states and tracked poses stop this long (s)
+    /// after the first non-zero velocity command, the commands are still taken.
+    pub silent_after_s: Option<f64>,
     /// A stop request (SIGINT / SIGTERM).
     pub stop: StopFlag,
 }
@@ -58,7 +68,8 @@ pub struct SimRobotSummary {
     pub ticks: u64,
     /// Velocity commands received.
     pub commands: u64,
-    /// Periods that started late (after the next one was due).
+    /// Periods stepped late, to catch up with the wall clock (the process was not running
+    /// when they were due).
     pub late_ticks: u64,
     /// Command latency, DDS source timestamp to receipt (µs).
     pub command_latency_us: Option<TickTimes>,
@@ -86,8 +97,11 @@ pub fn run_sim_robot(
         joint_state_type(),
         &d.qos.sensors,
     )?;
-    let tracked =
-        transport.publisher::<TfMessage>(&d.topics.tracked_poses, tf_message_type(), &d.qos.sensors)?;
+    let tracked = transport.publisher::<TfMessage>(
+        &d.topics.tracked_poses,
+        tf_message_type(),
+        &d.qos.sensors,
+    )?;
     let gripper_state = transport.publisher::<Float64MultiArray>(
         &d.topics.gripper_state,
         f64_array(),
@@ -122,9 +136,9 @@ pub fn run_sim_robot(
     let mut latency = TickHistogram::new();
     let mut summary = SimRobotSummary::default();
     let started = Instant::now();
-    let mut next_tick = started;
     let mut next_camera_s = 0.0;
     let mut last_command: Option<Instant> = None;
+    let mut first_motion: Option<Instant> = None;
     let stopped = loop {
         if options.stop.is_raised() {
             break "stopped by signal".to_string();
@@ -143,6 +157,9 @@ pub fn run_sim_robot(
         }
         if let Some(msg) = latest {
             last_command = Some(Instant::now());
+            if first_motion.is_none() && msg.data.iter().any(|x| *x != 0.0) {
+                first_motion = last_command;
+            }
             match &mut summary.last_command {
                 Some(l) => {
                     l.clear();
@@ -156,7 +173,8 @@ pub fn run_sim_robot(
                     v[j.idx_v] = *x;
                 }
             }
-        } else if last_command.is_some_and(|t| t.elapsed().as_secs_f64() > options.command_timeout_s)
+        } else if last_command
+            .is_some_and(|t| t.elapsed().as_secs_f64() > options.command_timeout_s)
         {
             v.fill(0.0);
             last_command = None;
@@ -172,8 +190,19 @@ pub fn run_sim_robot(
                 };
             }
         }
-        robot.world.step(v.as_slice(), &grippers);
-        summary.ticks += 1;
+        // The world keeps time with the wall clock, as a robot does: the periods missed
+        // while this process was not running are stepped now (at most MAX_CATCH_UP).
+        let due = (started.elapsed().as_secs_f64() / dt_s) as u64 + 1;
+        let steps = due.saturating_sub(summary.ticks).clamp(1, MAX_CATCH_UP);
+        summary.late_ticks += steps - 1;
+        for _ in 0..steps {
+            robot.world.step(v.as_slice(), &grippers);
+        }
+        summary.ticks += steps;
+        let silent = match (options.silent_after_s, first_motion) {
+            (Some(after), Some(t)) => t.elapsed().as_secs_f64() > after,
+            _ => false,
+        };
         // What the robot's sensors say.
         let stamp = Time::now();
         let q = robot.world.q();
@@ -182,27 +211,26 @@ pub fn run_sim_robot(
             js.velocity[k] = v[j.idx_v];
         }
         js.header.stamp = stamp;
-        let _ = joint_states.publish(js.clone());
-        if summary.ticks % GRIPPER_STATE_EVERY == 0 {
+        if !silent {
+            let _ = joint_states.publish(js.clone());
+        }
+        if summary.ticks / GRIPPER_STATE_EVERY != (summary.ticks - steps) / GRIPPER_STATE_EVERY {
             for g in 0..ng {
                 gs.data[2 * g] = robot.world.gripper_closure(g);
                 gs.data[2 * g + 1] = robot.world.gripper_force(g);
             }
             let _ = gripper_state.publish(gs.clone());
         }
-        if robot.world.time() >= next_camera_s {
+        if !silent && robot.world.time() >= next_camera_s {
             next_camera_s = robot.world.time() + camera_period;
             robot.sensor.camera_frame(&mut robot.world, &mut frame);
             let msg = tf_of(&frame, wiring, stamp);
             let _ = tracked.publish(msg);
         }
-        next_tick += dt;
+        let next_tick = started + dt.mul_f64((summary.ticks) as f64);
         let now = Instant::now();
         if next_tick > now {
             std::thread::sleep(next_tick - now);
-        } else {
-            summary.late_ticks += 1;
-            next_tick = now;
         }
     };
     summary.command_latency_us = latency.times();
@@ -233,8 +261,26 @@ fn tf_of(frame: &CameraFrame, wiring: &Wiring, stamp: Time) -> TfMessage {
         transform: Transform::from_se3(x),
     };
     let mut transforms = Vec::new();
-    transforms.extend(wiring.object_frames.iter().zip(&frame.objects).map(|(n, x)| one(n, x)));
-    transforms.extend(wiring.fixture_frames.iter().zip(&frame.fixtures).map(|(n, x)| one(n, x)));
-    transforms.extend(wiring.gripper_frames.iter().zip(&frame.grippers).map(|(n, x)| one(n, x)));
+    transforms.extend(
+        wiring
+            .object_frames
+            .iter()
+            .zip(&frame.objects)
+            .map(|(n, x)| one(n, x)),
+    );
+    transforms.extend(
+        wiring
+            .fixture_frames
+            .iter()
+            .zip(&frame.fixtures)
+            .map(|(n, x)| one(n, x)),
+    );
+    transforms.extend(
+        wiring
+            .gripper_frames
+            .iter()
+            .zip(&frame.grippers)
+            .map(|(n, x)| one(n, x)),
+    );
     TfMessage { transforms }
 }

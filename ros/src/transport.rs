@@ -12,8 +12,7 @@ use std::net::{IpAddr, Ipv4Addr};
 use ros2_client::dds::rustdds::DomainParticipantBuilder;
 use ros2_client::qos::{History, QosProfile, Reliability as RosReliability, WhenFull};
 use ros2_client::{
-    Context, Message, MessageTypeName, Name, Node, NodeName, NodeOptions, Publisher,
-    Subscription,
+    Context, Message, MessageTypeName, Name, Node, NodeName, NodeOptions, Publisher, Subscription,
 };
 
 use crate::deployment::{QosSpec, Reliability, Wiring};
@@ -22,6 +21,8 @@ use crate::RosError;
 /// A node of the deployment's domain and namespace.
 pub struct Transport {
     node: Node,
+    /// `""` for the root namespace, else `/a/b`: relative topic names go under it.
+    namespace: String,
     // Dropped after the node (field order): the participant announces the node's exit.
     _context: Context,
 }
@@ -62,6 +63,7 @@ impl Transport {
             })?;
         Ok(Transport {
             node,
+            namespace: namespace.trim_end_matches('/').to_string(),
             _context: context,
         })
     }
@@ -106,7 +108,14 @@ impl Transport {
         type_name: MessageTypeName,
         qos: &QosProfile,
     ) -> Result<ros2_client::dds::rustdds::Topic, RosError> {
-        let name = topic_name(topic)?;
+        // Relative names are resolved here, against the namespace (ros2-client's own
+        // resolution doubles the slash of the root namespace).
+        let full = if topic.starts_with('/') {
+            topic.to_string()
+        } else {
+            format!("{}/{topic}", self.namespace)
+        };
+        let name = topic_name(&full)?;
         self.node
             .create_topic(&name, type_name, qos)
             .map_err(|e| RosError::Middleware {

@@ -62,12 +62,19 @@ pub fn run(args: &ServeArgs) -> Result<(), Failure> {
     options.planner = PlannerSettings::for_artifact(&loaded.artifact.planner);
     options.planner.time_budget = args.plan_budget;
     options.stop = crate::signals::install();
-    let mut recorder = RunRecorder::create(out.path(), recorder_options(&loaded.artifact, &loaded.model))
-        .map_err(|e| Failure::Error(e.to_string()))?;
+    let mut recorder = RunRecorder::create(
+        out.path(),
+        recorder_options(&loaded.artifact, &loaded.model),
+    )
+    .map_err(|e| Failure::Error(e.to_string()))?;
     errln!(
         "agimus serve: node /agimus_serve on DDS domain {}{}, waiting for `{}`",
         wiring.domain_id,
-        if wiring.deployment.loopback_only { " (loopback only)" } else { "" },
+        if wiring.deployment.loopback_only {
+            " (loopback only)"
+        } else {
+            ""
+        },
         wiring.deployment.topics.joint_states
     );
     let camera_rate_hz = SensorSettings::default().camera_rate_hz;
@@ -94,7 +101,10 @@ pub fn run(args: &ServeArgs) -> Result<(), Failure> {
     match args.format {
         Format::Text => {
             outln!("{}", report.summary());
-            outln!("path through the graph: {}", report.visited_states.join(" -> "));
+            outln!(
+                "path through the graph: {}",
+                report.visited_states.join(" -> ")
+            );
             for f in &report.failures {
                 outln!("failure at t = {:.3} s: {:?}: {}", f.t_s, f.kind, f.reason);
             }

@@ -48,6 +48,10 @@ pub struct SimRobotArgs {
     /// Age after which the last velocity command is replaced by zero (s).
     #[arg(long, value_name = "SECONDS", default_value = "0.1", value_parser = positive_seconds, allow_negative_numbers = true)]
     pub command_timeout: Duration,
+    /// Fault: stop publishing the joint states and tracked poses this long after the first
+    /// non-zero velocity command (s), still taking commands (a silent robot).
+    #[arg(long, value_name = "SECONDS", value_parser = positive_seconds, allow_negative_numbers = true)]
+    pub silent_after: Option<Duration>,
     /// Format of the summary printed on stdout at the end.
     #[arg(long, value_enum, default_value_t)]
     pub format: Format,
@@ -80,12 +84,17 @@ pub fn run(args: &SimRobotArgs) -> Result<(), Failure> {
         run,
         max_duration_s: args.max_duration.as_secs_f64(),
         command_timeout_s: args.command_timeout.as_secs_f64(),
+        silent_after_s: args.silent_after.map(|d| d.as_secs_f64()),
         stop,
     };
     errln!(
         "agimus sim-robot: node /agimus_sim_robot on DDS domain {}{}, publishing `{}`",
         wiring.domain_id,
-        if wiring.deployment.loopback_only { " (loopback only)" } else { "" },
+        if wiring.deployment.loopback_only {
+            " (loopback only)"
+        } else {
+            ""
+        },
         wiring.deployment.topics.joint_states
     );
     let summary = run_sim_robot(&loaded.artifact, &loaded.model, &wiring, &options)

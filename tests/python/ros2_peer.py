@@ -2,7 +2,7 @@
 controlled robot for `agimus serve` (tests/ros2_nodes.rs).
 
 It publishes sensor_msgs/msg/JointState on rt/<joint_states> (positions integrated from
-the commands it receives), tf2_msgs/msg/TFMessage on rt/<tf> (fixed poses of the frames it
+the commands it receives over the wall time elapsed), tf2_msgs/msg/TFMessage on rt/<tf> (fixed poses of the frames it
 is given), and reads std_msgs/msg/Float64MultiArray commands on rt/<command> and
 std_msgs/msg/String events on rt/<events>, every type declared here from the standard ROS 2
 definitions under its DDS name (`<pkg>::msg::dds_::<Type>_`). After `seconds` it stops and
@@ -146,6 +146,7 @@ def main():
                 "max_abs": 0.0, "events": [], "joint_states_sent": 0}
     velocity = {n: 0.0 for n in command_joints}
     next_tf = 0.0
+    last = time.monotonic()
     while time.monotonic() < end:
         for msg in command_reader.take(N=100):
             if not isinstance(msg, Float64MultiArray):
@@ -167,8 +168,10 @@ def main():
                 event = json.loads(msg.data).get("event")
                 if event not in received["events"]:
                     received["events"].append(event)
+        t = time.monotonic()
         for n in command_joints:
-            position[n] += velocity[n] * dt
+            position[n] += velocity[n] * (t - last)
+        last = t
         stamp = now()
         js_writer.write(JointState(
             header=Header(stamp=stamp, frame_id=""),

@@ -54,9 +54,9 @@ pub use report::{
     FailureRecord, GraspRecord, ObjectPoseError, RunReport, SegmentSummary, Stage, StageTimings,
     TaskErrorMax, TickTimes,
 };
-pub use run_monitor::TickHistogram;
-pub use robot_port::{is_robot_lost, RobotPort, SimRobot};
 pub use resting::{rest_on_support, rotation_between, RestingPlace, RestingTolerances};
+pub use robot_port::{RobotPort, SimRobot};
+pub use run_monitor::TickHistogram;
 pub use scene::{
     grasp_error, state_grasps, transition_grasp, FrameRef, Scene, SceneFixture, SceneGripper,
     SceneHandle, SceneObject, SceneSupport,

@@ -10,17 +10,14 @@
 //! the objects' and fixtures' entries ignored, and one command per scene gripper) and returns
 //! after one control period, the encoders and forces then read at its end; [`RobotPort::time`]
 //! is the robot's clock (s since the start of the run: simulated time, or wall time for a
-//! real robot). A robot that stops answering reports a [`WorldEventKind::RobotLost`] event,
+//! real robot). A robot that stops answering reports a `WorldEventKind::RobotLost` event,
 //! after which every command it is sent is a zero velocity. [`RobotPort::hold`] keeps the
 //! robot still while the supervisor estimates or plans (a velocity-controlled robot keeps its
 //! last command otherwise). Conventions: SI units, poses `X_WF`, scene orders.
 
 use nalgebra::DVector;
 
-use super::{
-    CameraFrame, MarkerSensor, Measurements, Scene, SimWorld, TickTimes, WorldEvent,
-    WorldEventKind,
-};
+use super::{CameraFrame, MarkerSensor, Measurements, Scene, SimWorld, TickTimes, WorldEvent};
 use crate::math::Se3;
 
 /// The robot, its sensors and its world as the supervisor reads and commands them.
@@ -63,11 +60,6 @@ pub trait RobotPort {
     fn faults_without_effect(&self) -> Vec<String> {
         Vec::new()
     }
-}
-
-/// Whether a robot event ends the run: nothing can be executed without the robot.
-pub fn is_robot_lost(kind: &WorldEventKind) -> bool {
-    matches!(kind, WorldEventKind::RobotLost { .. })
 }
 
 /// The simulated world read through the simulated sensors.

@@ -25,9 +25,8 @@ use super::{
     free_flyer_pose, segment_duration, segment_end, state_grasps, transition_grasp,
     CalibrationRecord, CameraFrame, ControlInput, ControlOutput, ControlStatus, ControllerPort,
     EstimateSummary, Estimator, ExecError, ExecObserver, FailureKind, FailureRecord, GraspRecord,
-    GripperCommand, Measurements, ObjectPoseError, PlanRequest, PlannerPort,
-    ProjectorPort, RobotPort, RunReport, SegmentSummary, Stage, TaskErrorMax, TickRecord,
-    WorldEventKind,
+    GripperCommand, Measurements, ObjectPoseError, PlanRequest, PlannerPort, ProjectorPort,
+    RobotPort, RunReport, SegmentSummary, Stage, TaskErrorMax, TickRecord, WorldEventKind,
 };
 use crate::artifact::{Artifact, WaypointKind};
 use crate::math::{log3, Se3};

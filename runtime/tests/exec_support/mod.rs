@@ -184,8 +184,7 @@ pub mod tracking;
 use agimus_runtime::exec::{
     Estimator, EstimatorSettings, ExecObserver, FaultSet, GeometricProjector, GoalPoses,
     MarkerSensor, NoObserver, RunReport, SensorSettings, SimRobot, SimWorld, Supervisor,
-    SupervisorSettings,
-    WorldSettings,
+    SupervisorSettings, WorldSettings,
 };
 use tracking::{TrackingController, TrackingSettings};
 
