@@ -26,6 +26,7 @@ mod pose_filter;
 mod projector_port;
 mod report;
 mod resting;
+mod robot_port;
 mod run_monitor;
 mod scene;
 mod sim_world;
@@ -54,6 +55,8 @@ pub use report::{
     TaskErrorMax, TickTimes,
 };
 pub use resting::{rest_on_support, rotation_between, RestingPlace, RestingTolerances};
+pub use robot_port::{RobotPort, SimRobot};
+pub use run_monitor::TickHistogram;
 pub use scene::{
     grasp_error, state_grasps, transition_grasp, FrameRef, Scene, SceneFixture, SceneGripper,
     SceneHandle, SceneObject, SceneSupport,
