@@ -300,6 +300,27 @@ pub enum Export {
     JointTrajectory,
 }
 
+/// The simulated world of `run` and `sim-robot`: its kind, the start's perturbation and
+/// the injected faults.
+#[derive(Debug, Args)]
+pub struct WorldArgs {
+    /// Inject a fault; may be repeated: `calibration:M` (gripper offset of M metres),
+    /// `noise:M` (marker noise sigma), `bias:M` (marker bias), `slip:K` (the held object
+    /// slips during executed segment K), `miss-grasp:K` (the grasp of segment K misses).
+    #[arg(long, value_name = "FAULT")]
+    pub inject: Vec<String>,
+    /// Largest random offset of the resting objects' start poses in their support plane (m,
+    /// finite, >= 0).
+    #[arg(long, value_name = "M", default_value = "0.01", value_parser = non_negative, allow_negative_numbers = true)]
+    pub start_offset: f64,
+    /// Largest random yaw of the resting objects' start poses (rad, finite, >= 0).
+    #[arg(long, value_name = "RAD", default_value = "0.1", value_parser = non_negative, allow_negative_numbers = true)]
+    pub start_yaw: f64,
+    /// The simulated world.
+    #[arg(long, value_enum, default_value_t)]
+    pub world: World,
+}
+
 /// `agimus run`.
 #[derive(Debug, Args)]
 pub struct RunArgs {
@@ -313,24 +334,11 @@ pub struct RunArgs {
     /// planner).
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Inject a fault; may be repeated: `calibration:M` (gripper offset of M metres),
-    /// `noise:M` (marker noise sigma), `bias:M` (marker bias), `slip:K` (the held object
-    /// slips during executed segment K), `miss-grasp:K` (the grasp of segment K misses).
-    #[arg(long, value_name = "FAULT")]
-    pub inject: Vec<String>,
-    /// Largest random offset of the resting objects' start poses in their support plane (m,
-    /// finite, >= 0).
-    #[arg(long, value_name = "M", default_value = "0.01", value_parser = non_negative, allow_negative_numbers = true)]
-    pub start_offset: f64,
-    /// Largest random yaw of the resting objects' start poses (rad, finite, >= 0).
-    #[arg(long, value_name = "RAD", default_value = "0.1", value_parser = non_negative, allow_negative_numbers = true)]
-    pub start_yaw: f64,
+    #[command(flatten)]
+    pub world: WorldArgs,
     /// Largest number of re-plans after a failure.
     #[arg(long, value_name = "N", default_value_t = 4)]
     pub max_replans: usize,
-    /// The simulated world.
-    #[arg(long, value_enum, default_value_t)]
-    pub world: World,
     /// Wall-clock budget of each planning request (s, finite and positive).
     #[arg(long, value_name = "SECONDS", default_value = "60", value_parser = positive_seconds, allow_negative_numbers = true)]
     pub plan_budget: Duration,

@@ -2,40 +2,47 @@
 //! simulated world, writing plan.json, trajectory.csv, run.mcap, report.json and
 //! report.html into DIR as the run goes. Exit status 0 only when the task succeeded.
 
+use std::path::Path;
 use std::time::Duration;
 
 use agimus_runtime::exec::output::{LiveOptions, RunRecorder};
 use agimus_runtime::exec::system::{recorder_options, run_artifact, RunOptions, WorldKind};
 use agimus_runtime::exec::{
-    ControlStatus, ExecObserver, FailureRecord, Fanout, FaultSet, RunReport, Stage,
+    ControlStatus, ExecError, ExecObserver, FailureRecord, Fanout, FaultSet, RunReport, Stage,
 };
 use agimus_runtime::planner::{Plan, PlanSegment, PlannerSettings};
 use indicatif::{ProgressBar, ProgressStyle};
 
-use crate::cli::{Format, RunArgs, World};
+use crate::cli::{Format, RunArgs, World, WorldArgs};
 use crate::commands::artifact_input::{artifact_file, is_task_file, load_input};
 use crate::commands::output_dir::OutputDir;
 use crate::output::{errln, outln};
 use crate::Failure;
 
+/// The run's options for the simulated world of `world`, seeded with `seed` (the
+/// planner's and supervisor's at their defaults).
+pub fn world_options(world: &WorldArgs, seed: u64) -> Result<RunOptions, Failure> {
+    let faults =
+        FaultSet::parse(&world.inject).map_err(|e| Failure::error("invalid --inject", e))?;
+    Ok(RunOptions {
+        seed,
+        faults,
+        start_offset_m: world.start_offset,
+        start_yaw_rad: world.start_yaw,
+        world_kind: match world.world {
+            World::Physical => WorldKind::Physical,
+            World::Kinematic => WorldKind::Kinematic,
+        },
+        ..RunOptions::default()
+    })
+}
+
 /// Runs `agimus run`.
 pub fn run(args: &RunArgs) -> Result<(), Failure> {
-    let faults =
-        FaultSet::parse(&args.inject).map_err(|e| Failure::error("invalid --inject", e))?;
+    let mut options = world_options(&args.world, args.seed)?;
     let out = OutputDir::claim(&args.output, artifact_file(&args.input).as_deref())?;
     let loaded = load_input(&args.input, &args.task_input, out.path())?;
-    let mut options = RunOptions {
-        seed: args.seed,
-        faults,
-        start_offset_m: args.start_offset,
-        start_yaw_rad: args.start_yaw,
-        ..RunOptions::default()
-    };
     options.supervisor.max_replans = args.max_replans;
-    options.world_kind = match args.world {
-        World::Physical => WorldKind::Physical,
-        World::Kinematic => WorldKind::Kinematic,
-    };
     options.planner = PlannerSettings::for_artifact(&loaded.artifact.planner);
     options.planner.time_budget = args.plan_budget;
     options.stop = crate::signals::install();
@@ -92,16 +99,24 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
     drop(recorder);
     // A run that cannot start has an unusable artifact or problem: invalid input.
     let report = report.map_err(|e| Failure::error("the run could not start", e))?;
-    if let Some(e) = write_error {
-        return Err(Failure::error(
-            format!(
-                "the run's outputs in `{}` are incomplete",
-                args.output.display()
-            ),
-            e,
-        ));
-    }
+    outputs_complete(write_error, &args.output)?;
     print_report(&report, &loaded.path, args)?;
+    verdict(&report, &args.output)
+}
+
+/// An error when the recorder could not write every output into `output`.
+pub fn outputs_complete(write_error: Option<ExecError>, output: &Path) -> Result<(), Failure> {
+    match write_error {
+        Some(e) => Err(Failure::error(
+            format!("the run's outputs in `{}` are incomplete", output.display()),
+            e,
+        )),
+        None => Ok(()),
+    }
+}
+
+/// Success, or the failure of a run that did not reach its goal (its outputs in `output`).
+pub fn verdict(report: &RunReport, output: &Path) -> Result<(), Failure> {
     if report.success {
         Ok(())
     } else {
@@ -112,7 +127,7 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
                 .as_deref()
                 .map(|s| format!(" (stopped: {s})"))
                 .unwrap_or_default(),
-            args.output.display()
+            output.display()
         )))
     }
 }

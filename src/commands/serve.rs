@@ -17,6 +17,7 @@ use crate::cli::{positive_seconds, Format, TaskInput};
 use crate::commands::artifact_input::{artifact_file, load_input};
 use crate::commands::deployment::{load_wiring, DeploymentArgs};
 use crate::commands::output_dir::OutputDir;
+use crate::commands::run::{outputs_complete, verdict};
 use crate::output::{errln, outln};
 use crate::Failure;
 
@@ -92,15 +93,7 @@ pub fn run(args: &ServeArgs) -> Result<(), Failure> {
         agimus_ros::RosError::NoRobot(m) => Failure::Failed(m),
         e => Failure::error("the node could not run", e),
     })?;
-    if let Some(e) = write_error {
-        return Err(Failure::error(
-            format!(
-                "the run's outputs in `{}` are incomplete",
-                args.output.display()
-            ),
-            e,
-        ));
-    }
+    outputs_complete(write_error, &args.output)?;
     match args.format {
         Format::Text => {
             outln!("{}", report.summary());
@@ -118,17 +111,5 @@ pub fn run(args: &ServeArgs) -> Result<(), Failure> {
             outln!("{text}");
         }
     }
-    if report.success {
-        Ok(())
-    } else {
-        Err(Failure::Failed(format!(
-            "the task did not succeed{}; outputs in `{}`",
-            report
-                .stopped
-                .as_deref()
-                .map(|s| format!(" (stopped: {s})"))
-                .unwrap_or_default(),
-            args.output.display()
-        )))
-    }
+    verdict(&report, &args.output)
 }

@@ -7,14 +7,13 @@ use std::path::PathBuf;
 use std::time::Duration;
 
 use agimus_ros::sim_robot::{run_sim_robot, SimRobotOptions};
-use agimus_runtime::exec::system::{RunOptions, WorldKind};
-use agimus_runtime::exec::FaultSet;
 use clap::Args;
 
-use crate::cli::{non_negative, positive_seconds, Format, TaskInput, World};
+use crate::cli::{positive_seconds, Format, TaskInput, WorldArgs};
 use crate::commands::artifact_input::{artifact_file, load_input};
 use crate::commands::deployment::{load_wiring, DeploymentArgs};
 use crate::commands::output_dir::OutputDir;
+use crate::commands::run::world_options;
 use crate::output::{errln, outln};
 use crate::Failure;
 
@@ -30,18 +29,8 @@ pub struct SimRobotArgs {
     /// Seed of the simulated world (sensor noise, start perturbation, faults).
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
-    /// Inject a fault, as `agimus run --inject`; may be repeated.
-    #[arg(long, value_name = "FAULT")]
-    pub inject: Vec<String>,
-    /// Largest random offset of the resting objects' start poses (m, finite, >= 0).
-    #[arg(long, value_name = "M", default_value = "0.01", value_parser = non_negative, allow_negative_numbers = true)]
-    pub start_offset: f64,
-    /// Largest random yaw of the resting objects' start poses (rad, finite, >= 0).
-    #[arg(long, value_name = "RAD", default_value = "0.1", value_parser = non_negative, allow_negative_numbers = true)]
-    pub start_yaw: f64,
-    /// The simulated world.
-    #[arg(long, value_enum, default_value_t)]
-    pub world: World,
+    #[command(flatten)]
+    pub world: WorldArgs,
     /// Longest run (s of wall time, finite and positive).
     #[arg(long, value_name = "SECONDS", default_value = "3600", value_parser = positive_seconds, allow_negative_numbers = true)]
     pub max_duration: Duration,
@@ -63,23 +52,11 @@ pub struct SimRobotArgs {
 
 /// Runs `agimus sim-robot`.
 pub fn run(args: &SimRobotArgs) -> Result<(), Failure> {
-    let faults =
-        FaultSet::parse(&args.inject).map_err(|e| Failure::error("invalid --inject", e))?;
+    let run = world_options(&args.world, args.seed)?;
     let out = OutputDir::claim(&args.output, artifact_file(&args.input).as_deref())?;
     let loaded = load_input(&args.input, &args.task_input, out.path())?;
     let wiring = load_wiring(&args.deployment, &args.input, &loaded)?;
     let stop = crate::signals::install();
-    let run = RunOptions {
-        seed: args.seed,
-        faults,
-        start_offset_m: args.start_offset,
-        start_yaw_rad: args.start_yaw,
-        world_kind: match args.world {
-            World::Physical => WorldKind::Physical,
-            World::Kinematic => WorldKind::Kinematic,
-        },
-        ..RunOptions::default()
-    };
     let options = SimRobotOptions {
         run,
         max_duration_s: args.max_duration.as_secs_f64(),
