@@ -168,7 +168,8 @@ impl Browser {
     /// A PNG screenshot of the viewport.
     pub fn screenshot(&mut self) -> Vec<u8> {
         let r = self.call("Page.captureScreenshot", json!({"format": "png"}));
-        base64_decode(r["data"].as_str().expect("screenshot data"))
+        let data = r["data"].as_str().expect("screenshot data");
+        agimus_runtime::artifact::base64::decode(data).expect("the protocol sends padded base64")
     }
 }
 
@@ -205,28 +206,4 @@ fn http_get(port: u16, path: &str) -> String {
     let mut body = vec![0u8; length];
     reader.read_exact(&mut body).unwrap();
     String::from_utf8(body).expect("UTF-8 body")
-}
-
-/// Standard base64 (padded), as the protocol sends binary data.
-pub fn base64_decode(text: &str) -> Vec<u8> {
-    let value = |c: u8| match c {
-        b'A'..=b'Z' => c - b'A',
-        b'a'..=b'z' => c - b'a' + 26,
-        b'0'..=b'9' => c - b'0' + 52,
-        b'+' => 62,
-        b'/' => 63,
-        _ => panic!("not base64: {c}"),
-    };
-    let bytes: Vec<u8> = text.bytes().filter(|&c| c != b'=').collect();
-    let mut out = Vec::with_capacity(bytes.len() * 3 / 4);
-    for chunk in bytes.chunks(4) {
-        let mut n = 0u32;
-        for (i, &c) in chunk.iter().enumerate() {
-            n |= u32::from(value(c)) << (18 - 6 * i);
-        }
-        for i in 0..chunk.len().saturating_sub(1) {
-            out.push((n >> (16 - 8 * i)) as u8);
-        }
-    }
-    out
 }

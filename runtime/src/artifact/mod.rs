@@ -15,7 +15,7 @@
 //! Versioning: [`FORMAT_VERSION`] is bumped whenever a field changes meaning or a required
 //! field is added; [`load_artifact`] refuses any other version.
 
-pub(crate) mod base64;
+pub mod base64;
 mod constraint;
 mod controller;
 mod document;
