@@ -22,7 +22,7 @@ use std::time::{Duration, Instant};
 use agimus_runtime::exec::system::ModelKinematics;
 use agimus_runtime::exec::{
     average_poses, free_flyer_pose, set_free_flyer_pose, CameraFrame, GripperCommand, Measurements,
-    RobotPort, Scene, WorldEvent, WorldEventKind,
+    RobotPort, Scene, WallPacer, WorldEvent, WorldEventKind,
 };
 use agimus_runtime::math::Se3;
 use nalgebra::DVector;
@@ -85,7 +85,8 @@ pub struct RosRobot {
     camera_rate_hz: f64,
     dt: Duration,
     started: Instant,
-    next_tick: Instant,
+    /// The control period's schedule (a late tick restarts it).
+    pacer: WallPacer,
     last_joint_state: Option<Instant>,
     joint_states_seen: usize,
     events: Vec<WorldEvent>,
@@ -145,7 +146,7 @@ impl RosRobot {
             camera_rate_hz,
             dt: Duration::from_secs_f64(dt_s),
             started: now,
-            next_tick: now,
+            pacer: WallPacer::started(Duration::ZERO),
             last_joint_state: None,
             joint_states_seen: 0,
             events: Vec::new(),
@@ -375,7 +376,7 @@ impl RobotPort for RosRobot {
     }
 
     fn begin_segment(&mut self, _index: usize, _duration_s: f64) {
-        self.next_tick = Instant::now();
+        self.pacer.restart();
     }
 
     fn step(&mut self, v: &[f64], grippers: &[GripperCommand]) {
@@ -407,13 +408,7 @@ impl RobotPort for RosRobot {
                 let _ = self.gripper_command.publish(self.gripper_msg.clone());
             }
         }
-        self.next_tick += self.dt;
-        let now = Instant::now();
-        if self.next_tick > now {
-            std::thread::sleep(self.next_tick - now);
-        } else {
-            self.next_tick = now;
-        }
+        self.pacer.wait(self.dt);
         self.receive();
         self.watchdog();
     }

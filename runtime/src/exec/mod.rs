@@ -19,6 +19,7 @@ mod markers;
 mod object_monitor;
 mod observer;
 pub mod output;
+mod pacing;
 mod physics;
 mod plan_sampling;
 mod planner_port;
@@ -45,6 +46,7 @@ pub use kinematics_port::{
 pub use markers::{average_poses, CameraFrame, MarkerSensor, Measurements, SensorSettings};
 pub use object_monitor::{MonitorSettings, ObjectMonitor};
 pub use observer::{ExecObserver, Fanout, NoObserver, TickRecord};
+pub use pacing::WallPacer;
 pub use physics::{BodyMaterial, PhysicsScene, PhysicsSettings};
 pub use plan_sampling::{sample_segment, segment_duration, segment_end};
 pub use planner_port::{PlanRequest, PlannerPort, PlanningFailure};

@@ -15,12 +15,13 @@
 
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::{Arc, Condvar, Mutex};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use foxglove::websocket::{Capability, ChannelView, Client, ServerListener};
 use foxglove::{Context, PartialMetadata, RawChannel, WebSocketServer, WebSocketServerHandle};
 
 use super::mcap_log::TOPIC_JOINTS;
+use crate::exec::WallPacer;
 use crate::stop::StopFlag;
 
 /// How the run is served live.
@@ -86,8 +87,9 @@ pub struct LiveView {
     server: Option<WebSocketServerHandle>,
     shared: Arc<Shared>,
     speed: f64,
-    /// (wall clock, simulated time) the pacing counts from.
-    anchor: Option<(Instant, f64)>,
+    pacer: WallPacer,
+    /// Simulated time of the last paced tick (s).
+    last_t_s: Option<f64>,
 }
 
 /// How far behind its pace a run may fall before the pacing restarts from where it is (s).
@@ -115,7 +117,8 @@ impl LiveView {
             } else {
                 1.0
             },
-            anchor: None,
+            pacer: WallPacer::new(Duration::from_secs_f64(MAX_LAG_S)),
+            last_t_s: None,
         })
     }
 
@@ -152,18 +155,18 @@ impl LiveView {
 
     /// Holds the caller until simulated time `t_s` is due, and broadcasts it.
     pub fn pace(&mut self, t_s: f64) {
-        let now = Instant::now();
         let nanos = (t_s.max(0.0) * 1e9).round() as u64;
         self.shared.now_ns.store(nanos, Ordering::Relaxed);
         if let Some(server) = &self.server {
             server.broadcast_time(nanos);
         }
-        let (wall0, t0) = *self.anchor.get_or_insert((now, t_s));
-        let due_s = (t_s - t0) / self.speed - now.duration_since(wall0).as_secs_f64();
-        if due_s < -MAX_LAG_S || t_s < t0 {
-            self.anchor = Some((now, t_s));
-        } else if due_s > 0.0 {
-            std::thread::sleep(Duration::from_secs_f64(due_s));
+        match self.last_t_s.replace(t_s) {
+            // Simulated time went back (a new run of the clock): the schedule restarts.
+            Some(last) if t_s < last => self.pacer.restart(),
+            Some(last) => self
+                .pacer
+                .wait(Duration::from_secs_f64((t_s - last) / self.speed)),
+            None => self.pacer.wait(Duration::ZERO),
         }
     }
 }
