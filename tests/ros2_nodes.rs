@@ -2,7 +2,10 @@
 //! interface: the UR5 example end to end; a silent robot (its process frozen) stops the
 //! controller (zero velocity, a reported failure) within a bounded time; and a peer that is
 //! not ours (`tests/python/ros2_peer.py` on Cyclone DDS's Python binding, the standard ROS 2
-//! type names) plays the robot, receiving our commands and decoding them.
+//! type names) plays the robot, receiving our commands and decoding them; an action client
+//! that is not ours (`tests/python/ros2_action_client.py`, Cyclone DDS's service framing)
+//! sends `serve --goals` goals: one executed, one refused, one canceled while a fourth is
+//! turned away.
 //!
 //! Every test uses its own DDS domain (derived from the process id, so that concurrent runs
 //! of this file on one machine do not meet) and only 127.0.0.1; every wait is bounded.
@@ -26,9 +29,54 @@ fn one_at_a_time() -> std::sync::MutexGuard<'static, ()> {
     ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner())
 }
 
-/// A DDS domain of its own for test `k` (0..3) of this process (valid ids are < 233).
+/// A DDS domain of its own for test `k` (0..4) of this process (valid ids are < 233).
 fn domain(k: u32) -> String {
-    (1 + (std::process::id() % 70) * 3 + k).to_string()
+    (1 + (std::process::id() % 57) * 4 + k).to_string()
+}
+
+/// Cyclone DDS on the loopback interface only, unicast discovery.
+const CYCLONE_LOOPBACK: &str = "<CycloneDDS><Domain id=\"any\"><General><Interfaces>\
+    <NetworkInterface address=\"127.0.0.1\"/></Interfaces>\
+    <AllowMulticast>false</AllowMulticast></General>\
+    <Discovery><Peers><Peer address=\"127.0.0.1\"/></Peers>\
+    <ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>20</MaxAutoParticipantIndex>\
+    </Discovery></Domain></CycloneDDS>";
+
+/// `$AGIMUS_PYTHON` (else `python3`) running `tests/python/<script>` on `config`, Cyclone
+/// DDS on loopback; `None` (the test says why, and fails under `CI=true`) when Python or
+/// its `cyclonedds` module is missing.
+fn python_peer(script: &str, config: &Path, name: &'static str) -> Option<Node> {
+    let python = std::env::var("AGIMUS_PYTHON").unwrap_or_else(|_| "python3".into());
+    let skip = |why: String| {
+        assert!(std::env::var("CI").map_or(true, |v| v != "true"), "{why}");
+        eprintln!("skipped: {why}");
+    };
+    let hint = "pip install cyclonedds==11.0.1 (or set AGIMUS_PYTHON)";
+    let ok = Command::new(&python)
+        .args(["-c", "import cyclonedds"])
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .status();
+    match ok {
+        Ok(s) if s.success() => {}
+        Ok(_) => {
+            skip(format!("`{python}` has no cyclonedds module: {hint}"));
+            return None;
+        }
+        Err(e) => {
+            skip(format!("`{python}` cannot be started ({e}): {hint}"));
+            return None;
+        }
+    }
+    let child = Command::new(&python)
+        .arg(root().join("tests/python").join(script))
+        .arg(config)
+        .env("CYCLONEDDS_URI", CYCLONE_LOOPBACK)
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap_or_else(|e| panic!("cannot start {name}: {e}"));
+    Some(Node { child, name })
 }
 
 /// A child process killed when dropped (a failed assertion leaves nothing running).
@@ -225,7 +273,6 @@ fn a_silent_robot_stops_the_controller_with_zero_velocity_and_a_failure() {
 #[test]
 fn a_cyclone_dds_peer_receives_our_commands_and_feeds_our_estimator() {
     let _serial = one_at_a_time();
-    let python = std::env::var("AGIMUS_PYTHON").unwrap_or_else(|_| "python3".into());
     let dir = scratch_in("ros2-nodes", "cyclone");
     let domain = domain(2);
     // The peer plays the robot with the driver's joint names (the example's deployment).
@@ -252,43 +299,11 @@ fn a_cyclone_dds_peer_receives_our_commands_and_feeds_our_estimator() {
     });
     let config_path = dir.join("peer.json");
     std::fs::write(&config_path, config.to_string()).unwrap();
-    let cyclone = "<CycloneDDS><Domain id=\"any\"><General><Interfaces>\
-        <NetworkInterface address=\"127.0.0.1\"/></Interfaces>\
-        <AllowMulticast>false</AllowMulticast></General>\
-        <Discovery><Peers><Peer address=\"127.0.0.1\"/></Peers>\
-        <ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>20</MaxAutoParticipantIndex>\
-        </Discovery></Domain></CycloneDDS>";
-    let peer = Command::new(&python)
-        .arg(root().join("tests/python/ros2_peer.py"))
-        .arg(&config_path)
-        .env("CYCLONEDDS_URI", cyclone)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn();
-    let peer = match peer {
-        Ok(p) => p,
-        Err(e) => {
-            let why = format!("`{python}` cannot be started ({e}): pip install cyclonedds==11.0.1 (or set AGIMUS_PYTHON)");
-            assert!(std::env::var("CI").map_or(true, |v| v != "true"), "{why}");
-            eprintln!("skipped: {why}");
-            return;
-        }
-    };
-    let mut peer = Node {
-        child: peer,
-        name: "the Cyclone DDS peer",
+    let Some(mut peer) = python_peer("ros2_peer.py", &config_path, "the Cyclone DDS peer") else {
+        return;
     };
     let mut node = serve(&dir, &domain);
     let (peer_status, peer_out, peer_err) = peer.wait(Duration::from_secs(120));
-    if peer_status.code() == Some(2) {
-        let why = format!(
-            "{}: pip install cyclonedds==11.0.1 (or set AGIMUS_PYTHON)",
-            peer_err.trim()
-        );
-        assert!(std::env::var("CI").map_or(true, |v| v != "true"), "{why}");
-        eprintln!("skipped: {why}");
-        return;
-    }
     assert!(peer_status.success(), "the peer failed:\n{peer_err}");
     // The peer has gone silent: serve stops on its watchdog (or never saw it: a failure too).
     let (status, out, err) = node.wait(Duration::from_secs(120));
@@ -310,6 +325,140 @@ fn a_cyclone_dds_peer_receives_our_commands_and_feeds_our_estimator() {
         "our std_msgs/String events decode: {got}"
     );
     assert!(err.contains("the robot stopped answering"), "{err}");
+}
+
+#[test]
+fn a_cyclone_dds_action_client_has_goals_executed_refused_and_canceled() {
+    let _serial = one_at_a_time();
+    let dir = scratch_in("ros2-nodes", "goals");
+    let domain = domain(3);
+    // The example's deployment, for peers on Cyclone DDS (its service framing).
+    let example =
+        std::fs::read_to_string(root().join("examples/ur5-pick-place/task.deployment.yaml"))
+            .unwrap();
+    let deployment = dir.join("cyclone.deployment.yaml");
+    std::fs::write(
+        &deployment,
+        format!("{example}rmw_implementation: rmw_cyclonedds_cpp\n"),
+    )
+    .unwrap();
+    let config = serde_json::json!({
+        "domain_id": domain.parse::<u32>().unwrap(),
+        "action": "/agimus/execute_task",
+        "discovery_s": 60.0,
+        "goal_timeout_s": 300.0,
+        "goals": [
+            {},
+            {"joints": [["ur5/elbow", 1.0]]},
+            {"poses": [["box", [0.5, -0.2, 0.0201, 0.0, 0.0, 0.0, 1.0]]], "cancel_at_transition": true},
+        ],
+    });
+    let config_path = dir.join("client.json");
+    std::fs::write(&config_path, config.to_string()).unwrap();
+    let mut robot = sim_robot(&dir, &domain, &[]);
+    let task = ur5_task();
+    let out = dir.join("serve");
+    let mut node = Node::spawn(
+        "agimus serve --goals",
+        &[
+            "serve",
+            task.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--loopback",
+            "--domain-id",
+            &domain,
+            "--deployment",
+            deployment.to_str().unwrap(),
+            "--goals",
+            "--max-goals",
+            "3",
+            "--format",
+            "json",
+        ],
+    );
+    let Some(mut client) = python_peer("ros2_action_client.py", &config_path, "the action client")
+    else {
+        return;
+    };
+    let (client_status, client_out, client_err) = client.wait(Duration::from_secs(600));
+    let (status, out_text, err) = node.wait(Duration::from_secs(60));
+    robot.signal(libc::SIGTERM);
+    let (_, robot_out, _) = robot.wait(Duration::from_secs(30));
+    assert!(
+        client_status.success(),
+        "the client failed:\n{client_err}\nserve:\n{err}"
+    );
+    let got: serde_json::Value = serde_json::from_str(client_out.trim()).expect("client JSON");
+    let goals = got["goals"].as_array().unwrap();
+    assert_eq!(goals.len(), 3, "{got}");
+    // The task's own goal: executed, its feedback following the plan.
+    let g = &goals[0];
+    assert_eq!(g["accepted"], true, "{g}");
+    assert_eq!(g["status"], "succeeded", "{g}\n{err}");
+    let states = g["result"]["visited_states"].as_array().unwrap();
+    assert_eq!(states.first().unwrap(), "free", "{g}");
+    assert!(
+        states.iter().any(|s| s == "ur5/gripper grasps box/handle"),
+        "{g}"
+    );
+    let feedback = g["feedback"].as_array().unwrap();
+    let stages: Vec<&str> = feedback.iter().map(|f| f[0].as_str().unwrap()).collect();
+    for stage in ["estimation", "planning", "execution", "goal_check"] {
+        assert!(stages.contains(&stage), "no {stage} feedback: {g}");
+    }
+    let fed: Vec<&serde_json::Value> = (feedback.iter())
+        .map(|f| &f[3])
+        .filter(|t| t != &"")
+        .collect();
+    let mut seen: Vec<&serde_json::Value> = Vec::new();
+    for t in fed {
+        if seen.last() != Some(&t) {
+            seen.push(t);
+        }
+    }
+    let transitions: Vec<&serde_json::Value> = g["result"]["transitions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .collect();
+    assert_eq!(
+        seen, transitions,
+        "the feedback names every transition executed: {g}"
+    );
+    // A goal the task cannot have: refused with the closest name.
+    let g = &goals[1];
+    assert_eq!(g["status"], "aborted", "{g}");
+    let message = g["result"]["message"].as_str().unwrap();
+    assert!(message.contains("unknown joint `ur5/elbow`"), "{message}");
+    assert!(message.contains("ur5/elbow_joint"), "{message}");
+    // Canceled once executing; a goal sent meanwhile is turned away.
+    let g = &goals[2];
+    assert_eq!(g["status"], "canceled", "{g}");
+    assert_eq!(g["cancel_return_code"], 0, "{g}");
+    assert_eq!(g["second_goal_accepted"], false, "{g}");
+    let message = g["result"]["message"].as_str().unwrap();
+    assert!(
+        message.starts_with("canceled by its client at t = "),
+        "{message}"
+    );
+    // serve: one JSON line per goal; two of three did not succeed.
+    assert_eq!(status.code(), Some(1), "{out_text}\n{err}");
+    let lines: Vec<serde_json::Value> = (out_text.lines())
+        .map(|l| serde_json::from_str(l).expect("a JSON line per goal"))
+        .collect();
+    let ends: Vec<&str> = lines.iter().map(|l| l["end"].as_str().unwrap()).collect();
+    assert_eq!(ends, ["succeeded", "aborted", "canceled"], "{out_text}");
+    let report: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("goal-1/report.json")).unwrap())
+            .unwrap();
+    assert_eq!(report["success"], true);
+    assert!(!out.join("goal-2").exists(), "a refused goal writes no run");
+    assert!(out.join("goal-3/report.json").is_file());
+    // The robot was left still.
+    let s = summary(&robot_out);
+    let last = s["last_command"].as_array().unwrap();
+    assert!(last.iter().all(|v| v.as_f64() == Some(0.0)), "{s}");
 }
 
 /// `agimus sim-robot` on the UR5 example with deployment file `file`: its exit status and

@@ -60,6 +60,49 @@ pub struct Deployment {
     /// Longest wait for the robot's first joint states and tracked poses (ms).
     #[serde(default = "default_connect_timeout_ms")]
     pub connect_timeout_ms: f64,
+    /// What the command array carries: joint velocities (a forward velocity controller) or
+    /// joint positions (a forward position controller).
+    #[serde(default)]
+    pub command_interface: CommandInterface,
+    /// The ROS 2 middleware implementation of the peers, which decides how services and
+    /// actions are framed on DDS; absent: `RMW_IMPLEMENTATION`, else `rmw_fastrtps_cpp`
+    /// (ROS 2's default). Topics are the same for both.
+    #[serde(default)]
+    pub rmw_implementation: Option<RmwImplementation>,
+}
+
+/// What the command array carries.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[serde(rename_all = "snake_case")]
+pub enum CommandInterface {
+    /// Joint velocities (rad/s or m/s) on `topics.velocity_command`.
+    #[default]
+    Velocity,
+    /// Joint positions (rad or m) on `topics.position_command`: the controller's velocity
+    /// integrated over each period from the measured position at the segment's start.
+    Position,
+}
+
+/// A ROS 2 middleware implementation (the `RMW_IMPLEMENTATION` names).
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+pub enum RmwImplementation {
+    /// eProsima Fast DDS (ROS 2's default): request ids in the RTPS inline QoS.
+    #[serde(rename = "rmw_fastrtps_cpp")]
+    FastRtps,
+    /// Eclipse Cyclone DDS: request ids in a header before the request.
+    #[serde(rename = "rmw_cyclonedds_cpp")]
+    CycloneDds,
+}
+
+impl RmwImplementation {
+    /// The implementation named `name` (`RMW_IMPLEMENTATION`'s values).
+    pub fn from_name(name: &str) -> Option<RmwImplementation> {
+        match name.trim() {
+            "rmw_fastrtps_cpp" | "rmw_fastrtps_dynamic_cpp" => Some(RmwImplementation::FastRtps),
+            "rmw_cyclonedds_cpp" => Some(RmwImplementation::CycloneDds),
+            _ => None,
+        }
+    }
 }
 
 fn default_world_frame() -> String {
@@ -105,6 +148,13 @@ pub struct Topics {
     /// `std_msgs/msg/String`: the supervisor's events, one JSON object each.
     #[serde(default = "t_events")]
     pub events: String,
+    /// `std_msgs/msg/Float64MultiArray` joint positions to the robot (a forward position
+    /// controller), when `command_interface` is `position`.
+    #[serde(default = "t_position_command")]
+    pub position_command: String,
+    /// The `agimus_msgs/action/ExecuteTask` action of `agimus serve --goals`.
+    #[serde(default = "t_execute_task")]
+    pub execute_task: String,
 }
 
 fn t_joint_states() -> String {
@@ -134,10 +184,16 @@ fn t_task_errors() -> String {
 fn t_events() -> String {
     "agimus/events".into()
 }
+fn t_position_command() -> String {
+    "/forward_position_controller/commands".into()
+}
+fn t_execute_task() -> String {
+    "agimus/execute_task".into()
+}
 
 impl Topics {
     /// Every topic with its key in the file.
-    pub fn all(&self) -> [(&'static str, &str); 9] {
+    pub fn all(&self) -> [(&'static str, &str); 11] {
         [
             ("joint_states", &self.joint_states),
             ("tracked_poses", &self.tracked_poses),
@@ -148,6 +204,8 @@ impl Topics {
             ("transition", &self.transition),
             ("task_errors", &self.task_errors),
             ("events", &self.events),
+            ("position_command", &self.position_command),
+            ("execute_task", &self.execute_task),
         ]
     }
 }
@@ -164,6 +222,8 @@ impl Default for Topics {
             transition: t_transition(),
             task_errors: t_task_errors(),
             events: t_events(),
+            position_command: t_position_command(),
+            execute_task: t_execute_task(),
         }
     }
 }
@@ -247,6 +307,8 @@ impl Default for Deployment {
             world_frame: default_world_frame(),
             watchdog_ms: default_watchdog_ms(),
             connect_timeout_ms: default_connect_timeout_ms(),
+            command_interface: CommandInterface::default(),
+            rmw_implementation: None,
         }
     }
 }
@@ -306,6 +368,17 @@ pub struct Wiring {
     pub gripper_frames: Vec<String>,
     /// The DDS domain.
     pub domain_id: u16,
+}
+
+impl Wiring {
+    /// The topic the command array goes to.
+    pub fn command_topic(&self) -> &str {
+        let t = &self.deployment.topics;
+        match self.deployment.command_interface {
+            CommandInterface::Velocity => &t.velocity_command,
+            CommandInterface::Position => &t.position_command,
+        }
+    }
 }
 
 impl Deployment {

@@ -10,13 +10,16 @@
 //! Modules: `msg` (the ROS 2 messages as serde types), `deployment` (the deployment file and
 //! its resolution against the model), `transport` (a node, its publishers and
 //! subscriptions), `ros_robot` (the runtime's `RobotPort` over the middleware, with the
-//! watchdog), `monitor` (what `serve` publishes for a user), `serve` and `sim_robot` (the
-//! two nodes' loops).
+//! watchdog), `monitor` (what `serve` publishes for a user), `execute_task` and
+//! `goal_server` (the `agimus_msgs/action/ExecuteTask` action `serve --goals` takes goals
+//! on), `serve` and `sim_robot` (the two nodes' loops).
 //!
 //! Conventions: SI units, poses `X_WF`, quaternions (x, y, z, w); times on the wire are the
 //! wall clock (`builtin_interfaces/Time` since the Unix epoch).
 
 pub mod deployment;
+pub mod execute_task;
+pub mod goal_server;
 pub mod monitor;
 pub mod msg;
 pub mod ros_robot;

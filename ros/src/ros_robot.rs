@@ -5,15 +5,17 @@
 //! Reads: `sensor_msgs/JointState` (the robots' scalar joints by their wired names; joints
 //! not in a message keep their last value), `tf2_msgs/TFMessage` (poses of the objects,
 //! fixtures and end-effector markers as children of the world frame), the gripper state
-//! (`Float64MultiArray`: per gripper, closure then force). Writes: the velocity command
-//! (`Float64MultiArray`, the command joints' order, rad/s or m/s) every control period, the
-//! gripper command (per gripper the closure rate, 1/s: > 0 closes, < 0 opens, 0 holds) when
-//! it changes and every 100 ms.
+//! (`Float64MultiArray`: per gripper, closure then force). Writes: the command
+//! (`Float64MultiArray`, the command joints' order) every control period — velocities
+//! (rad/s or m/s), or positions (rad or m: the velocities integrated over each period from
+//! the position measured when the segment began or the robot was held; holding repeats
+//! the last position) — and the gripper command (per gripper the closure rate, 1/s: > 0
+//! closes, < 0 opens, 0 holds) when it changes and every 100 ms.
 //!
 //! Pacing: [`RobotPort::step`] publishes, then sleeps until the next multiple of the control
 //! period on the wall clock (a late tick restarts the schedule: no burst of catch-up ticks),
 //! then takes everything received. Watchdog: when no joint state arrived for the
-//! deployment's `watchdog_ms`, a zero velocity is published, a
+//! deployment's `watchdog_ms`, a zero velocity (or the held position) is published, a
 //! [`WorldEventKind::RobotLost`] event is reported and every later command is zero.
 //! `time()` is the wall time since the port was made (s).
 
@@ -28,7 +30,7 @@ use agimus_runtime::math::Se3;
 use nalgebra::DVector;
 use ros2_client::{Publisher, Subscription};
 
-use crate::deployment::Wiring;
+use crate::deployment::{CommandInterface, Wiring};
 use crate::msg::{
     joint_state_type, tf_message_type, type_name, Float64MultiArray, JointState, TfMessage,
     FLOAT64_MULTI_ARRAY,
@@ -92,6 +94,8 @@ pub struct RosRobot {
     events: Vec<WorldEvent>,
     lost: bool,
     command_msg: Float64MultiArray,
+    /// Position mode: the commanded positions, command joints' order.
+    position: Option<Vec<f64>>,
     gripper_msg: Float64MultiArray,
     last_gripper_s: f64,
     /// Whether each state joint was heard at least once.
@@ -113,8 +117,7 @@ impl RosRobot {
     ) -> Result<RosRobot, RosError> {
         let d = &wiring.deployment;
         let f64_array = || type_name(FLOAT64_MULTI_ARRAY);
-        let command =
-            transport.publisher(&d.topics.velocity_command, f64_array(), &d.qos.commands)?;
+        let command = transport.publisher(wiring.command_topic(), f64_array(), &d.qos.commands)?;
         let gripper_command =
             transport.publisher(&d.topics.gripper_command, f64_array(), &d.qos.commands)?;
         let joint_states =
@@ -131,7 +134,18 @@ impl RosRobot {
             joint_states,
             tracked,
             gripper_state,
-            command_msg: Float64MultiArray::labelled("velocity", wiring.command_joints.len()),
+            command_msg: Float64MultiArray::labelled(
+                match d.command_interface {
+                    CommandInterface::Velocity => "velocity",
+                    CommandInterface::Position => "position",
+                },
+                wiring.command_joints.len(),
+            ),
+            position: (d.command_interface == CommandInterface::Position).then(|| {
+                (wiring.command_joints.iter())
+                    .map(|j| q0.get(j.idx_q).copied().unwrap_or(0.0))
+                    .collect()
+            }),
             gripper_msg: Float64MultiArray::labelled("closure_rate", ng),
             heard: vec![false; wiring.state_joints.len()],
             wiring,
@@ -201,6 +215,17 @@ impl RosRobot {
             }
         }
         out
+    }
+
+    /// Why the watchdog stopped the robot, once it did.
+    pub fn lost_reason(&self) -> Option<String> {
+        if !self.lost {
+            return None;
+        }
+        Some(format!(
+            "no joint states on `{}` for more than {} ms",
+            self.wiring.deployment.topics.joint_states, self.wiring.deployment.watchdog_ms
+        ))
     }
 
     /// Joint-state messages received so far.
@@ -282,8 +307,20 @@ impl RosRobot {
         }
     }
 
+    /// Position mode: the commanded positions restart from the measured ones.
+    fn reset_position(&mut self) {
+        if let Some(p) = &mut self.position {
+            for (c, j) in p.iter_mut().zip(&self.wiring.command_joints) {
+                *c = self.q[j.idx_q];
+            }
+        }
+    }
+
     fn publish_zero(&mut self) {
-        self.command_msg.data.fill(0.0);
+        match &self.position {
+            None => self.command_msg.data.fill(0.0),
+            Some(p) => self.command_msg.data.copy_from_slice(p),
+        }
         // A failed write is seen by the robot as silence: its own timeout stops it.
         let _ = self.command.publish(self.command_msg.clone());
         self.gripper_msg.data.fill(0.0);
@@ -376,6 +413,7 @@ impl RobotPort for RosRobot {
     }
 
     fn begin_segment(&mut self, _index: usize, _duration_s: f64) {
+        self.reset_position();
         self.pacer.restart();
     }
 
@@ -383,13 +421,16 @@ impl RobotPort for RosRobot {
         if self.lost {
             self.publish_zero();
         } else {
-            for (c, j) in self
-                .command_msg
-                .data
-                .iter_mut()
-                .zip(&self.wiring.command_joints)
-            {
-                *c = v.get(j.idx_v).copied().unwrap_or(0.0);
+            let dt_s = self.dt.as_secs_f64();
+            for (k, j) in self.wiring.command_joints.iter().enumerate() {
+                let vk = v.get(j.idx_v).copied().unwrap_or(0.0);
+                self.command_msg.data[k] = match &mut self.position {
+                    None => vk,
+                    Some(p) => {
+                        p[k] += vk * dt_s;
+                        p[k]
+                    }
+                };
             }
             let _ = self.command.publish(self.command_msg.clone());
             let mut changed = false;
@@ -414,6 +455,7 @@ impl RobotPort for RosRobot {
     }
 
     fn hold(&mut self) {
+        self.reset_position();
         self.publish_zero();
     }
 

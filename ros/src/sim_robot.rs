@@ -4,7 +4,8 @@
 //!
 //! Every control period (the world's time kept with the wall clock: periods missed while
 //! the process did not run are stepped at once, at most 20): the latest
-//! velocity command (`Float64MultiArray` in the command joints' order) and gripper command
+//! command (`Float64MultiArray` in the command joints' order: velocities, or positions that
+//! a position-controlled joint reaches within the period) and gripper command
 //! (per gripper the closure rate, 1/s) are applied for one step of the world (physical by
 //! default); the joint states are published (true positions, commanded velocities); every
 //! 10 periods the gripper state (per gripper closure, then grip force in N); at the camera
@@ -16,12 +17,19 @@
 //! A silent robot can be simulated (`silent_after_s`): its sensors stop publishing while
 //! it still takes commands.
 //!
-//! The latency of each command (its DDS source timestamp to its receipt here, one clock on
-//! one machine) is counted into a histogram. Bounded: the node stops at the stop flag or
-//! after `max_duration_s` of wall time.
+//! The velocity commands are received on a thread of their own, as a ros2_control
+//! controller's subscription writes a real-time buffer its control loop reads: the thread
+//! wakes when a command arrives and puts it in the latest-command slot. The latency of
+//! each command (its DDS source timestamp to its arrival on that thread, one clock on one
+//! machine) is counted into one histogram; its age when a control period applies it (up to
+//! one period more) into another. Bounded: the node stops at the stop flag or after
+//! `max_duration_s` of wall time.
 
-use std::sync::Arc;
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
+
+use futures::channel::oneshot;
+use futures::future::Either;
 
 use agimus_runtime::artifact::Artifact;
 use agimus_runtime::exec::system::{simulated_robot, RunOptions};
@@ -29,9 +37,9 @@ use agimus_runtime::exec::{CameraFrame, GripperCommand, TickHistogram, TickTimes
 use agimus_runtime::model::Model;
 use agimus_runtime::stop::StopFlag;
 use nalgebra::DVector;
-use ros2_client::MessageInfo;
+use ros2_client::{MessageInfo, Subscription};
 
-use crate::deployment::Wiring;
+use crate::deployment::{CommandInterface, Wiring};
 use crate::msg::{
     joint_state_type, tf_message_type, type_name, Float64MultiArray, Header, JointState, TfMessage,
     Time, Transform, TransformStamped, FLOAT64_MULTI_ARRAY,
@@ -71,8 +79,11 @@ pub struct SimRobotSummary {
     /// Periods stepped late, to catch up with the wall clock (the process was not running
     /// when they were due).
     pub late_ticks: u64,
-    /// Command latency, DDS source timestamp to receipt (µs).
+    /// Command latency, DDS source timestamp to its arrival on the receiving thread (µs).
     pub command_latency_us: Option<TickTimes>,
+    /// Command age when a control period applies it: the latency plus the wait for the
+    /// period (µs).
+    pub command_age_us: Option<TickTimes>,
     /// Simulated time (s).
     pub simulated_s: f64,
     /// Why it stopped.
@@ -107,11 +118,11 @@ pub fn run_sim_robot(
         f64_array(),
         &d.qos.sensors,
     )?;
-    let commands = transport.subscription::<Float64MultiArray>(
-        &d.topics.velocity_command,
+    let commands = CommandInbox::spawn(transport.subscription::<Float64MultiArray>(
+        wiring.command_topic(),
         f64_array(),
         &d.qos.commands,
-    )?;
+    )?);
     let gripper_commands = transport.subscription::<Float64MultiArray>(
         &d.topics.gripper_command,
         f64_array(),
@@ -133,12 +144,18 @@ pub fn run_sim_robot(
     };
     let mut gs = Float64MultiArray::labelled("closure_force", 2 * ng);
     let mut frame = CameraFrame::default();
-    let mut latency = TickHistogram::new();
+    let mut age = TickHistogram::new();
     let mut summary = SimRobotSummary::default();
     let started = Instant::now();
     let mut next_camera_s = 0.0;
     let mut last_command: Option<Instant> = None;
     let mut first_motion: Option<Instant> = None;
+    // Position mode: the commanded positions, command joints' order (the start's at first).
+    let mut position: Option<Vec<f64>> =
+        (d.command_interface == CommandInterface::Position).then(|| {
+            let q = robot.world.q();
+            wiring.command_joints.iter().map(|j| q[j.idx_q]).collect()
+        });
     let stopped = loop {
         if options.stop.is_raised() {
             break "stopped by signal".to_string();
@@ -146,18 +163,17 @@ pub fn run_sim_robot(
         if started.elapsed().as_secs_f64() > options.max_duration_s {
             break format!("ran its limit of {} s", options.max_duration_s);
         }
-        // The latest commands.
-        let mut latest = None;
-        while let Ok(Some((msg, info))) = commands.take() {
-            summary.commands += 1;
-            if let Some(l) = command_age(&info) {
-                latency.record(l);
+        // The latest command, when a new one arrived.
+        if let Some((msg, info)) = commands.take_latest() {
+            if let Some(a) = source_age(&info) {
+                age.record(a);
             }
-            latest = Some(msg);
-        }
-        if let Some(msg) = latest {
             last_command = Some(Instant::now());
-            if first_motion.is_none() && msg.data.iter().any(|x| *x != 0.0) {
+            let moves = match &position {
+                None => msg.data.iter().any(|x| *x != 0.0),
+                Some(target) => msg.data.iter().zip(target).any(|(x, t)| x != t),
+            };
+            if first_motion.is_none() && moves {
                 first_motion = last_command;
             }
             match &mut summary.last_command {
@@ -167,16 +183,34 @@ pub fn run_sim_robot(
                 }
                 None => summary.last_command = Some(msg.data.clone()),
             }
-            v.fill(0.0);
-            for (j, x) in wiring.command_joints.iter().zip(&msg.data) {
-                if x.is_finite() {
-                    v[j.idx_v] = *x;
+            match position {
+                None => {
+                    v.fill(0.0);
+                    for (j, x) in wiring.command_joints.iter().zip(&msg.data) {
+                        if x.is_finite() {
+                            v[j.idx_v] = *x;
+                        }
+                    }
+                }
+                Some(ref mut target) => {
+                    for (t, x) in target.iter_mut().zip(&msg.data) {
+                        if x.is_finite() {
+                            *t = *x;
+                        }
+                    }
                 }
             }
         } else if last_command
             .is_some_and(|t| t.elapsed().as_secs_f64() > options.command_timeout_s)
         {
+            // A stale command: stop (velocity) or stay where the robot is (position).
             v.fill(0.0);
+            if let Some(target) = &mut position {
+                let q = robot.world.q();
+                for (t, j) in target.iter_mut().zip(&wiring.command_joints) {
+                    *t = q[j.idx_q];
+                }
+            }
             last_command = None;
         }
         while let Ok(Some((msg, _))) = gripper_commands.take() {
@@ -196,6 +230,13 @@ pub fn run_sim_robot(
         let steps = due.saturating_sub(summary.ticks).clamp(1, MAX_CATCH_UP);
         summary.late_ticks += steps - 1;
         for _ in 0..steps {
+            if let Some(target) = &position {
+                // A position-controlled joint reaches its commanded position in one period.
+                let q = robot.world.q();
+                for (t, j) in target.iter().zip(&wiring.command_joints) {
+                    v[j.idx_v] = (t - q[j.idx_q]) / dt_s;
+                }
+            }
             robot.world.step(v.as_slice(), &grippers);
         }
         summary.ticks += steps;
@@ -233,14 +274,85 @@ pub fn run_sim_robot(
             std::thread::sleep(next_tick - now);
         }
     };
+    let (received, latency) = commands.stop();
+    summary.commands = received;
     summary.command_latency_us = latency.times();
+    summary.command_age_us = age.times();
     summary.simulated_s = robot.world.time();
     summary.stopped = stopped;
     Ok(summary)
 }
 
+/// The velocity command subscription, read on a thread of its own (see the module
+/// documentation): the latest command and its metadata wait in a slot for the control
+/// loop; the thread counts the commands and their latency.
+struct CommandInbox {
+    slot: Arc<Mutex<Option<(Float64MultiArray, MessageInfo)>>>,
+    stop: Option<oneshot::Sender<()>>,
+    thread: Option<std::thread::JoinHandle<(u64, TickHistogram)>>,
+}
+
+impl CommandInbox {
+    fn spawn(subscription: Subscription<Float64MultiArray>) -> CommandInbox {
+        let slot = Arc::new(Mutex::new(None));
+        let (stop, mut stopped) = oneshot::channel::<()>();
+        let shared = slot.clone();
+        let thread = std::thread::spawn(move || {
+            let mut latency = TickHistogram::new();
+            let mut received = 0u64;
+            futures::executor::block_on(async {
+                loop {
+                    let next = subscription.async_take();
+                    futures::pin_mut!(next);
+                    match futures::future::select(next, &mut stopped).await {
+                        Either::Left((Ok((msg, info)), _)) => {
+                            received += 1;
+                            if let Some(l) = source_age(&info) {
+                                latency.record(l);
+                            }
+                            *shared.lock().unwrap_or_else(|p| p.into_inner()) = Some((msg, info));
+                        }
+                        // A sample that does not decode is dropped, as a driver would.
+                        Either::Left((Err(_), _)) => {}
+                        Either::Right(_) => break,
+                    }
+                }
+            });
+            (received, latency)
+        });
+        CommandInbox {
+            slot,
+            stop: Some(stop),
+            thread: Some(thread),
+        }
+    }
+
+    /// The command that arrived since the last call, if one did.
+    fn take_latest(&self) -> Option<(Float64MultiArray, MessageInfo)> {
+        self.slot.lock().unwrap_or_else(|p| p.into_inner()).take()
+    }
+
+    /// Stops the thread: the commands it received and their latency.
+    fn stop(mut self) -> (u64, TickHistogram) {
+        self.halt().unwrap_or((0, TickHistogram::new()))
+    }
+
+    fn halt(&mut self) -> Option<(u64, TickHistogram)> {
+        if let Some(stop) = self.stop.take() {
+            let _ = stop.send(());
+        }
+        self.thread.take().and_then(|t| t.join().ok())
+    }
+}
+
+impl Drop for CommandInbox {
+    fn drop(&mut self) {
+        self.halt();
+    }
+}
+
 /// How long ago a message was written (its DDS source timestamp, the wall clock).
-fn command_age(info: &MessageInfo) -> Option<Duration> {
+fn source_age(info: &MessageInfo) -> Option<Duration> {
     let sent = info.source_timestamp()?.to_nanos();
     let now = std::time::SystemTime::now()
         .duration_since(std::time::UNIX_EPOCH)

@@ -9,13 +9,17 @@
 
 use std::net::{IpAddr, Ipv4Addr};
 
+use ros2_client::action::ActionServerQosPolicies;
 use ros2_client::dds::rustdds::DomainParticipantBuilder;
-use ros2_client::qos::{History, QosProfile, Reliability as RosReliability, WhenFull};
+use ros2_client::qos::{Durability, History, QosProfile, Reliability as RosReliability, WhenFull};
 use ros2_client::{
-    Context, Message, MessageTypeName, Name, Node, NodeName, NodeOptions, Publisher, Subscription,
+    Context, Message, MessageTypeName, Name, Node, NodeName, NodeOptions, Publisher,
+    ServiceMapping, Subscription,
 };
 
-use crate::deployment::{QosSpec, Reliability, Wiring};
+use crate::deployment::{QosSpec, Reliability, RmwImplementation, Wiring};
+use crate::execute_task::action_type;
+use crate::goal_server::ExecuteTaskServer;
 use crate::RosError;
 
 /// A node of the deployment's domain and namespace.
@@ -102,20 +106,72 @@ impl Transport {
             })
     }
 
+    /// The `ExecuteTask` action server named `action` (a ROS 2 name, relative ones under
+    /// the namespace), framed for the peers' middleware (`rmw_implementation`, else
+    /// `RMW_IMPLEMENTATION`, else Fast DDS's framing).
+    pub fn execute_task_server(
+        &mut self,
+        action: &str,
+        rmw: Option<RmwImplementation>,
+    ) -> Result<ExecuteTaskServer, RosError> {
+        let rmw = match rmw {
+            Some(r) => r,
+            None => match std::env::var("RMW_IMPLEMENTATION") {
+                Ok(name) if !name.trim().is_empty() => RmwImplementation::from_name(&name)
+                    .ok_or_else(|| RosError::Middleware {
+                        what: format!("RMW_IMPLEMENTATION={name}"),
+                        detail: "services and actions are framed for rmw_fastrtps_cpp or rmw_cyclonedds_cpp only".into(),
+                    })?,
+                _ => RmwImplementation::FastRtps,
+            },
+        };
+        let mapping = match rmw {
+            RmwImplementation::FastRtps => ServiceMapping::Enhanced,
+            RmwImplementation::CycloneDds => ServiceMapping::Cyclone,
+        };
+        let full = self.full_name(action);
+        let name = topic_name(&full)?;
+        // ROS 2's action QoS: reliable volatile services and feedback, a transient-local
+        // status topic (a late client sees the goals' states).
+        let service = QosProfile::subscription_default()
+            .reliability(RosReliability::Reliable {
+                when_full: WhenFull::DEFAULT,
+            })
+            .durability(Durability::Volatile)
+            .history(History::KeepLast { depth: 10 });
+        let status = service.clone().durability(Durability::TransientLocal);
+        let qos = ActionServerQosPolicies {
+            goal_service: service.clone(),
+            result_service: service.clone(),
+            cancel_service: service.clone(),
+            feedback_publisher: service,
+            status_publisher: status,
+        };
+        self.node
+            .create_action_server(mapping, &name, &action_type(), qos)
+            .map_err(|e| RosError::Middleware {
+                what: format!("cannot serve the action `{action}`"),
+                detail: format!("{e:?}"),
+            })
+    }
+
+    fn full_name(&self, topic: &str) -> String {
+        // Relative names are resolved here, against the namespace (ros2-client's own
+        // resolution doubles the slash of the root namespace).
+        if topic.starts_with('/') {
+            topic.to_string()
+        } else {
+            format!("{}/{topic}", self.namespace)
+        }
+    }
+
     fn topic(
         &self,
         topic: &str,
         type_name: MessageTypeName,
         qos: &QosProfile,
     ) -> Result<ros2_client::dds::rustdds::Topic, RosError> {
-        // Relative names are resolved here, against the namespace (ros2-client's own
-        // resolution doubles the slash of the root namespace).
-        let full = if topic.starts_with('/') {
-            topic.to_string()
-        } else {
-            format!("{}/{topic}", self.namespace)
-        };
-        let name = topic_name(&full)?;
+        let name = topic_name(&self.full_name(topic))?;
         self.node
             .create_topic(&name, type_name, qos)
             .map_err(|e| RosError::Middleware {

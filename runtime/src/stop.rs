@@ -2,15 +2,20 @@
 //! (a signal handler, a test) and the loops that honour it (the planner checks it once per
 //! search and shortcut iteration, the execution once per control tick and per stage).
 //!
-//! Raising the flag is one atomic store, safe from a signal handler.
+//! Raising the flag is one atomic store, safe from a signal handler. A flag raised without
+//! a reason was raised by a signal; [`StopFlag::raise_because`] says another (a client
+//! canceled its goal), which the run's report then gives.
 
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
+
+/// Why a flag raised without a reason was raised.
+pub const BY_SIGNAL: &str = "stopped by signal";
 
 /// A shared stop request; clones share the flag. The default flag is never raised unless
 /// [`StopFlag::raise`] is called on it or a clone.
 #[derive(Clone, Debug, Default)]
-pub struct StopFlag(Arc<AtomicBool>);
+pub struct StopFlag(Arc<AtomicBool>, Arc<OnceLock<String>>);
 
 impl StopFlag {
     /// A new, lowered flag.
@@ -23,6 +28,17 @@ impl StopFlag {
         self.0.store(true, Ordering::SeqCst);
     }
 
+    /// Asks every holder to stop, saying why (the first reason given is kept).
+    pub fn raise_because(&self, reason: &str) {
+        let _ = self.1.set(reason.to_string());
+        self.raise();
+    }
+
+    /// Why the stop was asked: the reason given, else [`BY_SIGNAL`].
+    pub fn reason(&self) -> &str {
+        self.1.get().map_or(BY_SIGNAL, String::as_str)
+    }
+
     /// Whether a stop was asked.
     pub fn is_raised(&self) -> bool {
         self.0.load(Ordering::Relaxed)
@@ -31,7 +47,7 @@ impl StopFlag {
     /// A flag over an atomic shared with someone else (a signal handler keeps its atomic
     /// in a static and raises it by a plain store).
     pub fn from_shared(flag: Arc<AtomicBool>) -> StopFlag {
-        StopFlag(flag)
+        StopFlag(flag, Arc::default())
     }
 }
 
@@ -55,5 +71,16 @@ mod tests {
         assert!(b.is_raised());
         assert_eq!(a, b);
         assert_ne!(a, StopFlag::new());
+        assert_eq!(b.reason(), BY_SIGNAL);
+    }
+
+    #[test]
+    fn a_reason_is_shared_and_the_first_one_kept() {
+        let a = StopFlag::new();
+        let b = a.clone();
+        b.raise_because("canceled by its client");
+        a.raise_because("another");
+        assert!(a.is_raised());
+        assert_eq!(a.reason(), "canceled by its client");
     }
 }

@@ -77,6 +77,7 @@ pub fn run(args: &SimRobotArgs) -> Result<(), Failure> {
     let summary = run_sim_robot(&loaded.artifact, &loaded.model, &wiring, &options)
         .map_err(|e| Failure::error("the simulated robot could not run", e))?;
     let latency = summary.command_latency_us;
+    let age = summary.command_age_us;
     match args.format {
         Format::Text => {
             outln!(
@@ -89,8 +90,14 @@ pub fn run(args: &SimRobotArgs) -> Result<(), Failure> {
             );
             if let Some(l) = latency {
                 outln!(
-                    "command latency (DDS source timestamp to receipt): median {:.1} us, p99 {:.1} us, max {:.1} us over {} commands",
+                    "command latency (DDS source timestamp to arrival): median {:.1} us, p99 {:.1} us, max {:.1} us over {} commands",
                     l.median, l.p99, l.max, l.ticks
+                );
+            }
+            if let Some(a) = age {
+                outln!(
+                    "command age when applied (latency + wait for the period): median {:.1} us, p99 {:.1} us, max {:.1} us",
+                    a.median, a.p99, a.max
                 );
             }
         }
@@ -104,6 +111,9 @@ pub fn run(args: &SimRobotArgs) -> Result<(), Failure> {
                 "last_command": summary.last_command,
                 "command_latency_us": latency.map(|l| serde_json::json!({
                     "count": l.ticks, "median": l.median, "p99": l.p99, "max": l.max
+                })),
+                "command_age_us": age.map(|a| serde_json::json!({
+                    "count": a.ticks, "median": a.median, "p99": a.p99, "max": a.max
                 })),
             });
             outln!("{value}");

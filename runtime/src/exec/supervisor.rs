@@ -316,7 +316,8 @@ impl Supervisor<'_> {
     }
 
     /// Whether a stop was asked; if so, records it (a failure of kind
-    /// [`FailureKind::Stopped`] and the report's `stopped`: "stopped by signal at t = …").
+    /// [`FailureKind::Stopped`] and the report's `stopped`: "stopped by signal at t = …", or
+    /// the reason the flag was raised with).
     fn stopped(
         &mut self,
         report: &mut RunReport,
@@ -332,7 +333,7 @@ impl Supervisor<'_> {
             Some((index, transition)) => format!("{when} segment {index} (`{transition}`)"),
             None => format!("{when} {}", format!("{stage:?}").to_lowercase()),
         };
-        let reason = format!("stopped by signal at t = {t:.3} s, {during}");
+        let reason = format!("{} at t = {t:.3} s, {during}", self.stop.reason());
         self.fail(
             report,
             stage,
@@ -462,7 +463,7 @@ impl Supervisor<'_> {
                     "during",
                 ) {
                     let status = ControlStatus::Failed {
-                        reason: "stopped by signal".into(),
+                        reason: self.stop.reason().to_string(),
                     };
                     self.observer.on_segment_end(index, seg, &status);
                     return Outcome::Stop;
