@@ -29,9 +29,9 @@ fn one_at_a_time() -> std::sync::MutexGuard<'static, ()> {
     ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner())
 }
 
-/// A DDS domain of its own for test `k` (0..4) of this process (valid ids are < 233).
+/// A DDS domain of its own for test `k` (0..5) of this process (valid ids are < 233).
 fn domain(k: u32) -> String {
-    (1 + (std::process::id() % 57) * 4 + k).to_string()
+    (1 + (std::process::id() % 45) * 5 + k).to_string()
 }
 
 /// Cyclone DDS on the loopback interface only, unicast discovery.
@@ -226,6 +226,57 @@ fn the_ur5_example_succeeds_over_dds_between_two_processes() {
     let s = summary(&robot_out);
     assert!(s["commands"].as_u64().unwrap() > 1000, "{s}");
     eprintln!("sim-robot: {s}");
+}
+
+#[test]
+fn the_ur5_example_succeeds_with_joint_position_commands() {
+    let _serial = one_at_a_time();
+    let dir = scratch_in("ros2-nodes", "position");
+    let domain = domain(4);
+    let example =
+        std::fs::read_to_string(root().join("examples/ur5-pick-place/task.deployment.yaml"))
+            .unwrap();
+    let deployment = dir.join("position.deployment.yaml");
+    std::fs::write(
+        &deployment,
+        format!("{example}command_interface: position\n"),
+    )
+    .unwrap();
+    let file = deployment.to_str().unwrap().to_string();
+    let mut robot = sim_robot(&dir, &domain, &["--deployment", &file]);
+    let task = ur5_task();
+    let out = dir.join("serve");
+    let mut node = Node::spawn(
+        "agimus serve",
+        &[
+            "serve",
+            task.to_str().unwrap(),
+            "-o",
+            out.to_str().unwrap(),
+            "--loopback",
+            "--domain-id",
+            &domain,
+            "--deployment",
+            &file,
+        ],
+    );
+    let (status, out_text, err) = node.wait(Duration::from_secs(900));
+    robot.signal(libc::SIGTERM);
+    let (_, robot_out, robot_err) = robot.wait(Duration::from_secs(30));
+    assert!(
+        status.success(),
+        "serve failed ({status}):\n{out_text}\n{err}\nsim-robot:\n{robot_err}"
+    );
+    assert_eq!(report(&dir)["success"], true, "{out_text}");
+    // The last command holds the arm where it ended: the start posture of the example.
+    let s = summary(&robot_out);
+    let last: Vec<f64> = (s["last_command"].as_array().unwrap().iter())
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    let start = [0.0, -1.5708, 1.5708, -1.5708, -1.5708, 0.0];
+    for (q, q0) in last.iter().zip(start) {
+        assert!((q - q0).abs() < 0.05, "{last:?}");
+    }
 }
 
 #[test]

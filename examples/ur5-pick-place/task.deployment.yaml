@@ -29,4 +29,6 @@ world_frame: world              # the tracker's fixed frame (the robot's base_li
 frames:                         # the task's bodies -> the tracker's frame names
   box: box
 watchdog_ms: 100                # no joint states for this long: zero velocity, run stopped
+# command_interface: velocity   # or position (a forward position controller, topics.position_command)
+# rmw_implementation: rmw_fastrtps_cpp   # the peers' middleware (services and actions); default RMW_IMPLEMENTATION
 connect_timeout_ms: 20000

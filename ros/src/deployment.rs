@@ -16,10 +16,12 @@ use std::collections::BTreeMap;
 use agimus_runtime::exec::Scene;
 use agimus_runtime::math::JointSpace;
 use agimus_runtime::model::Model;
+use schemars::JsonSchema;
 use serde::Deserialize;
 
 /// The deployment file (`version: 1`).
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, PartialEq, JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct Deployment {
     /// Format version: 1.
     pub version: u32,
@@ -72,7 +74,7 @@ pub struct Deployment {
 }
 
 /// What the command array carries.
-#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum CommandInterface {
     /// Joint velocities (rad/s or m/s) on `topics.velocity_command`.
@@ -84,7 +86,7 @@ pub enum CommandInterface {
 }
 
 /// A ROS 2 middleware implementation (the `RMW_IMPLEMENTATION` names).
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq, JsonSchema)]
 pub enum RmwImplementation {
     /// eProsima Fast DDS (ROS 2's default): request ids in the RTPS inline QoS.
     #[serde(rename = "rmw_fastrtps_cpp")]
@@ -116,7 +118,8 @@ fn default_connect_timeout_ms() -> f64 {
 }
 
 /// The topic names.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, PartialEq, JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct Topics {
     /// `sensor_msgs/msg/JointState` from the robot.
     #[serde(default = "t_joint_states")]
@@ -229,7 +232,8 @@ impl Default for Topics {
 }
 
 /// QoS of the topics by kind.
-#[derive(Clone, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Debug, Deserialize, PartialEq, JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct QosSettings {
     /// Sensor streams (joint states, tracked poses, gripper state).
     #[serde(default = "QosSpec::sensor")]
@@ -243,7 +247,8 @@ pub struct QosSettings {
 }
 
 /// One QoS profile.
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, JsonSchema)]
+#[serde(deny_unknown_fields)]
 pub struct QosSpec {
     /// Reliability.
     pub reliability: Reliability,
@@ -252,7 +257,7 @@ pub struct QosSpec {
 }
 
 /// Reliability.
-#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq, Eq, JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum Reliability {
     /// Lost samples are not resent.
@@ -552,4 +557,12 @@ impl Deployment {
             domain_id: self.domain_id.or(env_domain).unwrap_or(0),
         })
     }
+}
+
+/// The JSON Schema of deployment files (`schemas/deployment.schema.json`).
+pub fn deployment_schema_json() -> String {
+    let schema = schemars::schema_for!(Deployment);
+    let mut text = serde_json::to_string_pretty(&schema).unwrap_or_default();
+    text.push('\n');
+    text
 }
