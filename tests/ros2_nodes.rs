@@ -229,6 +229,61 @@ fn the_ur5_example_succeeds_over_dds_between_two_processes() {
 }
 
 #[test]
+fn the_talos_example_succeeds_over_dds_with_its_base_on_tf() {
+    let _serial = one_at_a_time();
+    let dir = scratch_in("ros2-nodes", "talos");
+    let domain = domain(0);
+    let task = root().join("examples/talos-box-flip/task.yaml");
+    let task = task.to_str().unwrap();
+    let sim = dir.join("sim");
+    let mut robot = Node::spawn(
+        "agimus sim-robot",
+        &[
+            "sim-robot",
+            task,
+            "-o",
+            sim.to_str().unwrap(),
+            "--loopback",
+            "--domain-id",
+            &domain,
+            "--max-duration",
+            "900",
+            "--format",
+            "json",
+        ],
+    );
+    let out = dir.join("serve");
+    let mut node = Node::spawn(
+        "agimus serve",
+        &[
+            "serve",
+            task,
+            "-o",
+            out.to_str().unwrap(),
+            "--loopback",
+            "--domain-id",
+            &domain,
+        ],
+    );
+    let (status, out_text, err) = node.wait(Duration::from_secs(900));
+    robot.signal(libc::SIGTERM);
+    let (_, robot_out, robot_err) = robot.wait(Duration::from_secs(30));
+    assert!(
+        status.success(),
+        "serve failed ({status}):\n{out_text}\n{err}\nsim-robot:\n{robot_err}"
+    );
+    let r = report(&dir);
+    assert_eq!(r["success"], true, "{out_text}");
+    assert_eq!(r["execution"]["world"], "ros2");
+    // The base, carried by the legs in the robot node and estimated from its tf, kept the
+    // feet where they stood.
+    let drift = r["execution"]["max_foot_drift_m"].as_f64().unwrap();
+    assert!(drift < 0.01, "feet drifted {drift} m");
+    let s = summary(&robot_out);
+    assert!(s["commands"].as_u64().unwrap() > 10_000, "{s}");
+}
+
+#[test]
 fn the_ur5_example_succeeds_with_joint_position_commands() {
     let _serial = one_at_a_time();
     let dir = scratch_in("ros2-nodes", "position");

@@ -48,8 +48,9 @@ pub struct Deployment {
     /// every actuated joint of the task's robots, in model order.
     #[serde(default)]
     pub command_joints: Option<Vec<String>>,
-    /// The tracker's frame names of the scene's objects and fixtures (scene name → tf child
-    /// frame); a body not listed is looked up by its own name.
+    /// The tracker's frame names of the scene's objects, fixtures, end-effector markers and
+    /// free-flying robot bases (scene name → tf child frame); a body not listed is looked
+    /// up by its own name.
     #[serde(default)]
     pub frames: BTreeMap<String, String>,
     /// The tf parent frame of the tracked poses.
@@ -356,6 +357,19 @@ pub struct WiredJoint {
     pub idx_v: usize,
 }
 
+/// A robot's free-flying base: its tf frame and the model's slots.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WiredBase {
+    /// The robot.
+    pub robot: String,
+    /// The tf child frame of its pose.
+    pub frame: String,
+    /// First coordinate of its free-flyer in the configuration.
+    pub idx_q: usize,
+    /// Placement of the root joint (`X_W,joint` at zero).
+    pub base: agimus_runtime::math::Se3,
+}
+
 /// A deployment resolved against a model and a scene.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Wiring {
@@ -371,6 +385,9 @@ pub struct Wiring {
     pub fixture_frames: Vec<String>,
     /// Tracker frame of each scene gripper's end-effector marker, scene order.
     pub gripper_frames: Vec<String>,
+    /// The free-flying bases of the robots (a humanoid's pelvis), whose pose comes on tf
+    /// (a state estimator's or a motion-capture system's `world → base` transform).
+    pub bases: Vec<WiredBase>,
     /// The DDS domain.
     pub domain_id: u16,
 }
@@ -529,15 +546,37 @@ impl Deployment {
                 out
             }
         };
+        let mut bases = Vec::new();
+        for robot in robots {
+            let Some(b) = model.body_id(robot).map(|b| model.body(b)) else {
+                continue;
+            };
+            let Some(root) = b.root_joint.map(|j| model.joint(j)) else {
+                continue;
+            };
+            if root.kind.space() == JointSpace::FreeFlyer
+                && !bases.iter().any(|w: &WiredBase| &w.robot == robot)
+            {
+                bases.push(WiredBase {
+                    robot: robot.to_string(),
+                    frame: String::new(),
+                    idx_q: root.idx_q,
+                    base: b.base_pose,
+                });
+            }
+        }
         let mut bodies: Vec<String> = scene.objects.iter().map(|o| o.name.clone()).collect();
         bodies.extend(scene.fixtures.iter().map(|f| f.name.clone()));
         bodies.extend(scene.grippers.iter().map(|g| g.name.clone()));
+        bodies.extend(bases.iter().map(|b| b.robot.clone()));
         for name in self.frames.keys() {
             if !bodies.contains(name) {
                 problems.push(Problem {
                     path: vec![key("frames"), key(name)],
                     key: true,
-                    message: format!("no object, fixture or gripper `{name}` in the task"),
+                    message: format!(
+                        "no object, fixture, gripper or free-flying robot `{name}` in the task"
+                    ),
                     name: name.clone(),
                     known: bodies.clone(),
                 });
@@ -547,7 +586,11 @@ impl Deployment {
             return Err(problems);
         }
         let frame = |n: &str| self.frames.get(n).cloned().unwrap_or(n.to_string());
+        for b in &mut bases {
+            b.frame = frame(&b.robot);
+        }
         Ok(Wiring {
+            bases,
             deployment: self.clone(),
             state_joints,
             command_joints,

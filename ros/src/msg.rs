@@ -8,7 +8,7 @@
 //! Conventions: times `builtin_interfaces/Time` (s and ns since the Unix epoch on the wire);
 //! poses `X_WF` with translations in m and quaternions (x, y, z, w).
 
-use agimus_runtime::exec::output::ros2_cdr::{RosType, JOINT_STATE, TF_MESSAGE};
+use agimus_runtime::exec::output::ros2_cdr::{split_time, RosType, JOINT_STATE, TF_MESSAGE};
 use agimus_runtime::math::Se3;
 use ros2_client::{Message, MessageTypeName};
 use serde::{Deserialize, Serialize};
@@ -53,12 +53,8 @@ pub struct Time {
 impl Time {
     /// `t_s` seconds.
     pub fn from_secs(t_s: f64) -> Time {
-        let t = t_s.max(0.0);
-        let sec = t.floor();
-        Time {
-            sec: sec.min(i32::MAX as f64) as i32,
-            nanosec: (((t - sec) * 1e9) as u32).min(999_999_999),
-        }
+        let (sec, nanosec) = split_time(t_s);
+        Time { sec, nanosec }
     }
 
     /// The wall clock now (since the Unix epoch).

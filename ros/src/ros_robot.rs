@@ -4,7 +4,8 @@
 //!
 //! Reads: `sensor_msgs/JointState` (the robots' scalar joints by their wired names; joints
 //! not in a message keep their last value), `tf2_msgs/TFMessage` (poses of the objects,
-//! fixtures and end-effector markers as children of the world frame), the gripper state
+//! fixtures and end-effector markers as children of the world frame, and of free-flying
+//! robot bases, which are taken as they come, unaveraged), the gripper state
 //! (`Float64MultiArray`: per gripper, closure then force). Writes: the command
 //! (`Float64MultiArray`, the command joints' order) every control period — velocities
 //! (rad/s or m/s), or positions (rad or m: the velocities integrated over each period from
@@ -100,6 +101,8 @@ pub struct RosRobot {
     last_gripper_s: f64,
     /// Whether each state joint was heard at least once.
     heard: Vec<bool>,
+    /// Whether each free-flying base was heard at least once.
+    base_heard: Vec<bool>,
 }
 
 impl RosRobot {
@@ -148,6 +151,7 @@ impl RosRobot {
             }),
             gripper_msg: Float64MultiArray::labelled("closure_rate", ng),
             heard: vec![false; wiring.state_joints.len()],
+            base_heard: vec![false; wiring.bases.len()],
             wiring,
             q: DVector::from_column_slice(q0),
             forces: vec![0.0; ng],
@@ -214,6 +218,14 @@ impl RosRobot {
                 out.push(format!("tf frame `{name}`"));
             }
         }
+        for (heard, b) in self.base_heard.iter().zip(&self.wiring.bases) {
+            if !heard {
+                out.push(format!(
+                    "tf frame `{}` (the base of `{}`)",
+                    b.frame, b.robot
+                ));
+            }
+        }
         out
     }
 
@@ -262,7 +274,11 @@ impl RosRobot {
                     continue;
                 };
                 let child = t.child_frame_id.as_str();
-                if let Some(i) = self.wiring.object_frames.iter().position(|f| f == child) {
+                if let Some(i) = self.wiring.bases.iter().position(|b| b.frame == child) {
+                    let b = &self.wiring.bases[i];
+                    set_free_flyer_pose(self.q.as_mut_slice(), b.idx_q, &b.base, &x);
+                    self.base_heard[i] = true;
+                } else if let Some(i) = self.wiring.object_frames.iter().position(|f| f == child) {
                     self.objects[i].push(x);
                     let o = &self.scene.objects[i];
                     set_free_flyer_pose(self.q.as_mut_slice(), o.idx_q, &o.base, &x);

@@ -14,6 +14,10 @@
 //! forward command controller it holds the last command, but a command older than
 //! `command_timeout_s` is replaced by zero (what a driver's safety timeout does).
 //!
+//! A robot with a floating base (a humanoid) has it carried by its legs: after every period
+//! the base is placed where the balance feet keep their start poses, and its pose is
+//! published on tf every period (as the robot's state estimator would).
+//!
 //! A silent robot can be simulated (`silent_after_s`): its sensors stop publishing while
 //! it still takes commands.
 //!
@@ -32,14 +36,19 @@ use futures::channel::oneshot;
 use futures::future::Either;
 
 use agimus_runtime::artifact::Artifact;
-use agimus_runtime::exec::system::{simulated_robot, RunOptions};
-use agimus_runtime::exec::{CameraFrame, GripperCommand, TickHistogram, TickTimes};
+use agimus_runtime::artifact::ConstraintKind;
+use agimus_runtime::exec::system::{simulated_robot, ModelKinematics, RunOptions};
+use agimus_runtime::exec::{
+    average_poses, free_flyer_pose, CameraFrame, FrameRef, GripperCommand, SimWorld, TickHistogram,
+    TickTimes,
+};
+use agimus_runtime::math::Se3;
 use agimus_runtime::model::Model;
 use agimus_runtime::stop::StopFlag;
 use nalgebra::DVector;
 use ros2_client::{MessageInfo, Subscription};
 
-use crate::deployment::{CommandInterface, Wiring};
+use crate::deployment::{CommandInterface, WiredBase, Wiring};
 use crate::msg::{
     joint_state_type, tf_message_type, type_name, Float64MultiArray, Header, JointState, TfMessage,
     Time, Transform, TransformStamped, FLOAT64_MULTI_ARRAY,
@@ -144,6 +153,9 @@ pub fn run_sim_robot(
     };
     let mut gs = Float64MultiArray::labelled("closure_force", 2 * ng);
     let mut frame = CameraFrame::default();
+    let mut kin = ModelKinematics::new(model.clone());
+    let stances = stances(artifact, wiring, &mut kin, robot.world.q().as_slice())?;
+    let mut carried = Vec::new();
     let mut age = TickHistogram::new();
     let mut summary = SimRobotSummary::default();
     let started = Instant::now();
@@ -238,6 +250,9 @@ pub fn run_sim_robot(
                 }
             }
             robot.world.step(v.as_slice(), &grippers);
+            for st in &stances {
+                st.carry(&mut robot.world, &mut kin, &mut carried);
+            }
         }
         summary.ticks += steps;
         let silent = match (options.silent_after_s, first_motion) {
@@ -254,6 +269,25 @@ pub fn run_sim_robot(
         js.header.stamp = stamp;
         if !silent {
             let _ = joint_states.publish(js.clone());
+            if !stances.is_empty() {
+                // The bases' poses, as a humanoid's state estimator publishes them.
+                let q = robot.world.q().as_slice();
+                let bases = stances.iter().map(|st| TransformStamped {
+                    header: Header {
+                        stamp,
+                        frame_id: d.world_frame.clone(),
+                    },
+                    child_frame_id: st.base.frame.clone(),
+                    transform: Transform::from_se3(&free_flyer_pose(
+                        q,
+                        st.base.idx_q,
+                        &st.base.base,
+                    )),
+                });
+                let _ = tracked.publish(TfMessage {
+                    transforms: bases.collect(),
+                });
+            }
         }
         if summary.ticks / GRIPPER_STATE_EVERY != (summary.ticks - steps) / GRIPPER_STATE_EVERY {
             for g in 0..ng {
@@ -281,6 +315,63 @@ pub fn run_sim_robot(
     summary.simulated_s = robot.world.time();
     summary.stopped = stopped;
     Ok(summary)
+}
+
+/// A robot's floating base, not actuated: after every period it is placed where the stance
+/// feet (the task's balance feet) keep the world poses they had at the start — the leg
+/// kinematics of a humanoid standing on both feet. Without balance feet it stays put.
+struct Stance {
+    base: WiredBase,
+    feet: Vec<(FrameRef, Se3)>,
+}
+
+/// The stances of the wired bases at `q`.
+fn stances(
+    artifact: &Artifact,
+    wiring: &Wiring,
+    kin: &mut ModelKinematics,
+    q: &[f64],
+) -> Result<Vec<Stance>, RosError> {
+    let mut out = Vec::new();
+    for b in &wiring.bases {
+        let feet = (artifact.constraints.iter())
+            .find_map(|c| match &c.kind {
+                ConstraintKind::BalanceFeet { robot, feet } if robot == &b.robot => Some(feet),
+                _ => None,
+            })
+            .cloned()
+            .unwrap_or_default();
+        let mut stance = Stance {
+            base: b.clone(),
+            feet: Vec::new(),
+        };
+        for f in &feet {
+            let frame = FrameRef::resolve(kin, f, &b.robot, f, &Se3::identity())?;
+            let target = frame.placement(kin, q);
+            stance.feet.push((frame, target));
+        }
+        out.push(stance);
+    }
+    Ok(out)
+}
+
+impl Stance {
+    /// Places the base so that the feet are back at their start poses (the mean of each
+    /// foot's answer); `scratch` is reused.
+    fn carry(&self, world: &mut SimWorld, kin: &mut ModelKinematics, scratch: &mut Vec<Se3>) {
+        if self.feet.is_empty() {
+            return;
+        }
+        let q = world.q().as_slice();
+        let x_wb = free_flyer_pose(q, self.base.idx_q, &self.base.base);
+        scratch.clear();
+        for (frame, target) in &self.feet {
+            let x_wf = frame.placement(kin, q);
+            scratch.push(target * x_wf.inverse() * x_wb);
+        }
+        let x = average_poses(scratch);
+        world.place_free_flyer(self.base.idx_q, &self.base.base, &x);
+    }
 }
 
 /// The velocity command subscription, read on a thread of its own (see the module

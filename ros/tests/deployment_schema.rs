@@ -33,12 +33,16 @@ fn the_schema_is_closed_and_knows_the_examples_keys() {
     assert_eq!(schema["required"], serde_json::json!(["version"]));
     let topics = &schema["$defs"]["Topics"];
     assert_eq!(topics["additionalProperties"], false);
-    for key in ["joint_states", "velocity_command", "position_command", "execute_task"] {
+    for key in [
+        "joint_states",
+        "velocity_command",
+        "position_command",
+        "execute_task",
+    ] {
         assert!(topics["properties"][key].is_object(), "topics.{key}");
     }
-    let text =
-        std::fs::read_to_string(root().join("examples/ur5-pick-place/task.deployment.yaml"))
-            .unwrap();
+    let text = std::fs::read_to_string(root().join("examples/ur5-pick-place/task.deployment.yaml"))
+        .unwrap();
     let properties = schema["properties"].as_object().unwrap();
     for line in text.lines() {
         let Some((key, _)) = line.split_once(':') else {

@@ -480,6 +480,13 @@ impl SimWorld {
         &self.q
     }
 
+    /// Moves the free-flyer at `idx_q` (a robot's floating base; `base` its root joint's
+    /// placement) to `x_wb`: what a robot node does with a base that is not actuated but
+    /// carried by its legs.
+    pub fn place_free_flyer(&mut self, idx_q: usize, base: &Se3, x_wb: &Se3) {
+        set_free_flyer_pose(self.q.as_mut_slice(), idx_q, base, x_wb);
+    }
+
     /// The kinematics the world runs on (the true robot).
     pub fn kinematics(&mut self) -> &mut dyn KinematicsPort {
         self.kin.as_mut()
