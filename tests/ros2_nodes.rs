@@ -328,7 +328,8 @@ fn the_ur5_example_succeeds_with_joint_position_commands() {
     let last: Vec<f64> = (s["last_command"].as_array().unwrap().iter())
         .map(|v| v.as_f64().unwrap())
         .collect();
-    let start = [0.0, -1.5708, 1.5708, -1.5708, -1.5708, 0.0];
+    let h = std::f64::consts::FRAC_PI_2;
+    let start = [0.0, -h, h, -h, -h, 0.0];
     for (q, q0) in last.iter().zip(start) {
         assert!((q - q0).abs() < 0.05, "{last:?}");
     }
