@@ -5,7 +5,7 @@
 //! succeeded; 1 on a failed task or a lost robot (commands zeroed), 2 on bad input.
 //!
 //! With `--goals`: serves goals on the `agimus_msgs/action/ExecuteTask` action instead, until
-//! SIGINT or `--max-goals`; goal k's outputs go to DIR/goal-<k>/, one line per goal on stdout.
+//! SIGINT or `--max-goals`; goal k's outputs go to `DIR/goal-<k>/`, one line per goal on stdout.
 //! Exit status 0 when every goal executed succeeded.
 
 use std::path::{Path, PathBuf};
