@@ -156,9 +156,9 @@ fn ur5_task() -> PathBuf {
     root().join("examples/ur5-pick-place/task.yaml")
 }
 
-fn sim_robot(dir: &Path, domain: &str, extra: &[&str]) -> Node {
+/// `agimus sim-robot TASK -o DIR/sim` on loopback and `domain` (at most 900 s), then `extra`.
+fn sim_robot_on(task: &Path, dir: &Path, domain: &str, extra: &[&str]) -> Node {
     let out = dir.join("sim");
-    let task = ur5_task();
     let mut args = vec![
         "sim-robot",
         task.to_str().unwrap(),
@@ -168,20 +168,22 @@ fn sim_robot(dir: &Path, domain: &str, extra: &[&str]) -> Node {
         "--domain-id",
         domain,
         "--max-duration",
-        "600",
+        "900",
         "--format",
         "json",
     ];
     args.extend_from_slice(extra);
-    let args: Vec<String> = args.iter().map(|s| s.to_string()).collect();
-    let args: Vec<&str> = args.iter().map(String::as_str).collect();
     Node::spawn("agimus sim-robot", &args)
 }
 
-fn serve(dir: &Path, domain: &str) -> Node {
+fn sim_robot(dir: &Path, domain: &str, extra: &[&str]) -> Node {
+    sim_robot_on(&ur5_task(), dir, domain, extra)
+}
+
+/// `agimus serve TASK -o DIR/serve` on loopback and `domain`, then `extra`.
+fn serve_on(task: &Path, dir: &Path, domain: &str, extra: &[&str]) -> Node {
     let out = dir.join("serve");
-    let task = ur5_task();
-    let args = [
+    let mut args = vec![
         "serve",
         task.to_str().unwrap(),
         "-o",
@@ -190,7 +192,22 @@ fn serve(dir: &Path, domain: &str) -> Node {
         "--domain-id",
         domain,
     ];
+    args.extend_from_slice(extra);
     Node::spawn("agimus serve", &args)
+}
+
+fn serve(dir: &Path, domain: &str) -> Node {
+    serve_on(&ur5_task(), dir, domain, &[])
+}
+
+/// The example's deployment file with `line` appended, written into `dir`.
+fn example_deployment_with(dir: &Path, line: &str) -> String {
+    let example =
+        std::fs::read_to_string(root().join("examples/ur5-pick-place/task.deployment.yaml"))
+            .unwrap();
+    let path = dir.join("test.deployment.yaml");
+    std::fs::write(&path, format!("{example}{line}\n")).unwrap();
+    path.to_str().unwrap().to_string()
 }
 
 fn report(dir: &Path) -> serde_json::Value {
@@ -234,37 +251,8 @@ fn the_talos_example_succeeds_over_dds_with_its_base_on_tf() {
     let dir = scratch_in("ros2-nodes", "talos");
     let domain = domain(0);
     let task = root().join("examples/talos-box-flip/task.yaml");
-    let task = task.to_str().unwrap();
-    let sim = dir.join("sim");
-    let mut robot = Node::spawn(
-        "agimus sim-robot",
-        &[
-            "sim-robot",
-            task,
-            "-o",
-            sim.to_str().unwrap(),
-            "--loopback",
-            "--domain-id",
-            &domain,
-            "--max-duration",
-            "900",
-            "--format",
-            "json",
-        ],
-    );
-    let out = dir.join("serve");
-    let mut node = Node::spawn(
-        "agimus serve",
-        &[
-            "serve",
-            task,
-            "-o",
-            out.to_str().unwrap(),
-            "--loopback",
-            "--domain-id",
-            &domain,
-        ],
-    );
+    let mut robot = sim_robot_on(&task, &dir, &domain, &[]);
+    let mut node = serve_on(&task, &dir, &domain, &[]);
     let (status, out_text, err) = node.wait(Duration::from_secs(900));
     robot.signal(libc::SIGTERM);
     let (_, robot_out, robot_err) = robot.wait(Duration::from_secs(30));
@@ -288,33 +276,9 @@ fn the_ur5_example_succeeds_with_joint_position_commands() {
     let _serial = one_at_a_time();
     let dir = scratch_in("ros2-nodes", "position");
     let domain = domain(4);
-    let example =
-        std::fs::read_to_string(root().join("examples/ur5-pick-place/task.deployment.yaml"))
-            .unwrap();
-    let deployment = dir.join("position.deployment.yaml");
-    std::fs::write(
-        &deployment,
-        format!("{example}command_interface: position\n"),
-    )
-    .unwrap();
-    let file = deployment.to_str().unwrap().to_string();
+    let file = example_deployment_with(&dir, "command_interface: position");
     let mut robot = sim_robot(&dir, &domain, &["--deployment", &file]);
-    let task = ur5_task();
-    let out = dir.join("serve");
-    let mut node = Node::spawn(
-        "agimus serve",
-        &[
-            "serve",
-            task.to_str().unwrap(),
-            "-o",
-            out.to_str().unwrap(),
-            "--loopback",
-            "--domain-id",
-            &domain,
-            "--deployment",
-            &file,
-        ],
-    );
+    let mut node = serve_on(&ur5_task(), &dir, &domain, &["--deployment", &file]);
     let (status, out_text, err) = node.wait(Duration::from_secs(900));
     robot.signal(libc::SIGTERM);
     let (_, robot_out, robot_err) = robot.wait(Duration::from_secs(30));
@@ -440,15 +404,7 @@ fn a_cyclone_dds_action_client_has_goals_executed_refused_and_canceled() {
     let dir = scratch_in("ros2-nodes", "goals");
     let domain = domain(3);
     // The example's deployment, for peers on Cyclone DDS (its service framing).
-    let example =
-        std::fs::read_to_string(root().join("examples/ur5-pick-place/task.deployment.yaml"))
-            .unwrap();
-    let deployment = dir.join("cyclone.deployment.yaml");
-    std::fs::write(
-        &deployment,
-        format!("{example}rmw_implementation: rmw_cyclonedds_cpp\n"),
-    )
-    .unwrap();
+    let deployment = example_deployment_with(&dir, "rmw_implementation: rmw_cyclonedds_cpp");
     let config = serde_json::json!({
         "domain_id": domain.parse::<u32>().unwrap(),
         "action": "/agimus/execute_task",
@@ -463,20 +419,14 @@ fn a_cyclone_dds_action_client_has_goals_executed_refused_and_canceled() {
     let config_path = dir.join("client.json");
     std::fs::write(&config_path, config.to_string()).unwrap();
     let mut robot = sim_robot(&dir, &domain, &[]);
-    let task = ur5_task();
     let out = dir.join("serve");
-    let mut node = Node::spawn(
-        "agimus serve --goals",
+    let mut node = serve_on(
+        &ur5_task(),
+        &dir,
+        &domain,
         &[
-            "serve",
-            task.to_str().unwrap(),
-            "-o",
-            out.to_str().unwrap(),
-            "--loopback",
-            "--domain-id",
-            &domain,
             "--deployment",
-            deployment.to_str().unwrap(),
+            &deployment,
             "--goals",
             "--max-goals",
             "3",

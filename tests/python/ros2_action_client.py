@@ -3,7 +3,8 @@ to `agimus serve --goals` (tests/ros2_nodes.rs) on the agimus_msgs/action/Execut
 action the way rmw_cyclonedds_cpp frames services (a request header of the client's id and
 a sequence number before each request and reply), every type declared here from the ROS 2
 definitions (ros/interfaces/agimus_msgs/action/ExecuteTask.action, unique_identifier_msgs,
-builtin_interfaces, geometry_msgs, action_msgs) under its DDS name.
+builtin_interfaces, geometry_msgs, action_msgs; the common ones in ros2_types.py) under
+its DDS name.
 
 For each goal of the configuration: send it, wait for the send-goal reply, ask for its
 result, collect the feedback until the result arrives; optionally cancel it once a feedback
@@ -26,11 +27,12 @@ try:
     from cyclonedds.core import Qos, Policy
     from cyclonedds.domain import DomainParticipant
     from cyclonedds.idl import IdlStruct
-    from cyclonedds.idl.types import array, float64, int8, int32, int64, sequence, uint8, uint32, uint64
+    from cyclonedds.idl.types import array, float64, int8, int64, sequence, uint8, uint32, uint64
     from cyclonedds.pub import DataWriter
     from cyclonedds.sub import DataReader
     from cyclonedds.topic import Topic
     from cyclonedds.util import duration
+    from ros2_types import Point, Pose, Quaternion, Time
 except ImportError as e:  # pragma: no cover - the test reports it
     print(f"the Python module cyclonedds is missing ({e})", file=sys.stderr)
     sys.exit(2)
@@ -41,35 +43,8 @@ STATUS = {0: "unknown", 1: "accepted", 2: "executing", 3: "canceling", 4: "succe
 
 
 @dataclass
-class Time(IdlStruct, typename="builtin_interfaces::msg::dds_::Time_"):
-    sec: int32
-    nanosec: uint32
-
-
-@dataclass
 class UUID(IdlStruct, typename="unique_identifier_msgs::msg::dds_::UUID_"):
     uuid: array[uint8, 16]
-
-
-@dataclass
-class Point(IdlStruct, typename="geometry_msgs::msg::dds_::Point_"):
-    x: float64
-    y: float64
-    z: float64
-
-
-@dataclass
-class Quaternion(IdlStruct, typename="geometry_msgs::msg::dds_::Quaternion_"):
-    x: float64
-    y: float64
-    z: float64
-    w: float64
-
-
-@dataclass
-class Pose(IdlStruct, typename="geometry_msgs::msg::dds_::Pose_"):
-    position: Point
-    orientation: Quaternion
 
 
 @dataclass

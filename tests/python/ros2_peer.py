@@ -4,7 +4,7 @@ controlled robot for `agimus serve` (tests/ros2_nodes.rs).
 It publishes sensor_msgs/msg/JointState on rt/<joint_states> (positions integrated from
 the commands it receives over the wall time elapsed), tf2_msgs/msg/TFMessage on rt/<tf> (fixed poses of the frames it
 is given), and reads std_msgs/msg/Float64MultiArray commands on rt/<command> and
-std_msgs/msg/String events on rt/<events>, every type declared here from the standard ROS 2
+std_msgs/msg/String events on rt/<events>, every type declared here (and in ros2_types.py) from the standard ROS 2
 definitions under its DDS name (`<pkg>::msg::dds_::<Type>_`). After `seconds` it stops and
 prints one JSON object on stdout: what it received.
 
@@ -21,26 +21,15 @@ try:
     from cyclonedds.core import Qos, Policy
     from cyclonedds.domain import DomainParticipant
     from cyclonedds.idl import IdlStruct
-    from cyclonedds.idl.types import float64, int32, sequence, uint32
+    from cyclonedds.idl.types import float64, sequence, uint32
     from cyclonedds.pub import DataWriter
     from cyclonedds.sub import DataReader
     from cyclonedds.topic import Topic
     from cyclonedds.util import duration
+    from ros2_types import Header, Quaternion, Time, Vector3
 except ImportError as e:  # pragma: no cover - the test reports it
     print(f"the Python module cyclonedds is missing ({e})", file=sys.stderr)
     sys.exit(2)
-
-
-@dataclass
-class Time(IdlStruct, typename="builtin_interfaces::msg::dds_::Time_"):
-    sec: int32
-    nanosec: uint32
-
-
-@dataclass
-class Header(IdlStruct, typename="std_msgs::msg::dds_::Header_"):
-    stamp: Time
-    frame_id: str
 
 
 @dataclass
@@ -50,21 +39,6 @@ class JointState(IdlStruct, typename="sensor_msgs::msg::dds_::JointState_"):
     position: sequence[float64]
     velocity: sequence[float64]
     effort: sequence[float64]
-
-
-@dataclass
-class Vector3(IdlStruct, typename="geometry_msgs::msg::dds_::Vector3_"):
-    x: float64
-    y: float64
-    z: float64
-
-
-@dataclass
-class Quaternion(IdlStruct, typename="geometry_msgs::msg::dds_::Quaternion_"):
-    x: float64
-    y: float64
-    z: float64
-    w: float64
 
 
 @dataclass
