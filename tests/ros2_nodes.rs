@@ -217,6 +217,22 @@ fn report(dir: &Path) -> serde_json::Value {
     serde_json::from_str(&text).expect("report.json is JSON")
 }
 
+/// Waits for `node` (serve) to end, stops `robot`; asserts that the task succeeded over
+/// the middleware: serve's report and the robot's summary.
+fn succeeded(mut node: Node, mut robot: Node, dir: &Path) -> (serde_json::Value, String) {
+    let (status, out, err) = node.wait(Duration::from_secs(900));
+    robot.signal(libc::SIGTERM);
+    let (_, robot_out, robot_err) = robot.wait(Duration::from_secs(30));
+    assert!(
+        status.success(),
+        "serve failed ({status}):\n{out}\n{err}\nsim-robot:\n{robot_err}"
+    );
+    let r = report(dir);
+    assert_eq!(r["success"], true, "{out}");
+    assert_eq!(r["execution"]["world"], "ros2");
+    (r, robot_out)
+}
+
 /// The summary sim-robot prints at its end (`--format json`).
 fn summary(stdout: &str) -> serde_json::Value {
     let line = stdout.lines().last().unwrap_or_default();
@@ -228,18 +244,9 @@ fn the_ur5_example_succeeds_over_dds_between_two_processes() {
     let _serial = one_at_a_time();
     let dir = scratch_in("ros2-nodes", "ur5");
     let domain = domain(0);
-    let mut robot = sim_robot(&dir, &domain, &[]);
-    let mut node = serve(&dir, &domain);
-    let (status, out, err) = node.wait(Duration::from_secs(900));
-    robot.signal(libc::SIGTERM);
-    let (_, robot_out, robot_err) = robot.wait(Duration::from_secs(30));
-    assert!(
-        status.success(),
-        "serve failed ({status}):\n{out}\n{err}\nsim-robot:\n{robot_err}"
-    );
-    let r = report(&dir);
-    assert_eq!(r["success"], true, "{out}");
-    assert_eq!(r["execution"]["world"], "ros2");
+    let robot = sim_robot(&dir, &domain, &[]);
+    let node = serve(&dir, &domain);
+    let (_, robot_out) = succeeded(node, robot, &dir);
     let s = summary(&robot_out);
     assert!(s["commands"].as_u64().unwrap() > 1000, "{s}");
     eprintln!("sim-robot: {s}");
@@ -251,18 +258,9 @@ fn the_talos_example_succeeds_over_dds_with_its_base_on_tf() {
     let dir = scratch_in("ros2-nodes", "talos");
     let domain = domain(0);
     let task = root().join("examples/talos-box-flip/task.yaml");
-    let mut robot = sim_robot_on(&task, &dir, &domain, &[]);
-    let mut node = serve_on(&task, &dir, &domain, &[]);
-    let (status, out_text, err) = node.wait(Duration::from_secs(900));
-    robot.signal(libc::SIGTERM);
-    let (_, robot_out, robot_err) = robot.wait(Duration::from_secs(30));
-    assert!(
-        status.success(),
-        "serve failed ({status}):\n{out_text}\n{err}\nsim-robot:\n{robot_err}"
-    );
-    let r = report(&dir);
-    assert_eq!(r["success"], true, "{out_text}");
-    assert_eq!(r["execution"]["world"], "ros2");
+    let robot = sim_robot_on(&task, &dir, &domain, &[]);
+    let node = serve_on(&task, &dir, &domain, &[]);
+    let (r, robot_out) = succeeded(node, robot, &dir);
     // The base, carried by the legs in the robot node and estimated from its tf, kept the
     // feet where they stood.
     let drift = r["execution"]["max_foot_drift_m"].as_f64().unwrap();
@@ -277,16 +275,9 @@ fn the_ur5_example_succeeds_with_joint_position_commands() {
     let dir = scratch_in("ros2-nodes", "position");
     let domain = domain(4);
     let file = example_deployment_with(&dir, "command_interface: position");
-    let mut robot = sim_robot(&dir, &domain, &["--deployment", &file]);
-    let mut node = serve_on(&ur5_task(), &dir, &domain, &["--deployment", &file]);
-    let (status, out_text, err) = node.wait(Duration::from_secs(900));
-    robot.signal(libc::SIGTERM);
-    let (_, robot_out, robot_err) = robot.wait(Duration::from_secs(30));
-    assert!(
-        status.success(),
-        "serve failed ({status}):\n{out_text}\n{err}\nsim-robot:\n{robot_err}"
-    );
-    assert_eq!(report(&dir)["success"], true, "{out_text}");
+    let robot = sim_robot(&dir, &domain, &["--deployment", &file]);
+    let node = serve_on(&ur5_task(), &dir, &domain, &["--deployment", &file]);
+    let (_, robot_out) = succeeded(node, robot, &dir);
     // The last command holds the arm where it ended: the start posture of the example.
     let s = summary(&robot_out);
     let last: Vec<f64> = (s["last_command"].as_array().unwrap().iter())
