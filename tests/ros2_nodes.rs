@@ -270,11 +270,15 @@ fn the_talos_example_succeeds_over_dds_with_its_base_on_tf() {
 }
 
 #[test]
-fn the_ur5_example_succeeds_with_joint_position_commands() {
+fn the_ur5_example_succeeds_with_position_commands_and_a_pose_stamped_box() {
     let _serial = one_at_a_time();
     let dir = scratch_in("ros2-nodes", "position");
     let domain = domain(4);
-    let file = example_deployment_with(&dir, "command_interface: position");
+    // Positions on the command topic; the box from a PoseStamped topic of its own.
+    let file = example_deployment_with(
+        &dir,
+        "command_interface: position\npose_topics: {box: /box_tracker/pose}",
+    );
     let robot = sim_robot(&dir, &domain, &["--deployment", &file]);
     let node = serve_on(&ur5_task(), &dir, &domain, &["--deployment", &file]);
     let (_, robot_out) = succeeded(node, robot, &dir);

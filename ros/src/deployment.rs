@@ -53,6 +53,10 @@ pub struct Deployment {
     /// up by its own name.
     #[serde(default)]
     pub frames: BTreeMap<String, String>,
+    /// Bodies whose pose comes as `geometry_msgs/msg/PoseStamped` on a topic of its own
+    /// (scene name → topic; the header's frame is the world frame) instead of on tf.
+    #[serde(default)]
+    pub pose_topics: BTreeMap<String, String>,
     /// The tf parent frame of the tracked poses.
     #[serde(default = "default_world_frame")]
     pub world_frame: String,
@@ -310,6 +314,7 @@ impl Default for Deployment {
             joints: BTreeMap::new(),
             command_joints: None,
             frames: BTreeMap::new(),
+            pose_topics: BTreeMap::new(),
             world_frame: default_world_frame(),
             watchdog_ms: default_watchdog_ms(),
             connect_timeout_ms: default_connect_timeout_ms(),
@@ -385,6 +390,8 @@ pub struct Wiring {
     pub fixture_frames: Vec<String>,
     /// Tracker frame of each scene gripper's end-effector marker, scene order.
     pub gripper_frames: Vec<String>,
+    /// The bodies read from `PoseStamped` topics: (their tracker frame, the topic).
+    pub pose_topics: Vec<(String, String)>,
     /// The free-flying bases of the robots (a humanoid's pelvis), whose pose comes on tf
     /// (a state estimator's or a motion-capture system's `world → base` transform).
     pub bases: Vec<WiredBase>,
@@ -582,6 +589,27 @@ impl Deployment {
                 });
             }
         }
+        for (name, topic) in &self.pose_topics {
+            if !bodies.contains(name) {
+                problems.push(Problem {
+                    path: vec![key("pose_topics"), key(name)],
+                    key: true,
+                    message: format!(
+                        "no object, fixture, gripper or free-flying robot `{name}` in the task"
+                    ),
+                    name: name.clone(),
+                    known: bodies.clone(),
+                });
+            } else if let Err(e) = crate::transport::topic_name(topic) {
+                problems.push(Problem {
+                    path: vec![key("pose_topics"), key(name)],
+                    key: false,
+                    message: e.to_string(),
+                    name: String::new(),
+                    known: Vec::new(),
+                });
+            }
+        }
         if !problems.is_empty() {
             return Err(problems);
         }
@@ -590,6 +618,9 @@ impl Deployment {
             b.frame = frame(&b.robot);
         }
         Ok(Wiring {
+            pose_topics: (self.pose_topics.iter())
+                .map(|(body, topic)| (frame(body), topic.clone()))
+                .collect(),
             bases,
             deployment: self.clone(),
             state_joints,

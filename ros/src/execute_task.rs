@@ -17,23 +17,11 @@ use ros2_client::{ActionTypeName, Message};
 use serde::{Deserialize, Serialize};
 
 use crate::deployment::Wiring;
-use crate::msg::{Quaternion, Vector3};
+use crate::msg::Pose as PoseMsg;
 
 /// The action's type: package `agimus_msgs`, action `ExecuteTask`.
 pub fn action_type() -> ActionTypeName {
     ActionTypeName::new("agimus_msgs", "ExecuteTask")
-}
-
-/// `geometry_msgs/msg/Point` (same fields, and so the same CDR, as `Vector3`).
-pub type Point = Vector3;
-
-/// `geometry_msgs/msg/Pose`.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-pub struct PoseMsg {
-    /// Position (m).
-    pub position: Point,
-    /// Orientation.
-    pub orientation: Quaternion,
 }
 
 /// The goal (`ExecuteTask_Goal`).

@@ -1,5 +1,6 @@
 //! The ROS 2 messages the nodes exchange, as serde types whose CDR form is the standard
 //! definitions' (`sensor_msgs/msg/JointState`, `tf2_msgs/msg/TFMessage`,
+//! `geometry_msgs/msg/PoseStamped`,
 //! `std_msgs/msg/Float64MultiArray`, `std_msgs/msg/String`): fields in the `.msg` order,
 //! `string` as a UTF-8 string, `T[]` as a sequence. The type names are the runtime's
 //! ([`agimus_runtime::exec::output::ros2_cdr`], which also writes them into the MCAP log);
@@ -166,6 +167,48 @@ impl Transform {
         ))
     }
 }
+
+/// `geometry_msgs/msg/Pose`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Pose {
+    /// Position (m; a `geometry_msgs/Point`, the same fields as `Vector3`).
+    pub position: Vector3,
+    /// Orientation.
+    pub orientation: Quaternion,
+}
+
+impl Pose {
+    /// The placement it describes, as [`Transform::to_se3`].
+    pub fn to_se3(&self) -> Option<Se3> {
+        Transform {
+            translation: self.position,
+            rotation: self.orientation,
+        }
+        .to_se3()
+    }
+
+    /// The pose of `x`.
+    pub fn from_se3(x: &Se3) -> Pose {
+        let t = Transform::from_se3(x);
+        Pose {
+            position: t.translation,
+            orientation: t.rotation,
+        }
+    }
+}
+
+/// `geometry_msgs/msg/PoseStamped`.
+pub const POSE_STAMPED: &str = "geometry_msgs/msg/PoseStamped";
+
+/// `geometry_msgs/msg/PoseStamped`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct PoseStamped {
+    /// Stamp and the frame the pose is in.
+    pub header: Header,
+    /// The pose.
+    pub pose: Pose,
+}
+impl Message for PoseStamped {}
 
 /// `geometry_msgs/msg/TransformStamped`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]

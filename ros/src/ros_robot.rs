@@ -5,7 +5,9 @@
 //! Reads: `sensor_msgs/JointState` (the robots' scalar joints by their wired names; joints
 //! not in a message keep their last value), `tf2_msgs/TFMessage` (poses of the objects,
 //! fixtures and end-effector markers as children of the world frame, and of free-flying
-//! robot bases, which are taken as they come, unaveraged), the gripper state
+//! robot bases, which are taken as they come, unaveraged; a body the deployment lists
+//! under `pose_topics` comes as `geometry_msgs/PoseStamped` on its topic instead), the
+//! gripper state
 //! (`Float64MultiArray`: per gripper, closure then force). Writes: the command
 //! (`Float64MultiArray`, the command joints' order) every control period — velocities
 //! (rad/s or m/s), or positions (rad or m: the velocities integrated over each period from
@@ -33,8 +35,8 @@ use ros2_client::{Publisher, Subscription};
 
 use crate::deployment::{CommandInterface, Wiring};
 use crate::msg::{
-    joint_state_type, tf_message_type, type_name, Float64MultiArray, JointState, TfMessage,
-    FLOAT64_MULTI_ARRAY,
+    joint_state_type, tf_message_type, type_name, Float64MultiArray, JointState, PoseStamped,
+    TfMessage, FLOAT64_MULTI_ARRAY, POSE_STAMPED,
 };
 use crate::transport::Transport;
 use crate::RosError;
@@ -75,6 +77,8 @@ pub struct RosRobot {
     gripper_command: Publisher<Float64MultiArray>,
     joint_states: Subscription<JointState>,
     tracked: Subscription<TfMessage>,
+    /// The bodies read from `PoseStamped` topics: their tracker frame and subscription.
+    poses: Vec<(String, Subscription<PoseStamped>)>,
     gripper_state: Subscription<Float64MultiArray>,
     wiring: Wiring,
     scene: Scene,
@@ -127,6 +131,11 @@ impl RosRobot {
             transport.subscription(&d.topics.joint_states, joint_state_type(), &d.qos.sensors)?;
         let tracked =
             transport.subscription(&d.topics.tracked_poses, tf_message_type(), &d.qos.sensors)?;
+        let mut poses = Vec::new();
+        for (frame, topic) in &wiring.pose_topics {
+            let sub = transport.subscription(topic, type_name(POSE_STAMPED), &d.qos.sensors)?;
+            poses.push((frame.clone(), sub));
+        }
         let gripper_state =
             transport.subscription(&d.topics.gripper_state, f64_array(), &d.qos.sensors)?;
         let ng = scene.grippers.len();
@@ -136,6 +145,7 @@ impl RosRobot {
             gripper_command,
             joint_states,
             tracked,
+            poses,
             gripper_state,
             command_msg: Float64MultiArray::labelled(
                 match d.command_interface {
@@ -270,22 +280,19 @@ impl RosRobot {
                 if t.header.frame_id != self.wiring.deployment.world_frame {
                     continue;
                 }
-                let Some(x) = t.transform.to_se3() else {
+                if let Some(x) = t.transform.to_se3() {
+                    self.track(&t.child_frame_id, x);
+                }
+            }
+        }
+        for k in 0..self.poses.len() {
+            while let Ok(Some((p, _))) = self.poses[k].1.take() {
+                if p.header.frame_id != self.wiring.deployment.world_frame {
                     continue;
-                };
-                let child = t.child_frame_id.as_str();
-                if let Some(i) = self.wiring.bases.iter().position(|b| b.frame == child) {
-                    let b = &self.wiring.bases[i];
-                    set_free_flyer_pose(self.q.as_mut_slice(), b.idx_q, &b.base, &x);
-                    self.base_heard[i] = true;
-                } else if let Some(i) = self.wiring.object_frames.iter().position(|f| f == child) {
-                    self.objects[i].push(x);
-                    let o = &self.scene.objects[i];
-                    set_free_flyer_pose(self.q.as_mut_slice(), o.idx_q, &o.base, &x);
-                } else if let Some(i) = self.wiring.fixture_frames.iter().position(|f| f == child) {
-                    self.fixtures[i].push(x);
-                } else if let Some(i) = self.wiring.gripper_frames.iter().position(|f| f == child) {
-                    self.grippers[i].push(x);
+                }
+                if let Some(x) = p.pose.to_se3() {
+                    let frame = self.poses[k].0.clone();
+                    self.track(&frame, x);
                 }
             }
         }
@@ -294,6 +301,23 @@ impl RosRobot {
                 self.closures[i] = pair[0];
                 self.forces[i] = pair[1];
             }
+        }
+    }
+
+    /// A tracked pose `x` (world frame) of tf frame `child`.
+    fn track(&mut self, child: &str, x: Se3) {
+        if let Some(i) = self.wiring.bases.iter().position(|b| b.frame == child) {
+            let b = &self.wiring.bases[i];
+            set_free_flyer_pose(self.q.as_mut_slice(), b.idx_q, &b.base, &x);
+            self.base_heard[i] = true;
+        } else if let Some(i) = self.wiring.object_frames.iter().position(|f| f == child) {
+            self.objects[i].push(x);
+            let o = &self.scene.objects[i];
+            set_free_flyer_pose(self.q.as_mut_slice(), o.idx_q, &o.base, &x);
+        } else if let Some(i) = self.wiring.fixture_frames.iter().position(|f| f == child) {
+            self.fixtures[i].push(x);
+        } else if let Some(i) = self.wiring.gripper_frames.iter().position(|f| f == child) {
+            self.grippers[i].push(x);
         }
     }
 

@@ -10,7 +10,8 @@
 //! default); the joint states are published (true positions, commanded velocities); every
 //! 10 periods the gripper state (per gripper closure, then grip force in N); at the camera
 //! rate the tracker's poses on tf (one noisy marker reading per object, fixture and
-//! end-effector marker, children of the world frame, from the simulated sensors). Like a
+//! end-effector marker, children of the world frame, from the simulated sensors; a body
+//! the deployment lists under `pose_topics` as `geometry_msgs/PoseStamped` on its topic). Like a
 //! forward command controller it holds the last command, but a command older than
 //! `command_timeout_s` is replaced by zero (what a driver's safety timeout does).
 //!
@@ -50,8 +51,8 @@ use ros2_client::{MessageInfo, Subscription};
 
 use crate::deployment::{CommandInterface, WiredBase, Wiring};
 use crate::msg::{
-    joint_state_type, tf_message_type, type_name, Float64MultiArray, Header, JointState, TfMessage,
-    Time, Transform, TransformStamped, FLOAT64_MULTI_ARRAY,
+    joint_state_type, tf_message_type, type_name, Float64MultiArray, Header, JointState, Pose,
+    PoseStamped, TfMessage, Time, Transform, TransformStamped, FLOAT64_MULTI_ARRAY, POSE_STAMPED,
 };
 use crate::transport::Transport;
 use crate::RosError;
@@ -122,6 +123,12 @@ pub fn run_sim_robot(
         tf_message_type(),
         &d.qos.sensors,
     )?;
+    let mut poses = Vec::new();
+    for (frame, topic) in &wiring.pose_topics {
+        let p =
+            transport.publisher::<PoseStamped>(topic, type_name(POSE_STAMPED), &d.qos.sensors)?;
+        poses.push((frame.clone(), p));
+    }
     let gripper_state = transport.publisher::<Float64MultiArray>(
         &d.topics.gripper_state,
         f64_array(),
@@ -299,7 +306,20 @@ pub fn run_sim_robot(
         if !silent && robot.world.time() >= next_camera_s {
             next_camera_s = robot.world.time() + camera_period;
             robot.sensor.camera_frame(&mut robot.world, &mut frame);
-            let msg = tf_of(&frame, wiring, stamp);
+            let mut msg = tf_of(&frame, wiring, stamp);
+            // Bodies with a pose topic of their own are published there, not on tf.
+            for (f, publisher) in &poses {
+                if let Some(k) = msg.transforms.iter().position(|t| &t.child_frame_id == f) {
+                    let t = msg.transforms.swap_remove(k);
+                    let _ = publisher.publish(PoseStamped {
+                        header: t.header,
+                        pose: Pose {
+                            position: t.transform.translation,
+                            orientation: t.transform.rotation,
+                        },
+                    });
+                }
+            }
             let _ = tracked.publish(msg);
         }
         let next_tick = started + dt.mul_f64((summary.ticks) as f64);
