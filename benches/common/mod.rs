@@ -34,8 +34,11 @@ pub fn load_task(name: &str, path: &Path, options: &LoadOptions) -> Option<(Arti
     };
     let compiled = compile(&task, &CompileOptions::default()).expect("compiles");
     let artifact = to_artifact(&compiled).expect("emits");
-    let model =
-        agimus_runtime::artifact::build_model(&artifact, &PackageResolver::new()).expect("model");
+    // Meshes the artifact does not embed resolve through the same package paths.
+    let resolver = (options.package_paths.iter()).fold(PackageResolver::new(), |r, p| {
+        r.with_package_path(p.clone())
+    });
+    let model = agimus_runtime::artifact::build_model(&artifact, &resolver).expect("model");
     Some((artifact, model))
 }
 
@@ -65,7 +68,12 @@ pub fn examples() -> Vec<String> {
 
 /// The number `AGIMUS_BENCH_<name>` holds, or `default`.
 pub fn env_number<T: std::str::FromStr>(name: &str, default: T) -> T {
-    std::env::var(format!("AGIMUS_BENCH_{name}"))
+    env_var_number(&format!("AGIMUS_BENCH_{name}"), default)
+}
+
+/// The number the environment variable `var` holds, or `default`.
+pub fn env_var_number<T: std::str::FromStr>(var: &str, default: T) -> T {
+    std::env::var(var)
         .ok()
         .and_then(|s| s.parse().ok())
         .unwrap_or(default)

@@ -63,6 +63,10 @@ pub struct SystemContext<'m> {
     state_set: Vec<usize>,
     target_set: Vec<usize>,
     leaf_set: Vec<usize>,
+    /// For a level-set sub-edge, the set of its target with its foliation's parameter
+    /// constraints, and their names (right-hand sides from the leaf's configuration).
+    level_target_set: Vec<Option<usize>>,
+    level_parameters: Vec<Vec<String>>,
     /// Projectors of the states' sets (their right-hand sides stay the initial ones).
     state_projectors: BoundedCache<Projector>,
     /// Projectors of the targets' sets (right-hand sides set before every use).
@@ -295,10 +299,32 @@ impl<'m> SystemContext<'m> {
             .collect();
         let mut target_set = Vec::with_capacity(graph.transition_count());
         let mut leaf_set = Vec::with_capacity(graph.transition_count());
+        let mut level_target_set = Vec::with_capacity(graph.transition_count());
+        let mut level_parameters = Vec::with_capacity(graph.transition_count());
         for (_, t) in graph.transitions() {
             let path = t.path_constraints.iter().map(|c| c.index());
             target_set.push(intern(&mut state_ids(t.to).chain(path.clone())));
-            leaf_set.push(intern(&mut state_ids(t.containing_state).chain(path)));
+            leaf_set.push(intern(
+                &mut state_ids(t.containing_state).chain(path.clone()),
+            ));
+            // A level-set sub-edge's target with its foliation's parameter constraints.
+            let parameters: Vec<usize> = match &t.level_set {
+                Some((_, parameter)) => parameter.iter().map(|c| c.index()).collect(),
+                None => Vec::new(),
+            };
+            level_target_set.push((!parameters.is_empty()).then(|| {
+                intern(
+                    &mut state_ids(t.to)
+                        .chain(path)
+                        .chain(parameters.iter().copied()),
+                )
+            }));
+            level_parameters.push(
+                parameters
+                    .iter()
+                    .map(|&i| artifact.constraints[i].name.clone())
+                    .collect::<Vec<String>>(),
+            );
         }
         let sets = SetBuilder {
             model,
@@ -400,6 +426,8 @@ impl<'m> SystemContext<'m> {
             state_set,
             target_set,
             leaf_set,
+            level_target_set,
+            level_parameters,
             state_projectors: BoundedCache::new(n_sets, projector_capacity),
             target_projectors: BoundedCache::new(n_sets, projector_capacity),
             path_projectors: BoundedCache::new(n_sets, projector_capacity),
@@ -655,6 +683,36 @@ impl LeafProjector for SystemContext<'_> {
         };
         if p.set_rhs_from_configuration(self.model, &mut self.data, q_from)
             .is_err()
+        {
+            return false;
+        }
+        matches!(p.project(self.model, &mut self.data, q), Ok(r) if r.success)
+    }
+
+    fn project_target_on_leaf(
+        &mut self,
+        transition: TransitionId,
+        q_from: &[f64],
+        q_leaf: &[f64],
+        q: &mut [f64],
+    ) -> bool {
+        let Some(id) = self.level_target_set[transition.index()] else {
+            return self.project_target(transition, q_from, q);
+        };
+        let names = &self.level_parameters[transition.index()];
+        let Some(p) = self
+            .sets
+            .projector(&mut self.target_projectors, &mut self.data, id)
+        else {
+            return false;
+        };
+        if p.set_rhs_from_configuration(self.model, &mut self.data, q_from)
+            .is_err()
+            || p.set_mut()
+                .set_rhs_from_configuration_if(self.model, &mut self.data, q_leaf, |c| {
+                    names.iter().any(|n| n == c.name())
+                })
+                .is_err()
         {
             return false;
         }

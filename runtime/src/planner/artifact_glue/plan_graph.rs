@@ -51,6 +51,10 @@ pub struct PlanTransition {
     pub reverse: Option<TransitionId>,
     /// For a sub-edge, its waypoint transition.
     pub parent: Option<TransitionId>,
+    /// For a level-set sub-edge (crossed foliation), the states whose configurations may
+    /// give the leaf it reaches: those whose constraints include every condition constraint
+    /// of its foliation. Empty for any other transition.
+    pub leaf_sources: Vec<StateId>,
 }
 
 /// The graph the planner searches.
@@ -111,8 +115,15 @@ impl PlanGraphBuilder {
             controller,
             reverse: None,
             parent: None,
+            leaf_sources: Vec::new(),
         });
         TransitionId::new(self.transitions.len() - 1)
+    }
+
+    /// Makes `transition` a level-set sub-edge whose target leaf is taken from a
+    /// configuration of one of `states` ([`PlanTransition::leaf_sources`]).
+    pub fn set_leaf_sources(&mut self, transition: TransitionId, states: Vec<StateId>) {
+        self.transitions[transition.index()].leaf_sources = states;
     }
 
     /// Finishes the graph: outgoing lists, parents of sub-edges and reverses.
@@ -200,6 +211,19 @@ impl PlanGraph {
                 t.waypoints.clone(),
                 t.controller.map(|c| graph.controller(c).name.clone()),
             );
+        }
+        for (id, t) in graph.transitions() {
+            let Some((condition, _)) = &t.level_set else {
+                continue;
+            };
+            let sources = graph
+                .states()
+                .filter(|(_, s)| {
+                    !s.is_waypoint && condition.iter().all(|c| s.constraints.contains(c))
+                })
+                .map(|(s, _)| s)
+                .collect();
+            b.set_leaf_sources(id, sources);
         }
         b.build()
     }

@@ -18,6 +18,22 @@ pub trait LeafProjector {
     /// `q_from`. Returns whether the projection converged.
     fn project_target(&mut self, transition: TransitionId, q_from: &[f64], q: &mut [f64]) -> bool;
 
+    /// [`Self::project_target`] for a level-set sub-edge (crossed foliation): the parameter
+    /// constraints of its foliation are added to the target set with their right-hand sides
+    /// from `q_leaf`, so that the result lies on the leaf `q_leaf` lies on (as far as those
+    /// parameters go), the other path constraints through `q_from`. A context without
+    /// foliations projects as [`Self::project_target`].
+    fn project_target_on_leaf(
+        &mut self,
+        transition: TransitionId,
+        q_from: &[f64],
+        q_leaf: &[f64],
+        q: &mut [f64],
+    ) -> bool {
+        let _ = q_leaf;
+        self.project_target(transition, q_from, q)
+    }
+
     /// Projects `q` (in place) onto the constraints of `state`, keeping the coordinates of
     /// q listed in `locked` at their values. Parametric constraints of the state (the feet
     /// of a balancing robot, environment bodies) take their right-hand side from the

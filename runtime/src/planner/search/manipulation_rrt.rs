@@ -20,6 +20,7 @@
 
 use std::time::Instant;
 
+use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
 use crate::graph::TransitionId;
@@ -63,6 +64,7 @@ pub fn manipulation_rrt<C: PlanningContext>(
         recorder: DiagnosticsRecorder::default(),
         goals: Vec::new(),
         scratch: Polyline::new(problem.q_init.len()),
+        candidates: Vec::new(),
     };
     let init = search
         .roadmap
@@ -122,7 +124,7 @@ pub fn manipulation_rrt<C: PlanningContext>(
                     continue;
                 };
                 if let Some(new) = search.extend(near, &q_rand, rng) {
-                    search.connect_to_other_components(new);
+                    search.connect_to_other_components(new.node, new.leaf_node);
                     if search.solved(init).is_some() {
                         reason = StopReason::Solved;
                         break 'search;
@@ -176,6 +178,15 @@ struct Search<'a, C> {
     recorder: DiagnosticsRecorder,
     goals: Vec<usize>,
     scratch: Polyline,
+    /// Node indices (reused buffer of [`Search::leaf_source`]).
+    candidates: Vec<usize>,
+}
+
+/// A node an extension added.
+struct Extension {
+    node: usize,
+    /// For an extension through a level-set sub-edge, the node whose leaf it aimed at.
+    leaf_node: Option<usize>,
 }
 
 /// What an extension through one (sub-)edge gave.
@@ -275,7 +286,7 @@ impl<C: PlanningContext> Search<'_, C> {
     }
 
     /// Extends the roadmap from node `near` towards `q_rand`; returns the new node.
-    fn extend(&mut self, near: usize, q_rand: &[f64], rng: &mut ChaCha8Rng) -> Option<usize> {
+    fn extend(&mut self, near: usize, q_rand: &[f64], rng: &mut ChaCha8Rng) -> Option<Extension> {
         let state = self.roadmap.nodes[near].state;
         let t = self.graph.draw_transition(state, rng)?;
         self.record(t, Event::ExtensionAttempt);
@@ -290,13 +301,18 @@ impl<C: PlanningContext> Search<'_, C> {
         let mut pieces = Vec::with_capacity(chain.len());
         let last = chain.len() - 1;
         let mut end_state = tr.to;
+        let mut leaf_node = None;
         for (i, &e) in chain.iter().enumerate() {
             let mut q_target = if i == 0 || i == last {
                 q_rand.to_vec()
             } else {
                 q_prev.clone()
             };
-            if !self.project_toward(e, &q_prev, &mut q_target) {
+            let leaf = self.leaf_source(e, near, rng);
+            if let Some(n) = leaf {
+                leaf_node = Some(n);
+            }
+            if !self.project_toward(e, &q_prev, leaf, &mut q_target) {
                 self.record(t, Event::ProjectionFailure);
                 return None;
             }
@@ -335,7 +351,44 @@ impl<C: PlanningContext> Search<'_, C> {
             to: new,
             pieces,
         });
-        Some(new)
+        Some(Extension {
+            node: new,
+            leaf_node,
+        })
+    }
+
+    /// For a level-set sub-edge, the roadmap node whose leaf the extension from node `near`
+    /// aims at: drawn uniformly among the nodes in one of the sub-edge's leaf-source states,
+    /// those of other components than `near`'s when there are any (a leaf of another tree
+    /// is what lets two trees meet). `None` for any other sub-edge, or when no node
+    /// qualifies. Draws one number from `rng` when it returns a node.
+    fn leaf_source(&mut self, e: TransitionId, near: usize, rng: &mut ChaCha8Rng) -> Option<usize> {
+        let graph = self.graph;
+        let sources = &graph.transition(e).leaf_sources;
+        if sources.is_empty() {
+            return None;
+        }
+        let own = self.roadmap.component(near);
+        self.candidates.clear();
+        let mut others = false;
+        for (i, n) in self.roadmap.nodes.iter().enumerate() {
+            if !sources.contains(&n.state) {
+                continue;
+            }
+            let other = self.roadmap.component(i) != own;
+            if other && !others {
+                others = true;
+                self.candidates.clear();
+            }
+            if other == others {
+                self.candidates.push(i);
+            }
+        }
+        if self.candidates.is_empty() {
+            return None;
+        }
+        let k = rng.random_range(0..self.candidates.len());
+        Some(self.candidates[k])
     }
 
     /// Projects `q` onto the target of sub-edge `e` through `q_from`; when the projection
@@ -343,14 +396,26 @@ impl<C: PlanningContext> Search<'_, C> {
     /// most of the constraints already): fractions [`RETRY_FRACTIONS`] of the way from
     /// `q_from` to `q`. A humanoid's balance with a grasp rarely converges from a uniform
     /// sample; from a step toward it, it does.
-    fn project_toward(&mut self, e: TransitionId, q_from: &[f64], q: &mut [f64]) -> bool {
+    /// For a level-set sub-edge, `leaf` is the node whose leaf the target must lie on.
+    fn project_toward(
+        &mut self,
+        e: TransitionId,
+        q_from: &[f64],
+        leaf: Option<usize>,
+        q: &mut [f64],
+    ) -> bool {
         let goal = q.to_vec();
-        if self.ctx.project_target(e, q_from, q) {
+        let leaf_q = leaf.map(|n| self.roadmap.nodes[n].q.clone());
+        let project = |ctx: &mut C, q: &mut [f64]| match &leaf_q {
+            Some(q_leaf) => ctx.project_target_on_leaf(e, q_from, q_leaf, q),
+            None => ctx.project_target(e, q_from, q),
+        };
+        if project(self.ctx, q) {
             return true;
         }
         for &f in &RETRY_FRACTIONS {
             self.ctx.interpolate(q_from, &goal, f, q);
-            if self.ctx.project_target(e, q_from, q) {
+            if project(self.ctx, q) {
                 return true;
             }
         }
@@ -408,13 +473,29 @@ impl<C: PlanningContext> Search<'_, C> {
         }
     }
 
-    fn connect_to_other_components(&mut self, new: usize) {
+    /// Tries to connect node `new` to each other component: first to `leaf_node` (the node
+    /// whose leaf a level-set extension aimed at), then to the nearest nodes of each
+    /// component in a state a transition joins to `new`'s.
+    fn connect_to_other_components(&mut self, new: usize, leaf_node: Option<usize>) {
+        if let Some(l) = leaf_node {
+            if self.roadmap.component(l) != self.roadmap.component(new) {
+                let _ = self.try_connect_nodes(new, l) || self.try_connect_nodes(l, new);
+            }
+        }
+        let s_new = self.roadmap.nodes[new].state;
         for root in self.roadmap.component_roots() {
             if self.roadmap.component(root) == self.roadmap.component(new) {
                 continue;
             }
+            let graph = self.graph;
+            let joined = |s: crate::graph::StateId| {
+                graph.connecting_transitions(s_new, s).next().is_some()
+                    || graph.connecting_transitions(s, s_new).next().is_some()
+            };
             let mut candidates: Vec<(f64, usize)> = (0..self.roadmap.nodes.len())
-                .filter(|&m| self.roadmap.component(m) == root)
+                .filter(|&m| {
+                    self.roadmap.component(m) == root && joined(self.roadmap.nodes[m].state)
+                })
                 .map(|m| {
                     (
                         self.ctx
