@@ -6,7 +6,7 @@
 //! Run: `cargo bench --bench hpp_suite` (20 seeds, 60 s per seed). For a quick look:
 //! `AGIMUS_SUITE_PROBLEMS=ur3-spheres,pr2-manipulation-two-hand`, `AGIMUS_SUITE_SEEDS=5`,
 //! `AGIMUS_SUITE_BUDGET_S=20`, `AGIMUS_SUITE_MAX_ITERATIONS=N` (default: the task's, as the
-//! CLI). Models: the PyPI packages (`example-robot-data`, `hpp-environments`; their `share`
+//! CLI); `AGIMUS_SUITE_VERBOSE=1` also prints each seed's per-transition counts. Models: the PyPI packages (`example-robot-data`, `hpp-environments`; their `share`
 //! folder found by `python3` or given as `AGIMUS_PYPI_SHARE`) and `../shared/hpp-suite`, as
 //! `benches/hpp-suite/README.md` says. Reference (HPP 9.0.2 here, no path optimiser, 60 s,
 //! seeds 1–10): pr2-manipulation-two-hand median 3.32 s, ur3-spheres 7.08 s,
@@ -44,6 +44,7 @@ struct Row {
 fn main() {
     let seeds: u64 = env_var_number("AGIMUS_SUITE_SEEDS", 20);
     let budget: f64 = env_var_number("AGIMUS_SUITE_BUDGET_S", 60.0);
+    let verbose = env_var_number("AGIMUS_SUITE_VERBOSE", 0u32) > 0;
     let max_iterations: Option<usize> = std::env::var("AGIMUS_SUITE_MAX_ITERATIONS")
         .ok()
         .and_then(|s| s.parse().ok());
@@ -91,16 +92,24 @@ fn main() {
                         r.diagnostics.nodes,
                         r.plan.segments.len(),
                     );
+                    if verbose {
+                        println!("{}", r.diagnostics);
+                    }
                 }
-                Err(PlanFailure::NotFound { diagnostics: d }) => println!(
-                    "{name} seed {seed}: not solved ({:?} after {:.2} s, {} iterations, {} nodes, {} components, {} states reached)",
-                    d.stop_reason,
-                    d.elapsed_ms / 1e3,
-                    d.iterations,
-                    d.nodes,
-                    d.components,
-                    d.states_reached.len(),
-                ),
+                Err(PlanFailure::NotFound { diagnostics: d }) => {
+                    println!(
+                        "{name} seed {seed}: not solved ({:?} after {:.2} s, {} iterations, {} nodes, {} components, {} states reached)",
+                        d.stop_reason,
+                        d.elapsed_ms / 1e3,
+                        d.iterations,
+                        d.nodes,
+                        d.components,
+                        d.states_reached.len(),
+                    );
+                    if verbose {
+                        println!("{d}");
+                    }
+                }
                 Err(e) => {
                     println!("{name}: cannot be planned: {e}");
                     row.unplannable = Some(e.to_string());
@@ -121,11 +130,18 @@ fn main() {
             println!("{:<28} cannot be planned: {why}", row.name);
             continue;
         }
-        let max = row.search_s.iter().copied().fold(f64::NAN, f64::max);
+        let solved = format!("{}/{}", row.solved, row.seeds);
+        if row.solved == 0 {
+            println!(
+                "{:<28} {solved:>8} {:>8} {:>8} {:>9} {:>7}",
+                row.name, "-", "-", "-", "-"
+            );
+            continue;
+        }
+        let max = row.search_s.iter().copied().fold(0.0, f64::max);
         println!(
-            "{:<28} {:>8} {:>8.2} {:>8.2} {:>9.0} {:>7.0}",
+            "{:<28} {solved:>8} {:>8.2} {:>8.2} {:>9.0} {:>7.0}",
             row.name,
-            format!("{}/{}", row.solved, row.seeds),
             median(&mut row.search_s),
             max,
             median(&mut row.segments),

@@ -90,3 +90,52 @@ const UR3_SPHERES: (usize, usize, usize) = (3, 6, 31);
 const BAXTER_BOXES: (usize, usize, usize) = (7, 24, 103);
 const PR2_TWO_HAND: (usize, usize, usize) = (7, 16, 71);
 const CONSTRUCTION_SET: (usize, usize, usize) = (9, 19, 111);
+
+/// ur3-spheres plans: its handles leave the rotation about x free, so every grasp leaf is
+/// one of a continuum and the trees from start and goal meet only through the level-set
+/// transitions' leaves (without them, thousands of nodes in components that never connect).
+/// The plan found swaps the spheres: it ends in the goal state with both at their goals.
+#[test]
+fn ur3_spheres_plans() {
+    use agimus_runtime::graph::ConstraintGraph;
+    use agimus_runtime::model::PackageResolver;
+    use agimus_runtime::planner::{plan_artifact, PlannerSettings};
+
+    let Some(share) = pypi_models::share() else {
+        return;
+    };
+    let options = pypi_models::options(&share);
+    let (validated, _) = spec::load(&task("ur3-spheres"), &options).expect("checks");
+    let compiled = compile(&validated, &CompileOptions::default()).expect("compiles");
+    let artifact = agimus_compiler::emit::to_artifact(&compiled).expect("emits");
+    let resolver = (options.package_paths.iter()).fold(PackageResolver::new(), |r, p| {
+        r.with_package_path(p.clone())
+    });
+    let model = agimus_runtime::artifact::build_model(&artifact, &resolver).expect("model");
+    let graph = ConstraintGraph::from_artifact(&artifact).expect("graph");
+    let mut settings = PlannerSettings::for_artifact(&artifact.planner);
+    // Seed 0 needs 78 iterations; the budget leaves room without making a miss slow.
+    settings.max_iterations = 600;
+    settings.time_budget = std::time::Duration::from_secs(600);
+    let report = plan_artifact(&model, &graph, &artifact, &settings, 0)
+        .unwrap_or_else(|e| panic!("ur3-spheres is not planned: {e}"));
+    let plan = &report.plan;
+    let last = plan.segments.last().expect("segments");
+    assert_eq!(
+        last.to_state, "free",
+        "the plan ends with both spheres placed"
+    );
+    let q = &last.samples.last().expect("samples").q;
+    let pose = |body: &str| {
+        let b = model.body_id(body).expect("sphere");
+        let j = model.joint(model.body(b).root_joint.expect("free flyer"));
+        q[j.idx_q..j.idx_q + 3].to_vec()
+    };
+    for (body, x) in [("sphere0", 0.3), ("sphere1", 0.2)] {
+        let p = pose(body);
+        assert!(
+            (p[0] - x).abs() < 1e-3 && p[1].abs() < 1e-3 && (p[2] - 0.02).abs() < 1e-3,
+            "{body} ends at {p:?}, not at x = {x}"
+        );
+    }
+}

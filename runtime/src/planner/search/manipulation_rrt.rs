@@ -10,9 +10,15 @@
 //! transition's target set through `q_near` (for a waypoint transition, each waypoint
 //! configuration in turn through the previous one), projects the straight path onto each
 //! (sub-)edge's leaf, validates it for collisions and keeps the valid prefix when it ends
-//! in the transition's target state. A new node is then connected to the nearest nodes of
-//! the other components through the transitions between their states (weight-0 loops
-//! included) when it lies on their leaf. The search stops when the initial configuration
+//! in the transition's target state. A level-set sub-edge (crossed foliation) projects onto
+//! its target with its foliation's parameters taken from a roadmap node (one of another
+//! component when there is one, drawn uniformly among the nodes of its leaf-source states):
+//! the new node then lies on that node's leaf as far as those parameters go, which is how
+//! trees whose leaves form continua (a handle whose rotation is free, objects placed
+//! anywhere) come to share one. A new node is then connected to that node, and to the
+//! nearest nodes of each other component in a state a transition joins to its own, through
+//! the transitions between their states (weight-0 loops included) when it lies on their
+//! leaf. The search stops when the initial configuration
 //! and a goal configuration are in one component, or when a budget is spent.
 //!
 //! Everything random comes from the caller's seeded [`ChaCha8Rng`]; the order of every loop
