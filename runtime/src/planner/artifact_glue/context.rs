@@ -254,6 +254,40 @@ type PairKey = (Vec<LinkPair>, Vec<LinkPair>, Vec<LinkPair>);
 type LinkPair = (String, String);
 
 impl<'m> SystemContext<'m> {
+    /// Projects `q` onto constraint set `id` with right-hand sides from `q_from`, and, for
+    /// `leaf = (q_leaf, names)`, those of the constraints named in `names` from `q_leaf`.
+    fn project_through(
+        &mut self,
+        id: usize,
+        q_from: &[f64],
+        leaf: Option<(&[f64], &[String])>,
+        q: &mut [f64],
+    ) -> bool {
+        let Some(p) = self
+            .sets
+            .projector(&mut self.target_projectors, &mut self.data, id)
+        else {
+            return false;
+        };
+        if p.set_rhs_from_configuration(self.model, &mut self.data, q_from)
+            .is_err()
+        {
+            return false;
+        }
+        if let Some((q_leaf, names)) = leaf {
+            let on_leaf = p.set_mut().set_rhs_from_configuration_if(
+                self.model,
+                &mut self.data,
+                q_leaf,
+                |c| names.iter().any(|n| n == c.name()),
+            );
+            if on_leaf.is_err() {
+                return false;
+            }
+        }
+        matches!(p.project(self.model, &mut self.data, q), Ok(r) if r.success)
+    }
+
     /// Builds the constraint sets, projectors and collision checkers of `artifact`'s graph.
     pub fn new(
         model: &'m Model,
@@ -675,18 +709,7 @@ impl ConfigurationSpace for SystemContext<'_> {
 impl LeafProjector for SystemContext<'_> {
     fn project_target(&mut self, transition: TransitionId, q_from: &[f64], q: &mut [f64]) -> bool {
         let id = self.target_set[transition.index()];
-        let Some(p) = self
-            .sets
-            .projector(&mut self.target_projectors, &mut self.data, id)
-        else {
-            return false;
-        };
-        if p.set_rhs_from_configuration(self.model, &mut self.data, q_from)
-            .is_err()
-        {
-            return false;
-        }
-        matches!(p.project(self.model, &mut self.data, q), Ok(r) if r.success)
+        self.project_through(id, q_from, None, q)
     }
 
     fn project_target_on_leaf(
@@ -699,24 +722,10 @@ impl LeafProjector for SystemContext<'_> {
         let Some(id) = self.level_target_set[transition.index()] else {
             return self.project_target(transition, q_from, q);
         };
-        let names = &self.level_parameters[transition.index()];
-        let Some(p) = self
-            .sets
-            .projector(&mut self.target_projectors, &mut self.data, id)
-        else {
-            return false;
-        };
-        if p.set_rhs_from_configuration(self.model, &mut self.data, q_from)
-            .is_err()
-            || p.set_mut()
-                .set_rhs_from_configuration_if(self.model, &mut self.data, q_leaf, |c| {
-                    names.iter().any(|n| n == c.name())
-                })
-                .is_err()
-        {
-            return false;
-        }
-        matches!(p.project(self.model, &mut self.data, q), Ok(r) if r.success)
+        let names = std::mem::take(&mut self.level_parameters[transition.index()]);
+        let ok = self.project_through(id, q_from, Some((q_leaf, &names)), q);
+        self.level_parameters[transition.index()] = names;
+        ok
     }
 
     fn project_state(&mut self, state: StateId, locked: &[usize], q: &mut [f64]) -> bool {
