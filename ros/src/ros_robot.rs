@@ -239,15 +239,12 @@ impl RosRobot {
         out
     }
 
-    /// Why the watchdog stopped the robot, once it did.
+    /// Why the watchdog stopped the robot, once it did (its `RobotLost` event's reason).
     pub fn lost_reason(&self) -> Option<String> {
-        if !self.lost {
-            return None;
-        }
-        Some(format!(
-            "no joint states on `{}` for more than {} ms",
-            self.wiring.deployment.topics.joint_states, self.wiring.deployment.watchdog_ms
-        ))
+        self.events.iter().find_map(|e| match &e.kind {
+            WorldEventKind::RobotLost { reason, .. } => Some(reason.clone()),
+            _ => None,
+        })
     }
 
     /// Joint-state messages received so far.

@@ -38,8 +38,10 @@ use crate::ros_robot::RosRobot;
 use crate::transport::Transport;
 use crate::RosError;
 
-/// The node's robot and monitoring, connected (every joint and tracked body heard).
+/// The node's robot and monitoring, connected (every joint and tracked body heard), and
+/// the artifact's graph.
 struct Connected {
+    graph: ConstraintGraph,
     robot: RosRobot,
     monitor: Monitor,
     // Dropped after the robot and the monitor (field order): their endpoints first.
@@ -72,6 +74,7 @@ impl Connected {
         )?;
         robot.wait_for_robot()?;
         Ok(Connected {
+            graph,
             robot,
             monitor,
             transport,
@@ -116,7 +119,6 @@ pub struct GoalRun {
 pub struct GoalNode {
     server: GoalServer,
     connected: Connected,
-    graph: ConstraintGraph,
     zeros: Vec<f64>,
     holds: Vec<GripperCommand>,
 }
@@ -131,8 +133,6 @@ impl GoalNode {
         options: &RunOptions,
         camera_rate_hz: f64,
     ) -> Result<GoalNode, RosError> {
-        let graph = ConstraintGraph::from_artifact(artifact)
-            .map_err(|source| ExecError::Graph { source })?;
         let mut connected = Connected::open(artifact, &model, wiring, options, camera_rate_hz)?;
         let d = &wiring.deployment;
         let server = connected
@@ -143,7 +143,6 @@ impl GoalNode {
         Ok(GoalNode {
             server,
             connected,
-            graph,
             zeros: vec![0.0; model.nv()],
             holds: vec![GripperCommand::Hold; ng],
         })
@@ -180,20 +179,22 @@ impl GoalNode {
         model: &Model,
         wiring: &Wiring,
     ) -> Result<Artifact, GoalRun> {
-        goal_artifact(&goal.goal, artifact, model, &self.graph, wiring).map_err(|message| {
-            let result = ExecuteTaskResult {
-                message: format!("goal refused: {message}"),
-                ..ExecuteTaskResult::default()
-            };
-            self.server
-                .finish(goal.id, GoalEnd::Aborted, result.clone());
-            GoalRun {
-                id: goal_hex(goal.id),
-                end: GoalEnd::Aborted,
-                result,
-                report: None,
-            }
-        })
+        goal_artifact(&goal.goal, artifact, model, &self.connected.graph, wiring).map_err(
+            |message| {
+                let result = ExecuteTaskResult {
+                    message: format!("goal refused: {message}"),
+                    ..ExecuteTaskResult::default()
+                };
+                self.server
+                    .finish(goal.id, GoalEnd::Aborted, result.clone());
+                GoalRun {
+                    id: goal_hex(goal.id),
+                    end: GoalEnd::Aborted,
+                    result,
+                    report: None,
+                }
+            },
+        )
     }
 
     /// Runs `goal`, whose problem `task` is ([`GoalNode::prepare`]), on the robot as
@@ -282,13 +283,11 @@ impl Feedback<'_> {
 
 impl ExecObserver for Feedback<'_> {
     fn on_stage(&mut self, stage: Stage, _attempt: usize) {
-        self.msg.stage = match stage {
-            Stage::Estimation => "estimation",
-            Stage::Planning => "planning",
-            Stage::Execution => "execution",
-            Stage::GoalCheck => "goal_check",
-        }
-        .into();
+        // The stage's name as the report and the events write it.
+        self.msg.stage = serde_json::to_value(stage)
+            .ok()
+            .and_then(|v| v.as_str().map(str::to_string))
+            .unwrap_or_default();
         self.send();
     }
 
