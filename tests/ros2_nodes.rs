@@ -29,9 +29,9 @@ fn one_at_a_time() -> std::sync::MutexGuard<'static, ()> {
     ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner())
 }
 
-/// A DDS domain of its own for test `k` (0..5) of this process (valid ids are < 233).
+/// A DDS domain of its own for test `k` (0..6) of this process (valid ids are < 233).
 fn domain(k: u32) -> String {
-    (1 + (std::process::id() % 45) * 5 + k).to_string()
+    (1 + (std::process::id() % 38) * 6 + k).to_string()
 }
 
 /// Cyclone DDS on the loopback interface only, unicast discovery.
@@ -256,7 +256,7 @@ fn the_ur5_example_succeeds_over_dds_between_two_processes() {
 fn the_talos_example_succeeds_over_dds_with_its_base_on_tf() {
     let _serial = one_at_a_time();
     let dir = scratch_in("ros2-nodes", "talos");
-    let domain = domain(0);
+    let domain = domain(5);
     let task = root().join("examples/talos-box-flip/task.yaml");
     let robot = sim_robot_on(&task, &dir, &domain, &[]);
     let node = serve_on(&task, &dir, &domain, &[]);
