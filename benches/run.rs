@@ -15,7 +15,7 @@ use agimus_runtime::exec::{FaultSet, NoObserver};
 
 mod common;
 
-use common::{env_number, examples, load_example, median};
+use common::{env_number, examples, load_example, median, EXAMPLES};
 
 const FAULTS: &str = "none,calibration:0.02,noise:0.005,bias:0.01,slip:3,miss-grasp:1";
 
@@ -33,7 +33,7 @@ fn main() {
         _ => WorldKind::Physical,
     };
     let mut table = Vec::new();
-    for name in &examples() {
+    for name in &examples(EXAMPLES) {
         let name = name.as_str();
         let Some((artifact, model)) = load_example(name) else {
             continue;

@@ -9,13 +9,15 @@ use agimus_compiler::{compile, CompileOptions};
 use agimus_runtime::artifact::Artifact;
 use agimus_runtime::model::{Model, PackageResolver};
 
-/// `examples/<name>/task.yaml` compiled, and its model; `None` (with a message) when the task
-/// does not load.
+/// `examples/<name>/task.yaml` (or `examples/<dir>/<file>.yaml` for a name `dir/file`)
+/// compiled, and its model; `None` (with a message) when the task does not load.
 pub fn load_example(name: &str) -> Option<(Artifact, Model)> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("examples")
-        .join(name)
-        .join("task.yaml");
+    let examples = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples");
+    // `dir/file` names `examples/dir/file.yaml`; `dir` its `task.yaml`.
+    let path = match name.split_once('/') {
+        Some((dir, file)) => examples.join(dir).join(format!("{file}.yaml")),
+        None => examples.join(name).join("task.yaml"),
+    };
     load_task(name, &path, &LoadOptions::default())
 }
 
@@ -56,10 +58,14 @@ pub fn median(v: &mut [f64]) -> f64 {
     }
 }
 
-/// The examples named by `AGIMUS_BENCH_EXAMPLES` (comma-separated; all three by default).
-pub fn examples() -> Vec<String> {
+/// The three bundled examples.
+pub const EXAMPLES: &str = "ur5-pick-place,dual-arm-handover,talos-box-flip";
+
+/// The examples named by `AGIMUS_BENCH_EXAMPLES` (comma-separated names as
+/// [`load_example`] takes them), or by `default`.
+pub fn examples(default: &str) -> Vec<String> {
     std::env::var("AGIMUS_BENCH_EXAMPLES")
-        .unwrap_or_else(|_| "ur5-pick-place,dual-arm-handover,talos-box-flip".to_owned())
+        .unwrap_or_else(|_| default.to_owned())
         .split(',')
         .filter(|s| !s.is_empty())
         .map(str::to_owned)

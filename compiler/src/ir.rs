@@ -78,6 +78,8 @@ pub struct PlannerIr {
     pub max_iterations: Option<usize>,
     /// Step of the progressive path projection.
     pub path_projection_step: Option<f64>,
+    /// Probability of a state-guided extension.
+    pub state_guidance: Option<f64>,
 }
 
 /// A collision mesh file named by a body's URDF.

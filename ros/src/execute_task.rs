@@ -182,14 +182,11 @@ pub fn goal_artifact(
     Ok(out)
 }
 
-/// "unknown {what} `name`", with the closest known name when one is close.
+/// "unknown {what} `name`", with the closest known names when some are close.
 fn unknown<'a>(what: &str, name: &str, known: impl Iterator<Item = &'a str>) -> String {
-    let best = known
-        .map(|k| (strsim::normalized_damerau_levenshtein(name, k), k))
-        .filter(|(score, _)| *score >= 0.5)
-        .max_by(|a, b| a.0.total_cmp(&b.0));
-    match best {
-        Some((_, k)) => format!("unknown {what} `{name}` (did you mean `{k}`?)"),
+    let closest = agimus_runtime::suggest::closest_names(name, known);
+    match agimus_runtime::suggest::did_you_mean(&closest) {
+        Some(hint) => format!("unknown {what} `{name}` ({hint})"),
         None => format!("unknown {what} `{name}`"),
     }
 }

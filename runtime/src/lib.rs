@@ -7,8 +7,9 @@
 //! Layers, bottom to top (each only uses the ones before it):
 //! `math` -> `model` -> `geometry` -> `constraints` -> `solver` -> `artifact` / `graph` ->
 //! `planner` -> `control` -> `exec`; `files` (bounded reads, atomic writes, directory
-//! locks), `stop` (a shared stop request) and [`error_chain()`] (an error with its causes, as
-//! one line) serve them all.
+//! locks), `stop` (a shared stop request), `suggest` (the closest known names to a
+//! misspelt one, for every "did you mean") and [`error_chain()`] (an error with its causes,
+//! as one line) serve them all.
 //!
 //! Conventions, stated once for the whole crate: SI units (m, rad, s, kg, N), angles in
 //! radians, quaternions stored as (x, y, z, w), frames named `<owner>/<name>`, placements
@@ -30,5 +31,6 @@ pub mod model;
 pub mod planner;
 pub mod solver;
 pub mod stop;
+pub mod suggest;
 
 pub use error_chain::error_chain;

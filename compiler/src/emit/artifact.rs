@@ -499,6 +499,7 @@ pub fn to_artifact(compiled: &Compiled) -> Result<Artifact, EmitError> {
             max_projection_iterations: task.planner.max_projection_iterations,
             max_iterations: task.planner.max_iterations,
             path_projection_step: task.planner.path_projection_step,
+            state_guidance: task.planner.state_guidance,
         },
         grippers: task
             .grippers

@@ -130,7 +130,7 @@ mod pose;
 mod rules;
 mod schema;
 mod source;
-mod suggest;
+use agimus_runtime::suggest;
 mod task_file;
 mod tolerant;
 mod validate;

@@ -398,6 +398,12 @@ pub struct PlannerSpec {
     /// default 0.02).
     #[serde(default)]
     pub path_projection_step: Option<f64>,
+    /// Probability that an extension takes a transition bringing its tree one graph state
+    /// closer to the other end of the problem (a shortest state sequence) instead of
+    /// Manipulation-RRT's draw by transition weight (0 to 1; 0 is plain Manipulation-RRT,
+    /// as HPP, the default).
+    #[serde(default)]
+    pub state_guidance: Option<f64>,
 }
 
 /// The problem to solve.

@@ -47,6 +47,9 @@ pub struct PlannerDef {
     /// Step of the progressive path projection (configuration-space distance).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub path_projection_step: Option<f64>,
+    /// Probability of a state-guided extension (0 to 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub state_guidance: Option<f64>,
 }
 
 impl PlannerDef {

@@ -66,6 +66,22 @@ pub struct PlanStatistics {
     pub length_after_shortcut: f64,
     /// Shortcuts kept.
     pub shortcuts_accepted: usize,
+    /// Detours through other graph states cut before the shortcut (a release and re-grasp
+    /// of one handle joined by the state's loop, say).
+    #[serde(default)]
+    pub detours_cut: usize,
+    /// The probability of a state-guided extension the search ran with
+    /// ([`crate::planner::PlannerSettings::state_guidance`]; 0: plain Manipulation-RRT).
+    #[serde(default)]
+    pub state_guidance: f64,
+    /// The graph states the plan passes through, in order (waypoint states aside, a state
+    /// written once however long the plan stays in it).
+    #[serde(default)]
+    pub state_sequence: Vec<String>,
+    /// A shortest sequence of graph states from the initial state to the goal's (empty when
+    /// the graph has none): the fewest transitions any plan of the problem could take.
+    #[serde(default)]
+    pub shortest_state_sequence: Vec<String>,
 }
 
 /// A manipulation plan.

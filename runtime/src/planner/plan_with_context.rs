@@ -10,9 +10,10 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use super::{
-    manipulation_rrt, random_shortcut, time_parameterize, Diagnostics, ManipulationPath, Plan,
-    PlanFailure, PlanGraph, PlanSample, PlanSegment, PlanStatistics, PlannerSettings,
-    PlanningContext, PlanningProblem, ShortcutReport, TimingLimits, PLAN_FORMAT_VERSION,
+    manipulation_rrt, random_shortcut, remove_detours, time_parameterize, DetourReport,
+    Diagnostics, ManipulationPath, Plan, PlanFailure, PlanGraph, PlanSample, PlanSegment,
+    PlanStatistics, PlannerSettings, PlanningContext, PlanningProblem, ShortcutReport,
+    TimingLimits, PLAN_FORMAT_VERSION,
 };
 
 /// A plan with the figures of how it was made.
@@ -22,6 +23,8 @@ pub struct PlanReport {
     pub plan: Plan,
     /// The search's report.
     pub diagnostics: Diagnostics,
+    /// The detours cut before the shortcut.
+    pub detours: DetourReport,
     /// What the shortcut did.
     pub shortcut: ShortcutReport,
     /// The path before optimisation.
@@ -30,7 +33,7 @@ pub struct PlanReport {
     pub path: ManipulationPath,
     /// Wall-clock time of the search.
     pub search_time: Duration,
-    /// Wall-clock time of the shortcut.
+    /// Wall-clock time of the detour cutting and the shortcut.
     pub shortcut_time: Duration,
     /// Wall-clock time of the time parameterisation.
     pub timing_time: Duration,
@@ -85,22 +88,26 @@ pub fn plan_with_context<C: PlanningContext>(
     let raw_path = found.path.clone();
     let mut path = found.path;
     let t1 = Instant::now();
+    let detours = remove_detours(ctx, graph, &mut path);
     let shortcut = random_shortcut(ctx, graph, &mut path, settings, &mut rng);
     let shortcut_time = t1.elapsed();
     let t2 = Instant::now();
     let plan = timed_plan(
         ctx,
         graph,
+        problem,
         &path,
         settings,
         seed,
         &found.diagnostics,
         &shortcut,
+        &detours,
     );
     let timing_time = t2.elapsed();
     Ok(PlanReport {
         plan,
         diagnostics: found.diagnostics,
+        detours,
         shortcut,
         raw_path,
         path,
@@ -115,11 +122,13 @@ pub fn plan_with_context<C: PlanningContext>(
 pub fn timed_plan<C: PlanningContext>(
     ctx: &C,
     graph: &PlanGraph,
+    problem: &PlanningProblem,
     path: &ManipulationPath,
     settings: &PlannerSettings,
     seed: u64,
     diagnostics: &Diagnostics,
     shortcut: &ShortcutReport,
+    detours: &DetourReport,
 ) -> Plan {
     let nv = ctx.nv();
     let velocity: Vec<f64> = ctx
@@ -182,7 +191,36 @@ pub fn timed_plan<C: PlanningContext>(
             length_before_shortcut: shortcut.length_before,
             length_after_shortcut: shortcut.length_after,
             shortcuts_accepted: shortcut.accepted,
+            detours_cut: detours.cuts,
+            state_guidance: settings.state_guidance,
+            state_sequence: state_sequence(graph, path),
+            shortest_state_sequence: (graph
+                .shortest_state_sequence(problem.init_state, problem.goal.state()))
+            .unwrap_or_default()
+            .into_iter()
+            .map(|s| graph.state(s).name.clone())
+            .collect(),
         },
         segments,
     }
+}
+
+/// The non-waypoint states `path` passes through, a state once per stay.
+fn state_sequence(graph: &PlanGraph, path: &ManipulationPath) -> Vec<String> {
+    let mut sequence: Vec<String> = Vec::new();
+    let states = (path.pieces.first())
+        .map(|p| graph.transition(p.transition).from)
+        .into_iter()
+        .chain(
+            path.pieces
+                .iter()
+                .map(|p| graph.transition(p.transition).to),
+        );
+    for s in states {
+        let state = graph.state(s);
+        if !state.is_waypoint && sequence.last() != Some(&state.name) {
+            sequence.push(state.name.clone());
+        }
+    }
+    sequence
 }

@@ -57,6 +57,10 @@ pub struct PlannerSettings {
     /// Largest deviation (m or rad per coordinate) of a partial goal's given coordinates when
     /// they admit no exact projection ([`super::Goal::Partial`]); 0 keeps them exact.
     pub goal_tolerance: f64,
+    /// Probability that an extension takes a transition bringing its tree one graph state
+    /// closer to the other end of the problem (shortest state sequences), instead of M-RRT's
+    /// draw by weight (0: plain M-RRT, as HPP).
+    pub state_guidance: f64,
     /// A request to stop: the search and the shortcut end at their next iteration when it
     /// is raised (the search with [`super::StopReason::Stopped`]).
     pub stop: StopFlag,
@@ -84,6 +88,7 @@ impl Default for PlannerSettings {
             contact_penetration_m: 1e-3,
             settle_distance: 0.1,
             goal_tolerance: 0.02,
+            state_guidance: 0.0,
             stop: StopFlag::default(),
         }
     }
@@ -104,6 +109,9 @@ impl PlannerSettings {
         }
         if let Some(v) = def.path_projection_step {
             s.path_projection_step = v;
+        }
+        if let Some(v) = def.state_guidance {
+            s.state_guidance = v;
         }
         s
     }

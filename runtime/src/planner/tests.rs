@@ -332,6 +332,22 @@ fn held_goal_state_is_reached() {
     };
     let r = plan_with_context(&mut world, &m.graph, &p, &settings(), 2).unwrap();
     assert_eq!(r.plan.segments.last().unwrap().to_state, "g grasps o");
+    let statistics = &r.plan.statistics;
+    assert_eq!(statistics.shortest_state_sequence, ["free", "g grasps o"]);
+    assert_eq!(statistics.state_sequence.first().unwrap(), "free");
+    assert_eq!(statistics.state_sequence.last().unwrap(), "g grasps o");
+    // Every extension drawn toward the goal's state: the same kind of plan, seeded.
+    let guided = PlannerSettings {
+        state_guidance: 1.0,
+        ..settings()
+    };
+    let mut world = MockWorld::new(&m.graph, walls());
+    let a = plan_with_context(&mut world, &m.graph, &p, &guided, 2).unwrap();
+    let mut world = MockWorld::new(&m.graph, walls());
+    let b = plan_with_context(&mut world, &m.graph, &p, &guided, 2).unwrap();
+    assert_eq!(a.plan, b.plan);
+    assert_eq!(a.plan.statistics.state_guidance, 1.0);
+    assert_eq!(a.plan.segments.last().unwrap().to_state, "g grasps o");
 }
 
 #[test]
@@ -424,4 +440,148 @@ fn timing_respects_velocity_and_acceleration_limits_on_a_curve() {
         x += 0.5 * dt * (timed.velocities[i * 4] + timed.velocities[(i - 1) * 4]);
     }
     assert!((x - timed.points.point(n - 1)[0]).abs() < 0.02, "{x}");
+}
+
+/// A path of straight pieces through the named transitions, `corners[k]` to
+/// `corners[k + 1]` for piece k, densely sampled as projected pieces are.
+fn pieces_through(g: &PlanGraph, names: &[&str], corners: &[[f64; 4]]) -> ManipulationPath {
+    let pieces = names
+        .iter()
+        .zip(corners.windows(2))
+        .map(|(name, w)| {
+            let t = transition_named(g, name);
+            let mut path = Polyline::new(4);
+            for i in 0..=20 {
+                let s = f64::from(i) / 20.0;
+                let q: Vec<f64> = (0..4).map(|k| w[0][k] + s * (w[1][k] - w[0][k])).collect();
+                path.push(&q);
+            }
+            PathPiece {
+                transition: t,
+                parent: g.transition(t).parent,
+                path,
+            }
+        })
+        .collect();
+    ManipulationPath { pieces }
+}
+
+/// The transitions of a grasp, a lift, a put-back and a release, then the free loop.
+const GRASP_AND_RELEASE: [&str; 7] = [
+    "g > o | f_01",
+    "g > o | f_12",
+    "g > o | f_23",
+    "g < o | 0_32",
+    "g < o | 0_21",
+    "g < o | 0_10",
+    "Loop | f",
+];
+
+#[test]
+fn an_object_grasped_and_put_back_where_it_was_is_a_detour_the_loop_cuts() {
+    let m = mock_graph();
+    let g = &m.graph;
+    let o = [0.5, -0.4];
+    let corners = [
+        [0.0, 0.0, o[0], o[1]],
+        [o[0] - 0.1, o[1], o[0], o[1]],
+        [o[0], o[1], o[0], o[1]],
+        [o[0], o[1] + 0.1, o[0], o[1] + 0.1],
+        [o[0], o[1], o[0], o[1]],
+        [o[0] - 0.1, o[1], o[0], o[1]],
+        [0.2, -0.4, o[0], o[1]],
+        [0.0, 0.3, o[0], o[1]],
+    ];
+    let mut path = pieces_through(g, &GRASP_AND_RELEASE, &corners);
+    let end = path.pieces[6].path.last().unwrap().to_vec();
+    let mut world = MockWorld::new(g, vec![]);
+    let report = remove_detours(&mut world, g, &mut path);
+    assert_eq!(report.cuts, 1, "{report:?}");
+    assert_eq!(report.pieces_removed, 6);
+    assert_eq!(path.pieces.len(), 1);
+    let piece = &path.pieces[0];
+    assert_eq!(g.transition(piece.transition).name, "Loop | f");
+    assert_eq!(piece.path.first().unwrap(), corners[0].as_slice());
+    assert_eq!(piece.path.last().unwrap(), end.as_slice());
+    assert_eq!(
+        world.validate_polyline(piece.transition, &piece.path),
+        PolylineValidity::Valid
+    );
+    for q in piece.path.points() {
+        assert!(world.leaf_residual(piece.transition, &corners[0], q) < 1e-9);
+    }
+}
+
+#[test]
+fn an_object_put_down_elsewhere_is_no_detour_and_a_wall_shortens_the_cut() {
+    let m = mock_graph();
+    let g = &m.graph;
+    let o = [0.5, -0.4];
+    // Put down 0.1 m further: the end is not on the start's leaf of the free loop.
+    let moved = [
+        [0.0, 0.0, o[0], o[1]],
+        [o[0] - 0.1, o[1], o[0], o[1]],
+        [o[0], o[1], o[0], o[1]],
+        [o[0], o[1] + 0.1, o[0], o[1] + 0.1],
+        [o[0], o[1] + 0.1, o[0], o[1] + 0.1],
+        [o[0] - 0.1, o[1] + 0.1, o[0], o[1] + 0.1],
+        [0.2, -0.3, o[0], o[1] + 0.1],
+        [0.0, 0.3, o[0], o[1] + 0.1],
+    ];
+    let mut path = pieces_through(g, &GRASP_AND_RELEASE, &moved);
+    let before = path.clone();
+    let mut world = MockWorld::new(g, vec![]);
+    assert_eq!(remove_detours(&mut world, g, &mut path).cuts, 0);
+    assert_eq!(path, before);
+    // Put back where it was, but a wall stands between the start and the end: the cut
+    // goes to the farthest junction the loop reaches, the release's end.
+    let o2 = [0.5, 0.6];
+    let corners = [
+        [0.0, 0.0, o2[0], o2[1]],
+        [o2[0] - 0.1, o2[1], o2[0], o2[1]],
+        [o2[0], o2[1], o2[0], o2[1]],
+        [o2[0], o2[1] + 0.1, o2[0], o2[1] + 0.1],
+        [o2[0], o2[1], o2[0], o2[1]],
+        [o2[0] - 0.1, o2[1], o2[0], o2[1]],
+        [0.35, 0.6, o2[0], o2[1]],
+        [0.0, 1.0, o2[0], o2[1]],
+    ];
+    let mut path = pieces_through(g, &GRASP_AND_RELEASE, &corners);
+    let last = path.pieces[6].clone();
+    let mut world = MockWorld::new(g, vec![[-0.2, 0.1, 0.3, 0.4]]);
+    let report = remove_detours(&mut world, g, &mut path);
+    assert_eq!(report.cuts, 1, "{report:?}");
+    assert_eq!(path.pieces.len(), 2);
+    assert_eq!(g.transition(path.pieces[0].transition).name, "Loop | f");
+    assert_eq!(path.pieces[0].path.last().unwrap(), corners[6].as_slice());
+    assert_eq!(path.pieces[1], last);
+}
+
+#[test]
+fn shortest_state_sequences_count_a_waypoint_transition_once() {
+    let m = mock_graph();
+    let g = &m.graph;
+    let names = |s: Vec<crate::graph::StateId>| -> Vec<String> {
+        s.into_iter().map(|s| g.state(s).name.clone()).collect()
+    };
+    assert_eq!(
+        names(g.shortest_state_sequence(m.free, m.held).unwrap()),
+        ["free", "g grasps o"]
+    );
+    assert_eq!(
+        names(g.shortest_state_sequence(m.held, m.held).unwrap()),
+        ["g grasps o"]
+    );
+    let to_held = g.state_distances(m.held, true);
+    assert_eq!(to_held[m.free.index()], Some(1));
+    assert_eq!(to_held[m.held.index()], Some(0));
+    // Waypoint states are not reached by top-level transitions.
+    let pre = (g.states()).find(|(_, s)| s.is_waypoint).unwrap().0;
+    assert_eq!(to_held[pre.index()], None);
+    let mut rng = <rand_chacha::ChaCha8Rng as rand::SeedableRng>::seed_from_u64(3);
+    let t = g
+        .draw_closer_transition(m.free, &to_held, &mut rng)
+        .unwrap();
+    assert_eq!(g.transition(t).name, "g > o | f");
+    assert_eq!(g.draw_closer_transition(m.held, &to_held, &mut rng), None);
 }

@@ -420,6 +420,10 @@ impl PlannerPort for LinePlanner {
                 length_before_shortcut: 0.0,
                 length_after_shortcut: 0.0,
                 shortcuts_accepted: 0,
+                detours_cut: 0,
+                state_guidance: 0.0,
+                state_sequence: Vec::new(),
+                shortest_state_sequence: Vec::new(),
             },
             segments,
         })

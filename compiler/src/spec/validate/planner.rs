@@ -1,6 +1,7 @@
 //! The `planner:` section: the settings an HPP script gives its problem solver
 //! (`setErrorThreshold`, `setMaxIterProjection`, `setMaxIterPathPlanning`, the step of the
-//! progressive path projector), carried to the planner through the artifact.
+//! progressive path projector) and how much the search follows shortest state sequences,
+//! carried to the planner through the artifact.
 
 use super::{Checker, Code, Diagnostic, DocPath};
 use crate::ir::PlannerIr;
@@ -35,6 +36,20 @@ pub(super) fn planner_settings(c: &mut Checker<'_>, spec: Option<&PlannerSpec>) 
         spec.path_projection_step,
         "configuration-space distance",
     );
+    out.state_guidance = spec.state_guidance.and_then(|v| {
+        if (0.0..=1.0).contains(&v) {
+            return Some(v);
+        }
+        c.report(
+            Diagnostic::error(
+                Code::InvalidValue,
+                format!("state_guidance is a probability, from 0 to 1, found {v}"),
+            )
+            .with_label("not in [0, 1]"),
+            &path.key("state_guidance"),
+        );
+        None
+    });
     for (key, value, slot) in [
         (
             "max_projection_iterations",

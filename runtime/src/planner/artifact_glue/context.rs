@@ -104,6 +104,22 @@ struct SetBuilder<'m> {
     q_init: Vec<f64>,
     projector_settings: ProjectorSettings,
     path_settings: PathProjectorSettings,
+    /// Why a projector could not be built, once per set (the edges that need it fail).
+    failures: BuildFailures,
+}
+
+/// The first reason each thing a context builds on first use could not be built, by a
+/// description of it; [`SystemContext::build_failures`] reports them.
+#[derive(Default)]
+struct BuildFailures(std::cell::RefCell<std::collections::BTreeMap<String, String>>);
+
+impl BuildFailures {
+    /// Keeps `error` as the reason `what` could not be built, unless one is kept already.
+    fn record(&self, what: impl FnOnce() -> String, error: &dyn std::error::Error) {
+        let _ = (self.0.borrow_mut())
+            .entry(what())
+            .or_insert_with(|| crate::error_chain(error));
+    }
 }
 
 impl SetBuilder<'_> {
@@ -132,13 +148,23 @@ impl SetBuilder<'_> {
         cache: &'c mut BoundedCache<V>,
         data: &mut Data,
         id: usize,
-        make: impl FnOnce(&ConstraintSet) -> Option<V>,
+        make: impl FnOnce(&ConstraintSet) -> Result<V, crate::solver::SolverError>,
     ) -> Option<&'c mut V> {
-        cache
-            .get_or_try_build(id, || {
-                self.set(data, id).ok().and_then(|s| make(&s)).ok_or(())
-            })
-            .ok()
+        let what = || {
+            let names = self.set_ids[id].iter().map(|&i| self.constraints[i].name());
+            format!("projector of [{}]", names.collect::<Vec<_>>().join(", "))
+        };
+        let built = cache.get_or_try_build(id, || {
+            let set = self.set(data, id)?;
+            make(&set).map_err(|source| PlanFailure::Solver { source })
+        });
+        match built {
+            Ok(v) => Some(v),
+            Err(e) => {
+                self.failures.record(what, &e);
+                None
+            }
+        }
     }
 
     /// The projector of set `id` in `cache` (built if not kept).
@@ -149,7 +175,7 @@ impl SetBuilder<'_> {
         id: usize,
     ) -> Option<&'c mut Projector> {
         self.cached(cache, data, id, |set| {
-            Projector::with_settings(self.model, set, self.projector_settings).ok()
+            Projector::with_settings(self.model, set, self.projector_settings)
         })
     }
 
@@ -161,7 +187,7 @@ impl SetBuilder<'_> {
         id: usize,
     ) -> Option<&'c mut PathProjector> {
         self.cached(cache, data, id, |set| {
-            PathProjector::new(self.model, set, self.path_settings).ok()
+            PathProjector::new(self.model, set, self.path_settings)
         })
     }
 }
@@ -174,6 +200,8 @@ struct PairBuilder {
     keys: Vec<PairKey>,
     options: ContinuousOptions,
     contact_penetration_m: f64,
+    /// Why a pair set could not be built, once per key (the edges that need it fail).
+    failures: BuildFailures,
 }
 
 impl PairBuilder {
@@ -227,7 +255,13 @@ impl PairBuilder {
         cache: &'c mut BoundedCache<(CollisionPairs, ContinuousValidator)>,
         k: usize,
     ) -> Option<&'c mut (CollisionPairs, ContinuousValidator)> {
-        cache.get_or_try_build(k, || self.build(model, k)).ok()
+        match cache.get_or_try_build(k, || self.build(model, k)) {
+            Ok(v) => Some(v),
+            Err(e) => {
+                self.failures.record(|| format!("collision pairs {k}"), &e);
+                None
+            }
+        }
     }
 }
 
@@ -369,6 +403,7 @@ impl<'m> SystemContext<'m> {
             q_init: q_init.to_vec(),
             projector_settings,
             path_settings,
+            failures: BuildFailures::default(),
         };
         // Every set is built once here, so that a bad one fails now, not in the search;
         // the largest sizes the caches.
@@ -423,6 +458,7 @@ impl<'m> SystemContext<'m> {
                 ..ContinuousOptions::default()
             },
             contact_penetration_m: settings.contact_penetration_m,
+            failures: BuildFailures::default(),
         };
         // Each key's validator is built once here (a bad one fails now), then dropped.
         for k in 0..pairs.keys.len() {
@@ -550,39 +586,66 @@ impl<'m> SystemContext<'m> {
             .position(|(s, l, _)| *s == state && l == locked);
         let pos = match pos {
             Some(p) => p,
-            None => {
-                let mut set = self
-                    .sets
-                    .set(&mut self.data, self.state_set[state.index()])
-                    .ok()?;
-                let level = set.add_level(set.levels()[0].threshold);
-                let level = if set.levels()[0].constraints.is_empty() {
-                    level
-                } else {
-                    0
-                };
-                for (j, joint) in self.model.joints().iter().enumerate() {
-                    let r = joint.idx_q..joint.idx_q + joint.nq;
-                    if joint.nq == 0 || !r.clone().all(|k| locked.contains(&k)) {
-                        continue;
-                    }
-                    let name = format!("{LOCK_PREFIX}{}", joint.name);
-                    let f = crate::constraints::LockedJoint::new(
-                        &name,
-                        self.model,
-                        crate::model::JointId::new(j),
-                    )
-                    .ok()?;
-                    set.push(level, Constraint::parametric(std::sync::Arc::new(f)))
-                        .ok()?;
+            None => match self.build_locked_projector(state, locked) {
+                Ok(p) => {
+                    self.locked_projectors.push((state, locked.to_vec(), p));
+                    self.locked_projectors.len() - 1
                 }
-                let p = Projector::with_settings(self.model, &set, self.sets.projector_settings)
-                    .ok()?;
-                self.locked_projectors.push((state, locked.to_vec(), p));
-                self.locked_projectors.len() - 1
-            }
+                Err(e) => {
+                    let what =
+                        || format!("projector of state {} with locked joints", state.index());
+                    self.sets.failures.record(what, &e);
+                    return None;
+                }
+            },
         };
         Some(&mut self.locked_projectors[pos].2)
+    }
+
+    /// The projector of `state`'s set with the joints whose coordinates are all `locked`
+    /// kept where they are.
+    fn build_locked_projector(
+        &mut self,
+        state: StateId,
+        locked: &[usize],
+    ) -> Result<Projector, PlanFailure> {
+        let constraints = |source| PlanFailure::Constraints { source };
+        let mut set = self
+            .sets
+            .set(&mut self.data, self.state_set[state.index()])?;
+        let level = set.add_level(set.levels()[0].threshold);
+        let level = if set.levels()[0].constraints.is_empty() {
+            level
+        } else {
+            0
+        };
+        for (j, joint) in self.model.joints().iter().enumerate() {
+            let r = joint.idx_q..joint.idx_q + joint.nq;
+            if joint.nq == 0 || !r.clone().all(|k| locked.contains(&k)) {
+                continue;
+            }
+            let name = format!("{LOCK_PREFIX}{}", joint.name);
+            let f = crate::constraints::LockedJoint::new(
+                &name,
+                self.model,
+                crate::model::JointId::new(j),
+            )
+            .map_err(constraints)?;
+            set.push(level, Constraint::parametric(std::sync::Arc::new(f)))
+                .map_err(constraints)?;
+        }
+        Projector::with_settings(self.model, &set, self.sets.projector_settings)
+            .map_err(|source| PlanFailure::Solver { source })
+    }
+
+    /// What could not be built on first use (a projector, a pair set), once each, with the
+    /// reason: the edges that needed it failed. Empty for a well-formed artifact.
+    pub fn build_failures(&self) -> Vec<String> {
+        let sets = self.sets.failures.0.borrow();
+        let pairs = self.pairs.failures.0.borrow();
+        (sets.iter().chain(pairs.iter()))
+            .map(|(what, why)| format!("{what}: {why}"))
+            .collect()
     }
 }
 

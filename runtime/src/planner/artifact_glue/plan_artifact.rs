@@ -51,9 +51,20 @@ pub fn plan_artifact(
     let mut ctx = SystemContext::new(model, artifact, graph, &q_init, settings)?;
     let plan_graph = PlanGraph::from_constraint_graph(graph);
     let (problem, settled) = planning_problem(&mut ctx, graph, artifact, &q_init)?;
-    let mut report = plan_with_context(&mut ctx, &plan_graph, &problem, settings, seed)?;
-    report.settled = settled;
-    Ok(report)
+    let planned = plan_with_context(&mut ctx, &plan_graph, &problem, settings, seed);
+    let not_built = ctx.build_failures();
+    match planned {
+        Ok(mut report) => {
+            report.settled = settled;
+            report.diagnostics.not_built = not_built;
+            Ok(report)
+        }
+        Err(PlanFailure::NotFound { mut diagnostics }) => {
+            diagnostics.not_built = not_built;
+            Err(PlanFailure::NotFound { diagnostics })
+        }
+        Err(e) => Err(e),
+    }
 }
 
 /// The initial configuration of the artifact's problem.

@@ -286,6 +286,89 @@ impl PlanGraph {
         None
     }
 
+    /// For each state, the fewest top-level transitions (weight `> 0`, loops aside) that
+    /// lead from it to `target` (`toward = true`) or from `target` to it (`toward =
+    /// false`); `None` where there is no such sequence. A waypoint transition counts once.
+    pub fn state_distances(&self, target: StateId, toward: bool) -> Vec<Option<u32>> {
+        let mut dist = vec![None; self.states.len()];
+        dist[target.index()] = Some(0);
+        let mut queue = std::collections::VecDeque::from([target]);
+        while let Some(s) = queue.pop_front() {
+            let d = dist[s.index()].unwrap_or(0) + 1;
+            for t in &self.transitions {
+                if t.weight <= 0 || t.parent.is_some() || t.from == t.to {
+                    continue;
+                }
+                let (here, next) = if toward {
+                    (t.to, t.from)
+                } else {
+                    (t.from, t.to)
+                };
+                if here == s && dist[next.index()].is_none() {
+                    dist[next.index()] = Some(d);
+                    queue.push_back(next);
+                }
+            }
+        }
+        dist
+    }
+
+    /// A shortest sequence of states from `from` to `to` through top-level transitions of
+    /// weight `> 0` (both ends included; ties: the first transition in graph order), or
+    /// `None` when `to` cannot be reached.
+    pub fn shortest_state_sequence(&self, from: StateId, to: StateId) -> Option<Vec<StateId>> {
+        let dist = self.state_distances(to, true);
+        let mut d = dist[from.index()]?;
+        let mut sequence = vec![from];
+        let mut s = from;
+        while d > 0 {
+            let next = self.states[s.index()].outgoing.iter().find_map(|&t| {
+                let t = &self.transitions[t.index()];
+                let step = t.weight > 0 && t.parent.is_none() && t.from != t.to;
+                (step && dist[t.to.index()] == Some(d - 1)).then_some(t.to)
+            })?;
+            sequence.push(next);
+            s = next;
+            d -= 1;
+        }
+        Some(sequence)
+    }
+
+    /// A transition out of `state` that leads one step closer by `distances` (see
+    /// [`PlanGraph::state_distances`]), drawn with probability proportional to its weight
+    /// among those; `None` when none does (the state is the target, or unconnected). Draws
+    /// one number from `rng` when there is a choice.
+    pub fn draw_closer_transition(
+        &self,
+        state: StateId,
+        distances: &[Option<u32>],
+        rng: &mut impl Rng,
+    ) -> Option<TransitionId> {
+        let here = distances[state.index()]?;
+        let closer = |t: TransitionId| {
+            let tr = self.transition(t);
+            let d = distances[tr.to.index()];
+            tr.weight > 0 && tr.parent.is_none() && d.is_some_and(|d| d < here)
+        };
+        let out = &self.state(state).outgoing;
+        let total: i64 = (out.iter().copied())
+            .filter(|&t| closer(t))
+            .map(|t| i64::from(self.transition(t).weight))
+            .sum();
+        if total <= 0 {
+            return None;
+        }
+        let mut r = rng.random_range(0..total);
+        for &t in out.iter().filter(|&&t| closer(t)) {
+            let w = i64::from(self.transition(t).weight);
+            if r < w {
+                return Some(t);
+            }
+            r -= w;
+        }
+        None
+    }
+
     /// The transitions that go directly from `from` to `to` without waypoints and may
     /// connect two configurations (weight `>= 0`), in graph order.
     pub fn connecting_transitions(

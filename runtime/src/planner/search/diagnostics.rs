@@ -85,6 +85,11 @@ pub struct Diagnostics {
     pub states_reached: Vec<String>,
     /// Per transition counts, in graph order (transitions never tried are omitted).
     pub transitions: Vec<TransitionDiagnostics>,
+    /// What the planning context could not build when an edge needed it (a projector, a
+    /// pair set), with the reason; the edges that needed it failed. Empty for a
+    /// well-formed artifact.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub not_built: Vec<String>,
 }
 
 /// Accumulates [`Diagnostics`] during a search.
@@ -203,6 +208,9 @@ impl fmt::Display for Diagnostics {
             self.iterations, self.elapsed_ms, self.nodes, self.components, self.goal_configurations
         )?;
         writeln!(f, "states reached: {}", self.states_reached.join(", "))?;
+        for what in &self.not_built {
+            writeln!(f, "not built: {what}")?;
+        }
         let width = self
             .transitions
             .iter()

@@ -71,6 +71,8 @@ pub fn manipulation_rrt<C: PlanningContext>(
         goals: Vec::new(),
         scratch: Polyline::new(problem.q_init.len()),
         candidates: Vec::new(),
+        to_goal: graph.state_distances(problem.goal.state(), true),
+        from_init: graph.state_distances(problem.init_state, false),
     };
     let init = search
         .roadmap
@@ -186,6 +188,10 @@ struct Search<'a, C> {
     scratch: Polyline,
     /// Node indices (reused buffer of [`Search::leaf_source`]).
     candidates: Vec<usize>,
+    /// Fewest transitions from each state to the goal's state.
+    to_goal: Vec<Option<u32>>,
+    /// Fewest transitions from the initial state to each state.
+    from_init: Vec<Option<u32>>,
 }
 
 /// A node an extension added.
@@ -291,10 +297,35 @@ impl<C: PlanningContext> Search<'_, C> {
         best
     }
 
+    /// The transition to extend node `near` by. With probability
+    /// [`PlannerSettings::state_guidance`], one that brings the node's tree a state closer
+    /// to the other end of the problem (the goal's state for the initial configuration's
+    /// tree, the initial state for a goal's), when there is one; otherwise M-RRT's draw
+    /// by weight.
+    fn draw_transition(&self, near: usize, rng: &mut ChaCha8Rng) -> Option<TransitionId> {
+        let state = self.roadmap.nodes[near].state;
+        let guidance = self.settings.state_guidance;
+        if guidance > 0.0 && rng.random::<f64>() < guidance {
+            let c = self.roadmap.component(near);
+            let distances = if c == self.roadmap.component(0) {
+                Some(&self.to_goal)
+            } else if self.goals.iter().any(|&g| self.roadmap.component(g) == c) {
+                Some(&self.from_init)
+            } else {
+                None
+            };
+            if let Some(t) =
+                distances.and_then(|d| self.graph.draw_closer_transition(state, d, rng))
+            {
+                return Some(t);
+            }
+        }
+        self.graph.draw_transition(state, rng)
+    }
+
     /// Extends the roadmap from node `near` towards `q_rand`; returns the new node.
     fn extend(&mut self, near: usize, q_rand: &[f64], rng: &mut ChaCha8Rng) -> Option<Extension> {
-        let state = self.roadmap.nodes[near].state;
-        let t = self.graph.draw_transition(state, rng)?;
+        let t = self.draw_transition(near, rng)?;
         self.record(t, Event::ExtensionAttempt);
         let tr = self.graph.transition(t);
         let chain: Vec<TransitionId> = if tr.waypoints.is_empty() {
@@ -583,6 +614,7 @@ impl<C: PlanningContext> Search<'_, C> {
                 .map(|(_, s)| s.name.clone())
                 .collect(),
             transitions: self.recorder.finish(),
+            not_built: Vec::new(),
         }
     }
 }

@@ -1,7 +1,8 @@
 //! The search: Manipulation-RRT over the constraint graph, written against three traits
 //! ([`ConfigurationSpace`], [`LeafProjector`], [`SegmentValidator`]; together a
-//! [`PlanningContext`]) so that it runs on the real system or on a mock one, and the random
-//! shortcut that shortens its path.
+//! [`PlanningContext`]) so that it runs on the real system or on a mock one, and what
+//! shortens its path afterwards (detours through other states cut, then the random
+//! shortcut within leaves).
 //!
 //! Contract: configurations have length `nq` in the model's joint order, tangent vectors
 //! length `nv`; distances are in the configuration-space metric; every random choice
@@ -11,6 +12,7 @@
 //! their end configuration. Roadmap node 0 is the initial
 //! configuration.
 
+mod detours;
 mod diagnostics;
 mod leaf_projector;
 mod manipulation_path;
@@ -22,6 +24,7 @@ mod roadmap;
 mod segment_validator;
 mod space;
 
+pub use detours::{remove_detours, DetourReport};
 pub use diagnostics::{Diagnostics, PairCount, StopReason, TransitionDiagnostics};
 pub use leaf_projector::LeafProjector;
 pub use manipulation_path::{ManipulationPath, PathPiece};

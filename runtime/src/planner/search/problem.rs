@@ -33,6 +33,15 @@ pub enum Goal {
     },
 }
 
+impl Goal {
+    /// The goal's graph state.
+    pub fn state(&self) -> StateId {
+        match self {
+            Goal::Configuration { state, .. } | Goal::Partial { state, .. } => *state,
+        }
+    }
+}
+
 /// A manipulation planning problem on a [`crate::planner::PlanGraph`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlanningProblem {

@@ -5,7 +5,8 @@
 //! backwards, then each piece is reversed and labelled with the reverse transition (see
 //! [`crate::planner::PlanGraph`]). Node 0 is the initial configuration.
 
-use std::collections::VecDeque;
+use std::cmp::Reverse;
+use std::collections::BinaryHeap;
 
 use crate::graph::{StateId, TransitionId};
 
@@ -72,19 +73,27 @@ impl Roadmap {
             .collect()
     }
 
-    /// The path from node `start` to node `goal` (same component), reversing edges as
-    /// needed; `None` when an edge on the way cannot be reversed.
+    /// The path from node `start` to node `goal` (same component) that changes graph state
+    /// the fewest times, then has the fewest edges (ties: the lower edge index), reversing
+    /// edges as needed; `None` when no such path exists (an edge on every way cannot be
+    /// reversed).
     pub(crate) fn extract_path(
         &self,
         graph: &PlanGraph,
         start: usize,
         goal: usize,
     ) -> Option<ManipulationPath> {
+        // Dijkstra on the cost (state changes, edges), compared lexicographically.
         let mut came_from: Vec<Option<(usize, bool)>> = vec![None; self.nodes.len()];
+        let mut cost: Vec<Option<(usize, usize)>> = vec![None; self.nodes.len()];
         let mut seen = vec![false; self.nodes.len()];
-        let mut queue = VecDeque::from([start]);
-        seen[start] = true;
-        while let Some(n) = queue.pop_front() {
+        let mut queue = BinaryHeap::from([Reverse(((0, 0), start))]);
+        cost[start] = Some((0, 0));
+        while let Some(Reverse(((changes, edges), n))) = queue.pop() {
+            if seen[n] {
+                continue;
+            }
+            seen[n] = true;
             if n == goal {
                 break;
             }
@@ -98,9 +107,13 @@ impl Roadmap {
                 if seen[next] || (!forward && !reversible(graph, edge)) {
                     continue;
                 }
-                seen[next] = true;
-                came_from[next] = Some((e, forward));
-                queue.push_back(next);
+                let change = usize::from(self.nodes[n].state != self.nodes[next].state);
+                let c = (changes + change, edges + 1);
+                if cost[next].is_none_or(|old| c < old) {
+                    cost[next] = Some(c);
+                    came_from[next] = Some((e, forward));
+                    queue.push(Reverse((c, next)));
+                }
             }
         }
         if !seen[goal] {

@@ -1,4 +1,5 @@
-//! "Did you mean ...": the closest known names to a misspelt one.
+//! "Did you mean ...": the closest known names to a misspelt one, for every message that
+//! names an unknown joint, frame, state or key (the task file's diagnostics, a ROS 2 goal).
 //!
 //! Closeness is the Damerau-Levenshtein edit distance (a transposition counts once), with a
 //! case-insensitive comparison first; a name is offered when it is within a third of the
