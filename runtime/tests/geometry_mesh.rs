@@ -133,13 +133,17 @@ fn obj_with_a_quad_is_triangulated_and_scaled() {
     let dir = temp_dir("obj");
     let path = dir.join("pyramid.obj");
     // Square pyramid: a quad base (triangulated into 2) and 4 triangles; a material library
-    // that does not exist (must not be an error).
+    // that does not exist (must not be an error); a line and a point element (not triangles).
     let text = "mtllib missing.mtl\no pyramid\n\
         v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0.5 0.5 1\n\
-        f 1 4 3 2\nf 1 2 5\nf 2 3 5\nf 3 4 5\nf 4 1 5\n";
+        f 1 4 3 2\nf 1 2 5\nf 2 3 5\nf 3 4 5\nf 4 1 5\nl 1 5\np 3\n";
     std::fs::write(&path, text).unwrap();
     let mesh = load_mesh(&path, [2.0, 2.0, 2.0]).unwrap();
     assert_eq!(mesh.triangles.len(), 6);
+    assert!(mesh
+        .triangles
+        .iter()
+        .all(|t| t[0] != t[1] && t[1] != t[2] && t[0] != t[2]));
     let apex = mesh.vertices.iter().fold(f64::MIN, |m, v| m.max(v[2]));
     assert!((apex - 2.0).abs() < 1e-6);
     assert!((mesh.max_vertex_norm() - 8f64.sqrt()).abs() < 1e-6);

@@ -5,6 +5,10 @@
 //! URDF `scale` (and, for COLLADA, by the document's `<unit meter>`), so that they are in
 //! metres in the geometry frame `G`. Triangles index `vertices` counter-clockwise as written
 //! in the file (orientation is kept, not checked).
+//!
+//! Readers: `stl_io` for STL, `tobj` for OBJ, `mesh_dae` for COLLADA (it says why
+//! `mesh-loader` is not used; that crate also rejects binary STL files whose header begins
+//! with `solid`, 3 of the 519 in example-robot-data and hpp-environments).
 
 use std::collections::HashMap;
 use std::path::Path;

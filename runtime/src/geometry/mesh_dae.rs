@@ -10,6 +10,11 @@
 //! Limitations: `<up_axis>` is ignored (vertices are taken in the link frame as written, like
 //! most URDF tools do); `<tristrips>`, `<trifans>`, `<lines>`, splines, skins and morphs are
 //! skipped; holes (`<ph>`) of `<polygons>` are ignored.
+//!
+//! Not replaced by the `mesh-loader` crate (0.1.13), measured on the 296 COLLADA files of
+//! example-robot-data and hpp-environments: it drops node transforms within 0.01 of the
+//! identity (the 3 mm offsets of the Panda's link 4) and composes nested nodes child-first
+//! (4 files come out misplaced), keeps `f32` coordinates, and panics on out-of-range indices.
 
 use std::collections::HashMap;
 use std::path::Path;

@@ -2,7 +2,8 @@
 //!
 //! Conventions: coordinates as written in the file (URDF meshes are in metres); polygons are
 //! triangulated as fans; all objects and groups are merged; materials are ignored (a missing
-//! `.mtl` file is not an error).
+//! `.mtl` file is not an error); point (`p`) and line (`l`) elements are skipped (read as
+//! faces they would become degenerate triangles).
 
 use std::path::Path;
 
@@ -18,11 +19,8 @@ pub(crate) fn read_obj_file(path: &Path) -> Result<TriangleMesh, MeshError> {
 /// Reads OBJ content (`path` names it in errors) and merges its models.
 pub(crate) fn read_obj(path: &Path, bytes: &[u8]) -> Result<TriangleMesh, MeshError> {
     let mut reader = std::io::Cursor::new(bytes);
-    let options = tobj::LoadOptions {
-        triangulate: true,
-        single_index: true,
-        ..Default::default()
-    };
+    // Triangulated, one index per vertex, point and line elements dropped.
+    let options = tobj::GPU_LOAD_OPTIONS;
     let (models, _materials) = tobj::load_obj_buf(&mut reader, &options, |_| {
         Err(tobj::LoadError::OpenFileFailed)
     })
