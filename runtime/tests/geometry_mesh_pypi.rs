@@ -9,33 +9,9 @@ use std::path::{Path, PathBuf};
 
 use agimus_runtime::geometry::{load_mesh, TriangleMesh};
 
-/// The `share` folder of the PyPI packages, or `None` (reason printed; a panic under
-/// `CI=true`).
-fn share() -> Option<PathBuf> {
-    let found = std::env::var_os("AGIMUS_PYPI_SHARE")
-        .map(PathBuf::from)
-        .or_else(|| {
-            let out = std::process::Command::new("python3")
-                .args([
-                    "-c",
-                    "import sysconfig; print(sysconfig.get_paths()['purelib'])",
-                ])
-                .output()
-                .ok()?;
-            let site = String::from_utf8(out.stdout).ok()?;
-            Some(PathBuf::from(site.trim()).join("cmeel.prefix/share"))
-        })
-        .filter(|p| p.join("example-robot-data").is_dir() && p.join("hpp_environments").is_dir());
-    if found.is_none() {
-        let why =
-            "the PyPI models are not installed (pip install example-robot-data hpp-environments)";
-        if std::env::var("CI").is_ok_and(|v| v == "true") {
-            panic!("{why}");
-        }
-        eprintln!("skipped: {why}");
-    }
-    found
-}
+#[path = "support/pypi_share.rs"]
+mod pypi_share;
+use pypi_share::share;
 
 fn robots(share: &Path) -> PathBuf {
     share.join("example-robot-data/robots")

@@ -194,8 +194,11 @@ pub fn timed_plan<C: PlanningContext>(
             detours_cut: detours.cuts,
             state_guidance: settings.state_guidance,
             state_sequence: state_sequence(graph, path),
-            shortest_state_sequence: (graph
-                .shortest_state_sequence(problem.init_state, problem.goal.state()))
+            shortest_state_sequence: (graph.shortest_state_sequence(
+                problem.init_state,
+                problem.goal.state(),
+                &problem.must_visit,
+            ))
             .unwrap_or_default()
             .into_iter()
             .map(|s| graph.state(s).name.clone())

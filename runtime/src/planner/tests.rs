@@ -20,6 +20,7 @@ fn problem(m: &super::mock_world::MockGraph) -> PlanningProblem {
             q: Q_GOAL.to_vec(),
             state: m.free,
         },
+        must_visit: Vec::new(),
     }
 }
 
@@ -224,6 +225,7 @@ fn unreachable_goal_ends_within_budget_with_diagnostics_naming_failing_transitio
             q: vec![0.0, 0.0, 0.95, 0.85],
             state: m.free,
         },
+        must_visit: Vec::new(),
     };
     let s = PlannerSettings {
         max_iterations: 1_000_000,
@@ -288,6 +290,7 @@ fn same_leaf_goal_is_connected_directly_by_the_loop() {
             q: vec![0.3, 0.2, 0.5, -0.4],
             state: m.free,
         },
+        must_visit: Vec::new(),
     };
     let r = plan_with_context(&mut world, &m.graph, &p, &settings(), 1).unwrap();
     assert_eq!(r.diagnostics.iterations, 0);
@@ -309,6 +312,7 @@ fn partial_goal_samples_goal_configurations_by_projection() {
             guesses: vec![],
             tolerance: 0.0,
         },
+        must_visit: Vec::new(),
     };
     let r = plan_with_context(&mut world, &m.graph, &p, &settings(), 5).unwrap();
     assert_eq!(r.diagnostics.goal_configurations, settings().goal_samples);
@@ -329,6 +333,7 @@ fn held_goal_state_is_reached() {
             guesses: vec![],
             tolerance: 0.0,
         },
+        must_visit: Vec::new(),
     };
     let r = plan_with_context(&mut world, &m.graph, &p, &settings(), 2).unwrap();
     assert_eq!(r.plan.segments.last().unwrap().to_state, "g grasps o");
@@ -565,12 +570,20 @@ fn shortest_state_sequences_count_a_waypoint_transition_once() {
         s.into_iter().map(|s| g.state(s).name.clone()).collect()
     };
     assert_eq!(
-        names(g.shortest_state_sequence(m.free, m.held).unwrap()),
+        names(g.shortest_state_sequence(m.free, m.held, &[]).unwrap()),
         ["free", "g grasps o"]
     );
     assert_eq!(
-        names(g.shortest_state_sequence(m.held, m.held).unwrap()),
+        names(g.shortest_state_sequence(m.held, m.held, &[]).unwrap()),
         ["g grasps o"]
+    );
+    // An object to move from free to free: it must be held on the way.
+    assert_eq!(
+        names(
+            g.shortest_state_sequence(m.free, m.free, &[vec![m.held]])
+                .unwrap()
+        ),
+        ["free", "g grasps o", "free"]
     );
     let to_held = g.state_distances(m.held, true);
     assert_eq!(to_held[m.free.index()], Some(1));

@@ -23,6 +23,8 @@ use crate::artifact::Artifact;
 use crate::graph::{ConstraintGraph, StateId};
 use crate::model::{configuration_from_named, Model};
 
+use super::context::state_grasps;
+
 use crate::planner::{
     plan_with_context, ConfigurationSpace, Goal, LeafProjector, Plan, PlanFailure, PlanGraph,
     PlanReport, PlannerSettings, PlanningProblem, SystemContext,
@@ -226,6 +228,11 @@ pub fn planning_problem(
     let mut q_goal = q_init.to_vec();
     configuration_from_named(model, &goal_def.joints, &goal_def.poses, &mut q_goal)
         .map_err(|source| PlanFailure::Problem { source })?;
+    // Every object the goal moves is held on the way: the shortest state sequence the plan
+    // is compared with passes through a state holding it.
+    let must_visit: Vec<Vec<StateId>> = moved_objects(model, artifact, q_init, &q_goal)
+        .map(|body| states_holding(artifact, graph, body))
+        .collect();
     for (name, _) in &goal_def.joints {
         if let Some(j) = model.joint_id(name) {
             given[model.joint(j).idx_q] = true;
@@ -317,7 +324,47 @@ pub fn planning_problem(
             q_init: q_init.to_vec(),
             init_state,
             goal,
+            must_visit,
         },
         settled,
     ))
+}
+
+/// The objects the goal places elsewhere than `q_init` has them (by more than 1 mm or
+/// 1 mrad), in the goal's order.
+fn moved_objects<'a>(
+    model: &'a Model,
+    artifact: &'a Artifact,
+    q_init: &'a [f64],
+    q_goal: &'a [f64],
+) -> impl Iterator<Item = &'a str> + 'a {
+    (artifact.problem.goal.poses.iter()).filter_map(move |(body, _)| {
+        let root = model.body(model.body_id(body)?).root_joint?;
+        let j = model.joint(root);
+        let (a, b) = (
+            &q_init[j.idx_q..j.idx_q + j.nq],
+            &q_goal[j.idx_q..j.idx_q + j.nq],
+        );
+        // A free flyer: translation, then a unit quaternion (q and -q are one rotation).
+        let moved = if j.nq == 7 {
+            let dot: f64 = (3..7).map(|k| a[k] * b[k]).sum();
+            let angle = 2.0 * dot.abs().min(1.0).acos();
+            (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt() > 1e-3 || angle > 1e-3
+        } else {
+            a.iter().zip(b).any(|(x, y)| (x - y).abs() > 1e-3)
+        };
+        moved.then_some(body.as_str())
+    })
+}
+
+/// The non-waypoint states in which a gripper holds `body`.
+fn states_holding(artifact: &Artifact, graph: &ConstraintGraph, body: &str) -> Vec<StateId> {
+    (graph.states())
+        .filter(|(_, s)| !s.is_waypoint)
+        .filter(|(_, s)| {
+            (artifact.states.iter().find(|d| d.name == s.name))
+                .is_some_and(|def| state_grasps(artifact, def).any(|(_, h)| h.object == body))
+        })
+        .map(|(id, _)| id)
+        .collect()
 }

@@ -57,6 +57,10 @@ pub struct PlanTransition {
     pub leaf_sources: Vec<StateId>,
 }
 
+/// Most groups of states [`PlanGraph::shortest_state_sequence`] requires a visit to (its
+/// search grows with 2 to this power).
+pub const MAX_STATE_GROUPS: usize = 10;
+
 /// The graph the planner searches.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlanGraph {
@@ -314,24 +318,57 @@ impl PlanGraph {
     }
 
     /// A shortest sequence of states from `from` to `to` through top-level transitions of
-    /// weight `> 0` (both ends included; ties: the first transition in graph order), or
-    /// `None` when `to` cannot be reached.
-    pub fn shortest_state_sequence(&self, from: StateId, to: StateId) -> Option<Vec<StateId>> {
-        let dist = self.state_distances(to, true);
-        let mut d = dist[from.index()]?;
-        let mut sequence = vec![from];
-        let mut s = from;
-        while d > 0 {
-            let next = self.states[s.index()].outgoing.iter().find_map(|&t| {
+    /// weight `> 0` (both ends included; a waypoint transition counts once; ties: the first
+    /// transition in graph order) that passes through a state of each group of
+    /// `must_visit` (the first [`MAX_STATE_GROUPS`] groups), or `None` when there is none.
+    pub fn shortest_state_sequence(
+        &self,
+        from: StateId,
+        to: StateId,
+        must_visit: &[Vec<StateId>],
+    ) -> Option<Vec<StateId>> {
+        let groups = &must_visit[..must_visit.len().min(MAX_STATE_GROUPS)];
+        let masks = 1usize << groups.len();
+        let bits: Vec<usize> = (0..self.states.len())
+            .map(|s| {
+                (groups.iter().enumerate())
+                    .filter(|(_, g)| g.iter().any(|x| x.index() == s))
+                    .fold(0, |m, (k, _)| m | (1 << k))
+            })
+            .collect();
+        // Breadth first over (state, groups visited so far).
+        let node = |s: usize, m: usize| s * masks + m;
+        let mut previous: Vec<Option<usize>> = vec![None; self.states.len() * masks];
+        let mut seen = vec![false; self.states.len() * masks];
+        let start = node(from.index(), bits[from.index()]);
+        seen[start] = true;
+        let mut queue = std::collections::VecDeque::from([start]);
+        while let Some(x) = queue.pop_front() {
+            let (s, m) = (x / masks, x % masks);
+            if s == to.index() && m == masks - 1 {
+                let mut sequence = vec![StateId::new(s)];
+                let mut at = x;
+                while let Some(p) = previous[at] {
+                    sequence.push(StateId::new(p / masks));
+                    at = p;
+                }
+                sequence.reverse();
+                return Some(sequence);
+            }
+            for &t in &self.states[s].outgoing {
                 let t = &self.transitions[t.index()];
-                let step = t.weight > 0 && t.parent.is_none() && t.from != t.to;
-                (step && dist[t.to.index()] == Some(d - 1)).then_some(t.to)
-            })?;
-            sequence.push(next);
-            s = next;
-            d -= 1;
+                if t.weight <= 0 || t.parent.is_some() || t.from == t.to {
+                    continue;
+                }
+                let y = node(t.to.index(), m | bits[t.to.index()]);
+                if !seen[y] {
+                    seen[y] = true;
+                    previous[y] = Some(x);
+                    queue.push_back(y);
+                }
+            }
         }
-        Some(sequence)
+        None
     }
 
     /// A transition out of `state` that leads one step closer by `distances` (see

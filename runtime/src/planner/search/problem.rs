@@ -51,4 +51,9 @@ pub struct PlanningProblem {
     pub init_state: StateId,
     /// The goal.
     pub goal: Goal,
+    /// Groups of states of which any plan passes through one at least: for each object the
+    /// goal puts elsewhere than it starts, the states that hold it. They make the shortest
+    /// state sequence reported with a plan one that could solve the problem (the goal's
+    /// state is often the initial one).
+    pub must_visit: Vec<Vec<StateId>>,
 }
