@@ -229,9 +229,11 @@ pub fn planning_problem(
     configuration_from_named(model, &goal_def.joints, &goal_def.poses, &mut q_goal)
         .map_err(|source| PlanFailure::Problem { source })?;
     // Every object the goal moves is held on the way: the shortest state sequence the plan
-    // is compared with passes through a state holding it.
+    // is compared with passes through a state holding it. (A body no gripper holds, such as
+    // a humanoid's base, moves by other means.)
     let must_visit: Vec<Vec<StateId>> = moved_objects(model, artifact, q_init, &q_goal)
         .map(|body| states_holding(artifact, graph, body))
+        .filter(|states| !states.is_empty())
         .collect();
     for (name, _) in &goal_def.joints {
         if let Some(j) = model.joint_id(name) {
