@@ -139,3 +139,48 @@ fn ur3_spheres_plans() {
         );
     }
 }
+
+/// pr2-manipulation-two-hand starts on `free`: the box's SRDF contact `box_surface` is two
+/// opposite faces (x = -0.015 and x = +0.015), and the box starts with its -x face up, so
+/// only the +x face (`box_surface_1`) can rest on the table. `use_contacts: [box_surface]`
+/// selects both polygons, as HPP's contact of that name is both; the start is 14.9 mm above
+/// the table (box centre at 0.76, face at 0.745, table top at 0.730, margin 0.1 mm) and is
+/// settled onto `free`.
+#[test]
+fn pr2_two_hand_starts_on_free() {
+    use agimus_runtime::graph::ConstraintGraph;
+    use agimus_runtime::model::PackageResolver;
+    use agimus_runtime::planner::{
+        initial_configuration, planning_problem, PlannerSettings, SystemContext,
+    };
+
+    let Some(share) = pypi_models::share() else {
+        return;
+    };
+    let options = pypi_models::options(&share);
+    let (validated, _) = spec::load(&task("pr2-manipulation-two-hand"), &options).expect("checks");
+    let compiled = compile(&validated, &CompileOptions::default()).expect("compiles");
+    let artifact = agimus_compiler::emit::to_artifact(&compiled).expect("emits");
+    let box_contacts: Vec<&str> = (artifact.contacts.iter())
+        .filter(|c| c.owner == "box")
+        .map(|c| c.name.as_str())
+        .collect();
+    assert_eq!(box_contacts, ["box/box_surface", "box/box_surface_1"]);
+    let resolver = (options.package_paths.iter()).fold(PackageResolver::new(), |r, p| {
+        r.with_package_path(p.clone())
+    });
+    let model = agimus_runtime::artifact::build_model(&artifact, &resolver).expect("model");
+    let graph = ConstraintGraph::from_artifact(&artifact).expect("graph");
+    let settings = PlannerSettings::for_artifact(&artifact.planner);
+    let q = initial_configuration(&model, &artifact).expect("initial configuration");
+    let mut ctx = SystemContext::new(&model, &artifact, &graph, &q, &settings).expect("context");
+    let (problem, settled) = planning_problem(&mut ctx, &graph, &artifact, &q)
+        .unwrap_or_else(|e| panic!("pr2-manipulation-two-hand does not start: {e}"));
+    assert_eq!(graph.state(problem.init_state).name, "free");
+    let settled = settled.expect("the box starts above the table");
+    assert!(
+        (settled.distance - 0.0149).abs() < 1e-3,
+        "settled {} from the start",
+        settled.distance
+    );
+}

@@ -77,7 +77,8 @@
 //! warning (`agimus::spec::redundant_definition`) and the definition is used once. There is
 //! no field-by-field merging. Order: a body's YAML items in file order, then its SRDF-only
 //! items in SRDF order. A `<contact>` with several `<shape>` polygons gives `<name>`,
-//! `<name>_1`, ...
+//! `<name>_1`, ...; `use_contacts: [<name>]` selects all of them, as HPP's contact of that
+//! name is all its polygons (`<name>_k` alone selects one).
 //!
 //! Grippers, handles and contacts become extra frames of their body (a contact frame sits at
 //! the polygon centroid, z along the outward normal, x along the first edge); their names

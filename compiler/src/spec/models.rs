@@ -52,8 +52,12 @@ pub struct SrdfHandle {
 /// An HPP `<contact>` element.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SrdfContact {
-    /// Name.
+    /// Name: the `<contact>`'s for its first polygon, `<name>_<k>` for polygon `k`.
     pub name: String,
+    /// The `<contact>` element's name, shared by all its polygons.
+    pub element: String,
+    /// The polygon's index among the element's `<shape>` polygons (0-based).
+    pub polygon: usize,
     /// Link.
     pub link: String,
     /// The polygon's vertices in the link frame (m), in `<shape>` order.
@@ -165,6 +169,8 @@ pub fn read_srdf(text: &str) -> Result<SrdfInfo, SrdfReadError> {
                 } else {
                     format!("{}_{k}", c.name)
                 },
+                element: c.name.clone(),
+                polygon: k,
                 link: c.link.clone(),
                 points,
                 line: c.position.line,

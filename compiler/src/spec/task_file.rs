@@ -180,7 +180,8 @@ pub struct ObjectSpec {
     /// default: all, YAML ones first.
     #[serde(default)]
     pub use_handles: Option<Vec<String>>,
-    /// The contact surfaces to use, in this order (HPP's `contactsPerObject`); default: all.
+    /// The contact surfaces to use, in this order (HPP's `contactsPerObject`; the name of an
+    /// SRDF contact of several polygons selects them all); default: all.
     #[serde(default)]
     pub use_contacts: Option<Vec<String>>,
     /// How the object behaves in the simulated world (`agimus run`); absent keys take the
@@ -316,8 +317,8 @@ pub struct EnvironmentSpec {
     /// Contact surfaces, by name (more may come from the SRDF).
     #[serde(default)]
     pub contacts: Option<NamedMap<ContactSpec>>,
-    /// The contact surfaces to use, in this order (HPP's `environmentContacts`); default:
-    /// all.
+    /// The contact surfaces to use, in this order (HPP's `environmentContacts`; the name of
+    /// an SRDF contact of several polygons selects them all); default: all.
     #[serde(default)]
     pub use_contacts: Option<Vec<String>>,
 }

@@ -520,11 +520,12 @@ pub(super) fn collect(c: &mut Checker<'_>, bodies: &mut [Body<'_>]) -> Frames {
         let use_contacts = body
             .object
             .and_then(|o| o.use_contacts.as_deref())
-            .or(body.environment.and_then(|e| e.use_contacts.as_deref()));
+            .or(body.environment.and_then(|e| e.use_contacts.as_deref()))
+            .map(|wanted| with_all_polygons(wanted, srdf_contacts, &body.name, &contacts));
         let before: Vec<String> = contacts.iter().map(|k| k.name.clone()).collect();
         let contacts = c.select(
             body,
-            use_contacts,
+            use_contacts.as_deref(),
             "use_contacts",
             "contact",
             contacts,
@@ -551,6 +552,29 @@ pub(super) fn collect(c: &mut Checker<'_>, bodies: &mut [Body<'_>]) -> Frames {
             }
             BodyKind::Environment => out.environment_contacts.extend(contacts),
             BodyKind::Robot => {}
+        }
+    }
+    out
+}
+
+/// `wanted` (a `use_contacts:` list) with, after it, the other polygons of each SRDF
+/// `<contact>` it names (`<name>_1`, `<name>_2`, ..., those not listed already): HPP's
+/// contact of that name is all its polygons (a box's two opposite faces, either of which
+/// may rest on the support). Appended at the end, so that diagnostics on the listed names
+/// keep their indices. Only polygons among `contacts` (those that checked) are added.
+fn with_all_polygons(
+    wanted: &[String],
+    srdf: &[SrdfContact],
+    body: &str,
+    contacts: &[ContactIr],
+) -> Vec<String> {
+    let mut out = wanted.to_vec();
+    let defined = |local: &str| contacts.iter().any(|k| k.name == format!("{body}/{local}"));
+    for w in wanted {
+        for s in srdf.iter().filter(|s| s.polygon > 0 && &s.element == w) {
+            if !out.contains(&s.name) && defined(&s.name) {
+                out.push(s.name.clone());
+            }
         }
     }
     out

@@ -3,8 +3,9 @@
 //! `contactsPerObject`, `environmentContacts`), and the order fixes HPP's state names and
 //! the handle indices of the abbreviated ones. The task file says the same with the
 //! top-level `grippers:` list (qualified names) and the per-body `use_handles:` /
-//! `use_contacts:` lists (local names, YAML or SRDF). Without a list, everything is used in
-//! declaration order.
+//! `use_contacts:` lists (local names, YAML or SRDF; the name of an SRDF `<contact>` with
+//! several polygons selects them all). Without a list, everything is used in declaration
+//! order.
 
 use super::{closest_names, Body, Checker, Code, Diagnostic, DocPath};
 use crate::ir::GripperIr;
