@@ -92,17 +92,26 @@ pub fn plan_with_context<C: PlanningContext>(
     let shortcut = random_shortcut(ctx, graph, &mut path, settings, &mut rng);
     let shortcut_time = t1.elapsed();
     let t2 = Instant::now();
-    let plan = timed_plan(
-        ctx,
-        graph,
-        problem,
-        &path,
-        settings,
-        seed,
-        &found.diagnostics,
-        &shortcut,
-        &detours,
-    );
+    let statistics = PlanStatistics {
+        iterations: found.diagnostics.iterations,
+        roadmap_nodes: found.diagnostics.nodes,
+        length_before_shortcut: shortcut.length_before,
+        length_after_shortcut: shortcut.length_after,
+        shortcuts_accepted: shortcut.accepted,
+        detours_cut: detours.cuts,
+        state_guidance: settings.state_guidance,
+        state_sequence: state_sequence(graph, &path),
+        shortest_state_sequence: (graph.shortest_state_sequence(
+            problem.init_state,
+            problem.goal.state(),
+            &problem.must_visit,
+        ))
+        .unwrap_or_default()
+        .into_iter()
+        .map(|s| graph.state(s).name.clone())
+        .collect(),
+    };
+    let plan = timed_plan(ctx, graph, &path, settings, seed, statistics);
     let timing_time = t2.elapsed();
     Ok(PlanReport {
         plan,
@@ -118,17 +127,14 @@ pub fn plan_with_context<C: PlanningContext>(
     })
 }
 
-/// Times each piece of `path` rest-to-rest and writes the plan.
+/// Times each piece of `path` rest-to-rest and writes the plan with `statistics`.
 pub fn timed_plan<C: PlanningContext>(
     ctx: &C,
     graph: &PlanGraph,
-    problem: &PlanningProblem,
     path: &ManipulationPath,
     settings: &PlannerSettings,
     seed: u64,
-    diagnostics: &Diagnostics,
-    shortcut: &ShortcutReport,
-    detours: &DetourReport,
+    statistics: PlanStatistics,
 ) -> Plan {
     let nv = ctx.nv();
     let velocity: Vec<f64> = ctx
@@ -185,25 +191,7 @@ pub fn timed_plan<C: PlanningContext>(
         nv,
         q_names: Vec::new(),
         duration_s: t_start,
-        statistics: PlanStatistics {
-            iterations: diagnostics.iterations,
-            roadmap_nodes: diagnostics.nodes,
-            length_before_shortcut: shortcut.length_before,
-            length_after_shortcut: shortcut.length_after,
-            shortcuts_accepted: shortcut.accepted,
-            detours_cut: detours.cuts,
-            state_guidance: settings.state_guidance,
-            state_sequence: state_sequence(graph, path),
-            shortest_state_sequence: (graph.shortest_state_sequence(
-                problem.init_state,
-                problem.goal.state(),
-                &problem.must_visit,
-            ))
-            .unwrap_or_default()
-            .into_iter()
-            .map(|s| graph.state(s).name.clone())
-            .collect(),
-        },
+        statistics,
         segments,
     }
 }
