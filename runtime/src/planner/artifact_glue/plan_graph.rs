@@ -59,7 +59,7 @@ pub struct PlanTransition {
 
 /// Most groups of states [`PlanGraph::shortest_state_sequence`] requires a visit to (its
 /// search grows with 2 to this power).
-pub const MAX_STATE_GROUPS: usize = 10;
+const MAX_STATE_GROUPS: usize = 10;
 
 /// The graph the planner searches.
 #[derive(Clone, Debug, PartialEq)]
@@ -320,7 +320,7 @@ impl PlanGraph {
     /// A shortest sequence of states from `from` to `to` through top-level transitions of
     /// weight `> 0` (both ends included; a waypoint transition counts once; ties: the first
     /// transition in graph order) that passes through a state of each group of
-    /// `must_visit` (the first [`MAX_STATE_GROUPS`] groups), or `None` when there is none.
+    /// `must_visit` (its first ten groups), or `None` when there is none.
     pub fn shortest_state_sequence(
         &self,
         from: StateId,
