@@ -138,7 +138,9 @@ fn shortcut_never_lengthens_and_keeps_the_transition_sequence() {
             r.shortcut.length_after <= r.shortcut.length_before + 1e-12,
             "seed {seed}"
         );
+        // The search's path with its detours cut (deterministic) is what the shortcut got.
         let mut raw = r.raw_path.clone();
+        let _ = remove_detours(&mut MockWorld::new(&m.graph, walls()), &m.graph, &mut raw);
         raw.merge_runs();
         let seq = |p: &ManipulationPath| p.pieces.iter().map(|x| x.transition).collect::<Vec<_>>();
         assert_eq!(seq(&raw), seq(&r.path));
@@ -518,7 +520,7 @@ fn an_object_grasped_and_put_back_where_it_was_is_a_detour_the_loop_cuts() {
 }
 
 #[test]
-fn an_object_put_down_elsewhere_is_no_detour_and_a_wall_shortens_the_cut() {
+fn an_object_put_down_elsewhere_is_no_detour_and_a_wall_is_passed_on_the_leaf() {
     let m = mock_graph();
     let g = &m.graph;
     let o = [0.5, -0.4];
@@ -539,7 +541,8 @@ fn an_object_put_down_elsewhere_is_no_detour_and_a_wall_shortens_the_cut() {
     assert_eq!(remove_detours(&mut world, g, &mut path).cuts, 0);
     assert_eq!(path, before);
     // Put back where it was, but a wall stands between the start and the end: the cut
-    // goes to the farthest junction the loop reaches, the release's end.
+    // goes through the first and last configurations between them on the leaf (the
+    // approach of the grasp, the retreat of the release), which pass it.
     let o2 = [0.5, 0.6];
     let corners = [
         [0.0, 0.0, o2[0], o2[1]],
@@ -552,14 +555,27 @@ fn an_object_put_down_elsewhere_is_no_detour_and_a_wall_shortens_the_cut() {
         [0.0, 1.0, o2[0], o2[1]],
     ];
     let mut path = pieces_through(g, &GRASP_AND_RELEASE, &corners);
-    let last = path.pieces[6].clone();
-    let mut world = MockWorld::new(g, vec![[-0.2, 0.1, 0.3, 0.4]]);
+    let (start, end) = (
+        corners[0].to_vec(),
+        path.pieces[6].path.last().unwrap().to_vec(),
+    );
+    let wall = [-0.2, 0.1, 0.3, 0.4];
+    let mut world = MockWorld::new(g, vec![wall]);
     let report = remove_detours(&mut world, g, &mut path);
     assert_eq!(report.cuts, 1, "{report:?}");
-    assert_eq!(path.pieces.len(), 2);
-    assert_eq!(g.transition(path.pieces[0].transition).name, "Loop | f");
-    assert_eq!(path.pieces[0].path.last().unwrap(), corners[6].as_slice());
-    assert_eq!(path.pieces[1], last);
+    assert_eq!(path.pieces.len(), 1);
+    let piece = &path.pieces[0];
+    assert_eq!(g.transition(piece.transition).name, "Loop | f");
+    assert_eq!(piece.path.first().unwrap(), start.as_slice());
+    assert_eq!(piece.path.last().unwrap(), end.as_slice());
+    assert!(piece.path.points().any(|q| q == corners[1].as_slice()));
+    assert_eq!(
+        world.validate_polyline(piece.transition, &piece.path),
+        PolylineValidity::Valid
+    );
+    for q in piece.path.points() {
+        assert!(world.leaf_residual(piece.transition, &start, q) < 1e-9);
+    }
 }
 
 #[test]

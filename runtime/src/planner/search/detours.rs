@@ -14,8 +14,10 @@
 //! lie in a non-waypoint state. From the first junction, the farthest later junction that
 //! one transition from the first's state to the other's (a state's loop when both are in
 //! one state, never a waypoint transition) joins directly is looked for: the second must
-//! lie on that transition's leaf through the first, the straight path between them must
-//! project onto the leaf to its end and be collision-free. A connection replaces the
+//! lie on that transition's leaf through the first, and the straight path between them —
+//! or, failing that, the path through the first and the last configurations between them
+//! that lie on the leaf too (where a release lifted the object, where a re-grasp lifts it)
+//! — must project onto the leaf to its end and be collision-free. A connection replaces the
 //! pieces between the two junctions when they leave the state (a detour) or when it is
 //! shorter; the walk goes on from the junction reached.
 
@@ -61,6 +63,7 @@ pub fn remove_detours<C: PlanningContext>(
         .collect();
     let nq = ctx.nq();
     let mut projected = Polyline::new(nq);
+    let mut leg = Polyline::new(nq);
     let mut pieces: Vec<PathPiece> = Vec::with_capacity(n);
     let mut i = 0;
     while i < n {
@@ -77,22 +80,35 @@ pub fn remove_detours<C: PlanningContext>(
                 if !ctx.on_leaf(t, &q_i, &q_j) {
                     continue;
                 }
-                report.attempts += 1;
-                if !ctx.project_path(t, &q_i, &q_i, &q_j, &mut projected)
-                    || !(projected.last()).is_some_and(|q| ctx.distance(q, &q_j) < REACHED_DISTANCE)
-                {
-                    continue;
+                // Straight, else through the first and last configurations between the two
+                // junctions that lie on the leaf too (the lifts of a release and a re-grasp).
+                let via: Vec<usize> = ((i + 1)..j)
+                    .filter(|&k| ctx.on_leaf(t, &q_i, junction(path, k)))
+                    .collect();
+                let mut routes = vec![vec![i, j]];
+                match (via.first(), via.last()) {
+                    (Some(&a), Some(&b)) if a == b => routes.push(vec![i, a, j]),
+                    (Some(&a), Some(&b)) => routes.push(vec![i, a, b, j]),
+                    _ => {}
                 }
-                projected.truncate(projected.len() - 1);
-                projected.push(&q_j);
-                if !(detour || projected.length(ctx) < before) {
-                    continue;
+                for route in routes {
+                    report.attempts += 1;
+                    let points: Vec<&[f64]> = route.iter().map(|&k| junction(path, k)).collect();
+                    if !project_route(ctx, t, &points, &mut projected, &mut leg) {
+                        continue;
+                    }
+                    if !(detour || projected.length(ctx) < before) {
+                        continue;
+                    }
+                    if matches!(
+                        ctx.validate_polyline(t, &projected),
+                        PolylineValidity::Valid
+                    ) {
+                        cut = Some((j, t));
+                        break;
+                    }
                 }
-                if matches!(
-                    ctx.validate_polyline(t, &projected),
-                    PolylineValidity::Valid
-                ) {
-                    cut = Some((j, t));
+                if cut.is_some() {
                     break;
                 }
             }
@@ -119,6 +135,34 @@ pub fn remove_detours<C: PlanningContext>(
     }
     path.pieces = pieces;
     report
+}
+
+/// Projects the straight legs between consecutive `points` onto the leaf of `transition`
+/// through the first, into `out` (the points themselves kept exactly); whether every leg
+/// was projected to its end.
+fn project_route<C: PlanningContext>(
+    ctx: &mut C,
+    transition: TransitionId,
+    points: &[&[f64]],
+    out: &mut Polyline,
+    leg: &mut Polyline,
+) -> bool {
+    out.clear();
+    out.push(points[0]);
+    for w in points.windows(2) {
+        if !ctx.project_path(transition, points[0], w[0], w[1], leg)
+            || !(leg.last()).is_some_and(|q| ctx.distance(q, w[1]) < REACHED_DISTANCE)
+        {
+            return false;
+        }
+        // The leg's first point is the previous leg's end; its last is replaced by the
+        // point itself.
+        for q in leg.points().skip(1).take(leg.len().saturating_sub(2)) {
+            out.push(q);
+        }
+        out.push(w[1]);
+    }
+    true
 }
 
 /// Junction `k` of `path`: the first configuration of piece `k`, or the path's last one.
