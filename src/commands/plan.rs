@@ -31,6 +31,10 @@ struct Output<'a> {
     length_after_shortcut: f64,
     /// Configuration distance by which the start was settled onto its state, if it was.
     settled_distance: Option<f64>,
+    /// The states the plan passes through, and a shortest sequence the graph admits.
+    state_sequence: &'a [String],
+    shortest_state_sequence: &'a [String],
+    detours_cut: usize,
     search: &'a Diagnostics,
 }
 
@@ -106,6 +110,18 @@ pub fn run(args: &PlanArgs) -> Result<(), Failure> {
                         s.length_after_shortcut,
                         report.timing_time.as_secs_f64() * 1e3,
                     );
+                    let changes = |v: &[String]| v.len().saturating_sub(1);
+                    outln!(
+                        "states: {} ({} transition(s); the fewest the graph admits: {}; {} detour(s) cut)",
+                        s.state_sequence.join(" > "),
+                        changes(&s.state_sequence),
+                        if s.shortest_state_sequence.is_empty() {
+                            "none found".to_owned()
+                        } else {
+                            changes(&s.shortest_state_sequence).to_string()
+                        },
+                        s.detours_cut
+                    );
                     for seg in &report.plan.segments {
                         outln!(
                             "  {:8.3} .. {:8.3} s  {}  [{}]",
@@ -130,6 +146,9 @@ pub fn run(args: &PlanArgs) -> Result<(), Failure> {
                         length_before_shortcut: s.length_before_shortcut,
                         length_after_shortcut: s.length_after_shortcut,
                         settled_distance: report.settled.as_ref().map(|s| s.distance),
+                        state_sequence: &s.state_sequence,
+                        shortest_state_sequence: &s.shortest_state_sequence,
+                        detours_cut: s.detours_cut,
                         search: &report.diagnostics,
                     };
                     let text = serde_json::to_string_pretty(&out)
