@@ -713,7 +713,7 @@ fn rigid_grasps(artifact: &Artifact, graph: &ConstraintGraph, state: StateId) ->
 }
 
 /// The grasps of a state's definition: (gripper, handle held), those the artifact defines.
-pub(super) fn state_grasps<'a>(
+fn state_grasps<'a>(
     artifact: &'a Artifact,
     def: &'a StateDef,
 ) -> impl Iterator<Item = (&'a GripperDef, &'a HandleDef)> + 'a {

@@ -23,8 +23,6 @@ use crate::artifact::Artifact;
 use crate::graph::{ConstraintGraph, StateId};
 use crate::model::{configuration_from_named, Model};
 
-use super::context::state_grasps;
-
 use crate::planner::{
     plan_with_context, ConfigurationSpace, Goal, LeafProjector, Plan, PlanFailure, PlanGraph,
     PlanReport, PlannerSettings, PlanningProblem, SystemContext,
@@ -332,8 +330,8 @@ pub fn planning_problem(
     ))
 }
 
-/// The objects the goal places elsewhere than `q_init` has them (by more than 1 mm or
-/// 1 mrad), in the goal's order.
+/// The objects the goal places elsewhere than `q_init` has them (their root joint's
+/// configuration distance over 1e-3, m and rad), in the goal's order.
 fn moved_objects<'a>(
     model: &'a Model,
     artifact: &'a Artifact,
@@ -343,19 +341,9 @@ fn moved_objects<'a>(
     (artifact.problem.goal.poses.iter()).filter_map(move |(body, _)| {
         let root = model.body(model.body_id(body)?).root_joint?;
         let j = model.joint(root);
-        let (a, b) = (
-            &q_init[j.idx_q..j.idx_q + j.nq],
-            &q_goal[j.idx_q..j.idx_q + j.nq],
-        );
-        // A free flyer: translation, then a unit quaternion (q and -q are one rotation).
-        let moved = if j.nq == 7 {
-            let dot: f64 = (3..7).map(|k| a[k] * b[k]).sum();
-            let angle = 2.0 * dot.abs().min(1.0).acos();
-            (0..3).map(|k| (a[k] - b[k]).powi(2)).sum::<f64>().sqrt() > 1e-3 || angle > 1e-3
-        } else {
-            a.iter().zip(b).any(|(x, y)| (x - y).abs() > 1e-3)
-        };
-        moved.then_some(body.as_str())
+        let r = j.idx_q..j.idx_q + j.nq;
+        let d2 = (j.kind.space()).squared_distance(&q_init[r.clone()], &q_goal[r], None);
+        (d2 > 1e-6).then_some(body.as_str())
     })
 }
 
@@ -364,8 +352,8 @@ fn states_holding(artifact: &Artifact, graph: &ConstraintGraph, body: &str) -> V
     (graph.states())
         .filter(|(_, s)| !s.is_waypoint)
         .filter(|(_, s)| {
-            (artifact.states.iter().find(|d| d.name == s.name))
-                .is_some_and(|def| state_grasps(artifact, def).any(|(_, h)| h.object == body))
+            (s.grasps.iter().flatten())
+                .any(|h| (artifact.handles.get(h.index())).is_some_and(|h| h.object == body))
         })
         .map(|(id, _)| id)
         .collect()

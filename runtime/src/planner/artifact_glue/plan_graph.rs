@@ -57,6 +57,14 @@ pub struct PlanTransition {
     pub leaf_sources: Vec<StateId>,
 }
 
+impl PlanTransition {
+    /// Whether it is a step of a state sequence: a top-level transition the search may
+    /// draw (weight `> 0`) that changes state.
+    fn is_state_step(&self) -> bool {
+        self.weight > 0 && self.parent.is_none() && self.from != self.to
+    }
+}
+
 /// Most groups of states [`PlanGraph::shortest_state_sequence`] requires a visit to (its
 /// search grows with 2 to this power).
 const MAX_STATE_GROUPS: usize = 10;
@@ -273,8 +281,27 @@ impl PlanGraph {
     /// the state's outgoing transitions. Weight 0 (and the sub-transitions' -1) is never
     /// drawn; `None` when every weight is 0. Draws one number from `rng`.
     pub fn draw_transition(&self, state: StateId, rng: &mut impl Rng) -> Option<TransitionId> {
+        self.draw_by_weight(state, |_| true, rng)
+    }
+
+    /// One of the transitions out of `state` that `keep` keeps, with probability its
+    /// weight (negative counts as 0) over the sum of theirs; `None` when that sum is 0.
+    /// Draws one number from `rng` when it is not.
+    fn draw_by_weight(
+        &self,
+        state: StateId,
+        keep: impl Fn(&PlanTransition) -> bool,
+        rng: &mut impl Rng,
+    ) -> Option<TransitionId> {
+        let weight = |t: TransitionId| {
+            let tr = self.transition(t);
+            if keep(tr) {
+                i64::from(tr.weight.max(0))
+            } else {
+                0
+            }
+        };
         let out = &self.state(state).outgoing;
-        let weight = |t: TransitionId| i64::from(self.transition(t).weight.max(0));
         let total: i64 = out.iter().map(|&t| weight(t)).sum();
         if total <= 0 {
             return None;
@@ -299,10 +326,7 @@ impl PlanGraph {
         let mut queue = std::collections::VecDeque::from([target]);
         while let Some(s) = queue.pop_front() {
             let d = dist[s.index()].unwrap_or(0) + 1;
-            for t in &self.transitions {
-                if t.weight <= 0 || t.parent.is_some() || t.from == t.to {
-                    continue;
-                }
+            for t in self.transitions.iter().filter(|t| t.is_state_step()) {
                 let (here, next) = if toward {
                     (t.to, t.from)
                 } else {
@@ -357,7 +381,7 @@ impl PlanGraph {
             }
             for &t in &self.states[s].outgoing {
                 let t = &self.transitions[t.index()];
-                if t.weight <= 0 || t.parent.is_some() || t.from == t.to {
+                if !t.is_state_step() {
                     continue;
                 }
                 let y = node(t.to.index(), m | bits[t.to.index()]);
@@ -382,28 +406,10 @@ impl PlanGraph {
         rng: &mut impl Rng,
     ) -> Option<TransitionId> {
         let here = distances[state.index()]?;
-        let closer = |t: TransitionId| {
-            let tr = self.transition(t);
-            let d = distances[tr.to.index()];
-            tr.weight > 0 && tr.parent.is_none() && d.is_some_and(|d| d < here)
+        let closer = |t: &PlanTransition| {
+            t.is_state_step() && distances[t.to.index()].is_some_and(|d| d < here)
         };
-        let out = &self.state(state).outgoing;
-        let total: i64 = (out.iter().copied())
-            .filter(|&t| closer(t))
-            .map(|t| i64::from(self.transition(t).weight))
-            .sum();
-        if total <= 0 {
-            return None;
-        }
-        let mut r = rng.random_range(0..total);
-        for &t in out.iter().filter(|&&t| closer(t)) {
-            let w = i64::from(self.transition(t).weight);
-            if r < w {
-                return Some(t);
-            }
-            r -= w;
-        }
-        None
+        self.draw_by_weight(state, closer, rng)
     }
 
     /// The transitions that go directly from `from` to `to` without waypoints and may

@@ -61,6 +61,13 @@ pub fn remove_detours<C: PlanningContext>(
     let junctions: Vec<usize> = (0..=n)
         .filter(|&k| !graph.state(state_at(k)).is_waypoint)
         .collect();
+    // Length of the path up to junction k (the pieces between two junctions replaced by a
+    // connection that does not leave the state must be longer than it).
+    let mut length_to = Vec::with_capacity(n + 1);
+    length_to.push(0.0);
+    for p in &path.pieces {
+        length_to.push(length_to.last().copied().unwrap_or(0.0) + p.path.length(ctx));
+    }
     let nq = ctx.nq();
     let mut projected = Polyline::new(nq);
     let mut leg = Polyline::new(nq);
@@ -73,7 +80,7 @@ pub fn remove_detours<C: PlanningContext>(
         for &j in junctions.iter().rev().take_while(|&&j| j >= i + 2) {
             let to = state_at(j);
             let detour = (i..j).any(|k| state_at(k) != from);
-            let before: f64 = path.pieces[i..j].iter().map(|p| p.path.length(ctx)).sum();
+            let before = length_to[j] - length_to[i];
             let q_j = junction(path, j).to_vec();
             let transitions: Vec<TransitionId> = graph.connecting_transitions(from, to).collect();
             for t in transitions {

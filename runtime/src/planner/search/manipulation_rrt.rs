@@ -71,9 +71,13 @@ pub fn manipulation_rrt<C: PlanningContext>(
         goals: Vec::new(),
         scratch: Polyline::new(problem.q_init.len()),
         candidates: Vec::new(),
-        to_goal: graph.state_distances(problem.goal.state(), true),
-        from_init: graph.state_distances(problem.init_state, false),
+        to_goal: Vec::new(),
+        from_init: Vec::new(),
     };
+    if settings.state_guidance > 0.0 {
+        search.to_goal = graph.state_distances(problem.goal.state(), true);
+        search.from_init = graph.state_distances(problem.init_state, false);
+    }
     let init = search
         .roadmap
         .add_node(problem.q_init.clone(), problem.init_state);
@@ -188,9 +192,10 @@ struct Search<'a, C> {
     scratch: Polyline,
     /// Node indices (reused buffer of [`Search::leaf_source`]).
     candidates: Vec<usize>,
-    /// Fewest transitions from each state to the goal's state.
+    /// Fewest transitions from each state to the goal's state (computed only for a guided
+    /// search).
     to_goal: Vec<Option<u32>>,
-    /// Fewest transitions from the initial state to each state.
+    /// Fewest transitions from the initial state to each state (likewise).
     from_init: Vec<Option<u32>>,
 }
 
