@@ -225,7 +225,7 @@ fn succeeded(mut node: Node, mut robot: Node, dir: &Path) -> (serde_json::Value,
     let (_, robot_out, robot_err) = robot.wait(Duration::from_secs(30));
     assert!(
         status.success(),
-        "serve failed ({status}):\n{out}\n{err}\nsim-robot:\n{robot_err}"
+        "serve failed ({status}):\n{out}\n{err}\nsim-robot:\n{robot_err}\n{robot_out}"
     );
     let r = report(dir);
     assert_eq!(r["success"], true, "{out}");

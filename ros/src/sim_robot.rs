@@ -41,7 +41,7 @@ use agimus_runtime::artifact::ConstraintKind;
 use agimus_runtime::exec::system::{simulated_robot, ModelKinematics, RunOptions};
 use agimus_runtime::exec::{
     average_poses, free_flyer_pose, CameraFrame, FrameRef, GripperCommand, SimWorld, TickHistogram,
-    TickTimes,
+    TickTimes, WorldEvent,
 };
 use agimus_runtime::math::Se3;
 use agimus_runtime::model::Model;
@@ -100,6 +100,9 @@ pub struct SimRobotSummary {
     pub stopped: String,
     /// The last velocity command received, as it came.
     pub last_command: Option<Vec<f64>>,
+    /// What happened in the simulated world (grasps, releases, objects settling, tipping,
+    /// falling), in order: what a failed run is diagnosed from.
+    pub world_events: Vec<WorldEvent>,
 }
 
 /// Runs the simulated robot of `artifact` (see the module documentation).
@@ -334,6 +337,7 @@ pub fn run_sim_robot(
     summary.command_age_us = age.times();
     summary.simulated_s = robot.world.time();
     summary.stopped = stopped;
+    summary.world_events = robot.world.events().to_vec();
     Ok(summary)
 }
 

@@ -78,6 +78,10 @@ pub fn run(args: &SimRobotArgs) -> Result<(), Failure> {
         .map_err(|e| Failure::error("the simulated robot could not run", e))?;
     let latency = summary.command_latency_us;
     let age = summary.command_age_us;
+    // The world's events on stderr: what a failure of the node serving it is diagnosed from.
+    for e in &summary.world_events {
+        errln!("world at t = {:.3} s: {:?}", e.t_s, e.kind);
+    }
     match args.format {
         Format::Text => {
             outln!(

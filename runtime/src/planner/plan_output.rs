@@ -67,7 +67,8 @@ pub struct PlanStatistics {
     /// Shortcuts kept.
     pub shortcuts_accepted: usize,
     /// Detours through other graph states cut before the shortcut (a release and re-grasp
-    /// of one handle joined by the state's loop, say).
+    /// of one handle joined by the state's loop, say; a pick-and-place followed by the other
+    /// hand's grasp relayed by that grasp where the object lay).
     #[serde(default)]
     pub detours_cut: usize,
     /// The probability of a state-guided extension the search ran with

@@ -579,6 +579,74 @@ fn an_object_put_down_elsewhere_is_no_detour_and_a_wall_is_passed_on_the_leaf() 
 }
 
 #[test]
+fn a_put_down_and_re_grasp_on_the_way_to_a_held_end_is_relayed_by_one_grasp() {
+    let m = mock_graph();
+    let g = &m.graph;
+    let (p0, p1) = ([0.5, -0.4], [0.5, 0.3]);
+    // Grasp at p0, carry, put down at p1, walk, grasp again at p1, carry to the end.
+    let names = [
+        "g > o | f_01",
+        "g > o | f_12",
+        "g > o | f_23",
+        "Loop | 0",
+        "g < o | 0_32",
+        "g < o | 0_21",
+        "g < o | 0_10",
+        "Loop | f",
+        "g > o | f_01",
+        "g > o | f_12",
+        "g > o | f_23",
+        "Loop | 0",
+    ];
+    let corners = [
+        [0.0, 0.0, p0[0], p0[1]],
+        [p0[0] - 0.1, p0[1], p0[0], p0[1]],
+        [p0[0], p0[1], p0[0], p0[1]],
+        [p0[0], p0[1] + 0.1, p0[0], p0[1] + 0.1],
+        [p1[0], p1[1] + 0.1, p1[0], p1[1] + 0.1],
+        [p1[0], p1[1], p1[0], p1[1]],
+        [p1[0] - 0.1, p1[1], p1[0], p1[1]],
+        [0.2, p1[1], p1[0], p1[1]],
+        [0.3, 0.5, p1[0], p1[1]],
+        [p1[0] - 0.1, p1[1], p1[0], p1[1]],
+        [p1[0], p1[1], p1[0], p1[1]],
+        [p1[0], p1[1] + 0.1, p1[0], p1[1] + 0.1],
+        [0.9, 0.9, 0.9, 0.9],
+    ];
+    let mut path = pieces_through(g, &names, &corners);
+    let mut world = MockWorld::new(g, vec![]);
+    let report = remove_detours(&mut world, g, &mut path);
+    assert_eq!((report.cuts, report.relays), (1, 1), "{report:?}");
+    let got: Vec<&str> = (path.pieces.iter())
+        .map(|p| g.transition(p.transition).name.as_str())
+        .collect();
+    assert_eq!(
+        got,
+        ["g > o | f_01", "g > o | f_12", "g > o | f_23", "Loop | 0"]
+    );
+    assert_eq!(path.pieces[0].path.first().unwrap(), corners[0].as_slice());
+    assert_eq!(path.pieces[3].path.last().unwrap(), corners[12].as_slice());
+    // The grasp is solved anew where the object lay at the start, each piece on its leaf
+    // and collision-free, consecutive pieces joined.
+    assert!((path.pieces[1].path.last().unwrap().iter())
+        .zip([p0[0], p0[1], p0[0], p0[1]])
+        .all(|(a, b)| (a - b).abs() < 1e-9));
+    for w in path.pieces.windows(2) {
+        assert_eq!(w[0].path.last(), w[1].path.first());
+    }
+    for piece in &path.pieces {
+        let q0 = piece.path.first().unwrap().to_vec();
+        assert_eq!(
+            world.validate_polyline(piece.transition, &piece.path),
+            PolylineValidity::Valid
+        );
+        for q in piece.path.points() {
+            assert!(world.leaf_residual(piece.transition, &q0, q) < 1e-9);
+        }
+    }
+}
+
+#[test]
 fn shortest_state_sequences_count_a_waypoint_transition_once() {
     let m = mock_graph();
     let g = &m.graph;

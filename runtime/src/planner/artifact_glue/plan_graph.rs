@@ -412,6 +412,23 @@ impl PlanGraph {
         self.draw_by_weight(state, closer, rng)
     }
 
+    /// The state-sequence steps from `from` to `to` (top-level transitions the search may
+    /// draw, waypoint ones included), in graph order.
+    pub fn state_steps(
+        &self,
+        from: StateId,
+        to: StateId,
+    ) -> impl Iterator<Item = TransitionId> + '_ {
+        self.states[from.index()]
+            .outgoing
+            .iter()
+            .copied()
+            .filter(move |&t| {
+                let tr = &self.transitions[t.index()];
+                tr.to == to && tr.is_state_step()
+            })
+    }
+
     /// The transitions that go directly from `from` to `to` without waypoints and may
     /// connect two configurations (weight `>= 0`), in graph order.
     pub fn connecting_transitions(

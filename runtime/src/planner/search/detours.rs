@@ -20,6 +20,14 @@
 //! — must project onto the leaf to its end and be collision-free. A connection replaces the
 //! pieces between the two junctions when they leave the state (a detour) or when it is
 //! shorter; the walk goes on from the junction reached.
+//!
+//! A later junction in another state, reached through more than one state change, may also
+//! be *relayed*: one state-changing transition from the first junction's state to the
+//! other's is solved anew from the first junction (its waypoint configurations projected
+//! onto their targets through the configuration before them, aimed at the later junction),
+//! and its end is joined to the later junction by the target state's loop as above. An
+//! object picked up, put down elsewhere and picked up by the other hand is then picked up
+//! by that hand where it lay.
 
 use crate::graph::{StateId, TransitionId};
 use crate::planner::{
@@ -35,10 +43,17 @@ pub struct DetourReport {
     pub cuts: usize,
     /// Pieces removed in all (a cut replaces several pieces by one).
     pub pieces_removed: usize,
+    /// Of the cuts, the relays (a transition solved anew, then the target state's loop).
+    pub relays: usize,
 }
 
 /// How close (configuration distance) a projected path must end to the junction it aims at.
 const REACHED_DISTANCE: f64 = 1e-4;
+
+/// Fractions of the way from the configuration before a waypoint to the junction aimed at
+/// from which a relay's waypoint projection is retried when the junction's own does not
+/// converge.
+const RELAY_RETRY_FRACTIONS: [f64; 2] = [0.5, 0.2];
 
 /// Cuts the detours of `path` in place; see the module doc.
 pub fn remove_detours<C: PlanningContext>(
@@ -46,20 +61,19 @@ pub fn remove_detours<C: PlanningContext>(
     graph: &PlanGraph,
     path: &mut ManipulationPath,
 ) -> DetourReport {
-    let mut report = DetourReport::default();
     let n = path.pieces.len();
     if n < 2 {
-        return report;
+        return DetourReport::default();
     }
     // Junction k is the configuration before piece k (k = n: the path's end).
-    let state_at = |k: usize| -> StateId {
-        match k {
+    let states: Vec<StateId> = (0..=n)
+        .map(|k| match k {
             0 => graph.transition(path.pieces[0].transition).from,
             _ => graph.transition(path.pieces[k - 1].transition).to,
-        }
-    };
+        })
+        .collect();
     let junctions: Vec<usize> = (0..=n)
-        .filter(|&k| !graph.state(state_at(k)).is_waypoint)
+        .filter(|&k| !graph.state(states[k]).is_waypoint)
         .collect();
     // Length of the path up to junction k (the pieces between two junctions replaced by a
     // connection that does not leave the state must be longer than it).
@@ -69,79 +83,238 @@ pub fn remove_detours<C: PlanningContext>(
         length_to.push(length_to.last().copied().unwrap_or(0.0) + p.path.length(ctx));
     }
     let nq = ctx.nq();
-    let mut projected = Polyline::new(nq);
-    let mut leg = Polyline::new(nq);
+    let mut cutter = Cutter {
+        ctx,
+        graph,
+        path,
+        states,
+        junctions,
+        length_to,
+        report: DetourReport::default(),
+        projected: Polyline::new(nq),
+        leg: Polyline::new(nq),
+    };
     let mut pieces: Vec<PathPiece> = Vec::with_capacity(n);
     let mut i = 0;
     while i < n {
-        let from = state_at(i);
-        let q_i = junction(path, i).to_vec();
-        let mut cut = None;
-        for &j in junctions.iter().rev().take_while(|&&j| j >= i + 2) {
-            let to = state_at(j);
-            let detour = (i..j).any(|k| state_at(k) != from);
-            let before = length_to[j] - length_to[i];
-            let q_j = junction(path, j).to_vec();
-            let transitions: Vec<TransitionId> = graph.connecting_transitions(from, to).collect();
-            for t in transitions {
-                if !ctx.on_leaf(t, &q_i, &q_j) {
-                    continue;
-                }
-                // Straight, else through the first and last configurations between the two
-                // junctions that lie on the leaf too (the lifts of a release and a re-grasp).
-                let via: Vec<usize> = ((i + 1)..j)
-                    .filter(|&k| ctx.on_leaf(t, &q_i, junction(path, k)))
-                    .collect();
-                let mut routes = vec![vec![i, j]];
-                match (via.first(), via.last()) {
-                    (Some(&a), Some(&b)) if a == b => routes.push(vec![i, a, j]),
-                    (Some(&a), Some(&b)) => routes.push(vec![i, a, b, j]),
-                    _ => {}
-                }
-                for route in routes {
-                    report.attempts += 1;
-                    let points: Vec<&[f64]> = route.iter().map(|&k| junction(path, k)).collect();
-                    if !project_route(ctx, t, &points, &mut projected, &mut leg) {
-                        continue;
-                    }
-                    if !(detour || projected.length(ctx) < before) {
-                        continue;
-                    }
-                    if matches!(
-                        ctx.validate_polyline(t, &projected),
-                        PolylineValidity::Valid
-                    ) {
-                        cut = Some((j, t));
-                        break;
-                    }
-                }
-                if cut.is_some() {
-                    break;
-                }
-            }
-            if cut.is_some() {
-                break;
-            }
-        }
+        let later: Vec<usize> = (cutter.junctions.iter().rev())
+            .copied()
+            .take_while(|&j| j >= i + 2)
+            .collect();
+        let cut = later.into_iter().find_map(|j| {
+            let cut = cutter.direct(i, j).or_else(|| cutter.relay(i, j));
+            cut.map(|c| (j, c))
+        });
         match cut {
-            Some((j, t)) => {
-                pieces.push(PathPiece {
-                    transition: t,
-                    parent: None,
-                    path: std::mem::replace(&mut projected, Polyline::new(nq)),
-                });
-                report.cuts += 1;
-                report.pieces_removed += j - i - 1;
+            Some((j, replacement)) => {
+                cutter.report.cuts += 1;
+                cutter.report.pieces_removed += (j - i).saturating_sub(replacement.len());
+                pieces.extend(replacement);
                 i = j;
             }
             None => {
-                pieces.push(path.pieces[i].clone());
+                pieces.push(cutter.path.pieces[i].clone());
                 i += 1;
             }
         }
     }
+    let report = cutter.report;
     path.pieces = pieces;
     report
+}
+
+/// The state of one [`remove_detours`] pass over a path.
+struct Cutter<'a, C> {
+    ctx: &'a mut C,
+    graph: &'a PlanGraph,
+    path: &'a ManipulationPath,
+    /// The state of each junction (configuration before piece k; k = n: the end).
+    states: Vec<StateId>,
+    /// The junctions in a non-waypoint state, in order.
+    junctions: Vec<usize>,
+    /// The path's length up to each junction.
+    length_to: Vec<f64>,
+    report: DetourReport,
+    projected: Polyline,
+    leg: Polyline,
+}
+
+impl<C: PlanningContext> Cutter<'_, C> {
+    /// One piece of a transition from junction `i`'s state to junction `j`'s joining them
+    /// directly (straight, else through the first and last configurations between them on
+    /// its leaf), when it cuts a detour or is shorter.
+    fn direct(&mut self, i: usize, j: usize) -> Option<Vec<PathPiece>> {
+        let (from, to) = (self.states[i], self.states[j]);
+        let detour = (i..j).any(|k| self.states[k] != from);
+        let before = self.length_to[j] - self.length_to[i];
+        let q_i = junction(self.path, i);
+        let q_j = junction(self.path, j);
+        let transitions: Vec<TransitionId> = self.graph.connecting_transitions(from, to).collect();
+        for t in transitions {
+            if !self.ctx.on_leaf(t, q_i, q_j) {
+                continue;
+            }
+            // Straight, else through the first and last configurations between the two
+            // junctions that lie on the leaf too (the lifts of a release and a re-grasp).
+            let via: Vec<usize> = ((i + 1)..j)
+                .filter(|&k| self.ctx.on_leaf(t, q_i, junction(self.path, k)))
+                .collect();
+            let mut routes = vec![vec![i, j]];
+            match (via.first(), via.last()) {
+                (Some(&a), Some(&b)) if a == b => routes.push(vec![i, a, j]),
+                (Some(&a), Some(&b)) => routes.push(vec![i, a, b, j]),
+                _ => {}
+            }
+            for route in routes {
+                self.report.attempts += 1;
+                let points: Vec<&[f64]> = route.iter().map(|&k| junction(self.path, k)).collect();
+                if !project_route(self.ctx, t, &points, &mut self.projected, &mut self.leg) {
+                    continue;
+                }
+                if !(detour || self.projected.length(self.ctx) < before) {
+                    continue;
+                }
+                if matches!(
+                    self.ctx.validate_polyline(t, &self.projected),
+                    PolylineValidity::Valid
+                ) {
+                    let path = std::mem::replace(&mut self.projected, Polyline::new(q_i.len()));
+                    return Some(vec![PathPiece {
+                        transition: t,
+                        parent: None,
+                        path,
+                    }]);
+                }
+            }
+        }
+        None
+    }
+
+    /// The pieces of a relay from junction `i` to junction `j` in another state, reached
+    /// through more than one state change: a state step between their states solved anew
+    /// from `i` (aimed at where the path last entered `j`'s state), then that state's loop
+    /// to `j`.
+    fn relay(&mut self, i: usize, j: usize) -> Option<Vec<PathPiece>> {
+        let (from, to) = (self.states[i], self.states[j]);
+        let between = || self.junctions.iter().copied().filter(|&k| k > i && k <= j);
+        let mut changes = 0;
+        let mut prev = from;
+        for k in between() {
+            changes += usize::from(self.states[k] != prev);
+            prev = self.states[k];
+        }
+        if to == from || changes < 2 {
+            return None;
+        }
+        let entry = (between().rev())
+            .take_while(|&k| self.states[k] == to)
+            .last()
+            .unwrap_or(j);
+        let (q_i, q_entry, q_j) = (
+            junction(self.path, i),
+            junction(self.path, entry),
+            junction(self.path, j),
+        );
+        let steps: Vec<TransitionId> = self.graph.state_steps(from, to).collect();
+        for w in steps {
+            self.report.attempts += 1;
+            if let Some(pieces) = relay(self.ctx, self.graph, w, q_i, q_entry, q_j) {
+                self.report.relays += 1;
+                return Some(pieces);
+            }
+        }
+        None
+    }
+}
+
+/// The pieces of a relay from `q_i` to `q_j` through the state-changing transition `w`
+/// (its sub-edges for a waypoint transition, the first aimed at `q_aim`), then the loop of
+/// `w`'s target state to `q_j`; `None` when a projection does not converge or a piece
+/// collides.
+fn relay<C: PlanningContext>(
+    ctx: &mut C,
+    graph: &PlanGraph,
+    w: TransitionId,
+    q_i: &[f64],
+    q_aim: &[f64],
+    q_j: &[f64],
+) -> Option<Vec<PathPiece>> {
+    let tr = graph.transition(w);
+    let chain: Vec<TransitionId> = if tr.waypoints.is_empty() {
+        vec![w]
+    } else {
+        tr.waypoints.clone()
+    };
+    let parent = (!tr.waypoints.is_empty()).then_some(w);
+    let nq = ctx.nq();
+    let mut pieces = Vec::with_capacity(chain.len() + 1);
+    let mut q_prev = q_i.to_vec();
+    let mut target = vec![0.0; nq];
+    for (m, &e) in chain.iter().enumerate() {
+        // The first configuration aims at the later junction, the waypoints after it stay
+        // near the one before (the target state's loop joins the later junction).
+        let aim: &[f64] = if m == 0 { q_aim } else { &q_prev };
+        let level_set = !graph.transition(e).leaf_sources.is_empty();
+        let aim = aim.to_vec();
+        let mut converged = false;
+        for f in std::iter::once(1.0).chain(RELAY_RETRY_FRACTIONS) {
+            ctx.interpolate(&q_prev, &aim, f, &mut target);
+            converged = if level_set {
+                ctx.project_target_on_leaf(e, &q_prev, q_aim, &mut target)
+            } else {
+                ctx.project_target(e, &q_prev, &mut target)
+            };
+            if converged {
+                break;
+            }
+        }
+        if !converged {
+            return None;
+        }
+        let path = leaf_piece(ctx, e, &q_prev, &target)?;
+        q_prev.copy_from_slice(&target);
+        pieces.push(PathPiece {
+            transition: e,
+            parent,
+            path,
+        });
+    }
+    if ctx.distance(&q_prev, q_j) >= REACHED_DISTANCE {
+        let loops: Vec<TransitionId> = graph.connecting_transitions(tr.to, tr.to).collect();
+        let (t, path) = loops.into_iter().find_map(|t| {
+            if !ctx.on_leaf(t, &q_prev, q_j) {
+                return None;
+            }
+            leaf_piece(ctx, t, &q_prev, q_j).map(|p| (t, p))
+        })?;
+        pieces.push(PathPiece {
+            transition: t,
+            parent: None,
+            path,
+        });
+    }
+    Some(pieces)
+}
+
+/// The straight path `q0 → q1` projected onto the leaf of `transition` through `q0`, when
+/// it reaches `q1` and is collision-free.
+fn leaf_piece<C: PlanningContext>(
+    ctx: &mut C,
+    transition: TransitionId,
+    q0: &[f64],
+    q1: &[f64],
+) -> Option<Polyline> {
+    let mut path = Polyline::new(q0.len());
+    let reached = ctx.project_path(transition, q0, q0, q1, &mut path)
+        && path
+            .last()
+            .is_some_and(|q| ctx.distance(q, q1) < REACHED_DISTANCE);
+    let valid = reached
+        && matches!(
+            ctx.validate_polyline(transition, &path),
+            PolylineValidity::Valid
+        );
+    valid.then_some(path)
 }
 
 /// Projects the straight legs between consecutive `points` onto the leaf of `transition`
