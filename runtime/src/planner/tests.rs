@@ -620,17 +620,20 @@ fn a_put_down_and_re_grasp_on_the_way_to_a_held_end_is_relayed_by_one_grasp() {
     let got: Vec<&str> = (path.pieces.iter())
         .map(|p| g.transition(p.transition).name.as_str())
         .collect();
-    assert_eq!(
-        got,
-        ["g > o | f_01", "g > o | f_12", "g > o | f_23", "Loop | 0"]
-    );
+    // The grasp's last sub-edge, in the held state, carries the object on to the end.
+    assert_eq!(got, ["g > o | f_01", "g > o | f_12", "g > o | f_23"]);
     assert_eq!(path.pieces[0].path.first().unwrap(), corners[0].as_slice());
-    assert_eq!(path.pieces[3].path.last().unwrap(), corners[12].as_slice());
-    // The grasp is solved anew where the object lay at the start, each piece on its leaf
-    // and collision-free, consecutive pieces joined.
+    assert_eq!(path.pieces[2].path.last().unwrap(), corners[12].as_slice());
+    // The grasp is solved anew where the object lay at the start.
     assert!((path.pieces[1].path.last().unwrap().iter())
         .zip([p0[0], p0[1], p0[0], p0[1]])
         .all(|(a, b)| (a - b).abs() < 1e-9));
+    assert_joined_on_leaves(&mut world, &path);
+}
+
+/// Consecutive pieces of `path` share their ends; each piece is on its leaf and
+/// collision-free.
+fn assert_joined_on_leaves(world: &mut MockWorld, path: &ManipulationPath) {
     for w in path.pieces.windows(2) {
         assert_eq!(w[0].path.last(), w[1].path.first());
     }
@@ -644,6 +647,56 @@ fn a_put_down_and_re_grasp_on_the_way_to_a_held_end_is_relayed_by_one_grasp() {
             assert!(world.leaf_residual(piece.transition, &q0, q) < 1e-9);
         }
     }
+}
+
+#[test]
+fn a_put_down_exactly_where_the_other_release_put_it_is_relayed_backwards() {
+    let m = mock_graph();
+    let g = &m.graph;
+    let (p1, p2) = ([0.5, -0.4], [0.5, 0.3]);
+    // Held at the start: put down at p1, walk, grasp again, put down at p2 (the end).
+    let names = [
+        "Loop | 0",
+        "g < o | 0_32",
+        "g < o | 0_21",
+        "g < o | 0_10",
+        "Loop | f",
+        "g > o | f_01",
+        "g > o | f_12",
+        "g > o | f_23",
+        "Loop | 0",
+        "g < o | 0_32",
+        "g < o | 0_21",
+        "g < o | 0_10",
+    ];
+    let corners = [
+        [0.2, -0.2, 0.2, -0.2],
+        [p1[0], p1[1] + 0.1, p1[0], p1[1] + 0.1],
+        [p1[0], p1[1], p1[0], p1[1]],
+        [p1[0] - 0.1, p1[1], p1[0], p1[1]],
+        [0.2, p1[1], p1[0], p1[1]],
+        [0.3, 0.5, p1[0], p1[1]],
+        [p1[0] - 0.1, p1[1], p1[0], p1[1]],
+        [p1[0], p1[1], p1[0], p1[1]],
+        [p1[0], p1[1] + 0.1, p1[0], p1[1] + 0.1],
+        [p2[0], p2[1] + 0.1, p2[0], p2[1] + 0.1],
+        [p2[0], p2[1], p2[0], p2[1]],
+        [p2[0] - 0.1, p2[1], p2[0], p2[1]],
+        [0.0, 0.5, p2[0], p2[1]],
+    ];
+    let mut path = pieces_through(g, &names, &corners);
+    let mut world = MockWorld::new(g, vec![]);
+    let report = remove_detours(&mut world, g, &mut path);
+    assert_eq!((report.cuts, report.relays), (1, 1), "{report:?}");
+    // A release solved forward puts the object down where its projection lands, not at
+    // p2: the grasp solved from the end and run backwards puts it at p2 exactly.
+    let got: Vec<&str> = (path.pieces.iter())
+        .map(|p| g.transition(p.transition).name.as_str())
+        .collect();
+    assert_eq!(got, ["g < o | 0_32", "g < o | 0_21", "g < o | 0_10"]);
+    assert_eq!(path.pieces[0].path.first().unwrap(), corners[0].as_slice());
+    assert_eq!(path.pieces[2].path.last().unwrap(), corners[12].as_slice());
+    assert_joined_on_leaves(&mut world, &path);
 }
 
 #[test]

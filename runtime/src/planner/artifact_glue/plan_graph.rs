@@ -419,14 +419,7 @@ impl PlanGraph {
         from: StateId,
         to: StateId,
     ) -> impl Iterator<Item = TransitionId> + '_ {
-        self.states[from.index()]
-            .outgoing
-            .iter()
-            .copied()
-            .filter(move |&t| {
-                let tr = &self.transitions[t.index()];
-                tr.to == to && tr.is_state_step()
-            })
+        self.outgoing_where(from, move |tr| tr.to == to && tr.is_state_step())
     }
 
     /// The transitions that go directly from `from` to `to` without waypoints and may
@@ -436,13 +429,21 @@ impl PlanGraph {
         from: StateId,
         to: StateId,
     ) -> impl Iterator<Item = TransitionId> + '_ {
+        self.outgoing_where(from, move |tr| {
+            tr.to == to && tr.weight >= 0 && tr.waypoints.is_empty()
+        })
+    }
+
+    /// The transitions out of `from` that satisfy `keep`, in graph order.
+    fn outgoing_where(
+        &self,
+        from: StateId,
+        keep: impl Fn(&PlanTransition) -> bool + 'static,
+    ) -> impl Iterator<Item = TransitionId> + '_ {
         self.states[from.index()]
             .outgoing
             .iter()
             .copied()
-            .filter(move |&t| {
-                let tr = &self.transitions[t.index()];
-                tr.to == to && tr.weight >= 0 && tr.waypoints.is_empty()
-            })
+            .filter(move |&t| keep(&self.transitions[t.index()]))
     }
 }

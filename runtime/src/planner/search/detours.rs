@@ -27,7 +27,9 @@
 //! onto their targets through the configuration before them, aimed at the later junction),
 //! and its end is joined to the later junction by the target state's loop as above. An
 //! object picked up, put down elsewhere and picked up by the other hand is then picked up
-//! by that hand where it lay.
+//! by that hand where it lay. Failing that, the step back from the later state is solved
+//! from the later junction, joined to the first by the first state's loop, and run
+//! backwards: a hand puts an object down exactly where the other hand would have.
 
 use crate::graph::{StateId, TransitionId};
 use crate::planner::{
@@ -193,10 +195,12 @@ impl<C: PlanningContext> Cutter<'_, C> {
     /// The pieces of a relay from junction `i` to junction `j` in another state, reached
     /// through more than one state change: a state step between their states solved anew
     /// from `i` (aimed at where the path last entered `j`'s state), then that state's loop
-    /// to `j`.
+    /// to `j`; else the step back from `j`'s state solved from `j` (aimed at where the path
+    /// last left `i`'s state), joined to `i` by its state's loop, and run backwards (an
+    /// object put down exactly where the goal has it).
     fn relay(&mut self, i: usize, j: usize) -> Option<Vec<PathPiece>> {
         let (from, to) = (self.states[i], self.states[j]);
-        let between = || self.junctions.iter().copied().filter(|&k| k > i && k <= j);
+        let between = || self.junctions.iter().copied().filter(|&k| k >= i && k <= j);
         let mut changes = 0;
         let mut prev = from;
         for k in between() {
@@ -210,15 +214,31 @@ impl<C: PlanningContext> Cutter<'_, C> {
             .take_while(|&k| self.states[k] == to)
             .last()
             .unwrap_or(j);
-        let (q_i, q_entry, q_j) = (
-            junction(self.path, i),
-            junction(self.path, entry),
-            junction(self.path, j),
-        );
-        let steps: Vec<TransitionId> = self.graph.state_steps(from, to).collect();
-        for w in steps {
+        let exit = between()
+            .take_while(|&k| self.states[k] == from)
+            .last()
+            .unwrap_or(i);
+        let q = |k: usize| junction(self.path, k);
+        let forward: Vec<TransitionId> = self.graph.state_steps(from, to).collect();
+        for w in forward {
             self.report.attempts += 1;
-            if let Some(pieces) = relay(self.ctx, self.graph, w, q_i, q_entry, q_j) {
+            if let Some(pieces) = relay(self.ctx, self.graph, w, q(i), q(entry), q(j)) {
+                self.report.relays += 1;
+                return Some(pieces);
+            }
+        }
+        let backward: Vec<TransitionId> = self.graph.state_steps(to, from).collect();
+        for w in backward {
+            self.report.attempts += 1;
+            let Some(pieces) = relay(self.ctx, self.graph, w, q(j), q(exit), q(i)) else {
+                continue;
+            };
+            let reversed: Option<Vec<PathPiece>> = pieces
+                .iter()
+                .rev()
+                .map(|p| p.reversed(self.graph))
+                .collect();
+            if let Some(pieces) = reversed {
                 self.report.relays += 1;
                 return Some(pieces);
             }
@@ -280,6 +300,19 @@ fn relay<C: PlanningContext>(
         });
     }
     if ctx.distance(&q_prev, q_j) >= REACHED_DISTANCE {
+        // A last sub-edge that lies in the target state and did not move carries on to `q_j`
+        // itself when `q_j` is on its leaf (no piece of zero length).
+        let last = pieces.last_mut()?;
+        let e = last.transition;
+        if last.path.length(&*ctx) < REACHED_DISTANCE
+            && graph.transition(e).containing_state == tr.to
+            && ctx.on_leaf(e, &q_prev, q_j)
+        {
+            if let Some(path) = leaf_piece(ctx, e, &q_prev, q_j) {
+                last.path = path;
+                return Some(pieces);
+            }
+        }
         let loops: Vec<TransitionId> = graph.connecting_transitions(tr.to, tr.to).collect();
         let (t, path) = loops.into_iter().find_map(|t| {
             if !ctx.on_leaf(t, &q_prev, q_j) {

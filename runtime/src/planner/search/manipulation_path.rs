@@ -7,7 +7,7 @@
 
 use crate::graph::TransitionId;
 
-use crate::planner::{ConfigurationSpace, Polyline};
+use crate::planner::{ConfigurationSpace, PlanGraph, Polyline};
 
 /// One piece of a manipulation path, inside one transition (a sub-edge for waypoint
 /// transitions).
@@ -19,6 +19,23 @@ pub struct PathPiece {
     pub parent: Option<TransitionId>,
     /// Its configurations.
     pub path: Polyline,
+}
+
+impl PathPiece {
+    /// The piece run backwards, labelled with the reverse transition (and the reverse of its
+    /// waypoint transition); `None` when the graph has no reverse for one of them.
+    pub fn reversed(&self, graph: &PlanGraph) -> Option<PathPiece> {
+        let transition = graph.transition(self.transition).reverse?;
+        let parent = match self.parent {
+            Some(parent) => Some(graph.transition(parent).reverse?),
+            None => None,
+        };
+        Some(PathPiece {
+            transition,
+            parent,
+            path: self.path.reversed(),
+        })
+    }
 }
 
 /// A path from the initial configuration to a goal configuration.

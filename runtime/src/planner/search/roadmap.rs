@@ -8,7 +8,7 @@
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
-use crate::graph::{StateId, TransitionId};
+use crate::graph::StateId;
 
 use crate::planner::{ManipulationPath, PathPiece, PlanGraph};
 
@@ -138,7 +138,7 @@ impl Roadmap {
                 path.pieces.extend(edge.pieces.iter().cloned());
             } else {
                 for p in edge.pieces.iter().rev() {
-                    path.pieces.push(reverse_piece(graph, p)?);
+                    path.pieces.push(p.reversed(graph)?);
                 }
             }
         }
@@ -150,17 +150,4 @@ fn reversible(graph: &PlanGraph, edge: &Edge) -> bool {
     edge.pieces
         .iter()
         .all(|p| graph.transition(p.transition).reverse.is_some())
-}
-
-fn reverse_piece(graph: &PlanGraph, p: &PathPiece) -> Option<PathPiece> {
-    let transition: TransitionId = graph.transition(p.transition).reverse?;
-    let parent = match p.parent {
-        Some(parent) => Some(graph.transition(parent).reverse?),
-        None => None,
-    };
-    Some(PathPiece {
-        transition,
-        parent,
-        path: p.path.reversed(),
-    })
 }
