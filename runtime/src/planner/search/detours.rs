@@ -52,10 +52,10 @@ pub struct DetourReport {
 /// How close (configuration distance) a projected path must end to the junction it aims at.
 const REACHED_DISTANCE: f64 = 1e-4;
 
-/// Fractions of the way from the configuration before a waypoint to the junction aimed at
-/// from which a relay's waypoint projection is retried when the junction's own does not
-/// converge.
-const RELAY_RETRY_FRACTIONS: [f64; 2] = [0.5, 0.2];
+/// Fractions of the way from the configuration before a waypoint to the configuration
+/// aimed at, from which a relay's waypoint is projected in turn (the aim itself first; 0:
+/// the target nearest the configuration before it).
+const RELAY_FRACTIONS: [f64; 4] = [1.0, 0.5, 0.2, 0.0];
 
 /// Cuts the detours of `path` in place; see the module doc.
 pub fn remove_detours<C: PlanningContext>(
@@ -219,10 +219,23 @@ impl<C: PlanningContext> Cutter<'_, C> {
             .last()
             .unwrap_or(i);
         let q = |k: usize| junction(self.path, k);
+        // The configurations next to the path's own entry into `to` and exit from `from`
+        // (a grasp's lift, a release's lift) route the loops that join a relay.
+        let lift_before_entry = (entry > i + 1).then(|| q(entry - 1));
+        let lift_after_exit = (exit + 1 < j).then(|| q(exit + 1));
         let forward: Vec<TransitionId> = self.graph.state_steps(from, to).collect();
         for w in forward {
             self.report.attempts += 1;
-            if let Some(pieces) = relay(self.ctx, self.graph, w, q(i), q(entry), q(j)) {
+            let relayed = relay(
+                self.ctx,
+                self.graph,
+                w,
+                q(i),
+                q(entry),
+                lift_before_entry,
+                q(j),
+            );
+            if let Some(pieces) = relayed {
                 self.report.relays += 1;
                 return Some(pieces);
             }
@@ -230,7 +243,16 @@ impl<C: PlanningContext> Cutter<'_, C> {
         let backward: Vec<TransitionId> = self.graph.state_steps(to, from).collect();
         for w in backward {
             self.report.attempts += 1;
-            let Some(pieces) = relay(self.ctx, self.graph, w, q(j), q(exit), q(i)) else {
+            let relayed = relay(
+                self.ctx,
+                self.graph,
+                w,
+                q(j),
+                q(exit),
+                lift_after_exit,
+                q(i),
+            );
+            let Some(pieces) = relayed else {
                 continue;
             };
             let reversed: Option<Vec<PathPiece>> = pieces
@@ -249,14 +271,16 @@ impl<C: PlanningContext> Cutter<'_, C> {
 
 /// The pieces of a relay from `q_i` to `q_j` through the state-changing transition `w`
 /// (its sub-edges for a waypoint transition, the first aimed at `q_aim`), then the loop of
-/// `w`'s target state to `q_j`; `None` when a projection does not converge or a piece
-/// collides.
+/// `w`'s target state to `q_j` — straight, else through `q_via` (the path's configuration
+/// before it entered that state: a grasp's lift); `None` when a projection does not
+/// converge or a piece collides.
 fn relay<C: PlanningContext>(
     ctx: &mut C,
     graph: &PlanGraph,
     w: TransitionId,
     q_i: &[f64],
     q_aim: &[f64],
+    q_via: Option<&[f64]>,
     q_j: &[f64],
 ) -> Option<Vec<PathPiece>> {
     let tr = graph.transition(w);
@@ -276,22 +300,21 @@ fn relay<C: PlanningContext>(
         let aim: &[f64] = if m == 0 { q_aim } else { &q_prev };
         let level_set = !graph.transition(e).leaf_sources.is_empty();
         let aim = aim.to_vec();
-        let mut converged = false;
-        for f in std::iter::once(1.0).chain(RELAY_RETRY_FRACTIONS) {
+        // The target aimed at, else nearer the configuration before it (fractions of the
+        // way): the first whose piece projects and is collision-free.
+        let path = RELAY_FRACTIONS.iter().find_map(|&f| {
             ctx.interpolate(&q_prev, &aim, f, &mut target);
-            converged = if level_set {
+            let converged = if level_set {
                 ctx.project_target_on_leaf(e, &q_prev, q_aim, &mut target)
             } else {
                 ctx.project_target(e, &q_prev, &mut target)
             };
             if converged {
-                break;
+                leaf_piece(ctx, e, &q_prev, &target)
+            } else {
+                None
             }
-        }
-        if !converged {
-            return None;
-        }
-        let path = leaf_piece(ctx, e, &q_prev, &target)?;
+        })?;
         q_prev.copy_from_slice(&target);
         pieces.push(PathPiece {
             transition: e,
@@ -300,26 +323,24 @@ fn relay<C: PlanningContext>(
         });
     }
     if ctx.distance(&q_prev, q_j) >= REACHED_DISTANCE {
+        let mut routes: Vec<Vec<&[f64]>> = vec![vec![&q_prev, q_j]];
+        routes.extend(q_via.map(|v| vec![&q_prev[..], v, q_j]));
         // A last sub-edge that lies in the target state and did not move carries on to `q_j`
         // itself when `q_j` is on its leaf (no piece of zero length).
         let last = pieces.last_mut()?;
         let e = last.transition;
         if last.path.length(&*ctx) < REACHED_DISTANCE
             && graph.transition(e).containing_state == tr.to
-            && ctx.on_leaf(e, &q_prev, q_j)
         {
-            if let Some(path) = leaf_piece(ctx, e, &q_prev, q_j) {
+            if let Some(path) = join(ctx, e, &routes) {
                 last.path = path;
                 return Some(pieces);
             }
         }
         let loops: Vec<TransitionId> = graph.connecting_transitions(tr.to, tr.to).collect();
-        let (t, path) = loops.into_iter().find_map(|t| {
-            if !ctx.on_leaf(t, &q_prev, q_j) {
-                return None;
-            }
-            leaf_piece(ctx, t, &q_prev, q_j).map(|p| (t, p))
-        })?;
+        let (t, path) = loops
+            .into_iter()
+            .find_map(|t| join(ctx, t, &routes).map(|p| (t, p)))?;
         pieces.push(PathPiece {
             transition: t,
             parent: None,
@@ -348,6 +369,33 @@ fn leaf_piece<C: PlanningContext>(
             PolylineValidity::Valid
         );
     valid.then_some(path)
+}
+
+/// The first of `routes` (each from its first configuration through the others) that lies
+/// on the leaf of `transition` through its first configuration, projects onto it and is
+/// collision-free.
+fn join<C: PlanningContext>(
+    ctx: &mut C,
+    transition: TransitionId,
+    routes: &[Vec<&[f64]>],
+) -> Option<Polyline> {
+    let nq = ctx.nq();
+    let (mut out, mut leg) = (Polyline::new(nq), Polyline::new(nq));
+    for route in routes {
+        let on_leaf = route[1..]
+            .iter()
+            .all(|q| ctx.on_leaf(transition, route[0], q));
+        if on_leaf
+            && project_route(ctx, transition, route, &mut out, &mut leg)
+            && matches!(
+                ctx.validate_polyline(transition, &out),
+                PolylineValidity::Valid
+            )
+        {
+            return Some(out);
+        }
+    }
+    None
 }
 
 /// Projects the straight legs between consecutive `points` onto the leaf of `transition`
