@@ -578,17 +578,10 @@ fn an_object_put_down_elsewhere_is_no_detour_and_a_wall_is_passed_on_the_leaf() 
     }
 }
 
-#[test]
-fn a_put_down_and_re_grasp_on_the_way_to_a_held_end_is_relayed_by_one_grasp() {
-    let m = mock_graph();
-    let g = &m.graph;
-    let (p0, p1) = ([0.5, -0.4], [0.5, 0.3]);
-    // Grasp at p0, carry, put down at p1, walk, grasp again at p1, carry to the end.
+/// The transitions and corners of a put-down at `p` (from the lift above it), a walk
+/// through `walk` and a re-grasp at `p` (up to its lift): what two relay tests share.
+fn put_down_and_pick_up(p: [f64; 2], walk: [[f64; 2]; 2]) -> ([&'static str; 7], [[f64; 4]; 7]) {
     let names = [
-        "g > o | f_01",
-        "g > o | f_12",
-        "g > o | f_23",
-        "Loop | 0",
         "g < o | 0_32",
         "g < o | 0_21",
         "g < o | 0_10",
@@ -596,39 +589,69 @@ fn a_put_down_and_re_grasp_on_the_way_to_a_held_end_is_relayed_by_one_grasp() {
         "g > o | f_01",
         "g > o | f_12",
         "g > o | f_23",
-        "Loop | 0",
     ];
+    // Corners after each piece.
     let corners = [
+        [p[0], p[1], p[0], p[1]],
+        [p[0] - 0.1, p[1], p[0], p[1]],
+        [walk[0][0], walk[0][1], p[0], p[1]],
+        [walk[1][0], walk[1][1], p[0], p[1]],
+        [p[0] - 0.1, p[1], p[0], p[1]],
+        [p[0], p[1], p[0], p[1]],
+        [p[0], p[1] + 0.1, p[0], p[1] + 0.1],
+    ];
+    (names, corners)
+}
+
+#[test]
+fn a_put_down_and_re_grasp_on_the_way_to_a_held_end_is_relayed_by_one_grasp() {
+    let m = mock_graph();
+    let g = &m.graph;
+    let (p0, p1) = ([0.5, -0.4], [0.5, 0.3]);
+    // Grasp at p0, carry, put down at p1, walk, grasp again at p1, carry to the end.
+    let (middle_names, middle) = put_down_and_pick_up(p1, [[0.2, p1[1]], [0.3, 0.5]]);
+    let mut names = vec!["g > o | f_01", "g > o | f_12", "g > o | f_23", "Loop | 0"];
+    names.extend(middle_names);
+    names.push("Loop | 0");
+    let mut corners = vec![
         [0.0, 0.0, p0[0], p0[1]],
         [p0[0] - 0.1, p0[1], p0[0], p0[1]],
         [p0[0], p0[1], p0[0], p0[1]],
         [p0[0], p0[1] + 0.1, p0[0], p0[1] + 0.1],
         [p1[0], p1[1] + 0.1, p1[0], p1[1] + 0.1],
-        [p1[0], p1[1], p1[0], p1[1]],
-        [p1[0] - 0.1, p1[1], p1[0], p1[1]],
-        [0.2, p1[1], p1[0], p1[1]],
-        [0.3, 0.5, p1[0], p1[1]],
-        [p1[0] - 0.1, p1[1], p1[0], p1[1]],
-        [p1[0], p1[1], p1[0], p1[1]],
-        [p1[0], p1[1] + 0.1, p1[0], p1[1] + 0.1],
-        [0.9, 0.9, 0.9, 0.9],
     ];
-    let mut path = pieces_through(g, &names, &corners);
-    let mut world = MockWorld::new(g, vec![]);
-    let report = remove_detours(&mut world, g, &mut path);
-    assert_eq!((report.cuts, report.relays), (1, 1), "{report:?}");
-    let got: Vec<&str> = (path.pieces.iter())
-        .map(|p| g.transition(p.transition).name.as_str())
-        .collect();
+    corners.extend(middle);
+    corners.push([0.9, 0.9, 0.9, 0.9]);
+    let (path, got) = relayed_once(g, &names, &corners);
     // The grasp's last sub-edge, in the held state, carries the object on to the end.
     assert_eq!(got, ["g > o | f_01", "g > o | f_12", "g > o | f_23"]);
-    assert_eq!(path.pieces[0].path.first().unwrap(), corners[0].as_slice());
-    assert_eq!(path.pieces[2].path.last().unwrap(), corners[12].as_slice());
     // The grasp is solved anew where the object lay at the start.
     assert!((path.pieces[1].path.last().unwrap().iter())
         .zip([p0[0], p0[1], p0[0], p0[1]])
         .all(|(a, b)| (a - b).abs() < 1e-9));
+}
+
+/// The path through `names` and `corners` after [`remove_detours`], which must cut one
+/// detour by a relay, keep the path's ends, join its pieces and keep each on its leaf and
+/// collision-free; with its transitions' names.
+fn relayed_once(
+    g: &PlanGraph,
+    names: &[&str],
+    corners: &[[f64; 4]],
+) -> (ManipulationPath, Vec<String>) {
+    let mut path = pieces_through(g, names, corners);
+    let mut world = MockWorld::new(g, vec![]);
+    let report = remove_detours(&mut world, g, &mut path);
+    assert_eq!((report.cuts, report.relays), (1, 1), "{report:?}");
+    let first = path.pieces.first().and_then(|p| p.path.first()).unwrap();
+    let last = path.pieces.last().and_then(|p| p.path.last()).unwrap();
+    assert_eq!(first, corners[0].as_slice());
+    assert_eq!(last, corners[corners.len() - 1].as_slice());
     assert_joined_on_leaves(&mut world, &path);
+    let got = (path.pieces.iter())
+        .map(|p| g.transition(p.transition).name.clone())
+        .collect();
+    (path, got)
 }
 
 /// Consecutive pieces of `path` share their ends; each piece is on its leaf and
@@ -655,48 +678,25 @@ fn a_put_down_exactly_where_the_other_release_put_it_is_relayed_backwards() {
     let g = &m.graph;
     let (p1, p2) = ([0.5, -0.4], [0.5, 0.3]);
     // Held at the start: put down at p1, walk, grasp again, put down at p2 (the end).
-    let names = [
-        "Loop | 0",
-        "g < o | 0_32",
-        "g < o | 0_21",
-        "g < o | 0_10",
-        "Loop | f",
-        "g > o | f_01",
-        "g > o | f_12",
-        "g > o | f_23",
-        "Loop | 0",
-        "g < o | 0_32",
-        "g < o | 0_21",
-        "g < o | 0_10",
-    ];
-    let corners = [
+    let (middle_names, middle) = put_down_and_pick_up(p1, [[0.2, p1[1]], [0.3, 0.5]]);
+    let mut names = vec!["Loop | 0"];
+    names.extend(middle_names);
+    names.extend(["Loop | 0", "g < o | 0_32", "g < o | 0_21", "g < o | 0_10"]);
+    let mut corners = vec![
         [0.2, -0.2, 0.2, -0.2],
         [p1[0], p1[1] + 0.1, p1[0], p1[1] + 0.1],
-        [p1[0], p1[1], p1[0], p1[1]],
-        [p1[0] - 0.1, p1[1], p1[0], p1[1]],
-        [0.2, p1[1], p1[0], p1[1]],
-        [0.3, 0.5, p1[0], p1[1]],
-        [p1[0] - 0.1, p1[1], p1[0], p1[1]],
-        [p1[0], p1[1], p1[0], p1[1]],
-        [p1[0], p1[1] + 0.1, p1[0], p1[1] + 0.1],
+    ];
+    corners.extend(middle);
+    corners.extend([
         [p2[0], p2[1] + 0.1, p2[0], p2[1] + 0.1],
         [p2[0], p2[1], p2[0], p2[1]],
         [p2[0] - 0.1, p2[1], p2[0], p2[1]],
         [0.0, 0.5, p2[0], p2[1]],
-    ];
-    let mut path = pieces_through(g, &names, &corners);
-    let mut world = MockWorld::new(g, vec![]);
-    let report = remove_detours(&mut world, g, &mut path);
-    assert_eq!((report.cuts, report.relays), (1, 1), "{report:?}");
+    ]);
     // A release solved forward puts the object down where its projection lands, not at
     // p2: the grasp solved from the end and run backwards puts it at p2 exactly.
-    let got: Vec<&str> = (path.pieces.iter())
-        .map(|p| g.transition(p.transition).name.as_str())
-        .collect();
+    let (_, got) = relayed_once(g, &names, &corners);
     assert_eq!(got, ["g < o | 0_32", "g < o | 0_21", "g < o | 0_10"]);
-    assert_eq!(path.pieces[0].path.first().unwrap(), corners[0].as_slice());
-    assert_eq!(path.pieces[2].path.last().unwrap(), corners[12].as_slice());
-    assert_joined_on_leaves(&mut world, &path);
 }
 
 #[test]

@@ -223,44 +223,31 @@ impl<C: PlanningContext> Cutter<'_, C> {
         // (a grasp's lift, a release's lift) route the loops that join a relay.
         let lift_before_entry = (entry > i + 1).then(|| q(entry - 1));
         let lift_after_exit = (exit + 1 < j).then(|| q(exit + 1));
-        let forward: Vec<TransitionId> = self.graph.state_steps(from, to).collect();
-        for w in forward {
-            self.report.attempts += 1;
-            let relayed = relay(
-                self.ctx,
-                self.graph,
-                w,
-                q(i),
-                q(entry),
-                lift_before_entry,
-                q(j),
-            );
-            if let Some(pieces) = relayed {
-                self.report.relays += 1;
-                return Some(pieces);
-            }
-        }
-        let backward: Vec<TransitionId> = self.graph.state_steps(to, from).collect();
-        for w in backward {
-            self.report.attempts += 1;
-            let relayed = relay(
-                self.ctx,
-                self.graph,
-                w,
-                q(j),
-                q(exit),
-                lift_after_exit,
-                q(i),
-            );
-            let Some(pieces) = relayed else {
-                continue;
-            };
-            let reversed: Option<Vec<PathPiece>> = pieces
-                .iter()
-                .rev()
-                .map(|p| p.reversed(self.graph))
-                .collect();
-            if let Some(pieces) = reversed {
+        // Forward: a step from `from` to `to` solved from `i`; backward: a step from `to`
+        // to `from` solved from `j`, run backwards.
+        let directions = [
+            (false, (from, to), (i, entry, j), lift_before_entry),
+            (true, (to, from), (j, exit, i), lift_after_exit),
+        ];
+        for (backward, (a, b), (start, aim, end), via) in directions {
+            let steps: Vec<TransitionId> = self.graph.state_steps(a, b).collect();
+            for w in steps {
+                self.report.attempts += 1;
+                let Some(pieces) = relay(self.ctx, self.graph, w, q(start), q(aim), via, q(end))
+                else {
+                    continue;
+                };
+                let pieces = if backward {
+                    let reversed: Option<Vec<PathPiece>> = pieces
+                        .iter()
+                        .rev()
+                        .map(|p| p.reversed(self.graph))
+                        .collect();
+                    let Some(reversed) = reversed else { continue };
+                    reversed
+                } else {
+                    pieces
+                };
                 self.report.relays += 1;
                 return Some(pieces);
             }
