@@ -246,10 +246,22 @@ fn the_ur5_example_succeeds_over_dds_between_two_processes() {
     let domain = domain(0);
     let robot = sim_robot(&dir, &domain, &[]);
     let node = serve(&dir, &domain);
-    let (_, robot_out) = succeeded(node, robot, &dir);
+    let (r, robot_out) = succeeded(node, robot, &dir);
     let s = summary(&robot_out);
     assert!(s["commands"].as_u64().unwrap() > 1000, "{s}");
     eprintln!("sim-robot: {s}");
+    // The held box stays in the hand as planned: the tracker's markers are compared with
+    // the arm where it was when they were read (compared with the arm where it had moved
+    // since, a carry drifted by 2.5 cm; simulated in one process, 0.6 cm).
+    for seg in r["execution"]["segments"].as_array().unwrap() {
+        for task in seg["tasks"].as_array().unwrap() {
+            let name = task["task"].as_str().unwrap();
+            let error = task["max_error"].as_f64().unwrap();
+            if name.contains(" holds ") {
+                assert!(error < 0.015, "{}: {name} {error} m", seg["transition"]);
+            }
+        }
+    }
 }
 
 #[test]

@@ -21,6 +21,11 @@
 //! deployment's `watchdog_ms`, a zero velocity (or the held position) is published, a
 //! [`WorldEventKind::RobotLost`] event is reported and every later command is zero.
 //! `time()` is the wall time since the port was made (s).
+//!
+//! A camera frame carries the configuration of the joint state whose stamp is nearest its
+//! markers' stamp (within [`STAMP_MATCH_S`], over the last [`HISTORY`] joint states): a
+//! tracker's message reaches the controller up to a frame period late, and the markers are
+//! compared with the arm where it was when they were read, not where it has moved since.
 
 use std::time::{Duration, Instant};
 
@@ -47,16 +52,58 @@ const AVERAGED_READINGS: usize = 10;
 /// Longest interval between two gripper commands (s).
 const GRIPPER_REPEAT_S: f64 = 0.1;
 
+/// Joint states kept to match a camera frame's stamp (a quarter of a second at 1 kHz).
+const HISTORY: usize = 256;
+
+/// Largest difference between a marker's stamp and the joint state matched to it (s).
+const STAMP_MATCH_S: f64 = 0.005;
+
+/// The last [`HISTORY`] configurations after a joint state, with its stamp (s).
+#[derive(Clone, Debug)]
+struct History {
+    stamps: Vec<f64>,
+    qs: Vec<DVector<f64>>,
+    next: usize,
+}
+
+impl History {
+    fn new(nq: usize) -> History {
+        History {
+            stamps: vec![f64::NAN; HISTORY],
+            qs: vec![DVector::zeros(nq); HISTORY],
+            next: 0,
+        }
+    }
+
+    fn push(&mut self, stamp_s: f64, q: &DVector<f64>) {
+        self.stamps[self.next] = stamp_s;
+        self.qs[self.next].copy_from(q);
+        self.next = (self.next + 1) % HISTORY;
+    }
+
+    /// The configuration whose stamp is nearest `stamp_s`, within [`STAMP_MATCH_S`].
+    fn at(&self, stamp_s: f64) -> Option<&DVector<f64>> {
+        let (k, gap) = (self.stamps.iter().enumerate())
+            .map(|(k, s)| (k, (s - stamp_s).abs()))
+            .filter(|(_, gap)| gap.is_finite())
+            .min_by(|a, b| a.1.total_cmp(&b.1))?;
+        (gap <= STAMP_MATCH_S).then(|| &self.qs[k])
+    }
+}
+
 /// The last readings of one tracked frame.
 #[derive(Clone, Debug, Default)]
 struct Track {
     readings: Vec<Se3>,
     next: usize,
     latest: Option<Se3>,
+    /// The stamp of the latest reading (s).
+    latest_stamp_s: Option<f64>,
 }
 
 impl Track {
-    fn push(&mut self, x: Se3) {
+    fn push(&mut self, x: Se3, stamp_s: f64) {
+        self.latest_stamp_s = Some(stamp_s);
         if self.readings.len() < AVERAGED_READINGS {
             self.readings.push(x);
         } else {
@@ -84,6 +131,7 @@ pub struct RosRobot {
     scene: Scene,
     kin: ModelKinematics,
     q: DVector<f64>,
+    history: History,
     forces: Vec<f64>,
     closures: Vec<f64>,
     objects: Vec<Track>,
@@ -164,6 +212,7 @@ impl RosRobot {
             base_heard: vec![false; wiring.bases.len()],
             wiring,
             q: DVector::from_column_slice(q0),
+            history: History::new(q0.len()),
             forces: vec![0.0; ng],
             closures: vec![0.0; ng],
             objects: vec![Track::default(); scene.objects.len()],
@@ -271,6 +320,7 @@ impl RosRobot {
                     }
                 }
             }
+            self.history.push(js.header.stamp.as_secs(), &self.q);
         }
         while let Ok(Some((tf, _))) = self.tracked.take() {
             for t in &tf.transforms {
@@ -278,7 +328,7 @@ impl RosRobot {
                     continue;
                 }
                 if let Some(x) = t.transform.to_se3() {
-                    self.track(&t.child_frame_id, x);
+                    self.track(&t.child_frame_id, x, t.header.stamp.as_secs());
                 }
             }
         }
@@ -289,7 +339,7 @@ impl RosRobot {
                 }
                 if let Some(x) = p.pose.to_se3() {
                     let frame = self.poses[k].0.clone();
-                    self.track(&frame, x);
+                    self.track(&frame, x, p.header.stamp.as_secs());
                 }
             }
         }
@@ -301,20 +351,20 @@ impl RosRobot {
         }
     }
 
-    /// A tracked pose `x` (world frame) of tf frame `child`.
-    fn track(&mut self, child: &str, x: Se3) {
+    /// A tracked pose `x` (world frame) of tf frame `child`, read at `stamp_s`.
+    fn track(&mut self, child: &str, x: Se3, stamp_s: f64) {
         if let Some(i) = self.wiring.bases.iter().position(|b| b.frame == child) {
             let b = &self.wiring.bases[i];
             set_free_flyer_pose(self.q.as_mut_slice(), b.idx_q, &b.base, &x);
             self.base_heard[i] = true;
         } else if let Some(i) = self.wiring.object_frames.iter().position(|f| f == child) {
-            self.objects[i].push(x);
+            self.objects[i].push(x, stamp_s);
             let o = &self.scene.objects[i];
             set_free_flyer_pose(self.q.as_mut_slice(), o.idx_q, &o.base, &x);
         } else if let Some(i) = self.wiring.fixture_frames.iter().position(|f| f == child) {
-            self.fixtures[i].push(x);
+            self.fixtures[i].push(x, stamp_s);
         } else if let Some(i) = self.wiring.gripper_frames.iter().position(|f| f == child) {
-            self.grippers[i].push(x);
+            self.grippers[i].push(x, stamp_s);
         }
     }
 
@@ -425,6 +475,14 @@ impl RobotPort for RosRobot {
             let x = self.gripper_pose(g, false);
             frame.grippers.push(x);
         }
+        // The markers the executor compares with the arm: the grippers' and the objects'.
+        let stamp = (self.grippers.iter().chain(&self.objects))
+            .filter_map(|t| t.latest_stamp_s)
+            .max_by(f64::total_cmp);
+        frame.q_at_frame.clear();
+        if let Some(q) = stamp.and_then(|s| self.history.at(s)) {
+            frame.q_at_frame.extend_from_slice(q.as_slice());
+        }
     }
 
     fn measure(&mut self) -> Measurements {
@@ -511,5 +569,26 @@ impl RobotPort for RosRobot {
 
     fn kind(&self) -> &str {
         "ros2"
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_marker_stamp_is_matched_to_the_nearest_joint_state_within_the_tolerance() {
+        let mut h = History::new(1);
+        assert!(h.at(0.0).is_none());
+        // One joint state a millisecond, more than the history holds: the oldest are gone.
+        for k in 0..(HISTORY + 10) {
+            let t = k as f64 * 1e-3;
+            h.push(t, &DVector::from_element(1, t));
+        }
+        let last = (HISTORY + 9) as f64 * 1e-3;
+        assert!((h.at(last - 0.0104).unwrap()[0] - (last - 0.010)).abs() < 1e-12);
+        assert!((h.at(last + 0.004).unwrap()[0] - last).abs() < 1e-12);
+        assert!(h.at(last + 0.006).is_none());
+        assert!(h.at(0.001).is_none(), "overwritten");
     }
 }

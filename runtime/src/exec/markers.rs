@@ -92,6 +92,10 @@ pub struct CameraFrame {
     pub fixtures: Vec<Se3>,
     /// End-effector markers, scene gripper order.
     pub grippers: Vec<Se3>,
+    /// The configuration whose robot coordinates held when the markers were read, when the
+    /// frame reaches the controller later than that (a tracker's message over a middleware,
+    /// while the arm moves on); empty: the present one.
+    pub q_at_frame: Vec<f64>,
 }
 
 /// The simulated sensors.
@@ -161,6 +165,7 @@ impl MarkerSensor {
             scene.grippers.len(),
         );
         frame.t_s = world.time();
+        frame.q_at_frame.clear();
         frame.objects.resize(no, Se3::identity());
         frame.fixtures.resize(nf, Se3::identity());
         frame.grippers.resize(ng, Se3::identity());

@@ -112,6 +112,10 @@ pub struct StackExecutor {
     object_filters: Vec<PoseFilter>,
     gripper_offsets: Vec<PoseFilter>,
     attachments: Vec<Attachment>,
+    /// A camera frame's configuration, its forward kinematics and gripper frames.
+    frame_q: DVector<f64>,
+    frame_data: Data,
+    frame_grippers: Vec<Se3>,
     q: DVector<f64>,
     q_ref: DVector<f64>,
     v_ref: DVector<f64>,
@@ -208,6 +212,9 @@ impl StackExecutor {
             object_filters: vec![PoseFilter::default(); scene.objects.len()],
             gripper_offsets: vec![PoseFilter::default(); scene.grippers.len()],
             attachments: Vec::with_capacity(scene.objects.len()),
+            frame_q: DVector::zeros(model.nq()),
+            frame_data: Data::new(&model),
+            frame_grippers: vec![Se3::identity(); scene.grippers.len()],
             q: DVector::zeros(model.nq()),
             q_ref: DVector::zeros(model.nq()),
             v_ref: DVector::zeros(nv),
@@ -301,13 +308,32 @@ impl StackExecutor {
         }
     }
 
-    /// Folds one camera frame into the grippers' offsets and the objects' beliefs (forward
-    /// kinematics of the belief's robot coordinates in `self.data`).
+    /// Folds one camera frame into the grippers' offsets and the objects' beliefs: the
+    /// markers against the model's gripper frames where the robots were when the frame was
+    /// taken (`q_at_frame`), else where the belief has them now (forward kinematics of its
+    /// robot coordinates already in `self.data`).
     fn camera_sample(&mut self, frame: &super::CameraFrame) {
+        let at_frame = frame.q_at_frame.len() == self.q.len();
+        if at_frame {
+            self.frame_q.copy_from_slice(self.q.as_slice());
+            for r in &self.robot_q {
+                self.frame_q.as_mut_slice()[r.clone()]
+                    .copy_from_slice(&frame.q_at_frame[r.clone()]);
+            }
+            forward_kinematics(&self.model, &mut self.frame_data, self.frame_q.as_slice());
+        }
+        for g in 0..self.gripper_frames.len() {
+            let data = if at_frame {
+                &mut self.frame_data
+            } else {
+                &mut self.data
+            };
+            self.frame_grippers[g] = frame_placement(&self.model, data, self.gripper_frames[g]);
+        }
         for g in 0..self.gripper_frames.len() {
             // The marker sees the gripper frame, `offset` after the model frame.
             let marker = frame.grippers[g] * self.scene.grippers[g].frame.offset.inverse();
-            let sample = self.gripper_frame(g).inverse_mul(&marker);
+            let sample = self.frame_grippers[g].inverse_mul(&marker);
             let _ = self.gripper_offsets[g].add(&sample);
         }
         for oi in 0..self.beliefs.len() {
@@ -317,7 +343,7 @@ impl StackExecutor {
                     Some(Belief::Resting(self.object_filters[oi].add(&x_wo)))
                 }
                 Some(Belief::Carried { gripper, .. }) => {
-                    let sample = self.gripper_frame(gripper).inverse_mul(&x_wo);
+                    let sample = self.frame_grippers[gripper].inverse_mul(&x_wo);
                     Some(Belief::Carried {
                         gripper,
                         x_fo: self.object_filters[oi].add(&sample),
