@@ -23,9 +23,9 @@
 //! `time()` is the wall time since the port was made (s).
 //!
 //! A camera frame carries the configuration of the joint state whose stamp is nearest its
-//! markers' stamp (within [`STAMP_MATCH_S`], over the last [`HISTORY`] joint states): a
-//! tracker's message reaches the controller up to a frame period late, and the markers are
-//! compared with the arm where it was when they were read, not where it has moved since.
+//! markers' stamp (within 5 ms, over the last 256 joint states): a tracker's message
+//! reaches the controller up to a frame period late, and the markers are compared with the
+//! arm where it was when they were read, not where it has moved since.
 
 use std::time::{Duration, Instant};
 
