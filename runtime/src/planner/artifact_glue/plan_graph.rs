@@ -260,6 +260,17 @@ impl PlanGraph {
         &self.transitions[id.index()]
     }
 
+    /// The transitions a path through `id` is made of — its sub-edges for a waypoint
+    /// transition, else itself — and the waypoint transition they belong to.
+    pub fn pieces_of(&self, id: TransitionId) -> (Vec<TransitionId>, Option<TransitionId>) {
+        let waypoints = &self.transition(id).waypoints;
+        if waypoints.is_empty() {
+            (vec![id], None)
+        } else {
+            (waypoints.clone(), Some(id))
+        }
+    }
+
     /// All states with their ids.
     pub fn states(&self) -> impl Iterator<Item = (StateId, &PlanState)> {
         self.states

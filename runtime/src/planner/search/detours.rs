@@ -271,33 +271,31 @@ fn relay<C: PlanningContext>(
     q_j: &[f64],
 ) -> Option<Vec<PathPiece>> {
     let tr = graph.transition(w);
-    let chain: Vec<TransitionId> = if tr.waypoints.is_empty() {
-        vec![w]
-    } else {
-        tr.waypoints.clone()
-    };
-    let parent = (!tr.waypoints.is_empty()).then_some(w);
+    let (chain, parent) = graph.pieces_of(w);
     let nq = ctx.nq();
     let mut pieces = Vec::with_capacity(chain.len() + 1);
     let mut q_prev = q_i.to_vec();
     let mut target = vec![0.0; nq];
     for (m, &e) in chain.iter().enumerate() {
-        // The first configuration aims at the later junction, the waypoints after it stay
-        // near the one before (the target state's loop joins the later junction).
-        let aim: &[f64] = if m == 0 { q_aim } else { &q_prev };
+        // The first configuration aims at the later junction, else nearer the configuration
+        // before it (fractions of the way): the first whose piece projects and is
+        // collision-free. The waypoints after it stay near the one before (the target
+        // state's loop joins the later junction): one projection from there.
+        let (aim, fractions): (&[f64], &[f64]) = if m == 0 {
+            (q_aim, &RELAY_FRACTIONS)
+        } else {
+            (&q_prev, &[1.0])
+        };
         let level_set = !graph.transition(e).leaf_sources.is_empty();
-        let aim = aim.to_vec();
-        // The target aimed at, else nearer the configuration before it (fractions of the
-        // way): the first whose piece projects and is collision-free.
-        let path = RELAY_FRACTIONS.iter().find_map(|&f| {
-            ctx.interpolate(&q_prev, &aim, f, &mut target);
+        let path = fractions.iter().find_map(|&f| {
+            ctx.interpolate(&q_prev, aim, f, &mut target);
             let converged = if level_set {
                 ctx.project_target_on_leaf(e, &q_prev, q_aim, &mut target)
             } else {
                 ctx.project_target(e, &q_prev, &mut target)
             };
             if converged {
-                leaf_piece(ctx, e, &q_prev, &target)
+                route_piece(ctx, e, &[&q_prev, &target])
             } else {
                 None
             }
@@ -337,52 +335,42 @@ fn relay<C: PlanningContext>(
     Some(pieces)
 }
 
-/// The straight path `q0 → q1` projected onto the leaf of `transition` through `q0`, when
-/// it reaches `q1` and is collision-free.
-fn leaf_piece<C: PlanningContext>(
-    ctx: &mut C,
-    transition: TransitionId,
-    q0: &[f64],
-    q1: &[f64],
-) -> Option<Polyline> {
-    let mut path = Polyline::new(q0.len());
-    let reached = ctx.project_path(transition, q0, q0, q1, &mut path)
-        && path
-            .last()
-            .is_some_and(|q| ctx.distance(q, q1) < REACHED_DISTANCE);
-    let valid = reached
-        && matches!(
-            ctx.validate_polyline(transition, &path),
-            PolylineValidity::Valid
-        );
-    valid.then_some(path)
-}
-
 /// The first of `routes` (each from its first configuration through the others) that lies
-/// on the leaf of `transition` through its first configuration, projects onto it and is
-/// collision-free.
+/// on the leaf of `transition` through its first configuration and makes a
+/// [`route_piece`].
 fn join<C: PlanningContext>(
     ctx: &mut C,
     transition: TransitionId,
     routes: &[Vec<&[f64]>],
 ) -> Option<Polyline> {
-    let nq = ctx.nq();
-    let (mut out, mut leg) = (Polyline::new(nq), Polyline::new(nq));
-    for route in routes {
+    routes.iter().find_map(|route| {
         let on_leaf = route[1..]
             .iter()
             .all(|q| ctx.on_leaf(transition, route[0], q));
-        if on_leaf
-            && project_route(ctx, transition, route, &mut out, &mut leg)
-            && matches!(
-                ctx.validate_polyline(transition, &out),
-                PolylineValidity::Valid
-            )
-        {
-            return Some(out);
+        if on_leaf {
+            route_piece(ctx, transition, route)
+        } else {
+            None
         }
-    }
-    None
+    })
+}
+
+/// The straight legs between consecutive `points` projected onto the leaf of `transition`
+/// through the first (ending at each point exactly), when every leg reaches its end and the
+/// whole is collision-free.
+fn route_piece<C: PlanningContext>(
+    ctx: &mut C,
+    transition: TransitionId,
+    points: &[&[f64]],
+) -> Option<Polyline> {
+    let nq = ctx.nq();
+    let (mut out, mut leg) = (Polyline::new(nq), Polyline::new(nq));
+    let valid = project_route(ctx, transition, points, &mut out, &mut leg)
+        && matches!(
+            ctx.validate_polyline(transition, &out),
+            PolylineValidity::Valid
+        );
+    valid.then_some(out)
 }
 
 /// Projects the straight legs between consecutive `points` onto the leaf of `transition`

@@ -333,12 +333,7 @@ impl<C: PlanningContext> Search<'_, C> {
         let t = self.draw_transition(near, rng)?;
         self.record(t, Event::ExtensionAttempt);
         let tr = self.graph.transition(t);
-        let chain: Vec<TransitionId> = if tr.waypoints.is_empty() {
-            vec![t]
-        } else {
-            tr.waypoints.clone()
-        };
-        let parent = (!tr.waypoints.is_empty()).then_some(t);
+        let (chain, parent) = self.graph.pieces_of(t);
         let mut q_prev = self.roadmap.nodes[near].q.clone();
         let mut pieces = Vec::with_capacity(chain.len());
         let last = chain.len() - 1;
