@@ -316,10 +316,11 @@ impl StackExecutor {
         let at_frame = frame.q_at_frame.len() == self.q.len();
         if at_frame {
             self.frame_q.copy_from_slice(self.q.as_slice());
-            for r in &self.robot_q {
-                self.frame_q.as_mut_slice()[r.clone()]
-                    .copy_from_slice(&frame.q_at_frame[r.clone()]);
-            }
+            copy_ranges(
+                &self.robot_q,
+                &frame.q_at_frame,
+                self.frame_q.as_mut_slice(),
+            );
             forward_kinematics(&self.model, &mut self.frame_data, self.frame_q.as_slice());
         }
         for g in 0..self.gripper_frames.len() {
@@ -638,9 +639,14 @@ impl StackExecutor {
 
     /// Copies the robots' coordinates of the encoders `q` into the belief.
     fn copy_robots(&mut self, q: &[f64]) {
-        for r in &self.robot_q {
-            self.q.as_mut_slice()[r.clone()].copy_from_slice(&q[r.clone()]);
-        }
+        copy_ranges(&self.robot_q, q, self.q.as_mut_slice());
+    }
+}
+
+/// Copies the coordinates `ranges` of `from` into `to`.
+fn copy_ranges(ranges: &[Range<usize>], from: &[f64], to: &mut [f64]) {
+    for r in ranges {
+        to[r.clone()].copy_from_slice(&from[r.clone()]);
     }
 }
 
