@@ -18,6 +18,30 @@ fn task(name: &str) -> PathBuf {
         .join("task.yaml")
 }
 
+/// Problem `name` compiled into an artifact, with the runtime's model and graph of it;
+/// `None` when the PyPI models are missing (a panic under `CI=true`).
+fn runtime_problem(
+    name: &str,
+) -> Option<(
+    agimus_runtime::artifact::Artifact,
+    agimus_runtime::model::Model,
+    agimus_runtime::graph::ConstraintGraph,
+)> {
+    use agimus_runtime::model::PackageResolver;
+
+    let share = pypi_models::share()?;
+    let options = pypi_models::options(&share);
+    let (validated, _) = spec::load(&task(name), &options).expect("checks");
+    let compiled = compile(&validated, &CompileOptions::default()).expect("compiles");
+    let artifact = agimus_compiler::emit::to_artifact(&compiled).expect("emits");
+    let resolver = (options.package_paths.iter()).fold(PackageResolver::new(), |r, p| {
+        r.with_package_path(p.clone())
+    });
+    let model = agimus_runtime::artifact::build_model(&artifact, &resolver).expect("model");
+    let graph = agimus_runtime::graph::ConstraintGraph::from_artifact(&artifact).expect("graph");
+    Some((artifact, model, graph))
+}
+
 /// (grasp states, waypoint states, transitions) of the compiled problem, with its warnings.
 fn counts(name: &str) -> Option<((usize, usize, usize), Vec<String>)> {
     let share = pypi_models::share()?;
@@ -97,22 +121,11 @@ const CONSTRUCTION_SET: (usize, usize, usize) = (9, 19, 111);
 /// The plan found swaps the spheres: it ends in the goal state with both at their goals.
 #[test]
 fn ur3_spheres_plans() {
-    use agimus_runtime::graph::ConstraintGraph;
-    use agimus_runtime::model::PackageResolver;
     use agimus_runtime::planner::{plan_artifact, PlannerSettings};
 
-    let Some(share) = pypi_models::share() else {
+    let Some((artifact, model, graph)) = runtime_problem("ur3-spheres") else {
         return;
     };
-    let options = pypi_models::options(&share);
-    let (validated, _) = spec::load(&task("ur3-spheres"), &options).expect("checks");
-    let compiled = compile(&validated, &CompileOptions::default()).expect("compiles");
-    let artifact = agimus_compiler::emit::to_artifact(&compiled).expect("emits");
-    let resolver = (options.package_paths.iter()).fold(PackageResolver::new(), |r, p| {
-        r.with_package_path(p.clone())
-    });
-    let model = agimus_runtime::artifact::build_model(&artifact, &resolver).expect("model");
-    let graph = ConstraintGraph::from_artifact(&artifact).expect("graph");
     let mut settings = PlannerSettings::for_artifact(&artifact.planner);
     // Seed 0 needs 78 iterations; the budget leaves room without making a miss slow.
     settings.max_iterations = 600;
@@ -148,29 +161,18 @@ fn ur3_spheres_plans() {
 /// settled onto `free`.
 #[test]
 fn pr2_two_hand_starts_on_free() {
-    use agimus_runtime::graph::ConstraintGraph;
-    use agimus_runtime::model::PackageResolver;
     use agimus_runtime::planner::{
         initial_configuration, planning_problem, PlannerSettings, SystemContext,
     };
 
-    let Some(share) = pypi_models::share() else {
+    let Some((artifact, model, graph)) = runtime_problem("pr2-manipulation-two-hand") else {
         return;
     };
-    let options = pypi_models::options(&share);
-    let (validated, _) = spec::load(&task("pr2-manipulation-two-hand"), &options).expect("checks");
-    let compiled = compile(&validated, &CompileOptions::default()).expect("compiles");
-    let artifact = agimus_compiler::emit::to_artifact(&compiled).expect("emits");
     let box_contacts: Vec<&str> = (artifact.contacts.iter())
         .filter(|c| c.owner == "box")
         .map(|c| c.name.as_str())
         .collect();
     assert_eq!(box_contacts, ["box/box_surface", "box/box_surface_1"]);
-    let resolver = (options.package_paths.iter()).fold(PackageResolver::new(), |r, p| {
-        r.with_package_path(p.clone())
-    });
-    let model = agimus_runtime::artifact::build_model(&artifact, &resolver).expect("model");
-    let graph = ConstraintGraph::from_artifact(&artifact).expect("graph");
     let settings = PlannerSettings::for_artifact(&artifact.planner);
     let q = initial_configuration(&model, &artifact).expect("initial configuration");
     let mut ctx = SystemContext::new(&model, &artifact, &graph, &q, &settings).expect("context");
