@@ -64,6 +64,8 @@ pub struct ConstraintGraph {
     constraint_by_name: HashMap<String, ConstraintId>,
     grippers: Vec<String>,
     handles: Vec<String>,
+    /// The object of each handle, by [`HandleId`] index.
+    handle_objects: Vec<String>,
     gripper_by_name: HashMap<String, GripperId>,
     handle_by_name: HashMap<String, HandleId>,
     state_by_grasps: HashMap<Vec<Option<HandleId>>, StateId>,
@@ -235,6 +237,7 @@ impl ConstraintGraph {
             constraint_by_name,
             grippers: artifact.grippers.iter().map(|g| g.name.clone()).collect(),
             handles: artifact.handles.iter().map(|h| h.name.clone()).collect(),
+            handle_objects: artifact.handles.iter().map(|h| h.object.clone()).collect(),
             gripper_by_name,
             handle_by_name,
             state_by_grasps,
@@ -249,6 +252,11 @@ impl ConstraintGraph {
     /// Handle names, by [`HandleId`] index.
     pub fn handles(&self) -> &[String] {
         &self.handles
+    }
+
+    /// The name of the object that handle `h` is on.
+    pub fn handle_object(&self, h: HandleId) -> &str {
+        &self.handle_objects[h.index()]
     }
 
     /// The gripper of that name.

@@ -54,10 +54,12 @@ pub(crate) fn mock_graph() -> MockGraph {
     let free = b.add_state("free", false, 1);
     let pre = b.add_state("g > o | f_pregrasp", true, 2);
     let held = b.add_state("g grasps o", false, 1);
+    b.set_held_objects(held, vec![0]);
     let c = |n: &str| Some(n.to_owned());
     let _loop_f = b.add_transition("Loop | f", free, free, 0, free, vec![], c("Loop | f"));
     let _loop_h = b.add_transition("Loop | 0", held, held, 0, held, vec![], c("Loop | 0"));
     let int = b.add_state("g > o | f_intersec", true, 2);
+    b.set_held_objects(int, vec![0]);
     let g01 = b.add_transition(
         "g > o | f_01",
         free,

@@ -735,3 +735,43 @@ fn shortest_state_sequences_count_a_waypoint_transition_once() {
     assert_eq!(g.transition(t).name, "g > o | f");
     assert_eq!(g.draw_closer_transition(m.held, &to_held, &mut rng), None);
 }
+
+#[test]
+fn the_sequences_a_relay_may_take_and_the_objects_they_leave_down() {
+    // One object, two grippers: free, held by L, by R, by both (a hand-over).
+    let mut b = PlanGraphBuilder::new();
+    let free = b.add_state("free", false, 1);
+    let [l, r, lr] = ["L grasps o", "R grasps o", "L grasps o : R grasps o"]
+        .map(|name| b.add_state(name, false, 1));
+    for s in [l, r, lr] {
+        b.set_held_objects(s, vec![0]);
+    }
+    let mut step = |name: &str, from, to| b.add_transition(name, from, to, 1, from, vec![], None);
+    let _ = step("L > o", free, l);
+    let l_free = step("L < o", l, free);
+    let free_r = step("R > o", free, r);
+    let r_free = step("R < o", r, free);
+    let l_lr = step("R > o | L", l, lr);
+    let _ = step("R < o | L", lr, l);
+    let _ = step("L > o | R", r, lr);
+    let lr_r = step("L < o | R", lr, r);
+    let g = b.build();
+    // From "held by L" to "free" in two or three steps without passing "free" on the way:
+    // the hand-over then the release only.
+    assert_eq!(
+        state_sequences(&g, l, free, 3),
+        vec![vec![l_lr, lr_r, r_free]]
+    );
+    assert!(state_sequences(&g, l, free, 2).is_empty());
+    // From L to R: put down and picked up, or handed over.
+    assert_eq!(
+        state_sequences(&g, l, r, 3),
+        vec![vec![l_free, free_r], vec![l_lr, lr_r]]
+    );
+    assert_eq!(g.objects_released(l, free), 1);
+    assert_eq!(g.objects_released(lr, r), 0);
+    assert!(g.leaves_an_object_down(&[l_lr, lr_r, r_free]));
+    assert!(!g.leaves_an_object_down(&[l_lr, lr_r]));
+    assert!(g.leaves_an_object_down(&[l_free]));
+    assert!(!g.leaves_an_object_down(&[l_free, free_r]));
+}

@@ -1,11 +1,13 @@
 //! [`PlanGraph`]: the constraint graph as the planner walks it.
 //!
-//! It holds, for each state and transition, only what the search needs (names, weights,
-//! waypoint chains, controller names) plus two relations the runtime graph does not store:
-//! the *reverse* of each transition (the release of a grasp, the mirrored sub-edge of a
-//! waypoint chain, a loop itself), used to label paths found from the goal side, and the
-//! *parent* waypoint transition of each sub-edge. Ids are those of
-//! [`crate::graph::ConstraintGraph`] when built from one.
+//! It is an index of [`crate::graph::ConstraintGraph`] with the same ids, built once per
+//! problem: for each state and transition only what the search needs (names, weights,
+//! waypoint chains, controller names, the objects held in each state) plus relations the
+//! runtime graph does not store: the *reverse* of each transition (the release of a grasp,
+//! the mirrored sub-edge of a waypoint chain, a loop itself), used to label paths found
+//! from the goal side, and the *parent* waypoint transition of each sub-edge. It holds no
+//! constraint, so the search can also be run, and tested, on graphs built by hand
+//! ([`PlanGraphBuilder`]).
 //!
 //! It is indexed by id only: names are labels for the plan's segments, and looking a state
 //! or transition up by name is the runtime graph's business
@@ -25,6 +27,8 @@ pub struct PlanState {
     /// Number of constraints defining it (used to pick the most specific state of a
     /// configuration).
     pub constraint_count: usize,
+    /// The objects some gripper holds in it (indices of the graph's objects, ascending).
+    pub held_objects: Vec<usize>,
     /// Transitions leaving it.
     pub outgoing: Vec<TransitionId>,
 }
@@ -100,6 +104,7 @@ impl PlanGraphBuilder {
             name: name.into(),
             is_waypoint,
             constraint_count,
+            held_objects: Vec::new(),
             outgoing: Vec::new(),
         });
         StateId::new(self.states.len() - 1)
@@ -130,6 +135,13 @@ impl PlanGraphBuilder {
             leaf_sources: Vec::new(),
         });
         TransitionId::new(self.transitions.len() - 1)
+    }
+
+    /// Sets the objects held in `state` (none unless set).
+    pub fn set_held_objects(&mut self, state: StateId, mut objects: Vec<usize>) {
+        objects.sort_unstable();
+        objects.dedup();
+        self.states[state.index()].held_objects = objects;
     }
 
     /// Makes `transition` a level-set sub-edge whose target leaf is taken from a
@@ -210,8 +222,22 @@ impl PlanGraph {
     /// The planner's view of a runtime constraint graph (same ids).
     pub fn from_constraint_graph(graph: &ConstraintGraph) -> PlanGraph {
         let mut b = PlanGraphBuilder::new();
+        let mut objects: Vec<&str> = Vec::new();
         for (_, s) in graph.states() {
-            let _ = b.add_state(s.name.clone(), s.is_waypoint, s.constraints.len());
+            let id = b.add_state(s.name.clone(), s.is_waypoint, s.constraints.len());
+            let held = (s.grasps.iter().flatten())
+                .map(|&h| {
+                    let object = graph.handle_object(h);
+                    objects
+                        .iter()
+                        .position(|&o| o == object)
+                        .unwrap_or_else(|| {
+                            objects.push(object);
+                            objects.len() - 1
+                        })
+                })
+                .collect();
+            b.set_held_objects(id, held);
         }
         for (_, t) in graph.transitions() {
             let _ = b.add_transition(
@@ -431,6 +457,34 @@ impl PlanGraph {
         to: StateId,
     ) -> impl Iterator<Item = TransitionId> + '_ {
         self.outgoing_where(from, move |tr| tr.to == to && tr.is_state_step())
+    }
+
+    /// How many objects held in `from` are held by no gripper in `to` (put down).
+    pub fn objects_released(&self, from: StateId, to: StateId) -> usize {
+        let after = &self.state(to).held_objects;
+        (self.state(from).held_objects.iter())
+            .filter(|o| !after.contains(o))
+            .count()
+    }
+
+    /// Whether the state steps `steps`, one after the other, leave an object down that some
+    /// gripper held on the way (in the first step's source state included): where a
+    /// projection put it, which no other configuration's placement of it can match.
+    pub fn leaves_an_object_down(&self, steps: &[TransitionId]) -> bool {
+        let Some(&last) = steps.last() else {
+            return false;
+        };
+        let end = &self.state(self.transition(last).to).held_objects;
+        let first = steps.first().map(|&w| self.transition(w).from);
+        (first.into_iter())
+            .chain(steps.iter().map(|&w| self.transition(w).to))
+            .any(|s| self.state(s).held_objects.iter().any(|o| !end.contains(o)))
+    }
+
+    /// The state-sequence steps out of `from` (see [`PlanGraph::state_steps`]), in graph
+    /// order.
+    pub fn steps_out_of(&self, from: StateId) -> impl Iterator<Item = TransitionId> + '_ {
+        self.outgoing_where(from, PlanTransition::is_state_step)
     }
 
     /// The transitions that go directly from `from` to `to` without waypoints and may

@@ -5,8 +5,8 @@
 //! Contract: the path keeps its first and last configurations, every piece stays inside
 //! one transition's leaf (right-hand sides from its first configuration) and is projected
 //! and collision-checked as the search's pieces are; configurations after a cut are
-//! unchanged, so the pieces that follow keep their leaves. Nothing random: the result is a
-//! function of the path.
+//! unchanged, so the pieces that follow keep their leaves. The result is a function of the
+//! path: the only draws are seeded by the junctions' indices.
 //!
 //! # Method
 //!
@@ -30,10 +30,25 @@
 //! by that hand where it lay. Failing that, the step back from the later state is solved
 //! from the later junction, joined to the first by the first state's loop, and run
 //! backwards: a hand puts an object down exactly where the other hand would have.
+//!
+//! A second walk, over the path the first left, relays through sequences of two or three
+//! state steps: a sequence that changes state fewer times than the path does between the
+//! junctions, or as many times putting objects down fewer times (an object put down by one
+//! hand and picked up by the other is handed over in the air instead). The steps are
+//! solved from the first junction (its first waypoint aimed at the later junction, at
+//! fractions of the way, then at seeded draws around halfway), or their last one is solved
+//! backwards from the later junction and the two halves meet in the state between. A
+//! sequence that would leave an object down where a projection put it is not tried: no
+//! other configuration's placement of it can match. (Sequences come second because one
+//! found first can remove fewer changes than the one-transition cuts it stands in for.)
+
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
 
 use crate::graph::{StateId, TransitionId};
 use crate::planner::{
     ManipulationPath, PathPiece, PlanGraph, PlanningContext, Polyline, PolylineValidity,
+    SegmentValidity,
 };
 
 /// What [`remove_detours`] did.
@@ -57,11 +72,39 @@ const REACHED_DISTANCE: f64 = 1e-4;
 /// the target nearest the configuration before it).
 const RELAY_FRACTIONS: [f64; 4] = [1.0, 0.5, 0.2, 0.0];
 
+/// Random configurations from which the first waypoint of a relay through several state
+/// steps is projected when no fraction of the way gives one.
+const RELAY_DRAWS: usize = 24;
+
+/// How far from halfway to the aim towards a random configuration a draw's target lies.
+const RELAY_DRAW_STEP: f64 = 0.3;
+
 /// Cuts the detours of `path` in place; see the module doc.
 pub fn remove_detours<C: PlanningContext>(
     ctx: &mut C,
     graph: &PlanGraph,
     path: &mut ManipulationPath,
+) -> DetourReport {
+    // One transition per cut over the whole path first, then sequences over what is left:
+    // a sequence found first can remove fewer state changes than the one-transition cuts it
+    // takes the place of.
+    let first = cut_pass(ctx, graph, path, false);
+    let second = cut_pass(ctx, graph, path, true);
+    DetourReport {
+        attempts: first.attempts + second.attempts,
+        cuts: first.cuts + second.cuts,
+        pieces_removed: first.pieces_removed + second.pieces_removed,
+        relays: first.relays + second.relays,
+    }
+}
+
+/// One walk along `path` cutting detours: by one transition (direct, or a one-step relay),
+/// or with `sequences` by relays through sequences of state steps only.
+fn cut_pass<C: PlanningContext>(
+    ctx: &mut C,
+    graph: &PlanGraph,
+    path: &mut ManipulationPath,
+    sequences: bool,
 ) -> DetourReport {
     let n = path.pieces.len();
     if n < 2 {
@@ -104,7 +147,11 @@ pub fn remove_detours<C: PlanningContext>(
             .take_while(|&j| j >= i + 2)
             .collect();
         let cut = later.into_iter().find_map(|j| {
-            let cut = cutter.direct(i, j).or_else(|| cutter.relay(i, j));
+            let cut = if sequences {
+                cutter.sequence_relay(i, j)
+            } else {
+                cutter.direct(i, j).or_else(|| cutter.relay(i, j))
+            };
             cut.map(|c| (j, c))
         });
         match cut {
@@ -123,6 +170,13 @@ pub fn remove_detours<C: PlanningContext>(
     let report = cutter.report;
     path.pieces = pieces;
     report
+}
+
+/// The state changes between two junctions (see [`Cutter::span`]).
+struct Span {
+    changes: usize,
+    entry: usize,
+    exit: usize,
 }
 
 /// The state of one [`remove_detours`] pass over a path.
@@ -200,24 +254,8 @@ impl<C: PlanningContext> Cutter<'_, C> {
     /// object put down exactly where the goal has it).
     fn relay(&mut self, i: usize, j: usize) -> Option<Vec<PathPiece>> {
         let (from, to) = (self.states[i], self.states[j]);
-        let between = || self.junctions.iter().copied().filter(|&k| k >= i && k <= j);
-        let mut changes = 0;
-        let mut prev = from;
-        for k in between() {
-            changes += usize::from(self.states[k] != prev);
-            prev = self.states[k];
-        }
-        if to == from || changes < 2 {
-            return None;
-        }
-        let entry = (between().rev())
-            .take_while(|&k| self.states[k] == to)
-            .last()
-            .unwrap_or(j);
-        let exit = between()
-            .take_while(|&k| self.states[k] == from)
-            .last()
-            .unwrap_or(i);
+        let span = self.span(i, j)?;
+        let (entry, exit) = (span.entry, span.exit);
         let q = |k: usize| junction(self.path, k);
         // The configurations next to the path's own entry into `to` and exit from `from`
         // (a grasp's lift, a release's lift) route the loops that join a relay.
@@ -233,8 +271,13 @@ impl<C: PlanningContext> Cutter<'_, C> {
             let steps: Vec<TransitionId> = self.graph.state_steps(a, b).collect();
             for w in steps {
                 self.report.attempts += 1;
-                let Some(pieces) = relay(self.ctx, self.graph, w, q(start), q(aim), via, q(end))
-                else {
+                let ends = Ends {
+                    start: q(start),
+                    aim: q(aim),
+                    via,
+                    end: q(end),
+                };
+                let Some(pieces) = relay(self.ctx, self.graph, &[w], ends, None) else {
                     continue;
                 };
                 let pieces = if backward {
@@ -254,85 +297,363 @@ impl<C: PlanningContext> Cutter<'_, C> {
         }
         None
     }
+
+    /// The state changes between junctions `i` and `j` in different states, and where the
+    /// path last entered `j`'s state and last left `i`'s; `None` when the states are the
+    /// same or one change joins them.
+    fn span(&self, i: usize, j: usize) -> Option<Span> {
+        let (from, to) = (self.states[i], self.states[j]);
+        let between = || self.junctions.iter().copied().filter(|&k| k >= i && k <= j);
+        let mut changes = 0;
+        let mut prev = from;
+        for k in between() {
+            changes += usize::from(self.states[k] != prev);
+            prev = self.states[k];
+        }
+        if to == from || changes < 2 {
+            return None;
+        }
+        let entry = (between().rev())
+            .take_while(|&k| self.states[k] == to)
+            .last()
+            .unwrap_or(j);
+        let exit = between()
+            .take_while(|&k| self.states[k] == from)
+            .last()
+            .unwrap_or(i);
+        Some(Span {
+            changes,
+            entry,
+            exit,
+        })
+    }
+
+    /// Whether junction `k` is the path's end or the last junction before the path leaves
+    /// its state.
+    fn leaves_its_state(&self, k: usize) -> bool {
+        let next = self.junctions.iter().find(|&&n| n > k);
+        next.is_none_or(|&n| self.states[n] != self.states[k])
+    }
+
+    /// A relay from junction `i` to junction `j` through a sequence of [`MAX_RELAY_STEPS`]
+    /// state steps at most that changes state fewer times than the path between them, or as
+    /// many times putting objects down fewer times (an object handed over instead of put
+    /// down and picked up by the other hand). The steps are solved from `i`, the last
+    /// state's loop joining `j`; else the last step is solved backwards from `j`, the state
+    /// before it joining the two.
+    fn sequence_relay(&mut self, i: usize, j: usize) -> Option<Vec<PathPiece>> {
+        // Only to the last junction of a run in one state (where the path leaves it): the
+        // earlier ones of the run would try the same sequences again.
+        if !self.leaves_its_state(j) {
+            return None;
+        }
+        let (from, to) = (self.states[i], self.states[j]);
+        let Span { changes, entry, .. } = self.span(i, j)?;
+        let via = (entry > i + 1).then(|| junction(self.path, entry - 1));
+        // The objects the path puts down between the two junctions.
+        let mut released = 0;
+        let mut prev = from;
+        for &k in self.junctions.iter().filter(|&&k| k > i && k <= j) {
+            released += self.graph.objects_released(prev, self.states[k]);
+            prev = self.states[k];
+        }
+        let q = |k: usize| junction(self.path, k);
+        // Where the path last was in another state than `j`'s before reaching it (the
+        // object held near where `j` has it): the aim of a step solved backwards from `j`.
+        let left = (self.junctions.iter().rev())
+            .copied()
+            .find(|&k| k > i && k < j && self.states[k] != to)
+            .unwrap_or(j);
+        for steps in state_sequences(self.graph, from, to, changes.min(MAX_RELAY_STEPS)) {
+            let puts_down: usize = (steps.iter())
+                .map(|&w| {
+                    let t = self.graph.transition(w);
+                    self.graph.objects_released(t.from, t.to)
+                })
+                .sum();
+            if steps.len() == changes && puts_down >= released {
+                continue;
+            }
+            // A part solved by projection that leaves an object down cannot join a junction
+            // that has the object elsewhere: the forward relay needs none in all the steps,
+            // the meeting one none before the last step, which must not put one down when
+            // run backwards either.
+            let Some((last, before)) = steps.split_last() else {
+                continue;
+            };
+            let (last_from, last_to) = {
+                let t = self.graph.transition(*last);
+                (t.from, t.to)
+            };
+            let forward = !self.graph.leaves_an_object_down(&steps);
+            let meeting = !self.graph.leaves_an_object_down(before)
+                && self.graph.objects_released(last_to, last_from) == 0;
+            if !forward && !meeting {
+                continue;
+            }
+            self.report.attempts += 1;
+            // Draws seeded by the junctions: the result stays a function of the path.
+            let mut rng = ChaCha8Rng::seed_from_u64(((i as u64) << 32) | j as u64);
+            let mut pieces = None;
+            if forward {
+                let ends = Ends {
+                    start: q(i),
+                    aim: q(entry),
+                    via,
+                    end: q(j),
+                };
+                pieces = relay(self.ctx, self.graph, &steps, ends, Some(&mut rng));
+            }
+            if pieces.is_none() && meeting {
+                let backs: Vec<TransitionId> = self.graph.state_steps(last_to, last_from).collect();
+                let ends = Ends {
+                    start: q(i),
+                    aim: q(left),
+                    via: None,
+                    end: q(j),
+                };
+                pieces = (backs.into_iter())
+                    .find_map(|v| meet(self.ctx, self.graph, before, v, ends, Some(&mut rng)));
+            }
+            if let Some(pieces) = pieces {
+                self.report.relays += 1;
+                return Some(pieces);
+            }
+        }
+        None
+    }
 }
 
-/// The pieces of a relay from `q_i` to `q_j` through the state-changing transition `w`
-/// (its sub-edges for a waypoint transition, the first aimed at `q_aim`), then the loop of
-/// `w`'s target state to `q_j` — straight, else through `q_via` (the path's configuration
-/// before it entered that state: a grasp's lift); `None` when a projection does not
-/// converge or a piece collides.
+/// Most state steps a relay is made of.
+const MAX_RELAY_STEPS: usize = 3;
+
+/// The sequences of two to `max_steps` state steps from `from` to `to` that visit no state
+/// twice, fewest steps first, in graph order.
+pub(crate) fn state_sequences(
+    graph: &PlanGraph,
+    from: StateId,
+    to: StateId,
+    max_steps: usize,
+) -> Vec<Vec<TransitionId>> {
+    let mut found = Vec::new();
+    for len in 2..=max_steps {
+        let mut stack = vec![(from, Vec::new())];
+        while let Some((state, steps)) = stack.pop() {
+            if steps.len() == len {
+                if state == to {
+                    found.push(steps);
+                }
+                continue;
+            }
+            let outs: Vec<TransitionId> = graph.steps_out_of(state).collect();
+            for w in outs.into_iter().rev() {
+                let next = graph.transition(w).to;
+                let last = steps.len() + 1 == len;
+                let seen = next == from
+                    || (steps.iter()).any(|&s: &TransitionId| graph.transition(s).to == next);
+                if seen || (next == to) != last {
+                    continue;
+                }
+                let mut longer = steps.clone();
+                longer.push(w);
+                stack.push((next, longer));
+            }
+        }
+    }
+    found
+}
+
+/// The configurations a relay runs between.
+#[derive(Clone, Copy)]
+struct Ends<'a> {
+    /// Where it starts.
+    start: &'a [f64],
+    /// What its first waypoint is aimed at.
+    aim: &'a [f64],
+    /// A configuration the loop that ends it may pass through (the path's configuration
+    /// before it entered that state: a grasp's lift).
+    via: Option<&'a [f64]>,
+    /// Where it ends.
+    end: &'a [f64],
+}
+
+/// The pieces of a relay through the state-changing transitions `steps`, one after the
+/// other (their sub-edges for waypoint transitions) from `ends.start`, then the loop of the
+/// last step's target state to `ends.end` — straight, else through `ends.via`; `None` when
+/// a projection does not converge or a piece collides.
 fn relay<C: PlanningContext>(
     ctx: &mut C,
     graph: &PlanGraph,
-    w: TransitionId,
-    q_i: &[f64],
-    q_aim: &[f64],
-    q_via: Option<&[f64]>,
-    q_j: &[f64],
+    steps: &[TransitionId],
+    ends: Ends<'_>,
+    draws: Option<&mut ChaCha8Rng>,
 ) -> Option<Vec<PathPiece>> {
-    let tr = graph.transition(w);
-    let (chain, parent) = graph.pieces_of(w);
-    let nq = ctx.nq();
-    let mut pieces = Vec::with_capacity(chain.len() + 1);
-    let mut q_prev = q_i.to_vec();
-    let mut target = vec![0.0; nq];
-    for (m, &e) in chain.iter().enumerate() {
-        // The first configuration aims at the later junction, else nearer the configuration
-        // before it (fractions of the way): the first whose piece projects and is
-        // collision-free. The waypoints after it stay near the one before (the target
-        // state's loop joins the later junction): one projection from there.
-        let (aim, fractions): (&[f64], &[f64]) = if m == 0 {
-            (q_aim, &RELAY_FRACTIONS)
-        } else {
-            (&q_prev, &[1.0])
-        };
-        let level_set = !graph.transition(e).leaf_sources.is_empty();
-        let path = fractions.iter().find_map(|&f| {
-            ctx.interpolate(&q_prev, aim, f, &mut target);
-            let converged = if level_set {
-                ctx.project_target_on_leaf(e, &q_prev, q_aim, &mut target)
-            } else {
-                ctx.project_target(e, &q_prev, &mut target)
-            };
-            if converged {
-                route_piece(ctx, e, &[&q_prev, &target])
-            } else {
-                None
-            }
-        })?;
-        q_prev.copy_from_slice(&target);
-        pieces.push(PathPiece {
-            transition: e,
-            parent,
-            path,
-        });
-    }
-    if ctx.distance(&q_prev, q_j) >= REACHED_DISTANCE {
-        let mut routes: Vec<Vec<&[f64]>> = vec![vec![&q_prev, q_j]];
-        routes.extend(q_via.map(|v| vec![&q_prev[..], v, q_j]));
+    let Ends {
+        start: q_i,
+        aim: q_aim,
+        via: q_via,
+        end: q_j,
+    } = ends;
+    let target_state = graph.transition(*steps.last()?).to;
+    let mut pieces = solve_steps(ctx, graph, steps, q_i, q_aim, draws)?;
+    let end = pieces.last()?.path.last()?.to_vec();
+    if ctx.distance(&end, q_j) >= REACHED_DISTANCE {
+        let mut routes: Vec<Vec<&[f64]>> = vec![vec![&end, q_j]];
+        routes.extend(q_via.map(|v| vec![&end[..], v, q_j]));
         // A last sub-edge that lies in the target state and did not move carries on to `q_j`
         // itself when `q_j` is on its leaf (no piece of zero length).
         let last = pieces.last_mut()?;
         let e = last.transition;
         if last.path.length(&*ctx) < REACHED_DISTANCE
-            && graph.transition(e).containing_state == tr.to
+            && graph.transition(e).containing_state == target_state
         {
             if let Some(path) = join(ctx, e, &routes) {
                 last.path = path;
                 return Some(pieces);
             }
         }
-        let loops: Vec<TransitionId> = graph.connecting_transitions(tr.to, tr.to).collect();
-        let (t, path) = loops
-            .into_iter()
-            .find_map(|t| join(ctx, t, &routes).map(|p| (t, p)))?;
-        pieces.push(PathPiece {
-            transition: t,
-            parent: None,
-            path,
-        });
+        pieces.push(loop_piece(ctx, graph, target_state, &routes)?);
     }
     Some(pieces)
+}
+
+/// The pieces of a relay from `ends.start` to `ends.end` that meet in the middle: the state
+/// step `back` solved from the end (its first waypoint aimed at `ends.aim`) and run
+/// backwards, the steps `forward` solved from the start (aimed at where `back` ended), and
+/// the loop of the state between them joining the two.
+fn meet<C: PlanningContext>(
+    ctx: &mut C,
+    graph: &PlanGraph,
+    forward: &[TransitionId],
+    back: TransitionId,
+    ends: Ends<'_>,
+    mut draws: Option<&mut ChaCha8Rng>,
+) -> Option<Vec<PathPiece>> {
+    let (q_i, q_back_aim, q_j) = (ends.start, ends.aim, ends.end);
+    let middle = graph.transition(back).to;
+    let back_pieces = solve_steps(ctx, graph, &[back], q_j, q_back_aim, draws.as_deref_mut())?;
+    let back_end = back_pieces.last()?.path.last()?.to_vec();
+    let mut pieces = solve_steps(ctx, graph, forward, q_i, &back_end, draws)?;
+    let end = pieces.last()?.path.last()?.to_vec();
+    if ctx.distance(&end, &back_end) >= REACHED_DISTANCE {
+        pieces.push(loop_piece(ctx, graph, middle, &[vec![&end, &back_end]])?);
+    }
+    for p in back_pieces.iter().rev() {
+        pieces.push(p.reversed(graph)?);
+    }
+    Some(pieces)
+}
+
+/// The sub-edges of `steps`, one after the other, solved from `q_start`: each waypoint
+/// configuration projected onto its target through the configuration before it, each piece
+/// collision-free. The first is aimed at `q_aim`, else fractions of the way nearer, else
+/// (with `draws`) configurations drawn around halfway; the later ones stay near the one
+/// before. With `draws`, a first waypoint whose later ones fail gives way to the next
+/// candidate.
+/// `None` when no candidate gives the whole chain.
+fn solve_steps<C: PlanningContext>(
+    ctx: &mut C,
+    graph: &PlanGraph,
+    steps: &[TransitionId],
+    q_start: &[f64],
+    q_aim: &[f64],
+    mut draws: Option<&mut ChaCha8Rng>,
+) -> Option<Vec<PathPiece>> {
+    let chain: Vec<(TransitionId, Option<TransitionId>)> = (steps.iter())
+        .flat_map(|&w| {
+            let (chain, parent) = graph.pieces_of(w);
+            chain.into_iter().map(move |e| (e, parent))
+        })
+        .collect();
+    let (&(first, first_parent), rest) = chain.split_first()?;
+    let nq = ctx.nq();
+    let fractions: &[f64] = if q_aim != q_start {
+        &RELAY_FRACTIONS
+    } else {
+        &[1.0]
+    };
+    let draw_count = if draws.is_some() { RELAY_DRAWS } else { 0 };
+    let (mut target, mut middle, mut drawn) = (vec![0.0; nq], vec![0.0; nq], vec![0.0; nq]);
+    ctx.interpolate(q_start, q_aim, 0.5, &mut middle);
+    for k in 0..fractions.len() + draw_count {
+        match (fractions.get(k), draws.as_deref_mut()) {
+            (Some(&f), _) => ctx.interpolate(q_start, q_aim, f, &mut target),
+            (None, Some(rng)) => {
+                ctx.random_configuration(rng, &mut drawn);
+                ctx.interpolate(&middle, &drawn, RELAY_DRAW_STEP, &mut target);
+            }
+            (None, None) => break,
+        }
+        let Some(path) = sub_edge_piece(ctx, graph, first, q_start, q_aim, &mut target) else {
+            continue;
+        };
+        let mut pieces = Vec::with_capacity(chain.len() + 1);
+        pieces.push(PathPiece {
+            transition: first,
+            parent: first_parent,
+            path,
+        });
+        let mut q_prev = target.clone();
+        let whole = rest.iter().all(|&(e, parent)| {
+            let mut next = q_prev.clone();
+            let Some(path) = sub_edge_piece(ctx, graph, e, &q_prev, q_aim, &mut next) else {
+                return false;
+            };
+            q_prev = next;
+            pieces.push(PathPiece {
+                transition: e,
+                parent,
+                path,
+            });
+            true
+        });
+        if whole || draws.is_none() {
+            return whole.then_some(pieces);
+        }
+    }
+    None
+}
+
+/// The piece of sub-edge `e` from `q_prev` to `target` projected onto its target (in
+/// place), when the projection converges and the piece is collision-free.
+fn sub_edge_piece<C: PlanningContext>(
+    ctx: &mut C,
+    graph: &PlanGraph,
+    e: TransitionId,
+    q_prev: &[f64],
+    q_aim: &[f64],
+    target: &mut [f64],
+) -> Option<Polyline> {
+    let converged = if graph.transition(e).leaf_sources.is_empty() {
+        ctx.project_target(e, q_prev, target)
+    } else {
+        ctx.project_target_on_leaf(e, q_prev, q_aim, target)
+    };
+    // The target alone first: most failures collide there, and one configuration is
+    // cheaper to check than the piece.
+    if converged && ctx.validate_segment(e, target, target) == SegmentValidity::Valid {
+        route_piece(ctx, e, &[q_prev, target])
+    } else {
+        None
+    }
+}
+
+/// A piece of a loop of `state` along the first of `routes` that one joins.
+fn loop_piece<C: PlanningContext>(
+    ctx: &mut C,
+    graph: &PlanGraph,
+    state: StateId,
+    routes: &[Vec<&[f64]>],
+) -> Option<PathPiece> {
+    let loops: Vec<TransitionId> = graph.connecting_transitions(state, state).collect();
+    let (t, path) = loops
+        .into_iter()
+        .find_map(|t| join(ctx, t, routes).map(|p| (t, p)))?;
+    Some(PathPiece {
+        transition: t,
+        parent: None,
+        path,
+    })
 }
 
 /// The first of `routes` (each from its first configuration through the others) that lies

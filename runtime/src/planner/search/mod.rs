@@ -24,6 +24,8 @@ mod roadmap;
 mod segment_validator;
 mod space;
 
+#[cfg(test)]
+pub(crate) use detours::state_sequences;
 pub use detours::{remove_detours, DetourReport};
 pub use diagnostics::{Diagnostics, PairCount, StopReason, TransitionDiagnostics};
 pub use leaf_projector::LeafProjector;
