@@ -15,7 +15,8 @@ fn models() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/ur5-pick-place/models")
 }
 
-/// The UR5 example's task with `edit` applied, written in a directory of its own.
+/// The UR5 example's task with `edit` applied, written in a directory of its own (under
+/// cargo's temporary directory for tests, kept for reading after a failure).
 fn ur5(name: &str, edit: impl Fn(String) -> String) -> PathBuf {
     let src =
         Path::new(env!("CARGO_MANIFEST_DIR")).join("../examples/ur5-pick-place/hpp-benchmark.yaml");
@@ -24,7 +25,7 @@ fn ur5(name: &str, edit: impl Fn(String) -> String) -> PathBuf {
         .replace("models/", &format!("{}/", models().display()));
     let edited = edit(text.clone());
     assert_ne!(edited, text, "{name}: the edit changed nothing");
-    let dir = std::env::temp_dir().join(format!("agimus-hpp-inputs-{}-{name}", std::process::id()));
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("hpp-inputs-{name}"));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join("task.yaml");
     std::fs::write(&path, edited).unwrap();
