@@ -43,6 +43,9 @@ const LOWER_BOUND_GAP: f64 = 1e-2;
 /// block's speed bound allows it.
 const BLOCK: usize = 8;
 
+/// Pairs per group of [`ContinuousValidator`]'s earliest-interval bookkeeping.
+const PAIR_GROUP: usize = 32;
+
 /// Relative rounding allowed for in a lower bound of a distance.
 const BOUND_ROUNDING: f64 = 1e-9;
 
@@ -244,6 +247,9 @@ pub struct ContinuousValidator {
     /// Per pair, the rate bound of `speeds`: a bound on every piece.
     rates: Vec<f64>,
     next: Vec<f64>,
+    /// Per group of [`PAIR_GROUP`] consecutive pairs, the least of their `next`: a sample
+    /// skips the groups not due, and the earliest interval end is found group by group.
+    next_min: Vec<f64>,
     /// Per pair: `next` comes from an AABB distance (a looser bound than the exact one).
     loose: Vec<bool>,
     /// Per pair: the last separating direction found (frame of the pair's first geometry),
@@ -271,6 +277,7 @@ impl ContinuousValidator {
             speeds: vec![JointSpeed::default(); model.joints().len()],
             rates: vec![0.0; pairs.len()],
             next: vec![0.0; pairs.len()],
+            next_min: vec![0.0; pairs.len().div_ceil(PAIR_GROUP)],
             loose: vec![false; pairs.len()],
             directions: vec![Vector::ZERO; pairs.len()],
         })
@@ -425,6 +432,33 @@ impl ContinuousValidator {
         }
     }
 
+    /// The least `next` of pair group `g`.
+    fn group_min(&self, g: usize) -> f64 {
+        let end = ((g + 1) * PAIR_GROUP).min(self.next.len());
+        (self.next[g * PAIR_GROUP..end].iter())
+            .fold(f64::INFINITY, |m, &x| if x < m { x } else { m })
+    }
+
+    /// The pair whose interval ends first and that end (the lowest index among equals;
+    /// `(0, ∞)` without pairs).
+    fn earliest(&self) -> (usize, f64) {
+        let (g, _) =
+            (self.next_min.iter().copied().enumerate()).fold((0, f64::INFINITY), |b, (g, x)| {
+                if x < b.1 {
+                    (g, x)
+                } else {
+                    b
+                }
+            });
+        let start = g * PAIR_GROUP;
+        let end = (start + PAIR_GROUP).min(self.next.len());
+        let (k, t) = (self.next[start..end].iter().copied().enumerate()).fold(
+            (0, f64::INFINITY),
+            |b, (k, x)| if x < b.1 { (k, x) } else { b },
+        );
+        (start + k, t)
+    }
+
     /// Validates `path` for `pairs` (the same pair set the validator was made for).
     ///
     /// # Panics
@@ -469,6 +503,7 @@ impl ContinuousValidator {
             self.next[k] = 0.0;
             self.loose[k] = false;
         }
+        self.next_min.fill(0.0);
         let lookahead = self.options.lookahead.clamp(0.0, 1.0);
         let mut t = 0.0;
         let mut last_clear_sample = 0.0;
@@ -488,61 +523,66 @@ impl ContinuousValidator {
             // Pairs due soon are evaluated now as well: an earlier evaluation never ends
             // before the current interval does, and it saves forward-kinematics samples.
             let due = t + lookahead * remaining.min(piece_length);
-            for (k, pair) in pairs.pairs().iter().enumerate() {
-                if self.next[k] > due {
+            for g in 0..self.next_min.len() {
+                if self.next_min[g] > due {
                     continue;
                 }
-                let rate = self.rates[k];
-                if rate == 0.0 {
-                    // Never moves relative: valid along the whole path iff valid now.
-                    if pair_collides(geometry, &self.geometry_data, pair) {
-                        let collision = Collision {
-                            pair: k,
-                            a: pair.a,
-                            b: pair.b,
-                        };
-                        return failed(
-                            t,
-                            last_clear_sample,
-                            PathFailureKind::Collision,
-                            Some(collision),
-                            samples,
-                        );
+                let group = g * PAIR_GROUP..((g + 1) * PAIR_GROUP).min(pairs.len());
+                for (k, pair) in group.clone().zip(&pairs.pairs()[group]) {
+                    if self.next[k] > due {
+                        continue;
                     }
-                    self.next[k] = f64::INFINITY;
-                    continue;
-                }
-                // Cheap lower bound first: the AABB distance.
-                let aabb_clearance = pair_aabb_distance(&self.geometry_data, pair) - pair.margin_m;
-                if aabb_clearance > rate * remaining {
-                    self.next[k] = f64::INFINITY;
-                    continue;
-                }
-                if pieces > 1 && aabb_clearance > 0.0 {
-                    // Along a polyline, the AABB's interval stands until it binds.
-                    self.next[k] = self.certified_until(k, t, aabb_clearance, pieces);
-                    self.loose[k] = true;
-                    continue;
-                }
-                if let Err(f) = self.evaluate_exactly(geometry, pairs, k, t, pieces) {
-                    return failed(t, last_clear_sample, f.0, Some(f.1), samples);
-                }
-            }
-            // The sample ends at the earliest interval end; while that interval is an AABB
-            // bound, the exact distance at this sample may move it later.
-            let t_next =
-                loop {
-                    let (k, t_next) = self.next.iter().copied().enumerate().fold(
-                        (0, f64::INFINITY),
-                        |b, (k, x)| if x < b.1 { (k, x) } else { b },
-                    );
-                    if t_next > 1.0 || !self.loose[k] {
-                        break t_next;
+                    let rate = self.rates[k];
+                    if rate == 0.0 {
+                        // Never moves relative: valid along the whole path iff valid now.
+                        if pair_collides(geometry, &self.geometry_data, pair) {
+                            let collision = Collision {
+                                pair: k,
+                                a: pair.a,
+                                b: pair.b,
+                            };
+                            return failed(
+                                t,
+                                last_clear_sample,
+                                PathFailureKind::Collision,
+                                Some(collision),
+                                samples,
+                            );
+                        }
+                        self.next[k] = f64::INFINITY;
+                        continue;
+                    }
+                    // Cheap lower bound first: the AABB distance.
+                    let aabb_clearance =
+                        pair_aabb_distance(&self.geometry_data, pair) - pair.margin_m;
+                    if aabb_clearance > rate * remaining {
+                        self.next[k] = f64::INFINITY;
+                        continue;
+                    }
+                    if pieces > 1 && aabb_clearance > 0.0 {
+                        // Along a polyline, the AABB's interval stands until it binds.
+                        self.next[k] = self.certified_until(k, t, aabb_clearance, pieces);
+                        self.loose[k] = true;
+                        continue;
                     }
                     if let Err(f) = self.evaluate_exactly(geometry, pairs, k, t, pieces) {
                         return failed(t, last_clear_sample, f.0, Some(f.1), samples);
                     }
-                };
+                }
+                self.next_min[g] = self.group_min(g);
+            }
+            // The sample ends at the earliest interval end; while that interval is an AABB
+            // bound, the exact distance at this sample may move it later.
+            let t_next = loop {
+                let (k, t_next) = self.earliest();
+                if t_next > 1.0 || !self.loose[k] {
+                    break t_next;
+                }
+                if let Err(f) = self.evaluate_exactly(geometry, pairs, k, t, pieces) {
+                    return failed(t, last_clear_sample, f.0, Some(f.1), samples);
+                }
+                self.next_min[k / PAIR_GROUP] = self.group_min(k / PAIR_GROUP);
+            };
             last_clear_sample = t;
             if t_next > 1.0 {
                 return PathValidation {
