@@ -95,18 +95,44 @@ impl GeometryData {
     }
 
     fn update_from_shape_joint_placements(&mut self, geometry: &GeometryModel) {
-        for (g, object) in geometry.objects().iter().enumerate() {
-            let X_WS = match object.parent_joint {
-                Some(j) => self.X_WJ[j.index()] * object.X_JS,
-                None => object.X_JS,
-            };
-            self.X_WS[g] = X_WS;
-            self.aabbs[g] = match &self.local_boxes[g] {
-                Some(local) => local.transform_by(&X_WS),
-                None => shape_aabb(&*object.shape.shape, &X_WS),
-            };
+        for g in 0..geometry.len() {
+            self.update_geometry(geometry, g);
         }
         self.sort_sweep_order();
+    }
+
+    /// Takes the world placements of the model joints from `data.joint_placements` without
+    /// placing any geometry: each is then placed by [`GeometryData::update_geometry`], and
+    /// the broad-phase order is left as it was (for callers that query a few pairs only).
+    ///
+    /// # Panics
+    /// If `data` was made for another model (fewer joints).
+    pub fn set_joint_placements(&mut self, data: &Data) {
+        let X_WJ = &data.joint_placements;
+        assert!(
+            X_WJ.len() >= self.X_WJ.len(),
+            "joint placements: {} given, model has {} joints",
+            X_WJ.len(),
+            self.X_WJ.len()
+        );
+        for (out, x) in self.X_WJ.iter_mut().zip(X_WJ) {
+            *out = shape_pose_from_se3(x);
+        }
+    }
+
+    /// Computes the world placement and AABB of geometry `g` from the joint placements last
+    /// given.
+    pub fn update_geometry(&mut self, geometry: &GeometryModel, g: usize) {
+        let object = &geometry.objects()[g];
+        let X_WS = match object.parent_joint {
+            Some(j) => self.X_WJ[j.index()] * object.X_JS,
+            None => object.X_JS,
+        };
+        self.X_WS[g] = X_WS;
+        self.aabbs[g] = match &self.local_boxes[g] {
+            Some(local) => local.transform_by(&X_WS),
+            None => shape_aabb(&*object.shape.shape, &X_WS),
+        };
     }
 
     /// Insertion sort of the sweep order by AABB lower x bound (no allocation).

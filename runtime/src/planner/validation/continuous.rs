@@ -27,7 +27,7 @@ use parry3d_f64::math::Vector;
 
 use crate::geometry::{
     first_collision, pair_aabb_distance, pair_collides, pair_distance_lower_bound,
-    pair_signed_distance, Collision, CollisionPairs, GeometryData, GeometryModel,
+    pair_signed_distance, Collision, CollisionPair, CollisionPairs, GeometryData, GeometryModel,
 };
 use crate::model::configuration::{difference, interpolate};
 use crate::model::{forward_kinematics, Data, JointId, Model};
@@ -236,6 +236,9 @@ pub struct ContinuousValidator {
     options: ContinuousOptions,
     data: Data,
     geometry_data: GeometryData,
+    /// Per geometry: placed at the present sample (after the first sample of a path, a
+    /// geometry is placed when a pair of it is evaluated).
+    placed: Vec<bool>,
     q: Vec<f64>,
     v_abs: Vec<f64>,
     /// Joint speed bounds of every piece, `njoints` per piece (grown to the longest path).
@@ -270,6 +273,7 @@ impl ContinuousValidator {
             options,
             data: Data::new(model),
             geometry_data: GeometryData::new(geometry),
+            placed: vec![false; geometry.len()],
             q: vec![0.0; model.nq()],
             v_abs: vec![0.0; model.nv()],
             piece_speeds: vec![JointSpeed::default(); model.joints().len()],
@@ -339,6 +343,7 @@ impl ContinuousValidator {
         pieces: usize,
     ) -> Result<(), (PathFailureKind, Collision)> {
         let pair = &pairs.pairs()[k];
+        self.place_pair(geometry, pair);
         let collision = Collision {
             pair: k,
             a: pair.a,
@@ -432,6 +437,16 @@ impl ContinuousValidator {
         }
     }
 
+    /// Places the two geometries of `pair` at the present sample, if not yet.
+    fn place_pair(&mut self, geometry: &GeometryModel, pair: &CollisionPair) {
+        for g in [pair.a.index(), pair.b.index()] {
+            if !self.placed[g] {
+                self.geometry_data.update_geometry(geometry, g);
+                self.placed[g] = true;
+            }
+        }
+    }
+
     /// The least `next` of pair group `g`.
     fn group_min(&self, g: usize) -> f64 {
         let end = ((g + 1) * PAIR_GROUP).min(self.next.len());
@@ -511,7 +526,13 @@ impl ContinuousValidator {
         loop {
             path.configuration(model, t, &mut self.q);
             forward_kinematics(model, &mut self.data, &self.q);
-            self.geometry_data.update_placements(geometry, &self.data);
+            if t == 0.0 {
+                self.geometry_data.update_placements(geometry, &self.data);
+                self.placed.fill(true);
+            } else {
+                self.geometry_data.set_joint_placements(&self.data);
+                self.placed.fill(false);
+            }
             samples += 1;
             if t == 0.0 {
                 // Start configuration: one broad-phase check catches any collision early.
@@ -532,6 +553,7 @@ impl ContinuousValidator {
                     if self.next[k] > due {
                         continue;
                     }
+                    self.place_pair(geometry, pair);
                     let rate = self.rates[k];
                     if rate == 0.0 {
                         // Never moves relative: valid along the whole path iff valid now.
