@@ -4,6 +4,11 @@
 //! Conventions: `X_WS[g]` is the placement of geometry g's parry shape frame in the world W;
 //! AABBs are world-aligned, in metres. Everything is allocated by [`GeometryData::new`];
 //! updates and queries allocate nothing.
+//!
+//! A full update ([`GeometryData::update_placements`]) places every geometry and sorts the
+//! broad-phase order. After [`GeometryData::set_joint_placements`], only the geometries
+//! placed since by [`GeometryData::update_geometry`] are current: the caller keeps track, and
+//! queries only those.
 
 use parry3d_f64::bounding_volume::Aabb;
 use parry3d_f64::math::Vector;
