@@ -76,15 +76,7 @@ impl GeometryData {
     /// # Panics
     /// If `X_WJ` is shorter than the number of joints of the model.
     pub fn update_from_joint_placements(&mut self, geometry: &GeometryModel, X_WJ: &[Se3]) {
-        assert!(
-            X_WJ.len() >= self.X_WJ.len(),
-            "joint placements: {} given, model has {} joints",
-            X_WJ.len(),
-            self.X_WJ.len()
-        );
-        for (out, x) in self.X_WJ.iter_mut().zip(X_WJ) {
-            *out = shape_pose_from_se3(x);
-        }
+        self.take_joint_placements(X_WJ);
         self.update_from_shape_joint_placements(geometry);
     }
 
@@ -113,7 +105,11 @@ impl GeometryData {
     /// # Panics
     /// If `data` was made for another model (fewer joints).
     pub fn set_joint_placements(&mut self, data: &Data) {
-        let X_WJ = &data.joint_placements;
+        self.take_joint_placements(&data.joint_placements);
+    }
+
+    /// Converts the joint placements `X_WJ[j]` into parry's type.
+    fn take_joint_placements(&mut self, X_WJ: &[Se3]) {
         assert!(
             X_WJ.len() >= self.X_WJ.len(),
             "joint placements: {} given, model has {} joints",
