@@ -281,12 +281,9 @@ impl<C: PlanningContext> Cutter<'_, C> {
                     continue;
                 };
                 let pieces = if backward {
-                    let reversed: Option<Vec<PathPiece>> = pieces
-                        .iter()
-                        .rev()
-                        .map(|p| p.reversed(self.graph))
-                        .collect();
-                    let Some(reversed) = reversed else { continue };
+                    let Some(reversed) = run_backwards(self.graph, &pieces) else {
+                        continue;
+                    };
                     reversed
                 } else {
                     pieces
@@ -538,10 +535,13 @@ fn meet<C: PlanningContext>(
     if ctx.distance(&end, &back_end) >= REACHED_DISTANCE {
         pieces.push(loop_piece(ctx, graph, middle, &[vec![&end, &back_end]])?);
     }
-    for p in back_pieces.iter().rev() {
-        pieces.push(p.reversed(graph)?);
-    }
+    pieces.extend(run_backwards(graph, &back_pieces)?);
     Some(pieces)
+}
+
+/// `pieces` run backwards, each with its reverse transition; `None` when one has none.
+fn run_backwards(graph: &PlanGraph, pieces: &[PathPiece]) -> Option<Vec<PathPiece>> {
+    pieces.iter().rev().map(|p| p.reversed(graph)).collect()
 }
 
 /// The sub-edges of `steps`, one after the other, solved from `q_start`: each waypoint

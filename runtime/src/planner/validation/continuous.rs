@@ -23,6 +23,8 @@
 //! far from contact is certified across many pieces by one distance query, and each
 //! configuration is sampled once instead of once per segment end.
 
+use std::ops::Range;
+
 use parry3d_f64::math::Vector;
 
 use crate::geometry::{
@@ -447,31 +449,23 @@ impl ContinuousValidator {
         }
     }
 
+    /// The pairs of group `g`.
+    fn group(&self, g: usize) -> Range<usize> {
+        g * PAIR_GROUP..((g + 1) * PAIR_GROUP).min(self.next.len())
+    }
+
     /// The least `next` of pair group `g`.
     fn group_min(&self, g: usize) -> f64 {
-        let end = ((g + 1) * PAIR_GROUP).min(self.next.len());
-        (self.next[g * PAIR_GROUP..end].iter())
-            .fold(f64::INFINITY, |m, &x| if x < m { x } else { m })
+        argmin(&self.next[self.group(g)]).1
     }
 
     /// The pair whose interval ends first and that end (the lowest index among equals;
     /// `(0, ∞)` without pairs).
     fn earliest(&self) -> (usize, f64) {
-        let (g, _) =
-            (self.next_min.iter().copied().enumerate()).fold((0, f64::INFINITY), |b, (g, x)| {
-                if x < b.1 {
-                    (g, x)
-                } else {
-                    b
-                }
-            });
-        let start = g * PAIR_GROUP;
-        let end = (start + PAIR_GROUP).min(self.next.len());
-        let (k, t) = (self.next[start..end].iter().copied().enumerate()).fold(
-            (0, f64::INFINITY),
-            |b, (k, x)| if x < b.1 { (k, x) } else { b },
-        );
-        (start + k, t)
+        let (g, _) = argmin(&self.next_min);
+        let group = self.group(g);
+        let (k, t) = argmin(&self.next[group.clone()]);
+        (group.start + k, t)
     }
 
     /// Validates `path` for `pairs` (the same pair set the validator was made for).
@@ -526,19 +520,18 @@ impl ContinuousValidator {
         loop {
             path.configuration(model, t, &mut self.q);
             forward_kinematics(model, &mut self.data, &self.q);
-            if t == 0.0 {
-                self.geometry_data.update_placements(geometry, &self.data);
-                self.placed.fill(true);
-            } else {
-                self.geometry_data.set_joint_placements(&self.data);
-                self.placed.fill(false);
-            }
             samples += 1;
             if t == 0.0 {
-                // Start configuration: one broad-phase check catches any collision early.
+                // Start configuration: every geometry placed, and one broad-phase check
+                // catches any collision early.
+                self.geometry_data.update_placements(geometry, &self.data);
+                self.placed.fill(true);
                 if let Some(c) = first_collision(geometry, &self.geometry_data, pairs) {
                     return failed(0.0, 0.0, PathFailureKind::Collision, Some(c), samples);
                 }
+            } else {
+                self.geometry_data.set_joint_placements(&self.data);
+                self.placed.fill(false);
             }
             let remaining = 1.0 - t;
             // Pairs due soon are evaluated now as well: an earlier evaluation never ends
@@ -548,7 +541,7 @@ impl ContinuousValidator {
                 if self.next_min[g] > due {
                     continue;
                 }
-                let group = g * PAIR_GROUP..((g + 1) * PAIR_GROUP).min(pairs.len());
+                let group = self.group(g);
                 for (k, pair) in group.clone().zip(&pairs.pairs()[group]) {
                     if self.next[k] > due {
                         continue;
@@ -626,6 +619,15 @@ impl ContinuousValidator {
             t = t_next;
         }
     }
+}
+
+/// The index and value of the least of `values` (the lowest index among equals; `(0, ∞)`
+/// when none is below infinity).
+fn argmin(values: &[f64]) -> (usize, f64) {
+    (values.iter().copied().enumerate()).fold(
+        (0, f64::INFINITY),
+        |b, (k, x)| if x < b.1 { (k, x) } else { b },
+    )
 }
 
 /// Writes into `max` (one per joint) the largest speeds of `speeds` (whole groups of one
