@@ -276,6 +276,8 @@ pub struct PlanArgs {
     /// `planner.max_iterations`, else 5000).
     #[arg(long, value_name = "N", value_parser = at_least_one)]
     pub max_iterations: Option<usize>,
+    #[command(flatten)]
+    pub threads: ThreadArgs,
     /// No progress spinner.
     #[arg(short, long)]
     pub quiet: bool,
@@ -291,6 +293,24 @@ pub struct PlanArgs {
     pub export: Vec<Export>,
     #[command(flatten)]
     pub task_input: TaskInput,
+}
+
+/// The threads of the search (`agimus plan`, `run`, `serve`).
+#[derive(Debug, Args)]
+pub struct ThreadArgs {
+    /// Threads the search spreads each iteration's extensions over (at least 1; default:
+    /// the machine's cores, at most 4). The plan is the same on any number.
+    #[arg(long, value_name = "N", value_parser = at_least_one)]
+    pub threads: Option<usize>,
+}
+
+impl ThreadArgs {
+    /// Puts the number asked for into `settings`.
+    pub fn apply(&self, settings: &mut agimus_runtime::planner::PlannerSettings) {
+        if let Some(n) = self.threads {
+            settings.search_threads = n;
+        }
+    }
 }
 
 /// A form `agimus plan --export` writes.
@@ -342,6 +362,8 @@ pub struct RunArgs {
     /// Wall-clock budget of each planning request (s, finite and positive).
     #[arg(long, value_name = "SECONDS", default_value = "60", value_parser = positive_seconds, allow_negative_numbers = true)]
     pub plan_budget: Duration,
+    #[command(flatten)]
+    pub threads: ThreadArgs,
     /// No progress bars.
     #[arg(short, long)]
     pub quiet: bool,

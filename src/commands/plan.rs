@@ -46,6 +46,7 @@ pub fn run(args: &PlanArgs) -> Result<(), Failure> {
         .map_err(|e| Failure::error("the artifact's graph is invalid", e))?;
     let mut settings = PlannerSettings::for_artifact(&loaded.artifact.planner);
     settings.time_budget = args.budget;
+    args.threads.apply(&mut settings);
     if let Some(n) = args.max_iterations {
         settings.max_iterations = n;
     }

@@ -45,6 +45,7 @@ pub fn run(args: &RunArgs) -> Result<(), Failure> {
     options.supervisor.max_replans = args.max_replans;
     options.planner = PlannerSettings::for_artifact(&loaded.artifact.planner);
     options.planner.time_budget = args.plan_budget;
+    args.threads.apply(&mut options.planner);
     options.stop = crate::signals::install();
     let mut recorder_opts = recorder_options(&loaded.artifact, &loaded.model);
     recorder_opts.pretty_plans = args.pretty;

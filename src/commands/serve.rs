@@ -45,6 +45,8 @@ pub struct ServeArgs {
     /// Wall-clock budget of each planning request (s, finite and positive).
     #[arg(long, value_name = "SECONDS", default_value = "60", value_parser = positive_seconds, allow_negative_numbers = true)]
     pub plan_budget: Duration,
+    #[command(flatten)]
+    pub threads: crate::cli::ThreadArgs,
     /// Format of the report printed on stdout.
     #[arg(long, value_enum, default_value_t)]
     pub format: Format,
@@ -73,6 +75,7 @@ pub fn run(args: &ServeArgs) -> Result<(), Failure> {
     options.supervisor.max_replans = args.max_replans;
     options.planner = PlannerSettings::for_artifact(&loaded.artifact.planner);
     options.planner.time_budget = args.plan_budget;
+    args.threads.apply(&mut options.planner);
     options.stop = crate::signals::install();
     errln!(
         "agimus serve: node /agimus_serve on DDS domain {}{}, waiting for `{}`",

@@ -34,7 +34,7 @@ pub mod validation;
 pub use artifact_glue::*;
 pub use error::PlanFailure;
 pub use plan_output::{Plan, PlanSample, PlanSegment, PlanStatistics, PLAN_FORMAT_VERSION};
-pub use plan_with_context::{plan_with_context, timed_plan, PlanReport};
+pub use plan_with_context::{plan_with_context, plan_with_contexts, timed_plan, PlanReport};
 pub use search::*;
 pub use settings::PlannerSettings;
 pub use timing::*;

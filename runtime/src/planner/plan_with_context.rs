@@ -10,7 +10,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use super::{
-    manipulation_rrt, random_shortcut, remove_detours, time_parameterize, DetourReport,
+    manipulation_rrt_on, random_shortcut, remove_detours, time_parameterize, DetourReport,
     Diagnostics, ManipulationPath, Plan, PlanFailure, PlanGraph, PlanSample, PlanSegment,
     PlanStatistics, PlannerSettings, PlanningContext, PlanningProblem, ShortcutReport,
     TimingLimits, PLAN_FORMAT_VERSION,
@@ -43,13 +43,30 @@ pub struct PlanReport {
 }
 
 /// Plans `problem` on `graph` with `ctx`.
-pub fn plan_with_context<C: PlanningContext>(
+pub fn plan_with_context<C: PlanningContext + Send>(
     ctx: &mut C,
     graph: &PlanGraph,
     problem: &PlanningProblem,
     settings: &PlannerSettings,
     seed: u64,
 ) -> Result<PlanReport, PlanFailure> {
+    plan_with_contexts(&mut [ctx], graph, problem, settings, seed)
+}
+
+/// [`plan_with_context`] with the search's extensions spread over `contexts`, one thread
+/// each ([`manipulation_rrt_on`]); the first context also does everything else. Contexts
+/// built alike give the plan of the first alone, byte for byte.
+///
+/// # Panics
+/// When `contexts` is empty.
+pub fn plan_with_contexts<C: PlanningContext + Send>(
+    contexts: &mut [&mut C],
+    graph: &PlanGraph,
+    problem: &PlanningProblem,
+    settings: &PlannerSettings,
+    seed: u64,
+) -> Result<PlanReport, PlanFailure> {
+    let ctx = &mut *contexts[0];
     let nq = ctx.nq();
     if problem.q_init.len() != nq {
         return Err(PlanFailure::ConfigurationLength {
@@ -82,9 +99,10 @@ pub fn plan_with_context<C: PlanningContext>(
     }
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let t0 = Instant::now();
-    let found = manipulation_rrt(ctx, graph, problem, settings, &mut rng)
+    let found = manipulation_rrt_on(contexts, graph, problem, settings, &mut rng)
         .map_err(|diagnostics| PlanFailure::NotFound { diagnostics })?;
     let search_time = t0.elapsed();
+    let ctx = &mut *contexts[0];
     let raw_path = found.path.clone();
     let mut path = found.path;
     let t1 = Instant::now();

@@ -61,6 +61,9 @@ pub struct PlannerSettings {
     /// closer to the other end of the problem (shortest state sequences), instead of M-RRT's
     /// draw by weight (0: plain M-RRT, as HPP).
     pub state_guidance: f64,
+    /// Threads (each with its own planning context) the search's extensions are spread
+    /// over. The plan does not depend on it: only the time it takes does.
+    pub search_threads: usize,
     /// A request to stop: the search and the shortcut end at their next iteration when it
     /// is raised (the search with [`super::StopReason::Stopped`]).
     pub stop: StopFlag,
@@ -89,6 +92,7 @@ impl Default for PlannerSettings {
             settle_distance: 0.1,
             goal_tolerance: 0.02,
             state_guidance: 0.0,
+            search_threads: std::thread::available_parallelism().map_or(1, |n| n.get().min(4)),
             stop: StopFlag::default(),
         }
     }

@@ -129,6 +129,26 @@ fn same_seed_gives_byte_identical_plans_and_other_seeds_differ() {
 }
 
 #[test]
+fn a_search_on_three_contexts_gives_the_plan_of_one() {
+    let m = mock_graph();
+    for seed in 0..5 {
+        let mut one = MockWorld::new(&m.graph, walls());
+        let alone = plan_with_context(&mut one, &m.graph, &problem(&m), &settings(), seed)
+            .unwrap()
+            .plan
+            .to_json();
+        let mut worlds: Vec<MockWorld> =
+            (0..3).map(|_| MockWorld::new(&m.graph, walls())).collect();
+        let mut contexts: Vec<&mut MockWorld> = worlds.iter_mut().collect();
+        let spread = plan_with_contexts(&mut contexts, &m.graph, &problem(&m), &settings(), seed)
+            .unwrap()
+            .plan
+            .to_json();
+        assert_eq!(alone, spread, "seed {seed}");
+    }
+}
+
+#[test]
 fn shortcut_never_lengthens_and_keeps_the_transition_sequence() {
     let m = mock_graph();
     for seed in 0..10 {

@@ -15,7 +15,8 @@ use crate::graph::ConstraintGraph;
 use crate::math::Se3;
 use crate::model::Model;
 use crate::planner::{
-    plan_with_context, planning_problem, Plan, PlanGraph, PlannerSettings, SystemContext,
+    plan_with_contexts, planning_problem, search_contexts, Plan, PlanGraph, PlannerSettings,
+    SystemContext,
 };
 
 /// The system planner.
@@ -59,7 +60,7 @@ impl PlannerPort for SystemPlanner {
             .ok_or_else(|| PlanningFailure::UnknownStartState {
                 state: request.start_state.to_string(),
             })?;
-        let mut ctx = SystemContext::new(
+        let mut contexts = search_contexts(
             &self.model,
             &self.artifact,
             &self.graph,
@@ -67,14 +68,19 @@ impl PlannerPort for SystemPlanner {
             &self.settings,
         )?;
         let plan_graph = PlanGraph::from_constraint_graph(&self.graph);
-        let (mut problem, settled) =
-            planning_problem(&mut ctx, &self.graph, &self.artifact, request.q_start)?;
+        let (mut problem, settled) = planning_problem(
+            &mut contexts[0],
+            &self.graph,
+            &self.artifact,
+            request.q_start,
+        )?;
         if settled.is_none() {
             problem.init_state = start;
             problem.q_init = request.q_start.to_vec();
         }
-        let report = plan_with_context(
-            &mut ctx,
+        let mut refs: Vec<&mut SystemContext<'_>> = contexts.iter_mut().collect();
+        let report = plan_with_contexts(
+            &mut refs,
             &plan_graph,
             &problem,
             &self.settings,

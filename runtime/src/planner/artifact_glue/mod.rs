@@ -22,6 +22,6 @@ pub const SUPPORT_INSET_M: f64 = 0.03;
 pub use context::SystemContext;
 pub use plan_artifact::{
     initial_configuration, plan, plan_artifact, planning_problem, project_onto_nearest_state,
-    settle_start, state_of, Settled,
+    search_contexts, settle_start, state_of, Settled,
 };
 pub use plan_graph::{PlanGraph, PlanGraphBuilder, PlanState, PlanTransition};

@@ -24,7 +24,7 @@ use crate::graph::{ConstraintGraph, StateId};
 use crate::model::{configuration_from_named, Model};
 
 use crate::planner::{
-    plan_with_context, ConfigurationSpace, Goal, LeafProjector, Plan, PlanFailure, PlanGraph,
+    plan_with_contexts, ConfigurationSpace, Goal, LeafProjector, Plan, PlanFailure, PlanGraph,
     PlanReport, PlannerSettings, PlanningProblem, SystemContext,
 };
 
@@ -48,11 +48,12 @@ pub fn plan_artifact(
     seed: u64,
 ) -> Result<PlanReport, PlanFailure> {
     let q_init = initial_configuration(model, artifact)?;
-    let mut ctx = SystemContext::new(model, artifact, graph, &q_init, settings)?;
+    let mut contexts = search_contexts(model, artifact, graph, &q_init, settings)?;
     let plan_graph = PlanGraph::from_constraint_graph(graph);
-    let (problem, settled) = planning_problem(&mut ctx, graph, artifact, &q_init)?;
-    let planned = plan_with_context(&mut ctx, &plan_graph, &problem, settings, seed);
-    let not_built = ctx.build_failures();
+    let (problem, settled) = planning_problem(&mut contexts[0], graph, artifact, &q_init)?;
+    let mut refs: Vec<&mut SystemContext<'_>> = contexts.iter_mut().collect();
+    let planned = plan_with_contexts(&mut refs, &plan_graph, &problem, settings, seed);
+    let not_built = contexts[0].build_failures();
     match planned {
         Ok(mut report) => {
             report.settled = settled;
@@ -65,6 +66,20 @@ pub fn plan_artifact(
         }
         Err(e) => Err(e),
     }
+}
+
+/// The contexts a search runs on: [`PlannerSettings::search_threads`] of them (at least
+/// one), built alike at `q_init`, so that the plan is the same on any number.
+pub fn search_contexts<'m>(
+    model: &'m Model,
+    artifact: &Artifact,
+    graph: &ConstraintGraph,
+    q_init: &[f64],
+    settings: &PlannerSettings,
+) -> Result<Vec<SystemContext<'m>>, PlanFailure> {
+    (0..settings.search_threads.max(1))
+        .map(|_| SystemContext::new(model, artifact, graph, q_init, settings))
+        .collect()
 }
 
 /// The initial configuration of the artifact's problem.

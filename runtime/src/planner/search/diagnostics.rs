@@ -10,7 +10,8 @@ use std::fmt;
 
 use serde::{Deserialize, Serialize};
 
-use crate::planner::CollisionPair;
+use crate::graph::TransitionId;
+use crate::planner::{CollisionPair, PlanGraph};
 
 /// How many colliding pairs are kept per transition.
 pub const COLLIDING_PAIRS_KEPT: usize = 5;
@@ -141,6 +142,52 @@ impl DiagnosticsRecorder {
             .expect("just recorded")
             .1;
         *pairs.entry(pair.clone()).or_insert(0) += 1;
+    }
+
+    /// Records `event` on transition `t` of `graph`.
+    pub(crate) fn event(&mut self, graph: &PlanGraph, t: TransitionId, event: Event) {
+        self.record(t.index(), &graph.transition(t).name, event);
+    }
+
+    /// Records a path of transition `t` stopped by a collision (of `pair`, when known).
+    pub(crate) fn collision(
+        &mut self,
+        graph: &PlanGraph,
+        t: TransitionId,
+        pair: Option<&CollisionPair>,
+    ) {
+        let name = &graph.transition(t).name;
+        match pair {
+            Some(p) => self.record_pair(t.index(), name, p),
+            None => self.record(t.index(), name, Event::CollisionFailure),
+        }
+    }
+
+    /// Adds the counts of `other` to these (counts are sums: the order of the merges does
+    /// not matter).
+    pub(crate) fn absorb(&mut self, other: DiagnosticsRecorder) {
+        for (t, (d, pairs)) in other.per_transition {
+            let entry = self.per_transition.entry(t).or_insert_with(|| {
+                (
+                    TransitionDiagnostics {
+                        transition: d.transition.clone(),
+                        ..Default::default()
+                    },
+                    BTreeMap::new(),
+                )
+            });
+            let e = &mut entry.0;
+            e.extension_attempts += d.extension_attempts;
+            e.projection_failures += d.projection_failures;
+            e.path_projection_failures += d.path_projection_failures;
+            e.collision_failures += d.collision_failures;
+            e.successes += d.successes;
+            e.connection_attempts += d.connection_attempts;
+            e.connection_successes += d.connection_successes;
+            for (p, n) in pairs {
+                *entry.1.entry(p).or_insert(0) += n;
+            }
+        }
     }
 
     pub(crate) fn finish(self) -> Vec<TransitionDiagnostics> {

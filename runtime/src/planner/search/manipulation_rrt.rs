@@ -1,28 +1,23 @@
 //! [`manipulation_rrt`]: the Manipulation-RRT of the constraint graph (HPP's
 //! `ManipulationPlanner`, paper §IV).
 //!
+//! Contract: everything random comes from the caller's seeded [`ChaCha8Rng`] and the order
+//! of every loop is fixed, so one seed gives one roadmap. The search runs on one context or
+//! on several (one thread each, see [`manipulation_rrt_on`]); the roadmap, and so the path,
+//! is the same on any number of them.
+//!
 //! # Method
 //!
-//! One iteration draws `q_rand` within the sampling bounds, then for each connected
-//! component: takes its node nearest to `q_rand` (linear scan with the configuration-space
-//! distance), draws one of the transitions leaving that node's state with probability
-//! proportional to its weight (weights `<= 0` are never drawn), projects `q_rand` onto the
-//! transition's target set through `q_near` (for a waypoint transition, each waypoint
-//! configuration in turn through the previous one), projects the straight path onto each
-//! (sub-)edge's leaf, validates it for collisions and keeps the valid prefix when it ends
-//! in the transition's target state. A level-set sub-edge (crossed foliation) projects onto
-//! its target with its foliation's parameters taken from a roadmap node (one of another
-//! component when there is one, drawn uniformly among the nodes of its leaf-source states):
-//! the new node then lies on that node's leaf as far as those parameters go, which is how
-//! trees whose leaves form continua (a handle whose rotation is free, objects placed
-//! anywhere) come to share one. A new node is then connected to that node, and to the
-//! nearest nodes of each other component in a state a transition joins to its own, through
-//! the transitions between their states (weight-0 loops included) when it lies on their
-//! leaf. The search stops when the initial configuration
-//! and a goal configuration are in one component, or when a budget is spent.
-//!
-//! Everything random comes from the caller's seeded [`ChaCha8Rng`]; the order of every loop
-//! is fixed, so one seed gives one roadmap.
+//! One iteration draws `q_rand` within the sampling bounds and one generator seed for each
+//! connected component. The components' extensions towards `q_rand` are then worked out
+//! against the roadmap as the iteration found it, on as many contexts as there are
+//! (`super::extension`: nearest node, transition drawn by weight, target projected, path
+//! projected onto the leaf and validated). Their nodes are added in the order of the
+//! components' roots. A new node is connected to the node whose leaf it aimed at (a
+//! level-set extension), and to the nearest nodes of each other component in a state a
+//! transition joins to its own, through the transitions between their states (weight-0
+//! loops included) when it lies on their leaf. The search stops when the initial
+//! configuration and a goal configuration are in one component, or when a budget is spent.
 
 use std::time::Instant;
 
@@ -31,11 +26,12 @@ use rand_chacha::ChaCha8Rng;
 
 use crate::graph::TransitionId;
 
-use super::diagnostics::{DiagnosticsRecorder, Event};
+use super::diagnostics::Event;
+use super::extension::{grow_all, valid_prefix, Frontier, Job, Worker};
 use super::roadmap::{Edge, Roadmap};
 use crate::planner::{
     ConfigurationSpace, Diagnostics, Goal, LeafProjector, ManipulationPath, PathPiece, PlanGraph,
-    PlannerSettings, PlanningProblem, Polyline, PolylineValidity, SegmentValidator, StopReason,
+    PlannerSettings, PlanningProblem, Polyline, SegmentValidator, StopReason,
 };
 
 /// Everything the planner needs of the system: configuration space, constraints and
@@ -53,24 +49,40 @@ pub struct SearchResult {
     pub diagnostics: Diagnostics,
 }
 
-/// Runs the Manipulation-RRT. On failure, returns the diagnostics (with their stop reason).
-pub fn manipulation_rrt<C: PlanningContext>(
+/// Runs the Manipulation-RRT on one context. On failure, returns the diagnostics (with
+/// their stop reason).
+pub fn manipulation_rrt<C: PlanningContext + Send>(
     ctx: &mut C,
     graph: &PlanGraph,
     problem: &PlanningProblem,
     settings: &PlannerSettings,
     rng: &mut ChaCha8Rng,
 ) -> Result<SearchResult, Box<Diagnostics>> {
+    manipulation_rrt_on(&mut [ctx], graph, problem, settings, rng)
+}
+
+/// Runs the Manipulation-RRT with the extensions of each iteration spread over `contexts`
+/// (one thread each; the first also does everything else). The contexts must be built
+/// alike: the result is that of [`manipulation_rrt`] on the first alone.
+///
+/// # Panics
+/// When `contexts` is empty.
+pub fn manipulation_rrt_on<C: PlanningContext + Send>(
+    contexts: &mut [&mut C],
+    graph: &PlanGraph,
+    problem: &PlanningProblem,
+    settings: &PlannerSettings,
+    rng: &mut ChaCha8Rng,
+) -> Result<SearchResult, Box<Diagnostics>> {
+    assert!(!contexts.is_empty(), "a search needs a context");
     let start = Instant::now();
     let mut search = Search {
-        ctx,
+        workers: contexts.iter_mut().map(|c| Worker::new(&mut **c)).collect(),
         graph,
         settings,
         roadmap: Roadmap::default(),
-        recorder: DiagnosticsRecorder::default(),
         goals: Vec::new(),
         scratch: Polyline::new(problem.q_init.len()),
-        candidates: Vec::new(),
         to_goal: Vec::new(),
         from_init: Vec::new(),
     };
@@ -83,7 +95,7 @@ pub fn manipulation_rrt<C: PlanningContext>(
         .add_node(problem.q_init.clone(), problem.init_state);
     // A goal the start already meets (`goal: {}`, or the start's own values) needs no
     // motion: the path is empty.
-    if goal_met_at_start(search.ctx, problem) {
+    if goal_met_at_start(search.ctx(), problem) {
         let diagnostics = search.diagnostics(StopReason::Solved, 0, start);
         return Ok(SearchResult {
             path: ManipulationPath { pieces: Vec::new() },
@@ -109,6 +121,7 @@ pub fn manipulation_rrt<C: PlanningContext>(
         }
         let nq = problem.q_init.len();
         let mut q_rand = vec![0.0; nq];
+        let mut jobs = Vec::new();
         'search: loop {
             if search.solved(init).is_some() {
                 reason = StopReason::Solved;
@@ -127,20 +140,25 @@ pub fn manipulation_rrt<C: PlanningContext>(
                 break;
             }
             iterations += 1;
-            search.ctx.random_configuration(rng, &mut q_rand);
+            search.ctx().random_configuration(rng, &mut q_rand);
+            jobs.clear();
             for root in search.roadmap.component_roots() {
-                if search.roadmap.component(root) != root {
-                    continue; // merged during this iteration
-                }
-                let Some(near) = search.nearest_in_component(root, &q_rand) else {
-                    continue;
-                };
-                if let Some(new) = search.extend(near, &q_rand, rng) {
-                    search.connect_to_other_components(new.node, new.leaf_node);
-                    if search.solved(init).is_some() {
-                        reason = StopReason::Solved;
-                        break 'search;
-                    }
+                jobs.push(Job {
+                    root,
+                    seed: rng.random(),
+                });
+            }
+            for grown in search.grow(&q_rand, &jobs).into_iter().flatten() {
+                let new = search.roadmap.add_node(grown.q, grown.state);
+                search.roadmap.add_edge(Edge {
+                    from: grown.near,
+                    to: new,
+                    pieces: grown.pieces,
+                });
+                search.connect_to_other_components(new, grown.leaf_node);
+                if search.solved(init).is_some() {
+                    reason = StopReason::Solved;
+                    break 'search;
                 }
             }
         }
@@ -178,20 +196,14 @@ fn goal_met_at_start<C: PlanningContext>(ctx: &C, problem: &PlanningProblem) -> 
     }
 }
 
-/// Where [`Search::project_toward`] retries a projection that did not converge: fractions
-/// of the way from the configuration extended from to the sample.
-const RETRY_FRACTIONS: [f64; 2] = [0.5, 0.2];
-
-struct Search<'a, C> {
-    ctx: &'a mut C,
+struct Search<'a, 'c, C> {
+    /// One per context; the first also samples, connects and records for the search.
+    workers: Vec<Worker<'c, C>>,
     graph: &'a PlanGraph,
     settings: &'a PlannerSettings,
     roadmap: Roadmap,
-    recorder: DiagnosticsRecorder,
     goals: Vec<usize>,
     scratch: Polyline,
-    /// Node indices (reused buffer of [`Search::leaf_source`]).
-    candidates: Vec<usize>,
     /// Fewest transitions from each state to the goal's state (computed only for a guided
     /// search).
     to_goal: Vec<Option<u32>>,
@@ -199,27 +211,27 @@ struct Search<'a, C> {
     from_init: Vec<Option<u32>>,
 }
 
-/// A node an extension added.
-struct Extension {
-    node: usize,
-    /// For an extension through a level-set sub-edge, the node whose leaf it aimed at.
-    leaf_node: Option<usize>,
-}
+impl<C: PlanningContext + Send> Search<'_, '_, C> {
+    /// The context that samples and connects.
+    fn ctx(&mut self) -> &mut C {
+        self.workers[0].ctx
+    }
 
-/// What an extension through one (sub-)edge gave.
-enum PieceOutcome {
-    /// The whole piece, ending at the target.
-    Complete(Polyline),
-    /// A valid prefix only.
-    Prefix(Polyline),
-    /// Nothing usable.
-    Failed,
-}
-
-impl<C: PlanningContext> Search<'_, C> {
     fn record(&mut self, t: TransitionId, event: Event) {
-        let name = &self.graph.transition(t).name;
-        self.recorder.record(t.index(), name, event);
+        self.workers[0].recorder.event(self.graph, t, event);
+    }
+
+    /// Works out the extensions of `jobs` towards `q_rand` against the roadmap as it is.
+    fn grow(&mut self, q_rand: &[f64], jobs: &[Job]) -> Vec<Option<super::extension::Grown>> {
+        let frontier = Frontier {
+            graph: self.graph,
+            settings: self.settings,
+            roadmap: &self.roadmap,
+            goals: &self.goals,
+            to_goal: &self.to_goal,
+            from_init: &self.from_init,
+        };
+        grow_all(&mut self.workers, &frontier, q_rand, jobs)
     }
 
     /// Samples the goal configurations; the sampling counts against the time budget and
@@ -227,7 +239,7 @@ impl<C: PlanningContext> Search<'_, C> {
     fn add_goals(&mut self, goal: &Goal, rng: &mut ChaCha8Rng, start: Instant) {
         match goal {
             Goal::Configuration { q, state } => {
-                if self.ctx.validate_configuration(*state, q).is_ok() {
+                if self.ctx().validate_configuration(*state, q).is_ok() {
                     let n = self.roadmap.add_node(q.clone(), *state);
                     self.goals.push(n);
                 }
@@ -238,7 +250,7 @@ impl<C: PlanningContext> Search<'_, C> {
                 guesses,
                 tolerance,
             } => {
-                let nq = self.ctx.nq();
+                let nq = self.ctx().nq();
                 let exact: Vec<usize> = values.iter().map(|&(i, _)| i).collect();
                 let mut q = vec![0.0; nq];
                 // The given values locked; past half the attempts with nothing found and a
@@ -256,18 +268,18 @@ impl<C: PlanningContext> Search<'_, C> {
                         break;
                     }
                     let relaxed = self.goals.is_empty() && attempt >= relax_after;
-                    self.ctx.random_configuration(rng, &mut q);
+                    self.ctx().random_configuration(rng, &mut q);
                     for &(i, v) in guesses.iter().chain(values) {
                         q[i] = v;
                     }
                     let locked: &[usize] = if relaxed { &[] } else { &exact };
-                    if !self.ctx.project_state(*state, locked, &mut q) {
+                    if !self.ctx().project_state(*state, locked, &mut q) {
                         continue;
                     }
                     if relaxed && values.iter().any(|&(i, v)| (q[i] - v).abs() > *tolerance) {
                         continue;
                     }
-                    if self.ctx.validate_configuration(*state, &q).is_err() {
+                    if self.ctx().validate_configuration(*state, &q).is_err() {
                         continue;
                     }
                     let n = self.roadmap.add_node(q.clone(), *state);
@@ -284,230 +296,6 @@ impl<C: PlanningContext> Search<'_, C> {
             .iter()
             .copied()
             .find(|&g| self.roadmap.component(g) == c)
-    }
-
-    fn nearest_in_component(&self, root: usize, q: &[f64]) -> Option<usize> {
-        let mut best = None;
-        let mut best_d = f64::INFINITY;
-        for (i, n) in self.roadmap.nodes.iter().enumerate() {
-            if self.roadmap.component(i) != root {
-                continue;
-            }
-            let d = self.ctx.distance(&n.q, q);
-            if d < best_d {
-                best_d = d;
-                best = Some(i);
-            }
-        }
-        best
-    }
-
-    /// The transition to extend node `near` by. With probability
-    /// [`PlannerSettings::state_guidance`], one that brings the node's tree a state closer
-    /// to the other end of the problem (the goal's state for the initial configuration's
-    /// tree, the initial state for a goal's), when there is one; otherwise M-RRT's draw
-    /// by weight.
-    fn draw_transition(&self, near: usize, rng: &mut ChaCha8Rng) -> Option<TransitionId> {
-        let state = self.roadmap.nodes[near].state;
-        let guidance = self.settings.state_guidance;
-        if guidance > 0.0 && rng.random::<f64>() < guidance {
-            let c = self.roadmap.component(near);
-            let distances = if c == self.roadmap.component(0) {
-                Some(&self.to_goal)
-            } else if self.goals.iter().any(|&g| self.roadmap.component(g) == c) {
-                Some(&self.from_init)
-            } else {
-                None
-            };
-            if let Some(t) =
-                distances.and_then(|d| self.graph.draw_closer_transition(state, d, rng))
-            {
-                return Some(t);
-            }
-        }
-        self.graph.draw_transition(state, rng)
-    }
-
-    /// Extends the roadmap from node `near` towards `q_rand`; returns the new node.
-    fn extend(&mut self, near: usize, q_rand: &[f64], rng: &mut ChaCha8Rng) -> Option<Extension> {
-        let t = self.draw_transition(near, rng)?;
-        self.record(t, Event::ExtensionAttempt);
-        let tr = self.graph.transition(t);
-        let (chain, parent) = self.graph.pieces_of(t);
-        let mut q_prev = self.roadmap.nodes[near].q.clone();
-        let mut pieces = Vec::with_capacity(chain.len());
-        let last = chain.len() - 1;
-        let mut end_state = tr.to;
-        let mut leaf_node = None;
-        for (i, &e) in chain.iter().enumerate() {
-            let mut q_target = if i == 0 || i == last {
-                q_rand.to_vec()
-            } else {
-                q_prev.clone()
-            };
-            let leaf = self.leaf_source(e, near, rng);
-            if let Some(n) = leaf {
-                leaf_node = Some(n);
-            }
-            if !self.project_toward(e, &q_prev, leaf, &mut q_target) {
-                self.record(t, Event::ProjectionFailure);
-                return None;
-            }
-            let sub = self.graph.transition(e);
-            let truncatable = i == last && sub.containing_state == sub.to;
-            match self.piece(t, e, &q_prev, &q_target, truncatable) {
-                PieceOutcome::Complete(path) => {
-                    q_prev.copy_from_slice(path.last().expect("non-empty"));
-                    pieces.push(PathPiece {
-                        transition: e,
-                        parent,
-                        path,
-                    });
-                }
-                PieceOutcome::Prefix(path) => {
-                    q_prev.copy_from_slice(path.last().expect("non-empty"));
-                    end_state = sub.containing_state;
-                    pieces.push(PathPiece {
-                        transition: e,
-                        parent,
-                        path,
-                    });
-                }
-                PieceOutcome::Failed => return None,
-            }
-        }
-        let near_q = &self.roadmap.nodes[near].q;
-        if self.ctx.distance(near_q, &q_prev) < self.settings.min_extension {
-            self.record(t, Event::CollisionFailure);
-            return None;
-        }
-        self.record(t, Event::Success);
-        let new = self.roadmap.add_node(q_prev, end_state);
-        self.roadmap.add_edge(Edge {
-            from: near,
-            to: new,
-            pieces,
-        });
-        Some(Extension {
-            node: new,
-            leaf_node,
-        })
-    }
-
-    /// For a level-set sub-edge, the roadmap node whose leaf the extension from node `near`
-    /// aims at: drawn uniformly among the nodes in one of the sub-edge's leaf-source states,
-    /// those of other components than `near`'s when there are any (a leaf of another tree
-    /// is what lets two trees meet). `None` for any other sub-edge, or when no node
-    /// qualifies. Draws one number from `rng` when it returns a node.
-    fn leaf_source(&mut self, e: TransitionId, near: usize, rng: &mut ChaCha8Rng) -> Option<usize> {
-        let graph = self.graph;
-        let sources = &graph.transition(e).leaf_sources;
-        if sources.is_empty() {
-            return None;
-        }
-        let own = self.roadmap.component(near);
-        self.candidates.clear();
-        let mut others = false;
-        for (i, n) in self.roadmap.nodes.iter().enumerate() {
-            if !sources.contains(&n.state) {
-                continue;
-            }
-            let other = self.roadmap.component(i) != own;
-            if other && !others {
-                others = true;
-                self.candidates.clear();
-            }
-            if other == others {
-                self.candidates.push(i);
-            }
-        }
-        if self.candidates.is_empty() {
-            return None;
-        }
-        let k = rng.random_range(0..self.candidates.len());
-        Some(self.candidates[k])
-    }
-
-    /// Projects `q` onto the target of sub-edge `e` through `q_from`; when the projection
-    /// of `q` itself does not converge, retries from points nearer `q_from` (which lies on
-    /// most of the constraints already): fractions [`RETRY_FRACTIONS`] of the way from
-    /// `q_from` to `q`. A humanoid's balance with a grasp rarely converges from a uniform
-    /// sample; from a step toward it, it does.
-    /// For a level-set sub-edge, `leaf` is the node whose leaf the target must lie on.
-    fn project_toward(
-        &mut self,
-        e: TransitionId,
-        q_from: &[f64],
-        leaf: Option<usize>,
-        q: &mut [f64],
-    ) -> bool {
-        let goal = q.to_vec();
-        let leaf_q = leaf.map(|n| self.roadmap.nodes[n].q.clone());
-        let project = |ctx: &mut C, q: &mut [f64]| match &leaf_q {
-            Some(q_leaf) => ctx.project_target_on_leaf(e, q_from, q_leaf, q),
-            None => ctx.project_target(e, q_from, q),
-        };
-        if project(self.ctx, q) {
-            return true;
-        }
-        for &f in &RETRY_FRACTIONS {
-            self.ctx.interpolate(q_from, &goal, f, q);
-            if project(self.ctx, q) {
-                return true;
-            }
-        }
-        false
-    }
-
-    /// Projects and validates the piece `q0 → q1` of sub-edge `e` (counted on `t`).
-    fn piece(
-        &mut self,
-        t: TransitionId,
-        e: TransitionId,
-        q0: &[f64],
-        q1: &[f64],
-        truncatable: bool,
-    ) -> PieceOutcome {
-        let mut path = Polyline::new(q0.len());
-        let complete = self.ctx.project_path(e, q0, q0, q1, &mut path);
-        if !complete {
-            self.record(t, Event::PathProjectionFailure);
-            if !truncatable || path.len() < 2 {
-                return PieceOutcome::Failed;
-            }
-        }
-        let valid = self.valid_prefix(t, e, &mut path);
-        if !valid && (!truncatable || path.len() < 2) {
-            return PieceOutcome::Failed;
-        }
-        if complete && valid {
-            PieceOutcome::Complete(path)
-        } else {
-            PieceOutcome::Prefix(path)
-        }
-    }
-
-    /// Truncates `path` to its collision-free prefix (whole vertices); returns whether the
-    /// whole path was valid. Collisions are recorded on `t`.
-    fn valid_prefix(&mut self, t: TransitionId, e: TransitionId, path: &mut Polyline) -> bool {
-        match self.ctx.validate_polyline(e, path) {
-            PolylineValidity::Valid => true,
-            PolylineValidity::Invalid { valid_points, pair } => {
-                self.record_collision(t, pair);
-                path.truncate(valid_points);
-                false
-            }
-        }
-    }
-
-    fn record_collision(&mut self, t: TransitionId, pair: Option<crate::planner::CollisionPair>) {
-        let name = &self.graph.transition(t).name;
-        match pair {
-            Some(p) => self.recorder.record_pair(t.index(), name, &p),
-            None => self
-                .recorder
-                .record(t.index(), name, Event::CollisionFailure),
-        }
     }
 
     /// Tries to connect node `new` to each other component: first to `leaf_node` (the node
@@ -535,7 +323,8 @@ impl<C: PlanningContext> Search<'_, C> {
                 })
                 .map(|m| {
                     (
-                        self.ctx
+                        self.workers[0]
+                            .ctx
                             .distance(&self.roadmap.nodes[m].q, &self.roadmap.nodes[new].q),
                         m,
                     )
@@ -559,15 +348,15 @@ impl<C: PlanningContext> Search<'_, C> {
             self.record(t, Event::ConnectionAttempt);
             let qa = self.roadmap.nodes[a].q.clone();
             let qb = self.roadmap.nodes[b].q.clone();
-            if !self.ctx.on_leaf(t, &qa, &qb) {
+            if !self.ctx().on_leaf(t, &qa, &qb) {
                 continue;
             }
             let mut path = std::mem::replace(&mut self.scratch, Polyline::new(qa.len()));
-            let complete = self.ctx.project_path(t, &qa, &qa, &qb, &mut path);
+            let complete = self.ctx().project_path(t, &qa, &qa, &qb, &mut path);
             let reached = complete
                 && path
                     .last()
-                    .is_some_and(|q| self.ctx.distance(q, &qb) < 1e-4);
+                    .is_some_and(|q| self.workers[0].ctx.distance(q, &qb) < 1e-4);
             if !reached {
                 self.record(t, Event::PathProjectionFailure);
                 self.scratch = path;
@@ -576,7 +365,8 @@ impl<C: PlanningContext> Search<'_, C> {
             let n = path.len();
             path.truncate(n - 1);
             path.push(&qb);
-            if !self.valid_prefix(t, t, &mut path) {
+            let w = &mut self.workers[0];
+            if !valid_prefix(w.ctx, &mut w.recorder, self.graph, t, t, &mut path) {
                 self.scratch = path;
                 continue;
             }
@@ -596,6 +386,11 @@ impl<C: PlanningContext> Search<'_, C> {
     }
 
     fn diagnostics(self, reason: StopReason, iterations: usize, start: Instant) -> Diagnostics {
+        let mut workers = self.workers.into_iter();
+        let mut recorder = workers.next().expect("one worker").recorder;
+        for w in workers {
+            recorder.absorb(w.recorder);
+        }
         let mut reached = vec![false; self.graph.state_count()];
         for n in &self.roadmap.nodes {
             reached[n.state.index()] = true;
@@ -613,7 +408,7 @@ impl<C: PlanningContext> Search<'_, C> {
                 .filter(|(id, _)| reached[id.index()])
                 .map(|(_, s)| s.name.clone())
                 .collect(),
-            transitions: self.recorder.finish(),
+            transitions: recorder.finish(),
             not_built: Vec::new(),
         }
     }
