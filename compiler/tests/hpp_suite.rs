@@ -127,7 +127,7 @@ fn ur3_spheres_plans() {
         return;
     };
     let mut settings = PlannerSettings::for_artifact(&artifact.planner);
-    // Seed 0 needs 78 iterations; the budget leaves room without making a miss slow.
+    // Seed 0 needs 105 iterations; the budget leaves room without making a miss slow.
     settings.max_iterations = 600;
     settings.time_budget = std::time::Duration::from_secs(600);
     let report = plan_artifact(&model, &graph, &artifact, &settings, 0)
@@ -151,6 +151,29 @@ fn ur3_spheres_plans() {
             "{body} ends at {p:?}, not at x = {x}"
         );
     }
+}
+
+/// The search's threads change its speed, never its plan: Baxter's validators, one per
+/// thread, answer alike whatever paths each checked before (seed 7 told them apart when
+/// the distance bounds were warm-started from the previous path).
+#[test]
+fn baxter_plans_alike_on_one_thread_and_on_two() {
+    use agimus_runtime::planner::{plan_artifact, PlannerSettings};
+
+    let Some((artifact, model, graph)) = runtime_problem("baxter-manipulation-boxes") else {
+        return;
+    };
+    let plan = |threads| {
+        let settings = PlannerSettings {
+            search_threads: threads,
+            ..PlannerSettings::for_artifact(&artifact.planner)
+        };
+        plan_artifact(&model, &graph, &artifact, &settings, 7)
+            .unwrap_or_else(|e| panic!("baxter is not planned: {e}"))
+            .plan
+            .to_json()
+    };
+    assert_eq!(plan(1), plan(2));
 }
 
 /// pr2-manipulation-two-hand starts on `free`: the box's SRDF contact `box_surface` is two

@@ -10,7 +10,7 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 use super::{
-    manipulation_rrt_on, random_shortcut, remove_detours, time_parameterize, DetourReport,
+    manipulation_rrt, random_shortcut, remove_detours, time_parameterize, DetourReport,
     Diagnostics, ManipulationPath, Plan, PlanFailure, PlanGraph, PlanSample, PlanSegment,
     PlanStatistics, PlannerSettings, PlanningContext, PlanningProblem, ShortcutReport,
     TimingLimits, PLAN_FORMAT_VERSION,
@@ -54,7 +54,7 @@ pub fn plan_with_context<C: PlanningContext + Send>(
 }
 
 /// [`plan_with_context`] with the search's extensions spread over `contexts`, one thread
-/// each ([`manipulation_rrt_on`]); the first context also does everything else. Contexts
+/// each ([`manipulation_rrt`]); the first context also does everything else. Contexts
 /// built alike give the plan of the first alone, byte for byte.
 ///
 /// # Panics
@@ -99,7 +99,7 @@ pub fn plan_with_contexts<C: PlanningContext + Send>(
     }
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     let t0 = Instant::now();
-    let found = manipulation_rrt_on(contexts, graph, problem, settings, &mut rng)
+    let found = manipulation_rrt(contexts, graph, problem, settings, &mut rng)
         .map_err(|diagnostics| PlanFailure::NotFound { diagnostics })?;
     let search_time = t0.elapsed();
     let ctx = &mut *contexts[0];

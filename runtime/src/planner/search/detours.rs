@@ -31,16 +31,18 @@
 //! from the later junction, joined to the first by the first state's loop, and run
 //! backwards: a hand puts an object down exactly where the other hand would have.
 //!
-//! A second walk, over the path the first left, relays through sequences of two or three
-//! state steps: a sequence that changes state fewer times than the path does between the
-//! junctions, or as many times putting objects down fewer times (an object put down by one
-//! hand and picked up by the other is handed over in the air instead). The steps are
-//! solved from the first junction (its first waypoint aimed at the later junction, at
-//! fractions of the way, then at seeded draws around halfway), or their last one is solved
-//! backwards from the later junction and the two halves meet in the state between. A
-//! sequence that would leave an object down where a projection put it is not tried: no
-//! other configuration's placement of it can match. (Sequences come second because one
-//! found first can remove fewer changes than the one-transition cuts it stands in for.)
+//! Two more walks, over the path the first left, relay through sequences of two or three
+//! state steps: the second through a sequence that changes state fewer times than the path
+//! does between the junctions, the third through one that changes state as many times,
+//! putting objects down fewer times (an object put down by one hand and picked up by the
+//! other is handed over in the air instead). The steps are solved from the first junction
+//! (its first waypoint aimed at the later junction, at fractions of the way, then at seeded
+//! draws around halfway), or their last one is solved backwards from the later junction
+//! (aimed where the path last was in another state, else at the first junction) and the two
+//! halves meet in the state between. A sequence that would leave an object down where a
+//! projection put it is not tried: no other configuration's placement of it can match.
+//! (The walks come in this order because a cut found first can remove fewer changes than
+//! the ones it stands in for.)
 
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -85,26 +87,39 @@ pub fn remove_detours<C: PlanningContext>(
     graph: &PlanGraph,
     path: &mut ManipulationPath,
 ) -> DetourReport {
-    // One transition per cut over the whole path first, then sequences over what is left:
-    // a sequence found first can remove fewer state changes than the one-transition cuts it
-    // takes the place of.
-    let first = cut_pass(ctx, graph, path, false);
-    let second = cut_pass(ctx, graph, path, true);
-    DetourReport {
-        attempts: first.attempts + second.attempts,
-        cuts: first.cuts + second.cuts,
-        pieces_removed: first.pieces_removed + second.pieces_removed,
-        relays: first.relays + second.relays,
+    // One transition per cut over the whole path first, then sequences that change state
+    // fewer times, then those that put objects down fewer times: a cut found first can
+    // remove fewer state changes than the ones it takes the place of.
+    let walks = [Walk::OneTransition, Walk::FewerChanges, Walk::FewerPutDowns];
+    let mut report = DetourReport::default();
+    for walk in walks {
+        let r = cut_pass(ctx, graph, path, walk);
+        report.attempts += r.attempts;
+        report.cuts += r.cuts;
+        report.pieces_removed += r.pieces_removed;
+        report.relays += r.relays;
     }
+    report
 }
 
-/// One walk along `path` cutting detours: by one transition (direct, or a one-step relay),
-/// or with `sequences` by relays through sequences of state steps only.
+/// What one walk along a path cuts with.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Walk {
+    /// One transition per cut: direct, or a one-step relay.
+    OneTransition,
+    /// Relays through sequences of state steps that change state fewer times.
+    FewerChanges,
+    /// Relays through sequences that change state as many times, putting objects down
+    /// fewer times.
+    FewerPutDowns,
+}
+
+/// One walk along `path` cutting detours as `walk` says.
 fn cut_pass<C: PlanningContext>(
     ctx: &mut C,
     graph: &PlanGraph,
     path: &mut ManipulationPath,
-    sequences: bool,
+    walk: Walk,
 ) -> DetourReport {
     let n = path.pieces.len();
     if n < 2 {
@@ -147,10 +162,10 @@ fn cut_pass<C: PlanningContext>(
             .take_while(|&j| j >= i + 2)
             .collect();
         let cut = later.into_iter().find_map(|j| {
-            let cut = if sequences {
-                cutter.sequence_relay(i, j)
-            } else {
-                cutter.direct(i, j).or_else(|| cutter.relay(i, j))
+            let cut = match walk {
+                Walk::OneTransition => cutter.direct(i, j).or_else(|| cutter.relay(i, j)),
+                Walk::FewerChanges => cutter.sequence_relay(i, j, false),
+                Walk::FewerPutDowns => cutter.sequence_relay(i, j, true),
             };
             cut.map(|c| (j, c))
         });
@@ -333,12 +348,12 @@ impl<C: PlanningContext> Cutter<'_, C> {
     }
 
     /// A relay from junction `i` to junction `j` through a sequence of [`MAX_RELAY_STEPS`]
-    /// state steps at most that changes state fewer times than the path between them, or as
-    /// many times putting objects down fewer times (an object handed over instead of put
-    /// down and picked up by the other hand). The steps are solved from `i`, the last
+    /// state steps at most that changes state fewer times than the path between them, or
+    /// (`put_downs`) as many times putting objects down fewer times (an object handed over
+    /// instead of put down and picked up by the other hand). The steps are solved from `i`, the last
     /// state's loop joining `j`; else the last step is solved backwards from `j`, the state
     /// before it joining the two.
-    fn sequence_relay(&mut self, i: usize, j: usize) -> Option<Vec<PathPiece>> {
+    fn sequence_relay(&mut self, i: usize, j: usize, put_downs: bool) -> Option<Vec<PathPiece>> {
         // Only to the last junction of a run in one state (where the path leaves it): the
         // earlier ones of the run would try the same sequences again.
         if !self.leaves_its_state(j) {
@@ -368,7 +383,12 @@ impl<C: PlanningContext> Cutter<'_, C> {
                     self.graph.objects_released(t.from, t.to)
                 })
                 .sum();
-            if steps.len() == changes && puts_down >= released {
+            let wanted = if put_downs {
+                steps.len() == changes && puts_down < released
+            } else {
+                steps.len() < changes
+            };
+            if !wanted {
                 continue;
             }
             // A part solved by projection that leaves an object down cannot join a junction
@@ -403,14 +423,19 @@ impl<C: PlanningContext> Cutter<'_, C> {
             }
             if pieces.is_none() && meeting {
                 let backs: Vec<TransitionId> = self.graph.state_steps(last_to, last_from).collect();
-                let ends = Ends {
-                    start: q(i),
-                    aim: q(left),
-                    via: None,
-                    end: q(j),
-                };
-                pieces = (backs.into_iter())
-                    .find_map(|v| meet(self.ctx, self.graph, before, v, ends, Some(&mut rng)));
+                // Aimed where the path last was in another state, else where the relay
+                // starts (the object held up, not where it lies).
+                let aims = if left == i { vec![left] } else { vec![left, i] };
+                pieces = aims.into_iter().find_map(|aim| {
+                    let ends = Ends {
+                        start: q(i),
+                        aim: q(aim),
+                        via: None,
+                        end: q(j),
+                    };
+                    (backs.iter())
+                        .find_map(|&v| meet(self.ctx, self.graph, before, v, ends, Some(&mut rng)))
+                });
             }
             if let Some(pieces) = pieces {
                 self.report.relays += 1;

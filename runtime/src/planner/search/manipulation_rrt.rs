@@ -3,7 +3,7 @@
 //!
 //! Contract: everything random comes from the caller's seeded [`ChaCha8Rng`] and the order
 //! of every loop is fixed, so one seed gives one roadmap. The search runs on one context or
-//! on several (one thread each, see [`manipulation_rrt_on`]); the roadmap, and so the path,
+//! on several (one thread each); the roadmap, and so the path,
 //! is the same on any number of them.
 //!
 //! # Method
@@ -49,25 +49,14 @@ pub struct SearchResult {
     pub diagnostics: Diagnostics,
 }
 
-/// Runs the Manipulation-RRT on one context. On failure, returns the diagnostics (with
-/// their stop reason).
-pub fn manipulation_rrt<C: PlanningContext + Send>(
-    ctx: &mut C,
-    graph: &PlanGraph,
-    problem: &PlanningProblem,
-    settings: &PlannerSettings,
-    rng: &mut ChaCha8Rng,
-) -> Result<SearchResult, Box<Diagnostics>> {
-    manipulation_rrt_on(&mut [ctx], graph, problem, settings, rng)
-}
-
 /// Runs the Manipulation-RRT with the extensions of each iteration spread over `contexts`
 /// (one thread each; the first also does everything else). The contexts must be built
-/// alike: the result is that of [`manipulation_rrt`] on the first alone.
+/// alike: the result is that on the first alone. On failure, returns the diagnostics (with
+/// their stop reason).
 ///
 /// # Panics
 /// When `contexts` is empty.
-pub fn manipulation_rrt_on<C: PlanningContext + Send>(
+pub fn manipulation_rrt<C: PlanningContext + Send>(
     contexts: &mut [&mut C],
     graph: &PlanGraph,
     problem: &PlanningProblem,

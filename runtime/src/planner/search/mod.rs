@@ -31,7 +31,7 @@ pub use detours::{remove_detours, DetourReport};
 pub use diagnostics::{Diagnostics, PairCount, StopReason, TransitionDiagnostics};
 pub use leaf_projector::LeafProjector;
 pub use manipulation_path::{ManipulationPath, PathPiece};
-pub use manipulation_rrt::{manipulation_rrt, manipulation_rrt_on, PlanningContext, SearchResult};
+pub use manipulation_rrt::{manipulation_rrt, PlanningContext, SearchResult};
 pub use polyline::Polyline;
 pub use problem::{Goal, PlanningProblem};
 pub use random_shortcut::{random_shortcut, ShortcutReport};

@@ -3,7 +3,10 @@
 //!
 //! Conventions: the path parameter t ∈ [0, 1]; lengths in m; speeds per unit t.
 //! [`PathValidation::valid_until`] is the end of the certified prefix: the path is
-//! collision-free on `[0, valid_until)` (the whole of `[0, 1]` when valid).
+//! collision-free on `[0, valid_until)` (the whole of `[0, 1]` when valid). A verdict is
+//! a function of the path alone: the warm starts of the distance bounds are kept along one
+//! path, never from one path to the next (several validators of one pair set, on several
+//! threads, answer alike).
 //!
 //! # Method
 //!
@@ -257,8 +260,8 @@ pub struct ContinuousValidator {
     next_min: Vec<f64>,
     /// Per pair: `next` comes from an AABB distance (a looser bound than the exact one).
     loose: Vec<bool>,
-    /// Per pair: the last separating direction found (frame of the pair's first geometry),
-    /// which starts the next distance bound.
+    /// Per pair: the last separating direction found along the present path (frame of the
+    /// pair's first geometry), which starts the next distance bound.
     directions: Vec<Vector>,
 }
 
@@ -513,6 +516,9 @@ impl ContinuousValidator {
             self.loose[k] = false;
         }
         self.next_min.fill(0.0);
+        // Warm starts only along this path: the verdict is a function of the path alone,
+        // whatever the validator checked before.
+        self.directions.fill(Vector::ZERO);
         let lookahead = self.options.lookahead.clamp(0.0, 1.0);
         let mut t = 0.0;
         let mut last_clear_sample = 0.0;
