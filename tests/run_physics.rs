@@ -184,12 +184,12 @@ impl ExecObserver for Events {
 
 #[test]
 fn a_slipped_box_lands_on_a_face_and_is_picked_up_from_there() {
-    // Seed 2: the box slips from the carry (segment 4), tumbles and lands on a side face;
+    // Seed 7: the box slips from the carry (segment 4), tumbles and lands on a side face;
     // it is picked up by that face's handle, turned over on the table and placed at its
     // goal.
     let (artifact, model) = example("ur5-pick-place");
     let mut events = Events::default();
-    let report = run_with(&artifact, model, &["slip:4"], 2, &mut events);
+    let report = run_with(&artifact, model, &["slip:4"], 7, &mut events);
     assert_success(&report);
     assert!(report.replans >= 1, "{}", report.summary());
     assert!(report
