@@ -80,6 +80,8 @@ pub struct PlannerIr {
     pub path_projection_step: Option<f64>,
     /// Probability of a state-guided extension.
     pub state_guidance: Option<f64>,
+    /// Share of the time budget walking a shortest state sequence first.
+    pub sequence_walk: Option<f64>,
 }
 
 /// A collision mesh file named by a body's URDF.

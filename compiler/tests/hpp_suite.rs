@@ -153,6 +153,39 @@ fn ur3_spheres_plans() {
     }
 }
 
+/// construction-set plans: its goal names the magnets' grasps and the arms' posture, no
+/// object pose, so the search walks the assembly's state sequence and makes its goal
+/// configuration where the walk put the assembly down. The plan ends with both spheres on
+/// the cylinder's magnets and both arms at their posture.
+#[test]
+fn construction_set_plans_by_walking_its_state_sequence() {
+    use agimus_runtime::planner::{plan_artifact, PlannerSettings, SearchStage};
+
+    let Some((artifact, model, graph)) = runtime_problem("construction-set") else {
+        return;
+    };
+    let mut settings = PlannerSettings::for_artifact(&artifact.planner);
+    settings.time_budget = std::time::Duration::from_secs(120);
+    let report = plan_artifact(&model, &graph, &artifact, &settings, 0)
+        .unwrap_or_else(|e| panic!("construction-set is not planned: {e}"));
+    let statistics = &report.plan.statistics;
+    assert_eq!(statistics.solved_by, SearchStage::SequenceWalk);
+    let last = report.plan.segments.last().expect("segments");
+    assert_eq!(
+        last.to_state,
+        "cylinder0/magnet0 grasps sphere0/magnet : cylinder0/magnet1 grasps sphere1/magnet"
+    );
+    let q = &last.samples.last().expect("samples").q;
+    for (joint, value) in &artifact.problem.goal.joints {
+        let j = model.joint(model.joint_id(joint).expect("a goal joint"));
+        assert!(
+            (q[j.idx_q] - value).abs() < 1e-6,
+            "{joint} ends at {}",
+            q[j.idx_q]
+        );
+    }
+}
+
 /// The search's threads change its speed, never its plan: Baxter's validators, one per
 /// thread, answer alike whatever paths each checked before (seed 7 told them apart when
 /// the distance bounds were warm-started from the previous path).

@@ -8,7 +8,9 @@ use std::time::Duration;
 use agimus_runtime::exec::output::joint_trajectories;
 use agimus_runtime::files::write_atomic;
 use agimus_runtime::graph::ConstraintGraph;
-use agimus_runtime::planner::{plan_artifact, Diagnostics, PlanFailure, PlannerSettings};
+use agimus_runtime::planner::{
+    plan_artifact, Diagnostics, PlanFailure, PlannerSettings, SearchStage,
+};
 use indicatif::ProgressBar;
 use serde::Serialize;
 
@@ -100,12 +102,16 @@ pub fn run(args: &PlanArgs) -> Result<(), Failure> {
                         );
                     }
                     outln!(
-                        "plan found: {} segment(s), {:.2} s; search {:.1} ms ({} iterations, {} nodes), shortcut {:.1} ms (length {:.3} -> {:.3}), timing {:.1} ms",
+                        "plan found: {} segment(s), {:.2} s; search {:.1} ms ({} iterations, {} nodes{}), shortcut {:.1} ms (length {:.3} -> {:.3}), timing {:.1} ms",
                         report.plan.segments.len(),
                         report.plan.duration_s,
                         report.search_time.as_secs_f64() * 1e3,
                         s.iterations,
                         s.roadmap_nodes,
+                        match s.solved_by {
+                            SearchStage::SequenceWalk => "; found by the walk along the state sequence",
+                            SearchStage::ManipulationRrt => "",
+                        },
                         report.shortcut_time.as_secs_f64() * 1e3,
                         s.length_before_shortcut,
                         s.length_after_shortcut,

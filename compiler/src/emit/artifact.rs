@@ -500,6 +500,7 @@ pub fn to_artifact(compiled: &Compiled) -> Result<Artifact, EmitError> {
             max_iterations: task.planner.max_iterations,
             path_projection_step: task.planner.path_projection_step,
             state_guidance: task.planner.state_guidance,
+            sequence_walk: task.planner.sequence_walk,
         },
         grippers: task
             .grippers

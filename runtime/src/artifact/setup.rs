@@ -50,6 +50,9 @@ pub struct PlannerDef {
     /// Probability of a state-guided extension (0 to 1).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub state_guidance: Option<f64>,
+    /// Share of the time budget spent walking a shortest state sequence first (0 to 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sequence_walk: Option<f64>,
 }
 
 impl PlannerDef {

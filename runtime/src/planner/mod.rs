@@ -36,6 +36,6 @@ pub use error::PlanFailure;
 pub use plan_output::{Plan, PlanSample, PlanSegment, PlanStatistics, PLAN_FORMAT_VERSION};
 pub use plan_with_context::{plan_with_context, plan_with_contexts, timed_plan, PlanReport};
 pub use search::*;
-pub use settings::PlannerSettings;
+pub use settings::{PlannerSettings, AUTO_SEQUENCE_WALK};
 pub use timing::*;
 pub use validation::*;

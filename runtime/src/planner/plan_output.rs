@@ -75,6 +75,13 @@ pub struct PlanStatistics {
     /// ([`crate::planner::PlannerSettings::state_guidance`]; 0: plain Manipulation-RRT).
     #[serde(default)]
     pub state_guidance: f64,
+    /// The share of the time budget the search walked a shortest state sequence for
+    /// ([`crate::planner::PlannerSettings::sequence_walk`]; 0: none).
+    #[serde(default)]
+    pub sequence_walk: f64,
+    /// What found the path: the walk, or Manipulation-RRT.
+    #[serde(default)]
+    pub solved_by: crate::planner::SearchStage,
     /// The graph states the plan passes through, in order (waypoint states aside, a state
     /// written once however long the plan stays in it).
     #[serde(default)]

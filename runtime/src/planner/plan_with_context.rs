@@ -118,6 +118,8 @@ pub fn plan_with_contexts<C: PlanningContext + Send>(
         shortcuts_accepted: shortcut.accepted,
         detours_cut: detours.cuts,
         state_guidance: settings.state_guidance,
+        sequence_walk: settings.walk_share(&problem.goal),
+        solved_by: found.diagnostics.solved_by.unwrap_or_default(),
         state_sequence: state_sequence(graph, &path),
         shortest_state_sequence: (graph.shortest_state_sequence(
             problem.init_state,

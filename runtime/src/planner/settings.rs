@@ -9,6 +9,10 @@ use std::time::Duration;
 use crate::artifact::PlannerDef;
 use crate::stop::StopFlag;
 
+/// The share of the time budget the search walks a state sequence for when the goal leaves
+/// the objects' poses free and the task sets no share.
+pub const AUTO_SEQUENCE_WALK: f64 = 0.5;
+
 /// Settings of [`super::plan`] and of the layers it drives.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlannerSettings {
@@ -61,6 +65,11 @@ pub struct PlannerSettings {
     /// closer to the other end of the problem (shortest state sequences), instead of M-RRT's
     /// draw by weight (0: plain M-RRT, as HPP).
     pub state_guidance: f64,
+    /// Share (0 to 1) of the time budget the search first spends walking the start's tree
+    /// along a shortest state sequence (depth first) before M-RRT goes on from the roadmap
+    /// it leaves; 0: M-RRT alone. `None`: [`AUTO_SEQUENCE_WALK`] for a goal that leaves
+    /// the objects' poses free ([`super::Goal::Partial::frees_objects`]), else 0.
+    pub sequence_walk: Option<f64>,
     /// Threads (each with its own planning context) the search's extensions are spread
     /// over. The plan does not depend on it: only the time it takes does.
     pub search_threads: usize,
@@ -92,6 +101,7 @@ impl Default for PlannerSettings {
             settle_distance: 0.1,
             goal_tolerance: 0.02,
             state_guidance: 0.0,
+            sequence_walk: None,
             search_threads: std::thread::available_parallelism().map_or(1, |n| n.get().min(4)),
             stop: StopFlag::default(),
         }
@@ -99,6 +109,19 @@ impl Default for PlannerSettings {
 }
 
 impl PlannerSettings {
+    /// The share of the time budget the search walks a state sequence for on `goal`
+    /// ([`PlannerSettings::sequence_walk`]), in [0, 1].
+    pub fn walk_share(&self, goal: &super::Goal) -> f64 {
+        let auto = match goal {
+            super::Goal::Partial {
+                frees_objects: true,
+                ..
+            } => AUTO_SEQUENCE_WALK,
+            _ => 0.0,
+        };
+        self.sequence_walk.unwrap_or(auto).clamp(0.0, 1.0)
+    }
+
     /// The defaults, with what the task set in its artifact ([`PlannerDef`]) in their place.
     pub fn for_artifact(def: &PlannerDef) -> PlannerSettings {
         let mut s = PlannerSettings::default();
@@ -116,6 +139,9 @@ impl PlannerSettings {
         }
         if let Some(v) = def.state_guidance {
             s.state_guidance = v;
+        }
+        if def.sequence_walk.is_some() {
+            s.sequence_walk = def.sequence_walk;
         }
         s
     }

@@ -333,6 +333,7 @@ fn partial_goal_samples_goal_configurations_by_projection() {
             values: vec![(2, 0.5), (3, 0.4)],
             guesses: vec![],
             tolerance: 0.0,
+            frees_objects: false,
         },
         must_visit: Vec::new(),
     };
@@ -340,6 +341,38 @@ fn partial_goal_samples_goal_configurations_by_projection() {
     assert_eq!(r.diagnostics.goal_configurations, settings().goal_samples);
     let last = r.plan.segments.last().unwrap().samples.last().unwrap();
     assert_eq!(&last.q[2..], &[0.5, 0.4]);
+}
+
+/// A goal that leaves the object free (the robot at a posture, the object anywhere once it
+/// has been held): the walk along the shortest state sequence grasps, puts the object down
+/// and makes its goal configuration where it put it.
+#[test]
+fn a_goal_that_frees_the_object_is_reached_by_the_walk() {
+    let m = mock_graph();
+    let p = PlanningProblem {
+        q_init: Q_INIT.to_vec(),
+        init_state: m.free,
+        goal: Goal::Partial {
+            state: m.free,
+            values: vec![(0, 0.0), (1, 0.3)],
+            guesses: vec![],
+            tolerance: 0.0,
+            frees_objects: true,
+        },
+        must_visit: vec![vec![m.held]],
+    };
+    for seed in 0..5 {
+        let mut world = MockWorld::new(&m.graph, walls());
+        let r = plan_with_context(&mut world, &m.graph, &p, &settings(), seed).unwrap();
+        assert_eq!(r.diagnostics.solved_by, Some(SearchStage::SequenceWalk));
+        let statistics = &r.plan.statistics;
+        assert_eq!(statistics.solved_by, SearchStage::SequenceWalk);
+        assert_eq!(statistics.sequence_walk, AUTO_SEQUENCE_WALK);
+        assert!(statistics.state_sequence.iter().any(|s| s == "g grasps o"));
+        let last = r.plan.segments.last().unwrap().samples.last().unwrap();
+        assert_eq!(&last.q[..2], &[0.0, 0.3], "seed {seed}");
+        check_plan(&r.plan, &m.graph, &mut world, &Q_INIT, &last.q);
+    }
 }
 
 #[test]
@@ -354,6 +387,7 @@ fn held_goal_state_is_reached() {
             values: vec![(2, 0.5), (3, 0.4)],
             guesses: vec![],
             tolerance: 0.0,
+            frees_objects: false,
         },
         must_visit: Vec::new(),
     };

@@ -11,7 +11,9 @@ use agimus_runtime::exec::{ConfigLayout, ExecError, PlanRequest, PlannerPort, Pl
 use agimus_runtime::graph::ConstraintGraph;
 use agimus_runtime::math::{JointSpace, Pose, Se3};
 use agimus_runtime::model::SystemDescription;
-use agimus_runtime::planner::{Plan, PlanSample, PlanSegment, PlanStatistics, PLAN_FORMAT_VERSION};
+use agimus_runtime::planner::{
+    Plan, PlanSample, PlanSegment, PlanStatistics, SearchStage, PLAN_FORMAT_VERSION,
+};
 use nalgebra::Vector3;
 
 use super::{box_on_table, config, gripper_at_handle, x_oh, HALF};
@@ -422,6 +424,8 @@ impl PlannerPort for LinePlanner {
                 shortcuts_accepted: 0,
                 detours_cut: 0,
                 state_guidance: 0.0,
+                sequence_walk: 0.0,
+                solved_by: SearchStage::ManipulationRrt,
                 state_sequence: Vec::new(),
                 shortest_state_sequence: Vec::new(),
             },

@@ -36,20 +36,28 @@ pub(super) fn planner_settings(c: &mut Checker<'_>, spec: Option<&PlannerSpec>) 
         spec.path_projection_step,
         "configuration-space distance",
     );
-    out.state_guidance = spec.state_guidance.and_then(|v| {
-        if (0.0..=1.0).contains(&v) {
-            return Some(v);
-        }
-        c.report(
-            Diagnostic::error(
-                Code::InvalidValue,
-                format!("state_guidance is a probability, from 0 to 1, found {v}"),
-            )
-            .with_label("not in [0, 1]"),
-            &path.key("state_guidance"),
-        );
-        None
-    });
+    let mut unit_interval = |key: &str, value: Option<f64>, what: &str| {
+        value.and_then(|v| {
+            if (0.0..=1.0).contains(&v) {
+                return Some(v);
+            }
+            c.report(
+                Diagnostic::error(
+                    Code::InvalidValue,
+                    format!("{key} is a {what}, from 0 to 1, found {v}"),
+                )
+                .with_label("not in [0, 1]"),
+                &path.key(key),
+            );
+            None
+        })
+    };
+    out.state_guidance = unit_interval("state_guidance", spec.state_guidance, "probability");
+    out.sequence_walk = unit_interval(
+        "sequence_walk",
+        spec.sequence_walk,
+        "share of the time budget",
+    );
     for (key, value, slot) in [
         (
             "max_projection_iterations",

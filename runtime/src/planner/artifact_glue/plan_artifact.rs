@@ -332,6 +332,14 @@ pub fn planning_problem(
             values,
             guesses,
             tolerance: ctx.goal_tolerance(),
+            frees_objects: (artifact.handles.iter()).all(|h| {
+                !artifact
+                    .problem
+                    .goal
+                    .poses
+                    .iter()
+                    .any(|(b, _)| *b == h.object)
+            }),
         }
     };
     Ok((

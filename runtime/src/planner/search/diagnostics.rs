@@ -8,6 +8,7 @@
 use std::collections::BTreeMap;
 use std::fmt;
 
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 use crate::graph::TransitionId;
@@ -31,6 +32,18 @@ pub enum StopReason {
     NoGoalConfiguration,
     /// The search was asked to stop ([`crate::planner::PlannerSettings::stop`]).
     Stopped,
+}
+
+/// What found the path of a solved search.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum SearchStage {
+    /// Manipulation-RRT (from the roadmap the walk left, when there was a walk).
+    #[default]
+    ManipulationRrt,
+    /// The walk of the start's tree along a shortest state sequence
+    /// ([`crate::planner::PlannerSettings::sequence_walk`]).
+    SequenceWalk,
 }
 
 /// A colliding pair and how often it stopped a path.
@@ -91,6 +104,9 @@ pub struct Diagnostics {
     /// well-formed artifact.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub not_built: Vec<String>,
+    /// What found the path (`None` when the search failed).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub solved_by: Option<SearchStage>,
 }
 
 /// Accumulates [`Diagnostics`] during a search.

@@ -146,6 +146,18 @@ pub(super) fn grow<C: PlanningContext>(
     let mut rng = ChaCha8Rng::seed_from_u64(job.seed);
     let near = nearest_in_component(w.ctx, f.roadmap, job.root, q_rand)?;
     let t = draw_transition(f, near, &mut rng)?;
+    extend_through(w, f, near, t, q_rand, &mut rng)
+}
+
+/// Works out the extension of node `near` through transition `t` towards `q_rand`.
+pub(super) fn extend_through<C: PlanningContext>(
+    w: &mut Worker<'_, C>,
+    f: &Frontier<'_>,
+    near: usize,
+    t: TransitionId,
+    q_rand: &[f64],
+    rng: &mut ChaCha8Rng,
+) -> Option<Grown> {
     w.recorder.event(f.graph, t, Event::ExtensionAttempt);
     let tr = f.graph.transition(t);
     let (chain, parent) = f.graph.pieces_of(t);
@@ -160,7 +172,7 @@ pub(super) fn grow<C: PlanningContext>(
         } else {
             q_prev.clone()
         };
-        let leaf = leaf_source(w, f, e, near, &mut rng);
+        let leaf = leaf_source(w, f, e, near, rng);
         if let Some(n) = leaf {
             leaf_node = Some(n);
         }

@@ -8,6 +8,13 @@
 //!
 //! # Method
 //!
+//! With a share of the time budget for it ([`PlannerSettings::walk_share`]: a goal that
+//! frees the objects), the start's tree first walks a shortest state sequence, depth first:
+//! from each node it reaches, extensions through a step of the sequence toward random
+//! configurations, backing up a state when [`SEQUENCE_ATTEMPTS`] of them fail; at the goal's
+//! state, a goal configuration on the node's own leaf. Then Manipulation-RRT goes on from the
+//! roadmap the walk left.
+//!
 //! One iteration draws `q_rand` within the sampling bounds and one generator seed for each
 //! connected component. The components' extensions towards `q_rand` are then worked out
 //! against the roadmap as the iteration found it, on as many contexts as there are
@@ -21,17 +28,17 @@
 
 use std::time::Instant;
 
-use rand::Rng;
+use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 use crate::graph::TransitionId;
 
 use super::diagnostics::Event;
-use super::extension::{grow_all, valid_prefix, Frontier, Job, Worker};
+use super::extension::{extend_through, grow_all, valid_prefix, Frontier, Job, Worker};
 use super::roadmap::{Edge, Roadmap};
 use crate::planner::{
     ConfigurationSpace, Diagnostics, Goal, LeafProjector, ManipulationPath, PathPiece, PlanGraph,
-    PlannerSettings, PlanningProblem, Polyline, SegmentValidator, StopReason,
+    PlannerSettings, PlanningProblem, Polyline, SearchStage, SegmentValidator, StopReason,
 };
 
 /// Everything the planner needs of the system: configuration space, constraints and
@@ -93,6 +100,7 @@ pub fn manipulation_rrt<C: PlanningContext + Send>(
     }
     search.add_goals(&problem.goal, rng, start);
     let mut iterations = 0;
+    let mut solved_by = SearchStage::ManipulationRrt;
     let mut reason = if search.goals.is_empty() {
         if settings.stop.is_raised() {
             StopReason::Stopped
@@ -107,6 +115,14 @@ pub fn manipulation_rrt<C: PlanningContext + Send>(
     if !search.goals.is_empty() {
         for g in search.goals.clone() {
             let _ = search.try_connect_nodes(init, g);
+        }
+        let walk = settings.walk_share(&problem.goal);
+        if walk > 0.0 && search.solved(init).is_none() {
+            let share = settings.time_budget.mul_f64(walk);
+            search.walk_sequence(init, problem, rng, start + share);
+            if search.solved(init).is_some() {
+                solved_by = SearchStage::SequenceWalk;
+            }
         }
         let nq = problem.q_init.len();
         let mut q_rand = vec![0.0; nq];
@@ -145,6 +161,7 @@ pub fn manipulation_rrt<C: PlanningContext + Send>(
                     pieces: grown.pieces,
                 });
                 search.connect_to_other_components(new, grown.leaf_node);
+                search.goal_on_its_leaf(new, &problem.goal);
                 if search.solved(init).is_some() {
                     reason = StopReason::Solved;
                     break 'search;
@@ -158,12 +175,18 @@ pub fn manipulation_rrt<C: PlanningContext + Send>(
             .and_then(|g| search.roadmap.extract_path(graph, init, g)),
         _ => None,
     };
-    let diagnostics = search.diagnostics(reason, iterations, start);
+    let mut diagnostics = search.diagnostics(reason, iterations, start);
+    if path.is_some() {
+        diagnostics.solved_by = Some(solved_by);
+    }
     match path {
         Some(path) => Ok(SearchResult { path, diagnostics }),
         None => Err(Box::new(diagnostics)),
     }
 }
+
+/// Extensions tried from each node of the walk along a state sequence before it backs up.
+const SEQUENCE_ATTEMPTS: usize = 40;
 
 /// How close (configuration distance, or m / rad per given coordinate) the start must be to
 /// a goal to meet it without moving.
@@ -238,6 +261,7 @@ impl<C: PlanningContext + Send> Search<'_, '_, C> {
                 values,
                 guesses,
                 tolerance,
+                ..
             } => {
                 let nq = self.ctx().nq();
                 let exact: Vec<usize> = values.iter().map(|&(i, _)| i).collect();
@@ -275,6 +299,132 @@ impl<C: PlanningContext + Send> Search<'_, '_, C> {
                     self.goals.push(n);
                 }
             }
+        }
+    }
+
+    /// Walks the start's tree along a shortest state sequence to the goal's state, depth
+    /// first: up to [`SEQUENCE_ATTEMPTS`] extensions from each node it reaches through a
+    /// step of the sequence (toward a random configuration, as M-RRT's), backing up a state
+    /// when they all fail. Its nodes and edges go into the roadmap and are connected as
+    /// M-RRT's are; at the goal's state, the goal is joined ([`Search::goal_on_its_leaf`]).
+    /// Each node is projected from the one before, so the leaves chain as the sequence
+    /// needs. Stops when solved, when `deadline` passes or on a stop request.
+    fn walk_sequence(
+        &mut self,
+        init: usize,
+        problem: &PlanningProblem,
+        rng: &mut ChaCha8Rng,
+        deadline: Instant,
+    ) {
+        let graph = self.graph;
+        let goal_state = problem.goal.state();
+        let Some(states) =
+            graph.shortest_state_sequence(problem.init_state, goal_state, &problem.must_visit)
+        else {
+            return;
+        };
+        let mut q_rand = vec![0.0; problem.q_init.len()];
+        // (node, attempts left from it) per state of the sequence reached.
+        let mut stack: Vec<(usize, usize)> = vec![(init, SEQUENCE_ATTEMPTS)];
+        while let Some(&(node, left)) = stack.last() {
+            if Instant::now() >= deadline || self.settings.stop.is_raised() {
+                return;
+            }
+            let depth = stack.len() - 1;
+            if depth + 1 >= states.len() {
+                if self.solved(init).is_some() {
+                    return;
+                }
+                stack.pop();
+                continue;
+            }
+            if left == 0 {
+                stack.pop();
+                continue;
+            }
+            stack[depth].1 -= 1;
+            let steps: Vec<TransitionId> = graph
+                .state_steps(states[depth], states[depth + 1])
+                .collect();
+            if steps.is_empty() {
+                return;
+            }
+            let t = steps[rng.random_range(0..steps.len())];
+            self.ctx().random_configuration(rng, &mut q_rand);
+            let mut own = ChaCha8Rng::seed_from_u64(rng.random());
+            let frontier = Frontier {
+                graph,
+                settings: self.settings,
+                roadmap: &self.roadmap,
+                goals: &self.goals,
+                to_goal: &self.to_goal,
+                from_init: &self.from_init,
+            };
+            let grown = extend_through(&mut self.workers[0], &frontier, node, t, &q_rand, &mut own);
+            let Some(grown) = grown.filter(|g| g.state == states[depth + 1]) else {
+                continue;
+            };
+            let new = self.roadmap.add_node(grown.q, grown.state);
+            self.roadmap.add_edge(Edge {
+                from: node,
+                to: new,
+                pieces: grown.pieces,
+            });
+            self.connect_to_other_components(new, grown.leaf_node);
+            self.goal_on_its_leaf(new, &problem.goal);
+            if self.solved(init).is_some() {
+                return;
+            }
+            stack.push((new, SEQUENCE_ATTEMPTS));
+        }
+    }
+
+    /// For a partial goal that frees the objects, node `n` in the goal's state makes a goal configuration of its
+    /// own leaf: its configuration with the goal's given values, kept when it lies in the
+    /// goal's state and on the leaf of one of the state's loops through `n`, is
+    /// collision-free, and the loop joins the two. Objects whose pose the goal leaves free
+    /// then stay where `n` has them (an assembly put down anywhere, the arms back to their
+    /// given posture); goal configurations sampled beforehand almost never share their
+    /// leaf.
+    fn goal_on_its_leaf(&mut self, n: usize, goal: &Goal) {
+        let Goal::Partial {
+            state,
+            values,
+            frees_objects: true,
+            ..
+        } = goal
+        else {
+            return;
+        };
+        let c = self.roadmap.component(n);
+        if self.roadmap.nodes[n].state != *state
+            || (self.goals.iter()).any(|&g| self.roadmap.component(g) == c)
+        {
+            return;
+        }
+        let mut q = self.roadmap.nodes[n].q.clone();
+        for &(i, v) in values {
+            q[i] = v;
+        }
+        let graph = self.graph;
+        let ctx = &mut *self.workers[0].ctx;
+        let q_n = &self.roadmap.nodes[n].q;
+        if ctx.distance(&q, q_n) <= GOAL_MET_DISTANCE {
+            self.goals.push(n);
+            return;
+        }
+        let mut loops = graph.connecting_transitions(*state, *state);
+        if !ctx.satisfies_state(*state, &q)
+            || !loops.any(|t| ctx.on_leaf(t, q_n, &q))
+            || ctx.validate_configuration(*state, &q).is_err()
+        {
+            return;
+        }
+        let g = self.roadmap.add_node(q, *state);
+        if self.try_connect_nodes(n, g) {
+            self.goals.push(g);
+        } else {
+            self.roadmap.pop_node();
         }
     }
 
@@ -399,6 +549,7 @@ impl<C: PlanningContext + Send> Search<'_, '_, C> {
                 .collect(),
             transitions: recorder.finish(),
             not_built: Vec::new(),
+            solved_by: None,
         }
     }
 }

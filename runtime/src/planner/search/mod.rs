@@ -28,7 +28,7 @@ mod space;
 #[cfg(test)]
 pub(crate) use detours::state_sequences;
 pub use detours::{remove_detours, DetourReport};
-pub use diagnostics::{Diagnostics, PairCount, StopReason, TransitionDiagnostics};
+pub use diagnostics::{Diagnostics, PairCount, SearchStage, StopReason, TransitionDiagnostics};
 pub use leaf_projector::LeafProjector;
 pub use manipulation_path::{ManipulationPath, PathPiece};
 pub use manipulation_rrt::{manipulation_rrt, PlanningContext, SearchResult};

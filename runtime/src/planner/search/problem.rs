@@ -30,6 +30,12 @@ pub enum Goal {
         /// a given coordinate (m or rad) a projection that starts from them may make; 0 keeps
         /// them exact.
         tolerance: f64,
+        /// The goal gives no coordinate of any object: their poses are free (an assembly
+        /// put down anywhere, the robots back to a posture). Goal configurations sampled
+        /// beforehand then lie on leaves the search's trees almost never share, so the
+        /// search first walks a state sequence and makes its goal configuration on the leaf
+        /// the walk reaches ([`crate::planner::PlannerSettings::sequence_walk`]).
+        frees_objects: bool,
     },
 }
 

@@ -44,6 +44,15 @@ impl Roadmap {
         self.nodes.len() - 1
     }
 
+    /// Removes the last node, which no edge may join.
+    pub(crate) fn pop_node(&mut self) {
+        let last = self.nodes.len() - 1;
+        assert!(self.adjacency[last].is_empty(), "node {last} has edges");
+        self.nodes.pop();
+        self.adjacency.pop();
+        self.parent.pop();
+    }
+
     pub(crate) fn add_edge(&mut self, edge: Edge) {
         let (a, b) = (edge.from, edge.to);
         self.edges.push(edge);
