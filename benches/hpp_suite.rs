@@ -6,13 +6,17 @@
 //! Run: `cargo bench --bench hpp_suite` (20 seeds, 60 s per seed). For a quick look:
 //! `AGIMUS_SUITE_PROBLEMS=ur3-spheres,pr2-manipulation-two-hand`, `AGIMUS_SUITE_SEEDS=5`,
 //! `AGIMUS_SUITE_BUDGET_S=20`, `AGIMUS_SUITE_MAX_ITERATIONS=N` (default: the task's, as the
-//! CLI); `AGIMUS_SUITE_VERBOSE=1` also prints each seed's per-transition counts. Models: the PyPI packages (`example-robot-data`, `hpp-environments`; their `share`
-//! folder found by `python3` or given as `AGIMUS_PYPI_SHARE`) and `../shared/hpp-suite`, as
+//! CLI); `AGIMUS_SUITE_VERBOSE=1` also prints each seed's per-transition counts.
+//!
+//! Models: the PyPI packages (`example-robot-data`, `hpp-environments`; their `share` folder
+//! found by `python3` or given as `AGIMUS_PYPI_SHARE`) and `../shared/hpp-suite`, as
 //! `benches/hpp-suite/README.md` says. Reference (HPP 9.0.2 here, no path optimiser, 60 s,
 //! seeds 1–10): pr2-manipulation-two-hand median 3.32 s, ur3-spheres 7.08 s,
-//! baxter-manipulation-boxes 2.92 s (3.02 s with the box x bound widened to 1.2), all 10/10.
-//! Measured with this bench (idle, 20 seeds, 60 s): pr2-manipulation-two-hand 20/20, median
-//! 0.53 s; ur3-spheres 20/20, 0.98 s; baxter-manipulation-boxes 20/20, 2.21 s.
+//! baxter-manipulation-boxes 2.92 s (3.02 s with the box x bound widened to 1.2), all 10/10;
+//! construction-set: HPP's published mean 30.7 s. Measured with this bench (idle, 2 cores,
+//! 20 seeds, 60 s): pr2-manipulation-two-hand 20/20, median 0.15 s; ur3-spheres 20/20,
+//! 0.67 s; baxter-manipulation-boxes 20/20, 0.86 s; construction-set 20/20, 0.51 s.
+//! ("iterations" are Manipulation-RRT's: a path the state-sequence walk finds takes none.)
 
 use std::path::Path;
 use std::time::Duration;
