@@ -405,9 +405,10 @@ pub struct PlannerSpec {
     /// as HPP, the default).
     #[serde(default)]
     pub state_guidance: Option<f64>,
-    /// Share of the time budget (0 to 1) the search first spends walking the start's tree
-    /// along a shortest state sequence, depth first, before Manipulation-RRT goes on from
-    /// what it built (0: Manipulation-RRT alone). Default: 0.5 when the goal gives no
+    /// Share of the budgets (0 to 1: of `max_iterations` in extensions, of the time budget)
+    /// the search first spends walking the start's tree along a shortest state sequence,
+    /// depth first, before Manipulation-RRT goes on from what it built (0:
+    /// Manipulation-RRT alone). Default: 0.5 when the goal gives no
     /// object pose (an assembly put down anywhere), else 0.
     #[serde(default)]
     pub sequence_walk: Option<f64>,

@@ -75,7 +75,7 @@ pub struct PlanStatistics {
     /// ([`crate::planner::PlannerSettings::state_guidance`]; 0: plain Manipulation-RRT).
     #[serde(default)]
     pub state_guidance: f64,
-    /// The share of the time budget the search walked a shortest state sequence for
+    /// The share of the budgets the search walked a shortest state sequence for
     /// ([`crate::planner::PlannerSettings::sequence_walk`]; 0: none).
     #[serde(default)]
     pub sequence_walk: f64,

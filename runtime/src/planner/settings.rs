@@ -9,7 +9,7 @@ use std::time::Duration;
 use crate::artifact::PlannerDef;
 use crate::stop::StopFlag;
 
-/// The share of the time budget the search walks a state sequence for when the goal leaves
+/// The share of the budgets the search walks a state sequence for when the goal leaves
 /// the objects' poses free and the task sets no share.
 pub const AUTO_SEQUENCE_WALK: f64 = 0.5;
 
@@ -65,9 +65,10 @@ pub struct PlannerSettings {
     /// closer to the other end of the problem (shortest state sequences), instead of M-RRT's
     /// draw by weight (0: plain M-RRT, as HPP).
     pub state_guidance: f64,
-    /// Share (0 to 1) of the time budget the search first spends walking the start's tree
-    /// along a shortest state sequence (depth first) before M-RRT goes on from the roadmap
-    /// it leaves; 0: M-RRT alone. `None`: [`AUTO_SEQUENCE_WALK`] for a goal that leaves
+    /// Share (0 to 1) of the budgets the search first spends walking the start's tree along
+    /// a shortest state sequence (depth first) before M-RRT goes on from the roadmap it
+    /// leaves: at most that share of [`PlannerSettings::max_iterations`] extensions, within
+    /// that share of [`PlannerSettings::time_budget`]; 0: M-RRT alone. `None`: [`AUTO_SEQUENCE_WALK`] for a goal that leaves
     /// the objects' poses free ([`super::Goal::Partial::frees_objects`]), else 0.
     pub sequence_walk: Option<f64>,
     /// Threads (each with its own planning context) the search's extensions are spread
@@ -109,7 +110,7 @@ impl Default for PlannerSettings {
 }
 
 impl PlannerSettings {
-    /// The share of the time budget the search walks a state sequence for on `goal`
+    /// The share of the budgets the search walks a state sequence for on `goal`
     /// ([`PlannerSettings::sequence_walk`]), in [0, 1].
     pub fn walk_share(&self, goal: &super::Goal) -> f64 {
         let auto = match goal {

@@ -53,11 +53,7 @@ pub(super) fn planner_settings(c: &mut Checker<'_>, spec: Option<&PlannerSpec>) 
         })
     };
     out.state_guidance = unit_interval("state_guidance", spec.state_guidance, "probability");
-    out.sequence_walk = unit_interval(
-        "sequence_walk",
-        spec.sequence_walk,
-        "share of the time budget",
-    );
+    out.sequence_walk = unit_interval("sequence_walk", spec.sequence_walk, "share of the budgets");
     for (key, value, slot) in [
         (
             "max_projection_iterations",

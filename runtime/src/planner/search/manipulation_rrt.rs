@@ -8,8 +8,9 @@
 //!
 //! # Method
 //!
-//! With a share of the time budget for it ([`PlannerSettings::walk_share`]: a goal that
-//! frees the objects), the start's tree first walks a shortest state sequence, depth first:
+//! With a share of the iteration and time budgets for it ([`PlannerSettings::walk_share`]:
+//! a goal that frees the objects; as many extensions as that share of
+//! [`PlannerSettings::max_iterations`]), the start's tree first walks a shortest state sequence, depth first:
 //! from each node it reaches, extensions through a step of the sequence toward random
 //! configurations, backing up a state when [`SEQUENCE_ATTEMPTS`] of them fail; at the goal's
 //! state, a goal configuration on the node's own leaf. Then Manipulation-RRT goes on from the
@@ -118,8 +119,11 @@ pub fn manipulation_rrt<C: PlanningContext + Send>(
         }
         let walk = settings.walk_share(&problem.goal);
         if walk > 0.0 && search.solved(init).is_none() {
-            let share = settings.time_budget.mul_f64(walk);
-            search.walk_sequence(init, problem, rng, start + share);
+            // A count bounds the walk, so that where it stops is a function of the seed;
+            // the deadline only guards the time budget.
+            let extensions = (walk * settings.max_iterations as f64).ceil() as usize;
+            let deadline = start + settings.time_budget.mul_f64(walk);
+            search.walk_sequence(init, problem, rng, extensions, deadline);
             if search.solved(init).is_some() {
                 solved_by = SearchStage::SequenceWalk;
             }
@@ -308,12 +312,14 @@ impl<C: PlanningContext + Send> Search<'_, '_, C> {
     /// when they all fail. Its nodes and edges go into the roadmap and are connected as
     /// M-RRT's are; at the goal's state, the goal is joined ([`Search::goal_on_its_leaf`]).
     /// Each node is projected from the one before, so the leaves chain as the sequence
-    /// needs. Stops when solved, when `deadline` passes or on a stop request.
+    /// needs. Stops when solved, after `extensions` extensions, when `deadline` passes or on
+    /// a stop request.
     fn walk_sequence(
         &mut self,
         init: usize,
         problem: &PlanningProblem,
         rng: &mut ChaCha8Rng,
+        mut extensions: usize,
         deadline: Instant,
     ) {
         let graph = self.graph;
@@ -327,7 +333,7 @@ impl<C: PlanningContext + Send> Search<'_, '_, C> {
         // (node, attempts left from it) per state of the sequence reached.
         let mut stack: Vec<(usize, usize)> = vec![(init, SEQUENCE_ATTEMPTS)];
         while let Some(&(node, left)) = stack.last() {
-            if Instant::now() >= deadline || self.settings.stop.is_raised() {
+            if extensions == 0 || Instant::now() >= deadline || self.settings.stop.is_raised() {
                 return;
             }
             let depth = stack.len() - 1;
@@ -343,6 +349,7 @@ impl<C: PlanningContext + Send> Search<'_, '_, C> {
                 continue;
             }
             stack[depth].1 -= 1;
+            extensions -= 1;
             let steps: Vec<TransitionId> = graph
                 .state_steps(states[depth], states[depth + 1])
                 .collect();
