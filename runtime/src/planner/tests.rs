@@ -321,22 +321,33 @@ fn same_leaf_goal_is_connected_directly_by_the_loop() {
     assert_eq!(r.plan.segments[0].controller.as_deref(), Some("Loop | f"));
 }
 
+/// The problem from [`Q_INIT`] to a partial goal in `state` with `values` given.
+fn partial_goal(
+    m: &super::mock_world::MockGraph,
+    state: crate::graph::StateId,
+    values: Vec<(usize, f64)>,
+    frees_objects: bool,
+    must_visit: Vec<Vec<crate::graph::StateId>>,
+) -> PlanningProblem {
+    PlanningProblem {
+        q_init: Q_INIT.to_vec(),
+        init_state: m.free,
+        goal: Goal::Partial {
+            state,
+            values,
+            guesses: vec![],
+            tolerance: 0.0,
+            frees_objects,
+        },
+        must_visit,
+    }
+}
+
 #[test]
 fn partial_goal_samples_goal_configurations_by_projection() {
     let m = mock_graph();
     let mut world = MockWorld::new(&m.graph, walls());
-    let p = PlanningProblem {
-        q_init: Q_INIT.to_vec(),
-        init_state: m.free,
-        goal: Goal::Partial {
-            state: m.free,
-            values: vec![(2, 0.5), (3, 0.4)],
-            guesses: vec![],
-            tolerance: 0.0,
-            frees_objects: false,
-        },
-        must_visit: Vec::new(),
-    };
+    let p = partial_goal(&m, m.free, vec![(2, 0.5), (3, 0.4)], false, Vec::new());
     let r = plan_with_context(&mut world, &m.graph, &p, &settings(), 5).unwrap();
     assert_eq!(r.diagnostics.goal_configurations, settings().goal_samples);
     let last = r.plan.segments.last().unwrap().samples.last().unwrap();
@@ -349,18 +360,13 @@ fn partial_goal_samples_goal_configurations_by_projection() {
 #[test]
 fn a_goal_that_frees_the_object_is_reached_by_the_walk() {
     let m = mock_graph();
-    let p = PlanningProblem {
-        q_init: Q_INIT.to_vec(),
-        init_state: m.free,
-        goal: Goal::Partial {
-            state: m.free,
-            values: vec![(0, 0.0), (1, 0.3)],
-            guesses: vec![],
-            tolerance: 0.0,
-            frees_objects: true,
-        },
-        must_visit: vec![vec![m.held]],
-    };
+    let p = partial_goal(
+        &m,
+        m.free,
+        vec![(0, 0.0), (1, 0.3)],
+        true,
+        vec![vec![m.held]],
+    );
     for seed in 0..5 {
         let mut world = MockWorld::new(&m.graph, walls());
         let r = plan_with_context(&mut world, &m.graph, &p, &settings(), seed).unwrap();
@@ -379,18 +385,7 @@ fn a_goal_that_frees_the_object_is_reached_by_the_walk() {
 fn held_goal_state_is_reached() {
     let m = mock_graph();
     let mut world = MockWorld::new(&m.graph, walls());
-    let p = PlanningProblem {
-        q_init: Q_INIT.to_vec(),
-        init_state: m.free,
-        goal: Goal::Partial {
-            state: m.held,
-            values: vec![(2, 0.5), (3, 0.4)],
-            guesses: vec![],
-            tolerance: 0.0,
-            frees_objects: false,
-        },
-        must_visit: Vec::new(),
-    };
+    let p = partial_goal(&m, m.held, vec![(2, 0.5), (3, 0.4)], false, Vec::new());
     let r = plan_with_context(&mut world, &m.graph, &p, &settings(), 2).unwrap();
     assert_eq!(r.plan.segments.last().unwrap().to_state, "g grasps o");
     let statistics = &r.plan.statistics;
