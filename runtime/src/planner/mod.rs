@@ -1,5 +1,7 @@
-//! Manipulation planning: Manipulation-RRT on the constraint graph, random shortcut within
-//! leaves, time parameterisation, and the [`Plan`] the supervisor executes.
+//! Manipulation planning: Manipulation-RRT on the constraint graph (after a walk along a
+//! shortest state sequence for goals that leave the objects free; its extensions on one
+//! thread per planning context), detours cut and random shortcut within leaves, time
+//! parameterisation, and the [`Plan`] the supervisor executes.
 //!
 //! The search is written against three small traits — [`ConfigurationSpace`],
 //! [`LeafProjector`] and [`SegmentValidator`] (together a [`PlanningContext`]) — and a

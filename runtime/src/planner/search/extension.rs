@@ -1,7 +1,8 @@
 //! One Manipulation-RRT extension, worked out against the roadmap as its iteration found
 //! it, and the iteration's extensions spread over the contexts the search was given.
 //!
-//! Contract: [`grow`] reads the roadmap ([`Frontier`]) and changes nothing but its own
+//! Contract: [`grow`] (and [`extend_through`], which the state-sequence walk calls with its
+//! own node and transition) reads the roadmap ([`Frontier`]) and changes nothing but its own
 //! context's scratch state and its worker's [`DiagnosticsRecorder`]; what it found comes back
 //! as a [`Grown`] for the search to add. Each extension draws from its own generator, seeded
 //! by a number the search drew for it in order, so that what an iteration proposes is a

@@ -1,4 +1,5 @@
-//! The search: Manipulation-RRT over the constraint graph, written against three traits
+//! The search: Manipulation-RRT over the constraint graph (and, first, a walk along a
+//! shortest state sequence when the goal leaves the objects free), written against three traits
 //! ([`ConfigurationSpace`], [`LeafProjector`], [`SegmentValidator`]; together a
 //! [`PlanningContext`]) so that it runs on the real system or on a mock one, and what
 //! shortens its path afterwards (detours through other states cut, then the random
@@ -7,7 +8,7 @@
 //! Contract: configurations have length `nq` in the model's joint order, tangent vectors
 //! length `nv`; distances are in the configuration-space metric; every random choice
 //! comes from the seeded generator the caller passes, so a search is a function of its
-//! seed. A [`ManipulationPath`] is a sequence of pieces, each inside one transition's leaf
+//! seed, on any number of threads. A [`ManipulationPath`] is a sequence of pieces, each inside one transition's leaf
 //! (right-hand side fixed by the piece's first configuration); consecutive pieces share
 //! their end configuration. Roadmap node 0 is the initial
 //! configuration.
