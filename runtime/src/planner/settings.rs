@@ -65,11 +65,11 @@ pub struct PlannerSettings {
     /// closer to the other end of the problem (shortest state sequences), instead of M-RRT's
     /// draw by weight (0: plain M-RRT, as HPP).
     pub state_guidance: f64,
-    /// Share (0 to 1) of the budgets the search first spends walking the start's tree along
-    /// a shortest state sequence (depth first) before M-RRT goes on from the roadmap it
-    /// leaves: at most that share of [`PlannerSettings::max_iterations`] extensions, within
-    /// that share of [`PlannerSettings::time_budget`]; 0: M-RRT alone. `None`: [`AUTO_SEQUENCE_WALK`] for a goal that leaves
-    /// the objects' poses free ([`super::Goal::Partial::frees_objects`]), else 0.
+    /// Share (0 to 1) of the budgets the search first spends walking the start's tree along a
+    /// shortest state sequence (depth first) before M-RRT goes on from the roadmap it leaves: at
+    /// most that share of [`PlannerSettings::max_iterations`] extensions, within that share of
+    /// [`PlannerSettings::time_budget`]; 0: M-RRT alone. `None`: [`AUTO_SEQUENCE_WALK`] for a goal
+    /// that leaves the objects' poses free ([`super::Goal::Partial::frees_objects`]), else 0.
     pub sequence_walk: Option<f64>,
     /// Threads (each with its own planning context) the search's extensions are spread
     /// over. The plan does not depend on it: only the time it takes does.

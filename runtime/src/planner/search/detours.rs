@@ -350,9 +350,9 @@ impl<C: PlanningContext> Cutter<'_, C> {
     /// A relay from junction `i` to junction `j` through a sequence of [`MAX_RELAY_STEPS`]
     /// state steps at most that changes state fewer times than the path between them, or
     /// (`put_downs`) as many times putting objects down fewer times (an object handed over
-    /// instead of put down and picked up by the other hand). The steps are solved from `i`, the last
-    /// state's loop joining `j`; else the last step is solved backwards from `j`, the state
-    /// before it joining the two.
+    /// instead of put down and picked up by the other hand). The steps are solved from `i`,
+    /// the last state's loop joining `j`; else the last step is solved backwards from `j`,
+    /// the state before it joining the two.
     fn sequence_relay(&mut self, i: usize, j: usize, put_downs: bool) -> Option<Vec<PathPiece>> {
         // Only to the last junction of a run in one state (where the path leaves it): the
         // earlier ones of the run would try the same sequences again.

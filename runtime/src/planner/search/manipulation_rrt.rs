@@ -8,13 +8,13 @@
 //!
 //! # Method
 //!
-//! With a share of the iteration and time budgets for it ([`PlannerSettings::walk_share`]:
-//! a goal that frees the objects; as many extensions as that share of
-//! [`PlannerSettings::max_iterations`]), the start's tree first walks a shortest state sequence, depth first:
-//! from each node it reaches, extensions through a step of the sequence toward random
-//! configurations, backing up a state when [`SEQUENCE_ATTEMPTS`] of them fail; at the goal's
-//! state, a goal configuration on the node's own leaf. Then Manipulation-RRT goes on from the
-//! roadmap the walk left.
+//! With a share of the iteration and time budgets for it ([`PlannerSettings::walk_share`]: a goal
+//! that frees the objects; as many extensions as that share of
+//! [`PlannerSettings::max_iterations`]), the start's tree first walks a shortest state sequence,
+//! depth first: from each node it reaches, extensions through a step of the sequence toward random
+//! configurations, backing up a state when [`SEQUENCE_ATTEMPTS`] of them fail; at the goal's state,
+//! a goal configuration on the node's own leaf. Then Manipulation-RRT goes on from the roadmap the
+//! walk left.
 //!
 //! One iteration draws `q_rand` within the sampling bounds and one generator seed for each
 //! connected component. The components' extensions towards `q_rand` are then worked out
@@ -386,13 +386,12 @@ impl<C: PlanningContext + Send> Search<'_, '_, C> {
         }
     }
 
-    /// For a partial goal that frees the objects, node `n` in the goal's state makes a goal configuration of its
-    /// own leaf: its configuration with the goal's given values, kept when it lies in the
-    /// goal's state and on the leaf of one of the state's loops through `n`, is
-    /// collision-free, and the loop joins the two. Objects whose pose the goal leaves free
-    /// then stay where `n` has them (an assembly put down anywhere, the arms back to their
-    /// given posture); goal configurations sampled beforehand almost never share their
-    /// leaf.
+    /// For a partial goal that frees the objects, node `n` in the goal's state makes a goal
+    /// configuration of its own leaf: its configuration with the goal's given values, kept when it
+    /// lies in the goal's state and on the leaf of one of the state's loops through `n`, is
+    /// collision-free, and the loop joins the two. Objects whose pose the goal leaves free then
+    /// stay where `n` has them (an assembly put down anywhere, the arms back to their given
+    /// posture); goal configurations sampled beforehand almost never share their leaf.
     fn goal_on_its_leaf(&mut self, n: usize, goal: &Goal) {
         let Goal::Partial {
             state,

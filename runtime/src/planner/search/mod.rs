@@ -5,13 +5,12 @@
 //! shortens its path afterwards (detours through other states cut, then the random
 //! shortcut within leaves).
 //!
-//! Contract: configurations have length `nq` in the model's joint order, tangent vectors
-//! length `nv`; distances are in the configuration-space metric; every random choice
-//! comes from the seeded generator the caller passes, so a search is a function of its
-//! seed, on any number of threads. A [`ManipulationPath`] is a sequence of pieces, each inside one transition's leaf
-//! (right-hand side fixed by the piece's first configuration); consecutive pieces share
-//! their end configuration. Roadmap node 0 is the initial
-//! configuration.
+//! Contract: configurations have length `nq` in the model's joint order, tangent vectors length
+//! `nv`; distances are in the configuration-space metric; every random choice comes from the seeded
+//! generator the caller passes, so a search is a function of its seed, on any number of threads. A
+//! [`ManipulationPath`] is a sequence of pieces, each inside one transition's leaf (right-hand side
+//! fixed by the piece's first configuration); consecutive pieces share their end configuration.
+//! Roadmap node 0 is the initial configuration.
 
 mod detours;
 mod diagnostics;
