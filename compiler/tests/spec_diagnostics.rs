@@ -358,6 +358,18 @@ fn physics_and_transition_weights_out_of_range() {
 }
 
 #[test]
+fn planner_settings_out_of_range() {
+    check(
+        "bad_planner",
+        false,
+        &[
+            at(Code::InvalidValue, 33, 19),
+            at(Code::InvalidValue, 34, 18),
+        ],
+    );
+}
+
+#[test]
 fn bad_collision() {
     check(
         "bad_collision",
