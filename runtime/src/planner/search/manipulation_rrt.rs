@@ -35,7 +35,7 @@ use rand_chacha::ChaCha8Rng;
 use crate::graph::TransitionId;
 
 use super::diagnostics::Event;
-use super::extension::{extend_through, grow_all, valid_prefix, Frontier, Job, Worker};
+use super::extension::{extend_through, grow_all, valid_prefix, Frontier, Grown, Job, Worker};
 use super::roadmap::{Edge, Roadmap};
 use crate::planner::{
     ConfigurationSpace, Diagnostics, Goal, LeafProjector, ManipulationPath, PathPiece, PlanGraph,
@@ -158,14 +158,7 @@ pub fn manipulation_rrt<C: PlanningContext + Send>(
                 });
             }
             for grown in search.grow(&q_rand, &jobs).into_iter().flatten() {
-                let new = search.roadmap.add_node(grown.q, grown.state);
-                search.roadmap.add_edge(Edge {
-                    from: grown.near,
-                    to: new,
-                    pieces: grown.pieces,
-                });
-                search.connect_to_other_components(new, grown.leaf_node);
-                search.goal_on_its_leaf(new, &problem.goal);
+                search.add_grown(grown, &problem.goal);
                 if search.solved(init).is_some() {
                     reason = StopReason::Solved;
                     break 'search;
@@ -227,7 +220,7 @@ struct Search<'a, 'c, C> {
     from_init: Vec<Option<u32>>,
 }
 
-impl<C: PlanningContext + Send> Search<'_, '_, C> {
+impl<'c, C: PlanningContext + Send> Search<'_, 'c, C> {
     /// The context that samples and connects.
     fn ctx(&mut self) -> &mut C {
         self.workers[0].ctx
@@ -237,8 +230,8 @@ impl<C: PlanningContext + Send> Search<'_, '_, C> {
         self.workers[0].recorder.event(self.graph, t, event);
     }
 
-    /// Works out the extensions of `jobs` towards `q_rand` against the roadmap as it is.
-    fn grow(&mut self, q_rand: &[f64], jobs: &[Job]) -> Vec<Option<super::extension::Grown>> {
+    /// The workers, and what their extensions read: the roadmap as it is.
+    fn split(&mut self) -> (&mut [Worker<'c, C>], Frontier<'_>) {
         let frontier = Frontier {
             graph: self.graph,
             settings: self.settings,
@@ -247,7 +240,28 @@ impl<C: PlanningContext + Send> Search<'_, '_, C> {
             to_goal: &self.to_goal,
             from_init: &self.from_init,
         };
-        grow_all(&mut self.workers, &frontier, q_rand, jobs)
+        (&mut self.workers, frontier)
+    }
+
+    /// Works out the extensions of `jobs` towards `q_rand` against the roadmap as it is.
+    fn grow(&mut self, q_rand: &[f64], jobs: &[Job]) -> Vec<Option<Grown>> {
+        let (workers, frontier) = self.split();
+        grow_all(workers, &frontier, q_rand, jobs)
+    }
+
+    /// Adds the node and edge of `grown` to the roadmap and connects the node as every new
+    /// node is ([`Search::connect_to_other_components`], [`Search::goal_on_its_leaf`]);
+    /// returns the node.
+    fn add_grown(&mut self, grown: Grown, goal: &Goal) -> usize {
+        let new = self.roadmap.add_node(grown.q, grown.state);
+        self.roadmap.add_edge(Edge {
+            from: grown.near,
+            to: new,
+            pieces: grown.pieces,
+        });
+        self.connect_to_other_components(new, grown.leaf_node);
+        self.goal_on_its_leaf(new, goal);
+        new
     }
 
     /// Samples the goal configurations; the sampling counts against the time budget and
@@ -329,60 +343,46 @@ impl<C: PlanningContext + Send> Search<'_, '_, C> {
         else {
             return;
         };
+        if states.len() < 2 {
+            return;
+        }
+        // The state steps from each state of the sequence to the next.
+        let steps: Vec<Vec<TransitionId>> = (states.windows(2))
+            .map(|w| graph.state_steps(w[0], w[1]).collect())
+            .collect();
         let mut q_rand = vec![0.0; problem.q_init.len()];
-        // (node, attempts left from it) per state of the sequence reached.
+        // (node, attempts left from it) per state of the sequence reached, the goal's aside.
         let mut stack: Vec<(usize, usize)> = vec![(init, SEQUENCE_ATTEMPTS)];
         while let Some(&(node, left)) = stack.last() {
             if extensions == 0 || Instant::now() >= deadline || self.settings.stop.is_raised() {
                 return;
             }
-            let depth = stack.len() - 1;
-            if depth + 1 >= states.len() {
-                if self.solved(init).is_some() {
-                    return;
-                }
-                stack.pop();
-                continue;
-            }
             if left == 0 {
                 stack.pop();
                 continue;
             }
+            let depth = stack.len() - 1;
             stack[depth].1 -= 1;
             extensions -= 1;
-            let steps: Vec<TransitionId> = graph
-                .state_steps(states[depth], states[depth + 1])
-                .collect();
+            let steps = &steps[depth];
             if steps.is_empty() {
                 return;
             }
             let t = steps[rng.random_range(0..steps.len())];
             self.ctx().random_configuration(rng, &mut q_rand);
             let mut own = ChaCha8Rng::seed_from_u64(rng.random());
-            let frontier = Frontier {
-                graph,
-                settings: self.settings,
-                roadmap: &self.roadmap,
-                goals: &self.goals,
-                to_goal: &self.to_goal,
-                from_init: &self.from_init,
-            };
-            let grown = extend_through(&mut self.workers[0], &frontier, node, t, &q_rand, &mut own);
+            let (workers, frontier) = self.split();
+            let grown = extend_through(&mut workers[0], &frontier, node, t, &q_rand, &mut own);
             let Some(grown) = grown.filter(|g| g.state == states[depth + 1]) else {
                 continue;
             };
-            let new = self.roadmap.add_node(grown.q, grown.state);
-            self.roadmap.add_edge(Edge {
-                from: node,
-                to: new,
-                pieces: grown.pieces,
-            });
-            self.connect_to_other_components(new, grown.leaf_node);
-            self.goal_on_its_leaf(new, &problem.goal);
+            let new = self.add_grown(grown, &problem.goal);
             if self.solved(init).is_some() {
                 return;
             }
-            stack.push((new, SEQUENCE_ATTEMPTS));
+            if depth + 2 < states.len() {
+                stack.push((new, SEQUENCE_ATTEMPTS));
+            }
         }
     }
 
