@@ -50,7 +50,7 @@ pub fn plan_with_context<C: PlanningContext + Send>(
     settings: &PlannerSettings,
     seed: u64,
 ) -> Result<PlanReport, PlanFailure> {
-    plan_with_contexts(&mut [ctx], graph, problem, settings, seed)
+    plan_with_contexts(std::slice::from_mut(ctx), graph, problem, settings, seed)
 }
 
 /// [`plan_with_context`] with the search's extensions spread over `contexts`, one thread
@@ -60,13 +60,13 @@ pub fn plan_with_context<C: PlanningContext + Send>(
 /// # Panics
 /// When `contexts` is empty.
 pub fn plan_with_contexts<C: PlanningContext + Send>(
-    contexts: &mut [&mut C],
+    contexts: &mut [C],
     graph: &PlanGraph,
     problem: &PlanningProblem,
     settings: &PlannerSettings,
     seed: u64,
 ) -> Result<PlanReport, PlanFailure> {
-    let ctx = &mut *contexts[0];
+    let ctx = &mut contexts[0];
     let nq = ctx.nq();
     if problem.q_init.len() != nq {
         return Err(PlanFailure::ConfigurationLength {
@@ -102,7 +102,7 @@ pub fn plan_with_contexts<C: PlanningContext + Send>(
     let found = manipulation_rrt(contexts, graph, problem, settings, &mut rng)
         .map_err(|diagnostics| PlanFailure::NotFound { diagnostics })?;
     let search_time = t0.elapsed();
-    let ctx = &mut *contexts[0];
+    let ctx = &mut contexts[0];
     let raw_path = found.path.clone();
     let mut path = found.path;
     let t1 = Instant::now();

@@ -139,8 +139,7 @@ fn a_search_on_three_contexts_gives_the_plan_of_one() {
             .to_json();
         let mut worlds: Vec<MockWorld> =
             (0..3).map(|_| MockWorld::new(&m.graph, walls())).collect();
-        let mut contexts: Vec<&mut MockWorld> = worlds.iter_mut().collect();
-        let spread = plan_with_contexts(&mut contexts, &m.graph, &problem(&m), &settings(), seed)
+        let spread = plan_with_contexts(&mut worlds, &m.graph, &problem(&m), &settings(), seed)
             .unwrap()
             .plan
             .to_json();

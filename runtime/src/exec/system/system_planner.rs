@@ -16,7 +16,6 @@ use crate::math::Se3;
 use crate::model::Model;
 use crate::planner::{
     plan_with_contexts, planning_problem, search_contexts, Plan, PlanGraph, PlannerSettings,
-    SystemContext,
 };
 
 /// The system planner.
@@ -78,9 +77,8 @@ impl PlannerPort for SystemPlanner {
             problem.init_state = start;
             problem.q_init = request.q_start.to_vec();
         }
-        let mut refs: Vec<&mut SystemContext<'_>> = contexts.iter_mut().collect();
         let report = plan_with_contexts(
-            &mut refs,
+            &mut contexts,
             &plan_graph,
             &problem,
             &self.settings,

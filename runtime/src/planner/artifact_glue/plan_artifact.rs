@@ -51,8 +51,7 @@ pub fn plan_artifact(
     let mut contexts = search_contexts(model, artifact, graph, &q_init, settings)?;
     let plan_graph = PlanGraph::from_constraint_graph(graph);
     let (problem, settled) = planning_problem(&mut contexts[0], graph, artifact, &q_init)?;
-    let mut refs: Vec<&mut SystemContext<'_>> = contexts.iter_mut().collect();
-    let planned = plan_with_contexts(&mut refs, &plan_graph, &problem, settings, seed);
+    let planned = plan_with_contexts(&mut contexts, &plan_graph, &problem, settings, seed);
     let not_built = contexts[0].build_failures();
     match planned {
         Ok(mut report) => {

@@ -128,7 +128,7 @@ pub(crate) enum Event {
 }
 
 impl DiagnosticsRecorder {
-    pub(crate) fn record(&mut self, transition: usize, name: &str, event: Event) {
+    fn record(&mut self, transition: usize, name: &str, event: Event) {
         let entry = self.per_transition.entry(transition).or_insert_with(|| {
             (
                 TransitionDiagnostics {
@@ -150,7 +150,7 @@ impl DiagnosticsRecorder {
         }
     }
 
-    pub(crate) fn record_pair(&mut self, transition: usize, name: &str, pair: &CollisionPair) {
+    fn record_pair(&mut self, transition: usize, name: &str, pair: &CollisionPair) {
         self.record(transition, name, Event::CollisionFailure);
         let pairs = &mut self
             .per_transition

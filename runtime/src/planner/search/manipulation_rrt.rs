@@ -65,7 +65,7 @@ pub struct SearchResult {
 /// # Panics
 /// When `contexts` is empty.
 pub fn manipulation_rrt<C: PlanningContext + Send>(
-    contexts: &mut [&mut C],
+    contexts: &mut [C],
     graph: &PlanGraph,
     problem: &PlanningProblem,
     settings: &PlannerSettings,
@@ -74,7 +74,7 @@ pub fn manipulation_rrt<C: PlanningContext + Send>(
     assert!(!contexts.is_empty(), "a search needs a context");
     let start = Instant::now();
     let mut search = Search {
-        workers: contexts.iter_mut().map(|c| Worker::new(&mut **c)).collect(),
+        workers: contexts.iter_mut().map(Worker::new).collect(),
         graph,
         settings,
         roadmap: Roadmap::default(),
