@@ -400,6 +400,16 @@ pub struct Wiring {
 }
 
 impl Wiring {
+    /// "DDS domain N", with " (loopback only)" when the traffic stays on this machine.
+    pub fn domain_label(&self) -> String {
+        let scope = if self.deployment.loopback_only {
+            " (loopback only)"
+        } else {
+            ""
+        };
+        format!("DDS domain {}{scope}", self.domain_id)
+    }
+
     /// The topic the command array goes to.
     pub fn command_topic(&self) -> &str {
         let t = &self.deployment.topics;

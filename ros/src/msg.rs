@@ -283,3 +283,66 @@ pub struct StringMsg {
     pub data: String,
 }
 impl Message for StringMsg {}
+
+#[cfg(test)]
+mod tests {
+    //! The MCAP log writes these messages with the runtime's own CDR encoder; the nodes send
+    //! them as these serde types through ros2-client's CDR serializer. The bytes must agree.
+
+    use super::*;
+    use agimus_runtime::exec::output::ros2_cdr::{encode_joint_state, encode_tf_message};
+    use nalgebra::{UnitQuaternion, Vector3 as V3};
+
+    /// The serde form of `message` as a ROS 2 node sends it: the CDR little-endian
+    /// encapsulation header, then the message.
+    fn wire<T: Serialize>(message: &T) -> Vec<u8> {
+        let mut bytes = vec![0x00, 0x01, 0x00, 0x00];
+        bytes.extend(cdr_encoding::to_vec::<_, byteorder::LittleEndian>(message).unwrap());
+        bytes
+    }
+
+    #[test]
+    fn the_log_writes_a_joint_state_as_the_node_sends_it() {
+        let names = ["ur5/shoulder_pan_joint", "ur5/elbow_joint", "j"];
+        let positions = [0.25, -1.5, 3.0];
+        for t_s in [0.0, 1.25, 17.000_000_3] {
+            let mut logged = Vec::new();
+            encode_joint_state(&mut logged, t_s, names.into_iter(), positions.into_iter());
+            let sent = JointState {
+                header: Header {
+                    stamp: Time::from_secs(t_s),
+                    frame_id: String::new(),
+                },
+                name: names.iter().map(|n| n.to_string()).collect(),
+                position: positions.to_vec(),
+                velocity: Vec::new(),
+                effort: Vec::new(),
+            };
+            assert_eq!(logged, wire(&sent), "t = {t_s}");
+        }
+    }
+
+    #[test]
+    fn the_log_writes_a_tf_message_as_the_node_sends_it() {
+        let r = UnitQuaternion::from_euler_angles(0.3, -0.2, 1.1);
+        let x = Se3::new(*r.to_rotation_matrix().matrix(), V3::new(0.1, -2.0, 0.75));
+        let frames = [("world", "box", x), ("box", "handle_frame", Se3::identity())];
+        let t_s = 2.5;
+        let mut logged = Vec::new();
+        encode_tf_message(&mut logged, t_s, frames.into_iter());
+        let sent = TfMessage {
+            transforms: frames
+                .iter()
+                .map(|(parent, child, x)| TransformStamped {
+                    header: Header {
+                        stamp: Time::from_secs(t_s),
+                        frame_id: parent.to_string(),
+                    },
+                    child_frame_id: child.to_string(),
+                    transform: Transform::from_se3(x),
+                })
+                .collect(),
+        };
+        assert_eq!(logged, wire(&sent));
+    }
+}

@@ -78,13 +78,8 @@ pub fn run(args: &ServeArgs) -> Result<(), Failure> {
     args.threads.apply(&mut options.planner);
     options.stop = crate::signals::install();
     errln!(
-        "agimus serve: node /agimus_serve on DDS domain {}{}, waiting for `{}`",
-        wiring.domain_id,
-        if wiring.deployment.loopback_only {
-            " (loopback only)"
-        } else {
-            ""
-        },
+        "agimus serve: node /agimus_serve on {}, waiting for `{}`",
+        wiring.domain_label(),
         wiring.deployment.topics.joint_states
     );
     let camera_rate_hz = SensorSettings::default().camera_rate_hz;

@@ -65,13 +65,8 @@ pub fn run(args: &SimRobotArgs) -> Result<(), Failure> {
         stop,
     };
     errln!(
-        "agimus sim-robot: node /agimus_sim_robot on DDS domain {}{}, publishing `{}`",
-        wiring.domain_id,
-        if wiring.deployment.loopback_only {
-            " (loopback only)"
-        } else {
-            ""
-        },
+        "agimus sim-robot: node /agimus_sim_robot on {}, publishing `{}`",
+        wiring.domain_label(),
         wiring.deployment.topics.joint_states
     );
     let summary = run_sim_robot(&loaded.artifact, &loaded.model, &wiring, &options)

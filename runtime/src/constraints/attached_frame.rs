@@ -92,10 +92,7 @@ impl AttachedFrame {
             let jk = model.joint(k);
             let x_wk = &data.joint_placements[k.index()];
             let arm = p_f - x_wk.translation;
-            let (column, scale) = match jk.mimic {
-                Some(m) => (model.joint(m.joint).idx_v, m.multiplier),
-                None => (jk.idx_v, 1.0),
-            };
+            let (column, scale) = model.velocity_column(jk);
             let mut put = |col: usize, linear: Vector3<f64>, angular: Vector3<f64>| {
                 let (l, a) = (r_fw * linear, r_fw * angular);
                 let column = &mut out.as_mut_slice()[6 * col..6 * col + 6];

@@ -19,7 +19,7 @@ use super::{
     zero_column, zero_columns, AttachedFrame, ConstraintError, DifferentiableFunction,
     Requirements, Workspace,
 };
-use crate::model::{BodyId, Data, JointId, JointKind, Model};
+use crate::model::{subtree_moment_columns, BodyId, Data, JointId, Model};
 
 /// A robot's centre of mass over the mean of its feet; see the module doc.
 #[derive(Clone, Debug)]
@@ -151,39 +151,14 @@ impl DifferentiableFunction for ComBetweenFeet {
         mut jacobian: DMatrixViewMut<'_, f64>,
     ) {
         zero_columns(&mut jacobian);
-        // Centre of mass: a joint axis w (world) through p_J moves the subtree's
-        // mass-weighted centre s by w × (s - m p_J) (times the multiplier of a mimic).
+        // Centre of mass: each joint's columns of the subtree's mass-weighted centre.
         for j in self.joints.clone() {
-            let joint = &model.joints()[j];
-            let x = &data.joint_placements[j];
-            let (m, s) = (data.subtree_mass[j], data.subtree_mass_com[j]);
-            let (column, scale) = match joint.mimic {
-                Some(mm) => (model.joint(mm.joint).idx_v, mm.multiplier),
-                None => (joint.idx_v, 1.0),
-            };
-            let lever = s - x.translation * m;
+            let (column, scale) = model.velocity_column(&model.joints()[j]);
             let factor = scale / self.mass;
-            let mut put = |col: usize, d: Vector3<f64>| {
-                jacobian[(0, col)] += d.x * factor;
-                jacobian[(1, col)] += d.y * factor;
-            };
-            match joint.kind {
-                JointKind::Revolute { axis } | JointKind::Continuous { axis } => {
-                    put(column, (x.rotation * axis).cross(&lever))
-                }
-                JointKind::Prismatic { axis } => put(column, x.rotation * axis * m),
-                JointKind::Planar => {
-                    put(column, x.rotation.column(0) * m);
-                    put(column + 1, x.rotation.column(1) * m);
-                    put(column + 2, x.rotation.column(2).cross(&lever));
-                }
-                JointKind::FreeFlyer => {
-                    for c in 0..3 {
-                        put(column + c, x.rotation.column(c) * m);
-                        put(column + 3 + c, x.rotation.column(c).cross(&lever));
-                    }
-                }
-            }
+            subtree_moment_columns(model, data, j, |c, d| {
+                jacobian[(0, column + c)] += d.x * factor;
+                jacobian[(1, column + c)] += d.y * factor;
+            });
         }
         // Feet.
         let share = 1.0 / self.feet.len() as f64;

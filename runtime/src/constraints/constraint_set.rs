@@ -193,19 +193,7 @@ impl ConstraintSet {
         q: &[f64],
         select: impl Fn(&Constraint) -> bool,
     ) -> Result<(), ConstraintError> {
-        self.check_q(q)?;
-        update_kinematics(model, data, q, self.requirements);
-        for c in self
-            .levels
-            .iter_mut()
-            .flat_map(|l| l.constraints.iter_mut())
-        {
-            if c.is_parametric() && select(c) {
-                let f = c.function().clone();
-                f.value(model, data, q, c.rhs_mut());
-            }
-        }
-        Ok(())
+        self.set_rhs_where(model, data, q, |c| c.is_parametric() && select(c))
     }
 
     /// Sets the right-hand side of *every* constraint (parametric or not) to its value at
@@ -216,6 +204,17 @@ impl ConstraintSet {
         data: &mut Data,
         q: &[f64],
     ) -> Result<(), ConstraintError> {
+        self.set_rhs_where(model, data, q, |_| true)
+    }
+
+    /// Sets the right-hand side of the constraints `select` picks to their value at `q`.
+    fn set_rhs_where(
+        &mut self,
+        model: &Model,
+        data: &mut Data,
+        q: &[f64],
+        select: impl Fn(&Constraint) -> bool,
+    ) -> Result<(), ConstraintError> {
         self.check_q(q)?;
         update_kinematics(model, data, q, self.requirements);
         for c in self
@@ -223,8 +222,10 @@ impl ConstraintSet {
             .iter_mut()
             .flat_map(|l| l.constraints.iter_mut())
         {
-            let f = c.function().clone();
-            f.value(model, data, q, c.rhs_mut());
+            if select(c) {
+                let f = c.function().clone();
+                f.value(model, data, q, c.rhs_mut());
+            }
         }
         Ok(())
     }

@@ -380,17 +380,8 @@ impl Supervisor<'_> {
             let duration = segment_duration(seg);
             self.robot.begin_segment(index, duration);
             if let Err(e) = self.controller.begin(index, seg, self.robot.q().as_slice()) {
-                self.fail(
-                    report,
-                    Stage::Execution,
-                    Some(index),
-                    Some(&seg.transition),
-                    FailureKind::ControllerFailed,
-                    e.to_string(),
-                    false,
-                );
-                report.stopped = Some(format!("segment {index} (`{}`): {e}", seg.transition));
-                return Outcome::Stop;
+                let kind = FailureKind::ControllerFailed;
+                return self.stop_in_segment(report, index, seg, kind, e.to_string());
             }
             let names: Vec<String> = self.controller.task_names().to_vec();
             lp.task_max.clear();
@@ -489,17 +480,7 @@ impl Supervisor<'_> {
             if let Some((FailureKind::RobotLost, reason)) = &lp.world_failure {
                 // Nothing can be executed without the robot (its commands are zeroed).
                 let reason = reason.clone();
-                self.fail(
-                    report,
-                    Stage::Execution,
-                    Some(index),
-                    Some(&seg.transition),
-                    FailureKind::RobotLost,
-                    reason.clone(),
-                    false,
-                );
-                report.stopped = Some(format!("segment {index} (`{}`): {reason}", seg.transition));
-                return Outcome::Stop;
+                return self.stop_in_segment(report, index, seg, FailureKind::RobotLost, reason);
             }
             if let Some((kind, reason)) = lp.world_failure.take() {
                 // The plan no longer describes the world: wait for it to come to rest, then
@@ -544,6 +525,29 @@ impl Supervisor<'_> {
             }
         }
         Outcome::Completed
+    }
+
+    /// Records an unrecoverable failure of segment `index` and stops the run there.
+    fn stop_in_segment(
+        &mut self,
+        report: &mut RunReport,
+        index: usize,
+        seg: &PlanSegment,
+        kind: FailureKind,
+        reason: String,
+    ) -> Outcome {
+        report.stopped = Some(format!("segment {index} (`{}`): {reason}", seg.transition));
+        let transition = Some(seg.transition.as_str());
+        self.fail(
+            report,
+            Stage::Execution,
+            Some(index),
+            transition,
+            kind,
+            reason,
+            false,
+        );
+        Outcome::Stop
     }
 
     fn mismatch(

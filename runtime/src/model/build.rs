@@ -808,57 +808,20 @@ impl Builder<'_> {
             urdf_rs::Geometry::Mesh { filename, scale } => {
                 let scale = scale.map(|s| s.0).unwrap_or([1.0, 1.0, 1.0]);
                 match self.meshes.get(walk.body_name, filename) {
-                    Some(MeshSource::Bytes(data)) => {
-                        return Ok(Geometry {
-                            name: format!("{link_name}/{k}"),
-                            frame,
-                            placement: urdf_pose(origin),
-                            shape: GeometryShape::EmbeddedMesh {
-                                uri: filename.clone(),
-                                data: data.clone(),
-                                scale,
-                            },
-                            mesh_collision: MeshCollision::default(),
-                        })
-                    }
-                    Some(MeshSource::File(path)) => {
-                        return Ok(Geometry {
-                            name: format!("{link_name}/{k}"),
-                            frame,
-                            placement: urdf_pose(origin),
-                            shape: GeometryShape::Mesh {
-                                path: path.clone(),
-                                scale,
-                            },
-                            mesh_collision: MeshCollision::default(),
-                        })
-                    }
-                    None => {}
+                    Some(MeshSource::Bytes(data)) => GeometryShape::EmbeddedMesh {
+                        uri: filename.clone(),
+                        data: data.clone(),
+                        scale,
+                    },
+                    Some(MeshSource::File(path)) => GeometryShape::Mesh {
+                        path: path.clone(),
+                        scale,
+                    },
+                    None => GeometryShape::Mesh {
+                        path: self.mesh_path(walk, link_name, filename, visual)?,
+                        scale,
+                    },
                 }
-                let resolved = self
-                    .resolver
-                    .resolve_relative_to(filename, walk.base_dir.as_deref());
-                let policy = if visual && self.meshes.has_bytes() {
-                    MeshPolicy::Describe
-                } else {
-                    self.options.mesh_policy
-                };
-                let path = match (policy, resolved) {
-                    (MeshPolicy::Require, Err(e)) => return Err(e),
-                    (MeshPolicy::Require, Ok(p)) => {
-                        if !p.is_file() {
-                            return Err(ModelError::MissingMesh {
-                                uri: filename.clone(),
-                                link: link_name.to_owned(),
-                                path: p,
-                            });
-                        }
-                        p
-                    }
-                    (MeshPolicy::Describe, Ok(p)) => p,
-                    (MeshPolicy::Describe, Err(_)) => PathBuf::from(filename),
-                };
-                GeometryShape::Mesh { path, scale }
             }
         };
         Ok(Geometry {
@@ -868,6 +831,36 @@ impl Builder<'_> {
             shape,
             mesh_collision: MeshCollision::default(),
         })
+    }
+
+    /// The file of a mesh the model's bytes do not hold, resolved relative to the body's
+    /// URDF directory; under [`MeshPolicy::Describe`] (or for a visual when bytes were
+    /// given) an unresolved URI is kept as it is written.
+    fn mesh_path(
+        &self,
+        walk: &Walk,
+        link_name: &str,
+        filename: &str,
+        visual: bool,
+    ) -> Result<PathBuf, ModelError> {
+        let resolved = self
+            .resolver
+            .resolve_relative_to(filename, walk.base_dir.as_deref());
+        let policy = if visual && self.meshes.has_bytes() {
+            MeshPolicy::Describe
+        } else {
+            self.options.mesh_policy
+        };
+        match (policy, resolved) {
+            (MeshPolicy::Require, Err(e)) => Err(e),
+            (MeshPolicy::Require, Ok(p)) if !p.is_file() => Err(ModelError::MissingMesh {
+                uri: filename.to_owned(),
+                link: link_name.to_owned(),
+                path: p,
+            }),
+            (_, Ok(p)) => Ok(p),
+            (MeshPolicy::Describe, Err(_)) => Ok(PathBuf::from(filename)),
+        }
     }
 
     /// Resolves mimic tags, then assigns q/v offsets, limits and neutral values of the

@@ -153,41 +153,52 @@ fn com_jacobian_over<R: Dim, C: Dim, S: StorageMut<f64, R, C>>(
     }
     for i in joints {
         let joint = &model.joints()[i];
-        let (col, scale) = match joint.mimic {
-            Some(m) => (model.joint(m.joint).idx_v, m.multiplier / total),
-            None => (joint.idx_v, 1.0 / total),
-        };
-        let m = data.subtree_mass[i];
-        if m == 0.0 {
+        let (col, multiplier) = model.velocity_column(joint);
+        let scale = multiplier / total;
+        if data.subtree_mass[i] == 0.0 {
             continue;
         }
-        let x = &data.joint_placements[i];
-        // Mass-weighted lever arm from the joint origin to the subtree centre of mass.
-        let arm = data.subtree_mass_com[i] - x.translation * m;
-        let mut add = |c: usize, v: Vector3<f64>| {
+        subtree_moment_columns(model, data, i, |c, v| {
             for r in 0..3 {
-                j[(r, c)] += v[r] * scale;
+                j[(r, col + c)] += v[r] * scale;
             }
-        };
-        match joint.kind {
-            JointKind::Revolute { axis } | JointKind::Continuous { axis } => {
-                add(col, (x.rotation * axis).cross(&arm));
-            }
-            JointKind::Prismatic { axis } => add(col, x.rotation * axis * m),
-            JointKind::Planar => {
-                add(col, x.rotation.column(0) * m);
-                add(col + 1, x.rotation.column(1) * m);
-                add(col + 2, x.rotation.column(2).cross(&arm));
-            }
-            JointKind::FreeFlyer => {
-                for k in 0..3 {
-                    let e = x.rotation.column(k).into_owned();
-                    add(col + k, e * m);
-                    add(col + 3 + k, e.cross(&arm));
-                }
-            }
-        }
+        });
     }
     data.com = sum / total;
     data.com
+}
+
+/// The columns of joint `i` in the Jacobian of the mass-weighted centre `Σ m c` of the
+/// subtree it carries (world frame, kg·m per unit of the joint's velocity): `add(k, d)` for
+/// the joint's k-th velocity coordinate, unscaled by a mimic's multiplier. Reads the
+/// subtree masses and mass-weighted centres in `data` (a joint axis `w` through `p` moves
+/// them by `w × (Σ m c − m p)`).
+pub(crate) fn subtree_moment_columns(
+    model: &Model,
+    data: &Data,
+    i: usize,
+    mut add: impl FnMut(usize, Vector3<f64>),
+) {
+    let x = &data.joint_placements[i];
+    let m = data.subtree_mass[i];
+    // Mass-weighted lever arm from the joint origin to the subtree centre of mass.
+    let arm = data.subtree_mass_com[i] - x.translation * m;
+    match model.joints()[i].kind {
+        JointKind::Revolute { axis } | JointKind::Continuous { axis } => {
+            add(0, (x.rotation * axis).cross(&arm));
+        }
+        JointKind::Prismatic { axis } => add(0, x.rotation * axis * m),
+        JointKind::Planar => {
+            add(0, x.rotation.column(0) * m);
+            add(1, x.rotation.column(1) * m);
+            add(2, x.rotation.column(2).cross(&arm));
+        }
+        JointKind::FreeFlyer => {
+            for k in 0..3 {
+                let e = x.rotation.column(k).into_owned();
+                add(k, e * m);
+                add(3 + k, e.cross(&arm));
+            }
+        }
+    }
 }

@@ -45,10 +45,7 @@ pub fn frame_jacobian<R: Dim, C: Dim, S: StorageMut<f64, R, C>>(
     while let Some(id) = current {
         let joint = model.joint(id);
         let x_wj = &data.joint_placements[id.index()];
-        let (col, scale) = match joint.mimic {
-            Some(m) => (model.joint(m.joint).idx_v, m.multiplier),
-            None => (joint.idx_v, 1.0),
-        };
+        let (col, scale) = model.velocity_column(joint);
         let arm = p_f - x_wj.translation;
         match joint.kind {
             JointKind::Revolute { axis } | JointKind::Continuous { axis } => {

@@ -35,6 +35,7 @@ pub mod urdf;
 mod xacro;
 
 pub use build::{BuildOptions, MeshPolicy};
+pub(crate) use center_of_mass::subtree_moment_columns;
 pub use center_of_mass::{
     body_center_of_mass, body_center_of_mass_from_placements, center_of_mass,
     jacobian_body_center_of_mass, jacobian_center_of_mass,

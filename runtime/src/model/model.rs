@@ -153,6 +153,16 @@ impl Model {
         &self.joints[id.index()]
     }
 
+    /// The first velocity column that drives `joint` and the factor its motion takes from
+    /// it: its own column and 1, or for a mimic joint its source's column and multiplier.
+    #[inline]
+    pub fn velocity_column(&self, joint: &Joint) -> (usize, f64) {
+        match joint.mimic {
+            Some(m) => (self.joint(m.joint).idx_v, m.multiplier),
+            None => (joint.idx_v, 1.0),
+        }
+    }
+
     /// The id of the joint named `name` (`<body>/<joint>`).
     pub fn joint_id(&self, name: &str) -> Option<JointId> {
         self.joint_names.get(name).copied()

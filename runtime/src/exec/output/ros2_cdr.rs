@@ -9,6 +9,8 @@
 //! count). A definition is the message's own `.msg` fields followed by every type it uses,
 //! each after a line of 80 `=` and `MSG: <package>/msg/<Type>` (schema encoding `ros2msg`).
 //! Times are `builtin_interfaces/msg/Time` (`sec`, `nanosec`) of the simulated clock.
+//! The ROS 2 nodes send the same messages as serde types (`agimus-ros`); a test there checks
+//! that both give the same bytes.
 
 use crate::math::Se3;
 

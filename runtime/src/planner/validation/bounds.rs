@@ -214,10 +214,8 @@ impl MotionBounds {
 /// `|multiplier|` times their source's speed.
 pub fn joint_speeds(model: &Model, v_abs: &[f64], out: &mut [JointSpeed]) {
     for (joint, speed) in model.joints().iter().zip(out.iter_mut()) {
-        let (iv, src_kind) = match joint.mimic {
-            Some(m) => (model.joint(m.joint).idx_v, m.multiplier.abs()),
-            None => (joint.idx_v, 1.0),
-        };
+        let (iv, multiplier) = model.velocity_column(joint);
+        let src_kind = multiplier.abs();
         *speed = match joint.kind {
             JointKind::Revolute { .. } | JointKind::Continuous { .. } => JointSpeed {
                 linear: 0.0,
