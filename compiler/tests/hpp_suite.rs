@@ -78,7 +78,8 @@ fn ur3_spheres() {
     let Some((c, warnings)) = counts("ur3-spheres") else {
         return;
     };
-    assert!(warnings.is_empty(), "{warnings:?}");
+    // hpp-environments' ground: its collision box's top is 1 cm under its visual top.
+    assert_off_geometry(&warnings, &[("ground/top", 10.0)]);
     assert_eq!(c, UR3_SPHERES);
 }
 
@@ -105,8 +106,31 @@ fn construction_set() {
     let Some((c, warnings)) = counts("construction-set") else {
         return;
     };
-    assert!(warnings.is_empty(), "{warnings:?}");
+    // HPP places the objects at z = 0.025 whatever their size, over that ground.
+    assert_off_geometry(
+        &warnings,
+        &[
+            ("sphere0/bottom", 5.0),
+            ("sphere1/bottom", 5.0),
+            ("cylinder0/bottom", 20.0),
+            ("cylinder1/bottom", 20.0),
+            ("ground/top", 10.0),
+        ],
+    );
     assert_eq!(c, CONSTRUCTION_SET);
+}
+
+/// The warnings are exactly: each contact lies off its link's collision geometry by the
+/// gap given (mm).
+fn assert_off_geometry(warnings: &[String], expected: &[(&str, f64)]) {
+    let wanted: Vec<String> = expected
+        .iter()
+        .map(|(contact, mm)| format!("contact `{contact}` lies {mm:.1} mm off the collision"))
+        .collect();
+    assert_eq!(warnings.len(), wanted.len(), "{warnings:?}");
+    for w in &wanted {
+        assert!(warnings.iter().any(|m| m.starts_with(w)), "{w} in {warnings:?}");
+    }
 }
 
 // (grasp states, waypoint states, transitions) of HPP's factory on the same inputs.

@@ -370,6 +370,18 @@ fn planner_settings_out_of_range() {
 }
 
 #[test]
+fn contact_off_geometry() {
+    check(
+        "contact_off_geometry",
+        true,
+        &[
+            at(Code::ContactOffGeometry, 12, 9),
+            at(Code::ContactOffGeometry, 19, 9),
+        ],
+    );
+}
+
+#[test]
 fn bad_collision() {
     check(
         "bad_collision",

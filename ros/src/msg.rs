@@ -326,7 +326,10 @@ mod tests {
     fn the_log_writes_a_tf_message_as_the_node_sends_it() {
         let r = UnitQuaternion::from_euler_angles(0.3, -0.2, 1.1);
         let x = Se3::new(*r.to_rotation_matrix().matrix(), V3::new(0.1, -2.0, 0.75));
-        let frames = [("world", "box", x), ("box", "handle_frame", Se3::identity())];
+        let frames = [
+            ("world", "box", x),
+            ("box", "handle_frame", Se3::identity()),
+        ];
         let t_s = 2.5;
         let mut logged = Vec::new();
         encode_tf_message(&mut logged, t_s, frames.into_iter());

@@ -7,7 +7,8 @@
 # Models: example-robot-data and hpp-environments (PyPI).
 # The script places objects with its own transformation constraints (`place_<object>`:
 # z = 0.025, roll = pitch = 0; preplacement z = 0.075); here they are contact polygons on the
-# ground plane, which give the same names and heights. Not expressed: its security margins
+# ground plane, which give the same names and heights (off the collision geometry: see the
+# compile warnings and ../README.md). Not expressed: its security margins
 # (SecurityMargins, 0.02 m between the arms and the objects) and its sub-goal planner: the
 # goal gives no object pose, so the planner walks the assembly's state sequence itself
 # (`planner.sequence_walk`, 0.5 of the budget by default for such a goal).

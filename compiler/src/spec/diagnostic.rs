@@ -118,6 +118,8 @@ codes! {
     NonConvexPolygon => "non_convex_polygon", "list the corners of a convex polygon in order around it",
     /// A contact polygon whose points turn clockwise seen from outside its body.
     ClockwisePolygon => "clockwise_polygon", "list the points counter-clockwise seen from outside the body (reverse their order)",
+    /// A contact polygon that lies off (or cuts into) the collision geometry of its link.
+    ContactOffGeometry => "contact_off_geometry", "put the polygon on the face of the link's collision geometry it stands for: the physical world rests bodies on their collision geometry, the plans on their contacts",
     /// A quaternion that is not of unit norm (it is normalised).
     NonUnitQuaternion => "non_unit_quaternion", "write a unit quaternion (x, y, z, w)",
     /// A joint value outside the joint's limits.

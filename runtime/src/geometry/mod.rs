@@ -28,6 +28,7 @@ mod mesh_dae;
 mod mesh_obj;
 mod mesh_stl;
 mod pose_conversion;
+mod surface_gap;
 
 pub use collision_check::{
     all_collisions, compute_distances, first_collision, pair_aabb_distance, pair_collides,

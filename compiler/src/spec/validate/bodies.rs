@@ -302,17 +302,34 @@ fn load_body<'t>(
 /// The system the bodies make, built as `plan` and `run` build it: its model (one root
 /// link per URDF, supported joints, meshes that exist, ...) and collision geometry
 /// (meshes that load, shapes of positive size); `contacts` (of objects and environment)
-/// must have their normal pointing out of their link. `None` when an error was reported.
+/// must have their normal pointing out of their link, and a contact that lies off its link's
+/// collision geometry (or cuts into it) by more than a millimetre is warned about. `None`
+/// when an error was reported.
 pub(super) fn build_system<'c>(
     c: &mut Checker<'_>,
     bodies: Vec<Body<'_>>,
     meshes: &[MeshIr],
     contacts: impl Iterator<Item = &'c ContactIr>,
 ) -> Option<(SystemDescription, GeometryModel)> {
+    let contacts: Vec<&ContactIr> = contacts.collect();
     let seen_paths: Vec<(String, DocPath)> = bodies
         .iter()
         .map(|b| (b.name.clone(), b.path.clone()))
         .collect();
+    let environment: Vec<String> = bodies
+        .iter()
+        .filter(|b| b.kind == BodyKind::Environment)
+        .map(|b| b.name.clone())
+        .collect();
+    let contact_path = |contact: &ContactIr| {
+        let local = contact.name.split_once('/').map_or("", |(_, n)| n);
+        seen_paths
+            .iter()
+            .find(|(n, _)| *n == contact.owner)
+            .map_or_else(DocPath::root, |(_, p)| {
+                p.key("contacts").key(local).key("polygon")
+            })
+    };
     let system = SystemDescription {
         bodies: bodies
             .into_iter()
@@ -368,17 +385,10 @@ pub(super) fn build_system<'c>(
             return None;
         }
     };
-    for contact in contacts {
+    for &contact in &contacts {
         if !normal_points_into_body(&model, contact) {
             continue;
         }
-        let local = contact.name.split_once('/').map_or("", |(_, n)| n);
-        let path = seen_paths
-            .iter()
-            .find(|(n, _)| *n == contact.owner)
-            .map_or_else(DocPath::root, |(_, p)| {
-                p.key("contacts").key(local).key("polygon")
-            });
         c.report(
             Diagnostic::error(
                 Code::ClockwisePolygon,
@@ -389,11 +399,47 @@ pub(super) fn build_system<'c>(
             )
             .with_label("clockwise")
             .with_help("list the points counter-clockwise seen from outside the body (reverse their order): the outward normal is (p1 - p0) x (p2 - p1)"),
-            &path,
+            &contact_path(contact),
+        );
+    }
+    for &contact in &contacts {
+        let Some(gap) = model
+            .frame_id(&contact.link)
+            .and_then(|link| geometry.surface_gap(&model, link, &contact.points))
+        else {
+            continue;
+        };
+        if gap.abs() <= CONTACT_GAP_TOLERANCE_M {
+            continue;
+        }
+        let environment = environment.contains(&contact.owner);
+        let (where_, effect) = match (gap > 0.0, environment) {
+            (true, false) => ("lies", "an object placed by it hovers that high in the plans and drops onto its support in the physical world"),
+            (true, true) => ("lies", "objects placed on it hover that high over the collision surface in the plans and sink onto it in the physical world"),
+            (false, false) => ("cuts", "an object placed by it overlaps its support by that much"),
+            (false, true) => ("cuts", "objects placed on it overlap the environment's collision geometry by that much"),
+        };
+        let side = if gap > 0.0 { "off" } else { "into" };
+        c.report(
+            Diagnostic::warning(
+                Code::ContactOffGeometry,
+                format!(
+                    "contact `{}` {where_} {:.1} mm {side} the collision geometry of `{}`: {effect}",
+                    contact.name,
+                    gap.abs() * 1e3,
+                    contact.link
+                ),
+            )
+            .with_label("not on the collision geometry"),
+            &contact_path(contact),
         );
     }
     (!c.diagnostics.iter().any(Diagnostic::is_error)).then_some((system, geometry))
 }
+
+/// How far a contact polygon may lie from its link's collision geometry before it is
+/// reported (m).
+const CONTACT_GAP_TOLERANCE_M: f64 = 1e-3;
 
 /// Whether a contact polygon's normal ((p1 - p0) x (p2 - p1), by Newell's sum) points
 /// into its link's collision geometry: every geometry centre of the link lies in front of
