@@ -129,7 +129,10 @@ fn assert_off_geometry(warnings: &[String], expected: &[(&str, f64)]) {
         .collect();
     assert_eq!(warnings.len(), wanted.len(), "{warnings:?}");
     for w in &wanted {
-        assert!(warnings.iter().any(|m| m.starts_with(w)), "{w} in {warnings:?}");
+        assert!(
+            warnings.iter().any(|m| m.starts_with(w)),
+            "{w} in {warnings:?}"
+        );
     }
 }
 
@@ -207,6 +210,39 @@ fn construction_set_plans_by_walking_its_state_sequence() {
             "{joint} ends at {}",
             q[j.idx_q]
         );
+    }
+}
+
+/// construction-set executes in the kinematic world: the spheres, held by the magnets of a
+/// cylinder that an arm carries, move with it. Both the estimate (a sphere placed from its
+/// carrier's believed pose) and the controller's Jacobians (a sphere's columns folded into
+/// the cylinder's, then into the arm's) follow the chain of carriers; without that the
+/// controller corrected errors it could not change and r0's retreat timed out (4 of 20
+/// seeds succeeded).
+#[test]
+fn construction_set_runs_in_the_kinematic_world() {
+    use agimus_runtime::exec::system::{run_artifact, RunOptions, WorldKind};
+    use agimus_runtime::exec::NoObserver;
+    use agimus_runtime::planner::PlannerSettings;
+
+    let Some((artifact, model, _)) = runtime_problem("construction-set") else {
+        return;
+    };
+    for seed in [0, 1] {
+        let options = RunOptions {
+            seed,
+            world_kind: WorldKind::Kinematic,
+            planner: PlannerSettings::for_artifact(&artifact.planner),
+            ..RunOptions::default()
+        };
+        let model = std::sync::Arc::new(model.clone());
+        let report = run_artifact(&artifact, model, &options, &mut NoObserver).expect("set-up");
+        assert!(
+            report.success,
+            "seed {seed}: {:?} {:?}",
+            report.stopped, report.failures
+        );
+        assert_eq!(report.replans, 0, "seed {seed}: {:?}", report.failures);
     }
 }
 

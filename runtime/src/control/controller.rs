@@ -322,7 +322,8 @@ impl Controller {
     }
 
     /// The objects held rigidly by a frame from now on (see [`Attachment`]); their
-    /// coordinates should be fixed. Allocates only past four attachments.
+    /// coordinates should be fixed. An object held by a frame of another attached object
+    /// comes after it in the list. Allocates only past four attachments.
     pub fn set_attachments(&mut self, attachments: &[Attachment]) {
         self.attachments.set(attachments);
     }

@@ -94,6 +94,8 @@ pub struct StackExecutor {
     controllers: Vec<Option<Controller>>,
     robot_q: Vec<Range<usize>>,
     gripper_frames: Vec<FrameId>,
+    /// Per scene gripper, the scene object that carries it (a magnet on a cylinder).
+    gripper_object: Vec<Option<usize>>,
     closure_rates: Vec<f64>,
     object_v: Vec<usize>,
     fixed: Vec<bool>,
@@ -112,6 +114,8 @@ pub struct StackExecutor {
     object_filters: Vec<PoseFilter>,
     gripper_offsets: Vec<PoseFilter>,
     attachments: Vec<Attachment>,
+    /// Per object, whether `write_beliefs` has placed it yet.
+    written: Vec<bool>,
     /// A camera frame's configuration, its forward kinematics and gripper frames.
     frame_q: DVector<f64>,
     frame_data: Data,
@@ -156,10 +160,14 @@ impl StackExecutor {
         for finger in scene.grippers.iter().flat_map(|g| &g.fingers) {
             fixed[finger.idx_v] = true;
         }
-        let gripper_frames = scene
+        let gripper_frames: Vec<FrameId> = scene
             .grippers
             .iter()
             .map(|g| FrameId::new(g.frame.frame))
+            .collect();
+        let gripper_object = gripper_frames
+            .iter()
+            .map(|&f| carrier_object(&model, f, &object_v))
             .collect();
         let closure_rates = scene
             .grippers
@@ -196,6 +204,7 @@ impl StackExecutor {
             settings,
             robot_q,
             gripper_frames,
+            gripper_object,
             closure_rates,
             object_v,
             fixed,
@@ -212,6 +221,7 @@ impl StackExecutor {
             object_filters: vec![PoseFilter::default(); scene.objects.len()],
             gripper_offsets: vec![PoseFilter::default(); scene.grippers.len()],
             attachments: Vec::with_capacity(scene.objects.len()),
+            written: vec![false; scene.objects.len()],
             frame_q: DVector::zeros(model.nq()),
             frame_data: Data::new(&model),
             frame_grippers: vec![Se3::identity(); scene.grippers.len()],
@@ -287,24 +297,48 @@ impl StackExecutor {
     }
 
     /// Writes the believed object poses into `self.q`; carried objects need the forward
-    /// kinematics of `self.q`'s robot coordinates in `self.data`.
+    /// kinematics of `self.q`'s robot coordinates in `self.data`. An object carried by a
+    /// gripper on another object (a sphere on a cylinder's magnet) is placed after its
+    /// carrier, from the forward kinematics of the carrier's believed pose; the attachments
+    /// are listed carriers first.
     fn write_beliefs(&mut self) {
         self.attachments.clear();
-        for oi in 0..self.beliefs.len() {
-            let x_wo = match self.beliefs[oi] {
-                Some(Belief::Resting(x)) => x,
-                Some(Belief::Carried { gripper, x_fo }) => {
-                    self.attachments.push(Attachment {
-                        object_v: self.object_v[oi],
-                        carrier: self.gripper_frames[gripper],
-                        x_go: x_fo,
-                    });
-                    self.gripper_frame(gripper) * x_fo
+        self.written.fill(false);
+        for pass in 0..=self.beliefs.len() {
+            if pass > 0 {
+                forward_kinematics(&self.model, &mut self.data, self.q.as_slice());
+            }
+            let mut waiting = false;
+            for oi in 0..self.beliefs.len() {
+                if self.written[oi] {
+                    continue;
                 }
-                None => continue,
-            };
-            let o = &self.scene.objects[oi];
-            set_free_flyer_pose(self.q.as_mut_slice(), o.idx_q, &o.base, &x_wo);
+                let x_wo = match self.beliefs[oi] {
+                    Some(Belief::Resting(x)) => x,
+                    Some(Belief::Carried { gripper, x_fo }) => {
+                        if self.gripper_object[gripper].is_some_and(|c| !self.written[c]) {
+                            waiting = true;
+                            continue;
+                        }
+                        self.attachments.push(Attachment {
+                            object_v: self.object_v[oi],
+                            carrier: self.gripper_frames[gripper],
+                            x_go: x_fo,
+                        });
+                        self.gripper_frame(gripper) * x_fo
+                    }
+                    None => {
+                        self.written[oi] = true;
+                        continue;
+                    }
+                };
+                let o = &self.scene.objects[oi];
+                set_free_flyer_pose(self.q.as_mut_slice(), o.idx_q, &o.base, &x_wo);
+                self.written[oi] = true;
+            }
+            if !waiting {
+                break;
+            }
         }
     }
 
@@ -651,6 +685,20 @@ fn copy_ranges(ranges: &[Range<usize>], from: &[f64], to: &mut [f64]) {
 }
 
 /// The first velocity coordinate of the free-flyer whose configuration starts at `idx_q`.
+/// The scene object (index into `object_v`, the objects' free-flyer velocity columns) whose
+/// free-flyer moves `frame`, if any.
+fn carrier_object(model: &Model, frame: FrameId, object_v: &[usize]) -> Option<usize> {
+    let mut joint = model.frame(frame).parent_joint;
+    while let Some(j) = joint {
+        let j = model.joint(j);
+        if let Some(oi) = object_v.iter().position(|&v| v == j.idx_v && j.nv == 6) {
+            return Some(oi);
+        }
+        joint = j.parent;
+    }
+    None
+}
+
 fn v_of_q(model: &Model, idx_q: usize) -> Option<usize> {
     model
         .joints()
