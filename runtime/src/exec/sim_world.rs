@@ -838,12 +838,20 @@ impl SimWorld {
         }
     }
 
+    /// Places every held object in its gripper. An object held by a gripper on another held
+    /// object (a sphere on a cylinder's magnet) follows its carrier as the pass before placed
+    /// it: one pass per held object places a chain of any depth.
     fn follow_grippers(&mut self) {
-        for oi in 0..self.objects.len() {
-            if let ObjectStatus::Held { gripper } = self.objects[oi].status {
-                let x_wo = self.gripper_pose(gripper) * self.objects[oi].x_go;
-                let obj = &self.scene.objects[oi];
-                set_free_flyer_pose(self.q.as_mut_slice(), obj.idx_q, &obj.base, &x_wo);
+        let held = (self.objects.iter())
+            .filter(|o| matches!(o.status, ObjectStatus::Held { .. }))
+            .count();
+        for _ in 0..held {
+            for oi in 0..self.objects.len() {
+                if let ObjectStatus::Held { gripper } = self.objects[oi].status {
+                    let x_wo = self.gripper_pose(gripper) * self.objects[oi].x_go;
+                    let obj = &self.scene.objects[oi];
+                    set_free_flyer_pose(self.q.as_mut_slice(), obj.idx_q, &obj.base, &x_wo);
+                }
             }
         }
     }
