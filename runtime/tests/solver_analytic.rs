@@ -118,6 +118,21 @@ impl DifferentiableFunction for Analytic {
     }
 }
 
+/// A constraint set of one level of the given threshold holding the given analytic
+/// constraints, pushed in order.
+fn one_level(
+    model: &Model,
+    threshold: f64,
+    constraints: &[(&'static str, Shape)],
+) -> ConstraintSet {
+    let mut set = ConstraintSet::new(model);
+    let l = set.add_level(threshold);
+    for &(name, shape) in constraints {
+        set.push(l, Analytic::constraint(name, shape)).unwrap();
+    }
+    set
+}
+
 fn random_point(rng: &mut ChaCha8Rng, half_width: f64) -> Vec<f64> {
     (0..3)
         .map(|_| rng.random_range(-half_width..half_width))
@@ -127,10 +142,7 @@ fn random_point(rng: &mut ChaCha8Rng, half_width: f64) -> Vec<f64> {
 #[test]
 fn circle_from_random_starts() {
     let model = point_robot(10.0);
-    let mut set = ConstraintSet::new(&model);
-    let l = set.add_level(1e-10);
-    set.push(l, Analytic::constraint("circle", Shape::Circle(1.0)))
-        .unwrap();
+    let set = one_level(&model, 1e-10, &[("circle", Shape::Circle(1.0))]);
     let mut projector = Projector::new(&model, &set).unwrap();
     let mut data = Data::new(&model);
     let mut rng = ChaCha8Rng::seed_from_u64(1);
@@ -151,10 +163,7 @@ fn circle_from_random_starts() {
 #[test]
 fn newton_converges_quadratically_near_the_sphere() {
     let model = point_robot(10.0);
-    let mut set = ConstraintSet::new(&model);
-    let l = set.add_level(1e-14);
-    set.push(l, Analytic::constraint("sphere", Shape::Sphere(2.0)))
-        .unwrap();
+    let set = one_level(&model, 1e-14, &[("sphere", Shape::Sphere(2.0))]);
     let mut projector = Projector::new(&model, &set).unwrap();
     let mut data = Data::new(&model);
     // Start 1 % off the sphere along the radius: Newton on r² - 4 converges in a few steps.
@@ -176,15 +185,14 @@ fn newton_converges_quadratically_near_the_sphere() {
 #[test]
 fn intersection_of_sphere_and_plane_in_one_level() {
     let model = point_robot(10.0);
-    let mut set = ConstraintSet::new(&model);
-    let l = set.add_level(1e-10);
-    set.push(l, Analytic::constraint("sphere", Shape::Sphere(1.0)))
-        .unwrap();
-    set.push(
-        l,
-        Analytic::constraint("plane", Shape::Plane([0.0, 0.0, 1.0], 0.6)),
-    )
-    .unwrap();
+    let set = one_level(
+        &model,
+        1e-10,
+        &[
+            ("sphere", Shape::Sphere(1.0)),
+            ("plane", Shape::Plane([0.0, 0.0, 1.0], 0.6)),
+        ],
+    );
     let mut projector = Projector::new(&model, &set).unwrap();
     let mut data = Data::new(&model);
     let mut rng = ChaCha8Rng::seed_from_u64(2);
@@ -261,10 +269,7 @@ fn lower_priority_level_is_solved_in_the_null_space_of_the_higher() {
 fn joint_limits_are_respected() {
     // x ∈ [-0.5, 0.5]: the circle r = 1 is only reachable with |y| ≥ √0.75.
     let model = point_robot(0.5);
-    let mut set = ConstraintSet::new(&model);
-    let l = set.add_level(1e-10);
-    set.push(l, Analytic::constraint("circle", Shape::Circle(1.0)))
-        .unwrap();
+    let set = one_level(&model, 1e-10, &[("circle", Shape::Circle(1.0))]);
     let mut projector = Projector::new(&model, &set).unwrap();
     let mut data = Data::new(&model);
     let mut rng = ChaCha8Rng::seed_from_u64(3);
@@ -291,13 +296,11 @@ fn a_step_pushing_a_joint_out_slides_along_its_bound() {
     // constraint at once. (Clamping the free step instead would leave y = 0.375 and need
     // more steps.)
     let model = point_robot(0.5);
-    let mut set = ConstraintSet::new(&model);
-    let l = set.add_level(1e-12);
-    set.push(
-        l,
-        Analytic::constraint("plane", Shape::Plane([1.0, 1.0, 0.0], 1.25)),
-    )
-    .unwrap();
+    let set = one_level(
+        &model,
+        1e-12,
+        &[("plane", Shape::Plane([1.0, 1.0, 0.0], 1.25))],
+    );
     let mut projector = Projector::new(&model, &set).unwrap();
     let mut data = Data::new(&model);
     let mut q = vec![0.5, 0.0, 0.0];
@@ -311,10 +314,7 @@ fn a_step_pushing_a_joint_out_slides_along_its_bound() {
 #[test]
 fn path_projector_follows_a_circle() {
     let model = point_robot(10.0);
-    let mut set = ConstraintSet::new(&model);
-    let l = set.add_level(1e-10);
-    set.push(l, Analytic::constraint("circle", Shape::Circle(1.0)))
-        .unwrap();
+    let set = one_level(&model, 1e-10, &[("circle", Shape::Circle(1.0))]);
     let mut pp = PathProjector::new(&model, &set, PathProjectorSettings::default()).unwrap();
     let mut data = Data::new(&model);
     // A chord of the unit circle between angles 0 and 1 rad.
@@ -341,10 +341,7 @@ fn path_projector_detects_the_jump_at_a_fold() {
     // crosses the fold y = 0 at t* = 1 / 1.903 (between two samples), where the projected
     // path jumps by 1.
     let model = point_robot(10.0);
-    let mut set = ConstraintSet::new(&model);
-    let l = set.add_level(1e-10);
-    set.push(l, Analytic::constraint("fold", Shape::Fold))
-        .unwrap();
+    let set = one_level(&model, 1e-10, &[("fold", Shape::Fold)]);
     let mut pp = PathProjector::new(&model, &set, PathProjectorSettings::default()).unwrap();
     let mut data = Data::new(&model);
     let path = pp
@@ -396,10 +393,7 @@ fn path_projector_detects_the_jump_across_a_singularity() {
     // A straight path passing 1 mm from the centre of the unit circle: its projection sweeps
     // a quarter of the circle within the step nearest the centre.
     let model = point_robot(10.0);
-    let mut set = ConstraintSet::new(&model);
-    let l = set.add_level(1e-10);
-    set.push(l, Analytic::constraint("circle", Shape::Circle(1.0)))
-        .unwrap();
+    let set = one_level(&model, 1e-10, &[("circle", Shape::Circle(1.0))]);
     let mut pp = PathProjector::new(&model, &set, PathProjectorSettings::default()).unwrap();
     let mut data = Data::new(&model);
     let path = pp
@@ -420,18 +414,16 @@ fn a_projection_crawling_into_a_local_minimum_stops_as_stalled() {
     // error's decrease soon less than the Armijo condition asks of it. Without the stall
     // rule every start spends the 40 iterations for the same error.
     let model = point_robot(10.0);
-    let mut set = ConstraintSet::new(&model);
-    let l = set.add_level(1e-10);
-    set.push(l, Analytic::constraint("sphere", Shape::Sphere(1.0)))
-        .unwrap();
-    for (name, normal, offset) in [
-        ("x = 2", [1.0, 0.0, 0.0], 2.0),
-        ("y = 0", [0.0, 1.0, 0.0], 0.0),
-        ("z = 0", [0.0, 0.0, 1.0], 0.0),
-    ] {
-        set.push(l, Analytic::constraint(name, Shape::Plane(normal, offset)))
-            .unwrap();
-    }
+    let set = one_level(
+        &model,
+        1e-10,
+        &[
+            ("sphere", Shape::Sphere(1.0)),
+            ("x = 2", Shape::Plane([1.0, 0.0, 0.0], 2.0)),
+            ("y = 0", Shape::Plane([0.0, 1.0, 0.0], 0.0)),
+            ("z = 0", Shape::Plane([0.0, 0.0, 1.0], 0.0)),
+        ],
+    );
     let mut data = Data::new(&model);
     let mut rng = ChaCha8Rng::seed_from_u64(5);
     let starts: Vec<Vec<f64>> = (0..20).map(|_| random_point(&mut rng, 2.0)).collect();
