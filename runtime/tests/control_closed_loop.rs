@@ -96,6 +96,25 @@ fn single(
     .unwrap()
 }
 
+/// Runs the controller of the one task `task` at `gain` for 401 ticks from `q0` (the
+/// configuration reference), checks that the task's error decays as `exp(−gain t)` and
+/// returns its error norms.
+fn assert_single_converges(
+    model: &Model,
+    name: &str,
+    task: Task,
+    gain: f64,
+    reference: ReferenceSource,
+    q0: &[f64],
+    what: &str,
+) -> Vec<f64> {
+    let mut c = single(model, name, task, gain, reference);
+    let mut q = q0.to_vec();
+    let norms = run(&mut c, model, &mut q, q0, 401, 0, |_, _| {});
+    assert_exponential(&norms, gain, what);
+    norms
+}
+
 #[test]
 fn frame_pose_converges_exponentially() {
     let model = fixture::ur5();
@@ -109,16 +128,15 @@ fn frame_pose_converges_exponentially() {
     let mut task = RelativePoseTask::new(g, None, [true; 6], model.nv());
     task.set_reference(x_target, Vector6::zeros());
     let gain = 5.0;
-    let mut c = single(
+    assert_single_converges(
         &model,
         "pose",
         Task::RelativePose(task),
         gain,
         ReferenceSource::Fixed,
+        &q0,
+        "ur5 frame pose",
     );
-    let mut q = q0.clone();
-    let norms = run(&mut c, &model, &mut q, &q0, 401, 0, |_, _| {});
-    assert_exponential(&norms, gain, "ur5 frame pose");
 }
 
 #[test]
@@ -135,16 +153,15 @@ fn relative_pose_converges_exponentially() {
     let x = task.placement(&model, &mut data);
     task.set_reference(x, Vector6::zeros());
     let gain = 4.0;
-    let mut c = single(
+    assert_single_converges(
         &model,
         "rel",
         Task::RelativePose(task),
         gain,
         ReferenceSource::Fixed,
+        &q0,
+        "talos relative pose",
     );
-    let mut q = q0.clone();
-    let norms = run(&mut c, &model, &mut q, &q0, 401, 0, |_, _| {});
-    assert_exponential(&norms, gain, "talos relative pose");
 }
 
 #[test]
@@ -215,16 +232,15 @@ fn posture_and_gripper_converge_exponentially() {
     let mut posture = PostureTask::new(&model, &fixture::actuated_joints(&model, "talos"));
     posture.set_reference(&q_ref, &zeros);
     let gain = 6.0;
-    let mut c = single(
+    assert_single_converges(
         &model,
         "posture",
         Task::Posture(posture),
         gain,
         ReferenceSource::Fixed,
+        &q0,
+        "posture",
     );
-    let mut q = q0.clone();
-    let norms = run(&mut c, &model, &mut q, &q0, 401, 0, |_, _| {});
-    assert_exponential(&norms, gain, "posture");
 
     let g = fixture::joints(&model, "talos", &["gripper_left_joint"]);
     let mut finger = PostureTask::new(&model, &g);
@@ -233,16 +249,15 @@ fn posture_and_gripper_converge_exponentially() {
     // 0.1 rad at 6 /s stays under the finger velocity limit (1 rad/s).
     target[gj.idx_q] = -0.1;
     finger.set_reference(&target, &zeros);
-    let mut c = single(
+    assert_single_converges(
         &model,
         "gripper",
         Task::Posture(finger),
         gain,
         ReferenceSource::Fixed,
+        &q0,
+        "gripper",
     );
-    let mut q = q0.clone();
-    let norms = run(&mut c, &model, &mut q, &q0, 401, 0, |_, _| {});
-    assert_exponential(&norms, gain, "gripper");
 }
 
 #[test]
@@ -252,16 +267,15 @@ fn lift_along_a_normal_converges_exponentially() {
     let g = model.frame_id("ur5/gripper").unwrap();
     let task = TranslationAlongAxisTask::new(g, Vector3::z(), Vector3::zeros(), model.nv());
     let gain = 5.0;
-    let mut c = single(
+    let norms = assert_single_converges(
         &model,
         "lift",
         Task::TranslationAlongAxis(task),
         gain,
         ReferenceSource::Displacement { target_m: 0.05 },
+        &q0,
+        "lift",
     );
-    let mut q = q0.clone();
-    let norms = run(&mut c, &model, &mut q, &q0, 401, 0, |_, _| {});
-    assert_exponential(&norms, gain, "lift");
     assert!((norms[0] - 0.05).abs() < 1e-12);
 }
 
