@@ -15,6 +15,9 @@ use agimus_runtime::control::{
 use agimus_runtime::model::{forward_kinematics, frame_placement, Data, SystemDescription};
 use nalgebra::DVector;
 
+/// The control period of the closed-loop runs (s).
+const DT: f64 = 1e-3;
+
 fn artifact(controllers: Vec<ControllerDef>) -> Artifact {
     Artifact {
         format_version: FORMAT_VERSION,
@@ -176,15 +179,7 @@ fn sot6_from_its_definition_runs_until_the_contact_event() {
             contact_forces_n: &[force],
         };
         let report = c
-            .step(
-                &model,
-                &mut data,
-                &q,
-                k as f64 * 1e-3,
-                &refs,
-                1e-3,
-                &mut qdot,
-            )
+            .step(&model, &mut data, &q, k as f64 * DT, &refs, DT, &mut qdot)
             .unwrap();
         if k < 250 {
             assert_eq!(report.status, ControllerStatus::Running, "tick {k}");
@@ -192,7 +187,7 @@ fn sot6_from_its_definition_runs_until_the_contact_event() {
             assert_eq!(report.status, ControllerStatus::Done, "tick {k}");
             break;
         }
-        q = fixture::integrated(&model, &q, (&qdot * 1e-3).as_slice());
+        q = fixture::integrated(&model, &q, (&qdot * DT).as_slice());
     }
     // The finger waited for the path to end (tick 100), then closed toward its lower limit
     // at about 0.3 rad/s until the contact at tick 250.
@@ -247,17 +242,9 @@ fn lift_along_the_contact_normal_from_its_definition() {
             contact_forces_n: &[],
         };
         let _ = c
-            .step(
-                &model,
-                &mut data,
-                &q,
-                k as f64 * 1e-3,
-                &refs,
-                1e-3,
-                &mut qdot,
-            )
+            .step(&model, &mut data, &q, k as f64 * DT, &refs, DT, &mut qdot)
             .unwrap();
-        q = fixture::integrated(&model, &q, (&qdot * 1e-3).as_slice());
+        q = fixture::integrated(&model, &q, (&qdot * DT).as_slice());
     }
     forward_kinematics(&model, &mut data, &q);
     let z = frame_placement(&model, &mut data, rh).translation.z;
