@@ -3,7 +3,8 @@
 //! singularities and velocity bounds.
 
 use agimus_runtime::control::{
-    ControlError, ExplicitNullSpaceSolver, HierarchicalSolver, StackProblem, StackSolverSettings,
+    ControlError, ExplicitNullSpaceSolver, HierarchicalSolver, SolveReport, StackProblem,
+    StackSolverSettings,
 };
 use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
@@ -71,6 +72,67 @@ fn reference_solution(p: &StackProblem, nv: usize) -> DVector<f64> {
         });
     }
     qdot
+}
+
+/// The solver settings of the `case`-th case of a sweep: undamped for even cases, the
+/// default (damped) for odd ones.
+fn settings_of_case(case: usize) -> StackSolverSettings {
+    if case % 2 == 0 {
+        StackSolverSettings::undamped()
+    } else {
+        StackSolverSettings::default()
+    }
+}
+
+/// Bounds every coordinate at ±(‖q_free‖∞ + 1), then bounds `count` random coordinates of
+/// `first..nv` at 20 % to 80 % of their unbounded velocity `q_free` (drawn in that order).
+fn tighten_bounds(
+    p: &mut StackProblem,
+    rng: &mut ChaCha8Rng,
+    q_free: &DVector<f64>,
+    first: usize,
+    count: usize,
+) {
+    let loose = q_free.amax() + 1.0;
+    p.bounds.lower.fill(-loose);
+    p.bounds.upper.fill(loose);
+    for _ in 0..count {
+        let j = rng.random_range(first..q_free.len());
+        let v = q_free[j] * rng.random_range(0.2..0.8);
+        if q_free[j] > 0.0 {
+            p.bounds.upper[j] = v;
+        } else {
+            p.bounds.lower[j] = v;
+        }
+    }
+}
+
+/// The projector formulation, solved afresh on `p`, gives the same report as `report` and
+/// the same velocity as `q`.
+fn assert_matches_projector(
+    p: &StackProblem,
+    dims: &[usize],
+    settings: StackSolverSettings,
+    report: &SolveReport,
+    q: &DVector<f64>,
+    case: usize,
+) {
+    let nv = q.len();
+    let mut b = ExplicitNullSpaceSolver::new(dims, nv, settings);
+    let mut qb = DVector::zeros(nv);
+    let rb = b.solve(p, &mut qb).unwrap();
+    assert_eq!(*report, rb, "case {case}");
+    assert!((q - &qb).amax() < 1e-9, "case {case}: {}", (q - &qb).amax());
+}
+
+/// Level 0 of `p` is met exactly by `q`.
+fn assert_level0_met(p: &StackProblem, q: &DVector<f64>, case: usize) {
+    let r0 = &p.levels[0].jacobian * q - &p.levels[0].desired;
+    assert!(
+        r0.amax() < 1e-9,
+        "case {case}: level 0 residual {}",
+        r0.amax()
+    );
 }
 
 #[test]
@@ -349,28 +411,12 @@ fn several_active_bounds_keep_every_bound_and_the_priorities_of_the_clamped_prob
     let mut several = 0;
     for case in 0..40 {
         let mut p = random_problem(&mut rng, &dims, nv);
-        let settings = if case % 2 == 0 {
-            StackSolverSettings::undamped()
-        } else {
-            StackSolverSettings::default()
-        };
+        let settings = settings_of_case(case);
         let mut q_free = DVector::zeros(nv);
         let _ = HierarchicalSolver::new(&dims, nv, settings)
             .solve(&p, &mut q_free)
             .unwrap();
-        let loose = q_free.amax() + 1.0;
-        p.bounds.lower.fill(-loose);
-        p.bounds.upper.fill(loose);
-        let n_tight = 1 + case % 5;
-        for _ in 0..n_tight {
-            let j = rng.random_range(0..nv);
-            let v = q_free[j] * rng.random_range(0.2..0.8);
-            if q_free[j] > 0.0 {
-                p.bounds.upper[j] = v;
-            } else {
-                p.bounds.lower[j] = v;
-            }
-        }
+        tighten_bounds(&mut p, &mut rng, &q_free, 0, 1 + case % 5);
         let mut s = HierarchicalSolver::new(&dims, nv, settings);
         let mut q = DVector::zeros(nv);
         let report = s.solve(&p, &mut q).unwrap();
@@ -386,22 +432,9 @@ fn several_active_bounds_keep_every_bound_and_the_priorities_of_the_clamped_prob
                 "case {case}: coordinate {j}"
             );
         }
-        let mut b = ExplicitNullSpaceSolver::new(&dims, nv, settings);
-        let mut qb = DVector::zeros(nv);
-        let rb = b.solve(&p, &mut qb).unwrap();
-        assert_eq!(report, rb, "case {case}");
-        assert!(
-            (&q - &qb).amax() < 1e-9,
-            "case {case}: {}",
-            (&q - &qb).amax()
-        );
+        assert_matches_projector(&p, &dims, settings, &report, &q, case);
         // Level 0 (15 rows, at most 5 coordinates clamped) is still met exactly.
-        let r0 = &p.levels[0].jacobian * &q - &p.levels[0].desired;
-        assert!(
-            r0.amax() < 1e-9,
-            "case {case}: level 0 residual {}",
-            r0.amax()
-        );
+        assert_level0_met(&p, &q, case);
         if settings == StackSolverSettings::undamped() {
             // The clamped problem from scratch: the free columns, the clamped velocities moved
             // to the right-hand side.
@@ -459,11 +492,7 @@ fn a_level_on_clamped_coordinates_only_loses_its_rank_as_in_a_full_solve() {
         for row in 0..32 {
             p.levels[3].jacobian[(row, 6 + row)] = 1.0;
         }
-        let settings = if case % 2 == 0 {
-            StackSolverSettings::undamped()
-        } else {
-            StackSolverSettings::default()
-        };
+        let settings = settings_of_case(case);
         let mut q_free = DVector::zeros(nv);
         let _ = HierarchicalSolver::new(&dims, nv, settings)
             .solve(&p, &mut q_free)
@@ -485,16 +514,8 @@ fn a_level_on_clamped_coordinates_only_loses_its_rank_as_in_a_full_solve() {
         assert!(report.clamped >= 1, "case {case}");
         assert_eq!(q[gripper], 0.5, "case {case}");
         updated += s.updated_passes();
-        let mut b = ExplicitNullSpaceSolver::new(&dims, nv, settings);
-        let mut qb = DVector::zeros(nv);
-        assert_eq!(b.solve(&p, &mut qb).unwrap(), report, "case {case}");
-        assert!(
-            (&q - &qb).amax() < 1e-9,
-            "case {case}: {}",
-            (&q - &qb).amax()
-        );
-        let r0 = &p.levels[0].jacobian * &q - &p.levels[0].desired;
-        assert!(r0.amax() < 1e-9, "case {case}");
+        assert_matches_projector(&p, &dims, settings, &report, &q, case);
+        assert_level0_met(&p, &q, case);
     }
     assert!(updated >= 20, "only {updated} updated passes");
 }
@@ -533,11 +554,7 @@ fn sot6_sparsity_gives_the_reference_solution_with_and_without_bounds() {
     let mut updated = 0;
     for case in 0..20 {
         let mut p = sot6_like_problem(&mut rng);
-        let settings = if case % 2 == 0 {
-            StackSolverSettings::undamped()
-        } else {
-            StackSolverSettings::default()
-        };
+        let settings = settings_of_case(case);
         let mut q_free = DVector::zeros(nv);
         let mut s = HierarchicalSolver::new(&dims, nv, settings);
         let _ = s.solve(&p, &mut q_free).unwrap();
@@ -545,36 +562,12 @@ fn sot6_sparsity_gives_the_reference_solution_with_and_without_bounds() {
             let reference = reference_solution(&p, nv);
             assert!((&q_free - &reference).amax() < 1e-8, "case {case}");
         }
-        let loose = q_free.amax() + 1.0;
-        p.bounds.lower.fill(-loose);
-        p.bounds.upper.fill(loose);
-        for _ in 0..1 + case % 3 {
-            let j = rng.random_range(6..nv);
-            let v = q_free[j] * rng.random_range(0.2..0.8);
-            if q_free[j] > 0.0 {
-                p.bounds.upper[j] = v;
-            } else {
-                p.bounds.lower[j] = v;
-            }
-        }
+        tighten_bounds(&mut p, &mut rng, &q_free, 6, 1 + case % 3);
         let mut q = DVector::zeros(nv);
         let report = s.solve(&p, &mut q).unwrap();
         updated += s.updated_passes();
-        let mut b = ExplicitNullSpaceSolver::new(&dims, nv, settings);
-        let mut qb = DVector::zeros(nv);
-        let rb = b.solve(&p, &mut qb).unwrap();
-        assert_eq!(report, rb, "case {case}");
-        assert!(
-            (&q - &qb).amax() < 1e-9,
-            "case {case}: {}",
-            (&q - &qb).amax()
-        );
-        let r0 = &p.levels[0].jacobian * &q - &p.levels[0].desired;
-        assert!(
-            r0.amax() < 1e-9,
-            "case {case}: level 0 residual {}",
-            r0.amax()
-        );
+        assert_matches_projector(&p, &dims, settings, &report, &q, case);
+        assert_level0_met(&p, &q, case);
     }
     assert!(updated >= 10, "only {updated} updated passes");
 }
@@ -598,11 +591,7 @@ fn second_level_basis_cases_match_the_projector_through_clamped_updates() {
             let row = p.levels[1].jacobian.row(0).into_owned();
             p.levels[1].jacobian.set_row(1, &row);
         }
-        let settings = if case % 2 == 0 {
-            StackSolverSettings::undamped()
-        } else {
-            StackSolverSettings::default()
-        };
+        let settings = settings_of_case(case);
         let mut s = HierarchicalSolver::new(dims, nv, settings);
         let mut b = ExplicitNullSpaceSolver::new(dims, nv, settings);
         let (mut q, mut qb) = (DVector::zeros(nv), DVector::zeros(nv));
@@ -616,18 +605,7 @@ fn second_level_basis_cases_match_the_projector_through_clamped_updates() {
         if case % 3 == 2 {
             assert_eq!(s.level_rank(1), 3, "case {case}");
         }
-        let loose = q.amax() + 1.0;
-        p.bounds.lower.fill(-loose);
-        p.bounds.upper.fill(loose);
-        for _ in 0..1 + case % 3 {
-            let j = rng.random_range(0..nv);
-            let v = q[j] * rng.random_range(0.2..0.8);
-            if q[j] > 0.0 {
-                p.bounds.upper[j] = v;
-            } else {
-                p.bounds.lower[j] = v;
-            }
-        }
+        tighten_bounds(&mut p, &mut rng, &q, 0, 1 + case % 3);
         let report = s.solve(&p, &mut q).unwrap();
         updated += s.updated_passes();
         let rb = b.solve(&p, &mut qb).unwrap();
