@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 mod cli_common;
 
-use cli_common::{agimus, edited_ur5, text};
+use cli_common::{agimus, agimus_to, edited_ur5, text};
 
 fn scratch(name: &str) -> PathBuf {
     cli_common::scratch_in("cli", name)
@@ -59,12 +59,7 @@ fn compile_is_byte_identical_across_runs() {
     let a = scratch("compile-a");
     let b = scratch("compile-b");
     for dir in [&a, &b] {
-        let out = agimus(&[
-            "compile",
-            "examples/ur5-pick-place/task.yaml",
-            "-o",
-            dir.to_str().unwrap(),
-        ]);
+        let out = agimus_to("compile", "examples/ur5-pick-place/task.yaml", dir, &[]);
         assert!(out.status.success(), "{}", text(&out.stderr));
     }
     for file in ["artifact.json", "graph.dot", "graph.svg"] {
@@ -77,17 +72,12 @@ fn compile_is_byte_identical_across_runs() {
 #[test]
 fn plan_writes_a_plan_that_starts_and_ends_in_the_problem_states() {
     let dir = scratch("plan-ur5");
-    let out = agimus(&[
+    let out = agimus_to(
         "plan",
         "examples/ur5-pick-place/task.yaml",
-        "-o",
-        dir.to_str().unwrap(),
-        "--seed",
-        "3",
-        "-q",
-        "--format",
-        "json",
-    ]);
+        &dir,
+        &["--seed", "3", "-q", "--format", "json"],
+    );
     assert!(out.status.success(), "{}", text(&out.stderr));
     let summary: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let plan: serde_json::Value =
@@ -104,17 +94,12 @@ fn plan_out_of_reach_ends_in_its_budget_with_diagnostics_and_exits_1() {
     let dir = scratch("plan-unreachable");
     let task = unreachable_ur5(&dir);
     let out_dir = dir.join("out");
-    let out = agimus(&[
+    let out = agimus_to(
         "plan",
-        task.to_str().unwrap(),
-        "-o",
-        out_dir.to_str().unwrap(),
-        "--budget",
-        "5",
-        "--max-iterations",
-        "300",
-        "-q",
-    ]);
+        &task,
+        &out_dir,
+        &["--budget", "5", "--max-iterations", "300", "-q"],
+    );
     assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
     assert!(!out_dir.join("plan.json").exists());
     let diagnostics = std::fs::read_to_string(out_dir.join("diagnostics.json")).unwrap();
@@ -127,15 +112,12 @@ fn plan_out_of_reach_ends_in_its_budget_with_diagnostics_and_exits_1() {
 #[test]
 fn run_on_the_bundled_example_succeeds_and_writes_its_outputs() {
     let dir = scratch("run-ur5");
-    let out = agimus(&[
+    let out = agimus_to(
         "run",
         "examples/ur5-pick-place/task.yaml",
-        "-o",
-        dir.to_str().unwrap(),
-        "-q",
-        "--format",
-        "json",
-    ]);
+        &dir,
+        &["-q", "--format", "json"],
+    );
     assert!(out.status.success(), "{}", text(&out.stderr));
     for file in [
         "artifact.json",
@@ -172,17 +154,12 @@ fn two_physical_runs_with_one_seed_write_the_same_trajectory() {
     let mut trajectories = Vec::new();
     for k in 0..2 {
         let dir = scratch(&format!("run-ur5-determinism-{k}"));
-        let out = agimus(&[
+        let out = agimus_to(
             "run",
             "examples/ur5-pick-place/task.yaml",
-            "-o",
-            dir.to_str().unwrap(),
-            "-q",
-            "--seed",
-            "3",
-            "--inject",
-            "slip:3",
-        ]);
+            &dir,
+            &["-q", "--seed", "3", "--inject", "slip:3"],
+        );
         assert!(out.status.code().is_some(), "{}", text(&out.stderr));
         let report: serde_json::Value =
             serde_json::from_slice(&std::fs::read(dir.join("report.json")).unwrap()).unwrap();
@@ -199,15 +176,12 @@ fn two_physical_runs_with_one_seed_write_the_same_trajectory() {
 #[test]
 fn run_rejects_an_unknown_fault_with_exit_2() {
     let dir = scratch("run-bad-fault");
-    let out = agimus(&[
+    let out = agimus_to(
         "run",
         "examples/ur5-pick-place/task.yaml",
-        "-o",
-        dir.to_str().unwrap(),
-        "--inject",
-        "earthquake:3",
-        "-q",
-    ]);
+        &dir,
+        &["--inject", "earthquake:3", "-q"],
+    );
     assert_eq!(out.status.code(), Some(2), "{}", text(&out.stderr));
     assert!(text(&out.stderr).contains("earthquake"));
 }
@@ -229,18 +203,12 @@ fn commands_reading_a_task_reject_a_missing_file_with_exit_2() {
 #[test]
 fn compile_prune_auto_records_its_evidence_in_the_artifact() {
     let dir = scratch("compile-prune");
-    let out = agimus(&[
+    let out = agimus_to(
         "compile",
         "examples/ur5-pick-place/task.yaml",
-        "-o",
-        dir.to_str().unwrap(),
-        "--prune",
-        "auto",
-        "--prune-tries",
-        "20",
-        "--format",
-        "json",
-    ]);
+        &dir,
+        &["--prune", "auto", "--prune-tries", "20", "--format", "json"],
+    );
     assert!(out.status.success(), "{}", text(&out.stderr));
     let summary: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(summary["pruning"]["tries_per_state"], 20);
@@ -255,19 +223,20 @@ fn run_with_an_unreachable_goal_fails_with_a_report_and_exits_1() {
     let dir = scratch("run-unreachable");
     let task = unreachable_ur5(&dir);
     let out_dir = dir.join("out");
-    let out = agimus(&[
+    let out = agimus_to(
         "run",
-        task.to_str().unwrap(),
-        "-o",
-        out_dir.to_str().unwrap(),
-        "--plan-budget",
-        "3",
-        "--max-replans",
-        "0",
-        "-q",
-        "--format",
-        "json",
-    ]);
+        &task,
+        &out_dir,
+        &[
+            "--plan-budget",
+            "3",
+            "--max-replans",
+            "0",
+            "-q",
+            "--format",
+            "json",
+        ],
+    );
     assert_eq!(out.status.code(), Some(1), "{}", text(&out.stderr));
     let report: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(report["success"], false);

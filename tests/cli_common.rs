@@ -28,6 +28,14 @@ pub fn agimus(args: &[&str]) -> Output {
     agimus_in(&root(), args)
 }
 
+/// `agimus COMMAND TASK -o OUT FLAGS…` run at the repository root.
+pub fn agimus_to(command: &str, task: impl AsRef<Path>, out: &Path, flags: &[&str]) -> Output {
+    let task = task.as_ref().to_str().unwrap();
+    let mut args = vec![command, task, "-o", out.to_str().unwrap()];
+    args.extend_from_slice(flags);
+    agimus(&args)
+}
+
 /// An empty directory `group/name` for one test.
 pub fn scratch_in(group: &str, name: &str) -> PathBuf {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))

@@ -8,7 +8,7 @@ use std::process::Command;
 
 mod cli_common;
 
-use cli_common::{agimus, agimus_in, text};
+use cli_common::{agimus, agimus_in, agimus_to, text};
 
 fn scratch(name: &str) -> PathBuf {
     cli_common::scratch_in("cli-inputs", name)
@@ -69,14 +69,7 @@ fn a_compiled_artifact_plans_in_an_empty_directory() {
     let task = real_ur5_task(&dir);
     let out_dir = dir.join("compiled");
     let share = share.display().to_string();
-    let out = agimus(&[
-        "compile",
-        task.to_str().unwrap(),
-        "-o",
-        out_dir.to_str().unwrap(),
-        "--package-path",
-        &share,
-    ]);
+    let out = agimus_to("compile", &task, &out_dir, &["--package-path", &share]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     // Move the artifact alone to an empty directory: no models, no packages.
     let empty = scratch("embedded-alone");

@@ -8,7 +8,7 @@ use std::time::{Duration, Instant};
 
 mod cli_common;
 
-use cli_common::{agimus, agimus_in, edited_ur5, root, text};
+use cli_common::{agimus, agimus_in, agimus_to, edited_ur5, root, text};
 
 fn scratch(name: &str) -> PathBuf {
     cli_common::scratch_in("hardening", name)
@@ -408,13 +408,7 @@ fn a_goal_the_start_meets_plans_no_motion() {
         format!("{}  goal: {{}}\n", &t[..at])
     });
     let out_dir = dir.join("out");
-    let out = agimus(&[
-        "plan",
-        task.to_str().unwrap(),
-        "-o",
-        out_dir.to_str().unwrap(),
-        "-q",
-    ]);
+    let out = agimus_to("plan", &task, &out_dir, &["-q"]);
     assert_eq!(code(&out), Some(0), "{}", text(&out.stderr));
     let plan: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out_dir.join("plan.json")).unwrap()).unwrap();

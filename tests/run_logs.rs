@@ -11,7 +11,7 @@ use std::process::Command;
 
 mod cli_common;
 
-use cli_common::{agimus, root, scratch_in, text};
+use cli_common::{agimus_to, root, scratch_in, text};
 
 /// Runs `tests/python/<script>` on `args`; its stdout, or `None` when Python or a module is
 /// missing (a failure under `CI=true`). Panics when the script refuses its input.
@@ -56,13 +56,7 @@ fn the_run_log_is_read_by_ros2_and_foxglove_readers() {
     let dir = scratch_in("run-logs", "ur5");
     let out_dir = dir.join("out");
     let task = root().join("examples/ur5-pick-place/task.yaml");
-    let out = agimus(&[
-        "run",
-        task.to_str().unwrap(),
-        "-o",
-        out_dir.to_str().unwrap(),
-        "--quiet",
-    ]);
+    let out = agimus_to("run", &task, &out_dir, &["--quiet"]);
     assert!(out.status.success(), "{}", text(&out.stderr));
     // The plans: compact, with the coordinate names, valid against their schema.
     let plan = std::fs::read_to_string(out_dir.join("plan.json")).unwrap();
@@ -143,18 +137,19 @@ fn the_run_log_is_read_by_ros2_and_foxglove_readers() {
 fn a_plan_exports_one_joint_trajectory_per_robot() {
     let dir = scratch_in("run-logs", "export");
     let task = root().join("examples/dual-arm-handover/task.yaml");
-    let out = agimus(&[
+    let out = agimus_to(
         "plan",
-        task.to_str().unwrap(),
-        "-o",
-        dir.to_str().unwrap(),
-        "--quiet",
-        "--pretty",
-        "--seed",
-        "1",
-        "--export",
-        "joint-trajectory",
-    ]);
+        &task,
+        &dir,
+        &[
+            "--quiet",
+            "--pretty",
+            "--seed",
+            "1",
+            "--export",
+            "joint-trajectory",
+        ],
+    );
     assert!(out.status.success(), "{}", text(&out.stderr));
     let plan = std::fs::read_to_string(dir.join("plan.json")).unwrap();
     assert!(plan.lines().count() > 1, "--pretty indents");
