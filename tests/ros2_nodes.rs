@@ -156,24 +156,33 @@ fn ur5_task() -> PathBuf {
     root().join("examples/ur5-pick-place/task.yaml")
 }
 
-/// `agimus sim-robot TASK -o DIR/sim` on loopback and `domain` (at most 900 s), then `extra`.
-fn sim_robot_on(task: &Path, dir: &Path, domain: &str, extra: &[&str]) -> Node {
-    let out = dir.join("sim");
+/// The node `name` (`agimus COMMAND`) run as `agimus COMMAND TASK -o OUT --loopback
+/// --domain-id DOMAIN FLAGS…`.
+fn loopback_node(
+    name: &'static str,
+    task: &Path,
+    out: &Path,
+    domain: &str,
+    flags: &[&str],
+) -> Node {
+    let command = name.strip_prefix("agimus ").expect("an agimus command");
     let mut args = vec![
-        "sim-robot",
+        command,
         task.to_str().unwrap(),
         "-o",
         out.to_str().unwrap(),
         "--loopback",
         "--domain-id",
         domain,
-        "--max-duration",
-        "900",
-        "--format",
-        "json",
     ];
-    args.extend_from_slice(extra);
-    Node::spawn("agimus sim-robot", &args)
+    args.extend_from_slice(flags);
+    Node::spawn(name, &args)
+}
+
+/// `agimus sim-robot TASK -o DIR/sim` on loopback and `domain` (at most 900 s), then `extra`.
+fn sim_robot_on(task: &Path, dir: &Path, domain: &str, extra: &[&str]) -> Node {
+    let flags = [&["--max-duration", "900", "--format", "json"][..], extra].concat();
+    loopback_node("agimus sim-robot", task, &dir.join("sim"), domain, &flags)
 }
 
 fn sim_robot(dir: &Path, domain: &str, extra: &[&str]) -> Node {
@@ -182,18 +191,7 @@ fn sim_robot(dir: &Path, domain: &str, extra: &[&str]) -> Node {
 
 /// `agimus serve TASK -o DIR/serve` on loopback and `domain`, then `extra`.
 fn serve_on(task: &Path, dir: &Path, domain: &str, extra: &[&str]) -> Node {
-    let out = dir.join("serve");
-    let mut args = vec![
-        "serve",
-        task.to_str().unwrap(),
-        "-o",
-        out.to_str().unwrap(),
-        "--loopback",
-        "--domain-id",
-        domain,
-    ];
-    args.extend_from_slice(extra);
-    Node::spawn("agimus serve", &args)
+    loopback_node("agimus serve", task, &dir.join("serve"), domain, extra)
 }
 
 fn serve(dir: &Path, domain: &str) -> Node {
