@@ -85,6 +85,19 @@ fn set_of(model: &Model, contacts: &[ContactDef], defs: &[ConstraintDef]) -> Con
     set_from_definitions(model, contacts, defs, 1e-6, SUPPORT_INSET_M).expect("definitions build")
 }
 
+/// [`set_of`] with the right-hand sides of its parametrizable constraints taken at `q`.
+fn set_at(
+    model: &Model,
+    contacts: &[ContactDef],
+    defs: &[ConstraintDef],
+    data: &mut Data,
+    q: &[f64],
+) -> ConstraintSet {
+    let mut set = set_of(model, contacts, defs);
+    set.set_rhs_from_configuration(model, data, q).unwrap();
+    set
+}
+
 /// `X_WA⁻¹ X_WB` of two model frames at `q`, read from the model's own kinematics.
 fn relative(model: &Model, q: &[f64], a: &str, b: &str) -> agimus_runtime::math::Se3 {
     let mut data = Data::new(model);
@@ -226,10 +239,14 @@ fn ur5_grasp_and_grasp_placement_intersection() {
     // initial configuration) + pregrasp, random arm configurations.
     let q_init = ur5_initial(&model);
     let pg = pregrasp("ur5/gripper", "box/handle", 0.03 + 0.05);
-    let mut set = set_of(&model, &contacts, &[place, complement, pg]);
     let mut data = Data::new(&model);
-    set.set_rhs_from_configuration(&model, &mut data, &q_init)
-        .unwrap();
+    let set = set_at(
+        &model,
+        &contacts,
+        &[place, complement, pg],
+        &mut data,
+        &q_init,
+    );
     let rate = run(
         &model,
         &set,
@@ -346,9 +363,7 @@ fn talos_box_flip_states() {
     // State "talos/left_gripper grasps box/h1": balance, grasp, table locked; feet and
     // table right-hand sides from half-sitting.
     let defs = [feet.clone(), com.clone(), table.clone(), g.clone()];
-    let mut set = set_of(&model, &contacts, &defs);
-    set.set_rhs_from_configuration(&model, &mut data, &q0)
-        .unwrap();
+    let set = set_at(&model, &contacts, &defs, &mut data, &q0);
     let rate = run(
         &model,
         &set,
@@ -373,9 +388,7 @@ fn talos_box_flip_states() {
         g.clone(),
         place.clone(),
     ];
-    let mut set = set_of(&model, &contacts, &defs);
-    set.set_rhs_from_configuration(&model, &mut data, &q0)
-        .unwrap();
+    let set = set_at(&model, &contacts, &defs, &mut data, &q0);
     let rate = run(
         &model,
         &set,
@@ -397,9 +410,7 @@ fn talos_box_flip_states() {
     // Free state: balance + placement + complement (box kept at its initial leaf): the robot
     // only has to balance; uniformly random joints far from half-sitting.
     let defs = [feet, com, table, place, complement];
-    let mut set = set_of(&model, &contacts, &defs);
-    set.set_rhs_from_configuration(&model, &mut data, &q0)
-        .unwrap();
+    let set = set_at(&model, &contacts, &defs, &mut data, &q0);
     let rate = run(
         &model,
         &set,
@@ -432,9 +443,13 @@ fn talos_explicit_projection_matches_the_implicit_one() {
     let [place, _] = placement("box", &["box/bottom", "box/top"], &["table/top"]);
     let g = grasp("talos/left_gripper", "box/h1");
     let mut data = Data::new(&model);
-    let mut set = set_of(&model, &contacts, &[feet, com, table, g, place]);
-    set.set_rhs_from_configuration(&model, &mut data, &q0)
-        .unwrap();
+    let set = set_at(
+        &model,
+        &contacts,
+        &[feet, com, table, g, place],
+        &mut data,
+        &q0,
+    );
     let implicit_settings = ProjectorSettings {
         explicit: false,
         ..ProjectorSettings::default()
