@@ -5,17 +5,16 @@
 #[path = "support/counting_alloc.rs"]
 mod counting_alloc;
 use counting_alloc::allocations_during;
+#[path = "support/reference_model.rs"]
+mod reference_model;
+use reference_model::reference_model;
 
-use std::path::PathBuf;
-
-use agimus_runtime::math::Pose;
 use agimus_runtime::model::configuration::{
     difference, integrate, interpolate, random_configuration,
 };
 use agimus_runtime::model::{
     center_of_mass, compute_frame_jacobian, forward_kinematics, jacobian_center_of_mass,
-    update_frame_placements, BodyDescription, BuildOptions, Data, MeshPolicy, Model,
-    PackageResolver, ReferenceFrame, RootJoint, SystemDescription, UrdfSource,
+    update_frame_placements, Data, ReferenceFrame, RootJoint,
 };
 use nalgebra::DMatrix;
 use rand::SeedableRng;
@@ -23,23 +22,12 @@ use rand_chacha::ChaCha8Rng;
 
 #[test]
 fn kinematics_do_not_allocate() {
-    let shared = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared");
-    let system = SystemDescription {
-        bodies: vec![BodyDescription {
-            name: "talos".to_owned(),
-            urdf: UrdfSource::File(shared.join("reference-models/talos_reduced.urdf")),
-            srdf: None,
-            root_joint: RootJoint::Freeflyer,
-            base_pose: Pose::IDENTITY,
-            extra_frames: Vec::new(),
-            translation_bounds: Some([[-1.0, 1.0], [-1.0, 1.0], [0.0, 1.5]]),
-            collision: Default::default(),
-        }],
-    };
-    let options = BuildOptions {
-        mesh_policy: MeshPolicy::Describe,
-    };
-    let model = Model::build_with_options(&system, &PackageResolver::new(), &options).unwrap();
+    let model = reference_model(
+        "talos",
+        "talos_reduced.urdf",
+        RootJoint::Freeflyer,
+        Some([[-1.0, 1.0], [-1.0, 1.0], [0.0, 1.5]]),
+    );
     let mut data = Data::new(&model);
     let mut rng = ChaCha8Rng::seed_from_u64(7);
     let mut q = vec![0.0; model.nq()];

@@ -7,7 +7,6 @@
 //! object, and the Talos humanoid with a free-flyer root.
 
 use std::f64::consts::FRAC_1_SQRT_2;
-use std::path::PathBuf;
 
 use agimus_runtime::math::{exp6, log6, Pose, Se3};
 use agimus_runtime::model::configuration::{
@@ -17,12 +16,16 @@ use agimus_runtime::model::configuration::{
 use agimus_runtime::model::{
     body_center_of_mass, center_of_mass, compute_frame_jacobian, forward_kinematics,
     jacobian_body_center_of_mass, jacobian_center_of_mass, saturate, update_frame_placements,
-    within_limits, BodyDescription, BuildOptions, Data, ExtraFrame, FrameId, MeshPolicy, Model,
-    PackageResolver, ReferenceFrame, RootJoint, SystemDescription, UrdfSource,
+    within_limits, BodyDescription, Data, ExtraFrame, FrameId, Model, PackageResolver,
+    ReferenceFrame, RootJoint, SystemDescription, UrdfSource,
 };
 use nalgebra::{DMatrix, Vector3, Vector6};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+
+#[path = "support/reference_model.rs"]
+mod reference_model;
+use reference_model::reference_model;
 
 const EPS: f64 = 1e-6;
 const TOL: f64 = 1e-6;
@@ -142,23 +145,12 @@ fn fixture() -> Model {
 }
 
 fn talos() -> Model {
-    let shared = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared");
-    let system = SystemDescription {
-        bodies: vec![BodyDescription {
-            name: "talos".to_owned(),
-            urdf: UrdfSource::File(shared.join("reference-models/talos_reduced.urdf")),
-            srdf: None,
-            root_joint: RootJoint::Freeflyer,
-            base_pose: Pose::IDENTITY,
-            extra_frames: Vec::new(),
-            translation_bounds: Some([[-1.0, 1.0], [-1.0, 1.0], [0.0, 1.5]]),
-            collision: Default::default(),
-        }],
-    };
-    let options = BuildOptions {
-        mesh_policy: MeshPolicy::Describe,
-    };
-    Model::build_with_options(&system, &PackageResolver::new(), &options).expect("talos builds")
+    reference_model(
+        "talos",
+        "talos_reduced.urdf",
+        RootJoint::Freeflyer,
+        Some([[-1.0, 1.0], [-1.0, 1.0], [0.0, 1.5]]),
+    )
 }
 
 fn samples(model: &Model, n: usize, seed: u64) -> Vec<Vec<f64>> {
@@ -463,23 +455,7 @@ fn random_configuration_needs_bounds() {
     let m = talos();
     let unbounded = m.clone();
     // talos() sets bounds; a model without translation bounds refuses to sample.
-    let shared = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared");
-    let system = SystemDescription {
-        bodies: vec![BodyDescription {
-            name: "talos".to_owned(),
-            urdf: UrdfSource::File(shared.join("reference-models/talos_reduced.urdf")),
-            srdf: None,
-            root_joint: RootJoint::Freeflyer,
-            base_pose: Pose::IDENTITY,
-            extra_frames: Vec::new(),
-            translation_bounds: None,
-            collision: Default::default(),
-        }],
-    };
-    let options = BuildOptions {
-        mesh_policy: MeshPolicy::Describe,
-    };
-    let free = Model::build_with_options(&system, &PackageResolver::new(), &options).unwrap();
+    let free = reference_model("talos", "talos_reduced.urdf", RootJoint::Freeflyer, None);
     let mut rng = ChaCha8Rng::seed_from_u64(0);
     let mut q = vec![0.0; free.nq()];
     let err = random_configuration(&free, &mut rng, &mut q).unwrap_err();

@@ -6,14 +6,16 @@
 
 use std::path::PathBuf;
 
-use agimus_runtime::math::Pose;
 use agimus_runtime::model::{
-    center_of_mass, compute_frame_jacobian, forward_kinematics, update_frame_placements,
-    BodyDescription, BuildOptions, Data, MeshPolicy, Model, PackageResolver, ReferenceFrame,
-    RootJoint, SystemDescription, UrdfSource,
+    center_of_mass, compute_frame_jacobian, forward_kinematics, update_frame_placements, Data,
+    Model, ReferenceFrame, RootJoint,
 };
 use nalgebra::DMatrix;
 use serde_json::Value;
+
+#[path = "support/reference_model.rs"]
+mod reference_model;
+use reference_model::reference_model;
 
 const TOL: f64 = 1e-9;
 
@@ -28,22 +30,7 @@ fn reference() -> Value {
 }
 
 fn build(body: &str, file: &str, root: RootJoint) -> Model {
-    let system = SystemDescription {
-        bodies: vec![BodyDescription {
-            name: body.to_owned(),
-            urdf: UrdfSource::File(shared().join("reference-models").join(file)),
-            srdf: None,
-            root_joint: root,
-            base_pose: Pose::IDENTITY,
-            extra_frames: Vec::new(),
-            translation_bounds: None,
-            collision: Default::default(),
-        }],
-    };
-    let options = BuildOptions {
-        mesh_policy: MeshPolicy::Describe,
-    };
-    Model::build_with_options(&system, &PackageResolver::new(), &options).expect("model builds")
+    reference_model(body, file, root, None)
 }
 
 fn floats(v: &Value) -> Vec<f64> {
