@@ -6,22 +6,13 @@
 mod common;
 
 use agimus_runtime::geometry::{
-    compute_distances, first_collision, ContactAllowance, GeometryError, GeometrySelector,
-    PairExclusions,
+    compute_distances, first_collision, GeometryError, GeometrySelector, PairExclusions,
 };
 use agimus_runtime::model::{RootJoint, SystemDescription};
 use common::*;
 
 fn arm_and_obstacle(obstacle_xyz: [f64; 3]) -> agimus_runtime::model::Model {
-    model(vec![
-        body("arm", &planar_arm_urdf(), RootJoint::Fixed, [0.0; 3]),
-        body(
-            "obstacle",
-            &box_urdf("obstacle", [0.1, 0.1, 0.6]),
-            RootJoint::Fixed,
-            obstacle_xyz,
-        ),
-    ])
+    model(arm_and_obstacle_bodies(obstacle_xyz))
 }
 
 fn pair_names(
@@ -152,20 +143,14 @@ fn box_resting_on_table_is_valid_only_with_placement_tolerance() {
     let m = table_and_box();
     let (g, mut d, base) = geometry(&m);
     assert_eq!(base.len(), 1);
-    let placed = base
-        .with_exclusions(
-            &m,
-            &g,
-            &PairExclusions {
-                excluded: vec![],
-                contacts: vec![ContactAllowance {
-                    a: GeometrySelector::Body("box".into()),
-                    b: GeometrySelector::Link("table/base_link".into()),
-                    allowed_penetration_m: 1e-3,
-                }],
-            },
-        )
-        .unwrap();
+    let placed = with_1mm_contact(
+        &base,
+        &m,
+        &g,
+        GeometrySelector::Body("box".into()),
+        GeometrySelector::Link("table/base_link".into()),
+    )
+    .unwrap();
     assert_eq!(placed.pairs()[0].margin_m, -1e-3);
 
     // Resting with 0.5 mm of numerical penetration.
@@ -300,20 +285,14 @@ fn unknown_names_in_exclusions_are_errors() {
         )
         .unwrap_err();
     assert!(matches!(err, GeometryError::UnknownBody { ref body } if body == "bx"));
-    let err = base
-        .with_exclusions(
-            &m,
-            &g,
-            &PairExclusions {
-                excluded: vec![],
-                contacts: vec![ContactAllowance {
-                    a: GeometrySelector::Link("table/top".into()),
-                    b: GeometrySelector::Body("box".into()),
-                    allowed_penetration_m: 1e-3,
-                }],
-            },
-        )
-        .unwrap_err();
+    let err = with_1mm_contact(
+        &base,
+        &m,
+        &g,
+        GeometrySelector::Link("table/top".into()),
+        GeometrySelector::Body("box".into()),
+    )
+    .unwrap_err();
     assert!(err.to_string().contains("table/top"));
     assert!(base.with_security_margin(-1.0).is_err());
 }

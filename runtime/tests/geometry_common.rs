@@ -3,7 +3,10 @@
 
 #![allow(dead_code, non_snake_case)]
 
-use agimus_runtime::geometry::{CollisionPairs, GeometryData, GeometryModel};
+use agimus_runtime::geometry::{
+    CollisionPairs, ContactAllowance, GeometryData, GeometryError, GeometryModel, GeometrySelector,
+    PairExclusions,
+};
 use agimus_runtime::math::{Pose, Se3};
 use agimus_runtime::model::{
     BodyDescription, Model, PackageResolver, RootJoint, SystemDescription, UrdfSource,
@@ -99,6 +102,56 @@ pub fn box_urdf(name: &str, size: [f64; 3]) -> String {
     format!(
         r#"<robot name="{name}">{}</robot>"#,
         box_link("base_link", [0.0, 0.0, 0.0], size)
+    )
+}
+
+/// The planar arm at the origin and a fixed 0.1 × 0.1 × 0.6 m obstacle centred at
+/// `obstacle_xyz`.
+pub fn arm_and_obstacle_bodies(obstacle_xyz: [f64; 3]) -> Vec<BodyDescription> {
+    vec![
+        body("arm", &planar_arm_urdf(), RootJoint::Fixed, [0.0; 3]),
+        body(
+            "obstacle",
+            &box_urdf("obstacle", [0.1, 0.1, 0.6]),
+            RootJoint::Fixed,
+            obstacle_xyz,
+        ),
+    ]
+}
+
+/// The planar arm at the origin, the obstacle centred at (0.6, 0.3, 0.1) and a free-flying
+/// 8 cm cube.
+pub fn arm_obstacle_and_cube() -> Model {
+    let mut bodies = arm_and_obstacle_bodies([0.6, 0.3, 0.1]);
+    bodies.push(body(
+        "cube",
+        &box_urdf("cube", [0.08, 0.08, 0.08]),
+        RootJoint::Freeflyer,
+        [0.0; 3],
+    ));
+    model(bodies)
+}
+
+/// `pairs` with one contact allowance, `a` against `b` down to 1 mm of penetration, and
+/// no pair excluded.
+pub fn with_1mm_contact(
+    pairs: &CollisionPairs,
+    model: &Model,
+    g: &GeometryModel,
+    a: GeometrySelector,
+    b: GeometrySelector,
+) -> Result<CollisionPairs, GeometryError> {
+    pairs.with_exclusions(
+        model,
+        g,
+        &PairExclusions {
+            excluded: vec![],
+            contacts: vec![ContactAllowance {
+                a,
+                b,
+                allowed_penetration_m: 1e-3,
+            }],
+        },
     )
 }
 

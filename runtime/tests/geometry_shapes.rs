@@ -191,15 +191,7 @@ fn degenerate_mesh_hull_is_a_clear_error() {
 /// motion the distance is Lipschitz in the path parameter.
 #[test]
 fn issue_cuboid_distance_is_lipschitz_along_a_motion() {
-    let m = model(vec![
-        body("arm", &planar_arm_urdf(), RootJoint::Fixed, [0.0; 3]),
-        body(
-            "obstacle",
-            &box_urdf("obstacle", [0.1, 0.1, 0.6]),
-            RootJoint::Fixed,
-            [0.6, 0.3, 0.1],
-        ),
-    ]);
+    let m = model(arm_and_obstacle_bodies([0.6, 0.3, 0.1]));
     let g = GeometryModel::build(&m).unwrap();
     let mut d = GeometryData::new(&g);
     let pair = CollisionPair {

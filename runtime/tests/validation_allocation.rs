@@ -10,7 +10,6 @@ use counting_alloc::allocations_during;
 mod common;
 
 use agimus_runtime::model::configuration::interpolate;
-use agimus_runtime::model::RootJoint;
 use agimus_runtime::planner::{
     ConfigurationValidator, ContinuousOptions, ContinuousValidator, Polyline,
 };
@@ -18,21 +17,7 @@ use common::*;
 
 #[test]
 fn checks_do_not_allocate_after_set_up() {
-    let m = model(vec![
-        body("arm", &planar_arm_urdf(), RootJoint::Fixed, [0.0; 3]),
-        body(
-            "obstacle",
-            &box_urdf("obstacle", [0.1, 0.1, 0.6]),
-            RootJoint::Fixed,
-            [0.6, 0.3, 0.1],
-        ),
-        body(
-            "cube",
-            &box_urdf("cube", [0.08, 0.08, 0.08]),
-            RootJoint::Freeflyer,
-            [0.0; 3],
-        ),
-    ]);
+    let m = arm_obstacle_and_cube();
     let (g, _, pairs) = geometry(&m);
     let mut checker = ConfigurationValidator::new(&m, &g);
     let mut validator =

@@ -6,9 +6,7 @@
 #[path = "geometry_common.rs"]
 mod common;
 
-use agimus_runtime::geometry::{
-    CollisionPairs, ContactAllowance, GeometryModel, GeometrySelector, PairExclusions,
-};
+use agimus_runtime::geometry::{CollisionPairs, GeometryModel, GeometrySelector, PairExclusions};
 use agimus_runtime::model::configuration::interpolate;
 use agimus_runtime::model::{BodyDescription, Model, RootJoint};
 use agimus_runtime::planner::{
@@ -131,24 +129,6 @@ fn start_in_collision_has_empty_prefix() {
     assert!(a.starts_with("cube/") && b.starts_with("plate/"), "{a} {b}");
 }
 
-fn arm_and_obstacle() -> Model {
-    model(vec![
-        body("arm", &planar_arm_urdf(), RootJoint::Fixed, [0.0; 3]),
-        body(
-            "obstacle",
-            &box_urdf("obstacle", [0.1, 0.1, 0.6]),
-            RootJoint::Fixed,
-            [0.6, 0.3, 0.1],
-        ),
-        body(
-            "cube",
-            &box_urdf("cube", [0.08, 0.08, 0.08]),
-            RootJoint::Freeflyer,
-            [0.0; 3],
-        ),
-    ])
-}
-
 /// The arm, obstacle and cube with their pairs, a certified validator (default options) and
 /// a configuration checker.
 struct ArmScene {
@@ -161,7 +141,7 @@ struct ArmScene {
 }
 
 fn arm_scene() -> ArmScene {
-    let m = arm_and_obstacle();
+    let m = arm_obstacle_and_cube();
     let (g, _, pairs) = geometry(&m);
     let options = ContinuousOptions::default();
     let validator = ContinuousValidator::new(&m, &g, &pairs, options).unwrap();
@@ -296,20 +276,14 @@ fn placed_object_touching_its_support_stays_valid_while_the_arm_moves() {
         ),
     ]);
     let (g, _, base) = geometry(&m);
-    let placed = base
-        .with_exclusions(
-            &m,
-            &g,
-            &PairExclusions {
-                excluded: vec![],
-                contacts: vec![ContactAllowance {
-                    a: GeometrySelector::Body("cube".into()),
-                    b: GeometrySelector::Body("table".into()),
-                    allowed_penetration_m: 1e-3,
-                }],
-            },
-        )
-        .unwrap();
+    let placed = with_1mm_contact(
+        &base,
+        &m,
+        &g,
+        GeometrySelector::Body("cube".into()),
+        GeometrySelector::Body("table".into()),
+    )
+    .unwrap();
     let mut validator =
         ContinuousValidator::new(&m, &g, &placed, ContinuousOptions::default()).unwrap();
     // Cube resting on the table top (z = 0) with 0.2 mm of penetration.
