@@ -5,7 +5,7 @@
 
 mod exec_support;
 
-use agimus_runtime::exec::{FailureKind, NoObserver, ObjectStatus, SupervisorSettings};
+use agimus_runtime::exec::{FailureKind, NoObserver, ObjectStatus, RunReport, SupervisorSettings};
 use exec_support::graph::*;
 use exec_support::*;
 
@@ -13,15 +13,27 @@ fn start() -> agimus_runtime::math::Se3 {
     box_on_table(0.5, -0.2, 0.0)
 }
 
-#[test]
-fn nominal_run_reaches_the_goal() {
-    let (report, world) = run_gantry_quiet(&start(), &default_goal(), &[], 1);
+/// The run reached its goal (else its summary and failures are shown).
+fn assert_succeeded(report: &RunReport) {
     assert!(
         report.success,
         "{}\n{:#?}",
         report.summary(),
         report.failures
     );
+}
+
+/// The first calibration correction the run estimated is a translation of 2 cm, within 3 mm.
+fn assert_2cm_correction(report: &RunReport) {
+    let c = &report.calibrations[0].translation;
+    let norm = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
+    assert!((norm - 0.02).abs() < 0.003, "estimated correction {norm}");
+}
+
+#[test]
+fn nominal_run_reaches_the_goal() {
+    let (report, world) = run_gantry_quiet(&start(), &default_goal(), &[], 1);
+    assert_succeeded(&report);
     assert_eq!(report.exit_code(), 0);
     assert_eq!(report.replans, 0);
     assert!(report.failures.is_empty());
@@ -57,19 +69,12 @@ fn calibration_offset_beyond_the_capture_range_is_corrected_at_pregrasp() {
         settings,
         &mut NoObserver,
     );
-    assert!(
-        report.success,
-        "{}\n{:#?}",
-        report.summary(),
-        report.failures
-    );
+    assert_succeeded(&report);
     assert_eq!(report.calibrations.len(), 1);
     assert_eq!(report.failures[0].kind, FailureKind::CalibrationMismatch);
     assert!(report.failures[0].recovered);
     assert_eq!(report.replans, 1);
-    let c = &report.calibrations[0].translation;
-    let norm = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
-    assert!((norm - 0.02).abs() < 0.003, "estimated correction {norm}");
+    assert_2cm_correction(&report);
     let e = &report.final_errors[0];
     assert!(e.position_m < 0.01 && e.rotation_deg < 2.0, "{e:?}");
 }
@@ -80,19 +85,12 @@ fn a_failed_approach_corrects_the_calibration_and_replans() {
     // grasp misses, the contact times out, and the supervisor corrects the gripper's
     // calibration from its marker before re-planning.
     let (report, _) = run_gantry_quiet(&start(), &default_goal(), &["calibration:0.02"], 2);
-    assert!(
-        report.success,
-        "{}\n{:#?}",
-        report.summary(),
-        report.failures
-    );
+    assert_succeeded(&report);
     assert_eq!(report.failures[0].kind, FailureKind::ControllerFailed);
     assert_eq!(report.failures[0].segment, Some(1));
     assert!(report.failures[0].recovered);
     assert_eq!(report.calibrations.len(), 1);
-    let c = &report.calibrations[0].translation;
-    let norm = (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt();
-    assert!((norm - 0.02).abs() < 0.003, "estimated correction {norm}");
+    assert_2cm_correction(&report);
     assert_eq!(report.replans, 1);
 }
 
@@ -101,12 +99,7 @@ fn a_slip_stops_its_segment_at_once_and_is_recovered() {
     // Segment 4 is the transit holding the box; it slips halfway and lands on the table:
     // the world reports it, the supervisor stops the segment there and re-plans.
     let (report, world) = run_gantry_quiet(&start(), &default_goal(), &["slip:4"], 3);
-    assert!(
-        report.success,
-        "{}\n{:#?}",
-        report.summary(),
-        report.failures
-    );
+    assert_succeeded(&report);
     let f = &report.failures[0];
     assert_eq!(f.kind, FailureKind::ObjectDropped);
     assert_eq!(f.segment, Some(4), "detected in the segment it happened in");
@@ -123,12 +116,7 @@ fn a_slip_stops_its_segment_at_once_and_is_recovered() {
 #[test]
 fn missed_grasp_is_recovered_by_replanning() {
     let (report, _) = run_gantry_quiet(&start(), &default_goal(), &["miss-grasp:1"], 4);
-    assert!(
-        report.success,
-        "{}\n{:#?}",
-        report.summary(),
-        report.failures
-    );
+    assert_succeeded(&report);
     assert_eq!(report.failures[0].kind, FailureKind::ControllerFailed);
     assert_eq!(report.failures[0].segment, Some(1));
     assert!(report.failures[0].reason.contains("no contact"));
