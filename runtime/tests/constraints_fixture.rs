@@ -5,6 +5,9 @@
 //! Included by the test binaries with `#[path = "constraints_fixture.rs"] mod fixture;`.
 #![allow(dead_code)]
 
+#[path = "support/half_sitting.rs"]
+mod half_sitting;
+
 use std::path::PathBuf;
 
 use agimus_runtime::constraints::{ContactPolygon, DifferentiableFunction, Workspace};
@@ -177,22 +180,7 @@ pub const TALOS_TABLE_TOP: [[f64; 3]; 4] = [
 /// Talos in half-sitting (from its SRDF), table at the origin, box on the table at
 /// (0.38, 0, 0.8751).
 pub fn talos_initial(model: &Model) -> Vec<f64> {
-    let mut q = model.neutral().as_slice().to_vec();
-    let talos = &model.bodies()[model.body_id("talos").unwrap().index()];
-    let srdf = talos.srdf.as_ref().expect("talos has an SRDF");
-    let state = srdf
-        .group_states
-        .iter()
-        .find(|s| s.name == "half_sitting")
-        .expect("half_sitting");
-    for jv in &state.joints {
-        if let Some(id) = model.joint_id(&format!("talos/{}", jv.joint)) {
-            let j = model.joint(id);
-            if j.nq == jv.values.len() {
-                q[j.idx_q..j.idx_q + j.nq].copy_from_slice(&jv.values);
-            }
-        }
-    }
+    let mut q = half_sitting::half_sitting(model);
     let b = model.joint(model.joint_id("box/root_joint").unwrap());
     q[b.idx_q..b.idx_q + 7].copy_from_slice(&[0.38, 0.0, 0.8751, 0.0, 0.0, 0.0, 1.0]);
     let t = model.joint(model.joint_id("table/root_joint").unwrap());

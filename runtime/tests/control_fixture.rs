@@ -5,6 +5,9 @@
 //! Included by the control test binaries with `#[path = "control_fixture.rs"] mod fixture;`.
 #![allow(dead_code)]
 
+#[path = "support/half_sitting.rs"]
+mod half_sitting;
+
 use std::path::PathBuf;
 
 use agimus_runtime::control::Task;
@@ -75,22 +78,7 @@ pub fn talos() -> Model {
 
 /// Talos in half-sitting (SRDF), root at 1.02 m.
 pub fn talos_half_sitting(model: &Model) -> Vec<f64> {
-    let mut q = model.neutral().as_slice().to_vec();
-    let talos = &model.bodies()[model.body_id("talos").unwrap().index()];
-    let srdf = talos.srdf.as_ref().expect("talos has an SRDF");
-    let state = srdf
-        .group_states
-        .iter()
-        .find(|s| s.name == "half_sitting")
-        .expect("half_sitting");
-    for jv in &state.joints {
-        if let Some(id) = model.joint_id(&format!("talos/{}", jv.joint)) {
-            let j = model.joint(id);
-            if j.nq == jv.values.len() {
-                q[j.idx_q..j.idx_q + j.nq].copy_from_slice(&jv.values);
-            }
-        }
-    }
+    let mut q = half_sitting::half_sitting(model);
     let root = model.joint(model.joint_id("talos/root_joint").unwrap());
     q[root.idx_q + 2] = 1.02;
     q
