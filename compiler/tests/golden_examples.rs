@@ -2,28 +2,17 @@
 //! artifact; insta snapshots of the summaries and of the Talos controllers, and the
 //! artifact loads into the runtime graph.
 
-use std::path::Path;
+#[path = "support/example_task.rs"]
+mod example_task;
 
 use agimus_compiler::emit::{artifact_json, to_artifact};
-use agimus_compiler::spec::{load, LoadOptions};
 use agimus_compiler::{CompileOptions, Compiled};
 use agimus_runtime::artifact::artifact_from_json;
 use agimus_runtime::graph::ConstraintGraph;
+use example_task::load_example;
 
 fn compile_example(name: &str) -> Compiled {
     agimus_compiler::compile_ir(&load_example(name), &CompileOptions::default()).unwrap()
-}
-
-/// The validated task of an example, to edit before compiling.
-fn load_example(name: &str) -> agimus_compiler::ir::TaskIr {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../examples")
-        .join(name)
-        .join("task.yaml");
-    match load(&path, &LoadOptions::default()) {
-        Ok((task, _)) => task.get().clone(),
-        Err(diagnostics) => panic!("{name}: {diagnostics:#?}"),
-    }
 }
 
 fn controllers_text(compiled: &Compiled) -> String {

@@ -3,25 +3,15 @@
 //! of the box) and arrive at the graph the rules give; nothing feasible is removed from the
 //! UR5 example; the verdicts are reproducible under a seed.
 
-use std::path::Path;
+#[path = "support/example_task.rs"]
+mod example_task;
 
 use agimus_compiler::factory::StateKind;
-use agimus_compiler::ir::{TaskIr, Validated};
+use agimus_compiler::ir::Validated;
 use agimus_compiler::prune::{prune_auto, PruneSettings};
-use agimus_compiler::spec::{load, LoadOptions};
 use agimus_compiler::{compile_ir, CompileOptions, Compiled};
 use agimus_runtime::artifact::Feasibility;
-
-fn example(name: &str) -> TaskIr {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../examples")
-        .join(name)
-        .join("task.yaml");
-    match load(&path, &LoadOptions::default()) {
-        Ok((task, _)) => task.get().clone(),
-        Err(diagnostics) => panic!("{name}: {diagnostics:#?}"),
-    }
-}
+use example_task::load_example;
 
 fn grasp_state_names(c: &Compiled) -> Vec<String> {
     let mut names: Vec<String> = (0..c.graph.states.len())
@@ -35,7 +25,7 @@ fn grasp_state_names(c: &Compiled) -> Vec<String> {
 
 #[test]
 fn talos_without_rules_prunes_to_the_paper_s_17_grasp_states() {
-    let with_rules = example("talos-box-flip");
+    let with_rules = load_example("talos-box-flip");
     let by_hand = compile_ir(&with_rules, &CompileOptions::default()).unwrap();
     let mut no_rules = with_rules.clone();
     no_rules.rules = None;
@@ -81,7 +71,7 @@ fn talos_without_rules_prunes_to_the_paper_s_17_grasp_states() {
 
 #[test]
 fn pruning_is_reproducible_under_a_seed_and_keeps_feasible_states() {
-    let ur5 = example("ur5-pick-place");
+    let ur5 = load_example("ur5-pick-place");
     let settings = PruneSettings {
         seed: 7,
         tries_per_state: 50,
