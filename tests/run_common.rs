@@ -39,19 +39,12 @@ pub fn run(
     observer: Option<&mut dyn ExecObserver>,
 ) -> RunReport {
     let (artifact, model) = example(name);
-    let options = RunOptions {
-        seed,
-        faults: FaultSet::parse(faults).unwrap(),
-        start_offset_m: 0.01,
-        start_yaw_rad: 0.1,
-        ..RunOptions::default()
-    };
     let mut none = NoObserver;
     let observer = match observer {
         Some(o) => o,
         None => &mut none,
     };
-    run_artifact(&artifact, model, &options, observer).expect("run set-up")
+    run_with(&artifact, model, faults, seed, observer)
 }
 
 /// Asserts success and the final pose within 1 cm and 2°.
