@@ -1,4 +1,5 @@
-//! Unit tests of the planner on the mock world (see `mock_world.rs`).
+//! Unit tests of the planner on the mock world (see `mock_world.rs`). (Longer than most
+//! files: one file of unit tests on the one mock world.)
 
 use std::time::Duration;
 
