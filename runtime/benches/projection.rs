@@ -16,7 +16,7 @@ mod fixture;
 
 use std::hint::black_box;
 
-use agimus_runtime::artifact::{ConstraintDef, ConstraintKind, ContactDef};
+use agimus_runtime::artifact::ConstraintKind;
 use agimus_runtime::constraints::{set_from_definitions, ConstraintSet};
 use agimus_runtime::model::{Data, Model};
 use agimus_runtime::planner::SUPPORT_INSET_M;
@@ -25,23 +25,6 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use fixture::*;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-
-fn def(name: &str, kind: ConstraintKind) -> ConstraintDef {
-    ConstraintDef {
-        name: name.into(),
-        kind,
-    }
-}
-
-fn contact(name: &str, owner: &str, link: &str, points: &[[f64; 3]]) -> ContactDef {
-    ContactDef {
-        name: name.into(),
-        owner: owner.into(),
-        link: link.into(),
-        points: points.to_vec(),
-        normal: [0.0; 3],
-    }
-}
 
 struct Fixture {
     model: Model,
@@ -54,36 +37,12 @@ struct Fixture {
 impl Fixture {
     fn new() -> Fixture {
         let model = build(&talos_system());
-        let contacts = vec![
-            contact("box/bottom", "box", "box/base_link", &TALOS_BOX_BOTTOM),
-            contact("box/top", "box", "box/base_link", &TALOS_BOX_TOP),
-            contact("table/top", "table", "table/base_link", &TALOS_TABLE_TOP),
-        ];
-        let feet = vec![
-            "talos/left_sole_link".to_string(),
-            "talos/right_sole_link".to_string(),
-        ];
+        let contacts = talos_contacts();
+        let [feet, com, table] = talos_balance();
         let defs = [
-            def(
-                "balance/feet",
-                ConstraintKind::BalanceFeet {
-                    robot: "talos".into(),
-                    feet: feet.clone(),
-                },
-            ),
-            def(
-                "balance/com",
-                ConstraintKind::BalanceCom {
-                    robot: "talos".into(),
-                    feet,
-                },
-            ),
-            def(
-                "lock table",
-                ConstraintKind::LockedJoint {
-                    joint: "table/root_joint".into(),
-                },
-            ),
+            feet,
+            com,
+            table,
             def(
                 "talos/left_gripper grasps box/h1",
                 ConstraintKind::Grasp {

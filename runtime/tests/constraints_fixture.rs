@@ -10,6 +10,7 @@ mod half_sitting;
 
 use std::path::PathBuf;
 
+use agimus_runtime::artifact::{ConstraintDef, ConstraintKind, ContactDef};
 use agimus_runtime::constraints::{ContactPolygon, DifferentiableFunction, Workspace};
 use agimus_runtime::math::{Pose, Se3};
 use agimus_runtime::model::{
@@ -179,6 +180,64 @@ pub const TALOS_TABLE_TOP: [[f64; 3]; 4] = [
 
 /// Talos in half-sitting (from its SRDF), table at the origin, box on the table at
 /// (0.38, 0, 0.8751).
+/// A constraint definition, as an artifact lists it.
+pub fn def(name: &str, kind: ConstraintKind) -> ConstraintDef {
+    ConstraintDef {
+        name: name.into(),
+        kind,
+    }
+}
+
+/// A contact definition (its normal left for the set to compute).
+pub fn contact(name: &str, owner: &str, link: &str, points: &[[f64; 3]]) -> ContactDef {
+    ContactDef {
+        name: name.into(),
+        owner: owner.into(),
+        link: link.into(),
+        points: points.to_vec(),
+        normal: [0.0; 3],
+    }
+}
+
+/// The box's two faces and the table's top of the Talos scene.
+pub fn talos_contacts() -> Vec<ContactDef> {
+    vec![
+        contact("box/bottom", "box", "box/base_link", &TALOS_BOX_BOTTOM),
+        contact("box/top", "box", "box/base_link", &TALOS_BOX_TOP),
+        contact("table/top", "table", "table/base_link", &TALOS_TABLE_TOP),
+    ]
+}
+
+/// Talos's balance (feet, centre of mass between them) and the table locked.
+pub fn talos_balance() -> [ConstraintDef; 3] {
+    let feet = vec![
+        "talos/left_sole_link".to_string(),
+        "talos/right_sole_link".to_string(),
+    ];
+    [
+        def(
+            "balance/feet",
+            ConstraintKind::BalanceFeet {
+                robot: "talos".into(),
+                feet: feet.clone(),
+            },
+        ),
+        def(
+            "balance/com",
+            ConstraintKind::BalanceCom {
+                robot: "talos".into(),
+                feet,
+            },
+        ),
+        def(
+            "lock table",
+            ConstraintKind::LockedJoint {
+                joint: "table/root_joint".into(),
+            },
+        ),
+    ]
+}
+
 pub fn talos_initial(model: &Model) -> Vec<f64> {
     let mut q = half_sitting::half_sitting(model);
     let b = model.joint(model.joint_id("box/root_joint").unwrap());

@@ -11,7 +11,7 @@ use counting_alloc::allocations_during;
 #[path = "constraints_fixture.rs"]
 mod fixture;
 
-use agimus_runtime::artifact::{ConstraintDef, ConstraintKind, ContactDef};
+use agimus_runtime::artifact::{ConstraintKind, ContactDef};
 use agimus_runtime::constraints::set_from_definitions;
 use agimus_runtime::model::Data;
 use agimus_runtime::planner::SUPPORT_INSET_M;
@@ -19,13 +19,6 @@ use agimus_runtime::solver::Projector;
 use fixture::*;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-
-fn def(name: &str, kind: ConstraintKind) -> ConstraintDef {
-    ConstraintDef {
-        name: name.into(),
-        kind,
-    }
-}
 
 #[test]
 fn newton_steps_do_not_allocate() {

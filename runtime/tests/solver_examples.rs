@@ -17,23 +17,6 @@ use fixture::*;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
-fn contact(name: &str, owner: &str, link: &str, points: &[[f64; 3]]) -> ContactDef {
-    ContactDef {
-        name: name.into(),
-        owner: owner.into(),
-        link: link.into(),
-        points: points.to_vec(),
-        normal: [0.0, 0.0, 0.0],
-    }
-}
-
-fn def(name: &str, kind: ConstraintKind) -> ConstraintDef {
-    ConstraintDef {
-        name: name.into(),
-        kind,
-    }
-}
-
 fn grasp(gripper: &str, handle: &str) -> ConstraintDef {
     def(
         &format!("{gripper} grasps {handle}"),
@@ -273,43 +256,6 @@ fn ur5_grasp_and_grasp_placement_intersection() {
     // Measured 38/100: an inverse-kinematics problem of the 6-dof arm from a uniformly
     // random start; the failures are local minima (MaxIterations / NoDescent, reported).
     assert!(rate.successes >= 30);
-}
-
-fn talos_contacts() -> Vec<ContactDef> {
-    vec![
-        contact("box/bottom", "box", "box/base_link", &TALOS_BOX_BOTTOM),
-        contact("box/top", "box", "box/base_link", &TALOS_BOX_TOP),
-        contact("table/top", "table", "table/base_link", &TALOS_TABLE_TOP),
-    ]
-}
-
-fn talos_balance() -> [ConstraintDef; 3] {
-    let feet = vec![
-        "talos/left_sole_link".to_string(),
-        "talos/right_sole_link".to_string(),
-    ];
-    [
-        def(
-            "balance/feet",
-            ConstraintKind::BalanceFeet {
-                robot: "talos".into(),
-                feet: feet.clone(),
-            },
-        ),
-        def(
-            "balance/com",
-            ConstraintKind::BalanceCom {
-                robot: "talos".into(),
-                feet,
-            },
-        ),
-        def(
-            "lock table",
-            ConstraintKind::LockedJoint {
-                joint: "table/root_joint".into(),
-            },
-        ),
-    ]
 }
 
 /// Half-sitting with every actuated joint moved by up to ±`spread` rad (clamped to its

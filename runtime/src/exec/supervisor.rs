@@ -194,16 +194,8 @@ impl Supervisor<'_> {
                         ExecError::NoMatchingState { .. } => FailureKind::NoMatchingState,
                         _ => FailureKind::NoMatchingState,
                     };
-                    self.fail(
-                        &mut report,
-                        Stage::Estimation,
-                        None,
-                        None,
-                        kind,
-                        e.to_string(),
-                        false,
-                    );
-                    report.stopped = Some(format!("estimation failed: {e}"));
+                    let stopped = format!("estimation failed: {e}");
+                    self.stop_run(&mut report, Stage::Estimation, kind, e.to_string(), stopped);
                     break;
                 }
             };
@@ -238,16 +230,8 @@ impl Supervisor<'_> {
                         estimate.state,
                         error_chain(&f)
                     );
-                    self.fail(
-                        &mut report,
-                        Stage::Planning,
-                        None,
-                        None,
-                        FailureKind::PlanningFailed,
-                        reason.clone(),
-                        false,
-                    );
-                    report.stopped = Some(reason);
+                    let kind = FailureKind::PlanningFailed;
+                    self.stop_run(&mut report, Stage::Planning, kind, reason.clone(), reason);
                     break;
                 }
             };
@@ -289,16 +273,8 @@ impl Supervisor<'_> {
             }
             if report.replans >= self.settings.max_replans {
                 let reason = format!("re-plan budget of {} used up", self.settings.max_replans);
-                self.fail(
-                    &mut report,
-                    Stage::Execution,
-                    None,
-                    None,
-                    FailureKind::ReplanBudgetExhausted,
-                    reason.clone(),
-                    false,
-                );
-                report.stopped = Some(reason);
+                let kind = FailureKind::ReplanBudgetExhausted;
+                self.stop_run(&mut report, Stage::Execution, kind, reason.clone(), reason);
                 break;
             }
             report.replans += 1;
@@ -525,6 +501,20 @@ impl Supervisor<'_> {
             }
         }
         Outcome::Completed
+    }
+
+    /// Records an unrecoverable failure outside any segment and stops the run, saying
+    /// `stopped`.
+    fn stop_run(
+        &mut self,
+        report: &mut RunReport,
+        stage: Stage,
+        kind: FailureKind,
+        reason: String,
+        stopped: String,
+    ) {
+        report.stopped = Some(stopped);
+        self.fail(report, stage, None, None, kind, reason, false);
     }
 
     /// Records an unrecoverable failure of segment `index` and stops the run there.
