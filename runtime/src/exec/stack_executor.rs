@@ -592,6 +592,11 @@ impl StackExecutor {
         self.copy_robots(input.q);
         forward_kinematics(&self.model, &mut self.data, self.q.as_slice());
         if let Some(frame) = input.camera {
+            if self.gripper_object.iter().any(Option::is_some) {
+                // A gripper on an object is seen where the belief has that object.
+                self.write_beliefs();
+                forward_kinematics(&self.model, &mut self.data, self.q.as_slice());
+            }
             self.camera_sample(frame);
             self.push_offsets(ci);
         }
