@@ -19,6 +19,7 @@ use std::path::{Path, PathBuf};
 use nalgebra::{DVector, Matrix3, Vector3};
 
 use super::mesh_store::{MeshSource, MeshStore};
+use super::urdf::UrdfRobot;
 use super::xacro::is_xacro;
 use super::{
     parse_srdf, Body, BodyCollision, BodyDescription, BodyId, Frame, FrameId, FrameKind, Geometry,
@@ -74,6 +75,19 @@ impl Model {
         options: &BuildOptions,
         meshes: &MeshStore,
     ) -> Result<Model, ModelError> {
+        Model::build_from_parsed(system, resolver, options, meshes, &HashMap::new())
+    }
+
+    /// [`Model::build_with_meshes`], with the URDFs of the bodies named in `parsed` already
+    /// read (by [`super::urdf::read_urdf`], from the text their `urdf` source gives): those
+    /// are neither read nor parsed again (the task compiler reads every URDF once).
+    pub fn build_from_parsed(
+        system: &SystemDescription,
+        resolver: &PackageResolver,
+        options: &BuildOptions,
+        meshes: &MeshStore,
+        parsed: &HashMap<String, UrdfRobot>,
+    ) -> Result<Model, ModelError> {
         let mut b = Builder {
             resolver,
             options,
@@ -100,7 +114,7 @@ impl Model {
                     name: desc.name.clone(),
                 });
             }
-            b.add_body(BodyId::new(k), desc)?;
+            b.add_body(BodyId::new(k), desc, parsed.get(&desc.name))?;
         }
         let total_mass = b.joints.iter().map(|j| j.inertia.mass).sum::<f64>();
         Ok(Model {
@@ -275,8 +289,9 @@ fn unknown_to_infinity(x: f64) -> f64 {
 }
 
 impl Builder<'_> {
-    fn add_body(&mut self, body: BodyId, desc: &BodyDescription) -> Result<(), ModelError> {
-        let (text, base_dir, origin) = match &desc.urdf {
+    /// Reads and parses the URDF of `desc` (a xacro file is refused).
+    fn read_body_urdf(desc: &BodyDescription) -> Result<UrdfRobot, ModelError> {
+        let (text, origin) = match &desc.urdf {
             UrdfSource::File(path) => {
                 if is_xacro(Some(path), "") {
                     return Err(ModelError::Xacro {
@@ -285,13 +300,9 @@ impl Builder<'_> {
                     });
                 }
                 let text = crate::files::read_text(path, crate::files::InputKind::Model)?;
-                (
-                    text,
-                    path.parent().map(Path::to_path_buf),
-                    path.display().to_string(),
-                )
+                (text, path.display().to_string())
             }
-            UrdfSource::Text(t) => (t.clone(), None, "inline text".to_owned()),
+            UrdfSource::Text(t) => (t.clone(), "inline text".to_owned()),
         };
         if is_xacro(None, &text) {
             return Err(ModelError::Xacro {
@@ -299,10 +310,30 @@ impl Builder<'_> {
                 origin,
             });
         }
-        let robot = super::urdf::read_urdf(&text).map_err(|source| ModelError::Urdf {
+        super::urdf::read_urdf(&text).map_err(|source| ModelError::Urdf {
             body: desc.name.clone(),
             source,
-        })?;
+        })
+    }
+
+    fn add_body(
+        &mut self,
+        body: BodyId,
+        desc: &BodyDescription,
+        parsed: Option<&UrdfRobot>,
+    ) -> Result<(), ModelError> {
+        let read;
+        let robot = match parsed {
+            Some(robot) => robot,
+            None => {
+                read = Self::read_body_urdf(desc)?;
+                &read
+            }
+        };
+        let base_dir = match &desc.urdf {
+            UrdfSource::File(path) => path.parent().map(Path::to_path_buf),
+            UrdfSource::Text(_) => None,
+        };
         let base_pose = valid_pose(&desc.base_pose, &format!("{}/base_pose", desc.name))?;
 
         let link_index: HashMap<&str, usize> = robot
@@ -357,7 +388,7 @@ impl Builder<'_> {
         let mut walk = Walk {
             body,
             body_name: &desc.name,
-            robot: &robot,
+            robot,
             children,
             link_index,
             base_dir,

@@ -8,8 +8,11 @@
 //! number that does not parse) is a [`urdf_rs::UrdfError`], whose message names the
 //! element and, for XML errors, the line and column.
 
+/// A URDF as [`read_urdf`] reads it (urdf-rs's robot).
+pub type UrdfRobot = urdf_rs::Robot;
+
 /// Reads a URDF text (not a xacro file: expand it first).
-pub fn read_urdf(text: &str) -> Result<urdf_rs::Robot, urdf_rs::UrdfError> {
+pub fn read_urdf(text: &str) -> Result<UrdfRobot, urdf_rs::UrdfError> {
     urdf_rs::read_from_string(text)
 }
 

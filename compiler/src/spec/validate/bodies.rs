@@ -7,10 +7,12 @@
 //! Names are unique across the three sections; a body whose URDF cannot be read keeps
 //! `urdf: None` and is skipped by the link and joint checks (its own error is reported).
 
+use std::collections::HashMap;
 use std::path::PathBuf;
 
 use agimus_runtime::geometry::{newell_normal, GeometryError, GeometryModel};
 use agimus_runtime::math::Pose;
+use agimus_runtime::model::urdf::{read_urdf, UrdfRobot};
 use agimus_runtime::model::{
     BodyCollision, BodyDescription, BuildOptions, ExtraFrame, Model, ModelError, RootJoint,
     SystemDescription, UrdfSource,
@@ -48,6 +50,8 @@ pub(super) struct Body<'t> {
     pub(super) urdf_text: Option<String>,
     /// `None` when the URDF could not be read (the error is reported).
     pub(super) urdf: Option<UrdfInfo>,
+    /// The URDF as read, handed to the model build so that it is not read twice.
+    pub(super) urdf_robot: Option<UrdfRobot>,
     /// The SRDF file name as the task file writes it.
     pub(super) srdf_file: Option<&'t str>,
     pub(super) srdf_text: Option<String>,
@@ -245,6 +249,7 @@ fn load_body<'t>(
         urdf_path: None,
         urdf_text: None,
         urdf: None,
+        urdf_robot: None,
         srdf_file: srdf,
         srdf_text: None,
         srdf: None,
@@ -256,8 +261,11 @@ fn load_body<'t>(
     };
     let urdf_path = path.key("urdf");
     if let Some(model_file) = c.read_model_file(urdf, "URDF", &urdf_path) {
-        match UrdfInfo::read(&model_file.text) {
-            Ok(info) => body.urdf = Some(info),
+        match read_urdf(&model_file.text) {
+            Ok(robot) => {
+                body.urdf = Some(UrdfInfo::of(&robot));
+                body.urdf_robot = Some(robot);
+            }
             Err(e) => c.report(
                 Diagnostic::error(
                     Code::InvalidUrdf,
@@ -330,9 +338,16 @@ pub(super) fn build_system<'c>(
                 p.key("contacts").key(local).key("polygon")
             })
     };
+    let mut parsed = HashMap::new();
     let system = SystemDescription {
         bodies: bodies
             .into_iter()
+            .map(|mut b| {
+                if let Some(robot) = b.urdf_robot.take() {
+                    parsed.insert(b.name.clone(), robot);
+                }
+                b
+            })
             .map(|b| BodyDescription {
                 name: b.name,
                 urdf: match b.urdf_text {
@@ -353,19 +368,24 @@ pub(super) fn build_system<'c>(
             .map_or_else(DocPath::root, |(_, p)| p.key("urdf"))
     };
     let store = crate::ir::mesh_store_of(meshes);
-    let model =
-        match Model::build_with_meshes(&system, &c.resolver, &BuildOptions::default(), &store) {
-            Ok(model) => model,
-            Err(e) => {
-                let (code, body) = model_error_place(&e);
-                c.report(
-                    Diagnostic::error(code, format!("the system model cannot be built: {e}"))
-                        .with_label("while building this model"),
-                    &urdf_of(body),
-                );
-                return None;
-            }
-        };
+    let model = match Model::build_from_parsed(
+        &system,
+        &c.resolver,
+        &BuildOptions::default(),
+        &store,
+        &parsed,
+    ) {
+        Ok(model) => model,
+        Err(e) => {
+            let (code, body) = model_error_place(&e);
+            c.report(
+                Diagnostic::error(code, format!("the system model cannot be built: {e}"))
+                    .with_label("while building this model"),
+                &urdf_of(body),
+            );
+            return None;
+        }
+    };
     let geometry = match GeometryModel::build(&model) {
         Ok(geometry) => geometry,
         Err(e) => {
