@@ -3,8 +3,8 @@
 # The paper's task: Talos, standing in static balance on both feet, turns a box upside down
 # on a table. The box has four handles: two on the top face (h1, h2) and two on the bottom
 # face (h3, h4), each pair rotated 180 degrees about the face normal so the box can be
-# grasped from the front and from behind. The table is a free-flyer body: its pose is
-# estimated, so it is part of the configuration.
+# grasped from the front and from behind. The box rests on any of its six faces. The table
+# is a free-flyer body: its pose is estimated, so it is part of the configuration.
 version: 1
 name: talos-box-flip
 
@@ -36,6 +36,20 @@ objects:
       top:      # outward normal +z: the box rests on it once flipped
         link: base_link
         polygon: [[-0.075, -0.075, 0.075], [0.075, -0.075, 0.075], [0.075, 0.075, 0.075], [-0.075, 0.075, 0.075]]
+      # the four side faces: a box that slipped and landed on its side is estimated resting
+      # there and picked up from there (outward normals +x, -x, +y, -y)
+      front:
+        link: base_link
+        polygon: [[0.075, -0.075, -0.075], [0.075, 0.075, -0.075], [0.075, 0.075, 0.075], [0.075, -0.075, 0.075]]
+      back:
+        link: base_link
+        polygon: [[-0.075, -0.075, -0.075], [-0.075, -0.075, 0.075], [-0.075, 0.075, 0.075], [-0.075, 0.075, -0.075]]
+      left:
+        link: base_link
+        polygon: [[-0.075, 0.075, -0.075], [-0.075, 0.075, 0.075], [0.075, 0.075, 0.075], [0.075, 0.075, -0.075]]
+      right:
+        link: base_link
+        polygon: [[-0.075, -0.075, -0.075], [0.075, -0.075, -0.075], [0.075, -0.075, 0.075], [-0.075, -0.075, 0.075]]
 
 environment:
   table:
