@@ -72,6 +72,9 @@ pub struct SceneGripper {
     pub frame: FrameRef,
     /// Its finger joints (may be empty: the closure is then virtual).
     pub fingers: Vec<ScalarJoint>,
+    /// The scene object whose body carries it (a magnet on a cylinder), if any: what it
+    /// holds moves with that object.
+    pub object: Option<usize>,
 }
 
 /// A handle of an object.
@@ -174,6 +177,7 @@ impl Scene {
                 name: g.name.clone(),
                 frame,
                 fingers,
+                object: None,
             });
         }
         let mut objects = Vec::new();
@@ -198,6 +202,9 @@ impl Scene {
         }
         let object_index =
             |objects: &[SceneObject], name: &str| objects.iter().position(|o| o.name == name);
+        for (g, ag) in grippers.iter_mut().zip(&artifact.grippers) {
+            g.object = object_index(&objects, &ag.robot);
+        }
         let mut handles = Vec::new();
         for h in &artifact.handles {
             let Some(oi) = object_index(&objects, &h.object) else {

@@ -838,14 +838,17 @@ impl SimWorld {
         }
     }
 
-    /// Places every held object in its gripper. An object held by a gripper on another held
+    /// Places every held object in its gripper. An object held by a gripper on another
     /// object (a sphere on a cylinder's magnet) follows its carrier as the pass before placed
-    /// it: one pass per held object places a chain of any depth.
+    /// it: one pass, and one more per such link, places a chain of any depth.
     fn follow_grippers(&mut self) {
-        let held = (self.objects.iter())
-            .filter(|o| matches!(o.status, ObjectStatus::Held { .. }))
+        let links = (self.objects.iter())
+            .filter(|o| {
+                matches!(o.status, ObjectStatus::Held { gripper }
+                    if self.scene.grippers[gripper].object.is_some())
+            })
             .count();
-        for _ in 0..held {
+        for _ in 0..=links {
             for oi in 0..self.objects.len() {
                 if let ObjectStatus::Held { gripper } = self.objects[oi].status {
                     let x_wo = self.gripper_pose(gripper) * self.objects[oi].x_go;

@@ -94,8 +94,6 @@ pub struct StackExecutor {
     controllers: Vec<Option<Controller>>,
     robot_q: Vec<Range<usize>>,
     gripper_frames: Vec<FrameId>,
-    /// Per scene gripper, the scene object that carries it (a magnet on a cylinder).
-    gripper_object: Vec<Option<usize>>,
     closure_rates: Vec<f64>,
     object_v: Vec<usize>,
     fixed: Vec<bool>,
@@ -160,14 +158,10 @@ impl StackExecutor {
         for finger in scene.grippers.iter().flat_map(|g| &g.fingers) {
             fixed[finger.idx_v] = true;
         }
-        let gripper_frames: Vec<FrameId> = scene
+        let gripper_frames = scene
             .grippers
             .iter()
             .map(|g| FrameId::new(g.frame.frame))
-            .collect();
-        let gripper_object = gripper_frames
-            .iter()
-            .map(|&f| carrier_object(&model, f, &object_v))
             .collect();
         let closure_rates = scene
             .grippers
@@ -204,7 +198,6 @@ impl StackExecutor {
             settings,
             robot_q,
             gripper_frames,
-            gripper_object,
             closure_rates,
             object_v,
             fixed,
@@ -316,7 +309,8 @@ impl StackExecutor {
                 let x_wo = match self.beliefs[oi] {
                     Some(Belief::Resting(x)) => x,
                     Some(Belief::Carried { gripper, x_fo }) => {
-                        if self.gripper_object[gripper].is_some_and(|c| !self.written[c]) {
+                        let carrier = self.scene.grippers[gripper].object;
+                        if carrier.is_some_and(|c| !self.written[c]) {
                             waiting = true;
                             continue;
                         }
@@ -592,7 +586,7 @@ impl StackExecutor {
         self.copy_robots(input.q);
         forward_kinematics(&self.model, &mut self.data, self.q.as_slice());
         if let Some(frame) = input.camera {
-            if self.gripper_object.iter().any(Option::is_some) {
+            if self.scene.grippers.iter().any(|g| g.object.is_some()) {
                 // A gripper on an object is seen where the belief has that object.
                 self.write_beliefs();
                 forward_kinematics(&self.model, &mut self.data, self.q.as_slice());
@@ -690,20 +684,6 @@ fn copy_ranges(ranges: &[Range<usize>], from: &[f64], to: &mut [f64]) {
 }
 
 /// The first velocity coordinate of the free-flyer whose configuration starts at `idx_q`.
-/// The scene object (index into `object_v`, the objects' free-flyer velocity columns) whose
-/// free-flyer moves `frame`, if any.
-fn carrier_object(model: &Model, frame: FrameId, object_v: &[usize]) -> Option<usize> {
-    let mut joint = model.frame(frame).parent_joint;
-    while let Some(j) = joint {
-        let j = model.joint(j);
-        if let Some(oi) = object_v.iter().position(|&v| v == j.idx_v && j.nv == 6) {
-            return Some(oi);
-        }
-        joint = j.parent;
-    }
-    None
-}
-
 fn v_of_q(model: &Model, idx_q: usize) -> Option<usize> {
     model
         .joints()

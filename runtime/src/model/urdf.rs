@@ -83,13 +83,8 @@ pub struct UrdfInfo {
 }
 
 impl UrdfInfo {
-    /// Reads a URDF text with [`read_urdf`].
-    pub fn read(text: &str) -> Result<Self, urdf_rs::UrdfError> {
-        Ok(Self::of(&read_urdf(text)?))
-    }
-
-    /// The names of a read URDF.
-    pub fn of(robot: &urdf_rs::Robot) -> Self {
+    /// The names of a URDF [`read_urdf`] read.
+    pub fn of(robot: &UrdfRobot) -> Self {
         let mut collision_meshes: Vec<String> = Vec::new();
         let meshes = robot
             .links
@@ -148,7 +143,7 @@ mod tests {
           <link name="b"/>
           <joint name="j" type="revolute"><parent link="a"/><child link="b"/>
             <limit lower="-1" upper="2" effort="1" velocity="1"/></joint></robot>"#;
-        let info = UrdfInfo::read(urdf).unwrap();
+        let info = UrdfInfo::of(&read_urdf(urdf).unwrap());
         assert_eq!(info.links, vec!["a", "b"]);
         assert_eq!(info.collision_meshes, vec!["m.stl"]);
         assert_eq!(info.joint("j").unwrap().limits, Some((-1.0, 2.0)));
@@ -159,13 +154,13 @@ mod tests {
     fn an_unknown_joint_type_is_an_error_that_names_it() {
         let urdf = r#"<robot name="r"><link name="a"/><link name="b"/>
           <joint name="j" type="hinge"><parent link="a"/><child link="b"/></joint></robot>"#;
-        let e = UrdfInfo::read(urdf).unwrap_err().to_string();
+        let e = read_urdf(urdf).unwrap_err().to_string();
         assert!(e.contains("hinge"), "{e}");
     }
 
     #[test]
     fn text_that_is_not_xml_is_an_error() {
-        let e = UrdfInfo::read("<robot name=\"r\"><link name=\"a\">").unwrap_err();
+        let e = read_urdf("<robot name=\"r\"><link name=\"a\">").unwrap_err();
         assert!(!e.to_string().is_empty());
     }
 }

@@ -127,6 +127,7 @@ pub fn scene() -> Scene {
                 lower: 0.0,
                 upper: 0.04,
             }],
+            object: None,
         }],
         handles: vec![SceneHandle {
             name: "box/handle".into(),
